@@ -1,0 +1,10 @@
+//! The analysis layer (paper sections 3.2-4): everything computed from the linearised roll
+//! equation `eq:non_hom_lin`, represented by one type, [`hill::HillEquation`].
+//!
+//! Pure code: no I/O, no terminal; threads only inside a rayon sweep.
+
+pub mod chart;
+pub mod floquet;
+pub mod hill;
+pub mod response;
+pub mod source;

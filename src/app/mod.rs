@@ -1,0 +1,3 @@
+//! The application layer: scenarios and presets (TOML), the headless CLI and the TUI.
+
+pub mod scenario;

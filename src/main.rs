@@ -1,0 +1,3 @@
+fn main() {
+    println!("sleigh-roll: under construction");
+}

@@ -1,0 +1,2 @@
+//! Generic numerical building blocks: ODE integrators and bracketed root finding.
+//! Nothing here knows about sleighs or Hill equations.
