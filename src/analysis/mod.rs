@@ -4,7 +4,9 @@
 //! Pure code: no I/O, no terminal; threads only inside a rayon sweep.
 
 pub mod chart;
+pub mod curves;
 pub mod floquet;
 pub mod hill;
+pub mod integrate;
 pub mod response;
 pub mod source;

@@ -9,3 +9,4 @@ pub mod body;
 pub mod inverse;
 pub mod limit_cycle;
 pub mod roll;
+pub mod sleigh;

@@ -1,0 +1,1 @@
+//! Loading, validating, overriding (`--set`) and atomically saving scenarios.

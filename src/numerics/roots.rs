@@ -1,0 +1,1 @@
+//! Bracketed one-dimensional root finding.
