@@ -6,7 +6,18 @@
 //! (`eq:compact_damping`) and forcing C(tau) as harmonics at tau/2 and 3 tau/2 (`eq:nonhom`).
 //! Every analysis (Floquet, charts, curves, responses) consumes this one type.
 
+use crate::model::roll::RollCoefficients;
 use serde::{Deserialize, Serialize};
+
+/// A Hill equation coefficient that is not a finite number.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("hill.{field} must be finite (got {value})")]
+pub struct HillError {
+    /// The offending field (e.g. `delta`, `forcing.c1`).
+    pub field: &'static str,
+    /// Its value.
+    pub value: f64,
+}
 
 /// The nonhomogeneous term C(tau) of `eq:nonhom`:
 /// C(tau) = c1 cos(tau/2) + s1 sin(tau/2) + c3 cos(3 tau/2) + s3 sin(3 tau/2).
@@ -75,6 +86,45 @@ impl HillEquation {
             delta,
             epsilon,
             ..Self::default()
+        }
+    }
+
+    /// The equation of the physical sleigh at one point: `eq:non_hom_lin` with the closed forms
+    /// `eq:delta`, `eq:epsilon`, `eq:compact_damping` and `eq:nonhom` already evaluated.
+    pub fn from_roll(roll: &RollCoefficients) -> Self {
+        Self {
+            delta: roll.delta,
+            epsilon: roll.epsilon,
+            gamma: roll.gamma,
+            xi0: roll.xi0,
+            xi_cos: roll.xi_cos,
+            xi_sin: roll.xi_sin,
+            forcing: Forcing {
+                c1: roll.c1,
+                s1: roll.s1,
+                c3: roll.c3,
+                s3: roll.s3,
+            },
+        }
+    }
+
+    /// Ok when every coefficient is finite; otherwise the first non-finite field.
+    pub fn validate(&self) -> Result<(), HillError> {
+        let fields = [
+            ("delta", self.delta),
+            ("epsilon", self.epsilon),
+            ("gamma", self.gamma),
+            ("xi0", self.xi0),
+            ("xi_cos", self.xi_cos),
+            ("xi_sin", self.xi_sin),
+            ("forcing.c1", self.forcing.c1),
+            ("forcing.s1", self.forcing.s1),
+            ("forcing.c3", self.forcing.c3),
+            ("forcing.s3", self.forcing.s3),
+        ];
+        match fields.iter().find(|(_, v)| !v.is_finite()) {
+            Some(&(field, value)) => Err(HillError { field, value }),
+            None => Ok(()),
         }
     }
 

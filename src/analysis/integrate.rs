@@ -1,1 +1,434 @@
 //! Specialised fixed-step kernels for the 2x2 linear Hill system (the hot loop of charts).
+//!
+//! The homogeneous equation `eq:hom_lin` (with the `-xi` of ERRATA 4) is
+//! y' = A(tau) y, y = (psi, psi'), A = [[0, 1], [-k(tau), -xi(tau)]],
+//! k(tau) = delta + epsilon cos(tau - gamma), xi(tau) = xi0 + xi_cos cos tau + xi_sin sin tau.
+//!
+//! Method: the sixth-order Magnus integrator with three Gauss-Legendre nodes per step
+//! (Blanes, Casas & Ros 2000; Blanes et al., Phys. Rep. 470 (2009), eq. (253)). Each step is
+//! exp(Omega_k) with Omega_k a 2x2 matrix, and the exponential of a 2x2 matrix is closed form:
+//! Omega = t I + N with N traceless, N^2 = q I, exp(Omega) = e^t (ch(q) I + sh(q) N) where
+//! ch(q) = cosh(sqrt q) and sh(q) = sinh(sqrt q)/sqrt q are entire in q (a short power series).
+//! The scalar factors e^t of all steps multiply to exp(-1/2 int xi dtau) exactly (commutators are
+//! traceless), which is applied once: Abel's identity det M = exp(-2 pi xi0) holds by construction
+//! up to rounding.
+//!
+//! Every grid point of a chart shares one [`TauTable`] per step count: the node times and their
+//! cos/sin values are computed once; with cos(tau - gamma) = cos gamma cos tau + sin gamma sin tau
+//! a point only supplies six numbers ([`Coefficients`]).
+//!
+//! Structure exploited ([`monodromy`]): without periodic damping, psi = exp(-xi0 tau/2) phi turns
+//! the equation into Mathieu's with delta - xi0^2/4, whose even coefficients (gamma = 0 or pi)
+//! give M from an integration over [0, pi] only (the half-period trick).
+
+use super::hill::HillEquation;
+use std::f64::consts::{PI, TAU};
+use std::sync::OnceLock;
+
+/// A 2x2 matrix stored row-major: [m11, m12, m21, m22].
+pub type Mat2 = [f64; 4];
+
+const IDENTITY: Mat2 = [1.0, 0.0, 0.0, 1.0];
+
+/// The six numbers that fix A(tau) for one point:
+/// k(tau) = delta + ec cos tau + es sin tau, xi(tau) = x0 + xc cos tau + xs sin tau.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Coefficients {
+    /// delta (constant stiffness).
+    pub delta: f64,
+    /// epsilon cos gamma.
+    pub ec: f64,
+    /// epsilon sin gamma.
+    pub es: f64,
+    /// xi0 (mean damping).
+    pub x0: f64,
+    /// xi_cos.
+    pub xc: f64,
+    /// xi_sin.
+    pub xs: f64,
+}
+
+impl Coefficients {
+    /// The coefficients of a Hill equation (the forcing is ignored).
+    pub fn of(eq: &HillEquation) -> Self {
+        let (s, c) = eq.gamma.sin_cos();
+        Self {
+            delta: eq.delta,
+            ec: eq.epsilon * c,
+            es: eq.epsilon * s,
+            x0: eq.xi0,
+            xc: eq.xi_cos,
+            xs: eq.xi_sin,
+        }
+    }
+
+    /// A scale of the solution's squared angular frequency (1/rad^2 in tau): it decides the
+    /// step count.
+    fn frequency_scale(&self) -> f64 {
+        let eps = self.ec.hypot(self.es);
+        let xi = self.x0.abs() + self.xc.hypot(self.xs);
+        self.delta.abs() + eps + 0.25 * xi * xi + self.xc.hypot(self.xs)
+    }
+}
+
+/// Shared node table for `steps` Magnus steps over [0, length]: per step, the products of the
+/// step size with cos/sin at the nodes, already combined as the Magnus coefficients need them.
+#[derive(Debug, Clone)]
+pub struct TauTable {
+    /// Number of steps.
+    pub steps: usize,
+    /// Interval length in tau (2 pi or pi).
+    pub length: f64,
+    /// Step size h = length / steps.
+    pub h: f64,
+    /// h cos(tau_mid), h sin(tau_mid).
+    hc: Vec<f64>,
+    hs: Vec<f64>,
+    /// (sqrt 15 h / 3) (cos tau_3 - cos tau_1), same for sin.
+    d1c: Vec<f64>,
+    d1s: Vec<f64>,
+    /// (10 h / 3) (cos tau_3 - 2 cos tau_mid + cos tau_1), same for sin.
+    d2c: Vec<f64>,
+    d2s: Vec<f64>,
+}
+
+impl TauTable {
+    /// Build the table for `steps` (>= 1) steps over [0, length].
+    pub fn new(steps: usize, length: f64) -> Self {
+        let steps = steps.max(1);
+        let h = length / steps as f64;
+        let r = 15f64.sqrt() / 10.0;
+        let s1 = 15f64.sqrt() * h / 3.0;
+        let s2 = 10.0 * h / 3.0;
+        let mut t = Self {
+            steps,
+            length,
+            h,
+            hc: Vec::with_capacity(steps),
+            hs: Vec::with_capacity(steps),
+            d1c: Vec::with_capacity(steps),
+            d1s: Vec::with_capacity(steps),
+            d2c: Vec::with_capacity(steps),
+            d2s: Vec::with_capacity(steps),
+        };
+        for k in 0..steps {
+            let t0 = k as f64 * h;
+            let (sa, ca) = (t0 + (0.5 - r) * h).sin_cos();
+            let (sm, cm) = (t0 + 0.5 * h).sin_cos();
+            let (sb, cb) = (t0 + (0.5 + r) * h).sin_cos();
+            t.hc.push(h * cm);
+            t.hs.push(h * sm);
+            t.d1c.push(s1 * (cb - ca));
+            t.d1s.push(s1 * (sb - sa));
+            t.d2c.push(s2 * (cb - 2.0 * cm + ca));
+            t.d2s.push(s2 * (sb - 2.0 * sm + sa));
+        }
+        t
+    }
+}
+
+/// Step counts of the shared tables (a ladder; a point uses the first that is large enough).
+const LADDER: [usize; 34] = [
+    4, 6, 8, 10, 12, 14, 16, 20, 24, 28, 32, 40, 48, 56, 64, 80, 96, 112, 128, 160, 192, 224, 256,
+    320, 384, 448, 512, 640, 768, 1024, 1536, 2048, 3072, 4096,
+];
+
+static FULL: [OnceLock<TauTable>; LADDER.len()] = [const { OnceLock::new() }; LADDER.len()];
+static HALF: [OnceLock<TauTable>; LADDER.len()] = [const { OnceLock::new() }; LADDER.len()];
+
+/// A-priori step count over an interval of `length` for the frequency scale w (see
+/// `Coefficients::frequency_scale`): `BASE_DENSITY` steps per unit tau per unit sqrt(w + 1).
+/// This suffices wherever max |lambda| is well conditioned (complex multipliers, whose modulus
+/// sqrt(det M) is exact by construction); [`refined_steps`] adds steps where it is not.
+fn steps_for(w: f64, length: f64, density: f64) -> usize {
+    let n = density * (w + 1.0).sqrt() * length;
+    if n.is_finite() {
+        (n.ceil() as usize).max(4)
+    } else {
+        4
+    }
+}
+
+/// Steps per unit tau per unit sqrt(w + 1) of the first pass (charts: multipliers only).
+const BASE_DENSITY: f64 = 4.0;
+
+/// Steps per unit tau per unit sqrt(w + 1) when every entry of M matters (`floquet`):
+/// ERROR_CONSTANT / PRECISE_DENSITY^6 = 1e-10.
+const PRECISE_DENSITY: f64 = 10.0;
+
+/// Empirical Magnus-6 error model (calibrated in tests/analysis_floquet.rs against a Taylor
+/// series reference): relative error of M entries <= ERROR_CONSTANT (h sqrt(w + 1))^6.
+const ERROR_CONSTANT: f64 = 1e-4;
+
+/// Target relative error of max |lambda| (the contract asks for 1e-8).
+const TARGET: f64 = 1e-10;
+
+/// After a first pass with `steps` steps giving M, the step count that brings the predicted
+/// relative error of max |lambda| below `TARGET` (None if the first pass already does).
+/// With real multipliers, max |lambda| = |tr|/2 + sqrt(disc) amplifies the error of tr by
+/// cond = max|M_ij| (1/2 + |tr| / (4 sqrt disc)) / max|lambda|.
+fn refined_steps(m: &Mat2, w: f64, length: f64, steps: usize) -> Option<usize> {
+    let tr = m[0] + m[3];
+    let det = m[0] * m[3] - m[1] * m[2];
+    let disc = 0.25 * tr * tr - det;
+    if !(disc > 0.0) {
+        return None;
+    }
+    let sq = disc.sqrt();
+    let lam = 0.5 * tr.abs() + sq;
+    let big = m.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    let cond = big * (0.5 + tr.abs() / (4.0 * sq)) / lam;
+    let x = length / steps as f64 * (w + 1.0).sqrt();
+    let predicted = ERROR_CONSTANT * x.powi(6) * cond;
+    if !(predicted > TARGET) {
+        return None;
+    }
+    let factor = (predicted / TARGET).powf(1.0 / 6.0).min(64.0);
+    Some((steps as f64 * factor).ceil() as usize)
+}
+
+/// Run `f` with the shared table of at least `steps` steps over [0, length] (length is 2 pi or
+/// pi); very large counts beyond the ladder get a one-off table.
+fn with_table<R>(steps: usize, half: bool, f: impl FnOnce(&TauTable) -> R) -> R {
+    let length = if half { PI } else { TAU };
+    match LADDER.iter().position(|&n| n >= steps) {
+        Some(i) => {
+            let cells = if half { &HALF } else { &FULL };
+            f(cells[i].get_or_init(|| TauTable::new(LADDER[i], length)))
+        }
+        None => f(&TauTable::new(steps, length)),
+    }
+}
+
+#[inline(always)]
+fn commutator(l: &Mat2, r: &Mat2) -> Mat2 {
+    let d_l = l[0] - l[3];
+    let d_r = r[0] - r[3];
+    let c11 = l[1] * r[2] - r[1] * l[2];
+    [c11, r[1] * d_l - l[1] * d_r, l[2] * d_r - r[2] * d_l, -c11]
+}
+
+/// (cosh sqrt q, sinh sqrt q / sqrt q), for any real q.
+#[inline(always)]
+fn ch_sh(q: f64) -> (f64, f64) {
+    if q.abs() <= 1.0 {
+        // Taylor series to q^10: the remainder is below 1/22! < 1e-21.
+        const C: [f64; 11] = [
+            1.0,
+            1.0 / 2.0,
+            1.0 / 24.0,
+            1.0 / 720.0,
+            1.0 / 40320.0,
+            1.0 / 3628800.0,
+            1.0 / 479001600.0,
+            1.0 / 87178291200.0,
+            1.0 / 20922789888000.0,
+            1.0 / 6402373705728000.0,
+            1.0 / 2432902008176640000.0,
+        ];
+        const S: [f64; 11] = [
+            1.0,
+            1.0 / 6.0,
+            1.0 / 120.0,
+            1.0 / 5040.0,
+            1.0 / 362880.0,
+            1.0 / 39916800.0,
+            1.0 / 6227020800.0,
+            1.0 / 1307674368000.0,
+            1.0 / 355687428096000.0,
+            1.0 / 121645100408832000.0,
+            1.0 / 51090942171709440000.0,
+        ];
+        let mut c = C[10];
+        let mut s = S[10];
+        for k in (0..10).rev() {
+            c = c.mul_add(q, C[k]);
+            s = s.mul_add(q, S[k]);
+        }
+        (c, s)
+    } else if q > 0.0 {
+        let r = q.sqrt();
+        (r.cosh(), r.sinh() / r)
+    } else {
+        let r = (-q).sqrt();
+        (r.cos(), r.sin() / r)
+    }
+}
+
+/// The traceless part of the product of Magnus steps over the table, i.e. the propagator over
+/// [0, table.length] divided by exp(-1/2 int xi). Starts from the identity.
+#[inline]
+pub fn propagate(c: &Coefficients, table: &TauTable) -> Mat2 {
+    let h = table.h;
+    let mut m = IDENTITY;
+    for k in 0..table.steps {
+        // alpha1 = h A(mid) = [[0, h], [p, r]].
+        let p = -(h * c.delta + c.ec * table.hc[k] + c.es * table.hs[k]);
+        let r = -(h * c.x0 + c.xc * table.hc[k] + c.xs * table.hs[k]);
+        // alpha2 = [[0, 0], [u, v]], alpha3 = [[0, 0], [w, z]].
+        let u = -(c.ec * table.d1c[k] + c.es * table.d1s[k]);
+        let v = -(c.xc * table.d1c[k] + c.xs * table.d1s[k]);
+        let w = -(c.ec * table.d2c[k] + c.es * table.d2s[k]);
+        let z = -(c.xc * table.d2c[k] + c.xs * table.d2s[k]);
+        let a1: Mat2 = [0.0, h, p, r];
+        let a2: Mat2 = [0.0, 0.0, u, v];
+        // C1 = [alpha1, alpha2].
+        let c1: Mat2 = [h * u, h * v, r * u - p * v, -h * u];
+        // C2 = -(1/60) [alpha1, 2 alpha3 + C1].
+        let g: Mat2 = [c1[0], c1[1], 2.0 * w + c1[2], 2.0 * z + c1[3]];
+        let cg = commutator(&a1, &g);
+        let c2: Mat2 = [-cg[0] / 60.0, -cg[1] / 60.0, -cg[2] / 60.0, -cg[3] / 60.0];
+        // Omega = alpha1 + alpha3/12 + (1/240) [-20 alpha1 - alpha3 + C1, alpha2 + C2].
+        let l: Mat2 = [
+            c1[0],
+            -20.0 * h + c1[1],
+            -20.0 * p - w + c1[2],
+            -20.0 * r - z + c1[3],
+        ];
+        let rr: Mat2 = [c2[0], c2[1], a2[2] + c2[2], a2[3] + c2[3]];
+        let lr = commutator(&l, &rr);
+        let o: Mat2 = [
+            lr[0] / 240.0,
+            h + lr[1] / 240.0,
+            p + w / 12.0 + lr[2] / 240.0,
+            r + z / 12.0 + lr[3] / 240.0,
+        ];
+        // Traceless part N and N^2 = q I.
+        let t = 0.5 * (o[0] + o[3]);
+        let n11 = o[0] - t;
+        let (n12, n21) = (o[1], o[2]);
+        let q = n11 * n11 + n12 * n21;
+        let (chq, shq) = ch_sh(q);
+        let e: Mat2 = [chq + shq * n11, shq * n12, shq * n21, chq - shq * n11];
+        m = [
+            e[0] * m[0] + e[1] * m[2],
+            e[0] * m[1] + e[1] * m[3],
+            e[2] * m[0] + e[3] * m[2],
+            e[2] * m[1] + e[3] * m[3],
+        ];
+    }
+    m
+}
+
+/// M from the propagator Phi(pi) of an equation with even coefficients and no damping:
+/// Phi(-pi) = R Phi(pi) R with R = diag(1, -1), so M = R Phi(pi)^{-1} R Phi(pi).
+#[inline]
+pub fn unfold_half(p: &Mat2) -> Mat2 {
+    let det = p[0] * p[3] - p[1] * p[2];
+    // R Phi^{-1} R = [[p22, p12], [p21, p11]] / det.
+    let a = [p[3] / det, p[1] / det, p[2] / det, p[0] / det];
+    [
+        a[0] * p[0] + a[1] * p[2],
+        a[0] * p[1] + a[1] * p[3],
+        a[2] * p[0] + a[3] * p[2],
+        a[2] * p[1] + a[3] * p[3],
+    ]
+}
+
+/// Which algorithm [`monodromy_of`] uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    /// Magnus-6 over the full period.
+    FullPeriod,
+    /// Damping transform + half-period trick (no periodic damping, gamma = 0 or pi).
+    HalfPeriod,
+}
+
+/// The monodromy matrix M = Phi(2 pi) (columns: solutions from (1, 0) and (0, 1)), row-major,
+/// every entry to about 1e-10 relative to max |M_ij|, choosing the fastest exact-structure
+/// method.
+pub fn monodromy_of(c: &Coefficients) -> Mat2 {
+    monodromy_with(c, best_method(c))
+}
+
+fn best_method(c: &Coefficients) -> Method {
+    if c.xc == 0.0 && c.xs == 0.0 && c.es == 0.0 {
+        Method::HalfPeriod
+    } else {
+        Method::FullPeriod
+    }
+}
+
+/// The monodromy matrix by a chosen method (HalfPeriod requires xc = xs = es = 0; it falls back
+/// to FullPeriod otherwise).
+pub fn monodromy_with(c: &Coefficients, method: Method) -> Mat2 {
+    monodromy_density(c, method, PRECISE_DENSITY)
+}
+
+/// M with a first pass of `density` steps per unit tau per unit sqrt(w + 1), refined where
+/// max |lambda| is ill conditioned.
+fn monodromy_density(c: &Coefficients, method: Method, density: f64) -> Mat2 {
+    let half_ok = c.xc == 0.0 && c.xs == 0.0 && c.es == 0.0;
+    if method == Method::HalfPeriod && half_ok {
+        // phi'' + (delta - x0^2/4 + ec cos tau) phi = 0.
+        let mathieu = Coefficients {
+            delta: c.delta - 0.25 * c.x0 * c.x0,
+            ec: c.ec,
+            ..Coefficients::default()
+        };
+        let w = mathieu.frequency_scale();
+        let steps = steps_for(w, PI, density);
+        let mut mphi = with_table(steps, true, |t| unfold_half(&propagate(&mathieu, t)));
+        if let Some(n) = refined_steps(&mphi, w, PI, steps) {
+            mphi = with_table(n, true, |t| unfold_half(&propagate(&mathieu, t)));
+        }
+        // M_psi = exp(-pi x0) S M_phi S^{-1}, S = [[1, 0], [-x0/2, 1]].
+        let s = -0.5 * c.x0;
+        let f = (-PI * c.x0).exp();
+        // S M: row2 += s row1; then (S M) S^{-1}: col1 -= s col2.
+        let sm = [
+            mphi[0],
+            mphi[1],
+            mphi[2] + s * mphi[0],
+            mphi[3] + s * mphi[1],
+        ];
+        let r = [sm[0] - s * sm[1], sm[1], sm[2] - s * sm[3], sm[3]];
+        [f * r[0], f * r[1], f * r[2], f * r[3]]
+    } else {
+        let w = c.frequency_scale();
+        let steps = steps_for(w, TAU, density);
+        let f = (-PI * c.x0).exp();
+        let mut p = with_table(steps, false, |t| propagate(c, t));
+        let scaled = [f * p[0], f * p[1], f * p[2], f * p[3]];
+        if let Some(n) = refined_steps(&scaled, w, TAU, steps) {
+            p = with_table(n, false, |t| propagate(c, t));
+        }
+        [f * p[0], f * p[1], f * p[2], f * p[3]]
+    }
+}
+
+/// Monodromy by the half-period trick with an explicit step count over [0, pi] (requires
+/// xc = xs = es = 0 and no damping; for convergence studies).
+#[doc(hidden)]
+pub fn mathieu_half_steps(delta: f64, epsilon: f64, steps: usize) -> Mat2 {
+    let c = Coefficients {
+        delta,
+        ec: epsilon,
+        ..Coefficients::default()
+    };
+    unfold_half(&propagate(&c, &TauTable::new(steps, PI)))
+}
+
+/// Monodromy with an explicit number of full-period Magnus steps (for convergence studies).
+pub fn monodromy_steps(c: &Coefficients, steps: usize) -> Mat2 {
+    let p = propagate(c, &TauTable::new(steps, TAU));
+    let f = (-PI * c.x0).exp();
+    [f * p[0], f * p[1], f * p[2], f * p[3]]
+}
+
+/// Trace and determinant of M, which fix the multipliers. Without periodic damping the phase
+/// gamma only shifts time (M is similar to the gamma = 0 one), so the half-period trick applies
+/// for every gamma.
+pub fn trace_det(c: &Coefficients) -> (f64, f64) {
+    let c = if c.xc == 0.0 && c.xs == 0.0 {
+        Coefficients {
+            ec: c.ec.hypot(c.es),
+            es: 0.0,
+            ..*c
+        }
+    } else {
+        *c
+    };
+    let m = monodromy_density(&c, best_method(&c), BASE_DENSITY);
+    (m[0] + m[3], m[0] * m[3] - m[1] * m[2])
+}

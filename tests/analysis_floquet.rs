@@ -1,0 +1,313 @@
+//! Floquet accuracy and invariants against an independent Taylor-series reference.
+
+use proptest::prelude::*;
+use sleigh_roll::analysis::floquet::{Class, floquet, stability};
+use sleigh_roll::analysis::hill::HillEquation;
+use sleigh_roll::analysis::integrate::{Coefficients, Method, monodromy_with};
+use std::f64::consts::{PI, TAU};
+
+/// Independent reference: a Taylor-series method of order `ORDER` for
+/// psi'' = -xi(tau) psi' - k(tau) psi, with the Taylor coefficients of cos/sin known exactly at
+/// each step start and the products done by Cauchy convolution. Returns M row-major.
+fn taylor_monodromy(eq: &HillEquation, steps: usize) -> [[f64; 2]; 2] {
+    const ORDER: usize = 36;
+    let h = TAU / steps as f64;
+    let mut cols = [[1.0, 0.0], [0.0, 1.0]];
+    let mut fact = [1.0f64; ORDER + 2];
+    for j in 1..ORDER + 2 {
+        fact[j] = fact[j - 1] * j as f64;
+    }
+    for s in 0..steps {
+        let t0 = s as f64 * h;
+        // Taylor coefficients of k and xi around t0.
+        let mut k = [0.0f64; ORDER + 1];
+        let mut x = [0.0f64; ORDER + 1];
+        for j in 0..=ORDER {
+            let ph = j as f64 * PI / 2.0;
+            let cj = (t0 - eq.gamma + ph).cos() / fact[j];
+            let cx = (t0 + ph).cos() / fact[j];
+            let sx = (t0 + ph).sin() / fact[j];
+            k[j] = eq.epsilon * cj;
+            x[j] = eq.xi_cos * cx + eq.xi_sin * sx;
+        }
+        k[0] += eq.delta;
+        x[0] += eq.xi0;
+        for col in cols.iter_mut() {
+            let mut y = [0.0f64; ORDER + 3];
+            y[0] = col[0];
+            y[1] = col[1];
+            for j in 0..=ORDER {
+                let mut acc = 0.0;
+                for i in 0..=j {
+                    acc += x[i] * (j - i + 1) as f64 * y[j - i + 1] + k[i] * y[j - i];
+                }
+                y[j + 2] = -acc / ((j + 2) * (j + 1)) as f64;
+            }
+            let (mut p, mut dp) = (0.0, 0.0);
+            for j in (0..ORDER + 2).rev() {
+                p = p * h + y[j];
+            }
+            for j in (1..ORDER + 2).rev() {
+                dp = dp * h + j as f64 * y[j];
+            }
+            *col = [p, dp];
+        }
+    }
+    [[cols[0][0], cols[1][0]], [cols[0][1], cols[1][1]]]
+}
+
+fn max_abs_of(m: &[[f64; 2]; 2]) -> f64 {
+    sleigh_roll::analysis::floquet::from_monodromy(*m, false).max_abs
+}
+
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next()
+    }
+}
+
+fn random_eq(r: &mut Rng) -> HillEquation {
+    HillEquation {
+        delta: r.range(-0.5, 6.5),
+        epsilon: r.range(0.0, 2.0),
+        gamma: r.range(0.0, TAU),
+        xi0: r.range(-1.0, 1.0),
+        xi_cos: r.range(-1.0, 1.0),
+        xi_sin: r.range(-1.0, 1.0),
+        ..HillEquation::default()
+    }
+}
+
+#[test]
+fn reference_is_converged() {
+    // The reference itself: halving the step changes max|lambda| by < 1e-12 relative.
+    let mut r = Rng(7);
+    for _ in 0..20 {
+        let eq = random_eq(&mut r);
+        let a = max_abs_of(&taylor_monodromy(&eq, 24));
+        let b = max_abs_of(&taylor_monodromy(&eq, 48));
+        assert!(((a - b) / b).abs() < 1e-12, "{eq:?}: {a} vs {b}");
+    }
+}
+
+#[test]
+fn max_abs_within_1e8_of_taylor_reference_over_the_box() {
+    let mut r = Rng(2024);
+    let mut worst: f64 = 0.0;
+    let mut worst_fast: f64 = 0.0;
+    for _ in 0..400 {
+        let eq = random_eq(&mut r);
+        let reference = max_abs_of(&taylor_monodromy(&eq, 32));
+        let got = floquet(&eq).max_abs;
+        let err = ((got - reference) / reference).abs();
+        worst = worst.max(err);
+        assert!(
+            err < 1e-8,
+            "{eq:?}: {got} vs reference {reference} (rel {err:e})"
+        );
+        // The chart's fast path (multipliers only) meets the same target.
+        let (fast, class) = stability(&eq);
+        let err = ((fast - reference) / reference).abs();
+        worst_fast = worst_fast.max(err);
+        assert!(
+            err < 1e-8,
+            "fast {eq:?}: {fast} vs reference {reference} (rel {err:e})"
+        );
+        assert_eq!(class, floquet(&eq).class);
+    }
+    println!(
+        "worst relative error of max|lambda| over 400 random points: floquet {worst:e}, fast path {worst_fast:e}"
+    );
+}
+
+#[test]
+fn undamped_mathieu_box_within_1e8() {
+    let mut r = Rng(99);
+    for _ in 0..300 {
+        let eq = HillEquation::mathieu(r.range(-0.5, 6.5), r.range(0.0, 2.0));
+        let reference = max_abs_of(&taylor_monodromy(&eq, 32));
+        let (got, _) = stability(&eq);
+        let err = ((got - reference) / reference).abs();
+        assert!(err < 1e-8, "{eq:?}: {got} vs {reference}");
+    }
+}
+
+#[test]
+fn monodromy_entries_match_reference() {
+    let mut r = Rng(5);
+    for _ in 0..100 {
+        let eq = random_eq(&mut r);
+        let reference = taylor_monodromy(&eq, 32);
+        let got = floquet(&eq).monodromy;
+        let scale = reference
+            .iter()
+            .flatten()
+            .fold(0.0f64, |a, x| a.max(x.abs()));
+        for i in 0..2 {
+            for j in 0..2 {
+                let err = (got[i][j] - reference[i][j]).abs() / scale;
+                assert!(
+                    err < 1e-8,
+                    "{eq:?} M[{i}][{j}]: {} vs {}",
+                    got[i][j],
+                    reference[i][j]
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn half_period_trick_agrees_with_full_period() {
+    let mut r = Rng(11);
+    for _ in 0..100 {
+        let c = Coefficients {
+            delta: r.range(-0.5, 6.5),
+            ec: r.range(0.0, 2.0),
+            x0: r.range(-1.0, 1.0),
+            ..Coefficients::default()
+        };
+        let a = monodromy_with(&c, Method::HalfPeriod);
+        let b = monodromy_with(&c, Method::FullPeriod);
+        let scale = b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for k in 0..4 {
+            assert!((a[k] - b[k]).abs() / scale < 1e-9, "{c:?}: {a:?} vs {b:?}");
+        }
+    }
+}
+
+#[test]
+fn constant_coefficients_are_exact() {
+    // eps = 0, xi = c: psi = exp(-c tau/2)(A cos w tau + B sin w tau), w = sqrt(delta - c^2/4).
+    for &(delta, c) in &[(0.7, 0.3), (2.3, -0.4), (0.1, 0.0), (5.0, 1.0)] {
+        let eq = HillEquation {
+            delta,
+            xi0: c,
+            ..HillEquation::default()
+        };
+        let w: f64 = (delta - c * c / 4.0).sqrt();
+        let f = (-PI * c).exp();
+        let (s, co) = (w * TAU).sin_cos();
+        let m11 = f * (co + c / (2.0 * w) * s);
+        let m12 = f * s / w;
+        let m = floquet(&eq).monodromy;
+        assert!(
+            (m[0][0] - m11).abs() < 1e-12,
+            "{delta} {c}: {} vs {m11}",
+            m[0][0]
+        );
+        assert!((m[0][1] - m12).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn gamma_shifts_time_only_without_periodic_damping() {
+    let base = HillEquation {
+        delta: 1.1,
+        epsilon: 0.8,
+        xi0: 0.05,
+        ..HillEquation::default()
+    };
+    let a = floquet(&base);
+    for g in [0.3, 1.7, PI, 4.0] {
+        let b = floquet(&HillEquation { gamma: g, ..base });
+        assert!((a.trace - b.trace).abs() < 1e-10 * a.trace.abs().max(1.0));
+        assert!((a.max_abs - b.max_abs).abs() < 1e-10 * a.max_abs);
+    }
+}
+
+#[test]
+fn mathieu_tongues_start_at_n_squared_over_four() {
+    // At eps = 0 the trace is 2 cos(2 pi sqrt(delta)): +-2 exactly at delta = n^2/4.
+    for n in 1..=4u32 {
+        let d = (n * n) as f64 / 4.0;
+        let f = floquet(&HillEquation::mathieu(d, 0.0));
+        let expect = if n % 2 == 0 { 2.0 } else { -2.0 };
+        assert!((f.trace - expect).abs() < 1e-12, "n={n}: tr {}", f.trace);
+    }
+    // At small eps the tongue centre (series midpoint) is unstable with the right class, and
+    // points just outside the series boundaries are bounded.
+    let eps: f64 = 0.1;
+    let tongues = [
+        (1, 0.25 - eps * eps / 8.0, eps / 2.0, Class::UnstableTwoT),
+        (2, 1.0 + eps * eps / 6.0, eps * eps / 4.0, Class::UnstableT),
+        (
+            3,
+            9.0 / 4.0 + eps * eps / 16.0,
+            eps.powi(3) / 32.0,
+            Class::UnstableTwoT,
+        ),
+    ];
+    for (n, centre, half_width, class) in tongues {
+        assert_eq!(
+            floquet(&HillEquation::mathieu(centre, eps)).class,
+            class,
+            "n={n}"
+        );
+        for side in [-1.0, 1.0] {
+            let d = centre + side * 1.5 * half_width;
+            assert_eq!(
+                floquet(&HillEquation::mathieu(d, eps)).class,
+                Class::Bounded,
+                "n={n} side {side} delta {d}"
+            );
+        }
+    }
+}
+
+#[test]
+fn classification() {
+    assert_eq!(
+        floquet(&HillEquation::mathieu(0.7, 0.1)).class,
+        Class::Bounded
+    );
+    assert_eq!(
+        floquet(&HillEquation::mathieu(-0.2, 0.1)).class,
+        Class::UnstableT
+    );
+    let damped = HillEquation {
+        xi0: 0.1,
+        ..HillEquation::mathieu(0.7, 0.1)
+    };
+    let f = floquet(&damped);
+    assert_eq!(f.class, Class::Stable);
+    assert!((f.max_abs - (-PI * 0.1f64).exp()).abs() < 1e-12);
+    let negative = HillEquation {
+        xi0: -0.1,
+        ..damped
+    };
+    assert_eq!(floquet(&negative).class, Class::UnstableComplex);
+    // Zero mean damping, periodic damping only: still on the unit circle in the stable zone.
+    let periodic = HillEquation {
+        xi_cos: 0.2,
+        ..HillEquation::mathieu(0.7, 0.1)
+    };
+    assert_eq!(floquet(&periodic).class, Class::Bounded);
+    // Exponents: Re mu = ln|lambda| / (2 pi).
+    let u = floquet(&HillEquation::mathieu(0.25, 0.3));
+    assert_eq!(u.class, Class::UnstableTwoT);
+    assert!((u.exponents[0].re - u.max_abs.ln() / TAU).abs() < 1e-14);
+    assert!((u.exponents[0].im.abs() - 0.5).abs() < 1e-14);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+    #[test]
+    fn abel_identity(delta in -0.5f64..6.5, epsilon in 0.0f64..2.0, gamma in 0.0f64..TAU,
+                     xi0 in -1.0f64..1.0, xi_cos in -1.0f64..1.0, xi_sin in -1.0f64..1.0) {
+        let eq = HillEquation { delta, epsilon, gamma, xi0, xi_cos, xi_sin, ..HillEquation::default() };
+        let f = floquet(&eq);
+        let abel = (-TAU * xi0).exp();
+        prop_assert!(((f.det - abel) / abel).abs() < 1e-10, "det {} vs {}", f.det, abel);
+        // The product of the multipliers is det M and their sum is tr M.
+        let p = f.multipliers[0] * f.multipliers[1];
+        prop_assert!((p.re - f.det).abs() < 1e-9 * f.det.max(1.0));
+    }
+}
