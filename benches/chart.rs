@@ -1,1 +1,102 @@
-fn main() {}
+//! Chart sweep and Floquet benchmarks: `cargo bench --bench chart`.
+//! Targets (issue 3): undamped Mathieu 400 x 200 over delta [-0.25, 2.5], epsilon [0, 1] under
+//! 100 ms on 2 cores; sleigh mode 100 x 50 under 50 ms; a cancelled sweep returns within 10 ms.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use sleigh_roll::analysis::chart::{ChartSpec, Layers, sweep};
+use sleigh_roll::analysis::floquet::floquet;
+use sleigh_roll::analysis::hill::HillEquation;
+use sleigh_roll::analysis::source::EquationSource;
+use std::hint::black_box;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+fn mathieu_spec() -> ChartSpec {
+    ChartSpec {
+        delta: (-0.25, 2.5),
+        epsilon: (0.0, 1.0),
+        n_delta: 400,
+        n_epsilon: 200,
+        layers: Layers::default(),
+    }
+}
+
+fn bench_mathieu_chart(c: &mut Criterion) {
+    let source = EquationSource::Hill(HillEquation::default());
+    let spec = mathieu_spec();
+    let cancel = AtomicBool::new(false);
+    let mut g = c.benchmark_group("chart");
+    g.sample_size(20);
+    g.bench_function("mathieu_400x200", |b| {
+        b.iter(|| sweep(black_box(&spec), &source, &cancel, None).unwrap())
+    });
+    let damped = EquationSource::Hill(HillEquation {
+        xi0: 0.05,
+        xi_cos: 0.1,
+        xi_sin: -0.05,
+        gamma: 0.4,
+        ..HillEquation::default()
+    });
+    g.bench_function("periodic_damping_400x200", |b| {
+        b.iter(|| sweep(black_box(&spec), &damped, &cancel, None).unwrap())
+    });
+    g.finish();
+}
+
+fn bench_floquet(c: &mut Criterion) {
+    let eq = HillEquation {
+        delta: 1.3,
+        epsilon: 0.6,
+        gamma: 0.3,
+        xi0: 0.1,
+        xi_cos: 0.05,
+        xi_sin: 0.02,
+        ..HillEquation::default()
+    };
+    c.bench_function("floquet_single_damped", |b| {
+        b.iter(|| floquet(black_box(&eq)))
+    });
+    let m = HillEquation::mathieu(1.3, 0.6);
+    c.bench_function("floquet_single_mathieu", |b| {
+        b.iter(|| floquet(black_box(&m)))
+    });
+}
+
+fn bench_cancel_latency(c: &mut Criterion) {
+    let source = EquationSource::Hill(HillEquation::default());
+    let spec = ChartSpec {
+        n_delta: 2000,
+        n_epsilon: 1000,
+        ..mathieu_spec()
+    };
+    c.bench_function("cancel_latency_2000x1000", |b| {
+        b.iter_custom(|iters| {
+            let mut total = Duration::ZERO;
+            for _ in 0..iters {
+                let cancel = AtomicBool::new(false);
+                let latency = std::thread::scope(|s| {
+                    let h = s.spawn(|| {
+                        let r = sweep(&spec, &source, &cancel, None);
+                        (r.is_err(), Instant::now())
+                    });
+                    std::thread::sleep(Duration::from_millis(20));
+                    let t = Instant::now();
+                    cancel.store(true, Ordering::Relaxed);
+                    let (cancelled, end) = h.join().unwrap();
+                    assert!(cancelled);
+                    end - t
+                });
+                total += latency;
+            }
+            total
+        })
+    });
+}
+
+criterion_group!(
+    benches,
+    bench_mathieu_chart,
+    bench_floquet,
+    bench_cancel_latency
+);
+criterion_main!(benches);

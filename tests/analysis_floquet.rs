@@ -311,3 +311,24 @@ proptest! {
         prop_assert!((p.re - f.det).abs() < 1e-9 * f.det.max(1.0));
     }
 }
+
+#[test]
+fn specialised_mathieu_step_equals_general_step() {
+    use sleigh_roll::analysis::integrate::{TauTable, propagate, propagate_mathieu};
+    let t = TauTable::new(20, PI);
+    for &(d, e) in &[(0.3, 0.7), (-0.4, 1.9), (6.1, 0.2), (2.25, 1.0)] {
+        let a = propagate_mathieu(d, e, &t);
+        let c = Coefficients {
+            delta: d,
+            ec: e,
+            ..Coefficients::default()
+        };
+        let b = propagate(&c, &t);
+        for k in 0..4 {
+            assert!(
+                (a[k] - b[k]).abs() < 1e-13 * (1.0 + b[k].abs()),
+                "{d} {e}: {a:?} vs {b:?}"
+            );
+        }
+    }
+}

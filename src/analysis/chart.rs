@@ -1,6 +1,12 @@
-//! Stability charts: a sweep over a (delta, epsilon) grid (Figs. 3, 4, 5, 7, 9).
+//! Stability charts: a sweep over a (delta, epsilon) grid (Figs. 3, 4, 5, 7, 9), in parallel with
+//! rayon, cancellable, with progress and progressive refinement (coarse grid first).
 
-use super::floquet::Class;
+use super::floquet::{self, Class};
+use super::response;
+use super::source::EquationSource;
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::time::{Duration, Instant};
 
 /// One grid point of a chart. Layer values are `None` where they are undefined
 /// (e.g. an unreachable point in sleigh mode); never NaN.
@@ -20,4 +26,226 @@ pub struct ChartPoint {
     pub forcing: Option<f64>,
     /// Steady forced-response amplitude of psi, rad (Fig. 9).
     pub amplitude: Option<f64>,
+}
+
+/// Which optional values each point carries (max |lambda| and the class always).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Layers {
+    /// Mean damping xi_bar.
+    pub xi_bar: bool,
+    /// Forcing coefficient |C1 / (4 delta - 1)|.
+    pub forcing: bool,
+    /// Steady forced-response amplitude (costs a forced integration per stable point).
+    pub amplitude: bool,
+}
+
+/// The grid: `n_delta` x `n_epsilon` points, endpoints included.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChartSpec {
+    /// (min, max) of delta.
+    pub delta: (f64, f64),
+    /// (min, max) of epsilon.
+    pub epsilon: (f64, f64),
+    /// Points along delta (>= 1).
+    pub n_delta: usize,
+    /// Points along epsilon (>= 1).
+    pub n_epsilon: usize,
+    /// Optional layers.
+    pub layers: Layers,
+}
+
+fn grid_value((lo, hi): (f64, f64), n: usize, i: usize) -> f64 {
+    if n <= 1 {
+        lo
+    } else if i + 1 == n {
+        hi
+    } else {
+        lo + (hi - lo) * (i as f64 / (n - 1) as f64)
+    }
+}
+
+impl ChartSpec {
+    /// Number of grid points.
+    pub fn len(&self) -> usize {
+        self.n_delta * self.n_epsilon
+    }
+
+    /// True when the grid has no points.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// delta of column `i`.
+    pub fn delta_at(&self, i: usize) -> f64 {
+        grid_value(self.delta, self.n_delta, i)
+    }
+
+    /// epsilon of row `j`.
+    pub fn epsilon_at(&self, j: usize) -> f64 {
+        grid_value(self.epsilon, self.n_epsilon, j)
+    }
+
+    /// The same window with about `factor` times fewer points along each axis (at least 2 per
+    /// axis when the original has 2 or more): the coarse pass of progressive refinement.
+    pub fn coarsened(&self, factor: usize) -> ChartSpec {
+        let f = factor.max(1);
+        let shrink = |n: usize| if n <= 2 { n } else { ((n - 1) / f + 1).max(2) };
+        ChartSpec {
+            n_delta: shrink(self.n_delta),
+            n_epsilon: shrink(self.n_epsilon),
+            ..*self
+        }
+    }
+}
+
+/// A computed chart: `points` row-major, index = j_epsilon * n_delta + i_delta.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Chart {
+    /// The grid.
+    pub spec: ChartSpec,
+    /// One point per grid node.
+    pub points: Vec<ChartPoint>,
+    /// Wall time of the sweep.
+    pub elapsed: Duration,
+    /// Rayon threads available to the sweep.
+    pub threads: usize,
+}
+
+impl Chart {
+    /// The point at column `i_delta`, row `j_epsilon` (panics when out of the grid).
+    pub fn point(&self, i_delta: usize, j_epsilon: usize) -> &ChartPoint {
+        &self.points[j_epsilon * self.spec.n_delta + i_delta]
+    }
+
+    /// The grid point nearest to (delta, epsilon) (clamped to the window); None if empty.
+    pub fn nearest(&self, delta: f64, epsilon: f64) -> Option<&ChartPoint> {
+        if self.points.is_empty() {
+            return None;
+        }
+        let idx = |(lo, hi): (f64, f64), n: usize, v: f64| -> usize {
+            if n <= 1 || hi == lo || !v.is_finite() {
+                return 0;
+            }
+            let t = ((v - lo) / (hi - lo) * (n - 1) as f64).round();
+            t.clamp(0.0, (n - 1) as f64) as usize
+        };
+        let i = idx(self.spec.delta, self.spec.n_delta, delta);
+        let j = idx(self.spec.epsilon, self.spec.n_epsilon, epsilon);
+        Some(self.point(i, j))
+    }
+
+    /// Number of points per class, in the order of `classes`.
+    pub fn count(&self, class: Class) -> usize {
+        self.points.iter().filter(|p| p.class == class).count()
+    }
+}
+
+/// The sweep was cancelled through its flag.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("chart sweep cancelled")]
+pub struct Cancelled;
+
+/// Points per parallel task (and per progress report).
+const CHUNK: usize = 64;
+
+/// Number of rayon threads a sweep uses (for the `--stats` line).
+pub fn threads() -> usize {
+    rayon::current_num_threads()
+}
+
+/// Evaluate one point of a chart.
+pub fn evaluate(source: &EquationSource, delta: f64, epsilon: f64, layers: Layers) -> ChartPoint {
+    let unreachable = ChartPoint {
+        delta,
+        epsilon,
+        max_abs: None,
+        class: Class::Unreachable,
+        xi_bar: None,
+        forcing: None,
+        amplitude: None,
+    };
+    let Ok(point) = source.at(delta, epsilon) else {
+        return unreachable;
+    };
+    let eq = &point.equation;
+    let (max_abs, class) = floquet::stability(eq);
+    if !max_abs.is_finite() {
+        return unreachable;
+    }
+    ChartPoint {
+        delta,
+        epsilon,
+        max_abs: Some(max_abs),
+        class,
+        xi_bar: layers.xi_bar.then_some(eq.xi_bar()),
+        forcing: if layers.forcing {
+            response::forcing_coefficient(eq)
+        } else {
+            None
+        },
+        amplitude: if layers.amplitude && class == Class::Stable {
+            response::steady_amplitude(eq)
+        } else {
+            None
+        },
+    }
+}
+
+/// Sweep the grid of `spec` in parallel. The flag `cancel` is read before every point; once it
+/// is set the sweep returns `Err(Cancelled)` within about one point's work per thread. `progress(done, total)` is called from the
+/// worker threads after each chunk.
+pub fn sweep(
+    spec: &ChartSpec,
+    source: &EquationSource,
+    cancel: &AtomicBool,
+    progress: Option<&(dyn Fn(usize, usize) + Sync)>,
+) -> Result<Chart, Cancelled> {
+    let start = Instant::now();
+    let total = spec.len();
+    let done = AtomicUsize::new(0);
+    let chunks: Vec<Vec<ChartPoint>> = (0..total.div_ceil(CHUNK))
+        .into_par_iter()
+        .map(|c| {
+            let range = c * CHUNK..((c + 1) * CHUNK).min(total);
+            let mut out = Vec::with_capacity(range.len());
+            for idx in range {
+                if cancel.load(Ordering::Relaxed) {
+                    return Err(Cancelled);
+                }
+                let (i, j) = (idx % spec.n_delta, idx / spec.n_delta);
+                out.push(evaluate(
+                    source,
+                    spec.delta_at(i),
+                    spec.epsilon_at(j),
+                    spec.layers,
+                ));
+            }
+            let d = done.fetch_add(out.len(), Ordering::Relaxed) + out.len();
+            if let Some(f) = progress {
+                f(d, total);
+            }
+            Ok(out)
+        })
+        .collect::<Result<_, Cancelled>>()?;
+    let points: Vec<ChartPoint> = chunks.into_iter().flatten().collect();
+    Ok(Chart {
+        spec: *spec,
+        points,
+        elapsed: start.elapsed(),
+        threads: threads(),
+    })
+}
+
+/// Progressive refinement: a sweep of `spec.coarsened(factor)` handed to `on_coarse`, then the
+/// full sweep (both cancellable through the same flag).
+pub fn sweep_coarse_then_fine(
+    spec: &ChartSpec,
+    source: &EquationSource,
+    factor: usize,
+    cancel: &AtomicBool,
+    on_coarse: &mut dyn FnMut(&Chart),
+) -> Result<Chart, Cancelled> {
+    let coarse = sweep(&spec.coarsened(factor), source, cancel, None)?;
+    on_coarse(&coarse);
+    sweep(spec, source, cancel, None)
 }

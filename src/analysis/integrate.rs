@@ -171,7 +171,7 @@ fn refined_steps(m: &Mat2, w: f64, length: f64, steps: usize) -> Option<usize> {
     let tr = m[0] + m[3];
     let det = m[0] * m[3] - m[1] * m[2];
     let disc = 0.25 * tr * tr - det;
-    if !(disc > 0.0) {
+    if disc.is_nan() || disc <= 0.0 {
         return None;
     }
     let sq = disc.sqrt();
@@ -180,7 +180,7 @@ fn refined_steps(m: &Mat2, w: f64, length: f64, steps: usize) -> Option<usize> {
     let cond = big * (0.5 + tr.abs() / (4.0 * sq)) / lam;
     let x = length / steps as f64 * (w + 1.0).sqrt();
     let predicted = ERROR_CONSTANT * x.powi(6) * cond;
-    if !(predicted > TARGET) {
+    if predicted.is_nan() || predicted <= TARGET {
         return None;
     }
     let factor = (predicted / TARGET).powf(1.0 / 6.0).min(64.0);
@@ -211,41 +211,48 @@ fn commutator(l: &Mat2, r: &Mat2) -> Mat2 {
 /// (cosh sqrt q, sinh sqrt q / sqrt q), for any real q.
 #[inline(always)]
 fn ch_sh(q: f64) -> (f64, f64) {
-    if q.abs() <= 1.0 {
-        // Taylor series to q^10: the remainder is below 1/22! < 1e-21.
-        const C: [f64; 11] = [
-            1.0,
-            1.0 / 2.0,
-            1.0 / 24.0,
-            1.0 / 720.0,
-            1.0 / 40320.0,
-            1.0 / 3628800.0,
-            1.0 / 479001600.0,
-            1.0 / 87178291200.0,
-            1.0 / 20922789888000.0,
-            1.0 / 6402373705728000.0,
-            1.0 / 2432902008176640000.0,
-        ];
-        const S: [f64; 11] = [
-            1.0,
-            1.0 / 6.0,
-            1.0 / 120.0,
-            1.0 / 5040.0,
-            1.0 / 362880.0,
-            1.0 / 39916800.0,
-            1.0 / 6227020800.0,
-            1.0 / 1307674368000.0,
-            1.0 / 355687428096000.0,
-            1.0 / 121645100408832000.0,
-            1.0 / 51090942171709440000.0,
-        ];
-        let mut c = C[10];
-        let mut s = S[10];
-        for k in (0..10).rev() {
-            c = c.mul_add(q, C[k]);
-            s = s.mul_add(q, S[k]);
+    const C: [f64; 11] = [
+        1.0,
+        1.0 / 2.0,
+        1.0 / 24.0,
+        1.0 / 720.0,
+        1.0 / 40320.0,
+        1.0 / 3628800.0,
+        1.0 / 479001600.0,
+        1.0 / 87178291200.0,
+        1.0 / 20922789888000.0,
+        1.0 / 6402373705728000.0,
+        1.0 / 2432902008176640000.0,
+    ];
+    const S: [f64; 11] = [
+        1.0,
+        1.0 / 6.0,
+        1.0 / 120.0,
+        1.0 / 5040.0,
+        1.0 / 362880.0,
+        1.0 / 39916800.0,
+        1.0 / 6227020800.0,
+        1.0 / 1307674368000.0,
+        1.0 / 355687428096000.0,
+        1.0 / 121645100408832000.0,
+        1.0 / 51090942171709440000.0,
+    ];
+    // Plain multiply-add (f64::mul_add is a libm call without the fma target feature).
+    let horner = |deg: usize| {
+        let (mut c, mut s) = (C[deg], S[deg]);
+        for k in (0..deg).rev() {
+            c = c * q + C[k];
+            s = s * q + S[k];
         }
         (c, s)
+    };
+    let a = q.abs();
+    if a <= 0.0625 {
+        // Remainder below 0.0625^7 / 14! < 1e-19.
+        horner(6)
+    } else if a <= 1.0 {
+        // Remainder below 1 / 22! < 1e-21.
+        horner(10)
     } else if q > 0.0 {
         let r = q.sqrt();
         (r.cosh(), r.sinh() / r)
@@ -253,6 +260,42 @@ fn ch_sh(q: f64) -> (f64, f64) {
         let r = (-q).sqrt();
         (r.cos(), r.sin() / r)
     }
+}
+
+/// Left-multiply m by exp(N) = ch(q) I + sh(q) N, N = [[n11, n12], [n21, -n11]].
+#[inline(always)]
+fn step(m: &Mat2, n11: f64, n12: f64, n21: f64) -> Mat2 {
+    let q = n11 * n11 + n12 * n21;
+    let (chq, shq) = ch_sh(q);
+    let e: Mat2 = [chq + shq * n11, shq * n12, shq * n21, chq - shq * n11];
+    [
+        e[0] * m[0] + e[1] * m[2],
+        e[0] * m[1] + e[1] * m[3],
+        e[2] * m[0] + e[3] * m[2],
+        e[2] * m[1] + e[3] * m[3],
+    ]
+}
+
+/// The Magnus-6 propagator of the undamped Mathieu equation psi'' + (delta + ec cos tau) psi = 0
+/// (the general step of [`propagate`] with xi = 0 and es = 0 written out: Omega is traceless).
+#[inline]
+pub fn propagate_mathieu(delta: f64, ec: f64, table: &TauTable) -> Mat2 {
+    let h = table.h;
+    let hd = h * delta;
+    let mut m = IDENTITY;
+    for k in 0..table.steps {
+        let p = -(hd + ec * table.hc[k]);
+        let u = -ec * table.d1c[k];
+        let w = -ec * table.d2c[k];
+        let hu = h * u;
+        let l21 = -20.0 * p - w;
+        let r21 = u - p * hu / 30.0;
+        let c11 = -20.0 * h * r21 - (h * hu / 30.0) * l21;
+        let c12 = h * hu * hu / 15.0 - 4.0 * h * h * w / 3.0;
+        let c21 = l21 * (-h * w / 15.0) - r21 * (2.0 * hu);
+        m = step(&m, c11 / 240.0, h + c12 / 240.0, p + w / 12.0 + c21 / 240.0);
+    }
+    m
 }
 
 /// The traceless part of the product of Magnus steps over the table, i.e. the propagator over
@@ -295,17 +338,7 @@ pub fn propagate(c: &Coefficients, table: &TauTable) -> Mat2 {
         ];
         // Traceless part N and N^2 = q I.
         let t = 0.5 * (o[0] + o[3]);
-        let n11 = o[0] - t;
-        let (n12, n21) = (o[1], o[2]);
-        let q = n11 * n11 + n12 * n21;
-        let (chq, shq) = ch_sh(q);
-        let e: Mat2 = [chq + shq * n11, shq * n12, shq * n21, chq - shq * n11];
-        m = [
-            e[0] * m[0] + e[1] * m[2],
-            e[0] * m[1] + e[1] * m[3],
-            e[2] * m[0] + e[3] * m[2],
-            e[2] * m[1] + e[3] * m[3],
-        ];
+        m = step(&m, o[0] - t, o[1], o[2]);
     }
     m
 }
@@ -368,9 +401,10 @@ fn monodromy_density(c: &Coefficients, method: Method, density: f64) -> Mat2 {
         };
         let w = mathieu.frequency_scale();
         let steps = steps_for(w, PI, density);
-        let mut mphi = with_table(steps, true, |t| unfold_half(&propagate(&mathieu, t)));
+        let run = |t: &TauTable| unfold_half(&propagate_mathieu(mathieu.delta, mathieu.ec, t));
+        let mut mphi = with_table(steps, true, run);
         if let Some(n) = refined_steps(&mphi, w, PI, steps) {
-            mphi = with_table(n, true, |t| unfold_half(&propagate(&mathieu, t)));
+            mphi = with_table(n, true, run);
         }
         // M_psi = exp(-pi x0) S M_phi S^{-1}, S = [[1, 0], [-x0/2, 1]].
         let s = -0.5 * c.x0;
