@@ -466,3 +466,51 @@ pub fn trace_det(c: &Coefficients) -> (f64, f64) {
     let m = monodromy_density(&c, best_method(&c), BASE_DENSITY);
     (m[0] + m[3], m[0] * m[3] - m[1] * m[2])
 }
+
+/// Right-hand side of the forced equation `eq:non_hom_lin`: (psi, psi') -> (psi', psi'').
+#[inline]
+fn forced_rhs(eq: &HillEquation, tau: f64, y: [f64; 2], forced: bool) -> [f64; 2] {
+    let c = if forced { eq.forcing.at(tau) } else { 0.0 };
+    [y[1], c - eq.damping(tau) * y[1] - eq.stiffness(tau) * y[0]]
+}
+
+/// Largest classical RK4 step (in tau) for the forced/homogeneous time series: h sqrt(w + 1)
+/// <= 0.08 keeps the relative error per period near 1e-6.
+pub fn rk4_step_bound(eq: &HillEquation) -> f64 {
+    0.08 / (Coefficients::of(eq).frequency_scale() + 1.0).sqrt()
+}
+
+/// Classical RK4 for `eq:non_hom_lin` (`forced`: with C(tau); otherwise the homogeneous
+/// `eq:hom_lin`) from (tau0, y0) over `steps` steps of size h; `visit(tau, y)` sees every step
+/// end. Returns the final state.
+pub fn rk4_forced(
+    eq: &HillEquation,
+    forced: bool,
+    tau0: f64,
+    y0: [f64; 2],
+    h: f64,
+    steps: usize,
+    mut visit: impl FnMut(f64, [f64; 2]),
+) -> [f64; 2] {
+    let mut y = y0;
+    for k in 0..steps {
+        let t = tau0 + k as f64 * h;
+        let f = |t: f64, y: [f64; 2]| forced_rhs(eq, t, y, forced);
+        let k1 = f(t, y);
+        let k2 = f(
+            t + 0.5 * h,
+            [y[0] + 0.5 * h * k1[0], y[1] + 0.5 * h * k1[1]],
+        );
+        let k3 = f(
+            t + 0.5 * h,
+            [y[0] + 0.5 * h * k2[0], y[1] + 0.5 * h * k2[1]],
+        );
+        let k4 = f(t + h, [y[0] + h * k3[0], y[1] + h * k3[1]]);
+        y = [
+            y[0] + h / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]),
+            y[1] + h / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]),
+        ];
+        visit(t + h, y);
+    }
+    y
+}

@@ -1,0 +1,143 @@
+//! Responses: time series against Floquet and closed forms; steady amplitude against a long
+//! simulation and the exact constant-coefficient amplitude.
+
+use sleigh_roll::analysis::floquet::floquet;
+use sleigh_roll::analysis::hill::{Forcing, HillEquation};
+use sleigh_roll::analysis::response::{
+    ResponseModel, forcing_coefficient, simulate, steady_amplitude, steady_initial_state,
+};
+
+fn forced_eq() -> HillEquation {
+    HillEquation {
+        delta: 0.7,
+        epsilon: 0.3,
+        gamma: 0.4,
+        xi0: 0.3,
+        xi_cos: 0.1,
+        xi_sin: -0.05,
+        forcing: Forcing {
+            c1: 0.02,
+            s1: -0.01,
+            c3: 0.005,
+            s3: 0.003,
+        },
+    }
+}
+
+#[test]
+fn homogeneous_samples_at_periods_follow_the_monodromy() {
+    let eq = HillEquation {
+        forcing: Forcing::default(),
+        ..forced_eq()
+    };
+    let m = floquet(&eq).monodromy;
+    let tr = simulate(&eq, ResponseModel::Homogeneous, 1.0, 0.0, 5, 40);
+    assert_eq!(tr.tau.len(), 201);
+    let mut x = [1.0, 0.0];
+    for k in 1..=5 {
+        x = [
+            m[0][0] * x[0] + m[0][1] * x[1],
+            m[1][0] * x[0] + m[1][1] * x[1],
+        ];
+        let i = 40 * k;
+        assert!((tr.tau[i] - k as f64 * std::f64::consts::TAU).abs() < 1e-12);
+        assert!(
+            (tr.psi[i] - x[0]).abs() < 1e-6,
+            "period {k}: {} vs {}",
+            tr.psi[i],
+            x[0]
+        );
+        assert!((tr.psi_dot[i] - x[1]).abs() < 1e-6);
+    }
+}
+
+#[test]
+fn constant_coefficient_solution_is_exact() {
+    // psi'' + c psi' + d psi = 0 from (1, 0).
+    let (d, c) = (2.0f64, 0.2f64);
+    let eq = HillEquation {
+        delta: d,
+        xi0: c,
+        ..HillEquation::default()
+    };
+    let w = (d - c * c / 4.0).sqrt();
+    let tr = simulate(&eq, ResponseModel::Homogeneous, 1.0, 0.0, 3, 50);
+    for (t, p) in tr.tau.iter().zip(&tr.psi) {
+        let exact = (-c * t / 2.0).exp() * ((w * t).cos() + c / (2.0 * w) * (w * t).sin());
+        assert!((p - exact).abs() < 1e-6, "tau {t}: {p} vs {exact}");
+    }
+}
+
+#[test]
+fn steady_amplitude_matches_a_long_simulation() {
+    let eq = forced_eq();
+    let a = steady_amplitude(&eq).unwrap();
+    // Transients decay like exp(-0.3 tau / 2): after 60 periods they are ~1e-25.
+    let tr = simulate(&eq, ResponseModel::Forced, 0.0, 0.0, 62, 400);
+    let tail = &tr.psi[60 * 400..];
+    let long = tail.iter().fold(0.0f64, |m, p| m.max(p.abs()));
+    assert!(
+        (a - long).abs() < 1e-5 * a,
+        "steady {a} vs long simulation {long}"
+    );
+    // The steady state is 4 pi periodic: starting on it returns to it after two periods.
+    let x0 = steady_initial_state(&eq).unwrap();
+    let tr = simulate(&eq, ResponseModel::Forced, x0[0], x0[1], 2, 100);
+    assert!((tr.psi[200] - x0[0]).abs() < 1e-9 && (tr.psi_dot[200] - x0[1]).abs() < 1e-9);
+    // After one period it is the opposite state: C(tau + 2 pi) = -C(tau) and the coefficients
+    // are 2 pi periodic, so the steady response is 2 pi antiperiodic (odd half-harmonics only).
+    assert!(x0[0].abs() > 1e-3);
+    assert!((tr.psi[100] + x0[0]).abs() < 1e-9 && (tr.psi_dot[100] + x0[1]).abs() < 1e-9);
+}
+
+#[test]
+fn steady_amplitude_of_a_damped_oscillator_is_exact() {
+    // eps = 0: psi'' + c psi' + d psi = C1 cos(tau/2): amplitude C1 / |d - 1/4 + i c/2|.
+    for &(d, c, c1) in &[(0.7, 0.3, 0.02), (2.0, 0.1, 1.0), (0.26, 0.05, 0.01)] {
+        let eq = HillEquation {
+            delta: d,
+            xi0: c,
+            forcing: Forcing {
+                c1,
+                ..Forcing::default()
+            },
+            ..HillEquation::default()
+        };
+        let exact = c1 / ((d - 0.25f64).powi(2) + (c / 2.0f64).powi(2)).sqrt();
+        let a = steady_amplitude(&eq).unwrap();
+        assert!((a - exact).abs() < 1e-6 * exact, "{d} {c}: {a} vs {exact}");
+    }
+}
+
+#[test]
+fn no_steady_amplitude_without_asymptotic_stability() {
+    let mut eq = forced_eq();
+    eq.xi0 = 0.0;
+    eq.xi_cos = 0.0;
+    eq.xi_sin = 0.0;
+    assert_eq!(steady_amplitude(&eq), None); // bounded, not asymptotically stable
+    eq.delta = 0.25;
+    eq.epsilon = 0.5;
+    eq.xi0 = 0.05;
+    assert_eq!(steady_amplitude(&eq), None); // inside the n = 1 tongue
+}
+
+#[test]
+fn forcing_coefficient_values() {
+    let mut eq = forced_eq();
+    let c1 = (0.02f64 * 0.02 + 0.01 * 0.01).sqrt();
+    assert!((forcing_coefficient(&eq).unwrap() - c1 / 1.8).abs() < 1e-15);
+    eq.delta = 0.25;
+    assert_eq!(forcing_coefficient(&eq), None);
+}
+
+#[test]
+fn non_finite_input_gives_empty_trajectory() {
+    let eq = HillEquation::mathieu(f64::NAN, 0.1);
+    assert!(
+        simulate(&eq, ResponseModel::Forced, 0.0, 0.0, 3, 10)
+            .tau
+            .is_empty()
+    );
+    assert_eq!(steady_amplitude(&eq), None);
+}
