@@ -80,14 +80,15 @@ fn steady_amplitude_matches_a_long_simulation() {
         (a - long).abs() < 1e-5 * a,
         "steady {a} vs long simulation {long}"
     );
-    // The steady state is 4 pi periodic: starting on it returns to it after two periods.
+    // The steady state is 4 pi periodic: starting on it returns to it after two periods (to the
+    // RK4 accuracy, with a different step than steady_initial_state's).
     let x0 = steady_initial_state(&eq).unwrap();
     let tr = simulate(&eq, ResponseModel::Forced, x0[0], x0[1], 2, 100);
-    assert!((tr.psi[200] - x0[0]).abs() < 1e-9 && (tr.psi_dot[200] - x0[1]).abs() < 1e-9);
+    assert!((tr.psi[200] - x0[0]).abs() < 1e-7 && (tr.psi_dot[200] - x0[1]).abs() < 1e-7);
     // After one period it is the opposite state: C(tau + 2 pi) = -C(tau) and the coefficients
     // are 2 pi periodic, so the steady response is 2 pi antiperiodic (odd half-harmonics only).
     assert!(x0[0].abs() > 1e-3);
-    assert!((tr.psi[100] + x0[0]).abs() < 1e-9 && (tr.psi_dot[100] + x0[1]).abs() < 1e-9);
+    assert!((tr.psi[100] + x0[0]).abs() < 1e-7 && (tr.psi_dot[100] + x0[1]).abs() < 1e-7);
 }
 
 #[test]
