@@ -1,1 +1,435 @@
 //! Transition curves: where a Floquet multiplier crosses +1 or -1.
+//!
+//! A multiplier equals s = +-1 exactly where tr M = s (1 + det M) (the characteristic polynomial
+//! lambda^2 - tr lambda + det vanishes at s). With
+//! f(delta) = s tr M - (1 + det M), f > 0 inside tongue n (the region of unstable-T for s = +1,
+//! unstable-2T for s = -1) and f < 0 just outside it. Tongue n starts at delta = n^2/4
+//! (s = (-1)^n) on the undamped epsilon axis; with damping it lifts off and exists only above a
+//! tip epsilon.
+//!
+//! Method: for each tongue, continuation in epsilon on an internal grid that refines the requested
+//! samples; at each epsilon a golden-section search for the peak of f near the extrapolated
+//! centre (a point inside the tongue; none with f >= 0 means the tongue does not reach down to
+//! this epsilon), then a bracketed root on each side of the peak. n = 0 has only its upper (`hi`)
+//! boundary: the region below it is unstable-T, so it is tracked by bracketing alone.
+
+use super::floquet::floquet;
+use super::source::EquationSource;
+
+/// Which boundary of a tongue.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Side {
+    /// The boundary with the smaller delta.
+    Lo,
+    /// The boundary with the larger delta.
+    Hi,
+}
+
+impl Side {
+    /// "lo" or "hi" (CSV spelling).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Side::Lo => "lo",
+            Side::Hi => "hi",
+        }
+    }
+}
+
+impl std::fmt::Display for Side {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// One point of a transition curve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CurvePoint {
+    /// Tongue index: the curve starts at delta = n^2/4 (multiplier (-1)^n on it).
+    pub n: u32,
+    /// Lower or upper boundary of the tongue.
+    pub side: Side,
+    /// epsilon of the point.
+    pub epsilon: f64,
+    /// delta on the boundary (accurate to about 1e-10).
+    pub delta: f64,
+}
+
+/// Tolerance of the root in delta.
+const DELTA_TOL: f64 = 1e-12;
+
+/// How far (in delta) a boundary may lie from a point inside its tongue. Stepping out with
+/// doubling steps stops at the first point outside, long before the next tongue of the same
+/// multiplier sign (a tongue of the other sign, where f << 0, lies between).
+const MAX_REACH: f64 = 16.0;
+
+/// Largest epsilon step of the internal continuation grid.
+const MAX_EPS_STEP: f64 = 0.02;
+
+/// f(delta) = s tr M - (1 + det M) at (delta, epsilon); None where the source has no equation.
+fn indicator(source: &EquationSource, s: f64, delta: f64, epsilon: f64) -> Option<f64> {
+    let p = source.at(delta, epsilon).ok()?;
+    let f = floquet(&p.equation);
+    let v = s * f.trace - (1.0 + f.det);
+    v.is_finite().then_some(v)
+}
+
+/// Bracketed root of g on [lo, hi] (g(lo), g(hi) of opposite signs): Brent's method.
+fn root(g: &mut dyn FnMut(f64) -> Option<f64>, lo: f64, hi: f64) -> Option<f64> {
+    let mut nan = false;
+    let mut h = |x: f64| match g(x) {
+        Some(v) => v,
+        None => {
+            nan = true;
+            f64::NAN
+        }
+    };
+    let r = brent(&mut h, lo, hi, DELTA_TOL).ok();
+    if nan { None } else { r }
+}
+
+/// Brent's bracketed root (same contract as `numerics::roots::brent`).
+fn brent(f: &mut dyn FnMut(f64) -> f64, lo: f64, hi: f64, tol: f64) -> Result<f64, ()> {
+    let (mut a, mut b) = (lo, hi);
+    let (mut fa, mut fb) = (f(a), f(b));
+    if !(fa.is_finite() && fb.is_finite()) || fa * fb > 0.0 {
+        return Err(());
+    }
+    if fa == 0.0 {
+        return Ok(a);
+    }
+    let (mut c, mut fc) = (a, fa);
+    let mut d = b - a;
+    let mut e = d;
+    for _ in 0..200 {
+        if fb == 0.0 {
+            return Ok(b);
+        }
+        if fb.signum() == fc.signum() {
+            c = a;
+            fc = fa;
+            d = b - a;
+            e = d;
+        }
+        if fc.abs() < fb.abs() {
+            a = b;
+            b = c;
+            c = a;
+            fa = fb;
+            fb = fc;
+            fc = fa;
+        }
+        let tol1 = 2.0 * f64::EPSILON * b.abs() + 0.5 * tol;
+        let m = 0.5 * (c - b);
+        if m.abs() <= tol1 {
+            return Ok(b);
+        }
+        if e.abs() >= tol1 && fa.abs() > fb.abs() {
+            let s = fb / fa;
+            let (mut p, mut q);
+            if a == c {
+                p = 2.0 * m * s;
+                q = 1.0 - s;
+            } else {
+                let qq = fa / fc;
+                let r = fb / fc;
+                p = s * (2.0 * m * qq * (qq - r) - (b - a) * (r - 1.0));
+                q = (qq - 1.0) * (r - 1.0) * (s - 1.0);
+            }
+            if p > 0.0 {
+                q = -q;
+            } else {
+                p = -p;
+            }
+            if 2.0 * p < (3.0 * m * q - (tol1 * q).abs()).min((e * q).abs()) {
+                e = d;
+                d = p / q;
+            } else {
+                d = m;
+                e = d;
+            }
+        } else {
+            d = m;
+            e = d;
+        }
+        a = b;
+        fa = fb;
+        b += if d.abs() > tol1 { d } else { tol1 * m.signum() };
+        fb = f(b);
+        if !fb.is_finite() {
+            return Err(());
+        }
+    }
+    Ok(b)
+}
+
+/// Golden-section search for the maximum of g on [a, b]; stops early once g >= 0 (a point
+/// inside the tongue is all that is needed). Returns (argmax, max).
+fn golden_peak(g: &mut dyn FnMut(f64) -> Option<f64>, a: f64, b: f64) -> Option<(f64, f64)> {
+    const R: f64 = 0.618_033_988_749_894_8;
+    let (mut a, mut b) = (a, b);
+    let mut x1 = b - R * (b - a);
+    let mut x2 = a + R * (b - a);
+    let mut f1 = g(x1)?;
+    let mut f2 = g(x2)?;
+    for _ in 0..80 {
+        if f1 >= 0.0 {
+            return Some((x1, f1));
+        }
+        if f2 >= 0.0 {
+            return Some((x2, f2));
+        }
+        if (b - a).abs() < 1e-13 * (1.0 + a.abs()) {
+            break;
+        }
+        if f1 > f2 {
+            b = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = b - R * (b - a);
+            f1 = g(x1)?;
+        } else {
+            a = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = a + R * (b - a);
+            f2 = g(x2)?;
+        }
+    }
+    Some(if f1 > f2 { (x1, f1) } else { (x2, f2) })
+}
+
+/// From `inside` (g > 0) step in direction `dir` (+-1) with growing steps until g < 0; returns
+/// the last inside point and the first outside point.
+fn bracket_out(
+    g: &mut dyn FnMut(f64) -> Option<f64>,
+    inside: f64,
+    dir: f64,
+    first_step: f64,
+    max_dist: f64,
+) -> Option<(f64, f64)> {
+    let mut last_in = inside;
+    let mut step = first_step.max(1e-9);
+    let mut dist = 0.0;
+    while dist < max_dist {
+        dist = (dist + step).min(max_dist);
+        let x = inside + dir * dist;
+        if g(x)? < 0.0 {
+            return Some((last_in, x));
+        }
+        last_in = x;
+        step *= 2.0;
+    }
+    None
+}
+
+/// The boundaries of tongue `n` at epsilon values `eps` (ascending, starting anywhere >= 0):
+/// (epsilon, lo, hi), absent where the tongue does not reach.
+fn trace_tongue(source: &EquationSource, n: u32, eps: &[f64]) -> Vec<(f64, Option<f64>, f64)> {
+    let s = if n % 2 == 0 { 1.0 } else { -1.0 };
+    let nn = n as f64;
+    let start = nn * nn / 4.0;
+    // Half the distance to the neighbouring tongue starts bounds every search window.
+    let reach = if n == 0 {
+        0.4
+    } else {
+        0.5 * (2.0 * nn - 1.0) / 4.0
+    }
+    .min(1.0);
+    let mut out = Vec::new();
+    // Continuation state: previous (epsilon, centre, lo, hi).
+    let mut prev: Vec<(f64, f64, f64, f64)> = Vec::new();
+    for &e in eps {
+        let mut g = |d: f64| indicator(source, s, d, e);
+        if n == 0 {
+            // Track the hi boundary: unstable-T below it.
+            let guess = match prev.as_slice() {
+                [.., (e1, _, _, h1), (e2, _, _, h2)] => h2 + (h2 - h1) * (e - e2) / (e2 - e1),
+                [.., (_, _, _, h)] => *h,
+                [] => 0.0,
+            };
+            let found = find_hi0(&mut g, guess, reach);
+            if let Some(hi) = found {
+                out.push((e, None, hi));
+                prev.push((e, hi, hi, hi));
+            }
+            continue;
+        }
+        // Predicted centre and half-width of the search window.
+        let (centre, window) = match prev.as_slice() {
+            [.., (e1, c1, _, _), (e2, c2, l2, h2)] => {
+                let c = c2 + (c2 - c1) * (e - e2) / (e2 - e1);
+                (c, (2.0 * (h2 - l2)).max(0.02 * reach).min(reach))
+            }
+            [.., (_, c, l, h)] => (*c, (2.0 * (h - l)).max(0.05 * reach).min(reach)),
+            [] => (start, reach),
+        };
+        let Some((peak, fmax)) = golden_peak(&mut g, centre - window, centre + window) else {
+            continue;
+        };
+        if e == 0.0 && fmax.abs() < 1e-9 && (peak - start).abs() < 1e-4 {
+            // The undamped tongue's vertex (f <= 0 touches 0 at n^2/4): both boundaries there.
+            out.push((e, Some(start), start));
+            prev.push((e, start, start, start));
+            continue;
+        }
+        if fmax < 0.0 {
+            continue;
+        }
+        let step = match prev.last() {
+            Some((_, _, l, h)) => (0.25 * (h - l)).max(1e-7),
+            None => 1e-4 * reach,
+        };
+        let lo = bracket_out(&mut g, peak, -1.0, step, MAX_REACH)
+            .and_then(|(inside, outside)| root(&mut g, outside, inside));
+        let hi = bracket_out(&mut g, peak, 1.0, step, MAX_REACH)
+            .and_then(|(inside, outside)| root(&mut g, inside, outside));
+        if let (Some(lo), Some(hi)) = (lo, hi) {
+            out.push((e, Some(lo), hi));
+            prev.push((e, 0.5 * (lo + hi), lo, hi));
+        }
+    }
+    out
+}
+
+/// The n = 0 boundary near `guess`: g > 0 below, g < 0 above.
+fn find_hi0(g: &mut dyn FnMut(f64) -> Option<f64>, guess: f64, reach: f64) -> Option<f64> {
+    let at = g(guess)?;
+    if at == 0.0 {
+        return Some(guess);
+    }
+    let dir = if at > 0.0 { 1.0 } else { -1.0 };
+    let mut step = 1e-3;
+    let mut x = guess;
+    while (x - guess).abs() < 4.0 * reach {
+        let y = x + dir * step;
+        let gy = g(y)?;
+        if (gy > 0.0) != (at > 0.0) || gy == 0.0 {
+            let (lo, hi) = if dir > 0.0 { (x, y) } else { (y, x) };
+            return root(g, lo, hi);
+        }
+        x = y;
+        step *= 2.0;
+    }
+    None
+}
+
+/// The transition curves of tongues n = 0..=n_max at `samples` equally spaced epsilon values
+/// from 0 to `epsilon_max` inclusive. Ordered by n, then side (lo before hi), then epsilon.
+/// Rows are absent where a damped tongue does not reach down to that epsilon, or where the
+/// source has no equation (unreachable points in sleigh mode).
+pub fn transition_curves(
+    source: &EquationSource,
+    epsilon_max: f64,
+    samples: usize,
+    n_max: u32,
+) -> Vec<CurvePoint> {
+    if samples == 0 || !epsilon_max.is_finite() || epsilon_max < 0.0 {
+        return Vec::new();
+    }
+    let sample_eps: Vec<f64> = (0..samples)
+        .map(|k| {
+            if samples == 1 {
+                0.0
+            } else if k + 1 == samples {
+                epsilon_max
+            } else {
+                epsilon_max * k as f64 / (samples - 1) as f64
+            }
+        })
+        .collect();
+    // Internal continuation grid: each sample interval subdivided evenly.
+    let gap = if samples > 1 {
+        epsilon_max / (samples - 1) as f64
+    } else {
+        0.0
+    };
+    let sub = ((gap / MAX_EPS_STEP).ceil() as usize).max(1);
+    let mut grid = Vec::new();
+    let mut is_sample = Vec::new();
+    for (k, &e) in sample_eps.iter().enumerate() {
+        if k > 0 {
+            let e0 = sample_eps[k - 1];
+            for m in 1..sub {
+                grid.push(e0 + (e - e0) * m as f64 / sub as f64);
+                is_sample.push(false);
+            }
+        }
+        grid.push(e);
+        is_sample.push(true);
+    }
+    let mut out = Vec::new();
+    for n in 0..=n_max {
+        let rows: Vec<_> = trace_tongue(source, n, &grid)
+            .into_iter()
+            .filter(|(e, _, _)| {
+                grid.iter()
+                    .position(|g| g == e)
+                    .is_some_and(|i| is_sample[i])
+            })
+            .collect();
+        if n > 0 {
+            for &(e, lo, _) in &rows {
+                if let Some(lo) = lo {
+                    out.push(CurvePoint {
+                        n,
+                        side: Side::Lo,
+                        epsilon: e,
+                        delta: lo,
+                    });
+                }
+            }
+        }
+        for &(e, _, hi) in &rows {
+            out.push(CurvePoint {
+                n,
+                side: Side::Hi,
+                epsilon: e,
+                delta: hi,
+            });
+        }
+    }
+    out
+}
+
+/// The lowest epsilon at which tongue `n >= 1` exists, and the delta of its tip, found by
+/// bisection in epsilon on "max over delta of f >= 0" (to about 1e-9 in epsilon); searches
+/// epsilon in [0, epsilon_max]. None if the tongue is absent up to epsilon_max.
+pub fn tongue_tip(source: &EquationSource, n: u32, epsilon_max: f64) -> Option<(f64, f64)> {
+    if n == 0 {
+        return None;
+    }
+    let s = if n % 2 == 0 { 1.0 } else { -1.0 };
+    let nn = n as f64;
+    let reach = (0.5 * (2.0 * nn - 1.0) / 4.0).min(1.0);
+    // Locate the tongue at epsilon_max by continuation, then bisect downwards, each time
+    // searching the peak around the last centre.
+    let coarse: Vec<f64> = (0..=((epsilon_max / MAX_EPS_STEP).ceil() as usize).max(1))
+        .map(|k| (k as f64 * MAX_EPS_STEP).min(epsilon_max))
+        .collect();
+    let rows = trace_tongue(source, n, &coarse);
+    let &(e_top, lo, hi) = rows.first()?;
+    let lo = lo?;
+    let mut centre = 0.5 * (lo + hi);
+    let (mut below, mut above) = (0.0f64, e_top);
+    if let Some(i) = coarse.iter().position(|&e| e == e_top)
+        && i > 0
+    {
+        below = coarse[i - 1];
+    }
+    let mut width = (hi - lo).max(1e-3);
+    while above - below > 1e-10 {
+        let mid = 0.5 * (below + above);
+        let mut g = |d: f64| indicator(source, s, d, mid);
+        let w = width.max(1e-4).min(reach);
+        match golden_peak(&mut g, centre - w, centre + w) {
+            Some((peak, f)) if f >= 0.0 => {
+                above = mid;
+                centre = peak;
+                width = w;
+            }
+            Some(_) => below = mid,
+            None => below = mid,
+        }
+    }
+    Some((above, centre))
+}
