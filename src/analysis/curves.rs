@@ -225,7 +225,7 @@ fn bracket_out(
 /// The boundaries of tongue `n` at epsilon values `eps` (ascending, starting anywhere >= 0):
 /// (epsilon, lo, hi), absent where the tongue does not reach.
 fn trace_tongue(source: &EquationSource, n: u32, eps: &[f64]) -> Vec<(f64, Option<f64>, f64)> {
-    let s = if n % 2 == 0 { 1.0 } else { -1.0 };
+    let s = if n.is_multiple_of(2) { 1.0 } else { -1.0 };
     let nn = n as f64;
     let start = nn * nn / 4.0;
     // Half the distance to the neighbouring tongue starts bounds every search window.
@@ -398,7 +398,7 @@ pub fn tongue_tip(source: &EquationSource, n: u32, epsilon_max: f64) -> Option<(
     if n == 0 {
         return None;
     }
-    let s = if n % 2 == 0 { 1.0 } else { -1.0 };
+    let s = if n.is_multiple_of(2) { 1.0 } else { -1.0 };
     let nn = n as f64;
     let reach = (0.5 * (2.0 * nn - 1.0) / 4.0).min(1.0);
     // Locate the tongue at epsilon_max by continuation, then bisect downwards, each time
