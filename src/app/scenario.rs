@@ -3,11 +3,150 @@
 //! `app::preset`.
 
 use crate::analysis::hill::Forcing;
-use crate::model::body::BodyParams;
+use crate::model::body::{AddedMass, BodyParams};
 use serde::{Deserialize, Serialize};
 
 /// The current preset format version.
 pub const VERSION: u32 = 1;
+
+/// Largest grid size accepted per chart axis.
+pub const MAX_GRID: usize = 2000;
+
+/// Largest number of trajectory periods accepted.
+pub const MAX_PERIODS: u32 = 10_000;
+
+/// An invalid scenario. Every message names the field by its TOML key path (e.g. `body.density`)
+/// and the valid range; [`ScenarioError::field`] returns that key path so a caller can point at
+/// the offending line of a preset file.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ScenarioError {
+    /// The format version is not [`VERSION`].
+    #[error("version must be {VERSION} (got {0})")]
+    Version(u32),
+    /// A number outside its valid range (or NaN / infinite).
+    #[error("{field} must be {expected} (got {got})")]
+    OutOfRange {
+        /// TOML key path of the field, e.g. `body.density`.
+        field: String,
+        /// The valid range in words, e.g. "> 0" or "a finite number".
+        expected: String,
+        /// The offending value as written.
+        got: String,
+    },
+    /// A [min, max] window that is empty or reversed.
+    #[error("{field} must be a window [min, max] with min < max (got [{min}, {max}])")]
+    EmptyWindow {
+        /// TOML key path of the window, e.g. `chart.delta`.
+        field: String,
+        /// Lower end.
+        min: f64,
+        /// Upper end.
+        max: f64,
+    },
+    /// A request that the scenario cannot satisfy (e.g. a body that cannot be built).
+    #[error("{field}: {message}")]
+    Other {
+        /// TOML key path of the field.
+        field: String,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+impl ScenarioError {
+    /// The TOML key path of the offending field (`version`, `body.density`, `chart.grid`, ...).
+    pub fn field(&self) -> &str {
+        match self {
+            ScenarioError::Version(_) => "version",
+            ScenarioError::OutOfRange { field, .. }
+            | ScenarioError::EmptyWindow { field, .. }
+            | ScenarioError::Other { field, .. } => field,
+        }
+    }
+
+    fn range(field: &str, expected: &str, got: impl std::fmt::Display) -> Self {
+        ScenarioError::OutOfRange {
+            field: field.to_string(),
+            expected: expected.to_string(),
+            got: got.to_string(),
+        }
+    }
+}
+
+/// `value` must be finite.
+fn finite(field: &str, value: f64) -> Result<(), ScenarioError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(ScenarioError::range(field, "a finite number", value))
+    }
+}
+
+/// `value` must be finite and > 0.
+fn positive(field: &str, value: f64) -> Result<(), ScenarioError> {
+    finite(field, value)?;
+    if value > 0.0 {
+        Ok(())
+    } else {
+        Err(ScenarioError::range(field, "> 0", value))
+    }
+}
+
+/// `value` must be finite and >= 0.
+fn non_negative(field: &str, value: f64) -> Result<(), ScenarioError> {
+    finite(field, value)?;
+    if value >= 0.0 {
+        Ok(())
+    } else {
+        Err(ScenarioError::range(field, ">= 0", value))
+    }
+}
+
+/// A window [min, max]: both finite, min < max.
+fn window(field: &str, w: [f64; 2]) -> Result<(), ScenarioError> {
+    finite(field, w[0])?;
+    finite(field, w[1])?;
+    if w[0] < w[1] {
+        Ok(())
+    } else {
+        Err(ScenarioError::EmptyWindow {
+            field: field.to_string(),
+            min: w[0],
+            max: w[1],
+        })
+    }
+}
+
+/// The body checks of the `[body]` table (units in [`BodyParams`]).
+fn validate_body(b: &BodyParams) -> Result<(), ScenarioError> {
+    positive("body.density", b.density)?;
+    positive("body.water_density", b.water_density)?;
+    positive("body.semi_major", b.semi_major)?;
+    positive("body.semi_minor", b.semi_minor)?;
+    if b.semi_major < b.semi_minor {
+        return Err(ScenarioError::range(
+            "body.semi_major",
+            &format!(
+                ">= body.semi_minor = {} (a prolate spheroid has a >= c)",
+                b.semi_minor
+            ),
+            b.semi_major,
+        ));
+    }
+    positive("body.b", b.b)?;
+    positive("body.h", b.h)?;
+    non_negative("body.c_u", b.c_u)?;
+    non_negative("body.c_theta", b.c_theta)?;
+    non_negative("body.c_psi", b.c_psi)?;
+    positive("body.gravity", b.gravity)?;
+    if let AddedMass::Explicit { m11, m22, m44, m55 } = b.added_mass {
+        non_negative("body.added_mass.m11", m11)?;
+        non_negative("body.added_mass.m22", m22)?;
+        non_negative("body.added_mass.m44", m44)?;
+        non_negative("body.added_mass.m55", m55)?;
+    }
+    Ok(())
+}
 
 /// How the point (delta, epsilon) becomes a Hill equation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -194,5 +333,115 @@ impl Default for Scenario {
             cursor: CursorParams::default(),
             trajectory: TrajectoryParams::default(),
         }
+    }
+}
+
+impl Scenario {
+    /// Check every field; the error names the field (TOML key path) and its valid range.
+    /// Unknown modes, layers, overlays and models are already rejected when deserialising.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        if self.version != VERSION {
+            return Err(ScenarioError::Version(self.version));
+        }
+        validate_body(&self.body)?;
+        if let Some(d) = &self.damping {
+            finite("damping.xi_bar", d.xi_bar)?;
+        }
+        let h = &self.hill;
+        finite("hill.gamma", h.gamma)?;
+        finite("hill.xi0", h.xi0)?;
+        finite("hill.xi_cos", h.xi_cos)?;
+        finite("hill.xi_sin", h.xi_sin)?;
+        let f = &h.forcing;
+        finite("hill.forcing.c1", f.c1)?;
+        finite("hill.forcing.s1", f.s1)?;
+        finite("hill.forcing.c3", f.c3)?;
+        finite("hill.forcing.s3", f.s3)?;
+        let c = &self.chart;
+        window("chart.delta", c.delta)?;
+        window("chart.epsilon", c.epsilon)?;
+        if c.epsilon[0] < 0.0 {
+            return Err(ScenarioError::range(
+                "chart.epsilon",
+                "a window within epsilon >= 0 (epsilon is an amplitude)",
+                format!("[{}, {}]", c.epsilon[0], c.epsilon[1]),
+            ));
+        }
+        for (axis, &n) in ["delta", "epsilon"].iter().zip(&c.grid) {
+            if !(2..=MAX_GRID).contains(&n) {
+                return Err(ScenarioError::range(
+                    "chart.grid",
+                    &format!("[N_delta, N_epsilon] with each in 2..={MAX_GRID} (N_{axis})"),
+                    format!("[{}, {}]", c.grid[0], c.grid[1]),
+                ));
+            }
+        }
+        finite("cursor.delta", self.cursor.delta)?;
+        finite("cursor.epsilon", self.cursor.epsilon)?;
+        let t = &self.trajectory;
+        if !(1..=MAX_PERIODS).contains(&t.periods) {
+            return Err(ScenarioError::range(
+                "trajectory.periods",
+                &format!("in 1..={MAX_PERIODS}"),
+                t.periods,
+            ));
+        }
+        finite("trajectory.psi0", t.psi0)?;
+        finite("trajectory.psidot0", t.psidot0)?;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_is_valid() {
+        assert_eq!(Scenario::default().validate(), Ok(()));
+    }
+
+    #[test]
+    fn errors_name_the_field_and_range() {
+        let mut s = Scenario::default();
+        s.body.density = -3.0;
+        let e = s.validate().unwrap_err();
+        assert_eq!(e.field(), "body.density");
+        assert_eq!(e.to_string(), "body.density must be > 0 (got -3)");
+
+        let mut s = Scenario::default();
+        s.body.semi_major = 0.04;
+        assert_eq!(s.validate().unwrap_err().field(), "body.semi_major");
+
+        let mut s = Scenario::default();
+        s.chart.delta = [1.0, 1.0];
+        let e = s.validate().unwrap_err();
+        assert_eq!(e.field(), "chart.delta");
+        assert!(e.to_string().contains("min < max"), "{e}");
+
+        let mut s = Scenario::default();
+        s.chart.grid = [0, 10];
+        assert_eq!(s.validate().unwrap_err().field(), "chart.grid");
+        s.chart.grid = [10, MAX_GRID + 1];
+        assert_eq!(s.validate().unwrap_err().field(), "chart.grid");
+
+        let mut s = Scenario::default();
+        s.hill.xi0 = f64::NAN;
+        let e = s.validate().unwrap_err();
+        assert_eq!(e.field(), "hill.xi0");
+        assert!(e.to_string().contains("finite"), "{e}");
+
+        let mut s = Scenario::default();
+        s.trajectory.periods = 0;
+        assert_eq!(s.validate().unwrap_err().field(), "trajectory.periods");
+
+        let s = Scenario {
+            version: 2,
+            ..Scenario::default()
+        };
+        assert_eq!(
+            s.validate().unwrap_err().to_string(),
+            "version must be 1 (got 2)"
+        );
     }
 }
