@@ -1,1 +1,476 @@
-//! Loading, validating, overriding (`--set`) and atomically saving scenarios.
+//! Presets: scenarios as TOML files (schema in `presets/README.md`).
+//!
+//! - [`builtin`] lists the presets embedded in the binary (`include_str!`), so they load from
+//!   any directory; [`load`] resolves a built-in name, else a path.
+//! - [`parse`] reports every error once, as `FILE:LINE:COL: FIELD: message` (toml's spans,
+//!   converted to line and column here), including validation errors from
+//!   [`Scenario::validate`], which point at the offending key where the file has it.
+//! - [`apply_set`] applies `--set FIELD=VALUE` overrides on the TOML tree, then re-checks.
+//! - [`to_toml`] and [`save`] write the same format, atomically; `load(save(s)) == s`.
+
+use crate::app::scenario::{Scenario, ScenarioError};
+use std::fmt;
+use std::io::Write;
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+use toml::de::{DeTable, DeValue};
+
+/// A built-in preset: its name (the file stem) and its one-line description.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct PresetInfo {
+    /// Name, as given to `--preset`.
+    pub name: String,
+    /// The preset's `description` field.
+    pub description: String,
+}
+
+macro_rules! builtin_presets {
+    ($($name:literal),* $(,)?) => {
+        /// (name, TOML text) of every built-in preset, in display order.
+        const BUILTIN: &[(&str, &str)] = &[
+            $(($name, include_str!(concat!("../../presets/", $name, ".toml")))),*
+        ];
+    };
+}
+
+builtin_presets!(
+    "default",
+    "hill",
+    "fig2-limit-cycle",
+    "fig3a-mathieu",
+    "fig3b-mathieu-damped",
+    "fig4a-periodic-damping",
+    "fig4b-periodic-damping",
+    "fig4c-periodic-damping",
+    "fig5a-mean-damping-0",
+    "fig5b-mean-damping-0.2",
+    "fig6-linear-response",
+    "fig6-linear-response-cpsi-0.05",
+    "fig7-forcing-coefficient",
+    "fig7-forcing-coefficient-xi-bar-0.2",
+    "fig8-nonlinear",
+    "fig8-nonlinear-cpsi-0.05",
+    "fig9-response-amplitude",
+    "fig9-response-amplitude-xi-bar-0.2",
+);
+
+/// A 1-based line and column (in characters) of a preset file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Location {
+    /// Line, from 1.
+    pub line: usize,
+    /// Column, from 1, in characters.
+    pub col: usize,
+}
+
+impl Location {
+    /// The line and column of byte `offset` in `text` (clamped to the text).
+    pub fn of_offset(text: &str, offset: usize) -> Location {
+        let mut offset = offset.min(text.len());
+        while !text.is_char_boundary(offset) {
+            offset -= 1;
+        }
+        let before = &text[..offset];
+        let line = before.matches('\n').count() + 1;
+        let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+        let col = text[line_start..offset].chars().count() + 1;
+        Location { line, col }
+    }
+}
+
+impl fmt::Display for Location {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}:{}", self.line, self.col)
+    }
+}
+
+/// `origin[:line:col]`.
+fn at(origin: &str, location: &Option<Location>) -> String {
+    match location {
+        Some(l) => format!("{origin}:{l}"),
+        None => origin.to_string(),
+    }
+}
+
+/// Why a preset could not be loaded, overridden or saved. Each variant displays as one line.
+#[derive(Debug, thiserror::Error)]
+pub enum PresetError {
+    /// The file is not valid TOML, or does not fit the schema (unknown field, wrong type,
+    /// unknown mode / layer / overlay / model).
+    #[error("{}: {}{message}", at(origin, location), field.as_ref().map(|f| format!("{f}: ")).unwrap_or_default())]
+    Format {
+        /// File path or preset name.
+        origin: String,
+        /// Where in the file, when toml reports a span.
+        location: Option<Location>,
+        /// Key path of the field involved, when known (e.g. `body.density`).
+        field: Option<String>,
+        /// toml's message.
+        message: String,
+    },
+    /// The file parses but a value is out of range.
+    #[error("{}: {error}", at(origin, location))]
+    Invalid {
+        /// File path or preset name.
+        origin: String,
+        /// The line of the offending key (or of its table) when the file has it.
+        location: Option<Location>,
+        /// What is wrong.
+        error: ScenarioError,
+    },
+    /// Neither a built-in preset nor a readable file.
+    #[error(
+        "unknown preset `{name}`: not a built-in preset, and {reason}; built-in presets: {available}"
+    )]
+    NotFound {
+        /// What was asked for.
+        name: String,
+        /// Why it is not a file.
+        reason: String,
+        /// The built-in names, comma separated.
+        available: String,
+    },
+    /// A `--set FIELD=VALUE` override that cannot be applied.
+    #[error("--set {assignment}: {message}")]
+    Set {
+        /// The assignment as given.
+        assignment: String,
+        /// What is wrong (names the field).
+        message: String,
+    },
+    /// Saving would overwrite an existing file.
+    #[error("{} already exists (use --force to overwrite)", path.display())]
+    Exists {
+        /// The target file.
+        path: PathBuf,
+    },
+    /// Reading or writing failed.
+    #[error("{}: {error}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
+        error: std::io::Error,
+    },
+}
+
+/// Every built-in preset with its description, in display order.
+pub fn builtin() -> Vec<PresetInfo> {
+    BUILTIN
+        .iter()
+        .map(|(name, text)| PresetInfo {
+            name: (*name).to_string(),
+            description: parse(text, name)
+                .map(|s| s.description)
+                .unwrap_or_else(|e| format!("(invalid: {e})")),
+        })
+        .collect()
+}
+
+/// The names of the built-in presets, in display order.
+pub fn builtin_names() -> Vec<&'static str> {
+    BUILTIN.iter().map(|(n, _)| *n).collect()
+}
+
+/// The embedded TOML text of a built-in preset.
+pub fn builtin_text(name: &str) -> Option<&'static str> {
+    BUILTIN.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
+}
+
+/// Load a preset: a built-in name (see [`builtin`]), else a TOML file path.
+pub fn load(name_or_path: &str) -> Result<Scenario, PresetError> {
+    if let Some(text) = builtin_text(name_or_path) {
+        return parse(text, name_or_path);
+    }
+    match std::fs::read_to_string(name_or_path) {
+        Ok(text) => parse(&text, name_or_path),
+        Err(e) => Err(PresetError::NotFound {
+            name: name_or_path.to_string(),
+            reason: format!("cannot read it as a file ({e})"),
+            available: builtin_names().join(", "),
+        }),
+    }
+}
+
+/// Parse and validate the TOML `text` of a preset; `origin` (a path or name) prefixes messages.
+pub fn parse(text: &str, origin: &str) -> Result<Scenario, PresetError> {
+    let tree = match DeTable::parse(text) {
+        Ok(t) => t,
+        Err(e) => return Err(format_error(text, origin, None, &e)),
+    };
+    let scenario: Scenario = match toml::from_str(text) {
+        Ok(s) => s,
+        Err(e) => return Err(format_error(text, origin, Some(tree.get_ref()), &e)),
+    };
+    if let Err(error) = scenario.validate() {
+        let location =
+            key_span(tree.get_ref(), error.field()).map(|s| Location::of_offset(text, s.start));
+        return Err(PresetError::Invalid {
+            origin: origin.to_string(),
+            location,
+            error,
+        });
+    }
+    Ok(scenario)
+}
+
+/// Turn a toml error into a one-line [`PresetError::Format`].
+fn format_error(
+    text: &str,
+    origin: &str,
+    tree: Option<&DeTable<'_>>,
+    e: &toml::de::Error,
+) -> PresetError {
+    let span = e.span();
+    let field = match (tree, &span) {
+        (Some(t), Some(s)) => key_path_at(t, s.start).filter(|p| !p.is_empty()),
+        _ => None,
+    };
+    PresetError::Format {
+        origin: origin.to_string(),
+        location: span.map(|s| Location::of_offset(text, s.start)),
+        field,
+        message: e.message().trim().replace('\n', " "),
+    }
+}
+
+/// The dotted key path of the deepest key whose key or (scalar) value span contains `offset`.
+fn key_path_at(table: &DeTable<'_>, offset: usize) -> Option<String> {
+    fn walk(value: &DeValue<'_>, prefix: &str, offset: usize, best: &mut Option<String>) {
+        match value {
+            DeValue::Table(t) => {
+                for (k, v) in t.iter() {
+                    let path = if prefix.is_empty() {
+                        k.get_ref().to_string()
+                    } else {
+                        format!("{prefix}.{}", k.get_ref())
+                    };
+                    let inside =
+                        |r: Range<usize>| r.start <= offset && offset < r.end.max(r.start + 1);
+                    let hit = inside(k.span())
+                        || (!matches!(v.get_ref(), DeValue::Table(_)) && inside(v.span()));
+                    if hit && best.as_ref().is_none_or(|b| b.len() < path.len()) {
+                        *best = Some(path.clone());
+                    }
+                    walk(v.get_ref(), &path, offset, best);
+                }
+            }
+            DeValue::Array(a) => {
+                for v in a.iter() {
+                    walk(v.get_ref(), prefix, offset, best);
+                }
+            }
+            _ => {}
+        }
+    }
+    let mut best = None;
+    for (k, v) in table.iter() {
+        let inside = |r: Range<usize>| r.start <= offset && offset < r.end.max(r.start + 1);
+        let name = k.get_ref().to_string();
+        if inside(k.span()) || (!matches!(v.get_ref(), DeValue::Table(_)) && inside(v.span())) {
+            best = Some(name.clone());
+        }
+        let mut deeper = None;
+        walk(v.get_ref(), &name, offset, &mut deeper);
+        if let Some(d) = deeper
+            && best.as_ref().is_none_or(|b| b.len() < d.len())
+        {
+            best = Some(d);
+        }
+    }
+    best
+}
+
+/// The span of the key at dotted `path` (or of its deepest existing ancestor key).
+fn key_span(table: &DeTable<'_>, path: &str) -> Option<Range<usize>> {
+    let mut current = table;
+    let mut found = None;
+    for segment in path.split('.') {
+        let Some((k, v)) = current.get_key_value(segment) else {
+            break;
+        };
+        found = Some(k.span());
+        match v.get_ref() {
+            DeValue::Table(t) => current = t,
+            _ => break,
+        }
+    }
+    found
+}
+
+/// Parse the right-hand side of `--set FIELD=VALUE` as a TOML value, falling back to a string.
+fn parse_value(raw: &str) -> toml::Value {
+    let doc = format!("v = {raw}");
+    match toml::from_str::<toml::Table>(&doc) {
+        Ok(mut t) => t
+            .remove("v")
+            .unwrap_or_else(|| toml::Value::String(raw.to_string())),
+        Err(_) => toml::Value::String(raw.to_string()),
+    }
+}
+
+/// Apply `--set FIELD=VALUE` overrides (TOML key paths, e.g. `body.c_psi=0.02`,
+/// `chart.grid=[100,50]`, `body.added_mass=none`, `damping.xi_bar=0.2`) and re-validate.
+pub fn apply_set(scenario: &Scenario, assignments: &[String]) -> Result<Scenario, PresetError> {
+    let mut tree = toml::Table::try_from(scenario).map_err(|e| PresetError::Set {
+        assignment: String::new(),
+        message: format!("cannot represent the scenario as TOML: {e}"),
+    })?;
+    let mut current = scenario.clone();
+    for assignment in assignments {
+        let set_err = |message: String| PresetError::Set {
+            assignment: assignment.clone(),
+            message,
+        };
+        let Some((path, raw)) = assignment.split_once('=') else {
+            return Err(set_err("expected FIELD=VALUE, e.g. body.c_psi=0.02".into()));
+        };
+        let path = path.trim();
+        if path.is_empty() || path.split('.').any(|s| s.is_empty()) {
+            return Err(set_err(format!(
+                "`{path}` is not a field path (e.g. body.c_psi)"
+            )));
+        }
+        let segments: Vec<&str> = path.split('.').collect();
+        let mut table = &mut tree;
+        for (i, seg) in segments[..segments.len() - 1].iter().enumerate() {
+            let entry = table
+                .entry(seg.to_string())
+                .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+            match entry {
+                toml::Value::Table(t) => table = t,
+                other => {
+                    return Err(set_err(format!(
+                        "{} is not a table (its value is of type {})",
+                        segments[..=i].join("."),
+                        other.type_str()
+                    )));
+                }
+            }
+        }
+        table.insert(
+            segments[segments.len() - 1].to_string(),
+            parse_value(raw.trim()),
+        );
+        let text = toml::to_string(&tree).map_err(|e| set_err(e.to_string()))?;
+        current = match toml::from_str::<Scenario>(&text) {
+            Ok(s) => s,
+            Err(e) => {
+                let parsed = DeTable::parse(&text).ok();
+                let field = parsed
+                    .as_ref()
+                    .zip(e.span())
+                    .and_then(|(t, s)| key_path_at(t.get_ref(), s.start))
+                    .unwrap_or_else(|| path.to_string());
+                return Err(set_err(format!("{field}: {}", e.message().trim())));
+            }
+        };
+    }
+    if let Err(error) = current.validate() {
+        let culprit = assignments.iter().rev().find(|a| {
+            a.split_once('=').is_some_and(|(p, _)| {
+                let p = p.trim();
+                error.field() == p
+                    || error.field().starts_with(&format!("{p}."))
+                    || p.starts_with(&format!("{}.", error.field()))
+            })
+        });
+        return Err(PresetError::Set {
+            assignment: culprit.cloned().unwrap_or_else(|| assignments.join(" ")),
+            message: error.to_string(),
+        });
+    }
+    Ok(current)
+}
+
+/// The scenario as a preset file (the same format [`parse`] reads).
+pub fn to_toml(scenario: &Scenario) -> String {
+    let body = toml::to_string(scenario).unwrap_or_else(|e| format!("# cannot serialise: {e}\n"));
+    format!(
+        "# sleigh-roll scenario (preset format version {})\n\n{body}",
+        scenario.version
+    )
+}
+
+/// Write `scenario` to `path` atomically (temp file in the same directory, fsync, then
+/// link/rename into place). Refuses to overwrite an existing file unless `force`.
+pub fn save(scenario: &Scenario, path: &Path, force: bool) -> Result<(), PresetError> {
+    let io = |error: std::io::Error| PresetError::Io {
+        path: path.to_path_buf(),
+        error,
+    };
+    if !force && path.exists() {
+        return Err(PresetError::Exists {
+            path: path.to_path_buf(),
+        });
+    }
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let file_name = path
+        .file_name()
+        .ok_or_else(|| io(std::io::Error::other("not a file name")))?
+        .to_string_lossy()
+        .into_owned();
+    let tmp = dir.join(format!(".{file_name}.{}.tmp", std::process::id()));
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(to_toml(scenario).as_bytes())?;
+        f.sync_all()?;
+        drop(f);
+        if force {
+            std::fs::rename(&tmp, path)
+        } else {
+            // A hard link fails if the target exists: no window in which another writer's
+            // file could be clobbered.
+            std::fs::hard_link(&tmp, path).or_else(|e| {
+                if e.kind() == std::io::ErrorKind::AlreadyExists {
+                    Err(e)
+                } else {
+                    // File systems without hard links: fall back to a checked rename.
+                    if path.exists() {
+                        Err(std::io::Error::from(std::io::ErrorKind::AlreadyExists))
+                    } else {
+                        std::fs::rename(&tmp, path)
+                    }
+                }
+            })
+        }
+    })();
+    let _ = std::fs::remove_file(&tmp);
+    match result {
+        Ok(()) => {
+            if let Ok(d) = std::fs::File::open(&dir) {
+                let _ = d.sync_all();
+            }
+            Ok(())
+        }
+        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => Err(PresetError::Exists {
+            path: path.to_path_buf(),
+        }),
+        Err(e) => Err(io(e)),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn location_counts_lines_and_chars() {
+        let t = "ab\ncdé\nf";
+        assert_eq!(Location::of_offset(t, 0), Location { line: 1, col: 1 });
+        assert_eq!(Location::of_offset(t, 3), Location { line: 2, col: 1 });
+        assert_eq!(Location::of_offset(t, 7), Location { line: 2, col: 4 });
+        assert_eq!(Location::of_offset(t, 8), Location { line: 3, col: 1 });
+    }
+
+    #[test]
+    fn every_builtin_parses() {
+        for (name, text) in BUILTIN {
+            let s = parse(text, name).unwrap_or_else(|e| panic!("{e}"));
+            assert!(!s.description.is_empty(), "{name} has no description");
+        }
+    }
+}
