@@ -1,1 +1,464 @@
-//! The headless command-line interface (clap).
+//! The command line: `sleigh-roll [--preset NAME|PATH] [--set FIELD=VALUE ...] [SUBCOMMAND]`.
+//! No subcommand opens the explorer (TUI). Subcommands are thin: parse, build the scenario or
+//! Hill equation, call the library, format JSON (serde_json) or CSV on stdout. Errors go to
+//! stderr as one friendly line, with a non-zero exit code.
+
+mod args;
+mod commands;
+
+pub use args::{Grid, Point, Size, Window};
+
+use crate::app::preset;
+use crate::app::scenario::{DampingTarget, Mode, Scenario};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use std::ffi::OsString;
+use std::process::ExitCode;
+
+/// Explore the parametric roll stability of a hydrodynamic Chaplygin sleigh.
+#[derive(Debug, Parser)]
+#[command(name = "sleigh-roll", version, about, long_about = None)]
+pub struct Cli {
+    #[command(flatten)]
+    pub global: Global,
+    /// Explorer display options (no subcommand).
+    #[command(flatten)]
+    pub display: Display,
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// Options every subcommand accepts.
+#[derive(Debug, Clone, Default, Args)]
+pub struct Global {
+    /// Preset: a built-in name (see `sleigh-roll presets`) or a TOML file path.
+    #[arg(long, global = true, value_name = "NAME|PATH")]
+    pub preset: Option<String>,
+    /// Override a preset field by its TOML path, e.g. --set body.c_psi=0.02 (repeatable).
+    #[arg(
+        long = "set",
+        global = true,
+        value_name = "FIELD=VALUE",
+        allow_hyphen_values = true
+    )]
+    pub set: Vec<String>,
+}
+
+/// Chart marker style.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, ValueEnum)]
+pub enum MarkerArg {
+    /// Braille dots (2x4 per cell).
+    #[default]
+    Braille,
+    /// Half blocks (1x2 per cell).
+    Halfblock,
+    /// Printable ASCII only.
+    Ascii,
+}
+
+/// Terminal display options (the explorer and `render`).
+#[derive(Debug, Clone, Default, Args)]
+pub struct Display {
+    /// Chart marker style.
+    #[arg(long, value_enum, default_value_t = MarkerArg::Braille)]
+    pub marker: MarkerArg,
+    /// No colours (the NO_COLOR environment variable does the same).
+    #[arg(long)]
+    pub no_color: bool,
+    /// Do not capture the mouse.
+    #[arg(long)]
+    pub no_mouse: bool,
+}
+
+/// How a point becomes a Hill equation, overriding the preset.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ModeArg {
+    /// Physical sleigh: (delta, epsilon) through the inverse map.
+    Sleigh,
+    /// Nondimensional Hill equation from --gamma, --xi0, --xi-cos, --xi-sin and forcing.
+    Hill,
+}
+
+/// The equation flags shared by `floquet`, `chart`, `curves` and `simulate`.
+/// Hill mode: they set the nondimensional coefficients (default: the preset's `[hill]`).
+/// Sleigh mode: only `--xi-bar` applies.
+#[derive(Debug, Clone, Default, Args)]
+pub struct EquationFlags {
+    /// Override the preset's mode.
+    #[arg(long, value_enum)]
+    pub mode: Option<ModeArg>,
+    /// Hill mode: phase gamma of the excitation, rad.
+    #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+    pub gamma: Option<f64>,
+    /// Hill mode: mean damping xi0.
+    #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+    pub xi0: Option<f64>,
+    /// Hill mode: cos(tau) coefficient of xi(tau).
+    #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+    pub xi_cos: Option<f64>,
+    /// Hill mode: sin(tau) coefficient of xi(tau).
+    #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+    pub xi_sin: Option<f64>,
+    /// Hill mode: forcing coefficient of cos(tau/2).
+    #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+    pub c1: Option<f64>,
+    /// Hill mode: forcing coefficient of sin(tau/2).
+    #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+    pub s1: Option<f64>,
+    /// Hill mode: forcing coefficient of cos(3 tau/2).
+    #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+    pub c3: Option<f64>,
+    /// Hill mode: forcing coefficient of sin(3 tau/2).
+    #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+    pub s3: Option<f64>,
+    /// Sleigh mode: hold the mean damping xi_bar (C_psi is solved per point).
+    #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+    pub xi_bar: Option<f64>,
+}
+
+/// A chart layer column.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+#[value(rename_all = "snake_case")]
+pub enum LayerArg {
+    /// Mean damping xi_bar.
+    XiBar,
+    /// Forcing coefficient |C1 / (4 delta - 1)|.
+    Forcing,
+    /// Steady forced-response amplitude of psi, rad.
+    Amplitude,
+}
+
+/// A roll-response model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ModelArg {
+    /// Homogeneous linear roll (`eq:hom_lin`).
+    Homogeneous,
+    /// Forced linear roll (`eq:non_hom_lin`).
+    Forced,
+    /// The full nonlinear sleigh (`eq:full`), sleigh mode.
+    Nonlinear,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// The planar limit cycle and roll coefficients of a gait (A, Omega), as JSON.
+    LimitCycle {
+        /// Torque amplitude A, N m.
+        #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+        amplitude: f64,
+        /// Torque frequency Omega, rad/s.
+        #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+        omega: f64,
+    },
+    /// The gait (A, Omega) [and C_psi] that gives a point (delta, epsilon), as JSON.
+    Inverse {
+        /// delta of the point.
+        #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+        delta: f64,
+        /// epsilon of the point.
+        #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+        epsilon: f64,
+        /// Hold the mean damping xi_bar and solve for C_psi.
+        #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+        xi_bar: Option<f64>,
+    },
+    /// A roll trajectory as CSV `tau,psi,psi_dot[,t,u,theta_dot]`.
+    Simulate {
+        /// Which model.
+        #[arg(long, value_enum, default_value_t = ModelArg::Forced)]
+        model: ModelArg,
+        /// delta of the point (default: the preset's cursor).
+        #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+        delta: Option<f64>,
+        /// epsilon of the point (default: the preset's cursor).
+        #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+        epsilon: Option<f64>,
+        /// Sleigh mode: torque amplitude A, N m (with --omega, instead of --delta/--epsilon).
+        #[arg(long, allow_negative_numbers = true, value_parser = args::finite, requires = "omega", conflicts_with_all = ["delta", "epsilon"])]
+        amplitude: Option<f64>,
+        /// Sleigh mode: torque frequency Omega, rad/s.
+        #[arg(long, allow_negative_numbers = true, value_parser = args::finite, requires = "amplitude")]
+        omega: Option<f64>,
+        /// Number of periods (2 pi in tau) (default: the preset's).
+        #[arg(long)]
+        periods: Option<u32>,
+        /// Initial roll angle psi(0), rad (default: the preset's).
+        #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+        psi0: Option<f64>,
+        /// Initial roll rate dpsi/dtau(0) (default: the preset's).
+        #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+        psidot0: Option<f64>,
+        /// Output samples per period.
+        #[arg(long, default_value_t = 64)]
+        samples_per_period: usize,
+        #[command(flatten)]
+        equation: EquationFlags,
+    },
+    /// Floquet analysis of one point, as JSON.
+    Floquet {
+        /// delta of the point (default: the preset's cursor).
+        #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+        delta: Option<f64>,
+        /// epsilon of the point (default: the preset's cursor).
+        #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+        epsilon: Option<f64>,
+        #[command(flatten)]
+        equation: EquationFlags,
+    },
+    /// A stability chart as CSV `delta,epsilon,max_abs,class[,LAYER...]`.
+    Chart {
+        /// delta window MIN:MAX (default: the preset's).
+        #[arg(long, allow_hyphen_values = true)]
+        delta: Option<Window>,
+        /// epsilon window MIN:MAX (default: the preset's).
+        #[arg(long, allow_hyphen_values = true)]
+        epsilon: Option<Window>,
+        /// Grid NDxNE, endpoints included (default: the preset's).
+        #[arg(long)]
+        grid: Option<Grid>,
+        /// Extra layer columns (repeatable or comma separated).
+        #[arg(long, value_enum, value_delimiter = ',')]
+        layer: Vec<LayerArg>,
+        /// Print `computed N points in X ms on T threads` to stderr.
+        #[arg(long)]
+        stats: bool,
+        #[command(flatten)]
+        equation: EquationFlags,
+    },
+    /// Transition curves as CSV `n,side,epsilon,delta`.
+    Curves {
+        /// Largest epsilon (default: the top of the preset's window).
+        #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+        epsilon_max: Option<f64>,
+        /// Number of epsilon values from 0 to epsilon-max inclusive.
+        #[arg(long, default_value_t = 11)]
+        samples: usize,
+        /// Highest tongue n (tongues 0..=n-max).
+        #[arg(long, default_value_t = 4)]
+        n_max: u32,
+        #[command(flatten)]
+        equation: EquationFlags,
+    },
+    /// List the built-in presets.
+    Presets,
+    /// Save the scenario (preset + --set overrides) to a TOML file.
+    Save {
+        /// Target file.
+        #[arg(long, value_name = "FILE")]
+        out: std::path::PathBuf,
+        /// Overwrite an existing file.
+        #[arg(long)]
+        force: bool,
+    },
+    /// Print one explorer frame as plain text, after all background work.
+    Render {
+        /// Terminal size WxH.
+        #[arg(long, default_value = "120x40")]
+        size: Size,
+        /// Cursor DELTA,EPSILON (default: the preset's).
+        #[arg(long, allow_hyphen_values = true)]
+        cursor: Option<Point>,
+        #[command(flatten)]
+        display: Display,
+    },
+}
+
+/// Parse `args` (including the program name) and run; the process exit code.
+pub fn run<I, T>(args: I) -> ExitCode
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    let args: Vec<OsString> = args.into_iter().map(Into::into).collect();
+    let cli = match parse_args(&args) {
+        Ok(c) => c,
+        Err(e) => {
+            let _ = e.print();
+            return if e.use_stderr() {
+                ExitCode::from(2)
+            } else {
+                ExitCode::SUCCESS
+            };
+        }
+    };
+    match commands::dispatch(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("sleigh-roll: error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// Parse a command line (including the program name).
+///
+/// clap keeps only the deepest level's values of a global option, so `--set` given both
+/// before and after the subcommand would lose the first ones: the `--set` values are
+/// collected here in command-line order instead.
+pub fn parse_args(args: &[OsString]) -> Result<Cli, clap::Error> {
+    let mut cli = Cli::try_parse_from(args)?;
+    let mut sets = Vec::new();
+    let mut it = args.iter().skip(1).map(|a| a.to_string_lossy());
+    while let Some(a) = it.next() {
+        if a == "--" {
+            break;
+        } else if a == "--set" {
+            if let Some(v) = it.next() {
+                sets.push(v.into_owned());
+            }
+        } else if let Some(v) = a.strip_prefix("--set=") {
+            sets.push(v.to_string());
+        } else if a == "--preset" {
+            it.next();
+        }
+    }
+    cli.global.set = sets;
+    Ok(cli)
+}
+
+/// The preset (default `default`) with the `--set` overrides applied.
+pub fn scenario(global: &Global) -> Result<(Scenario, String), preset::PresetError> {
+    let name = global.preset.clone().unwrap_or_else(|| "default".into());
+    let base = preset::load(&name)?;
+    let s = if global.set.is_empty() {
+        base
+    } else {
+        preset::apply_set(&base, &global.set)?
+    };
+    Ok((s, name))
+}
+
+impl EquationFlags {
+    /// Apply these flags to a scenario; hill-only flags in sleigh mode are an error.
+    pub fn apply(&self, s: &mut Scenario) -> anyhow::Result<()> {
+        if let Some(m) = self.mode {
+            s.mode = match m {
+                ModeArg::Sleigh => Mode::Sleigh,
+                ModeArg::Hill => Mode::Hill,
+            };
+        }
+        let hill_flags = [
+            ("--gamma", self.gamma, &mut s.hill.gamma),
+            ("--xi0", self.xi0, &mut s.hill.xi0),
+            ("--xi-cos", self.xi_cos, &mut s.hill.xi_cos),
+            ("--xi-sin", self.xi_sin, &mut s.hill.xi_sin),
+            ("--c1", self.c1, &mut s.hill.forcing.c1),
+            ("--s1", self.s1, &mut s.hill.forcing.s1),
+            ("--c3", self.c3, &mut s.hill.forcing.c3),
+            ("--s3", self.s3, &mut s.hill.forcing.s3),
+        ];
+        let mut given = Vec::new();
+        for (flag, value, field) in hill_flags {
+            if let Some(v) = value {
+                *field = v;
+                given.push(flag);
+            }
+        }
+        if s.mode == Mode::Sleigh && !given.is_empty() {
+            anyhow::bail!(
+                "{} set(s) the nondimensional Hill equation, but the scenario is in sleigh mode \
+                 (its coefficients come from the physical model); add --mode hill",
+                given.join(", ")
+            );
+        }
+        if let Some(x) = self.xi_bar {
+            if s.mode == Mode::Hill {
+                anyhow::bail!(
+                    "--xi-bar applies to sleigh mode; in hill mode set the mean damping with --xi0"
+                );
+            }
+            s.damping = Some(DampingTarget { xi_bar: x });
+        }
+        s.validate()?;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(a: &[&str]) -> Cli {
+        let args: Vec<OsString> = std::iter::once("sleigh-roll")
+            .chain(a.iter().copied())
+            .map(OsString::from)
+            .collect();
+        parse_args(&args).unwrap_or_else(|e| panic!("{a:?}: {e}"))
+    }
+
+    #[test]
+    fn negative_numbers_in_both_spellings() {
+        for a in [
+            &["floquet", "--delta", "-0.25", "--epsilon", "0.1"][..],
+            &["floquet", "--delta=-0.25", "--epsilon=0.1"][..],
+        ] {
+            match parse(a).command {
+                Some(Command::Floquet { delta, epsilon, .. }) => {
+                    assert_eq!((delta, epsilon), (Some(-0.25), Some(0.1)))
+                }
+                other => panic!("{other:?}"),
+            }
+        }
+        for a in [
+            &["chart", "--delta", "-0.25:2.5", "--epsilon", "0:1"][..],
+            &["chart", "--delta=-0.25:2.5", "--epsilon=0:1"][..],
+        ] {
+            match parse(a).command {
+                Some(Command::Chart { delta, epsilon, .. }) => {
+                    assert_eq!(delta, Some(Window(-0.25, 2.5)));
+                    assert_eq!(epsilon, Some(Window(0.0, 1.0)));
+                }
+                other => panic!("{other:?}"),
+            }
+        }
+        let c = parse(&["floquet", "--mode", "hill", "--xi0", "-0.1", "--gamma=-1"]);
+        match c.command {
+            Some(Command::Floquet { equation, .. }) => {
+                assert_eq!((equation.xi0, equation.gamma), (Some(-0.1), Some(-1.0)))
+            }
+            other => panic!("{other:?}"),
+        }
+        // --set before or after the subcommand, values starting with '-'.
+        let c = parse(&[
+            "--set",
+            "hill.xi0=-0.1",
+            "chart",
+            "--set=mode=hill",
+            "--set",
+            "chart.grid=[10,10]",
+        ]);
+        assert_eq!(
+            c.global.set,
+            vec!["hill.xi0=-0.1", "mode=hill", "chart.grid=[10,10]"]
+        );
+    }
+
+    #[test]
+    fn layers_repeat_or_comma() {
+        match parse(&["chart", "--layer", "xi_bar,forcing", "--layer", "amplitude"]).command {
+            Some(Command::Chart { layer, .. }) => assert_eq!(
+                layer,
+                vec![LayerArg::XiBar, LayerArg::Forcing, LayerArg::Amplitude]
+            ),
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn hill_flags_refused_in_sleigh_mode() {
+        let mut s = Scenario::default();
+        let f = EquationFlags {
+            xi0: Some(0.1),
+            ..EquationFlags::default()
+        };
+        let e = f.apply(&mut s).unwrap_err().to_string();
+        assert!(e.contains("--xi0") && e.contains("--mode hill"), "{e}");
+        let f = EquationFlags {
+            mode: Some(ModeArg::Hill),
+            xi0: Some(0.1),
+            ..EquationFlags::default()
+        };
+        f.apply(&mut s).unwrap();
+        assert_eq!((s.mode, s.hill.xi0), (Mode::Hill, 0.1));
+    }
+}
