@@ -1,1 +1,114 @@
-//! The interactive explorer: state / update / view, background workers.
+//! The interactive explorer (issue 4): state / update / view, background workers.
+//!
+//! - [`state`]: everything the screen shows, as plain data ([`state::State`]).
+//! - [`update`]: the pure transition `update(state, event) -> (state', commands)`.
+//! - [`view`]: the deterministic drawing of a state into a ratatui frame, one module per pane.
+//! - [`engine`]: the computations behind a small trait ([`engine::Engine`]) so tests can inject a
+//!   synthetic one; [`engine::AnalysisEngine`] calls the analysis layer.
+//! - [`worker`]: background jobs with generations and coalescing (newest wins), and the
+//!   synchronous runner used by [`render_frame`].
+//! - [`terminal`]: the interactive event loop; restores the terminal on every exit path.
+
+pub mod engine;
+pub mod fields;
+pub mod layout;
+pub mod state;
+pub mod terminal;
+pub mod update;
+pub mod view;
+pub mod worker;
+
+use crate::app::scenario::Scenario;
+use std::str::FromStr;
+
+/// How plots are drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Marker {
+    /// Unicode braille patterns: 2 x 4 dots per cell (default).
+    #[default]
+    Braille,
+    /// Unicode half blocks: 1 x 2 pixels per cell.
+    HalfBlock,
+    /// Printable ASCII only (one point per cell); borders are ASCII too.
+    Ascii,
+}
+
+impl Marker {
+    /// The command-line spelling: `braille`, `halfblock`, `ascii`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Marker::Braille => "braille",
+            Marker::HalfBlock => "halfblock",
+            Marker::Ascii => "ascii",
+        }
+    }
+}
+
+impl FromStr for Marker {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.to_ascii_lowercase().as_str() {
+            "braille" => Ok(Marker::Braille),
+            "halfblock" | "half-block" | "half_block" => Ok(Marker::HalfBlock),
+            "ascii" => Ok(Marker::Ascii),
+            other => Err(format!(
+                "marker must be one of braille, halfblock, ascii (got {other:?})"
+            )),
+        }
+    }
+}
+
+/// Display options of the TUI (and of `render`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TuiOptions {
+    /// Plot marker.
+    pub marker: Marker,
+    /// Use colours (false for `--no-color` or when `NO_COLOR` is set).
+    pub color: bool,
+    /// Capture the mouse (click on the chart places the cursor).
+    pub mouse: bool,
+}
+
+impl Default for TuiOptions {
+    fn default() -> Self {
+        Self {
+            marker: Marker::Braille,
+            color: true,
+            mouse: true,
+        }
+    }
+}
+
+impl TuiOptions {
+    /// Options from the command line, honouring the `NO_COLOR` environment variable
+    /// (<https://no-color.org>: set and non-empty disables colour).
+    pub fn from_flags(marker: Marker, no_color: bool, mouse: bool) -> Self {
+        let env_no_color = std::env::var_os("NO_COLOR").is_some_and(|v| !v.is_empty());
+        Self {
+            marker,
+            color: !(no_color || env_no_color),
+            mouse,
+        }
+    }
+}
+
+/// Run the interactive explorer on `scenario` until the user quits.
+/// The terminal is restored on every exit path, including a panic.
+pub fn run(scenario: Scenario, preset_name: String, opts: TuiOptions) -> anyhow::Result<()> {
+    terminal::run(scenario, preset_name, opts)
+}
+
+/// Draw the frame the TUI would show for this state once all background work has finished:
+/// `height` lines of exactly `width` columns, plain text, `\n`-separated (no trailing newline).
+/// `cursor` is (delta, epsilon); `None` keeps the scenario's cursor. Nothing time-dependent is drawn.
+pub fn render_frame(
+    scenario: &Scenario,
+    preset_name: &str,
+    width: u16,
+    height: u16,
+    cursor: Option<(f64, f64)>,
+    opts: &TuiOptions,
+) -> anyhow::Result<String> {
+    let engine = engine::AnalysisEngine;
+    worker::render_with(&engine, scenario, preset_name, width, height, cursor, opts)
+}

@@ -1,0 +1,355 @@
+//! The computations the TUI asks for, behind a small trait so tests can inject a synthetic
+//! engine. The real one, [`AnalysisEngine`], calls the analysis layer (one source of truth:
+//! no numerics here).
+
+use crate::analysis::chart::ChartPoint;
+use crate::analysis::floquet::FloquetResult;
+use crate::analysis::hill::HillEquation;
+use crate::analysis::response::Trajectory;
+use crate::app::scenario::{LayerName, Scenario};
+use std::sync::atomic::AtomicBool;
+
+/// A computed chart over the scenario's window (row-major, index = j_epsilon * n_delta + i_delta,
+/// endpoints included).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChartData {
+    /// (min, max) of delta.
+    pub delta: (f64, f64),
+    /// (min, max) of epsilon.
+    pub epsilon: (f64, f64),
+    /// Grid points along delta.
+    pub n_delta: usize,
+    /// Grid points along epsilon.
+    pub n_epsilon: usize,
+    /// The points.
+    pub points: Vec<ChartPoint>,
+}
+
+impl ChartData {
+    /// The grid point nearest to (delta, epsilon), or None for an empty chart.
+    pub fn nearest(&self, delta: f64, epsilon: f64) -> Option<&ChartPoint> {
+        if self.n_delta == 0 || self.n_epsilon == 0 || self.points.is_empty() {
+            return None;
+        }
+        let i = grid_index(delta, self.delta, self.n_delta);
+        let j = grid_index(epsilon, self.epsilon, self.n_epsilon);
+        self.points.get(j * self.n_delta + i)
+    }
+
+    /// The point at grid index (i_delta, j_epsilon).
+    pub fn at(&self, i: usize, j: usize) -> Option<&ChartPoint> {
+        if i >= self.n_delta || j >= self.n_epsilon {
+            return None;
+        }
+        self.points.get(j * self.n_delta + i)
+    }
+}
+
+fn grid_index(v: f64, (lo, hi): (f64, f64), n: usize) -> usize {
+    if n <= 1 || hi <= lo || !v.is_finite() {
+        return 0;
+    }
+    let t = ((v - lo) / (hi - lo) * (n - 1) as f64).round();
+    t.clamp(0.0, (n - 1) as f64) as usize
+}
+
+/// One sample of a transition curve (where a multiplier crosses +1 or -1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CurveSample {
+    /// Tongue index n (emanating from delta = n^2 / 4).
+    pub n: u32,
+    /// True for the boundary with the larger delta of the tongue.
+    pub hi: bool,
+    /// epsilon of the sample.
+    pub epsilon: f64,
+    /// delta of the sample.
+    pub delta: f64,
+}
+
+/// The physical point behind a sleigh-mode chart point (inverse map).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PhysicalInfo {
+    /// Torque amplitude A, N m.
+    pub amplitude: f64,
+    /// Torque angular frequency Omega, rad/s.
+    pub omega: f64,
+    /// Mean forward speed u_c, m/s.
+    pub u_c: f64,
+    /// sin / cos (2 Omega t) coefficients of u, m/s.
+    pub alpha: (f64, f64),
+    /// sin / cos (Omega t) coefficients of the yaw rate, rad/s.
+    pub beta: (f64, f64),
+    /// Roll damping C_psi, kg m^2/s (solved per point when xi_bar is held; may be negative).
+    pub c_psi: f64,
+    /// Mean damping xi_bar (nondimensional).
+    pub xi_bar: f64,
+}
+
+/// The Floquet readout at the cursor.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Readout {
+    /// The Hill equation at the cursor.
+    pub equation: HillEquation,
+    /// Its Floquet analysis.
+    pub floquet: FloquetResult,
+    /// Sleigh mode: the physical point.
+    pub physical: Option<PhysicalInfo>,
+}
+
+/// The full nonlinear sleigh at the cursor's physical point (sleigh mode).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct NonlinearData {
+    /// Roll: tau, psi, dpsi/dtau.
+    pub roll: Trajectory,
+    /// Forward speed u, m/s, at the same samples.
+    pub u: Vec<f64>,
+    /// Yaw rate thetadot, rad/s, at the same samples.
+    pub theta_dot: Vec<f64>,
+}
+
+/// Roll trajectories at the cursor.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct TrajectoryData {
+    /// Homogeneous linear roll `eq:hom_lin`.
+    pub homogeneous: Option<Trajectory>,
+    /// Forced linear roll `eq:non_hom_lin`.
+    pub forced: Option<Trajectory>,
+    /// Full nonlinear sleigh `eq:full` (sleigh mode); Err names why it is missing.
+    pub nonlinear: Option<Result<NonlinearData, String>>,
+}
+
+/// A chart request: the scenario's window at a given grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChartRequest {
+    /// The scenario (window, layers, body ...).
+    pub scenario: Scenario,
+    /// Grid points along delta.
+    pub n_delta: usize,
+    /// Grid points along epsilon.
+    pub n_epsilon: usize,
+}
+
+/// Why a job produced no result.
+#[derive(Debug, Clone, PartialEq)]
+pub enum JobError {
+    /// Cancelled because a newer job superseded it.
+    Cancelled,
+    /// Failed with a message for the user.
+    Failed(String),
+}
+
+/// Progress callback: (points done, points total).
+pub type Progress<'a> = &'a (dyn Fn(usize, usize) + Sync);
+
+/// What the TUI needs computed. Implementations must not panic on user input.
+pub trait Engine: Send + Sync {
+    /// A stability chart over the scenario's window at the requested grid.
+    fn chart(
+        &self,
+        req: &ChartRequest,
+        cancel: &AtomicBool,
+        progress: Option<Progress<'_>>,
+    ) -> Result<ChartData, JobError>;
+    /// Transition curves inside the scenario's window.
+    fn curves(&self, scenario: &Scenario) -> Result<Vec<CurveSample>, String>;
+    /// Floquet readout at (delta, epsilon).
+    fn readout(&self, scenario: &Scenario, delta: f64, epsilon: f64) -> Result<Readout, String>;
+    /// Roll trajectories at (delta, epsilon).
+    fn trajectory(
+        &self,
+        scenario: &Scenario,
+        delta: f64,
+        epsilon: f64,
+    ) -> Result<TrajectoryData, String>;
+}
+
+/// Which optional layers a chart needs for the scenario's chosen layer and overlays.
+pub fn wanted_layers(scenario: &Scenario) -> (bool, bool, bool) {
+    use crate::app::scenario::{Mode, Overlay};
+    let xi_bar = scenario.chart.layer == LayerName::XiBar
+        || (scenario.mode == Mode::Sleigh && scenario.chart.overlays.contains(&Overlay::XiBarZero));
+    let forcing = scenario.chart.layer == LayerName::Forcing;
+    let amplitude = scenario.chart.layer == LayerName::Amplitude;
+    (xi_bar, forcing, amplitude)
+}
+
+/// The engine backed by the analysis layer.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct AnalysisEngine;
+
+impl Engine for AnalysisEngine {
+    fn chart(
+        &self,
+        _req: &ChartRequest,
+        _cancel: &AtomicBool,
+        _progress: Option<Progress<'_>>,
+    ) -> Result<ChartData, JobError> {
+        Err(JobError::Failed("analysis layer not wired yet".into()))
+    }
+
+    fn curves(&self, _scenario: &Scenario) -> Result<Vec<CurveSample>, String> {
+        Err("analysis layer not wired yet".into())
+    }
+
+    fn readout(&self, _scenario: &Scenario, _d: f64, _e: f64) -> Result<Readout, String> {
+        Err("analysis layer not wired yet".into())
+    }
+
+    fn trajectory(&self, _s: &Scenario, _d: f64, _e: f64) -> Result<TrajectoryData, String> {
+        Err("analysis layer not wired yet".into())
+    }
+}
+
+/// A deterministic stand-in engine for tests of the TUI machinery (not physics): tongues of
+/// half-width epsilon / 2 around delta = n^2 / 4, a cosine trajectory, a readout derived from it.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct SyntheticEngine;
+
+impl SyntheticEngine {
+    fn point(scenario: &Scenario, delta: f64, epsilon: f64) -> ChartPoint {
+        use crate::analysis::floquet::Class;
+        use crate::app::scenario::Mode;
+        let n = (4.0 * delta.max(0.0)).sqrt().round();
+        let centre = n * n / 4.0;
+        let unstable = n >= 1.0 && (delta - centre).abs() < 0.5 * epsilon / n || delta < 0.0;
+        let unreachable = scenario.mode == Mode::Sleigh && epsilon > 0.5 + delta;
+        ChartPoint {
+            delta,
+            epsilon,
+            max_abs: (!unreachable).then_some(if unstable { 1.5 } else { 1.0 }),
+            class: if unreachable {
+                Class::Unreachable
+            } else if unstable {
+                Class::UnstableT
+            } else {
+                Class::Bounded
+            },
+            xi_bar: (!unreachable).then_some(delta - 1.0),
+            forcing: Some((1.0 / (4.0 * delta - 1.0)).abs().min(1e6)),
+            amplitude: Some(epsilon + 0.01),
+        }
+    }
+}
+
+impl Engine for SyntheticEngine {
+    fn chart(
+        &self,
+        req: &ChartRequest,
+        cancel: &AtomicBool,
+        progress: Option<Progress<'_>>,
+    ) -> Result<ChartData, JobError> {
+        let c = &req.scenario.chart;
+        let (nd, ne) = (req.n_delta.max(2), req.n_epsilon.max(2));
+        let mut points = Vec::with_capacity(nd * ne);
+        for j in 0..ne {
+            if cancel.load(std::sync::atomic::Ordering::Relaxed) {
+                return Err(JobError::Cancelled);
+            }
+            let e = c.epsilon[0] + (c.epsilon[1] - c.epsilon[0]) * j as f64 / (ne - 1) as f64;
+            for i in 0..nd {
+                let d = c.delta[0] + (c.delta[1] - c.delta[0]) * i as f64 / (nd - 1) as f64;
+                points.push(Self::point(&req.scenario, d, e));
+            }
+            if let Some(p) = progress {
+                p((j + 1) * nd, nd * ne);
+            }
+        }
+        Ok(ChartData {
+            delta: (c.delta[0], c.delta[1]),
+            epsilon: (c.epsilon[0], c.epsilon[1]),
+            n_delta: nd,
+            n_epsilon: ne,
+            points,
+        })
+    }
+
+    fn curves(&self, scenario: &Scenario) -> Result<Vec<CurveSample>, String> {
+        let mut out = Vec::new();
+        for n in 1..4u32 {
+            for k in 0..=20 {
+                let e = scenario.chart.epsilon[1] * k as f64 / 20.0;
+                let c = (n * n) as f64 / 4.0;
+                for hi in [false, true] {
+                    let s = if hi { 1.0 } else { -1.0 };
+                    out.push(CurveSample {
+                        n,
+                        hi,
+                        epsilon: e,
+                        delta: c + s * 0.5 * e / n as f64,
+                    });
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    fn readout(&self, scenario: &Scenario, delta: f64, epsilon: f64) -> Result<Readout, String> {
+        use crate::analysis::floquet::{Class, Complex};
+        let p = Self::point(scenario, delta, epsilon);
+        if p.class == Class::Unreachable {
+            return Err(format!("({delta}, {epsilon}) is unreachable"));
+        }
+        let m = p.max_abs.unwrap_or(1.0);
+        let (l1, l2) = if p.class.is_unstable() {
+            (Complex::new(m, 0.0), Complex::new(1.0 / m, 0.0))
+        } else {
+            let th = std::f64::consts::TAU * delta.max(0.0).sqrt();
+            (Complex::new(th.cos(), th.sin()), Complex::new(th.cos(), -th.sin()))
+        };
+        let ln = |z: Complex<f64>| z.ln() / std::f64::consts::TAU;
+        Ok(Readout {
+            equation: HillEquation::mathieu(delta, epsilon),
+            floquet: FloquetResult {
+                monodromy: [[l1.re, 0.0], [0.0, l2.re]],
+                multipliers: [l1, l2],
+                exponents: [ln(l1), ln(l2)],
+                max_abs: m,
+                trace: (l1 + l2).re,
+                det: (l1 * l2).re,
+                class: p.class,
+            },
+            physical: (scenario.mode == crate::app::scenario::Mode::Sleigh).then_some(
+                PhysicalInfo {
+                    amplitude: 0.1,
+                    omega: 0.77,
+                    u_c: 0.2,
+                    alpha: (0.01, 0.02),
+                    beta: (0.5, 0.1),
+                    c_psi: scenario.body.c_psi,
+                    xi_bar: delta - 1.0,
+                },
+            ),
+        })
+    }
+
+    fn trajectory(
+        &self,
+        scenario: &Scenario,
+        delta: f64,
+        _epsilon: f64,
+    ) -> Result<TrajectoryData, String> {
+        let t = &scenario.trajectory;
+        let n = (t.periods as usize * 32).max(2);
+        let w = delta.abs().sqrt().max(0.1);
+        let tau: Vec<f64> = (0..=n)
+            .map(|k| k as f64 / n as f64 * t.periods as f64 * std::f64::consts::TAU)
+            .collect();
+        let mk = |a: f64| Trajectory {
+            psi: tau.iter().map(|x| a * (w * x).cos()).collect(),
+            psi_dot: tau.iter().map(|x| -a * w * (w * x).sin()).collect(),
+            tau: tau.clone(),
+        };
+        let sleigh = scenario.mode == crate::app::scenario::Mode::Sleigh;
+        Ok(TrajectoryData {
+            homogeneous: Some(mk(t.psi0)),
+            forced: Some(mk(2.0 * t.psi0)),
+            nonlinear: sleigh.then(|| {
+                Ok(NonlinearData {
+                    roll: mk(1.5 * t.psi0),
+                    u: tau.iter().map(|x| 0.2 + 0.01 * (2.0 * x).sin()).collect(),
+                    theta_dot: tau.iter().map(|x| 0.5 * x.sin()).collect(),
+                })
+            }),
+        })
+    }
+}

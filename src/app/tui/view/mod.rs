@@ -1,0 +1,205 @@
+//! Drawing: `view(state, frame, opts)` is a deterministic function of the state, the frame size
+//! and the options. Nothing time-dependent is drawn unless `state.interactive`.
+
+pub mod chart;
+pub mod overlay;
+pub mod params;
+pub mod plot;
+pub mod readout;
+pub mod trajectory;
+
+use super::layout::{self, MIN_HEIGHT, MIN_WIDTH};
+use super::state::State;
+use super::{Marker, TuiOptions};
+use ratatui::Frame;
+use ratatui::buffer::Buffer;
+use ratatui::layout::Rect;
+use ratatui::style::{Color, Modifier, Style};
+use ratatui::symbols::border;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Block, Paragraph, Widget, Wrap};
+
+/// ASCII-only borders for `--marker ascii`.
+pub const ASCII_BORDER: border::Set = border::Set {
+    top_left: "+",
+    top_right: "+",
+    bottom_left: "+",
+    bottom_right: "+",
+    vertical_left: "|",
+    vertical_right: "|",
+    horizontal_top: "-",
+    horizontal_bottom: "-",
+};
+
+/// Colours and glyph choices derived from the options.
+#[derive(Debug, Clone, Copy)]
+pub struct Theme {
+    /// Colours on.
+    pub color: bool,
+    /// Plot marker.
+    pub marker: Marker,
+}
+
+impl Theme {
+    /// From the options.
+    pub fn new(opts: &TuiOptions) -> Self {
+        Self {
+            color: opts.color,
+            marker: opts.marker,
+        }
+    }
+
+    /// The colour, or the terminal default without colours.
+    pub fn fg(&self, c: Color) -> Color {
+        if self.color { c } else { Color::Reset }
+    }
+
+    /// Foreground style.
+    pub fn style(&self, c: Color) -> Style {
+        if self.color {
+            Style::default().fg(c)
+        } else {
+            Style::default()
+        }
+    }
+
+    /// Style for dimmed (stale) content.
+    pub fn dim(&self) -> Style {
+        if self.color {
+            Style::default().fg(Color::DarkGray)
+        } else {
+            Style::default()
+        }
+    }
+
+    /// A bordered pane; `focused` highlights the border.
+    pub fn block<'a>(&self, title: impl Into<Line<'a>>, focused: bool) -> Block<'a> {
+        let b = Block::bordered().title(title);
+        let b = if self.marker == Marker::Ascii {
+            b.border_set(ASCII_BORDER)
+        } else if focused {
+            b.border_set(border::THICK)
+        } else {
+            b
+        };
+        if focused && self.color {
+            b.border_style(Style::default().fg(Color::Cyan))
+        } else {
+            b
+        }
+    }
+
+    /// Bold when colours are on (no visible attribute otherwise).
+    pub fn bold(&self) -> Style {
+        if self.color {
+            Style::default().add_modifier(Modifier::BOLD)
+        } else {
+            Style::default()
+        }
+    }
+}
+
+/// Draw the whole screen.
+pub fn view(state: &State, frame: &mut Frame, opts: &TuiOptions) {
+    let area = frame.area();
+    draw(state, area, frame.buffer_mut(), opts);
+}
+
+/// Draw the whole screen into a buffer (the frame's area is `area`).
+pub fn draw(state: &State, area: Rect, buf: &mut Buffer, opts: &TuiOptions) {
+    let th = Theme::new(opts);
+    let Some(p) = layout::panes(area.width, area.height) else {
+        too_small(area, buf);
+        return;
+    };
+    let p = offset(p, area);
+    params::draw(state, p.params, buf, &th);
+    chart::draw(state, p.chart, buf, &th);
+    trajectory::draw(state, p.trajectory, buf, &th);
+    readout::draw(state, p.readout, buf, &th);
+    status(state, p.status, buf, &th);
+    overlay::draw(state, area, buf, &th);
+}
+
+fn offset(mut p: layout::Panes, area: Rect) -> layout::Panes {
+    for r in [
+        &mut p.params,
+        &mut p.chart,
+        &mut p.trajectory,
+        &mut p.readout,
+        &mut p.status,
+    ] {
+        r.x += area.x;
+        r.y += area.y;
+    }
+    p
+}
+
+fn too_small(area: Rect, buf: &mut Buffer) {
+    let msg = format!(
+        "terminal too small (need {MIN_WIDTH}x{MIN_HEIGHT}, have {}x{})",
+        area.width, area.height
+    );
+    Paragraph::new(msg)
+        .wrap(Wrap { trim: true })
+        .render(area, buf);
+}
+
+/// Chart status text: "done", "coarse", "computing 45%", "error".
+pub fn chart_status(state: &State) -> String {
+    match (&state.chart.value, state.chart.pending) {
+        (Some(Err(_)), false) => "chart failed".into(),
+        (_, false) => "chart done".into(),
+        (_, true) => {
+            let pct = if state.progress.total > 0 {
+                100 * state.progress.done / state.progress.total
+            } else {
+                0
+            };
+            if state.progress.coarse {
+                format!("chart coarse {pct}%")
+            } else {
+                format!("chart {pct}%")
+            }
+        }
+    }
+}
+
+fn status(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
+    let mode = match state.scenario.mode {
+        crate::app::scenario::Mode::Sleigh => "sleigh",
+        crate::app::scenario::Mode::Hill => "hill",
+    };
+    let focus = match state.focus {
+        super::state::Focus::Chart => "chart",
+        super::state::Focus::Params => "params",
+    };
+    let mut spans = vec![
+        Span::styled(format!(" {} ", state.preset_name), th.bold()),
+        Span::raw(format!("| {mode} | {} | focus {focus} ", chart_status(state))),
+    ];
+    if state.interactive {
+        let t = &state.timings;
+        let ms = |v: Option<f64>| v.map(|x| format!("{x:.0}")).unwrap_or("-".into());
+        spans.push(Span::styled(
+            format!(
+                "| {} / {} / {} ms ",
+                ms(t.chart_ms),
+                ms(t.readout_ms),
+                ms(t.trajectory_ms)
+            ),
+            th.dim(),
+        ));
+    }
+    match &state.message {
+        Some(m) => spans.push(Span::styled(
+            format!("| {} ", m.text),
+            th.style(if m.error { Color::Red } else { Color::Green }),
+        )),
+        None => spans.push(Span::styled(
+            "| ? help  q quit  Tab focus  p presets  s save",
+            th.dim(),
+        )),
+    }
+    Paragraph::new(Line::from(spans)).render(area, buf);
+}

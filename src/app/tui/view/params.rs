@@ -1,0 +1,118 @@
+//! The Parameters pane: grouped editable fields, the selection, typed entry and refusals.
+
+use super::Theme;
+use crate::app::tui::fields;
+use crate::app::tui::layout::inner;
+use crate::app::tui::state::{Focus, State};
+use ratatui::buffer::Buffer;
+use ratatui::layout::Rect;
+use ratatui::style::{Color, Modifier, Style};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Paragraph, Widget, Wrap};
+
+/// Draw the pane.
+pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
+    let focused = state.focus == Focus::Params;
+    th.block(" Parameters ", focused).render(area, buf);
+    let r = inner(area);
+    if r.width == 0 || r.height == 0 {
+        return;
+    }
+    let fields = state.fields();
+    let sel = state.selected.min(fields.len() - 1);
+    let mut lines: Vec<Line> = Vec::new();
+    let mut sel_line = 0;
+    let mut group = "";
+    let w = r.width as usize;
+    for (i, id) in fields.iter().enumerate() {
+        let spec = fields::spec(*id);
+        if spec.group != group {
+            group = spec.group;
+            lines.push(Line::from(Span::styled(
+                format!("[{group}]"),
+                th.style(Color::Yellow),
+            )));
+        }
+        let value = if i == sel
+            && let Some(t) = &state.edit
+        {
+            format!("{t}_")
+        } else {
+            fields::display(&state.scenario, *id)
+        };
+        let unit = if spec.unit.is_empty() || state.edit.is_some() && i == sel {
+            String::new()
+        } else {
+            format!(" {}", spec.unit)
+        };
+        let mark = if i == sel { '>' } else { ' ' };
+        let label_w = 13.min(w.saturating_sub(4));
+        let mut text = format!(
+            "{mark}{:<label_w$} {value}{unit}",
+            truncate(spec.label, label_w)
+        );
+        text = truncate(&text, w);
+        let style = if i == sel && focused && th.color {
+            Style::default().add_modifier(Modifier::REVERSED)
+        } else if i == sel && th.color {
+            Style::default().add_modifier(Modifier::BOLD)
+        } else {
+            Style::default()
+        };
+        if i == sel {
+            sel_line = lines.len();
+        }
+        lines.push(Line::from(Span::styled(text, style)));
+    }
+    // Inline message (a refused value names the limit) at the bottom of the pane.
+    let msg_lines: Vec<Line> = match (&state.message, focused || state.edit.is_some()) {
+        (Some(m), true) if m.error => {
+            let wrapped = wrap(&m.text, w);
+            wrapped
+                .into_iter()
+                .map(|l| Line::from(Span::styled(l, th.style(Color::Red))))
+                .collect()
+        }
+        _ => Vec::new(),
+    };
+    let avail = (r.height as usize).saturating_sub(msg_lines.len()).max(1);
+    let first = if sel_line >= avail {
+        sel_line + 1 - avail
+    } else {
+        0
+    };
+    let shown: Vec<Line> = lines.into_iter().skip(first).take(avail).collect();
+    let list_area = Rect::new(r.x, r.y, r.width, avail.min(r.height as usize) as u16);
+    Paragraph::new(shown).render(list_area, buf);
+    if !msg_lines.is_empty() && r.height as usize > avail {
+        let mh = r.height - avail as u16;
+        let ma = Rect::new(r.x, r.y + avail as u16, r.width, mh);
+        Paragraph::new(msg_lines)
+            .wrap(Wrap { trim: false })
+            .render(ma, buf);
+    }
+}
+
+fn truncate(s: &str, w: usize) -> String {
+    s.chars().take(w).collect()
+}
+
+/// Greedy word wrap to width `w` (at most 4 lines).
+fn wrap(s: &str, w: usize) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut cur = String::new();
+    for word in s.split_whitespace() {
+        if !cur.is_empty() && cur.len() + 1 + word.len() > w {
+            out.push(std::mem::take(&mut cur));
+        }
+        if !cur.is_empty() {
+            cur.push(' ');
+        }
+        cur.push_str(word);
+    }
+    if !cur.is_empty() {
+        out.push(cur);
+    }
+    out.truncate(4);
+    out.into_iter().map(|l| truncate(&l, w)).collect()
+}

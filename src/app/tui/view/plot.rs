@@ -1,0 +1,348 @@
+//! A small plotting layer shared by the panes: tick-labelled axes around a ratatui `Canvas`
+//! (braille or half-block markers) or an ASCII raster (one character per cell).
+//!
+//! Coordinates map to subpixels exactly like ratatui's canvas does (`x0 + px / (res - 1) * w`),
+//! so fills painted per subpixel line up with lines and points drawn as canvas shapes.
+
+use super::Theme;
+use crate::app::tui::Marker;
+use crate::app::tui::layout::{Y_GUTTER, plot_area};
+use ratatui::buffer::Buffer;
+use ratatui::layout::Rect;
+use ratatui::style::{Color, Style};
+use ratatui::symbols;
+use ratatui::widgets::Widget;
+use ratatui::widgets::canvas::{Canvas, Line as CLine, Painter, Points, Shape};
+
+/// A fill painted per subpixel (braille / half-block) or per cell (ASCII).
+pub trait Fill {
+    /// Colour of subpixel (px, py) at plot coordinates (x, y), or None to leave it blank.
+    fn sub(&self, x: f64, y: f64, px: usize, py: usize) -> Option<Color>;
+    /// Character and colour of ASCII cell (cx, cy) at plot coordinates (x, y).
+    fn cell(&self, x: f64, y: f64, cx: usize, cy: usize) -> Option<(char, Color)>;
+}
+
+/// Something drawn in a plot, in order (later items on top).
+pub enum Item<'a> {
+    /// A per-subpixel fill.
+    Fill(&'a dyn Fill),
+    /// A polyline; `ch` is its ASCII character.
+    Line {
+        /// Vertices.
+        pts: Vec<(f64, f64)>,
+        /// Colour.
+        color: Color,
+        /// ASCII character.
+        ch: char,
+    },
+    /// Isolated points; `ch` is their ASCII character.
+    Points {
+        /// Points.
+        pts: Vec<(f64, f64)>,
+        /// Colour.
+        color: Color,
+        /// ASCII character.
+        ch: char,
+    },
+}
+
+/// A plot: bounds, x-axis name (shown in the corner) and items.
+pub struct Plot<'a> {
+    /// x range.
+    pub x: (f64, f64),
+    /// y range.
+    pub y: (f64, f64),
+    /// x-axis name (bottom-left corner).
+    pub x_label: &'a str,
+    /// Items.
+    pub items: Vec<Item<'a>>,
+    /// Draw tick labels (false for tiny inset plots).
+    pub axes: bool,
+}
+
+/// Subpixel resolution of a plotting rectangle for a marker.
+pub fn resolution(marker: Marker, r: Rect) -> (usize, usize) {
+    let (w, h) = (r.width as usize, r.height as usize);
+    match marker {
+        Marker::Braille => (w * 2, h * 4),
+        Marker::HalfBlock => (w, h * 2),
+        Marker::Ascii => (w, h),
+    }
+}
+
+/// "Nice" tick values (1, 2, 5 x 10^k) inside [lo, hi], at most about `max_n` of them.
+pub fn ticks(lo: f64, hi: f64, max_n: usize) -> Vec<f64> {
+    if !(hi > lo) || !lo.is_finite() || !hi.is_finite() || max_n == 0 {
+        return Vec::new();
+    }
+    let raw = (hi - lo) / max_n.max(1) as f64;
+    let mag = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| m * mag)
+        .find(|s| *s >= raw)
+        .unwrap_or(10.0 * mag);
+    let first = (lo / step).ceil() as i64;
+    let last = (hi / step).floor() as i64;
+    if last - first > 1000 {
+        return Vec::new();
+    }
+    (first..=last)
+        .map(|k| {
+            let v = k as f64 * step;
+            if v.abs() < step * 1e-9 { 0.0 } else { v }
+        })
+        .collect()
+}
+
+/// Tick label with as many decimals as the spacing needs.
+pub fn tick_label(v: f64, step: f64) -> String {
+    let dec = if step > 0.0 {
+        (-step.log10().floor()).clamp(0.0, 6.0) as usize
+    } else {
+        2
+    };
+    if v.abs() >= 1e5 || (v != 0.0 && v.abs() < 1e-4 && dec > 5) {
+        return format!("{v:.0e}");
+    }
+    format!("{v:.dec$}")
+}
+
+fn put_str(buf: &mut Buffer, x: u16, y: u16, s: &str, max_x: u16, style: Style) {
+    let mut cx = x;
+    for ch in s.chars() {
+        if cx >= max_x {
+            break;
+        }
+        if let Some(cell) = buf.cell_mut((cx, y)) {
+            cell.set_char(ch).set_style(style);
+        }
+        cx += 1;
+    }
+}
+
+/// Draw `plot` into `area` (plotting rectangle plus a y-label gutter and an x-label row when
+/// `plot.axes`, else the whole area).
+pub fn draw(buf: &mut Buffer, area: Rect, plot: &Plot, th: &Theme) {
+    let area = area.intersection(buf.area);
+    if area.width == 0 || area.height == 0 {
+        return;
+    }
+    let r = if plot.axes { plot_area(area) } else { area };
+    if r.width < 2 || r.height < 2 {
+        return;
+    }
+    let (x0, x1) = plot.x;
+    let (y0, y1) = plot.y;
+    if !(x1 > x0) || !(y1 > y0) || !x0.is_finite() || !y1.is_finite() {
+        return;
+    }
+    if plot.axes {
+        let label_style = th.style(Color::Gray);
+        // y ticks: right-aligned in the gutter.
+        let yt = ticks(y0, y1, (r.height as usize / 3).max(2));
+        let ystep = if yt.len() > 1 { yt[1] - yt[0] } else { y1 - y0 };
+        for v in &yt {
+            let row = ((y1 - v) / (y1 - y0) * (r.height - 1) as f64).round() as u16;
+            let s = tick_label(*v, ystep);
+            let w = Y_GUTTER as usize - 1;
+            let s = if s.len() > w {
+                s[..w].to_string()
+            } else {
+                format!("{s:>w$}")
+            };
+            put_str(buf, area.x, r.y + row, &s, r.x, label_style);
+        }
+        // x ticks: below the plot, no overlaps.
+        let xt = ticks(x0, x1, (r.width as usize / 10).max(2));
+        let xstep = if xt.len() > 1 { xt[1] - xt[0] } else { x1 - x0 };
+        let row = r.y + r.height;
+        let mut next_free = r.x;
+        for v in &xt {
+            let col = ((v - x0) / (x1 - x0) * (r.width - 1) as f64).round() as u16;
+            let s = tick_label(*v, xstep);
+            let start = (r.x + col).saturating_sub(s.len() as u16 / 2).max(r.x);
+            if start < next_free || start + s.len() as u16 > r.x + r.width {
+                continue;
+            }
+            put_str(buf, start, row, &s, r.x + r.width, label_style);
+            next_free = start + s.len() as u16 + 1;
+        }
+        let name: String = plot.x_label.chars().take(Y_GUTTER as usize - 1).collect();
+        put_str(buf, area.x, row, &name, r.x, th.style(Color::White));
+    }
+    match th.marker {
+        Marker::Ascii => draw_ascii(buf, r, plot, th),
+        m => draw_canvas(buf, r, plot, th, m),
+    }
+}
+
+struct FillShape<'a> {
+    fill: &'a dyn Fill,
+    res: (usize, usize),
+    x: (f64, f64),
+    y: (f64, f64),
+}
+
+impl Shape for FillShape<'_> {
+    fn draw(&self, painter: &mut Painter) {
+        let (rw, rh) = self.res;
+        let sx = (self.x.1 - self.x.0) / (rw.max(2) - 1) as f64;
+        let sy = (self.y.1 - self.y.0) / (rh.max(2) - 1) as f64;
+        for py in 0..rh {
+            let y = self.y.1 - py as f64 * sy;
+            for px in 0..rw {
+                let x = self.x.0 + px as f64 * sx;
+                if let Some(c) = self.fill.sub(x, y, px, py) {
+                    painter.paint(px, py, c);
+                }
+            }
+        }
+    }
+}
+
+fn draw_canvas(buf: &mut Buffer, r: Rect, plot: &Plot, th: &Theme, m: Marker) {
+    let marker = match m {
+        Marker::HalfBlock => symbols::Marker::HalfBlock,
+        _ => symbols::Marker::Braille,
+    };
+    let res = resolution(m, r);
+    let canvas = Canvas::default()
+        .marker(marker)
+        .x_bounds([plot.x.0, plot.x.1])
+        .y_bounds([plot.y.0, plot.y.1])
+        .paint(|ctx| {
+            for (k, item) in plot.items.iter().enumerate() {
+                if k > 0 {
+                    ctx.layer();
+                }
+                match item {
+                    Item::Fill(f) => ctx.draw(&FillShape {
+                        fill: *f,
+                        res,
+                        x: plot.x,
+                        y: plot.y,
+                    }),
+                    Item::Line { pts, color, .. } => {
+                        let c = th.fg(*color);
+                        for w in pts.windows(2) {
+                            let (a, b) = (w[0], w[1]);
+                            if [a.0, a.1, b.0, b.1].iter().all(|v| v.is_finite()) {
+                                let (a, b) = clip(a, b, plot.x, plot.y);
+                                if let (Some(a), Some(b)) = (a, b) {
+                                    ctx.draw(&CLine::new(a.0, a.1, b.0, b.1, c));
+                                }
+                            }
+                        }
+                    }
+                    Item::Points { pts, color, .. } => ctx.draw(&Points {
+                        coords: pts,
+                        color: th.fg(*color),
+                    }),
+                }
+            }
+        });
+    canvas.render(r, buf);
+}
+
+/// Clip a segment to the box (Liang-Barsky); None when it lies outside.
+fn clip(
+    a: (f64, f64),
+    b: (f64, f64),
+    xr: (f64, f64),
+    yr: (f64, f64),
+) -> (Option<(f64, f64)>, Option<(f64, f64)>) {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let mut t0: f64 = 0.0;
+    let mut t1: f64 = 1.0;
+    for (p, q) in [
+        (-dx, a.0 - xr.0),
+        (dx, xr.1 - a.0),
+        (-dy, a.1 - yr.0),
+        (dy, yr.1 - a.1),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return (None, None);
+            }
+        } else {
+            let t = q / p;
+            if p < 0.0 {
+                t0 = t0.max(t);
+            } else {
+                t1 = t1.min(t);
+            }
+        }
+    }
+    if t0 > t1 {
+        return (None, None);
+    }
+    (
+        Some((a.0 + t0 * dx, a.1 + t0 * dy)),
+        Some((a.0 + t1 * dx, a.1 + t1 * dy)),
+    )
+}
+
+fn draw_ascii(buf: &mut Buffer, r: Rect, plot: &Plot, th: &Theme) {
+    let (w, h) = (r.width as usize, r.height as usize);
+    let mut grid: Vec<Option<(char, Color)>> = vec![None; w * h];
+    let (x0, x1) = plot.x;
+    let (y0, y1) = plot.y;
+    let to_cell = |x: f64, y: f64| -> Option<(usize, usize)> {
+        if !(x >= x0 && x <= x1 && y >= y0 && y <= y1) {
+            return None;
+        }
+        let cx = ((x - x0) / (x1 - x0) * (w - 1) as f64).round() as usize;
+        let cy = ((y1 - y) / (y1 - y0) * (h - 1) as f64).round() as usize;
+        Some((cx.min(w - 1), cy.min(h - 1)))
+    };
+    for item in &plot.items {
+        match item {
+            Item::Fill(f) => {
+                for cy in 0..h {
+                    let y = y1 - cy as f64 / (h - 1) as f64 * (y1 - y0);
+                    for cx in 0..w {
+                        let x = x0 + cx as f64 / (w - 1) as f64 * (x1 - x0);
+                        if let Some(v) = f.cell(x, y, cx, cy) {
+                            grid[cy * w + cx] = Some(v);
+                        }
+                    }
+                }
+            }
+            Item::Line { pts, color, ch } => {
+                for s in pts.windows(2) {
+                    let (a, b) = clip(s[0], s[1], plot.x, plot.y);
+                    let (Some(a), Some(b)) = (a, b) else { continue };
+                    let (Some(ca), Some(cb)) = (to_cell(a.0, a.1), to_cell(b.0, b.1)) else {
+                        continue;
+                    };
+                    let n = (ca.0.abs_diff(cb.0)).max(ca.1.abs_diff(cb.1)).max(1);
+                    for k in 0..=n {
+                        let t = k as f64 / n as f64;
+                        let x = a.0 + t * (b.0 - a.0);
+                        let y = a.1 + t * (b.1 - a.1);
+                        if let Some((cx, cy)) = to_cell(x, y) {
+                            grid[cy * w + cx] = Some((*ch, *color));
+                        }
+                    }
+                }
+            }
+            Item::Points { pts, color, ch } => {
+                for &(x, y) in pts {
+                    if let Some((cx, cy)) = to_cell(x, y) {
+                        grid[cy * w + cx] = Some((*ch, *color));
+                    }
+                }
+            }
+        }
+    }
+    for cy in 0..h {
+        for cx in 0..w {
+            if let Some((ch, c)) = grid[cy * w + cx]
+                && let Some(cell) = buf.cell_mut((r.x + cx as u16, r.y + cy as u16))
+            {
+                cell.set_char(ch).set_style(th.style(c));
+            }
+        }
+    }
+}

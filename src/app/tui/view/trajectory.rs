@@ -1,0 +1,229 @@
+//! The Roll trajectory pane: psi(tau) for the homogeneous, forced and nonlinear models
+//! (toggles 1/2/3), the phase portrait (psi, psi') (`v`), and in sleigh mode the (u, thetadot)
+//! figure-8 of the limit cycle (`8`).
+
+use super::Theme;
+use super::plot::{self, Item, Plot};
+use crate::analysis::response::Trajectory;
+use crate::app::scenario::{Mode, TrajectoryModel};
+use crate::app::tui::Marker;
+use crate::app::tui::layout::inner;
+use crate::app::tui::state::{State, TrajView};
+use ratatui::buffer::Buffer;
+use ratatui::layout::Rect;
+use ratatui::style::Color;
+use ratatui::widgets::{Paragraph, Widget};
+
+struct Series<'a> {
+    name: &'static str,
+    key: char,
+    ch: char,
+    color: Color,
+    traj: Option<&'a Trajectory>,
+}
+
+/// At most `n` evenly strided samples (keeps every plotted frame cheap).
+fn decimate(pts: Vec<(f64, f64)>, n: usize) -> Vec<(f64, f64)> {
+    if pts.len() <= n || n < 2 {
+        return pts;
+    }
+    let stride = pts.len().div_ceil(n);
+    let last = *pts.last().expect("non-empty");
+    let mut out: Vec<(f64, f64)> = pts.into_iter().step_by(stride).collect();
+    if out.last() != Some(&last) {
+        out.push(last);
+    }
+    out
+}
+
+fn bounds(pts: &[(f64, f64)], axis: usize, symmetric: bool) -> (f64, f64) {
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    for p in pts {
+        let v = if axis == 0 { p.0 } else { p.1 };
+        if v.is_finite() {
+            lo = lo.min(v);
+            hi = hi.max(v);
+        }
+    }
+    if lo > hi {
+        return (-1.0, 1.0);
+    }
+    if symmetric {
+        let m = lo.abs().max(hi.abs()).max(1e-9) * 1.05;
+        return (-m, m);
+    }
+    let pad = ((hi - lo) * 0.05).max(1e-9);
+    (lo - pad, hi + pad)
+}
+
+/// Draw the pane.
+pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
+    let sleigh = state.scenario.mode == Mode::Sleigh;
+    let data = state.trajectory.ok();
+    let series: Vec<Series> = vec![
+        Series {
+            name: "homogeneous",
+            key: '1',
+            ch: 'h',
+            color: Color::Cyan,
+            traj: data.and_then(|d| d.homogeneous.as_ref()),
+        },
+        Series {
+            name: "forced",
+            key: '2',
+            ch: 'f',
+            color: Color::Yellow,
+            traj: data.and_then(|d| d.forced.as_ref()),
+        },
+        Series {
+            name: "nonlinear",
+            key: '3',
+            ch: 'n',
+            color: Color::Magenta,
+            traj: data.and_then(|d| match &d.nonlinear {
+                Some(Ok(n)) => Some(&n.roll),
+                _ => None,
+            }),
+        },
+    ];
+    let models = [
+        TrajectoryModel::Homogeneous,
+        TrajectoryModel::Forced,
+        TrajectoryModel::Nonlinear,
+    ];
+    let view = if state.traj_view == TrajView::Figure8 && !sleigh {
+        TrajView::Time
+    } else {
+        state.traj_view
+    };
+    let mut title = match view {
+        TrajView::Time => " Roll psi(tau) ".to_string(),
+        TrajView::Phase => " Phase portrait psi' vs psi ".to_string(),
+        TrajView::Figure8 => " Limit cycle thetadot vs u ".to_string(),
+    };
+    if state.trajectory.pending && state.trajectory.value.is_some() {
+        title.push_str("(updating) ");
+    }
+    th.block(title, false).render(area, buf);
+    let r = inner(area);
+    if r.width < 10 || r.height < 4 {
+        return;
+    }
+    let plot_r = Rect::new(r.x, r.y, r.width, r.height - 1);
+    let legend_r = Rect::new(r.x, r.y + r.height - 1, r.width, 1);
+    let max_pts = (plot_r.width as usize * 4).max(16);
+    let ascii = th.marker == Marker::Ascii;
+    let mut items: Vec<Item> = Vec::new();
+    let mut all: Vec<(f64, f64)> = Vec::new();
+    let mut legend = String::new();
+    let x_label;
+    match view {
+        TrajView::Time | TrajView::Phase => {
+            x_label = if view == TrajView::Time { "tau" } else { "psi" };
+            for (s, m) in series.iter().zip(models) {
+                if m == TrajectoryModel::Nonlinear && !sleigh {
+                    continue;
+                }
+                let on = state.shows(m);
+                let mark = if on { s.key.to_string() } else { "-".into() };
+                let glyph = if ascii { format!("{}=", s.ch) } else { String::new() };
+                legend.push_str(&format!("[{mark}]{glyph}{} ", s.name));
+                if !on {
+                    continue;
+                }
+                let Some(t) = s.traj else { continue };
+                let pts: Vec<(f64, f64)> = if view == TrajView::Time {
+                    t.tau.iter().copied().zip(t.psi.iter().copied()).collect()
+                } else {
+                    t.psi.iter().copied().zip(t.psi_dot.iter().copied()).collect()
+                };
+                let pts = decimate(pts, max_pts);
+                all.extend_from_slice(&pts);
+                items.push(Item::Line {
+                    pts,
+                    color: s.color,
+                    ch: s.ch,
+                });
+            }
+            if let Some(Some(Err(e))) = data.map(|d| &d.nonlinear)
+                && sleigh
+                && state.shows(TrajectoryModel::Nonlinear)
+            {
+                legend.push_str(&format!("(nonlinear: {e})"));
+            }
+        }
+        TrajView::Figure8 => {
+            x_label = "u m/s";
+            if let Some(p) = state.readout.ok().and_then(|r| r.physical) {
+                let pts: Vec<(f64, f64)> = (0..=128)
+                    .map(|k| {
+                        let wt = k as f64 / 128.0 * std::f64::consts::TAU;
+                        let u = p.u_c + p.alpha.0 * (2.0 * wt).sin() + p.alpha.1 * (2.0 * wt).cos();
+                        let td = p.beta.0 * wt.sin() + p.beta.1 * wt.cos();
+                        (u, td)
+                    })
+                    .collect();
+                all.extend_from_slice(&pts);
+                items.push(Item::Line {
+                    pts,
+                    color: Color::Cyan,
+                    ch: '*',
+                });
+                legend.push_str(if ascii {
+                    "*=harmonic balance (eq:lc) "
+                } else {
+                    "harmonic balance (eq:lc) "
+                });
+            }
+            if let Some(Some(Ok(n))) = data.map(|d| &d.nonlinear) {
+                let pts: Vec<(f64, f64)> = n
+                    .u
+                    .iter()
+                    .copied()
+                    .zip(n.theta_dot.iter().copied())
+                    .collect();
+                let pts = decimate(pts, max_pts);
+                all.extend_from_slice(&pts);
+                items.push(Item::Line {
+                    pts,
+                    color: Color::Magenta,
+                    ch: 'n',
+                });
+                legend.push_str(if ascii { "n=nonlinear" } else { "nonlinear" });
+            }
+        }
+    }
+    let (x, y) = match view {
+        TrajView::Time => {
+            let periods = state.scenario.trajectory.periods.max(1) as f64;
+            ((0.0, periods * std::f64::consts::TAU), bounds(&all, 1, true))
+        }
+        TrajView::Phase => (bounds(&all, 0, true), bounds(&all, 1, true)),
+        TrajView::Figure8 => (bounds(&all, 0, false), bounds(&all, 1, true)),
+    };
+    let p = Plot {
+        x,
+        y,
+        x_label,
+        items,
+        axes: true,
+    };
+    plot::draw(buf, plot_r, &p, th);
+    let msg = match &state.trajectory.value {
+        None => Some("computing...".to_string()),
+        Some(Err(e)) => Some(format!("no trajectory: {e}")),
+        Some(Ok(_)) if view == TrajView::Figure8 && all.is_empty() => {
+            Some("no physical point here".to_string())
+        }
+        _ => None,
+    };
+    if let Some(msg) = msg {
+        let pr = crate::app::tui::layout::plot_area(plot_r);
+        if pr.height > 0 {
+            let mr = Rect::new(pr.x + 1, pr.y + pr.height / 2, pr.width.saturating_sub(2), 1);
+            Paragraph::new(msg).render(mr, buf);
+        }
+    }
+    Paragraph::new(legend).render(legend_r, buf);
+}

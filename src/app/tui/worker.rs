@@ -1,0 +1,399 @@
+//! Running the commands of [`super::update`]: background worker threads with one slot per job
+//! kind (a new job replaces a pending one and cancels a running chart sweep: newest wins, holding
+//! an arrow never queues work), and a synchronous runner for `render_frame` and tests.
+
+use super::engine::{ChartRequest, Engine, JobError};
+use super::state::{PresetEntry, State};
+use super::update::{Command, Event, start, update};
+use super::{TuiOptions, view};
+use crate::app::scenario::Scenario;
+use std::collections::VecDeque;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::mpsc::Sender;
+use std::sync::{Arc, Condvar, Mutex};
+use std::time::Instant;
+
+/// Sink for job results (called from worker and rayon threads).
+pub type Emit<'a> = &'a (dyn Fn(Event) + Sync);
+
+/// The coarse grid of the first, progressive chart pass (None when the grid is small enough).
+pub fn coarse_grid(grid: [usize; 2]) -> Option<[usize; 2]> {
+    let [nd, ne] = grid;
+    if nd * ne <= 2500 {
+        return None;
+    }
+    Some([(nd / 4).max(8), (ne / 4).max(6)])
+}
+
+/// Compute a chart (coarse pass first when `progressive`), emitting results and progress.
+pub fn run_chart(
+    engine: &dyn Engine,
+    generation: u64,
+    scenario: &Scenario,
+    progressive: bool,
+    cancel: &AtomicBool,
+    emit: Emit<'_>,
+) {
+    let mut passes = Vec::new();
+    if progressive && let Some(c) = coarse_grid(scenario.chart.grid) {
+        passes.push((c, true));
+    }
+    passes.push((scenario.chart.grid, false));
+    for ([nd, ne], coarse) in passes {
+        if cancel.load(Ordering::Relaxed) {
+            return;
+        }
+        let req = ChartRequest {
+            scenario: scenario.clone(),
+            n_delta: nd,
+            n_epsilon: ne,
+        };
+        let t0 = Instant::now();
+        let last = AtomicUsize::new(0);
+        let progress = |done: usize, total: usize| {
+            // At most about 20 progress events per pass.
+            let step = (total / 20).max(1);
+            let prev = last.load(Ordering::Relaxed);
+            if done >= prev + step
+                && last
+                    .compare_exchange(prev, done, Ordering::Relaxed, Ordering::Relaxed)
+                    .is_ok()
+            {
+                emit(Event::ChartProgress {
+                    generation,
+                    done,
+                    total,
+                    coarse,
+                });
+            }
+        };
+        let result = engine.chart(&req, cancel, Some(&progress));
+        let ms = t0.elapsed().as_secs_f64() * 1e3;
+        match result {
+            Err(JobError::Cancelled) => return,
+            Err(JobError::Failed(e)) => {
+                emit(Event::ChartDone {
+                    generation,
+                    coarse: false,
+                    result: Err(e),
+                    ms,
+                });
+                return;
+            }
+            Ok(c) => emit(Event::ChartDone {
+                generation,
+                coarse,
+                result: Ok(c),
+                ms,
+            }),
+        }
+    }
+}
+
+/// Execute one compute command synchronously, emitting its events (I/O commands included).
+pub fn execute(engine: &dyn Engine, cmd: Command, cancel: &AtomicBool, emit: Emit<'_>) {
+    match cmd {
+        Command::Chart {
+            generation,
+            scenario,
+            progressive,
+        } => run_chart(engine, generation, &scenario, progressive, cancel, emit),
+        Command::Curves { generation, scenario } => emit(Event::CurvesDone {
+            generation,
+            result: engine.curves(&scenario),
+        }),
+        Command::Readout {
+            generation,
+            scenario,
+            delta,
+            epsilon,
+        } => {
+            let t0 = Instant::now();
+            let result = engine.readout(&scenario, delta, epsilon);
+            emit(Event::ReadoutDone {
+                generation,
+                result,
+                ms: t0.elapsed().as_secs_f64() * 1e3,
+            });
+        }
+        Command::Trajectory {
+            generation,
+            scenario,
+            delta,
+            epsilon,
+        } => {
+            let t0 = Instant::now();
+            let result = engine.trajectory(&scenario, delta, epsilon);
+            emit(Event::TrajectoryDone {
+                generation,
+                result,
+                ms: t0.elapsed().as_secs_f64() * 1e3,
+            });
+        }
+        Command::ListPresets => emit(Event::PresetList(io::list_presets())),
+        Command::LoadPreset(name) => emit(Event::PresetLoaded(io::load_preset(&name))),
+        Command::Save {
+            scenario,
+            path,
+            force,
+        } => emit(io::save(&scenario, &path, force)),
+        Command::Quit => {}
+    }
+}
+
+/// Run `cmds` and everything they lead to until no work is left (deterministic: the compute
+/// times in the events are zeroed).
+pub fn run_sync(engine: &dyn Engine, mut state: State, cmds: Vec<Command>) -> State {
+    let mut queue: VecDeque<Command> = cmds.into();
+    let never = AtomicBool::new(false);
+    while let Some(cmd) = queue.pop_front() {
+        if matches!(cmd, Command::Quit) {
+            continue;
+        }
+        let events = Mutex::new(Vec::new());
+        execute(engine, cmd, &never, &|e| {
+            events.lock().expect("event list").push(e)
+        });
+        for ev in events.into_inner().expect("event list") {
+            let ev = zero_times(ev);
+            let (s, more) = update(state, ev);
+            state = s;
+            queue.extend(more);
+        }
+    }
+    state
+}
+
+fn zero_times(ev: Event) -> Event {
+    match ev {
+        Event::ChartDone {
+            generation, coarse, result, ..
+        } => Event::ChartDone {
+            generation,
+            coarse,
+            result,
+            ms: 0.0,
+        },
+        Event::ReadoutDone { generation, result, .. } => Event::ReadoutDone {
+            generation,
+            result,
+            ms: 0.0,
+        },
+        Event::TrajectoryDone { generation, result, .. } => Event::TrajectoryDone {
+            generation,
+            result,
+            ms: 0.0,
+        },
+        e => e,
+    }
+}
+
+/// Render a buffer as plain text: `height` lines of `width` columns joined by `\n`.
+pub fn buffer_text(buf: &ratatui::buffer::Buffer) -> String {
+    let a = buf.area;
+    let mut out = String::with_capacity((a.width as usize + 1) * a.height as usize);
+    for y in a.y..a.y + a.height {
+        if y > a.y {
+            out.push('\n');
+        }
+        for x in a.x..a.x + a.width {
+            let s = buf[(x, y)].symbol();
+            out.push_str(if s.is_empty() { " " } else { s });
+        }
+    }
+    out
+}
+
+/// The settled state for a scenario: all background work run to completion.
+pub fn settled_state(
+    engine: &dyn Engine,
+    scenario: &Scenario,
+    preset_name: &str,
+    width: u16,
+    height: u16,
+    cursor: Option<(f64, f64)>,
+) -> anyhow::Result<State> {
+    super::fields::check(scenario).map_err(|e| anyhow::anyhow!(e))?;
+    let mut s = State::new(scenario.clone(), preset_name, (width, height));
+    if let Some(c) = cursor {
+        s.cursor = c;
+        s.clamp_cursor();
+    }
+    let (s, cmds) = start(s);
+    Ok(run_sync(engine, s, cmds))
+}
+
+/// Draw a state into a `width` x `height` text frame.
+pub fn frame_text(state: &State, width: u16, height: u16, opts: &TuiOptions) -> String {
+    let area = ratatui::layout::Rect::new(0, 0, width, height);
+    let mut buf = ratatui::buffer::Buffer::empty(area);
+    view::draw(state, area, &mut buf, opts);
+    buffer_text(&buf)
+}
+
+/// `render_frame` with an explicit engine.
+pub fn render_with(
+    engine: &dyn Engine,
+    scenario: &Scenario,
+    preset_name: &str,
+    width: u16,
+    height: u16,
+    cursor: Option<(f64, f64)>,
+    opts: &TuiOptions,
+) -> anyhow::Result<String> {
+    let s = settled_state(engine, scenario, preset_name, width, height, cursor)?;
+    Ok(frame_text(&s, width, height, opts))
+}
+
+/// One job slot: at most one pending job (a new one replaces it) and the cancel flag of the
+/// running one.
+struct JobSlot {
+    pending: Mutex<Option<Command>>,
+    cv: Condvar,
+    running_cancel: Mutex<Arc<AtomicBool>>,
+    shutdown: AtomicBool,
+}
+
+impl JobSlot {
+    fn new() -> Self {
+        Self {
+            pending: Mutex::new(None),
+            cv: Condvar::new(),
+            running_cancel: Mutex::new(Arc::new(AtomicBool::new(false))),
+            shutdown: AtomicBool::new(false),
+        }
+    }
+
+    fn submit(&self, cmd: Command) {
+        self.running_cancel
+            .lock()
+            .expect("slot")
+            .store(true, Ordering::Relaxed);
+        *self.pending.lock().expect("slot") = Some(cmd);
+        self.cv.notify_one();
+    }
+
+    fn take(&self) -> Option<(Command, Arc<AtomicBool>)> {
+        let mut p = self.pending.lock().expect("slot");
+        loop {
+            if self.shutdown.load(Ordering::Relaxed) {
+                return None;
+            }
+            if let Some(cmd) = p.take() {
+                let flag = Arc::new(AtomicBool::new(false));
+                *self.running_cancel.lock().expect("slot") = flag.clone();
+                return Some((cmd, flag));
+            }
+            p = self.cv.wait(p).expect("slot");
+        }
+    }
+
+    fn stop(&self) {
+        self.shutdown.store(true, Ordering::Relaxed);
+        self.running_cancel
+            .lock()
+            .expect("slot")
+            .store(true, Ordering::Relaxed);
+        self.cv.notify_all();
+    }
+}
+
+/// Background workers: one thread per job kind (chart, curves, readout, trajectory).
+pub struct Runtime {
+    slots: [Arc<JobSlot>; 4],
+    tx: Sender<Event>,
+}
+
+impl Runtime {
+    /// Start the worker threads; results go to `tx`.
+    pub fn new(engine: Arc<dyn Engine>, tx: Sender<Event>) -> Self {
+        let slots: [Arc<JobSlot>; 4] = std::array::from_fn(|_| Arc::new(JobSlot::new()));
+        for slot in &slots {
+            let slot = slot.clone();
+            let engine = engine.clone();
+            let tx = tx.clone();
+            std::thread::spawn(move || {
+                let tx = Mutex::new(tx);
+                while let Some((cmd, cancel)) = slot.take() {
+                    let emit = |e: Event| {
+                        let _ = tx.lock().expect("sender").send(e);
+                    };
+                    execute(engine.as_ref(), cmd, &cancel, &emit);
+                }
+            });
+        }
+        Self { slots, tx }
+    }
+
+    /// Hand a command to its worker (I/O commands run right here; they are small).
+    pub fn dispatch(&self, cmd: Command) {
+        let k = match &cmd {
+            Command::Chart { .. } => 0,
+            Command::Curves { .. } => 1,
+            Command::Readout { .. } => 2,
+            Command::Trajectory { .. } => 3,
+            Command::Quit => return,
+            _ => {
+                let tx = Mutex::new(self.tx.clone());
+                let never = AtomicBool::new(false);
+                execute(&super::engine::AnalysisEngine, cmd, &never, &|e| {
+                    let _ = tx.lock().expect("sender").send(e);
+                });
+                return;
+            }
+        };
+        self.slots[k].submit(cmd);
+    }
+
+    /// Cancel running work and stop the workers.
+    pub fn shutdown(&self) {
+        for s in &self.slots {
+            s.stop();
+        }
+    }
+}
+
+impl Drop for Runtime {
+    fn drop(&mut self) {
+        self.shutdown();
+    }
+}
+
+/// Preset listing, loading and saving through `app::preset`.
+pub mod io {
+    use super::*;
+
+    /// Built-in presets, then `*.toml` files in the current directory.
+    pub fn list_presets() -> Vec<PresetEntry> {
+        let mut out = Vec::new();
+        if let Ok(rd) = std::fs::read_dir(".") {
+            let mut files: Vec<String> = rd
+                .filter_map(|e| e.ok())
+                .map(|e| e.path())
+                .filter(|p| p.extension().is_some_and(|x| x == "toml") && p.is_file())
+                .filter(|p| p.file_name().is_some_and(|n| n != "Cargo.toml"))
+                .map(|p| p.display().to_string())
+                .collect();
+            files.sort();
+            out.extend(files.into_iter().map(|f| PresetEntry {
+                name: f,
+                description: "user file".into(),
+            }));
+        }
+        out
+    }
+
+    /// Load a preset by name or path.
+    pub fn load_preset(name: &str) -> Result<(String, Scenario), String> {
+        Err(format!("cannot load {name}: preset loading not wired yet"))
+    }
+
+    /// Save atomically; never overwrite unless `force`.
+    pub fn save(scenario: &Scenario, path: &str, force: bool) -> Event {
+        let _ = scenario;
+        if !force && std::path::Path::new(path).exists() {
+            return Event::SaveExists(path.to_string());
+        }
+        Event::Saved(Err("saving not wired yet".into()))
+    }
+}
