@@ -15,6 +15,7 @@
 
 use super::floquet::floquet;
 use super::source::EquationSource;
+use crate::numerics::roots::brent;
 
 /// Which boundary of a tongue.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -85,81 +86,6 @@ fn root(g: &mut dyn FnMut(f64) -> Option<f64>, lo: f64, hi: f64) -> Option<f64> 
     };
     let r = brent(&mut h, lo, hi, DELTA_TOL).ok();
     if nan { None } else { r }
-}
-
-/// Brent's bracketed root (same contract as `numerics::roots::brent`).
-fn brent(f: &mut dyn FnMut(f64) -> f64, lo: f64, hi: f64, tol: f64) -> Result<f64, ()> {
-    let (mut a, mut b) = (lo, hi);
-    let (mut fa, mut fb) = (f(a), f(b));
-    if !(fa.is_finite() && fb.is_finite()) || fa * fb > 0.0 {
-        return Err(());
-    }
-    if fa == 0.0 {
-        return Ok(a);
-    }
-    let (mut c, mut fc) = (a, fa);
-    let mut d = b - a;
-    let mut e = d;
-    for _ in 0..200 {
-        if fb == 0.0 {
-            return Ok(b);
-        }
-        if fb.signum() == fc.signum() {
-            c = a;
-            fc = fa;
-            d = b - a;
-            e = d;
-        }
-        if fc.abs() < fb.abs() {
-            a = b;
-            b = c;
-            c = a;
-            fa = fb;
-            fb = fc;
-            fc = fa;
-        }
-        let tol1 = 2.0 * f64::EPSILON * b.abs() + 0.5 * tol;
-        let m = 0.5 * (c - b);
-        if m.abs() <= tol1 {
-            return Ok(b);
-        }
-        if e.abs() >= tol1 && fa.abs() > fb.abs() {
-            let s = fb / fa;
-            let (mut p, mut q);
-            if a == c {
-                p = 2.0 * m * s;
-                q = 1.0 - s;
-            } else {
-                let qq = fa / fc;
-                let r = fb / fc;
-                p = s * (2.0 * m * qq * (qq - r) - (b - a) * (r - 1.0));
-                q = (qq - 1.0) * (r - 1.0) * (s - 1.0);
-            }
-            if p > 0.0 {
-                q = -q;
-            } else {
-                p = -p;
-            }
-            if 2.0 * p < (3.0 * m * q - (tol1 * q).abs()).min((e * q).abs()) {
-                e = d;
-                d = p / q;
-            } else {
-                d = m;
-                e = d;
-            }
-        } else {
-            d = m;
-            e = d;
-        }
-        a = b;
-        fa = fb;
-        b += if d.abs() > tol1 { d } else { tol1 * m.signum() };
-        fb = f(b);
-        if !fb.is_finite() {
-            return Err(());
-        }
-    }
-    Ok(b)
 }
 
 /// Golden-section search for the maximum of g on [a, b]; stops early once g >= 0 (a point
