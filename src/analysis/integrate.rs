@@ -150,7 +150,7 @@ fn steps_for(w: f64, length: f64, density: f64) -> usize {
 }
 
 /// Steps per unit tau per unit sqrt(w + 1) of the first pass (charts: multipliers only).
-const BASE_DENSITY: f64 = 4.0;
+const BASE_DENSITY: f64 = 2.0;
 
 /// Steps per unit tau per unit sqrt(w + 1) when every entry of M matters (`floquet`):
 /// ERROR_CONSTANT / PRECISE_DENSITY^6 = 1e-10.
@@ -171,15 +171,23 @@ fn refined_steps(m: &Mat2, w: f64, length: f64, steps: usize) -> Option<usize> {
     let tr = m[0] + m[3];
     let det = m[0] * m[3] - m[1] * m[2];
     let disc = 0.25 * tr * tr - det;
-    if disc.is_nan() || disc <= 0.0 {
+    let big = m.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    let x = length / steps as f64 * (w + 1.0).sqrt();
+    let rel = ERROR_CONSTANT * x.powi(6);
+    if disc.is_nan() || !rel.is_finite() {
         return None;
     }
-    let sq = disc.sqrt();
+    // Absolute error of tr, hence of disc (det is exact by construction).
+    let err_tr = rel * big;
+    let err_disc = 0.5 * tr.abs() * err_tr;
+    if disc <= -4.0 * err_disc {
+        // Surely a complex pair: max |lambda| = sqrt(det) is exact.
+        return None;
+    }
+    let sq = disc.abs().max(err_disc).sqrt();
     let lam = 0.5 * tr.abs() + sq;
-    let big = m.iter().fold(0.0f64, |a, x| a.max(x.abs()));
     let cond = big * (0.5 + tr.abs() / (4.0 * sq)) / lam;
-    let x = length / steps as f64 * (w + 1.0).sqrt();
-    let predicted = ERROR_CONSTANT * x.powi(6) * cond;
+    let predicted = rel * cond;
     if predicted.is_nan() || predicted <= TARGET {
         return None;
     }
