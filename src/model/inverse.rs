@@ -1,1 +1,262 @@
-//! The inverse map (delta, epsilon [, xi_bar]) -> (A, Omega [, C_psi]).
+//! The inverse map (delta, epsilon [, xi_bar]) -> (A, Omega [, C_psi]) of the paper's charts
+//! (section 3.2: "we first calculate [A, Omega, u_c, ...] for each point in the delta-epsilon
+//! space").
+//!
+//! Reduction to one monotone equation. At fixed Omega the limit cycle depends on s = B2 only
+//! through u_c = K s/(2 C_u) and U = K B^2/(2 (C_u + i w)) (see `limit_cycle::HbCubic`), so
+//! `eq:delta` and `eq:epsilon` become
+//!   delta   = D0/(4 Omega^2) - s (c + sigma_3)/(8 Omega^2 sigma_1),
+//!   epsilon = s E(Omega)/(8 Omega^2 sigma_1),
+//! with c = K^2 h^2, D0 = -sigma_4 (m - rho_w V) g h/sigma_1, z = C_u/(C_u - i w),
+//! E = |sigma_3 + c z| = sqrt(sigma_3^2 + c (2 sigma_3 + c) x), x = Re z = 1/(1 + y^2),
+//! y = w/C_u = 2 Omega (m+m11)/C_u. Eliminating s:
+//!   H(y) = D0 (m+m11)^2/(C_u^2 y^2) - epsilon (c + sigma_3)/E(y) - delta = 0.
+//! When D0 > 0 (lighter than water), c + sigma_3 > 0 and 2 sigma_3 + c > 0 (true for the
+//! default body with either added-mass model), H is strictly decreasing in y, from +inf at
+//! y = 0 to -(epsilon R_inf + delta) at y = inf, R_inf = (c + sigma_3)/|sigma_3|: one root
+//! exactly when delta > -epsilon R_inf, found by Brent in ln y inside explicit bounds. As delta
+//! approaches -epsilon R_inf from above, Omega, s and A grow without bound (the edge of the
+//! reachable region). Any other body falls back to a bounded scan in ln y (smallest-A root).
+//! Then s = 8 Omega^2 sigma_1 epsilon / E, A = sqrt(s |Z(s)|^2) and the limit cycle follow
+//! explicitly. C_psi enters neither delta nor epsilon.
+
+use super::ModelError;
+use super::body::Body;
+use super::limit_cycle::{Gait, HbCubic, LimitCycle};
+use super::roll::RollCoefficients;
+use crate::numerics::roots::brent;
+use serde::{Deserialize, Serialize};
+
+/// A point of the physical model: the gait, the roll damping and everything derived.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PhysicalPoint {
+    /// Torque amplitude A (N m) and frequency Omega (rad/s).
+    pub gait: Gait,
+    /// Roll damping C_psi used for `roll`, kg m^2/s (may be negative when solved from a target
+    /// xi_bar).
+    pub c_psi: f64,
+    /// The planar limit cycle.
+    pub limit_cycle: LimitCycle,
+    /// The roll coefficients.
+    pub roll: RollCoefficients,
+}
+
+/// Why (delta, epsilon) has no physical point.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum InverseError {
+    /// No A >= 0, Omega > 0 gives this (delta, epsilon).
+    #[error("(delta, epsilon) = ({delta}, {epsilon}) is unreachable: {reason}")]
+    Unreachable {
+        /// Requested delta.
+        delta: f64,
+        /// Requested epsilon.
+        epsilon: f64,
+        /// Why, in words.
+        reason: String,
+    },
+    /// The body cannot produce a limit cycle at all.
+    #[error(transparent)]
+    Model(#[from] ModelError),
+}
+
+/// The forward map: (A, Omega) -> limit cycle -> roll coefficients, with body.params.c_psi.
+pub fn forward(body: &Body, gait: Gait) -> Result<PhysicalPoint, ModelError> {
+    let lc = LimitCycle::solve(body, gait)?;
+    let roll = RollCoefficients::compute(body, gait, &lc);
+    Ok(PhysicalPoint {
+        gait,
+        c_psi: body.params.c_psi,
+        limit_cycle: lc,
+        roll,
+    })
+}
+
+/// The inverse map (delta, epsilon) -> (A, Omega), using body.params.c_psi for the damping.
+/// epsilon = 0 maps to A = 0 (no torque, Omega from delta alone) when delta > 0.
+pub fn inverse(body: &Body, delta: f64, epsilon: f64) -> Result<PhysicalPoint, InverseError> {
+    let unreachable = |reason: String| InverseError::Unreachable {
+        delta,
+        epsilon,
+        reason,
+    };
+    if !(delta.is_finite() && epsilon.is_finite()) {
+        return Err(unreachable("delta and epsilon must be finite".into()));
+    }
+    if epsilon < 0.0 {
+        return Err(unreachable(
+            "epsilon is an amplitude, it must be >= 0".into(),
+        ));
+    }
+    if body.params.c_u <= 0.0 {
+        return Err(ModelError::NoLimitCycle("body.c_u must be > 0").into());
+    }
+    let map = Map::new(body);
+    let y = map.solve(delta, epsilon).map_err(unreachable)?;
+    let omega = map.omega(y);
+    let s = 8.0 * omega * omega * body.sigma1 * epsilon / map.e(y);
+    let (amplitude, lc) = LimitCycle::from_b2(body, omega, s);
+    if !(omega.is_finite() && amplitude.is_finite() && omega > 0.0 && lc.u_c.is_finite()) {
+        return Err(unreachable(
+            "at the edge of the reachable region (A or Omega not finite)".into(),
+        ));
+    }
+    let gait = Gait { amplitude, omega };
+    let roll = RollCoefficients::compute(body, gait, &lc);
+    // Guard against silent numerical failure near the edge.
+    let scale = delta.abs() + epsilon + 1e-300;
+    if !roll.is_finite()
+        || (roll.delta - delta).abs() > 1e-7 * scale
+        || (roll.epsilon - epsilon).abs() > 1e-7 * scale
+    {
+        return Err(unreachable(format!(
+            "too close to the edge of the reachable region to resolve (A = {amplitude:e} N m, Omega = {omega:e} rad/s)"
+        )));
+    }
+    Ok(PhysicalPoint {
+        gait,
+        c_psi: body.params.c_psi,
+        limit_cycle: lc,
+        roll,
+    })
+}
+
+/// The inverse map holding the mean damping: also solves
+/// C_psi = (xi_bar Omega - xi_2 u_c)/xi_1 (`eq:avg_damping`). A negative C_psi is reported,
+/// not rejected (it means the target needs an active roll "anti-damping").
+pub fn inverse_with_xi_bar(
+    body: &Body,
+    delta: f64,
+    epsilon: f64,
+    xi_bar: f64,
+) -> Result<PhysicalPoint, InverseError> {
+    if !xi_bar.is_finite() {
+        return Err(InverseError::Unreachable {
+            delta,
+            epsilon,
+            reason: format!("xi_bar must be finite (got {xi_bar})"),
+        });
+    }
+    let mut p = inverse(body, delta, epsilon)?;
+    let om = p.gait.omega;
+    let c_psi = (xi_bar * om - body.xi2 * p.limit_cycle.u_c) / body.xi1;
+    p.c_psi = c_psi;
+    p.roll.xi0 = (body.xi1 * c_psi + body.xi2 * p.limit_cycle.u_c) / om;
+    Ok(p)
+}
+
+/// Everything of H(y) that does not depend on (delta, epsilon).
+struct Map {
+    /// D0 (m+m11)^2 / C_u^2.
+    a0: f64,
+    /// c + sigma_3.
+    num: f64,
+    /// sigma_3^2.
+    e0: f64,
+    /// c (2 sigma_3 + c).
+    beta: f64,
+    /// C_u / (2 (m+m11)): Omega = y * this.
+    omega_per_y: f64,
+    /// |sigma_3|.
+    abs_s3: f64,
+    monotone: bool,
+}
+
+impl Map {
+    fn new(body: &Body) -> Map {
+        let cubic = HbCubic::new(body, 1.0);
+        let h = body.params.h;
+        let c = cubic.k * cubic.k * h * h;
+        let s3 = body.sigma3;
+        let cu = body.params.c_u;
+        let mm1 = body.m_axial();
+        let d0 = -body.sigma4 * body.net_mass() * body.params.gravity * h / body.sigma1;
+        let a0 = d0 * mm1 * mm1 / (cu * cu);
+        let num = c + s3;
+        let beta = c * (2.0 * s3 + c);
+        Map {
+            a0,
+            num,
+            e0: s3 * s3,
+            beta,
+            omega_per_y: cu / (2.0 * mm1),
+            abs_s3: s3.abs(),
+            monotone: a0 > 0.0 && num > 0.0 && beta >= 0.0 && s3 != 0.0,
+        }
+    }
+
+    fn omega(&self, y: f64) -> f64 {
+        y * self.omega_per_y
+    }
+
+    fn e(&self, y: f64) -> f64 {
+        (self.e0 + self.beta / (1.0 + y * y)).sqrt()
+    }
+
+    fn h(&self, y: f64, delta: f64, epsilon: f64) -> f64 {
+        self.a0 / (y * y) - epsilon * self.num / self.e(y) - delta
+    }
+
+    /// The root y of H, or why there is none.
+    fn solve(&self, delta: f64, epsilon: f64) -> Result<f64, String> {
+        let h = |t: f64| self.h(t.exp(), delta, epsilon);
+        if self.monotone {
+            let r_inf = self.num / self.abs_s3;
+            let edge = epsilon * r_inf + delta;
+            if edge <= 0.0 {
+                return Err(format!(
+                    "delta must exceed -{r_inf:.6} epsilon = {:.6} (A grows without bound at that edge)",
+                    -epsilon * r_inf
+                ));
+            }
+            // H(y) >= a0/y^2 - edge, so H > 0 below y_lo.
+            let mut t_lo = (0.5 * (self.a0 / edge).sqrt()).ln();
+            // H(y) <= a0/y^2 - epsilon - delta; otherwise use the y -> inf expansion and double.
+            let mut t_hi = if delta + epsilon > 0.0 {
+                (2.0 * (self.a0 / (delta + epsilon)).sqrt()).ln()
+            } else {
+                let k = self.a0 + epsilon * r_inf * self.beta / (2.0 * self.e0);
+                (2.0 * (k / edge).sqrt()).ln()
+            };
+            let mut n = 0;
+            while h(t_lo) <= 0.0 && n < 60 {
+                t_lo -= 1.0;
+                n += 1;
+            }
+            while h(t_hi) >= 0.0 && n < 120 {
+                t_hi += 1.0;
+                n += 1;
+            }
+            if !(h(t_lo) > 0.0 && h(t_hi) < 0.0) {
+                return Err("too close to the edge of the reachable region".into());
+            }
+            brent(h, t_lo, t_hi, 1e-15)
+                .map(f64::exp)
+                .map_err(|e| format!("root finding failed: {e}"))
+        } else {
+            // General body: bounded scan of ln y in [-25, 25], smallest-A root.
+            let n = 200;
+            let ts: Vec<f64> = (0..=n)
+                .map(|i| -25.0 + 50.0 * i as f64 / n as f64)
+                .collect();
+            let mut best: Option<(f64, f64)> = None;
+            for w in ts.windows(2) {
+                let (ha, hb) = (h(w[0]), h(w[1]));
+                if ha.is_finite() && hb.is_finite() && ha * hb <= 0.0 {
+                    if let Ok(t) = brent(h, w[0], w[1], 1e-15) {
+                        let y = t.exp();
+                        let om = self.omega(y);
+                        // s grows with Omega^2 / E: use it as a proxy for A.
+                        let s = om * om * epsilon / self.e(y);
+                        if best.is_none_or(|(_, bs)| s < bs) {
+                            best = Some((y, s));
+                        }
+                    }
+                }
+            }
+            best.map(|(y, _)| y).ok_or_else(|| {
+                "no Omega in [1e-11, 1e11] C_u/(2(m+m11)) rad/s solves eq:delta and eq:epsilon"
+                    .into()
+            })
+        }
+    }
+}

@@ -1,0 +1,127 @@
+//! Inverse map (delta, epsilon [, xi_bar]) -> (A, Omega [, C_psi]): round trip, reachable
+//! region, typed failures, never NaN.
+
+use proptest::prelude::*;
+use sleigh_roll::model::body::{AddedMass, Body, BodyParams};
+use sleigh_roll::model::inverse::{InverseError, forward, inverse, inverse_with_xi_bar};
+use sleigh_roll::model::limit_cycle::Gait;
+
+fn body(added_mass: AddedMass) -> Body {
+    Body::new(BodyParams {
+        added_mass,
+        ..BodyParams::default()
+    })
+    .unwrap()
+}
+
+fn round_trip(b: &Body, gait: Gait) -> (f64, f64) {
+    let p = forward(b, gait).unwrap();
+    let q = inverse(b, p.roll.delta, p.roll.epsilon)
+        .unwrap_or_else(|e| panic!("{gait:?} -> ({}, {}): {e}", p.roll.delta, p.roll.epsilon));
+    (
+        (q.gait.amplitude - gait.amplitude).abs() / gait.amplitude,
+        (q.gait.omega - gait.omega).abs() / gait.omega,
+    )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(400))]
+    #[test]
+    fn round_trip_lamb(log_a in -3.0f64..1.5, log_w in -1.3f64..1.3) {
+        let g = Gait { amplitude: 10f64.powf(log_a), omega: 10f64.powf(log_w) };
+        let (ea, ew) = round_trip(&body(AddedMass::Lamb), g);
+        prop_assert!(ea < 1e-9 && ew < 1e-9, "{g:?}: rel err A {ea:e}, Omega {ew:e}");
+    }
+
+    #[test]
+    fn round_trip_none(log_a in -3.0f64..1.5, log_w in -1.3f64..1.3) {
+        let g = Gait { amplitude: 10f64.powf(log_a), omega: 10f64.powf(log_w) };
+        let (ea, ew) = round_trip(&body(AddedMass::None), g);
+        prop_assert!(ea < 1e-9 && ew < 1e-9, "{g:?}: rel err A {ea:e}, Omega {ew:e}");
+    }
+
+    /// Anywhere in a wide window: either a finite point reproducing (delta, epsilon), or a
+    /// typed Unreachable.
+    #[test]
+    fn never_nan(delta in -3.0f64..6.0, epsilon in 0.0f64..3.0) {
+        for am in [AddedMass::Lamb, AddedMass::None] {
+            match inverse(&body(am), delta, epsilon) {
+                Ok(p) => {
+                    prop_assert!(p.gait.amplitude.is_finite() && p.gait.omega > 0.0);
+                    prop_assert!(p.roll.is_finite());
+                    let s = delta.abs() + epsilon;
+                    prop_assert!((p.roll.delta - delta).abs() < 1e-9 * s);
+                    prop_assert!((p.roll.epsilon - epsilon).abs() < 1e-9 * s);
+                }
+                Err(e @ InverseError::Unreachable { .. }) => prop_assert!(e.to_string().contains("unreachable")),
+                Err(e) => prop_assert!(false, "unexpected error {e}"),
+            }
+        }
+    }
+}
+
+#[test]
+fn paper_point_and_edge_of_reachable_region() {
+    let b = body(AddedMass::Lamb);
+    // The paper's (delta, epsilon) = (0.7, 0.02) is reachable.
+    let p = inverse(&b, 0.7, 0.02).unwrap();
+    assert!(p.gait.amplitude > 0.0 && p.gait.omega > 0.0);
+    // Beyond the edge delta <= -R_inf epsilon: unreachable, with a message.
+    let e = inverse(&b, -5.0, 0.01).unwrap_err();
+    assert!(e.to_string().contains("unreachable"), "{e}");
+    // Approaching the edge along fixed epsilon, A grows without bound.
+    let eps = 0.5;
+    let mut lo = -5.0;
+    let mut hi = 0.7;
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if inverse(&b, mid, eps).is_ok() {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    let a_near = inverse(&b, hi + 1e-6, eps).unwrap().gait.amplitude;
+    let a_far = inverse(&b, hi + 0.5, eps).unwrap().gait.amplitude;
+    assert!(a_near > 30.0 * a_far, "A near edge {a_near}, far {a_far}");
+    // epsilon = 0 with delta > 0: no torque.
+    let z = inverse(&b, 0.5, 0.0).unwrap();
+    assert_eq!(z.gait.amplitude, 0.0);
+    assert!((z.roll.delta - 0.5).abs() < 1e-12);
+    // Negative epsilon, NaN: typed.
+    assert!(matches!(
+        inverse(&b, 0.5, -0.1),
+        Err(InverseError::Unreachable { .. })
+    ));
+    assert!(matches!(
+        inverse(&b, f64::NAN, 0.1),
+        Err(InverseError::Unreachable { .. })
+    ));
+}
+
+#[test]
+fn xi_bar_target_solves_c_psi() {
+    let b = body(AddedMass::Lamb);
+    for &(d, e, xb) in &[
+        (0.7, 0.02, 0.2),
+        (1.0, 0.4, 0.0),
+        (0.25, 0.1, -0.05),
+        (2.0, 1.0, 0.2),
+    ] {
+        let p = inverse_with_xi_bar(&b, d, e, xb).unwrap();
+        assert!((p.roll.xi_bar() - xb).abs() < 1e-12);
+        // Recompute from scratch with the solved C_psi: same xi_bar, same delta/epsilon.
+        let q = forward(&b.with_c_psi(p.c_psi), p.gait).unwrap();
+        assert!(
+            (q.roll.xi_bar() - xb).abs() < 1e-9,
+            "{} vs {xb}",
+            q.roll.xi_bar()
+        );
+        assert!((q.roll.delta - d).abs() < 1e-9 * (d.abs() + e));
+        assert!((q.c_psi - p.c_psi).abs() == 0.0);
+    }
+    // xi_bar = 0 at large u_c needs positive C_psi (xi_2 < 0); a negative target may need
+    // negative C_psi, which is reported, not rejected.
+    let p = inverse_with_xi_bar(&b, 0.7, 0.02, -5.0).unwrap();
+    assert!(p.c_psi < 0.0);
+}
