@@ -75,6 +75,7 @@ fn planar_simulation_matches_harmonic_balance() {
 }
 
 /// Newton on the printed (uncorrected) eq:parameter_eqn a-e, from the corrected root.
+#[allow(clippy::needless_range_loop)]
 fn printed_hb(b: &Body, gait: Gait, start: LimitCycle) -> LimitCycle {
     let res = |x: &[f64; 5]| {
         let lc = LimitCycle {

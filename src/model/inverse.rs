@@ -241,15 +241,17 @@ impl Map {
             let mut best: Option<(f64, f64)> = None;
             for w in ts.windows(2) {
                 let (ha, hb) = (h(w[0]), h(w[1]));
-                if ha.is_finite() && hb.is_finite() && ha * hb <= 0.0 {
-                    if let Ok(t) = brent(h, w[0], w[1], 1e-15) {
-                        let y = t.exp();
-                        let om = self.omega(y);
-                        // s grows with Omega^2 / E: use it as a proxy for A.
-                        let s = om * om * epsilon / self.e(y);
-                        if best.is_none_or(|(_, bs)| s < bs) {
-                            best = Some((y, s));
-                        }
+                if ha.is_finite()
+                    && hb.is_finite()
+                    && ha * hb <= 0.0
+                    && let Ok(t) = brent(h, w[0], w[1], 1e-15)
+                {
+                    let y = t.exp();
+                    let om = self.omega(y);
+                    // s grows with Omega^2 / E: use it as a proxy for A.
+                    let s = om * om * epsilon / self.e(y);
+                    if best.is_none_or(|(_, bs)| s < bs) {
+                        best = Some((y, s));
                     }
                 }
             }

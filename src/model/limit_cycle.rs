@@ -138,7 +138,7 @@ impl HbCubic {
             }
             let d = self.dg(s);
             let mut next = s - r / d;
-            if !(next > lo && next < hi) || !next.is_finite() {
+            if !(next > lo && next < hi && next.is_finite()) {
                 next = 0.5 * (lo + hi);
             }
             if (next - s).abs() <= 4.0 * f64::EPSILON * s.abs() || hi - lo <= f64::EPSILON * hi {

@@ -134,7 +134,7 @@ pub fn dopri5<const N: usize, F: FnMut(f64, &[f64; N]) -> [f64; N]>(
     }
     if sample_times
         .windows(2)
-        .any(|w| !(w[1] >= w[0]) || !w[0].is_finite())
+        .any(|w| w[1] < w[0] || w[1].is_nan() || !w[0].is_finite())
         || sample_times.iter().any(|&s| !(s >= t0 && s <= t_end))
     {
         return Err(OdeError::Input(
