@@ -146,3 +146,82 @@ fn mean_damping_is_the_average_of_xi() {
         / n as f64;
     assert!((mean - rc.xi_bar()).abs() < 1e-9 * rc.xi_bar().abs());
 }
+
+/// The linear roll equation psi'' + xi psi' + (delta + eps cos(tau - gamma)) psi = C(tau)
+/// (ERRATA 4: +xi psi' in the ODE, i.e. -xi in the state matrix), integrated with RK4 in tau,
+/// against (a) eq:psidot, the nonlinear roll with u, thetadot prescribed on the limit cycle:
+/// agreement to O(psi) relative; (b) the full eq:full started on the limit cycle: the roll
+/// acts back on yaw and surge at linear order (through M_23 and C_21), which the paper's
+/// one-degree-of-freedom reduction neglects: measured 34% of the forced amplitude here.
+#[test]
+fn linear_roll_against_prescribed_and_full_models() {
+    use sleigh_roll::model::sleigh::{SleighState, eta_dot, simulate};
+    use sleigh_roll::numerics::ode::rk4;
+    let b = body(AddedMass::Lamb);
+    let g = Gait {
+        amplitude: 0.001,
+        omega: 0.77,
+    };
+    let om = g.omega;
+    let lc = LimitCycle::solve(&b, g).unwrap();
+    let rc = RollCoefficients::compute(&b, g, &lc);
+    let tau_end = 3.0 * std::f64::consts::TAU;
+    let steps = 3000;
+    let dtau = tau_end / steps as f64;
+    let lin = |sign: f64| {
+        rk4(
+            |tau, y: &[f64; 2]| {
+                [
+                    y[1],
+                    rc.forcing(tau) - sign * rc.damping(tau) * y[1] - rc.stiffness(tau) * y[0],
+                ]
+            },
+            0.0,
+            [0.0, 0.0],
+            dtau,
+            steps,
+        )
+        .unwrap()
+    };
+    let linear = lin(1.0);
+    let wrong_sign = lin(-1.0);
+    let prescribed = rk4(
+        |tau, y: &[f64; 2]| {
+            let t = tau / (2.0 * om);
+            let eta = [lc.u(om, t), lc.theta_dot(om, t), 2.0 * om * y[1]];
+            [y[1], eta_dot(&b, g, t, y[0], eta)[2] / (4.0 * om * om)]
+        },
+        0.0,
+        [0.0, 0.0],
+        dtau,
+        steps,
+    )
+    .unwrap();
+    let ts: Vec<f64> = (0..=steps).map(|i| i as f64 * dtau / (2.0 * om)).collect();
+    let x0 = SleighState {
+        u: lc.u(om, 0.0),
+        theta_dot: lc.theta_dot(om, 0.0),
+        ..SleighState::default()
+    };
+    let full: Vec<[f64; 2]> = simulate(&b, g, x0, *ts.last().unwrap(), &ts)
+        .unwrap()
+        .iter()
+        .map(|x| [x.psi, 0.0])
+        .collect();
+    let amp = linear.iter().map(|y| y[0].abs()).fold(0.0, f64::max);
+    let dist = |other: &[[f64; 2]]| {
+        other
+            .iter()
+            .zip(&linear)
+            .map(|(x, y)| (x[0] - y[0]).abs())
+            .fold(0.0, f64::max)
+            / amp
+    };
+    let (e_pres, e_full, e_wrong) = (dist(&prescribed), dist(&full), dist(&wrong_sign));
+    eprintln!(
+        "max |psi| {amp:.3e}; rel. deviation from linear: eq:psidot {e_pres:.1e}, eq:full {e_full:.2}, linear with -xi {e_wrong:.1e}"
+    );
+    assert!(e_pres < 1e-3, "eq:psidot vs linear {e_pres}");
+    assert!(e_full > 0.1 && e_full < 0.5, "eq:full vs linear {e_full}");
+    assert!(e_wrong > 1e6);
+}
