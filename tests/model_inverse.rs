@@ -125,3 +125,45 @@ fn xi_bar_target_solves_c_psi() {
     let p = inverse_with_xi_bar(&b, 0.7, 0.02, -5.0).unwrap();
     assert!(p.c_psi < 0.0);
 }
+
+#[test]
+fn general_bodies_use_the_bounded_scan() {
+    // Heavier than water (D0 < 0): H(y) is no longer monotone; the scan must still find a
+    // root reproducing (delta, epsilon), with A no larger than the one that produced it.
+    for (density, am) in [
+        (1100.0, AddedMass::None),
+        (1100.0, AddedMass::Lamb),
+        (
+            990.0,
+            AddedMass::Explicit {
+                m11: 2.0,
+                m22: 0.1,
+                m44: 0.0,
+                m55: 0.0,
+            },
+        ),
+    ] {
+        let b = Body::new(BodyParams {
+            density,
+            added_mass: am,
+            ..BodyParams::default()
+        })
+        .unwrap();
+        for i in 0..25 {
+            for j in 0..25 {
+                let g = Gait {
+                    amplitude: 10f64.powf(-3.0 + 4.5 * i as f64 / 24.0),
+                    omega: 10f64.powf(-1.3 + 2.6 * j as f64 / 24.0),
+                };
+                let p = forward(&b, g).unwrap();
+                let (d, e) = (p.roll.delta, p.roll.epsilon);
+                let q =
+                    inverse(&b, d, e).unwrap_or_else(|err| panic!("{density} {am:?} {g:?}: {err}"));
+                let s = d.abs() + e;
+                assert!((q.roll.delta - d).abs() < 1e-9 * s);
+                assert!((q.roll.epsilon - e).abs() < 1e-9 * s);
+                assert!(q.gait.amplitude <= g.amplitude * (1.0 + 1e-9));
+            }
+        }
+    }
+}

@@ -233,19 +233,49 @@ impl Map {
                 .map(f64::exp)
                 .map_err(|e| format!("root finding failed: {e}"))
         } else {
-            // General body: bounded scan of ln y in [-25, 25], smallest-A root.
-            let n = 200;
+            // General body: bounded scan of ln y in [-25, 25]; a pair of roots inside one cell
+            // is caught by refining every local extremum of H that does not cross zero at the
+            // samples. Smallest-A root wins.
+            let n = 400;
             let ts: Vec<f64> = (0..=n)
                 .map(|i| -25.0 + 50.0 * i as f64 / n as f64)
                 .collect();
+            let hs: Vec<f64> = ts.iter().map(|&t| h(t)).collect();
+            let mut brackets: Vec<(f64, f64)> = vec![];
+            for i in 0..n {
+                if hs[i].is_finite() && hs[i + 1].is_finite() && hs[i] * hs[i + 1] <= 0.0 {
+                    brackets.push((ts[i], ts[i + 1]));
+                }
+            }
+            for i in 1..n {
+                let (a, m, c) = (hs[i - 1], hs[i], hs[i + 1]);
+                let is_max = m >= a && m >= c && m < 0.0;
+                let is_min = m <= a && m <= c && m > 0.0;
+                if !(is_max || is_min) {
+                    continue;
+                }
+                // Golden-section search for the extremum of H on [t_{i-1}, t_{i+1}].
+                let sign = if is_max { 1.0 } else { -1.0 };
+                let (mut lo, mut hi) = (ts[i - 1], ts[i + 1]);
+                let g = 0.5 * (5f64.sqrt() - 1.0);
+                for _ in 0..80 {
+                    let x1 = hi - g * (hi - lo);
+                    let x2 = lo + g * (hi - lo);
+                    if sign * h(x1) > sign * h(x2) {
+                        hi = x2;
+                    } else {
+                        lo = x1;
+                    }
+                }
+                let te = 0.5 * (lo + hi);
+                if h(te) * m <= 0.0 {
+                    brackets.push((ts[i - 1], te));
+                    brackets.push((te, ts[i + 1]));
+                }
+            }
             let mut best: Option<(f64, f64)> = None;
-            for w in ts.windows(2) {
-                let (ha, hb) = (h(w[0]), h(w[1]));
-                if ha.is_finite()
-                    && hb.is_finite()
-                    && ha * hb <= 0.0
-                    && let Ok(t) = brent(h, w[0], w[1], 1e-15)
-                {
+            for (a, b) in brackets {
+                if let Ok(t) = brent(h, a, b, 1e-15) {
                     let y = t.exp();
                     let om = self.omega(y);
                     // s grows with Omega^2 / E: use it as a proxy for A.
