@@ -198,11 +198,7 @@ fn linear_roll_against_prescribed_and_full_models() {
     )
     .unwrap();
     let ts: Vec<f64> = (0..=steps).map(|i| i as f64 * dtau / (2.0 * om)).collect();
-    let x0 = SleighState {
-        u: lc.u(om, 0.0),
-        theta_dot: lc.theta_dot(om, 0.0),
-        ..SleighState::default()
-    };
+    let x0 = SleighState::on_limit_cycle(&lc, om, 0.0, 0.0);
     let full: Vec<[f64; 2]> = simulate(&b, g, x0, *ts.last().unwrap(), &ts)
         .unwrap()
         .iter()

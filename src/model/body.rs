@@ -278,7 +278,8 @@ pub fn lamb_coefficients(a: f64, c: f64) -> LambCoefficients {
 /// the wheel P; the roll angle psi turns about X_B. Hence I_x (roll) is the moment about the
 /// symmetry axis, I_x = 2/5 m c^2, and I_y = I_z = m (a^2 + c^2)/5 (yaw is about Z_B).
 /// The added mass is M_a = diag(m11, m22, m22), I_a = diag(m44, m55, m55).
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// Serialisable for reports; build it only with [`Body::new`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Body {
     /// The parameters it was built from.
     pub params: BodyParams,

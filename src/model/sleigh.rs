@@ -9,7 +9,7 @@
 //! (the Coriolis terms are exactly the gyroscopic part, eta^T C eta = eta^T Mdot eta / 2 + dissipation).
 
 use super::body::Body;
-use super::limit_cycle::Gait;
+use super::limit_cycle::{Gait, LimitCycle};
 use super::{ModelError, check};
 use crate::numerics::ode::{Dopri5Options, dopri5, rk4};
 use serde::{Deserialize, Serialize};
@@ -34,6 +34,19 @@ pub struct SleighState {
 }
 
 impl SleighState {
+    /// The state at t = 0 on the planar limit cycle `lc` of a gait with frequency `omega`
+    /// (rad/s): u = u_c + alpha_c, thetadot = beta_c, at the origin with theta = 0, plus the
+    /// given roll angle psi (rad) and roll rate psi_dot (rad/s, physical time).
+    pub fn on_limit_cycle(lc: &LimitCycle, omega: f64, psi: f64, psi_dot: f64) -> Self {
+        Self {
+            u: lc.u(omega, 0.0),
+            theta_dot: lc.theta_dot(omega, 0.0),
+            psi,
+            psi_dot,
+            ..Self::default()
+        }
+    }
+
     fn to_array(self) -> [f64; 7] {
         [
             self.x,
