@@ -204,7 +204,7 @@ pub fn parse(text: &str, origin: &str) -> Result<Scenario, PresetError> {
     };
     if let Err(error) = scenario.validate() {
         let location =
-            key_span(tree.get_ref(), error.field()).map(|s| Location::of_offset(text, s.start));
+            key_span(tree.get_ref(), &error.field()).map(|s| Location::of_offset(text, s.start));
         return Err(PresetError::Invalid {
             origin: origin.to_string(),
             location,

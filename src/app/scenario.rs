@@ -3,7 +3,8 @@
 //! `app::preset`.
 
 use crate::analysis::hill::Forcing;
-use crate::model::body::{AddedMass, BodyParams};
+use crate::analysis::hill::HillEquation;
+use crate::model::body::{BodyError, BodyParams};
 use serde::{Deserialize, Serialize};
 
 /// The current preset format version.
@@ -43,24 +44,23 @@ pub enum ScenarioError {
         /// Upper end.
         max: f64,
     },
-    /// A request that the scenario cannot satisfy (e.g. a body that cannot be built).
-    #[error("{field}: {message}")]
-    Other {
-        /// TOML key path of the field.
-        field: String,
-        /// What is wrong.
-        message: String,
-    },
+    /// An invalid `[body]` (checked by [`BodyParams::validate`]).
+    #[error(transparent)]
+    Body(#[from] BodyError),
 }
 
 impl ScenarioError {
     /// The TOML key path of the offending field (`version`, `body.density`, `chart.grid`, ...).
-    pub fn field(&self) -> &str {
+    pub fn field(&self) -> String {
         match self {
-            ScenarioError::Version(_) => "version",
-            ScenarioError::OutOfRange { field, .. }
-            | ScenarioError::EmptyWindow { field, .. }
-            | ScenarioError::Other { field, .. } => field,
+            ScenarioError::Version(_) => "version".into(),
+            ScenarioError::OutOfRange { field, .. } | ScenarioError::EmptyWindow { field, .. } => {
+                field.clone()
+            }
+            ScenarioError::Body(BodyError::NotPositive { field, .. })
+            | ScenarioError::Body(BodyError::Negative { field, .. })
+            | ScenarioError::Body(BodyError::NotFinite { field, .. }) => format!("body.{field}"),
+            ScenarioError::Body(BodyError::NotProlate { .. }) => "body.semi_major".into(),
         }
     }
 
@@ -82,26 +82,6 @@ fn finite(field: &str, value: f64) -> Result<(), ScenarioError> {
     }
 }
 
-/// `value` must be finite and > 0.
-fn positive(field: &str, value: f64) -> Result<(), ScenarioError> {
-    finite(field, value)?;
-    if value > 0.0 {
-        Ok(())
-    } else {
-        Err(ScenarioError::range(field, "> 0", value))
-    }
-}
-
-/// `value` must be finite and >= 0.
-fn non_negative(field: &str, value: f64) -> Result<(), ScenarioError> {
-    finite(field, value)?;
-    if value >= 0.0 {
-        Ok(())
-    } else {
-        Err(ScenarioError::range(field, ">= 0", value))
-    }
-}
-
 /// A window [min, max]: both finite, min < max.
 fn window(field: &str, w: [f64; 2]) -> Result<(), ScenarioError> {
     finite(field, w[0])?;
@@ -115,37 +95,6 @@ fn window(field: &str, w: [f64; 2]) -> Result<(), ScenarioError> {
             max: w[1],
         })
     }
-}
-
-/// The body checks of the `[body]` table (units in [`BodyParams`]).
-fn validate_body(b: &BodyParams) -> Result<(), ScenarioError> {
-    positive("body.density", b.density)?;
-    positive("body.water_density", b.water_density)?;
-    positive("body.semi_major", b.semi_major)?;
-    positive("body.semi_minor", b.semi_minor)?;
-    if b.semi_major < b.semi_minor {
-        return Err(ScenarioError::range(
-            "body.semi_major",
-            &format!(
-                ">= body.semi_minor = {} (a prolate spheroid has a >= c)",
-                b.semi_minor
-            ),
-            b.semi_major,
-        ));
-    }
-    positive("body.b", b.b)?;
-    positive("body.h", b.h)?;
-    non_negative("body.c_u", b.c_u)?;
-    non_negative("body.c_theta", b.c_theta)?;
-    non_negative("body.c_psi", b.c_psi)?;
-    positive("body.gravity", b.gravity)?;
-    if let AddedMass::Explicit { m11, m22, m44, m55 } = b.added_mass {
-        non_negative("body.added_mass.m11", m11)?;
-        non_negative("body.added_mass.m22", m22)?;
-        non_negative("body.added_mass.m44", m44)?;
-        non_negative("body.added_mass.m55", m55)?;
-    }
-    Ok(())
 }
 
 /// How the point (delta, epsilon) becomes a Hill equation.
@@ -343,7 +292,7 @@ impl Scenario {
         if self.version != VERSION {
             return Err(ScenarioError::Version(self.version));
         }
-        validate_body(&self.body)?;
+        self.body.validate()?;
         if let Some(d) = &self.damping {
             finite("damping.xi_bar", d.xi_bar)?;
         }
@@ -389,6 +338,22 @@ impl Scenario {
         finite("trajectory.psi0", t.psi0)?;
         finite("trajectory.psidot0", t.psidot0)?;
         Ok(())
+    }
+}
+
+impl Scenario {
+    /// The nondimensional Hill equation of `[hill]` at the point (delta, epsilon) (hill mode).
+    pub fn hill_equation(&self, delta: f64, epsilon: f64) -> HillEquation {
+        let h = &self.hill;
+        HillEquation {
+            delta,
+            epsilon,
+            gamma: h.gamma,
+            xi0: h.xi0,
+            xi_cos: h.xi_cos,
+            xi_sin: h.xi_sin,
+            forcing: h.forcing,
+        }
     }
 }
 
