@@ -157,8 +157,7 @@ fn recompute_chart(s: &mut State, cmds: &mut Vec<Command>) {
         scenario: s.scenario.clone(),
         progressive: s.progressive,
     });
-    if s
-        .scenario
+    if s.scenario
         .chart
         .overlays
         .contains(&crate::app::scenario::Overlay::Curves)
@@ -253,14 +252,22 @@ pub fn update(mut s: State, ev: Event) -> (State, Vec<Command>) {
                 s.curves.pending = false;
             }
         }
-        Event::ReadoutDone { generation, result, ms } => {
+        Event::ReadoutDone {
+            generation,
+            result,
+            ms,
+        } => {
             if generation == s.point_gen {
                 s.readout.value = Some(result);
                 s.readout.pending = false;
                 s.timings.readout_ms = Some(ms);
             }
         }
-        Event::TrajectoryDone { generation, result, ms } => {
+        Event::TrajectoryDone {
+            generation,
+            result,
+            ms,
+        } => {
             if generation == s.point_gen {
                 s.trajectory.value = Some(result);
                 s.trajectory.pending = false;
