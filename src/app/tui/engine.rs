@@ -294,7 +294,10 @@ impl Engine for SyntheticEngine {
             (Complex::new(m, 0.0), Complex::new(1.0 / m, 0.0))
         } else {
             let th = std::f64::consts::TAU * delta.max(0.0).sqrt();
-            (Complex::new(th.cos(), th.sin()), Complex::new(th.cos(), -th.sin()))
+            (
+                Complex::new(th.cos(), th.sin()),
+                Complex::new(th.cos(), -th.sin()),
+            )
         };
         let ln = |z: Complex<f64>| z.ln() / std::f64::consts::TAU;
         Ok(Readout {

@@ -147,7 +147,9 @@ pub const ALL: &[FieldSpec] = &[
 
 /// The spec of a field.
 pub fn spec(id: FieldId) -> &'static FieldSpec {
-    ALL.iter().find(|s| s.id == id).expect("every FieldId is in ALL")
+    ALL.iter()
+        .find(|s| s.id == id)
+        .expect("every FieldId is in ALL")
 }
 
 /// The fields shown for a mode (body and damping in sleigh mode, the hill coefficients in hill mode).

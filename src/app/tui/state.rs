@@ -224,7 +224,10 @@ impl State {
         if !e.is_finite() {
             e = 0.5 * (e0 + e1);
         }
-        self.cursor = (d.clamp(d0.min(d1), d1.max(d0)), e.clamp(e0.min(e1), e1.max(e0)));
+        self.cursor = (
+            d.clamp(d0.min(d1), d1.max(d0)),
+            e.clamp(e0.min(e1), e1.max(e0)),
+        );
         self.scenario.cursor.delta = self.cursor.0;
         self.scenario.cursor.epsilon = self.cursor.1;
     }

@@ -157,8 +157,7 @@ fn recompute_chart(s: &mut State, cmds: &mut Vec<Command>) {
         scenario: s.scenario.clone(),
         progressive: s.progressive,
     });
-    if s
-        .scenario
+    if s.scenario
         .chart
         .overlays
         .contains(&crate::app::scenario::Overlay::Curves)
@@ -253,14 +252,22 @@ pub fn update(mut s: State, ev: Event) -> (State, Vec<Command>) {
                 s.curves.pending = false;
             }
         }
-        Event::ReadoutDone { generation, result, ms } => {
+        Event::ReadoutDone {
+            generation,
+            result,
+            ms,
+        } => {
             if generation == s.point_gen {
                 s.readout.value = Some(result);
                 s.readout.pending = false;
                 s.timings.readout_ms = Some(ms);
             }
         }
-        Event::TrajectoryDone { generation, result, ms } => {
+        Event::TrajectoryDone {
+            generation,
+            result,
+            ms,
+        } => {
             if generation == s.point_gen {
                 s.trajectory.value = Some(result);
                 s.trajectory.pending = false;
@@ -404,7 +411,11 @@ fn key(s: &mut State, k: KeyEvent, cmds: &mut Vec<Command>) {
                 let text = s.edit.take().unwrap_or_default();
                 let id = s.selected_field();
                 match fields::set_text(&s.scenario, id, &text) {
-                    Ok(next) => apply(s, id, next, cmds),
+                    Ok(next) => {
+                        if !apply(s, id, next, cmds) {
+                            s.edit = Some(text);
+                        }
+                    }
                     Err(e) => {
                         error(s, e);
                         s.edit = Some(text);
@@ -640,13 +651,13 @@ fn pan(s: &mut State, fd: f64, fe: f64, cmds: &mut Vec<Command>) {
 
 /// Keep `next` if it validates, recomputing what depends on the changed field; otherwise
 /// refuse it with an inline message naming the limit.
-fn apply(s: &mut State, id: FieldId, next: Scenario, cmds: &mut Vec<Command>) {
+fn apply(s: &mut State, id: FieldId, next: Scenario, cmds: &mut Vec<Command>) -> bool {
     if next == s.scenario {
-        return;
+        return true;
     }
     if let Err(e) = fields::check(&next) {
         error(s, format!("refused: {e}"));
-        return;
+        return false;
     }
     let mode_changed = next.mode != s.scenario.mode;
     s.scenario = next;
@@ -664,8 +675,9 @@ fn apply(s: &mut State, id: FieldId, next: Scenario, cmds: &mut Vec<Command>) {
     s.clamp_cursor();
     if fields::trajectory_only(id) {
         recompute_point(s, cmds);
-        return;
+        return true;
     }
     recompute_chart(s, cmds);
     recompute_point(s, cmds);
+    true
 }

@@ -98,7 +98,10 @@ pub fn execute(engine: &dyn Engine, cmd: Command, cancel: &AtomicBool, emit: Emi
             scenario,
             progressive,
         } => run_chart(engine, generation, &scenario, progressive, cancel, emit),
-        Command::Curves { generation, scenario } => emit(Event::CurvesDone {
+        Command::Curves {
+            generation,
+            scenario,
+        } => emit(Event::CurvesDone {
             generation,
             result: engine.curves(&scenario),
         }),
@@ -167,19 +170,26 @@ pub fn run_sync(engine: &dyn Engine, mut state: State, cmds: Vec<Command>) -> St
 fn zero_times(ev: Event) -> Event {
     match ev {
         Event::ChartDone {
-            generation, coarse, result, ..
+            generation,
+            coarse,
+            result,
+            ..
         } => Event::ChartDone {
             generation,
             coarse,
             result,
             ms: 0.0,
         },
-        Event::ReadoutDone { generation, result, .. } => Event::ReadoutDone {
+        Event::ReadoutDone {
+            generation, result, ..
+        } => Event::ReadoutDone {
             generation,
             result,
             ms: 0.0,
         },
-        Event::TrajectoryDone { generation, result, .. } => Event::TrajectoryDone {
+        Event::TrajectoryDone {
+            generation, result, ..
+        } => Event::TrajectoryDone {
             generation,
             result,
             ms: 0.0,

@@ -269,7 +269,12 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
         };
         let pr = crate::app::tui::layout::plot_area(plot_r);
         if pr.height > 0 {
-            let mr = Rect::new(pr.x + 1, pr.y + pr.height / 2, pr.width.saturating_sub(2), 1);
+            let mr = Rect::new(
+                pr.x + 1,
+                pr.y + pr.height / 2,
+                pr.width.saturating_sub(2),
+                1,
+            );
             Paragraph::new(msg).render(mr, buf);
         }
     }

@@ -176,7 +176,10 @@ fn status(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
     };
     let mut spans = vec![
         Span::styled(format!(" {} ", state.preset_name), th.bold()),
-        Span::raw(format!("| {mode} | {} | focus {focus} ", chart_status(state))),
+        Span::raw(format!(
+            "| {mode} | {} | focus {focus} ",
+            chart_status(state)
+        )),
     ];
     if state.interactive {
         let t = &state.timings;

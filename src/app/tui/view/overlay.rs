@@ -15,8 +15,14 @@ pub const KEYS: &[(&str, &str)] = &[
     ("?", "toggle this help"),
     ("q / Ctrl-C", "quit"),
     ("Tab", "switch focus: chart <-> parameters"),
-    ("arrows / h j k l", "chart: move cursor; params: select, nudge"),
-    ("Shift+arrows / H J K L", "chart: fine cursor step; params: coarse nudge"),
+    (
+        "arrows / h j k l",
+        "chart: move cursor; params: select, nudge",
+    ),
+    (
+        "Shift+arrows / H J K L",
+        "chart: fine cursor step; params: coarse nudge",
+    ),
     ("Enter", "params: type a value (Enter accept, Esc cancel)"),
     ("mouse click", "place the chart cursor"),
     ("+ / -", "zoom in / out around the cursor"),
@@ -63,7 +69,9 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
             Paragraph::new(lines).render(inner(r), buf);
         }
         Overlay::Picker { entries, selected } => {
-            let h = (entries.len() as u16 + 2).min(area.height.saturating_sub(2)).max(3);
+            let h = (entries.len() as u16 + 2)
+                .min(area.height.saturating_sub(2))
+                .max(3);
             let r = centered(area, 76, h);
             Clear.render(r, buf);
             th.block(" Presets (Enter load, Esc close) ", true)

@@ -115,7 +115,11 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
     let inset_w = 14u16;
     let inset_h = 7u16;
     let with_inset = r.width >= 38 && r.height >= inset_h;
-    let text_w = if with_inset { r.width - inset_w - 1 } else { r.width };
+    let text_w = if with_inset {
+        r.width - inset_w - 1
+    } else {
+        r.width
+    };
     let class_style = if rd.floquet.class.is_unstable() {
         th.style(Color::Red)
     } else {

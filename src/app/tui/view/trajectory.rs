@@ -127,7 +127,11 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
                 }
                 let on = state.shows(m);
                 let mark = if on { s.key.to_string() } else { "-".into() };
-                let glyph = if ascii { format!("{}=", s.ch) } else { String::new() };
+                let glyph = if ascii {
+                    format!("{}=", s.ch)
+                } else {
+                    String::new()
+                };
                 legend.push_str(&format!("[{mark}]{glyph}{} ", s.name));
                 if !on {
                     continue;
@@ -136,7 +140,11 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
                 let pts: Vec<(f64, f64)> = if view == TrajView::Time {
                     t.tau.iter().copied().zip(t.psi.iter().copied()).collect()
                 } else {
-                    t.psi.iter().copied().zip(t.psi_dot.iter().copied()).collect()
+                    t.psi
+                        .iter()
+                        .copied()
+                        .zip(t.psi_dot.iter().copied())
+                        .collect()
                 };
                 let pts = decimate(pts, max_pts);
                 all.extend_from_slice(&pts);
@@ -177,12 +185,11 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
                 });
             }
             if let Some(Some(Ok(n))) = data.map(|d| &d.nonlinear) {
-                let pts: Vec<(f64, f64)> = n
-                    .u
-                    .iter()
-                    .copied()
-                    .zip(n.theta_dot.iter().copied())
-                    .collect();
+                let pts: Vec<(f64, f64)> =
+                    n.u.iter()
+                        .copied()
+                        .zip(n.theta_dot.iter().copied())
+                        .collect();
                 let pts = decimate(pts, max_pts);
                 all.extend_from_slice(&pts);
                 items.push(Item::Line {
@@ -197,7 +204,10 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
     let (x, y) = match view {
         TrajView::Time => {
             let periods = state.scenario.trajectory.periods.max(1) as f64;
-            ((0.0, periods * std::f64::consts::TAU), bounds(&all, 1, true))
+            (
+                (0.0, periods * std::f64::consts::TAU),
+                bounds(&all, 1, true),
+            )
         }
         TrajView::Phase => (bounds(&all, 0, true), bounds(&all, 1, true)),
         TrajView::Figure8 => (bounds(&all, 0, false), bounds(&all, 1, true)),
@@ -221,7 +231,12 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
     if let Some(msg) = msg {
         let pr = crate::app::tui::layout::plot_area(plot_r);
         if pr.height > 0 {
-            let mr = Rect::new(pr.x + 1, pr.y + pr.height / 2, pr.width.saturating_sub(2), 1);
+            let mr = Rect::new(
+                pr.x + 1,
+                pr.y + pr.height / 2,
+                pr.width.saturating_sub(2),
+                1,
+            );
             Paragraph::new(msg).render(mr, buf);
         }
     }

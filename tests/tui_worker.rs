@@ -1,0 +1,141 @@
+//! The background runtime: a burst of cursor moves runs at most a couple of jobs and the newest
+//! wins; a superseded chart sweep is cancelled.
+
+use sleigh_roll::app::scenario::Scenario;
+use sleigh_roll::app::tui::engine::{
+    ChartData, ChartRequest, CurveSample, Engine, JobError, Progress, Readout, SyntheticEngine,
+    TrajectoryData,
+};
+use sleigh_roll::app::tui::update::{Command, Event};
+use sleigh_roll::app::tui::worker::Runtime;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+
+#[derive(Default)]
+struct Slow {
+    readouts: AtomicUsize,
+    charts_started: AtomicUsize,
+    charts_cancelled: AtomicUsize,
+}
+
+impl Engine for Slow {
+    fn chart(
+        &self,
+        req: &ChartRequest,
+        cancel: &AtomicBool,
+        p: Option<Progress<'_>>,
+    ) -> Result<ChartData, JobError> {
+        self.charts_started.fetch_add(1, Ordering::SeqCst);
+        let t0 = Instant::now();
+        while t0.elapsed() < Duration::from_millis(150) {
+            if cancel.load(Ordering::Relaxed) {
+                self.charts_cancelled.fetch_add(1, Ordering::SeqCst);
+                return Err(JobError::Cancelled);
+            }
+            std::thread::sleep(Duration::from_millis(1));
+        }
+        SyntheticEngine.chart(req, cancel, p)
+    }
+    fn curves(&self, s: &Scenario) -> Result<Vec<CurveSample>, String> {
+        SyntheticEngine.curves(s)
+    }
+    fn readout(&self, s: &Scenario, d: f64, e: f64) -> Result<Readout, String> {
+        self.readouts.fetch_add(1, Ordering::SeqCst);
+        std::thread::sleep(Duration::from_millis(30));
+        SyntheticEngine.readout(s, d, e)
+    }
+    fn trajectory(&self, s: &Scenario, d: f64, e: f64) -> Result<TrajectoryData, String> {
+        SyntheticEngine.trajectory(s, d, e)
+    }
+}
+
+#[test]
+fn a_burst_of_cursor_moves_is_coalesced_and_the_newest_wins() {
+    let engine = Arc::new(Slow::default());
+    let (tx, rx) = mpsc::channel();
+    let rt = Runtime::new(engine.clone(), tx);
+    let s = Scenario::default();
+    for g in 1..=50u64 {
+        rt.dispatch(Command::Readout {
+            generation: g,
+            scenario: s.clone(),
+            delta: 0.5 + g as f64 * 1e-3,
+            epsilon: 0.1,
+        });
+    }
+    let mut last = 0;
+    let deadline = Instant::now() + Duration::from_secs(5);
+    while last != 50 && Instant::now() < deadline {
+        if let Ok(Event::ReadoutDone { generation, .. }) =
+            rx.recv_timeout(Duration::from_millis(500))
+        {
+            last = generation;
+        }
+    }
+    assert_eq!(last, 50, "the newest request is computed");
+    let n = engine.readouts.load(Ordering::SeqCst);
+    assert!(
+        n <= 3,
+        "{n} readouts computed for 50 moves (at most running + newest)"
+    );
+}
+
+#[test]
+fn a_superseded_chart_sweep_is_cancelled() {
+    let engine = Arc::new(Slow::default());
+    let (tx, rx) = mpsc::channel();
+    let rt = Runtime::new(engine.clone(), tx);
+    let mut s = Scenario::default();
+    s.chart.grid = [20, 10];
+    rt.dispatch(Command::Chart {
+        generation: 1,
+        scenario: s.clone(),
+        progressive: false,
+    });
+    std::thread::sleep(Duration::from_millis(20));
+    rt.dispatch(Command::Chart {
+        generation: 2,
+        scenario: s.clone(),
+        progressive: false,
+    });
+    let mut done = Vec::new();
+    let deadline = Instant::now() + Duration::from_secs(5);
+    while !done.contains(&2) && Instant::now() < deadline {
+        if let Ok(Event::ChartDone { generation, .. }) = rx.recv_timeout(Duration::from_millis(500))
+        {
+            done.push(generation);
+        }
+    }
+    assert_eq!(done, vec![2], "generation 1 never reports");
+    assert_eq!(engine.charts_cancelled.load(Ordering::SeqCst), 1);
+    assert_eq!(engine.charts_started.load(Ordering::SeqCst), 2);
+}
+
+#[test]
+fn progressive_charts_send_a_coarse_pass_first() {
+    let (tx, rx) = mpsc::channel();
+    let rt = Runtime::new(Arc::new(SyntheticEngine), tx);
+    let s = Scenario::default(); // 200 x 100
+    rt.dispatch(Command::Chart {
+        generation: 7,
+        scenario: s,
+        progressive: true,
+    });
+    let mut passes = Vec::new();
+    let deadline = Instant::now() + Duration::from_secs(5);
+    while passes.len() < 2 && Instant::now() < deadline {
+        if let Ok(Event::ChartDone {
+            generation: 7,
+            coarse,
+            result,
+            ..
+        }) = rx.recv_timeout(Duration::from_millis(500))
+        {
+            let c = result.unwrap();
+            passes.push((coarse, c.n_delta, c.n_epsilon));
+        }
+    }
+    assert_eq!(passes, vec![(true, 50, 25), (false, 200, 100)]);
+}
