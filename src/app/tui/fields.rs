@@ -443,34 +443,7 @@ pub fn set_text(s: &Scenario, id: FieldId, text: &str) -> Result<Scenario, Strin
 }
 
 /// Validation of an edited scenario: the app layer's `Scenario::validate`, whose message names
-/// the field and its valid range; plus the limits the TUI itself needs.
+/// the field (TOML key path) and its valid range.
 pub fn check(s: &Scenario) -> Result<(), String> {
-    let c = &s.chart;
-    if !(c.delta[0] < c.delta[1]) {
-        return Err(format!(
-            "chart.delta must have min < max (got [{}, {}])",
-            num(c.delta[0]),
-            num(c.delta[1])
-        ));
-    }
-    if !(c.epsilon[0] < c.epsilon[1]) {
-        return Err(format!(
-            "chart.epsilon must have min < max (got [{}, {}])",
-            num(c.epsilon[0]),
-            num(c.epsilon[1])
-        ));
-    }
-    if c.grid[0] < 2 || c.grid[1] < 2 || c.grid[0] > 2000 || c.grid[1] > 2000 {
-        return Err(format!(
-            "chart.grid must be in [2, 2000] x [2, 2000] (got [{}, {}])",
-            c.grid[0], c.grid[1]
-        ));
-    }
-    if s.trajectory.periods == 0 || s.trajectory.periods > 500 {
-        return Err(format!(
-            "trajectory.periods must be in [1, 500] (got {})",
-            s.trajectory.periods
-        ));
-    }
-    Ok(())
+    s.validate().map_err(|e| e.to_string())
 }

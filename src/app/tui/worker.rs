@@ -373,9 +373,15 @@ impl Drop for Runtime {
 pub mod io {
     use super::*;
 
-    /// Built-in presets, then `*.toml` files in the current directory.
+    /// Built-in presets, then `*.toml` files in the current directory (user scenarios).
     pub fn list_presets() -> Vec<PresetEntry> {
-        let mut out = Vec::new();
+        let mut out: Vec<PresetEntry> = crate::app::preset::builtin()
+            .into_iter()
+            .map(|p| PresetEntry {
+                name: p.name,
+                description: p.description,
+            })
+            .collect();
         if let Ok(rd) = std::fs::read_dir(".") {
             let mut files: Vec<String> = rd
                 .filter_map(|e| e.ok())
@@ -393,17 +399,24 @@ pub mod io {
         out
     }
 
-    /// Load a preset by name or path.
+    /// Load a preset by name or path (the message names file, line, column and field).
     pub fn load_preset(name: &str) -> Result<(String, Scenario), String> {
-        Err(format!("cannot load {name}: preset loading not wired yet"))
+        let s = crate::app::preset::load(name).map_err(|e| e.to_string())?;
+        let shown = std::path::Path::new(name)
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| name.to_string());
+        Ok((shown, s))
     }
 
-    /// Save atomically; never overwrite unless `force`.
+    /// Save atomically through `preset::save`; never overwrite unless `force`.
     pub fn save(scenario: &Scenario, path: &str, force: bool) -> Event {
-        let _ = scenario;
-        if !force && std::path::Path::new(path).exists() {
-            return Event::SaveExists(path.to_string());
+        match crate::app::preset::save(scenario, std::path::Path::new(path), force) {
+            Ok(()) => Event::Saved(Ok(path.to_string())),
+            Err(crate::app::preset::PresetError::Exists { .. }) => {
+                Event::SaveExists(path.to_string())
+            }
+            Err(e) => Event::Saved(Err(e.to_string())),
         }
-        Event::Saved(Err("saving not wired yet".into()))
     }
 }
