@@ -118,8 +118,8 @@ impl Fill for ChartFill<'_> {
         let look = self.look(x, y)?;
         let on = match look {
             Look::Unstable => true,
-            Look::Stable => px % 2 == 0 && py % 4 == 0,
-            Look::Unreachable => (px + py) % 4 == 0,
+            Look::Stable => px.is_multiple_of(2) && py.is_multiple_of(4),
+            Look::Unreachable => (px + py).is_multiple_of(4),
             Look::Level(t) => (BAYER4[py % 4][px % 4] as f64) < t * 16.0,
         };
         on.then(|| self.color(&look))
@@ -130,7 +130,7 @@ impl Fill for ChartFill<'_> {
         let ch = match look {
             Look::Unstable => '#',
             Look::Stable => {
-                if cx % 2 == 0 {
+                if cx.is_multiple_of(2) {
                     '.'
                 } else {
                     return None;

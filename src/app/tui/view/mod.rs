@@ -149,13 +149,11 @@ fn too_small(area: Rect, buf: &mut Buffer) {
 pub fn chart_status(state: &State) -> String {
     match (&state.chart.value, state.chart.pending) {
         (Some(Err(_)), false) => "chart failed".into(),
-        (_, false) => "chart done".into(),
+        (Some(Ok(_)) | None, false) => "chart done".into(),
         (_, true) => {
-            let pct = if state.progress.total > 0 {
-                100 * state.progress.done / state.progress.total
-            } else {
-                0
-            };
+            let pct = (100 * state.progress.done)
+                .checked_div(state.progress.total)
+                .unwrap_or(0);
             if state.progress.coarse {
                 format!("chart coarse {pct}%")
             } else {

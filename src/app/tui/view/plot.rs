@@ -72,7 +72,11 @@ pub fn resolution(marker: Marker, r: Rect) -> (usize, usize) {
 
 /// "Nice" tick values (1, 2, 5 x 10^k) inside [lo, hi], at most about `max_n` of them.
 pub fn ticks(lo: f64, hi: f64, max_n: usize) -> Vec<f64> {
-    if !(hi > lo) || !lo.is_finite() || !hi.is_finite() || max_n == 0 {
+    if hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater)
+        || !lo.is_finite()
+        || !hi.is_finite()
+        || max_n == 0
+    {
         return Vec::new();
     }
     let raw = (hi - lo) / max_n.max(1) as f64;
@@ -109,15 +113,10 @@ pub fn tick_label(v: f64, step: f64) -> String {
 }
 
 fn put_str(buf: &mut Buffer, x: u16, y: u16, s: &str, max_x: u16, style: Style) {
-    let mut cx = x;
-    for ch in s.chars() {
-        if cx >= max_x {
-            break;
-        }
+    for (cx, ch) in (x..max_x).zip(s.chars()) {
         if let Some(cell) = buf.cell_mut((cx, y)) {
             cell.set_char(ch).set_style(style);
         }
-        cx += 1;
     }
 }
 
@@ -134,7 +133,11 @@ pub fn draw(buf: &mut Buffer, area: Rect, plot: &Plot, th: &Theme) {
     }
     let (x0, x1) = plot.x;
     let (y0, y1) = plot.y;
-    if !(x1 > x0) || !(y1 > y0) || !x0.is_finite() || !y1.is_finite() {
+    if x1.partial_cmp(&x0) != Some(std::cmp::Ordering::Greater)
+        || y1.partial_cmp(&y0) != Some(std::cmp::Ordering::Greater)
+        || !x0.is_finite()
+        || !y1.is_finite()
+    {
         return;
     }
     if plot.axes {
@@ -245,13 +248,10 @@ fn draw_canvas(buf: &mut Buffer, r: Rect, plot: &Plot, th: &Theme, m: Marker) {
     canvas.render(r, buf);
 }
 
+type Segment = (Option<(f64, f64)>, Option<(f64, f64)>);
+
 /// Clip a segment to the box (Liang-Barsky); None when it lies outside.
-fn clip(
-    a: (f64, f64),
-    b: (f64, f64),
-    xr: (f64, f64),
-    yr: (f64, f64),
-) -> (Option<(f64, f64)>, Option<(f64, f64)>) {
+fn clip(a: (f64, f64), b: (f64, f64), xr: (f64, f64), yr: (f64, f64)) -> Segment {
     let (dx, dy) = (b.0 - a.0, b.1 - a.1);
     let mut t0: f64 = 0.0;
     let mut t1: f64 = 1.0;
