@@ -321,6 +321,21 @@ pub fn update(mut s: State, ev: Event) -> (State, Vec<Command>) {
     (s, cmds)
 }
 
+/// Apply a key to a text being typed: printable characters append, Backspace deletes,
+/// Ctrl-U clears; other control combinations are ignored.
+fn type_into(text: &mut String, k: &KeyEvent) {
+    let ctrl =
+        k.modifiers.contains(KeyModifiers::CONTROL) || k.modifiers.contains(KeyModifiers::ALT);
+    match k.code {
+        KeyCode::Backspace => {
+            text.pop();
+        }
+        KeyCode::Char('u') if ctrl => text.clear(),
+        KeyCode::Char(c) if !ctrl && !c.is_control() => text.push(c),
+        _ => {}
+    }
+}
+
 fn is_ctrl_c(k: &KeyEvent) -> bool {
     k.modifiers.contains(KeyModifiers::CONTROL) && matches!(k.code, KeyCode::Char('c' | 'C'))
 }
@@ -361,9 +376,6 @@ fn key(s: &mut State, k: KeyEvent, cmds: &mut Vec<Command>) {
         Overlay::SavePrompt { text } => {
             match k.code {
                 KeyCode::Esc => s.overlay = Overlay::None,
-                KeyCode::Backspace => {
-                    text.pop();
-                }
                 KeyCode::Enter => {
                     let path = text.trim().to_string();
                     if path.is_empty() {
@@ -377,8 +389,7 @@ fn key(s: &mut State, k: KeyEvent, cmds: &mut Vec<Command>) {
                         });
                     }
                 }
-                KeyCode::Char(c) if !c.is_control() => text.push(c),
-                _ => {}
+                _ => type_into(text, &k),
             }
             return;
         }
@@ -404,9 +415,6 @@ fn key(s: &mut State, k: KeyEvent, cmds: &mut Vec<Command>) {
                 s.edit = None;
                 info(s, "edit cancelled");
             }
-            KeyCode::Backspace => {
-                text.pop();
-            }
             KeyCode::Enter => {
                 let text = s.edit.take().unwrap_or_default();
                 let id = s.selected_field();
@@ -422,8 +430,7 @@ fn key(s: &mut State, k: KeyEvent, cmds: &mut Vec<Command>) {
                     }
                 }
             }
-            KeyCode::Char(c) if !c.is_control() => text.push(c),
-            _ => {}
+            _ => type_into(text, &k),
         }
         return;
     }

@@ -72,7 +72,13 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
             let h = (entries.len() as u16 + 2)
                 .min(area.height.saturating_sub(2))
                 .max(3);
-            let r = centered(area, 76, h);
+            let r = centered(area, area.width.saturating_sub(4).min(110), h);
+            let nw = entries
+                .iter()
+                .map(|e| e.name.len())
+                .max()
+                .unwrap_or(0)
+                .min(40);
             Clear.render(r, buf);
             th.block(" Presets (Enter load, Esc close) ", true)
                 .render(r, buf);
@@ -90,7 +96,7 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
                 .take(visible)
                 .map(|(i, e)| {
                     let mark = if i == *selected { '>' } else { ' ' };
-                    let text = format!("{mark}{:<26} {}", e.name, e.description);
+                    let text = format!("{mark}{:<nw$}  {}", e.name, e.description);
                     let style = if i == *selected && th.color {
                         Style::default().add_modifier(Modifier::REVERSED)
                     } else {
