@@ -373,3 +373,14 @@ fn save_prompt_asks_before_overwriting() {
     assert_eq!(s.overlay, Overlay::None);
     assert!(s.message.unwrap().text.contains("saved my.toml"));
 }
+
+#[test]
+fn text_entry_ignores_control_chords_and_ctrl_u_clears() {
+    let s = settled(hill());
+    let s = select(s, FieldId::Gamma);
+    let ctrl = |c| Event::Key(KeyEvent::new(KeyCode::Char(c), KeyModifiers::CONTROL));
+    let (s, _) = feed(s, [key(KeyCode::Enter), ctrl('x'), ch('1')]);
+    assert_eq!(s.edit.as_deref(), Some("01"));
+    let (s, _) = feed(s, [ctrl('u'), ch('2'), key(KeyCode::Enter)]);
+    assert_eq!(s.scenario.hill.gamma, 2.0);
+}

@@ -184,7 +184,7 @@ fn status(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
         let ms = |v: Option<f64>| v.map(|x| format!("{x:.0}")).unwrap_or("-".into());
         spans.push(Span::styled(
             format!(
-                "| {} / {} / {} ms ",
+                "| chart {} ms, readout {} ms, trajectory {} ms ",
                 ms(t.chart_ms),
                 ms(t.readout_ms),
                 ms(t.trajectory_ms)
