@@ -321,6 +321,21 @@ pub fn update(mut s: State, ev: Event) -> (State, Vec<Command>) {
     (s, cmds)
 }
 
+/// Apply a key to a text being typed: printable characters append, Backspace deletes,
+/// Ctrl-U clears; other control combinations are ignored.
+fn type_into(text: &mut String, k: &KeyEvent) {
+    let ctrl =
+        k.modifiers.contains(KeyModifiers::CONTROL) || k.modifiers.contains(KeyModifiers::ALT);
+    match k.code {
+        KeyCode::Backspace => {
+            text.pop();
+        }
+        KeyCode::Char('u') if ctrl => text.clear(),
+        KeyCode::Char(c) if !ctrl && !c.is_control() => text.push(c),
+        _ => {}
+    }
+}
+
 fn is_ctrl_c(k: &KeyEvent) -> bool {
     k.modifiers.contains(KeyModifiers::CONTROL) && matches!(k.code, KeyCode::Char('c' | 'C'))
 }
@@ -361,9 +376,6 @@ fn key(s: &mut State, k: KeyEvent, cmds: &mut Vec<Command>) {
         Overlay::SavePrompt { text } => {
             match k.code {
                 KeyCode::Esc => s.overlay = Overlay::None,
-                KeyCode::Backspace => {
-                    text.pop();
-                }
                 KeyCode::Enter => {
                     let path = text.trim().to_string();
                     if path.is_empty() {
@@ -377,8 +389,7 @@ fn key(s: &mut State, k: KeyEvent, cmds: &mut Vec<Command>) {
                         });
                     }
                 }
-                KeyCode::Char(c) if !c.is_control() => text.push(c),
-                _ => {}
+                _ => type_into(text, &k),
             }
             return;
         }
@@ -404,22 +415,22 @@ fn key(s: &mut State, k: KeyEvent, cmds: &mut Vec<Command>) {
                 s.edit = None;
                 info(s, "edit cancelled");
             }
-            KeyCode::Backspace => {
-                text.pop();
-            }
             KeyCode::Enter => {
                 let text = s.edit.take().unwrap_or_default();
                 let id = s.selected_field();
                 match fields::set_text(&s.scenario, id, &text) {
-                    Ok(next) => apply(s, id, next, cmds),
+                    Ok(next) => {
+                        if !apply(s, id, next, cmds) {
+                            s.edit = Some(text);
+                        }
+                    }
                     Err(e) => {
                         error(s, e);
                         s.edit = Some(text);
                     }
                 }
             }
-            KeyCode::Char(c) if !c.is_control() => text.push(c),
-            _ => {}
+            _ => type_into(text, &k),
         }
         return;
     }
@@ -647,13 +658,13 @@ fn pan(s: &mut State, fd: f64, fe: f64, cmds: &mut Vec<Command>) {
 
 /// Keep `next` if it validates, recomputing what depends on the changed field; otherwise
 /// refuse it with an inline message naming the limit.
-fn apply(s: &mut State, id: FieldId, next: Scenario, cmds: &mut Vec<Command>) {
+fn apply(s: &mut State, id: FieldId, next: Scenario, cmds: &mut Vec<Command>) -> bool {
     if next == s.scenario {
-        return;
+        return true;
     }
     if let Err(e) = fields::check(&next) {
         error(s, format!("refused: {e}"));
-        return;
+        return false;
     }
     let mode_changed = next.mode != s.scenario.mode;
     s.scenario = next;
@@ -671,8 +682,9 @@ fn apply(s: &mut State, id: FieldId, next: Scenario, cmds: &mut Vec<Command>) {
     s.clamp_cursor();
     if fields::trajectory_only(id) {
         recompute_point(s, cmds);
-        return;
+        return true;
     }
     recompute_chart(s, cmds);
     recompute_point(s, cmds);
+    true
 }
