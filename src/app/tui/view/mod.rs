@@ -149,13 +149,11 @@ fn too_small(area: Rect, buf: &mut Buffer) {
 pub fn chart_status(state: &State) -> String {
     match (&state.chart.value, state.chart.pending) {
         (Some(Err(_)), false) => "chart failed".into(),
-        (_, false) => "chart done".into(),
+        (Some(Ok(_)) | None, false) => "chart done".into(),
         (_, true) => {
-            let pct = if state.progress.total > 0 {
-                100 * state.progress.done / state.progress.total
-            } else {
-                0
-            };
+            let pct = (100 * state.progress.done)
+                .checked_div(state.progress.total)
+                .unwrap_or(0);
             if state.progress.coarse {
                 format!("chart coarse {pct}%")
             } else {
@@ -186,7 +184,7 @@ fn status(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
         let ms = |v: Option<f64>| v.map(|x| format!("{x:.0}")).unwrap_or("-".into());
         spans.push(Span::styled(
             format!(
-                "| {} / {} / {} ms ",
+                "| chart {} ms, readout {} ms, trajectory {} ms ",
                 ms(t.chart_ms),
                 ms(t.readout_ms),
                 ms(t.trajectory_ms)
