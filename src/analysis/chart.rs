@@ -16,7 +16,8 @@ pub struct ChartPoint {
     pub delta: f64,
     /// epsilon of this point.
     pub epsilon: f64,
-    /// max |lambda| of the monodromy (None if unreachable).
+    /// max |lambda| of the monodromy (None if unreachable; +inf beyond the f64 range, which
+    /// takes mean damping below about -225).
     pub max_abs: Option<f64>,
     /// Stability class (`Unreachable` outside the reachable region in sleigh mode).
     pub class: Class,
@@ -169,7 +170,7 @@ pub fn evaluate(source: &EquationSource, delta: f64, epsilon: f64, layers: Layer
     };
     let eq = &point.equation;
     let (max_abs, class) = floquet::stability(eq);
-    if !max_abs.is_finite() {
+    if max_abs.is_nan() {
         return unreachable;
     }
     ChartPoint {

@@ -4,7 +4,7 @@
 pub use nalgebra::Complex;
 
 use super::hill::HillEquation;
-use super::integrate::{self, Coefficients};
+use super::integrate::{self, Coefficients, ScaledMonodromy};
 
 /// Stability class of the upright roll at one point.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -79,32 +79,65 @@ pub const BOUNDED_TOLERANCE: f64 = 1e-9;
 /// homogeneous equation `eq:hom_lin`). Accurate to about 1e-10 relative in max |lambda| over
 /// delta in [-0.5, 6.5], epsilon in [0, 2], |xi0|, |xi_cos|, |xi_sin| <= 1.
 ///
+/// Overflow-safe: with very strong negative damping (|lambda| beyond 1.8e308) `max_abs`,
+/// `trace`, `det` and the monodromy saturate at +-inf, while `exponents` and `class` stay exact.
 /// Coefficients must be finite (see [`HillEquation::validate`]); otherwise the result holds NaN.
 pub fn floquet(eq: &HillEquation) -> FloquetResult {
-    let m = integrate::monodromy_of(&Coefficients::of(eq));
-    from_monodromy([[m[0], m[1]], [m[2], m[3]]], eq.xi0 == 0.0)
+    from_scaled(
+        &integrate::monodromy_scaled(&Coefficients::of(eq)),
+        eq.xi0 == 0.0,
+    )
 }
 
-/// Multipliers, exponents and class of a monodromy matrix. `zero_mean_damping`: the equation has
-/// xi0 = 0 exactly, so det M = 1 and multipliers on the unit circle (within
+/// Multiplies, keeping exact zeros (0 * inf would be NaN).
+fn scale_complex(z: Complex<f64>, f: f64) -> Complex<f64> {
+    let m = |x: f64| if x == 0.0 { 0.0 } else { x * f };
+    Complex::new(m(z.re), m(z.im))
+}
+
+/// Multipliers, exponents and class of M = exp(log_scale) p. `zero_mean_damping`: the equation
+/// has xi0 = 0 exactly, so det M = 1 and multipliers on the unit circle (within
 /// [`BOUNDED_TOLERANCE`]) mean `Bounded`.
+pub fn from_scaled(m: &ScaledMonodromy, zero_mean_damping: bool) -> FloquetResult {
+    let p = m.p;
+    let (tr_p, det_p) = (p[0] + p[3], p[0] * p[3] - p[1] * p[2]);
+    let (lp, max_p) = multipliers(tr_p, det_p);
+    let f = m.log_scale.exp();
+    let log_max = m.log_scale + max_p.ln();
+    let exponents = lp.map(|l| {
+        Complex::new(m.log_scale + l.norm().ln(), l.im.atan2(l.re)) / std::f64::consts::TAU
+    });
+    let mm = m.matrix();
+    FloquetResult {
+        monodromy: [[mm[0], mm[1]], [mm[2], mm[3]]],
+        multipliers: lp.map(|l| scale_complex(l, f)),
+        exponents,
+        max_abs: log_max.exp(),
+        trace: if tr_p == 0.0 { 0.0 } else { tr_p * f },
+        det: det_p * (2.0 * m.log_scale).exp(),
+        class: classify_parts(&lp, log_max, zero_mean_damping),
+    }
+}
+
+/// Multipliers, exponents and class of a monodromy matrix (scaled internally by its largest
+/// entry, so det M cannot overflow).
 pub fn from_monodromy(monodromy: [[f64; 2]; 2], zero_mean_damping: bool) -> FloquetResult {
     let [[a, b], [c, d]] = monodromy;
-    let trace = a + d;
-    let det = a * d - b * c;
-    let (multipliers, max_abs) = multipliers(trace, det);
-    let exponents =
-        multipliers.map(|l| Complex::new(l.norm().ln(), l.im.atan2(l.re)) / std::f64::consts::TAU);
-    let class = classify(trace, det, zero_mean_damping);
-    FloquetResult {
-        monodromy,
-        multipliers,
-        exponents,
-        max_abs,
-        trace,
-        det,
-        class,
-    }
+    let big = [a, b, c, d].iter().fold(0.0f64, |s, x| s.max(x.abs()));
+    let s = if big > 0.0 && big.is_finite() {
+        big
+    } else {
+        1.0
+    };
+    let mut r = from_scaled(
+        &ScaledMonodromy {
+            p: [a / s, b / s, c / s, d / s],
+            log_scale: s.ln(),
+        },
+        zero_mean_damping,
+    );
+    r.monodromy = monodromy;
+    r
 }
 
 /// The roots of lambda^2 - trace lambda + det = 0, larger modulus first, and max |lambda|.
@@ -126,13 +159,11 @@ pub fn multipliers(trace: f64, det: f64) -> ([Complex<f64>; 2], f64) {
     }
 }
 
-/// The stability class from tr M and det M (see [`Class`]).
-pub fn classify(trace: f64, det: f64, zero_mean_damping: bool) -> Class {
-    let (lambda, max_abs) = multipliers(trace, det);
-    if zero_mean_damping && (max_abs - 1.0).abs() < BOUNDED_TOLERANCE {
+fn classify_parts(lambda: &[Complex<f64>; 2], log_max: f64, zero_mean_damping: bool) -> Class {
+    if zero_mean_damping && (log_max.exp() - 1.0).abs() < BOUNDED_TOLERANCE {
         return Class::Bounded;
     }
-    if max_abs < 1.0 {
+    if log_max < 0.0 {
         return Class::Stable;
     }
     if lambda[0].im != 0.0 {
@@ -144,10 +175,19 @@ pub fn classify(trace: f64, det: f64, zero_mean_damping: bool) -> Class {
     }
 }
 
+/// The stability class from tr M and det M (see [`Class`]).
+pub fn classify(trace: f64, det: f64, zero_mean_damping: bool) -> Class {
+    let (lambda, max_abs) = multipliers(trace, det);
+    classify_parts(&lambda, max_abs.ln(), zero_mean_damping)
+}
+
 /// max |lambda| and class only (the chart's hot path): the phase gamma is dropped when there is
-/// no periodic damping, since it only shifts time.
+/// no periodic damping, since it only shifts time. max |lambda| saturates at +inf beyond the f64
+/// range (never NaN for finite coefficients).
 pub fn stability(eq: &HillEquation) -> (f64, Class) {
-    let (trace, det) = integrate::trace_det(&Coefficients::of(eq));
-    let (_, max_abs) = multipliers(trace, det);
-    (max_abs, classify(trace, det, eq.xi0 == 0.0))
+    let m = integrate::spectrum(&Coefficients::of(eq));
+    let p = m.p;
+    let (lp, max_p) = multipliers(p[0] + p[3], p[0] * p[3] - p[1] * p[2]);
+    let log_max = m.log_scale + max_p.ln();
+    (log_max.exp(), classify_parts(&lp, log_max, eq.xi0 == 0.0))
 }

@@ -160,6 +160,9 @@ const PRECISE_DENSITY: f64 = 10.0;
 /// series reference): relative error of M entries <= ERROR_CONSTANT (h sqrt(w + 1))^6.
 const ERROR_CONSTANT: f64 = 1e-4;
 
+/// Smallest h sqrt(w + 1) the refinement goes to (see `refined_steps`).
+const MIN_X: f64 = 0.03;
+
 /// Target relative error of max |lambda| (the contract asks for 1e-8).
 const TARGET: f64 = 1e-10;
 
@@ -192,7 +195,10 @@ fn refined_steps(m: &Mat2, w: f64, length: f64, steps: usize) -> Option<usize> {
         return None;
     }
     let factor = (predicted / TARGET).powf(1.0 / 6.0).min(64.0);
-    Some((steps as f64 * factor).ceil() as usize)
+    // Beyond h sqrt(w + 1) = MIN_X the truncation error (< 1e-13) is below the rounding error
+    // that more steps accumulate: refining further only adds noise.
+    let cap = (length * (w + 1.0).sqrt() / MIN_X).ceil();
+    Some((steps as f64 * factor).min(cap).max(steps as f64).ceil() as usize)
 }
 
 /// Run `f` with the shared table of at least `steps` steps over [0, length] (length is 2 pi or
@@ -375,11 +381,35 @@ pub enum Method {
     HalfPeriod,
 }
 
+/// A monodromy matrix in overflow-safe form M = exp(log_scale) p, where p is the propagator of
+/// the traceless part (det p = 1 up to rounding) and log_scale = -1/2 int_0^{2 pi} xi dtau =
+/// -pi xi0 (Abel). With strong negative damping M itself overflows f64; p and log_scale do not.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScaledMonodromy {
+    /// The unit-determinant factor, row-major.
+    pub p: Mat2,
+    /// ln of the scalar factor.
+    pub log_scale: f64,
+}
+
+impl ScaledMonodromy {
+    /// M itself (entries may overflow to +-inf when log_scale > ~700).
+    pub fn matrix(&self) -> Mat2 {
+        let f = self.log_scale.exp();
+        self.p.map(|x| if x == 0.0 { 0.0 } else { f * x })
+    }
+}
+
 /// The monodromy matrix M = Phi(2 pi) (columns: solutions from (1, 0) and (0, 1)), row-major,
 /// every entry to about 1e-10 relative to max |M_ij|, choosing the fastest exact-structure
 /// method.
 pub fn monodromy_of(c: &Coefficients) -> Mat2 {
-    monodromy_with(c, best_method(c))
+    monodromy_scaled(c).matrix()
+}
+
+/// [`monodromy_of`] in overflow-safe form.
+pub fn monodromy_scaled(c: &Coefficients) -> ScaledMonodromy {
+    monodromy_density(c, best_method(c), PRECISE_DENSITY)
 }
 
 fn best_method(c: &Coefficients) -> Method {
@@ -393,13 +423,14 @@ fn best_method(c: &Coefficients) -> Method {
 /// The monodromy matrix by a chosen method (HalfPeriod requires xc = xs = es = 0; it falls back
 /// to FullPeriod otherwise).
 pub fn monodromy_with(c: &Coefficients, method: Method) -> Mat2 {
-    monodromy_density(c, method, PRECISE_DENSITY)
+    monodromy_density(c, method, PRECISE_DENSITY).matrix()
 }
 
 /// M with a first pass of `density` steps per unit tau per unit sqrt(w + 1), refined where
 /// max |lambda| is ill conditioned.
-fn monodromy_density(c: &Coefficients, method: Method, density: f64) -> Mat2 {
+fn monodromy_density(c: &Coefficients, method: Method, density: f64) -> ScaledMonodromy {
     let half_ok = c.xc == 0.0 && c.xs == 0.0 && c.es == 0.0;
+    let log_scale = -PI * c.x0;
     if method == Method::HalfPeriod && half_ok {
         // phi'' + (delta - x0^2/4 + ec cos tau) phi = 0.
         let mathieu = Coefficients {
@@ -416,7 +447,6 @@ fn monodromy_density(c: &Coefficients, method: Method, density: f64) -> Mat2 {
         }
         // M_psi = exp(-pi x0) S M_phi S^{-1}, S = [[1, 0], [-x0/2, 1]].
         let s = -0.5 * c.x0;
-        let f = (-PI * c.x0).exp();
         // S M: row2 += s row1; then (S M) S^{-1}: col1 -= s col2.
         let sm = [
             mphi[0],
@@ -424,18 +454,17 @@ fn monodromy_density(c: &Coefficients, method: Method, density: f64) -> Mat2 {
             mphi[2] + s * mphi[0],
             mphi[3] + s * mphi[1],
         ];
-        let r = [sm[0] - s * sm[1], sm[1], sm[2] - s * sm[3], sm[3]];
-        [f * r[0], f * r[1], f * r[2], f * r[3]]
+        let p = [sm[0] - s * sm[1], sm[1], sm[2] - s * sm[3], sm[3]];
+        ScaledMonodromy { p, log_scale }
     } else {
         let w = c.frequency_scale();
         let steps = steps_for(w, TAU, density);
-        let f = (-PI * c.x0).exp();
         let mut p = with_table(steps, false, |t| propagate(c, t));
-        let scaled = [f * p[0], f * p[1], f * p[2], f * p[3]];
-        if let Some(n) = refined_steps(&scaled, w, TAU, steps) {
+        // The refinement criterion is invariant under scaling, so p stands in for M.
+        if let Some(n) = refined_steps(&p, w, TAU, steps) {
             p = with_table(n, false, |t| propagate(c, t));
         }
-        [f * p[0], f * p[1], f * p[2], f * p[3]]
+        ScaledMonodromy { p, log_scale }
     }
 }
 
@@ -443,25 +472,26 @@ fn monodromy_density(c: &Coefficients, method: Method, density: f64) -> Mat2 {
 /// xc = xs = es = 0 and no damping; for convergence studies).
 #[doc(hidden)]
 pub fn mathieu_half_steps(delta: f64, epsilon: f64, steps: usize) -> Mat2 {
-    let c = Coefficients {
+    unfold_half(&propagate_mathieu(
         delta,
-        ec: epsilon,
-        ..Coefficients::default()
-    };
-    unfold_half(&propagate(&c, &TauTable::new(steps, PI)))
+        epsilon,
+        &TauTable::new(steps, PI),
+    ))
 }
 
 /// Monodromy with an explicit number of full-period Magnus steps (for convergence studies).
 pub fn monodromy_steps(c: &Coefficients, steps: usize) -> Mat2 {
-    let p = propagate(c, &TauTable::new(steps, TAU));
-    let f = (-PI * c.x0).exp();
-    [f * p[0], f * p[1], f * p[2], f * p[3]]
+    ScaledMonodromy {
+        p: propagate(c, &TauTable::new(steps, TAU)),
+        log_scale: -PI * c.x0,
+    }
+    .matrix()
 }
 
-/// Trace and determinant of M, which fix the multipliers. Without periodic damping the phase
-/// gamma only shifts time (M is similar to the gamma = 0 one), so the half-period trick applies
-/// for every gamma.
-pub fn trace_det(c: &Coefficients) -> (f64, f64) {
+/// The chart's fast path: a monodromy good for the multipliers (max |lambda| to ~1e-10) but not
+/// necessarily for every entry. Without periodic damping the phase gamma only shifts time (M is
+/// similar to the gamma = 0 one), so the half-period trick applies for every gamma.
+pub fn spectrum(c: &Coefficients) -> ScaledMonodromy {
     let c = if c.xc == 0.0 && c.xs == 0.0 {
         Coefficients {
             ec: c.ec.hypot(c.es),
@@ -471,7 +501,13 @@ pub fn trace_det(c: &Coefficients) -> (f64, f64) {
     } else {
         *c
     };
-    let m = monodromy_density(&c, best_method(&c), BASE_DENSITY);
+    monodromy_density(&c, best_method(&c), BASE_DENSITY)
+}
+
+/// Trace and determinant of M from the fast path (they overflow to inf for very strong negative
+/// damping; use [`spectrum`] then).
+pub fn trace_det(c: &Coefficients) -> (f64, f64) {
+    let m = spectrum(c).matrix();
     (m[0] + m[3], m[0] * m[3] - m[1] * m[2])
 }
 

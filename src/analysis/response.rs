@@ -4,7 +4,11 @@
 use super::floquet::{self, Class};
 use super::hill::HillEquation;
 use super::integrate::{rk4_forced, rk4_step_bound};
-use std::f64::consts::TAU;
+use crate::model::ModelError;
+use crate::model::body::Body;
+use crate::model::inverse::PhysicalPoint;
+use crate::model::sleigh::{self, SleighState};
+use std::f64::consts::{PI, TAU};
 
 /// A sampled roll trajectory. All three vectors have the same length.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -144,4 +148,54 @@ fn hermite_max_abs(a: [f64; 2], b: [f64; 2], h: f64) -> f64 {
         }
     }
     best
+}
+
+/// The full nonlinear sleigh at a physical point, sampled like a roll [`Trajectory`].
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct NonlinearTrajectory {
+    /// tau = 2 Omega t, psi (rad) and d psi / d tau.
+    pub roll: Trajectory,
+    /// Time t, s.
+    pub t: Vec<f64>,
+    /// Forward speed u, m/s.
+    pub u: Vec<f64>,
+    /// Yaw rate thetadot, rad/s.
+    pub theta_dot: Vec<f64>,
+}
+
+/// The full nonlinear sleigh `eq:full` (model::sleigh::simulate, adaptive) at `point`, with the
+/// point's C_psi, starting on the planar limit cycle at t = 0 (u = u_c + alpha_c,
+/// thetadot = beta_c) with roll psi0 (rad) and d psi / d tau = psidot0 (so psidot = 2 Omega
+/// psidot0 in rad/s). `periods` periods of tau (each pi / Omega seconds), `samples_per_period`
+/// samples each, plus the initial point. Compare with [`simulate`] of
+/// `HillEquation::from_roll(&point.roll)`.
+pub fn nonlinear(
+    body: &Body,
+    point: &PhysicalPoint,
+    psi0: f64,
+    psidot0: f64,
+    periods: u32,
+    samples_per_period: usize,
+) -> Result<NonlinearTrajectory, ModelError> {
+    let omega = point.gait.omega;
+    let body = body.with_c_psi(point.c_psi);
+    let spp = samples_per_period.max(1);
+    let n = periods.max(1) as usize * spp;
+    let period_t = PI / omega;
+    let dt = period_t / spp as f64;
+    let samples: Vec<f64> = (0..=n).map(|k| k as f64 * dt).collect();
+    let t_end = n as f64 * dt;
+    let initial =
+        SleighState::on_limit_cycle(&point.limit_cycle, omega, psi0, 2.0 * omega * psidot0);
+    let states = sleigh::simulate(&body, point.gait, initial, t_end, &samples)?;
+    let mut out = NonlinearTrajectory::default();
+    for (t, s) in samples.iter().zip(&states) {
+        out.roll.tau.push(2.0 * omega * t);
+        out.roll.psi.push(s.psi);
+        out.roll.psi_dot.push(s.psi_dot / (2.0 * omega));
+        out.t.push(*t);
+        out.u.push(s.u);
+        out.theta_dot.push(s.theta_dot);
+    }
+    Ok(out)
 }

@@ -3,12 +3,26 @@
 //! ("sleigh" mode).
 
 use super::hill::HillEquation;
+use crate::model::body::Body;
+use crate::model::inverse::{InverseError, PhysicalPoint, inverse, inverse_with_xi_bar};
 
 /// The Hill equation at one chart point, and (sleigh mode) the physical point behind it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PointEquation {
     /// The linearised roll equation `eq:non_hom_lin` at this point.
     pub equation: HillEquation,
+    /// Sleigh mode: the gait (A, Omega), C_psi, limit cycle and roll coefficients of the point.
+    pub physical: Option<PhysicalPoint>,
+}
+
+/// Sleigh mode: the physical body; each (delta, epsilon) goes through the inverse map.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SleighSource {
+    /// The validated body (its `params.c_psi` is the roll damping unless `xi_bar` is set).
+    pub body: Body,
+    /// None: use body.params.c_psi. Some(target): hold the mean damping xi_bar
+    /// (`eq:avg_damping`), C_psi solved per point (it may come out negative).
+    pub xi_bar: Option<f64>,
 }
 
 /// No physical gait maps to (delta, epsilon) (sleigh mode), or the point is not a finite number.
@@ -29,6 +43,8 @@ pub enum EquationSource {
     /// Nondimensional mode: the template's gamma, damping and forcing, with the point's delta and
     /// epsilon replacing the template's.
     Hill(HillEquation),
+    /// Physical mode: (delta, epsilon) -> inverse map -> (A, Omega) -> gamma, xi(tau), C(tau).
+    Sleigh(SleighSource),
 }
 
 impl EquationSource {
@@ -55,13 +71,42 @@ impl EquationSource {
                         reason: e.to_string(),
                     });
                 }
-                Ok(PointEquation { equation })
+                Ok(PointEquation {
+                    equation,
+                    physical: None,
+                })
+            }
+            EquationSource::Sleigh(sleigh) => {
+                let result = match sleigh.xi_bar {
+                    None => inverse(&sleigh.body, delta, epsilon),
+                    Some(x) => inverse_with_xi_bar(&sleigh.body, delta, epsilon, x),
+                };
+                let physical = result.map_err(|e| Unreachable {
+                    delta,
+                    epsilon,
+                    reason: match e {
+                        InverseError::Unreachable { reason, .. } => reason,
+                        other => other.to_string(),
+                    },
+                })?;
+                let equation = HillEquation::from_roll(&physical.roll);
+                if let Err(e) = equation.validate() {
+                    return Err(Unreachable {
+                        delta,
+                        epsilon,
+                        reason: e.to_string(),
+                    });
+                }
+                Ok(PointEquation {
+                    equation,
+                    physical: Some(physical),
+                })
             }
         }
     }
 
     /// True in sleigh mode (the inverse map runs per point).
     pub fn is_sleigh(&self) -> bool {
-        false
+        matches!(self, EquationSource::Sleigh(_))
     }
 }
