@@ -118,31 +118,38 @@ fn nonlinear_and_linear_forced_roll_agree_at_early_times() {
     // From rest on the limit cycle, the forcing C(tau) drives the roll in both models; the
     // reduced linear model prescribes (u, thetadot) on the limit cycle, while the full sleigh lets
     // the roll act back on them (docs/errata.md: the two differ noticeably later). At early times
-    // both follow psi ~ C(0) tau^2 / 2: agree to a few percent.
+    // both follow psi ~ C(0) tau^2 / 2.
     let src = source(None);
     let p = src.at(0.7, 0.02).unwrap();
     let phys = p.physical.unwrap();
     let body = Body::new(BodyParams::default()).unwrap();
-    let nl = nonlinear(&body, &phys, 0.0, 0.0, 1, 400).unwrap();
-    let lin = simulate(&p.equation, ResponseModel::Forced, 0.0, 0.0, 1, 400);
-    for k in 1..=2 {
-        let tau = lin.tau[k];
-        let leading = p.equation.forcing.at(0.0) * tau * tau / 2.0;
-        assert!(
-            (lin.psi[k] - leading).abs() < 0.05 * leading.abs(),
-            "{} vs {leading}",
-            lin.psi[k]
-        );
-        assert!(
-            (nl.roll.psi[k] - lin.psi[k]).abs() < 0.06 * lin.psi[k].abs(),
-            "tau {tau}: nonlinear {} vs linear {}",
-            nl.roll.psi[k],
-            lin.psi[k]
-        );
-    }
+    let spp = 4000;
+    let nl = nonlinear(&body, &phys, 0.0, 0.0, 1, spp).unwrap();
+    let lin = simulate(&p.equation, ResponseModel::Forced, 0.0, 0.0, 1, spp);
+    let rel = |k: usize| (nl.roll.psi[k] - lin.psi[k]).abs() / lin.psi[k].abs();
+    let tau = lin.tau[1];
+    let leading = p.equation.forcing.at(0.0) * tau * tau / 2.0;
+    assert!(
+        (lin.psi[1] - leading).abs() < 0.01 * leading.abs(),
+        "{} vs {leading}",
+        lin.psi[1]
+    );
+    // Same psi''(0): the relative difference vanishes as tau -> 0 (about linearly).
+    assert!(
+        rel(1) < 0.01,
+        "tau {tau}: {} vs {}",
+        nl.roll.psi[1],
+        lin.psi[1]
+    );
+    assert!(
+        rel(1) < rel(10) && rel(10) < rel(100),
+        "{} {} {}",
+        rel(1),
+        rel(10),
+        rel(100)
+    );
     // Later the back-coupling shows: after one period they differ by far more than at the start.
-    let end = lin.psi.len() - 1;
-    assert!((nl.roll.psi[end] - lin.psi[end]).abs() > 0.06 * lin.psi[end].abs());
+    assert!(rel(spp) > 10.0 * rel(1));
 }
 
 #[test]

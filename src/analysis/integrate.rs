@@ -294,6 +294,14 @@ fn step(m: &Mat2, n11: f64, n12: f64, n21: f64) -> Mat2 {
 /// (the general step of [`propagate`] with xi = 0 and es = 0 written out: Omega is traceless).
 #[inline]
 pub fn propagate_mathieu(delta: f64, ec: f64, table: &TauTable) -> Mat2 {
+    let (m, log) = propagate_mathieu_log(delta, ec, table);
+    scale(&m, log)
+}
+
+/// e^log m = the propagator of [`propagate_mathieu`], renormalised against overflow.
+#[inline]
+fn propagate_mathieu_log(delta: f64, ec: f64, table: &TauTable) -> (Mat2, f64) {
+    let mut log = 0.0;
     let h = table.h;
     let hd = h * delta;
     let mut m = IDENTITY;
@@ -308,14 +316,41 @@ pub fn propagate_mathieu(delta: f64, ec: f64, table: &TauTable) -> Mat2 {
         let c12 = h * hu * hu / 15.0 - 4.0 * h * h * w / 3.0;
         let c21 = l21 * (-h * w / 15.0) - r21 * (2.0 * hu);
         m = step(&m, c11 / 240.0, h + c12 / 240.0, p + w / 12.0 + c21 / 240.0);
+        if k % 16 == 15 {
+            renormalise(&mut m, &mut log);
+        }
     }
-    m
+    (m, log)
+}
+
+/// Divide m by its largest entry when that exceeds 1e100 (keeping e^log m unchanged).
+#[inline(always)]
+fn renormalise(m: &mut Mat2, log: &mut f64) {
+    let big = m[0].abs().max(m[1].abs()).max(m[2].abs()).max(m[3].abs());
+    if big > 1e100 && big.is_finite() {
+        *m = m.map(|x| x / big);
+        *log += big.ln();
+    }
+}
+
+/// e^log m, keeping exact zeros.
+fn scale(m: &Mat2, log: f64) -> Mat2 {
+    let f = log.exp();
+    m.map(|x| if x == 0.0 { 0.0 } else { f * x })
 }
 
 /// The traceless part of the product of Magnus steps over the table, i.e. the propagator over
 /// [0, table.length] divided by exp(-1/2 int xi). Starts from the identity.
 #[inline]
 pub fn propagate(c: &Coefficients, table: &TauTable) -> Mat2 {
+    let (m, log) = propagate_log(c, table);
+    scale(&m, log)
+}
+
+/// e^log m = the propagator of [`propagate`], renormalised against overflow.
+#[inline]
+fn propagate_log(c: &Coefficients, table: &TauTable) -> (Mat2, f64) {
+    let mut log = 0.0;
     let h = table.h;
     let mut m = IDENTITY;
     for k in 0..table.steps {
@@ -353,8 +388,11 @@ pub fn propagate(c: &Coefficients, table: &TauTable) -> Mat2 {
         // Traceless part N and N^2 = q I.
         let t = 0.5 * (o[0] + o[3]);
         m = step(&m, o[0] - t, o[1], o[2]);
+        if k % 16 == 15 {
+            renormalise(&mut m, &mut log);
+        }
     }
-    m
+    (m, log)
 }
 
 /// M from the propagator Phi(pi) of an equation with even coefficients and no damping:
@@ -370,6 +408,22 @@ pub fn unfold_half(p: &Mat2) -> Mat2 {
         a[2] * p[0] + a[3] * p[2],
         a[2] * p[1] + a[3] * p[3],
     ]
+}
+
+/// [`unfold_half`] for Phi(pi) = e^log p: returns (q, l) with M = e^l q. The scale of p cancels
+/// (M = R p^{-1} R p), and 1/det p is kept as a logarithm.
+fn unfold_half_scaled(p: &Mat2) -> (Mat2, f64) {
+    let det = p[0] * p[3] - p[1] * p[2];
+    let a = [p[3], p[1], p[2], p[0]];
+    (
+        [
+            a[0] * p[0] + a[1] * p[2],
+            a[0] * p[1] + a[1] * p[3],
+            a[2] * p[0] + a[3] * p[2],
+            a[2] * p[1] + a[3] * p[3],
+        ],
+        -det.ln(),
+    )
 }
 
 /// Which algorithm [`monodromy_of`] uses.
@@ -440,10 +494,12 @@ fn monodromy_density(c: &Coefficients, method: Method, density: f64) -> ScaledMo
         };
         let w = mathieu.frequency_scale();
         let steps = steps_for(w, PI, density);
-        let run = |t: &TauTable| unfold_half(&propagate_mathieu(mathieu.delta, mathieu.ec, t));
-        let mut mphi = with_table(steps, true, run);
+        let run = |t: &TauTable| {
+            unfold_half_scaled(&propagate_mathieu_log(mathieu.delta, mathieu.ec, t).0)
+        };
+        let (mut mphi, mut log_phi) = with_table(steps, true, run);
         if let Some(n) = refined_steps(&mphi, w, PI, steps) {
-            mphi = with_table(n, true, run);
+            (mphi, log_phi) = with_table(n, true, run);
         }
         // M_psi = exp(-pi x0) S M_phi S^{-1}, S = [[1, 0], [-x0/2, 1]].
         let s = -0.5 * c.x0;
@@ -455,16 +511,22 @@ fn monodromy_density(c: &Coefficients, method: Method, density: f64) -> ScaledMo
             mphi[3] + s * mphi[1],
         ];
         let p = [sm[0] - s * sm[1], sm[1], sm[2] - s * sm[3], sm[3]];
-        ScaledMonodromy { p, log_scale }
+        ScaledMonodromy {
+            p,
+            log_scale: log_scale + log_phi,
+        }
     } else {
         let w = c.frequency_scale();
         let steps = steps_for(w, TAU, density);
-        let mut p = with_table(steps, false, |t| propagate(c, t));
+        let (mut p, mut log_p) = with_table(steps, false, |t| propagate_log(c, t));
         // The refinement criterion is invariant under scaling, so p stands in for M.
         if let Some(n) = refined_steps(&p, w, TAU, steps) {
-            p = with_table(n, false, |t| propagate(c, t));
+            (p, log_p) = with_table(n, false, |t| propagate_log(c, t));
         }
-        ScaledMonodromy { p, log_scale }
+        ScaledMonodromy {
+            p,
+            log_scale: log_scale + log_p,
+        }
     }
 }
 
