@@ -4,9 +4,11 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use sleigh_roll::analysis::chart::{ChartSpec, Layers, sweep};
+use sleigh_roll::analysis::curves::transition_curves;
 use sleigh_roll::analysis::floquet::floquet;
 use sleigh_roll::analysis::hill::HillEquation;
-use sleigh_roll::analysis::source::EquationSource;
+use sleigh_roll::analysis::source::{EquationSource, SleighSource};
+use sleigh_roll::model::body::{Body, BodyParams};
 use std::hint::black_box;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
@@ -39,6 +41,50 @@ fn bench_mathieu_chart(c: &mut Criterion) {
     });
     g.bench_function("periodic_damping_400x200", |b| {
         b.iter(|| sweep(black_box(&spec), &damped, &cancel, None).unwrap())
+    });
+    g.finish();
+}
+
+fn bench_sleigh_chart(c: &mut Criterion) {
+    let body = Body::new(BodyParams::default()).unwrap();
+    // The fig4 window (presets/fig4a-periodic-damping.toml), default body.
+    let spec = ChartSpec {
+        delta: (-0.25, 2.5),
+        epsilon: (0.0, 2.5),
+        n_delta: 100,
+        n_epsilon: 50,
+        layers: Layers {
+            xi_bar: true,
+            forcing: true,
+            amplitude: false,
+        },
+    };
+    let cancel = AtomicBool::new(false);
+    let mut g = c.benchmark_group("chart");
+    g.sample_size(30);
+    let plain = EquationSource::Sleigh(SleighSource {
+        body: body.clone(),
+        xi_bar: None,
+    });
+    g.bench_function("sleigh_100x50", |b| {
+        b.iter(|| sweep(black_box(&spec), &plain, &cancel, None).unwrap())
+    });
+    let held = EquationSource::Sleigh(SleighSource {
+        body,
+        xi_bar: Some(0.2),
+    });
+    g.bench_function("sleigh_xi_bar_0.2_100x50", |b| {
+        b.iter(|| sweep(black_box(&spec), &held, &cancel, None).unwrap())
+    });
+    g.finish();
+}
+
+fn bench_curves(c: &mut Criterion) {
+    let src = EquationSource::Hill(HillEquation::default());
+    let mut g = c.benchmark_group("curves");
+    g.sample_size(10);
+    g.bench_function("mathieu_eps1_101_samples_n4", |b| {
+        b.iter(|| transition_curves(black_box(&src), 1.0, 101, 4))
     });
     g.finish();
 }
@@ -96,7 +142,9 @@ fn bench_cancel_latency(c: &mut Criterion) {
 criterion_group!(
     benches,
     bench_mathieu_chart,
+    bench_sleigh_chart,
     bench_floquet,
+    bench_curves,
     bench_cancel_latency
 );
 criterion_main!(benches);

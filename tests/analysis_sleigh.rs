@@ -171,3 +171,20 @@ fn strong_negative_damping_saturates_without_nan() {
     assert_eq!(f.max_abs, f64::INFINITY);
     assert!(f.class.is_unstable() && f.exponents[0].re.is_finite());
 }
+
+#[test]
+fn zero_mean_damping_chart_is_bounded_not_noise() {
+    // Fig. 5a: xi_bar held at 0: outside the tongues the multipliers sit on the unit circle.
+    let src = source(Some(0.0));
+    let spec = ChartSpec {
+        delta: (0.4, 0.9),
+        epsilon: (0.05, 0.2),
+        n_delta: 11,
+        n_epsilon: 4,
+        layers: Layers::default(),
+    };
+    let c = sweep(&spec, &src, &AtomicBool::new(false), None).unwrap();
+    let bounded = c.count(Class::Bounded);
+    assert!(bounded > 30, "bounded {bounded} of {}", c.points.len());
+    assert_eq!(c.count(Class::Stable) + c.count(Class::UnstableComplex), 0);
+}

@@ -85,8 +85,17 @@ pub const BOUNDED_TOLERANCE: f64 = 1e-9;
 pub fn floquet(eq: &HillEquation) -> FloquetResult {
     from_scaled(
         &integrate::monodromy_scaled(&Coefficients::of(eq)),
-        eq.xi0 == 0.0,
+        zero_mean_damping(eq),
     )
+}
+
+/// |xi0| below which the mean damping counts as zero (det M = 1 up to rounding), so that a pair
+/// on the unit circle is `Bounded` rather than a coin toss between `Stable` and
+/// `UnstableComplex` (a held xi_bar = 0 comes out of the inverse map as +-1e-17).
+pub const ZERO_DAMPING: f64 = 1e-12;
+
+fn zero_mean_damping(eq: &HillEquation) -> bool {
+    eq.xi0.abs() < ZERO_DAMPING
 }
 
 /// Multiplies, keeping exact zeros (0 * inf would be NaN).
@@ -189,5 +198,8 @@ pub fn stability(eq: &HillEquation) -> (f64, Class) {
     let p = m.p;
     let (lp, max_p) = multipliers(p[0] + p[3], p[0] * p[3] - p[1] * p[2]);
     let log_max = m.log_scale + max_p.ln();
-    (log_max.exp(), classify_parts(&lp, log_max, eq.xi0 == 0.0))
+    (
+        log_max.exp(),
+        classify_parts(&lp, log_max, zero_mean_damping(eq)),
+    )
 }

@@ -89,7 +89,11 @@ impl EquationSource {
                         other => other.to_string(),
                     },
                 })?;
-                let equation = HillEquation::from_roll(&physical.roll);
+                let mut equation = HillEquation::from_roll(&physical.roll);
+                if let Some(x) = sleigh.xi_bar {
+                    // Held exactly (the inverse map reproduces it to rounding).
+                    equation.xi0 = x;
+                }
                 if let Err(e) = equation.validate() {
                     return Err(Unreachable {
                         delta,
