@@ -63,7 +63,7 @@ fn bench_sleigh_chart(c: &mut Criterion) {
     let mut g = c.benchmark_group("chart");
     g.sample_size(30);
     let plain = EquationSource::Sleigh(SleighSource {
-        body: body.clone(),
+        body,
         xi_bar: None,
     });
     g.bench_function("sleigh_100x50", |b| {
