@@ -76,6 +76,16 @@ fn bench_sleigh_chart(c: &mut Criterion) {
     g.bench_function("sleigh_xi_bar_0.2_100x50", |b| {
         b.iter(|| sweep(black_box(&spec), &held, &cancel, None).unwrap())
     });
+    let with_amplitude = ChartSpec {
+        layers: Layers {
+            amplitude: true,
+            ..spec.layers
+        },
+        ..spec
+    };
+    g.bench_function("sleigh_xi_bar_0.2_amplitude_100x50", |b| {
+        b.iter(|| sweep(black_box(&with_amplitude), &held, &cancel, None).unwrap())
+    });
     g.finish();
 }
 

@@ -4,7 +4,8 @@
 use sleigh_roll::analysis::floquet::floquet;
 use sleigh_roll::analysis::hill::{Forcing, HillEquation};
 use sleigh_roll::analysis::response::{
-    ResponseModel, forcing_coefficient, simulate, steady_amplitude, steady_initial_state,
+    ResponseModel, forcing_coefficient, simulate, steady_amplitude, steady_amplitude_rk4,
+    steady_harmonics, steady_initial_state,
 };
 
 fn forced_eq() -> HillEquation {
@@ -106,7 +107,9 @@ fn steady_amplitude_of_a_damped_oscillator_is_exact() {
         };
         let exact = c1 / ((d - 0.25f64).powi(2) + (c / 2.0f64).powi(2)).sqrt();
         let a = steady_amplitude(&eq).unwrap();
-        assert!((a - exact).abs() < 1e-6 * exact, "{d} {c}: {a} vs {exact}");
+        assert!((a - exact).abs() < 1e-12 * exact, "{d} {c}: {a} vs {exact}");
+        let b = steady_amplitude_rk4(&eq).unwrap();
+        assert!((b - exact).abs() < 1e-6 * exact, "{d} {c}: {b} vs {exact}");
     }
 }
 
@@ -141,4 +144,61 @@ fn non_finite_input_gives_empty_trajectory() {
             .is_empty()
     );
     assert_eq!(steady_amplitude(&eq), None);
+}
+
+#[test]
+fn harmonic_balance_agrees_with_time_stepping() {
+    // Two independent routes to the steady response: harmonic balance and
+    // x0 = (I - M_{4 pi})^{-1} p by RK4, over random asymptotically stable equations.
+    let mut state: u64 = 17;
+    let mut rnd = |lo: f64, hi: f64| {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        lo + (hi - lo) * ((state >> 11) as f64 / (1u64 << 53) as f64)
+    };
+    let mut checked = 0;
+    for _ in 0..60 {
+        let eq = HillEquation {
+            delta: rnd(-0.2, 6.5),
+            epsilon: rnd(0.0, 2.0),
+            gamma: rnd(0.0, 6.28),
+            xi0: rnd(0.05, 1.0),
+            xi_cos: rnd(-0.5, 0.5),
+            xi_sin: rnd(-0.5, 0.5),
+            forcing: Forcing {
+                c1: rnd(-1.0, 1.0),
+                s1: rnd(-1.0, 1.0),
+                c3: rnd(-1.0, 1.0),
+                s3: rnd(-1.0, 1.0),
+            },
+        };
+        match (steady_amplitude(&eq), steady_amplitude_rk4(&eq)) {
+            (Some(a), Some(b)) => {
+                assert!((a - b).abs() < 1e-5 * a, "{eq:?}: {a} vs {b}");
+                checked += 1;
+            }
+            (None, None) => {}
+            other => panic!("{eq:?}: {other:?}"),
+        }
+    }
+    assert!(checked > 30, "{checked}");
+}
+
+#[test]
+fn harmonic_balance_solution_is_the_periodic_orbit() {
+    // psi(0), psi'(0) from the harmonics equal x0 from the monodromy route.
+    let eq = forced_eq();
+    let a = steady_harmonics(&eq).unwrap();
+    let psi0: f64 = a.iter().map(|z| 2.0 * z.re).sum();
+    let dpsi0: f64 = a
+        .iter()
+        .enumerate()
+        .map(|(j, z)| -2.0 * z.im * (2 * j + 1) as f64 / 2.0)
+        .sum();
+    let x0 = steady_initial_state(&eq).unwrap();
+    assert!(
+        (psi0 - x0[0]).abs() < 1e-7 && (dpsi0 - x0[1]).abs() < 1e-7,
+        "{psi0} {dpsi0} vs {x0:?}"
+    );
 }

@@ -1,7 +1,7 @@
 //! Roll responses: time series of psi(tau) for the homogeneous and forced Hill equation, and the
 //! steady amplitude of the forced response (paper section 3.4, Figs. 6 and 9).
 
-use super::floquet::{self, Class};
+use super::floquet::{self, Class, Complex};
 use super::hill::HillEquation;
 use super::integrate::{rk4_forced, rk4_step_bound};
 use crate::model::ModelError;
@@ -103,9 +103,167 @@ fn four_pi_steps(eq: &HillEquation) -> (f64, usize) {
 }
 
 /// Max |psi| (rad) of the steady (4 pi-periodic) forced response (Fig. 9); None when the
-/// homogeneous equation is not asymptotically stable. The maximum is refined between RK4 steps
-/// by the cubic Hermite interpolant of (psi, psi').
+/// homogeneous equation is not asymptotically stable (all |lambda| < 1), or the coefficients are
+/// not finite.
+///
+/// Method: harmonic balance. C(tau) holds the odd half-harmonics e^{i k tau/2}, k = +-1, +-3, and
+/// the coefficients shift harmonics by +-2 (in units of tau/2), so the periodic solution is
+/// psi = sum over odd k of a_k e^{i k tau/2} (hence antiperiodic: psi(tau + 2 pi) = -psi(tau)),
+/// with a tridiagonal system for the a_k, solved with partial pivoting; the truncation K grows
+/// until the last harmonics are negligible (spectral accuracy, ~1e-12). The maximum over one
+/// period is sampled and polished by Newton on psi' = 0. Independent of the time-stepping route
+/// [`steady_initial_state`] (tests compare the two).
 pub fn steady_amplitude(eq: &HillEquation) -> Option<f64> {
+    if eq.validate().is_err() || floquet::stability(eq).1 != Class::Stable {
+        return None;
+    }
+    let a = steady_harmonics(eq)?;
+    let m = 8 * a.len().max(8);
+    let mut best = (0.0f64, 0.0f64);
+    for j in 0..m {
+        let tau = TAU * j as f64 / m as f64;
+        let v = harmonic_sum(&a, tau, 0).abs();
+        if v > best.0 {
+            best = (v, tau);
+        }
+    }
+    let mut tau = best.1;
+    for _ in 0..4 {
+        let d2 = harmonic_sum(&a, tau, 2);
+        if d2 == 0.0 {
+            break;
+        }
+        let step = harmonic_sum(&a, tau, 1) / d2;
+        if !step.is_finite() || step.abs() > TAU / m as f64 {
+            break;
+        }
+        tau -= step;
+    }
+    let amp = best.0.max(harmonic_sum(&a, tau, 0).abs());
+    amp.is_finite().then_some(amp)
+}
+
+/// The coefficients a_k (k = 1, 3, 5, ...) of the steady response
+/// psi = 2 Re sum_k a_k e^{i k tau / 2}; None if the balance is singular (resonance).
+pub fn steady_harmonics(eq: &HillEquation) -> Option<Vec<Complex<f64>>> {
+    let w = eq.delta.abs() + eq.epsilon.abs() + eq.xi0.abs() + eq.xi_cos.hypot(eq.xi_sin);
+    let mut k_max = 2 * ((2.0 * w.sqrt()) as usize) + 15;
+    loop {
+        let a = solve_balance(eq, k_max)?;
+        let big = a.iter().fold(0.0f64, |m, z| m.max(z.norm()));
+        let tail = a[a.len() - 2..].iter().fold(0.0f64, |m, z| m.max(z.norm()));
+        if tail <= 1e-14 * big || k_max >= 1023 {
+            return Some(a);
+        }
+        k_max = 2 * k_max + 1;
+    }
+}
+
+/// sum over k > 0 of 2 Re (a_k (i k/2)^order e^{i k tau/2}): psi, psi' or psi'' at tau.
+fn harmonic_sum(a: &[Complex<f64>], tau: f64, order: u32) -> f64 {
+    let mut acc = 0.0;
+    for (j, ak) in a.iter().enumerate() {
+        let om = (2 * j + 1) as f64 / 2.0;
+        let (s, c) = (om * tau).sin_cos();
+        let z = ak * Complex::new(c, s) * Complex::new(0.0, om).powu(order);
+        acc += 2.0 * z.re;
+    }
+    acc
+}
+
+/// Harmonic balance truncated at |k| <= k_max (odd): returns a_1, a_3, ..., a_{k_max}.
+fn solve_balance(eq: &HillEquation, k_max: usize) -> Option<Vec<Complex<f64>>> {
+    let kk = k_max as i64 | 1;
+    let n = (kk + 1) as usize; // k = -kk, -kk + 2, ..., kk
+    let i = Complex::new(0.0, 1.0);
+    // epsilon cos(tau - gamma) = E e^{i tau} + conj(E) e^{-i tau}; likewise xi's periodic part.
+    let e = Complex::from_polar(0.5 * eq.epsilon, -eq.gamma);
+    let x = Complex::new(0.5 * eq.xi_cos, -0.5 * eq.xi_sin);
+    let f = &eq.forcing;
+    let f1 = Complex::new(0.5 * f.c1, -0.5 * f.s1);
+    let f3 = Complex::new(0.5 * f.c3, -0.5 * f.s3);
+    let mut dl = vec![Complex::new(0.0, 0.0); n];
+    let mut d = vec![Complex::new(0.0, 0.0); n];
+    let mut du = vec![Complex::new(0.0, 0.0); n];
+    let mut b = vec![Complex::new(0.0, 0.0); n];
+    for j in 0..n {
+        let k = -kk + 2 * j as i64;
+        let om = k as f64 / 2.0;
+        d[j] = Complex::new(eq.delta - om * om, om * eq.xi0);
+        if j > 0 {
+            dl[j - 1] = e + x * i * (om - 1.0);
+        }
+        if j + 1 < n {
+            du[j] = e.conj() + x.conj() * i * (om + 1.0);
+        }
+        b[j] = match k {
+            1 => f1,
+            -1 => f1.conj(),
+            3 => f3,
+            -3 => f3.conj(),
+            _ => Complex::new(0.0, 0.0),
+        };
+    }
+    gtsv(&mut dl, &mut d, &mut du, &mut b)?;
+    if b.iter().any(|z| !z.re.is_finite() || !z.im.is_finite()) {
+        return None;
+    }
+    Some(b[n / 2..].to_vec())
+}
+
+/// Tridiagonal solve with partial pivoting (LAPACK gtsv): dl[i] = A[i+1][i], d[i] = A[i][i],
+/// du[i] = A[i][i+1]; the solution replaces b. None if singular.
+fn gtsv(
+    dl: &mut [Complex<f64>],
+    d: &mut [Complex<f64>],
+    du: &mut [Complex<f64>],
+    b: &mut [Complex<f64>],
+) -> Option<()> {
+    let n = d.len();
+    let zero = Complex::new(0.0, 0.0);
+    for i in 0..n.saturating_sub(1) {
+        if d[i].norm() >= dl[i].norm() {
+            if d[i] == zero {
+                return None;
+            }
+            let fact = dl[i] / d[i];
+            d[i + 1] -= fact * du[i];
+            b[i + 1] = b[i + 1] - fact * b[i];
+            dl[i] = zero;
+        } else {
+            let fact = d[i] / dl[i];
+            d[i] = dl[i];
+            let temp = d[i + 1];
+            d[i + 1] = du[i] - fact * temp;
+            if i + 2 < n {
+                dl[i] = du[i + 1];
+                du[i + 1] = -fact * dl[i];
+            } else {
+                dl[i] = zero;
+            }
+            du[i] = temp;
+            let tb = b[i];
+            b[i] = b[i + 1];
+            b[i + 1] = tb - fact * b[i + 1];
+        }
+    }
+    if d[n - 1] == zero {
+        return None;
+    }
+    b[n - 1] /= d[n - 1];
+    if n > 1 {
+        b[n - 2] = (b[n - 2] - du[n - 2] * b[n - 1]) / d[n - 2];
+    }
+    for i in (0..n.saturating_sub(2)).rev() {
+        b[i] = (b[i] - du[i] * b[i + 1] - dl[i] * b[i + 2]) / d[i];
+    }
+    Some(())
+}
+
+/// Max |psi| of the steady response by time stepping: RK4 from [`steady_initial_state`] over
+/// 4 pi, with the maximum refined between steps by the cubic Hermite interpolant of
+/// (psi, psi'). Accurate to about 1e-6; an independent check of [`steady_amplitude`].
+pub fn steady_amplitude_rk4(eq: &HillEquation) -> Option<f64> {
     let x0 = steady_initial_state(eq)?;
     let (h, steps) = four_pi_steps(eq);
     let mut best = x0[0].abs();
