@@ -122,7 +122,7 @@ pub fn steady_amplitude(eq: &HillEquation) -> Option<f64> {
     let mut best = (0.0f64, 0.0f64);
     for j in 0..m {
         let tau = TAU * j as f64 / m as f64;
-        let v = harmonic_sum(&a, tau, 0).abs();
+        let v = psi_at(&a, tau).abs();
         if v > best.0 {
             best = (v, tau);
         }
@@ -157,6 +157,18 @@ pub fn steady_harmonics(eq: &HillEquation) -> Option<Vec<Complex<f64>>> {
         }
         k_max = 2 * k_max + 1;
     }
+}
+
+/// psi(tau) = 2 Re (z sum_j a_j (z^2)^j), z = e^{i tau/2}, by Horner in z^2.
+fn psi_at(a: &[Complex<f64>], tau: f64) -> f64 {
+    let (s, c) = (0.5 * tau).sin_cos();
+    let z = Complex::new(c, s);
+    let z2 = z * z;
+    let mut acc = Complex::new(0.0, 0.0);
+    for ak in a.iter().rev() {
+        acc = acc * z2 + ak;
+    }
+    2.0 * (acc * z).re
 }
 
 /// sum over k > 0 of 2 Re (a_k (i k/2)^order e^{i k tau/2}): psi, psi' or psi'' at tau.
@@ -228,7 +240,8 @@ fn gtsv(
             }
             let fact = dl[i] / d[i];
             d[i + 1] -= fact * du[i];
-            b[i + 1] = b[i + 1] - fact * b[i];
+            let bi = b[i];
+            b[i + 1] -= fact * bi;
             dl[i] = zero;
         } else {
             let fact = d[i] / dl[i];
