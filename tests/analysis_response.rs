@@ -162,7 +162,7 @@ fn harmonic_balance_agrees_with_time_stepping() {
         let eq = HillEquation {
             delta: rnd(-0.2, 6.5),
             epsilon: rnd(0.0, 2.0),
-            gamma: rnd(0.0, 6.28),
+            gamma: rnd(0.0, std::f64::consts::TAU),
             xi0: rnd(0.05, 1.0),
             xi_cos: rnd(-0.5, 0.5),
             xi_sin: rnd(-0.5, 0.5),
