@@ -252,3 +252,38 @@ fn empty_requests() {
     assert_eq!(Side::Lo.as_str(), "lo");
     assert_eq!(Side::Hi.to_string(), "hi");
 }
+
+#[test]
+fn sleigh_mode_curves_are_multiplier_crossings() {
+    use sleigh_roll::analysis::floquet::floquet;
+    use sleigh_roll::analysis::source::SleighSource;
+    use sleigh_roll::model::body::{Body, BodyParams};
+    let body = Body::new(BodyParams::default()).unwrap();
+    let src = EquationSource::Sleigh(SleighSource {
+        body,
+        xi_bar: Some(0.2),
+    });
+    let c = transition_curves(&src, 1.0, 5, 2);
+    // With xi_bar = 0.2 the n = 2 tongue lifts off between eps = 0.5 and 0.75 (default body).
+    assert!(find(&c, 2, Side::Lo, 0.5).is_none() && find(&c, 2, Side::Lo, 0.75).is_some());
+    assert!(c.len() >= 10, "{c:?}");
+    for p in &c {
+        let s = if p.n % 2 == 0 { 1.0 } else { -1.0 };
+        let f = floquet(&src.at(p.delta, p.epsilon).unwrap().equation);
+        assert!(
+            (s * f.trace - (1.0 + f.det)).abs() < 1e-9,
+            "{p:?}: tr {} det {}",
+            f.trace,
+            f.det
+        );
+        // Inside the tongue (towards its centre) unstable, outside not.
+        let inward = match (p.n, p.side) {
+            (0, _) => -1.0,
+            (_, Side::Lo) => 1.0,
+            (_, Side::Hi) => -1.0,
+        };
+        let at = |d: f64| floquet(&src.at(d, p.epsilon).unwrap().equation).class;
+        assert!(at(p.delta + inward * 1e-5).is_unstable(), "{p:?}");
+        assert!(!at(p.delta - inward * 1e-5).is_unstable(), "{p:?}");
+    }
+}
