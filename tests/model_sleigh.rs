@@ -281,3 +281,23 @@ fn simulate_rejects_bad_input() {
     let e = simulate(&b, g, bad, 1.0, &[]).unwrap_err();
     assert!(e.to_string().contains("initial.psi"), "{e}");
 }
+
+#[test]
+fn harmonic_balance_error_is_truncation_only() {
+    // At small A the neglected harmonics vanish faster than the retained ones, so simulation
+    // and HB must agree far below the 1e-4 of the A = 0.103 check: measured ~2e-9 at A = 0.01.
+    let b = body(AddedMass::Lamb);
+    let gait = Gait {
+        amplitude: 0.01,
+        omega: 0.77,
+    };
+    let hb = LimitCycle::solve(&b, gait).unwrap();
+    let sim = fitted_harmonics(&b, gait, 12, 4);
+    for (s, h) in [
+        (sim.u_c, hb.u_c),
+        (sim.beta_s, hb.beta_s),
+        (sim.beta_c, hb.beta_c),
+    ] {
+        assert!((s - h).abs() < 2e-8 * h.abs(), "sim {s} vs HB {h}");
+    }
+}
