@@ -150,7 +150,7 @@ fn steps_for(w: f64, length: f64, density: f64) -> usize {
 }
 
 /// Steps per unit tau per unit sqrt(w + 1) of the first pass (charts: multipliers only).
-const BASE_DENSITY: f64 = 4.0;
+const BASE_DENSITY: f64 = 2.0;
 
 /// Steps per unit tau per unit sqrt(w + 1) when every entry of M matters (`floquet`):
 /// ERROR_CONSTANT / PRECISE_DENSITY^6 = 1e-10.
@@ -159,6 +159,9 @@ const PRECISE_DENSITY: f64 = 10.0;
 /// Empirical Magnus-6 error model (calibrated in tests/analysis_floquet.rs against a Taylor
 /// series reference): relative error of M entries <= ERROR_CONSTANT (h sqrt(w + 1))^6.
 const ERROR_CONSTANT: f64 = 1e-4;
+
+/// Smallest h sqrt(w + 1) the refinement goes to (see `refined_steps`).
+const MIN_X: f64 = 0.03;
 
 /// Target relative error of max |lambda| (the contract asks for 1e-8).
 const TARGET: f64 = 1e-10;
@@ -171,20 +174,31 @@ fn refined_steps(m: &Mat2, w: f64, length: f64, steps: usize) -> Option<usize> {
     let tr = m[0] + m[3];
     let det = m[0] * m[3] - m[1] * m[2];
     let disc = 0.25 * tr * tr - det;
-    if disc.is_nan() || disc <= 0.0 {
+    let big = m.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    let x = length / steps as f64 * (w + 1.0).sqrt();
+    let rel = ERROR_CONSTANT * x.powi(6);
+    if disc.is_nan() || !rel.is_finite() {
         return None;
     }
-    let sq = disc.sqrt();
+    // Absolute error of tr, hence of disc (det is exact by construction).
+    let err_tr = rel * big;
+    let err_disc = 0.5 * tr.abs() * err_tr;
+    if disc <= -4.0 * err_disc {
+        // Surely a complex pair: max |lambda| = sqrt(det) is exact.
+        return None;
+    }
+    let sq = disc.abs().max(err_disc).sqrt();
     let lam = 0.5 * tr.abs() + sq;
-    let big = m.iter().fold(0.0f64, |a, x| a.max(x.abs()));
     let cond = big * (0.5 + tr.abs() / (4.0 * sq)) / lam;
-    let x = length / steps as f64 * (w + 1.0).sqrt();
-    let predicted = ERROR_CONSTANT * x.powi(6) * cond;
+    let predicted = rel * cond;
     if predicted.is_nan() || predicted <= TARGET {
         return None;
     }
     let factor = (predicted / TARGET).powf(1.0 / 6.0).min(64.0);
-    Some((steps as f64 * factor).ceil() as usize)
+    // Beyond h sqrt(w + 1) = MIN_X the truncation error (< 1e-13) is below the rounding error
+    // that more steps accumulate: refining further only adds noise.
+    let cap = (length * (w + 1.0).sqrt() / MIN_X).ceil();
+    Some((steps as f64 * factor).min(cap).max(steps as f64).ceil() as usize)
 }
 
 /// Run `f` with the shared table of at least `steps` steps over [0, length] (length is 2 pi or
@@ -280,6 +294,14 @@ fn step(m: &Mat2, n11: f64, n12: f64, n21: f64) -> Mat2 {
 /// (the general step of [`propagate`] with xi = 0 and es = 0 written out: Omega is traceless).
 #[inline]
 pub fn propagate_mathieu(delta: f64, ec: f64, table: &TauTable) -> Mat2 {
+    let (m, log) = propagate_mathieu_log(delta, ec, table);
+    scale(&m, log)
+}
+
+/// e^log m = the propagator of [`propagate_mathieu`], renormalised against overflow.
+#[inline]
+fn propagate_mathieu_log(delta: f64, ec: f64, table: &TauTable) -> (Mat2, f64) {
+    let mut log = 0.0;
     let h = table.h;
     let hd = h * delta;
     let mut m = IDENTITY;
@@ -294,14 +316,41 @@ pub fn propagate_mathieu(delta: f64, ec: f64, table: &TauTable) -> Mat2 {
         let c12 = h * hu * hu / 15.0 - 4.0 * h * h * w / 3.0;
         let c21 = l21 * (-h * w / 15.0) - r21 * (2.0 * hu);
         m = step(&m, c11 / 240.0, h + c12 / 240.0, p + w / 12.0 + c21 / 240.0);
+        if k % 16 == 15 {
+            renormalise(&mut m, &mut log);
+        }
     }
-    m
+    (m, log)
+}
+
+/// Divide m by its largest entry when that exceeds 1e100 (keeping e^log m unchanged).
+#[inline(always)]
+fn renormalise(m: &mut Mat2, log: &mut f64) {
+    let big = m[0].abs().max(m[1].abs()).max(m[2].abs()).max(m[3].abs());
+    if big > 1e100 && big.is_finite() {
+        *m = m.map(|x| x / big);
+        *log += big.ln();
+    }
+}
+
+/// e^log m, keeping exact zeros.
+fn scale(m: &Mat2, log: f64) -> Mat2 {
+    let f = log.exp();
+    m.map(|x| if x == 0.0 { 0.0 } else { f * x })
 }
 
 /// The traceless part of the product of Magnus steps over the table, i.e. the propagator over
 /// [0, table.length] divided by exp(-1/2 int xi). Starts from the identity.
 #[inline]
 pub fn propagate(c: &Coefficients, table: &TauTable) -> Mat2 {
+    let (m, log) = propagate_log(c, table);
+    scale(&m, log)
+}
+
+/// e^log m = the propagator of [`propagate`], renormalised against overflow.
+#[inline]
+fn propagate_log(c: &Coefficients, table: &TauTable) -> (Mat2, f64) {
+    let mut log = 0.0;
     let h = table.h;
     let mut m = IDENTITY;
     for k in 0..table.steps {
@@ -339,8 +388,11 @@ pub fn propagate(c: &Coefficients, table: &TauTable) -> Mat2 {
         // Traceless part N and N^2 = q I.
         let t = 0.5 * (o[0] + o[3]);
         m = step(&m, o[0] - t, o[1], o[2]);
+        if k % 16 == 15 {
+            renormalise(&mut m, &mut log);
+        }
     }
-    m
+    (m, log)
 }
 
 /// M from the propagator Phi(pi) of an equation with even coefficients and no damping:
@@ -358,6 +410,22 @@ pub fn unfold_half(p: &Mat2) -> Mat2 {
     ]
 }
 
+/// [`unfold_half`] for Phi(pi) = e^log p: returns (q, l) with M = e^l q. The scale of p cancels
+/// (M = R p^{-1} R p), and 1/det p is kept as a logarithm.
+fn unfold_half_scaled(p: &Mat2) -> (Mat2, f64) {
+    let det = p[0] * p[3] - p[1] * p[2];
+    let a = [p[3], p[1], p[2], p[0]];
+    (
+        [
+            a[0] * p[0] + a[1] * p[2],
+            a[0] * p[1] + a[1] * p[3],
+            a[2] * p[0] + a[3] * p[2],
+            a[2] * p[1] + a[3] * p[3],
+        ],
+        -det.ln(),
+    )
+}
+
 /// Which algorithm [`monodromy_of`] uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Method {
@@ -367,11 +435,35 @@ pub enum Method {
     HalfPeriod,
 }
 
+/// A monodromy matrix in overflow-safe form M = exp(log_scale) p, where p is the propagator of
+/// the traceless part (det p = 1 up to rounding) and log_scale = -1/2 int_0^{2 pi} xi dtau =
+/// -pi xi0 (Abel). With strong negative damping M itself overflows f64; p and log_scale do not.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScaledMonodromy {
+    /// The unit-determinant factor, row-major.
+    pub p: Mat2,
+    /// ln of the scalar factor.
+    pub log_scale: f64,
+}
+
+impl ScaledMonodromy {
+    /// M itself (entries may overflow to +-inf when log_scale > ~700).
+    pub fn matrix(&self) -> Mat2 {
+        let f = self.log_scale.exp();
+        self.p.map(|x| if x == 0.0 { 0.0 } else { f * x })
+    }
+}
+
 /// The monodromy matrix M = Phi(2 pi) (columns: solutions from (1, 0) and (0, 1)), row-major,
 /// every entry to about 1e-10 relative to max |M_ij|, choosing the fastest exact-structure
 /// method.
 pub fn monodromy_of(c: &Coefficients) -> Mat2 {
-    monodromy_with(c, best_method(c))
+    monodromy_scaled(c).matrix()
+}
+
+/// [`monodromy_of`] in overflow-safe form.
+pub fn monodromy_scaled(c: &Coefficients) -> ScaledMonodromy {
+    monodromy_density(c, best_method(c), PRECISE_DENSITY)
 }
 
 fn best_method(c: &Coefficients) -> Method {
@@ -385,13 +477,14 @@ fn best_method(c: &Coefficients) -> Method {
 /// The monodromy matrix by a chosen method (HalfPeriod requires xc = xs = es = 0; it falls back
 /// to FullPeriod otherwise).
 pub fn monodromy_with(c: &Coefficients, method: Method) -> Mat2 {
-    monodromy_density(c, method, PRECISE_DENSITY)
+    monodromy_density(c, method, PRECISE_DENSITY).matrix()
 }
 
 /// M with a first pass of `density` steps per unit tau per unit sqrt(w + 1), refined where
 /// max |lambda| is ill conditioned.
-fn monodromy_density(c: &Coefficients, method: Method, density: f64) -> Mat2 {
+fn monodromy_density(c: &Coefficients, method: Method, density: f64) -> ScaledMonodromy {
     let half_ok = c.xc == 0.0 && c.xs == 0.0 && c.es == 0.0;
+    let log_scale = -PI * c.x0;
     if method == Method::HalfPeriod && half_ok {
         // phi'' + (delta - x0^2/4 + ec cos tau) phi = 0.
         let mathieu = Coefficients {
@@ -401,14 +494,15 @@ fn monodromy_density(c: &Coefficients, method: Method, density: f64) -> Mat2 {
         };
         let w = mathieu.frequency_scale();
         let steps = steps_for(w, PI, density);
-        let run = |t: &TauTable| unfold_half(&propagate_mathieu(mathieu.delta, mathieu.ec, t));
-        let mut mphi = with_table(steps, true, run);
+        let run = |t: &TauTable| {
+            unfold_half_scaled(&propagate_mathieu_log(mathieu.delta, mathieu.ec, t).0)
+        };
+        let (mut mphi, mut log_phi) = with_table(steps, true, run);
         if let Some(n) = refined_steps(&mphi, w, PI, steps) {
-            mphi = with_table(n, true, run);
+            (mphi, log_phi) = with_table(n, true, run);
         }
         // M_psi = exp(-pi x0) S M_phi S^{-1}, S = [[1, 0], [-x0/2, 1]].
         let s = -0.5 * c.x0;
-        let f = (-PI * c.x0).exp();
         // S M: row2 += s row1; then (S M) S^{-1}: col1 -= s col2.
         let sm = [
             mphi[0],
@@ -416,18 +510,23 @@ fn monodromy_density(c: &Coefficients, method: Method, density: f64) -> Mat2 {
             mphi[2] + s * mphi[0],
             mphi[3] + s * mphi[1],
         ];
-        let r = [sm[0] - s * sm[1], sm[1], sm[2] - s * sm[3], sm[3]];
-        [f * r[0], f * r[1], f * r[2], f * r[3]]
+        let p = [sm[0] - s * sm[1], sm[1], sm[2] - s * sm[3], sm[3]];
+        ScaledMonodromy {
+            p,
+            log_scale: log_scale + log_phi,
+        }
     } else {
         let w = c.frequency_scale();
         let steps = steps_for(w, TAU, density);
-        let f = (-PI * c.x0).exp();
-        let mut p = with_table(steps, false, |t| propagate(c, t));
-        let scaled = [f * p[0], f * p[1], f * p[2], f * p[3]];
-        if let Some(n) = refined_steps(&scaled, w, TAU, steps) {
-            p = with_table(n, false, |t| propagate(c, t));
+        let (mut p, mut log_p) = with_table(steps, false, |t| propagate_log(c, t));
+        // The refinement criterion is invariant under scaling, so p stands in for M.
+        if let Some(n) = refined_steps(&p, w, TAU, steps) {
+            (p, log_p) = with_table(n, false, |t| propagate_log(c, t));
         }
-        [f * p[0], f * p[1], f * p[2], f * p[3]]
+        ScaledMonodromy {
+            p,
+            log_scale: log_scale + log_p,
+        }
     }
 }
 
@@ -435,25 +534,26 @@ fn monodromy_density(c: &Coefficients, method: Method, density: f64) -> Mat2 {
 /// xc = xs = es = 0 and no damping; for convergence studies).
 #[doc(hidden)]
 pub fn mathieu_half_steps(delta: f64, epsilon: f64, steps: usize) -> Mat2 {
-    let c = Coefficients {
+    unfold_half(&propagate_mathieu(
         delta,
-        ec: epsilon,
-        ..Coefficients::default()
-    };
-    unfold_half(&propagate(&c, &TauTable::new(steps, PI)))
+        epsilon,
+        &TauTable::new(steps, PI),
+    ))
 }
 
 /// Monodromy with an explicit number of full-period Magnus steps (for convergence studies).
 pub fn monodromy_steps(c: &Coefficients, steps: usize) -> Mat2 {
-    let p = propagate(c, &TauTable::new(steps, TAU));
-    let f = (-PI * c.x0).exp();
-    [f * p[0], f * p[1], f * p[2], f * p[3]]
+    ScaledMonodromy {
+        p: propagate(c, &TauTable::new(steps, TAU)),
+        log_scale: -PI * c.x0,
+    }
+    .matrix()
 }
 
-/// Trace and determinant of M, which fix the multipliers. Without periodic damping the phase
-/// gamma only shifts time (M is similar to the gamma = 0 one), so the half-period trick applies
-/// for every gamma.
-pub fn trace_det(c: &Coefficients) -> (f64, f64) {
+/// The chart's fast path: a monodromy good for the multipliers (max |lambda| to ~1e-10) but not
+/// necessarily for every entry. Without periodic damping the phase gamma only shifts time (M is
+/// similar to the gamma = 0 one), so the half-period trick applies for every gamma.
+pub fn spectrum(c: &Coefficients) -> ScaledMonodromy {
     let c = if c.xc == 0.0 && c.xs == 0.0 {
         Coefficients {
             ec: c.ec.hypot(c.es),
@@ -463,7 +563,13 @@ pub fn trace_det(c: &Coefficients) -> (f64, f64) {
     } else {
         *c
     };
-    let m = monodromy_density(&c, best_method(&c), BASE_DENSITY);
+    monodromy_density(&c, best_method(&c), BASE_DENSITY)
+}
+
+/// Trace and determinant of M from the fast path (they overflow to inf for very strong negative
+/// damping; use [`spectrum`] then).
+pub fn trace_det(c: &Coefficients) -> (f64, f64) {
+    let m = spectrum(c).matrix();
     (m[0] + m[3], m[0] * m[3] - m[1] * m[2])
 }
 
