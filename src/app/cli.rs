@@ -5,6 +5,7 @@
 
 mod args;
 mod commands;
+mod nonlinear;
 
 pub use args::{Grid, Point, Size, Window};
 

@@ -1,17 +1,22 @@
 //! The subcommands' bodies: build the scenario or equation, call the library, format.
 
-use super::{Cli, Command, Display, Global, MarkerArg};
+use super::{Cli, Command, Display, Global, LayerArg, MarkerArg, ModelArg};
+use crate::analysis::chart::Layers;
+use crate::analysis::curves;
 use crate::analysis::floquet::{Complex, FloquetResult, floquet};
 use crate::analysis::hill::HillEquation;
+use crate::analysis::response::{self, ResponseModel};
 use crate::app::preset;
-use crate::app::scenario::Mode;
+use crate::app::scenario::{MAX_PERIODS, Mode, Scenario, ScenarioPoint};
 use crate::app::tui::{self, Marker, TuiOptions};
 use crate::model::body::Body;
+use crate::model::inverse;
 use crate::model::limit_cycle::{Gait, LimitCycle};
 use crate::model::roll::RollCoefficients;
 use anyhow::{Context, Result};
 use serde::Serialize;
 use std::io::Write;
+use std::sync::atomic::AtomicBool;
 
 /// Run the parsed command line.
 pub fn dispatch(cli: Cli) -> Result<()> {
@@ -48,14 +53,192 @@ pub fn dispatch(cli: Cli) -> Result<()> {
                 delta.unwrap_or(s.cursor.delta),
                 epsilon.unwrap_or(s.cursor.epsilon),
             );
-            let eq = match s.mode {
-                Mode::Hill => s.hill_equation(d, e),
-                Mode::Sleigh => anyhow::bail!(
-                    "sleigh-mode floquet needs the inverse map (model::inverse), which has not landed yet; use --mode hill"
-                ),
+            let p = s.points()?.at(d, e).map_err(|u| anyhow::anyhow!("{u}"))?;
+            let eq = p.equation;
+            let gait = p.physical.map(|ph| (ph.gait, ph.c_psi, ph.limit_cycle.u_c));
+            print_json(&FloquetJson::new(s.mode, &eq, &floquet(&eq), gait))
+        }
+        Some(Command::Inverse {
+            delta,
+            epsilon,
+            xi_bar,
+        }) => {
+            let (s, _) = super::scenario(&global)?;
+            let body = s.body()?;
+            let target = xi_bar.or(s.damping.map(|d| d.xi_bar));
+            let p = match target {
+                None => inverse::inverse(&body, delta, epsilon),
+                Some(x) => inverse::inverse_with_xi_bar(&body, delta, epsilon, x),
+            }?;
+            print_json(&PhysicalJson::new(p.gait, p.c_psi, &p.limit_cycle, &p.roll))
+        }
+        Some(Command::Chart {
+            delta,
+            epsilon,
+            grid,
+            layer,
+            stats,
+            equation,
+        }) => {
+            let (mut s, _) = super::scenario(&global)?;
+            if let Some(w) = delta {
+                s.chart.delta = [w.0, w.1];
+            }
+            if let Some(w) = epsilon {
+                s.chart.epsilon = [w.0, w.1];
+            }
+            if let Some(g) = grid {
+                s.chart.grid = [g.0, g.1];
+            }
+            equation.apply(&mut s)?;
+            chart(&s, &layer, stats)
+        }
+        Some(Command::Curves {
+            epsilon_max,
+            samples,
+            n_max,
+            equation,
+        }) => {
+            let (mut s, _) = super::scenario(&global)?;
+            equation.apply(&mut s)?;
+            let e_max = epsilon_max.unwrap_or(s.chart.epsilon[1]);
+            if !(e_max >= 0.0) {
+                anyhow::bail!("--epsilon-max must be >= 0 (got {e_max})");
+            }
+            if !(1..=100_000).contains(&samples) {
+                anyhow::bail!("--samples must be in 1..=100000 (got {samples})");
+            }
+            if n_max > 50 {
+                anyhow::bail!("--n-max must be in 0..=50 (got {n_max})");
+            }
+            let source = s.source()?;
+            let rows = curves::transition_curves(&source, e_max, samples, n_max);
+            let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+            writeln!(out, "n,side,epsilon,delta")?;
+            for r in rows {
+                writeln!(out, "{},{},{},{}", r.n, r.side.as_str(), r.epsilon, r.delta)?;
+            }
+            out.flush()?;
+            Ok(())
+        }
+        Some(Command::Simulate {
+            model,
+            delta,
+            epsilon,
+            amplitude,
+            omega,
+            periods,
+            psi0,
+            psidot0,
+            samples_per_period,
+            equation,
+        }) => {
+            let (mut s, _) = super::scenario(&global)?;
+            equation.apply(&mut s)?;
+            let periods = periods.unwrap_or(s.trajectory.periods);
+            if !(1..=MAX_PERIODS).contains(&periods) {
+                anyhow::bail!("--periods must be in 1..={MAX_PERIODS} (got {periods})");
+            }
+            if !(1..=10_000).contains(&samples_per_period) {
+                anyhow::bail!(
+                    "--samples-per-period must be in 1..=10000 (got {samples_per_period})"
+                );
+            }
+            let psi0 = psi0.unwrap_or(s.trajectory.psi0);
+            let psidot0 = psidot0.unwrap_or(s.trajectory.psidot0);
+            let point = match (amplitude, omega) {
+                (Some(a), Some(w)) => {
+                    if s.mode == Mode::Hill {
+                        anyhow::bail!(
+                            "--amplitude/--omega give a physical gait: sleigh mode only (drop --mode hill)"
+                        );
+                    }
+                    let body = s.body()?;
+                    let mut p = inverse::forward(
+                        &body,
+                        Gait {
+                            amplitude: a,
+                            omega: w,
+                        },
+                    )?;
+                    if let Some(d) = s.damping {
+                        // Hold the mean damping as the inverse map does (`eq:avg_damping`).
+                        p.c_psi = (d.xi_bar * w - body.xi2 * p.limit_cycle.u_c) / body.xi1;
+                        p.roll.xi0 = d.xi_bar;
+                    }
+                    ScenarioPoint {
+                        equation: HillEquation::from_roll(&p.roll),
+                        physical: Some(p),
+                    }
+                }
+                _ => s
+                    .points()?
+                    .at(
+                        delta.unwrap_or(s.cursor.delta),
+                        epsilon.unwrap_or(s.cursor.epsilon),
+                    )
+                    .map_err(|u| anyhow::anyhow!("{u}"))?,
             };
-            eq.validate()?;
-            print_json(&FloquetJson::new(s.mode, &eq, &floquet(&eq), None))
+            let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+            match model {
+                ModelArg::Homogeneous | ModelArg::Forced => {
+                    let m = if model == ModelArg::Forced {
+                        ResponseModel::Forced
+                    } else {
+                        ResponseModel::Homogeneous
+                    };
+                    let tr = response::simulate(
+                        &point.equation,
+                        m,
+                        psi0,
+                        psidot0,
+                        periods,
+                        samples_per_period,
+                    );
+                    writeln!(out, "tau,psi,psi_dot")?;
+                    for k in 0..tr.tau.len() {
+                        writeln!(out, "{},{},{}", tr.tau[k], tr.psi[k], tr.psi_dot[k])?;
+                    }
+                    if tr.tau.len() < periods as usize * samples_per_period + 1 {
+                        out.flush()?;
+                        anyhow::bail!(
+                            "the roll grew beyond floating point range at tau = {} (the point is strongly unstable)",
+                            tr.tau.last().copied().unwrap_or(0.0)
+                        );
+                    }
+                }
+                ModelArg::Nonlinear => {
+                    let Some(ph) = point.physical else {
+                        anyhow::bail!(
+                            "--model nonlinear simulates the physical sleigh: sleigh mode only"
+                        );
+                    };
+                    let body = s.body()?.with_c_psi(ph.c_psi);
+                    let tr = super::nonlinear::simulate(
+                        &body,
+                        &ph,
+                        psi0,
+                        psidot0,
+                        periods,
+                        samples_per_period,
+                    )?;
+                    writeln!(out, "tau,psi,psi_dot,t,u,theta_dot")?;
+                    for k in 0..tr.t.len() {
+                        writeln!(
+                            out,
+                            "{},{},{},{},{},{}",
+                            tr.roll.tau[k],
+                            tr.roll.psi[k],
+                            tr.roll.psi_dot[k],
+                            tr.t[k],
+                            tr.u[k],
+                            tr.theta_dot[k]
+                        )?;
+                    }
+                }
+            }
+            out.flush()?;
+            Ok(())
         }
         Some(Command::Render {
             size,
@@ -73,12 +256,62 @@ pub fn dispatch(cli: Cli) -> Result<()> {
             }
             Ok(())
         }
-        Some(_) => {
-            let _ = super::scenario(&global)?;
-            anyhow::bail!(
-                "this subcommand needs the analysis layer's charts/curves/responses, which have not landed yet"
-            )
+    }
+}
+
+/// `chart`: CSV `delta,epsilon,max_abs,class[,LAYER...]`, row-major (epsilon outer).
+fn chart(s: &Scenario, layers: &[LayerArg], stats: bool) -> Result<()> {
+    let mut spec = s.chart_spec();
+    spec.layers = Layers {
+        xi_bar: layers.contains(&LayerArg::XiBar),
+        forcing: layers.contains(&LayerArg::Forcing),
+        amplitude: layers.contains(&LayerArg::Amplitude),
+    };
+    let cancel = AtomicBool::new(false);
+    let chart = s.points()?.sweep(&spec, &cancel)?;
+    if stats {
+        eprintln!(
+            "computed {} points in {:.1} ms on {} threads",
+            chart.points.len(),
+            chart.elapsed.as_secs_f64() * 1e3,
+            chart.threads
+        );
+    }
+    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+    write!(out, "delta,epsilon,max_abs,class")?;
+    for l in layers {
+        write!(out, ",{}", layer_name(*l))?;
+    }
+    writeln!(out)?;
+    let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
+    for p in &chart.points {
+        write!(
+            out,
+            "{},{},{},{}",
+            p.delta,
+            p.epsilon,
+            opt(p.max_abs),
+            p.class.as_str()
+        )?;
+        for l in layers {
+            let v = match l {
+                LayerArg::XiBar => p.xi_bar,
+                LayerArg::Forcing => p.forcing,
+                LayerArg::Amplitude => p.amplitude,
+            };
+            write!(out, ",{}", opt(v))?;
         }
+        writeln!(out)?;
+    }
+    out.flush()?;
+    Ok(())
+}
+
+fn layer_name(l: LayerArg) -> &'static str {
+    match l {
+        LayerArg::XiBar => "xi_bar",
+        LayerArg::Forcing => "forcing",
+        LayerArg::Amplitude => "amplitude",
     }
 }
 
