@@ -102,8 +102,8 @@ pub fn dispatch(cli: Cli) -> Result<()> {
             let (mut s, _) = super::scenario(&global)?;
             equation.apply(&mut s)?;
             let e_max = epsilon_max.unwrap_or(s.chart.epsilon[1]);
-            if !(e_max >= 0.0) {
-                anyhow::bail!("--epsilon-max must be >= 0 (got {e_max})");
+            if !e_max.is_finite() || e_max < 0.0 {
+                anyhow::bail!("--epsilon-max must be a finite number >= 0 (got {e_max})");
             }
             if !(1..=100_000).contains(&samples) {
                 anyhow::bail!("--samples must be in 1..=100000 (got {samples})");
