@@ -262,6 +262,19 @@ fn fig5_the_mean_damping_is_held_at_every_point() {
             .fold((f64::MAX, f64::MIN), |(a, b), &c| (a.min(c), b.max(c)));
         assert!(hi - lo > 1e-4, "{name}: C_psi in [{lo}, {hi}]");
     }
+    // xi_bar = 0: Mathieu-like, bounded (not decaying) between the tongues, which still reach
+    // down to the axis.
+    let s = preset::load("fig5a-mean-damping-0").unwrap();
+    let pts = s.points().unwrap();
+    assert_eq!(
+        floquet(&pts.at(0.6, 0.1).unwrap().equation).class,
+        Class::Bounded
+    );
+    assert!(
+        floquet(&pts.at(0.25, 0.05).unwrap().equation)
+            .class
+            .is_unstable()
+    );
     // xi_bar = 0.2: the point between the first tongues is asymptotically stable, and the
     // first tongue (delta = 1/4) is unstable at moderate epsilon.
     let s = preset::load("fig5b-mean-damping-0.2").unwrap();

@@ -495,7 +495,12 @@ impl PointSource {
                     InverseError::Unreachable { reason, .. } => unreachable(reason),
                     InverseError::Model(m) => unreachable(m.to_string()),
                 })?;
-                let equation = HillEquation::from_roll(&p.roll);
+                let mut equation = HillEquation::from_roll(&p.roll);
+                if let Some(x) = xi_bar {
+                    // Held exactly (the inverse map reproduces it only to rounding), so that
+                    // xi_bar = 0 is recognised as zero mean damping by the classification.
+                    equation.xi0 = *x;
+                }
                 equation
                     .validate()
                     .map_err(|e| unreachable(e.to_string()))?;
