@@ -24,13 +24,32 @@ fn hill() -> Scenario {
 
 fn keypress_to_frame(c: &mut Criterion) {
     for (name, mode, marker) in [
-        ("keypress_to_frame/hill_braille_120x40", Mode::Hill, Marker::Braille),
-        ("keypress_to_frame/sleigh_braille_120x40", Mode::Sleigh, Marker::Braille),
-        ("keypress_to_frame/hill_ascii_120x40", Mode::Hill, Marker::Ascii),
+        (
+            "keypress_to_frame/hill_braille_120x40",
+            Mode::Hill,
+            Marker::Braille,
+        ),
+        (
+            "keypress_to_frame/sleigh_braille_120x40",
+            Mode::Sleigh,
+            Marker::Braille,
+        ),
+        (
+            "keypress_to_frame/hill_ascii_120x40",
+            Mode::Hill,
+            Marker::Ascii,
+        ),
     ] {
-        let sc = Scenario { mode, ..Scenario::default() };
+        let sc = Scenario {
+            mode,
+            ..Scenario::default()
+        };
         let state = settled_state(&AnalysisEngine, &sc, "bench", 120, 40, None).expect("valid");
-        let opts = TuiOptions { marker, color: true, mouse: false };
+        let opts = TuiOptions {
+            marker,
+            color: true,
+            mouse: false,
+        };
         let mut term = Terminal::new(TestBackend::new(120, 40)).expect("test backend");
         let mut right = true;
         c.bench_function(name, |b| {
