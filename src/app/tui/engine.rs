@@ -177,26 +177,123 @@ pub fn wanted_layers(scenario: &Scenario) -> (bool, bool, bool) {
 #[derive(Debug, Clone, Copy, Default)]
 pub struct AnalysisEngine;
 
+/// Samples per period of 2 pi in the trajectory pane.
+pub const SAMPLES_PER_PERIOD: usize = 48;
+
+/// Where the scenario's Hill equations come from.
+fn source_of(scenario: &Scenario) -> Result<crate::analysis::source::EquationSource, String> {
+    use crate::analysis::hill::HillEquation;
+    use crate::analysis::source::EquationSource;
+    use crate::app::scenario::Mode;
+    match scenario.mode {
+        Mode::Hill => {
+            let h = &scenario.hill;
+            Ok(EquationSource::Hill(HillEquation {
+                delta: 0.0,
+                epsilon: 0.0,
+                gamma: h.gamma,
+                xi0: h.xi0,
+                xi_cos: h.xi_cos,
+                xi_sin: h.xi_sin,
+                forcing: h.forcing,
+            }))
+        }
+        Mode::Sleigh => Err("sleigh mode: the analysis source is not available yet".into()),
+    }
+}
+
+/// Highest tongue index whose transition curves can enter the window.
+fn n_max_for(scenario: &Scenario) -> u32 {
+    let top = scenario.chart.delta[1] + scenario.chart.epsilon[1];
+    ((2.0 * top.max(0.0).sqrt()).ceil() as u32 + 1).min(10)
+}
+
 impl Engine for AnalysisEngine {
     fn chart(
         &self,
-        _req: &ChartRequest,
-        _cancel: &AtomicBool,
-        _progress: Option<Progress<'_>>,
+        req: &ChartRequest,
+        cancel: &AtomicBool,
+        progress: Option<Progress<'_>>,
     ) -> Result<ChartData, JobError> {
-        Err(JobError::Failed("analysis layer not wired yet".into()))
+        use crate::analysis::chart::{ChartSpec, Layers, sweep};
+        let source = source_of(&req.scenario).map_err(JobError::Failed)?;
+        let c = &req.scenario.chart;
+        let (xi_bar, forcing, amplitude) = wanted_layers(&req.scenario);
+        let spec = ChartSpec {
+            delta: (c.delta[0], c.delta[1]),
+            epsilon: (c.epsilon[0], c.epsilon[1]),
+            n_delta: req.n_delta,
+            n_epsilon: req.n_epsilon,
+            layers: Layers {
+                xi_bar,
+                forcing,
+                amplitude,
+            },
+        };
+        let chart = sweep(&spec, &source, cancel, progress).map_err(|_| JobError::Cancelled)?;
+        Ok(ChartData {
+            delta: spec.delta,
+            epsilon: spec.epsilon,
+            n_delta: spec.n_delta,
+            n_epsilon: spec.n_epsilon,
+            points: chart.points,
+        })
     }
 
-    fn curves(&self, _scenario: &Scenario) -> Result<Vec<CurveSample>, String> {
-        Err("analysis layer not wired yet".into())
+    fn curves(&self, scenario: &Scenario) -> Result<Vec<CurveSample>, String> {
+        use crate::analysis::curves::{Side, transition_curves};
+        let source = source_of(scenario)?;
+        let eps_max = scenario.chart.epsilon[1];
+        if eps_max <= 0.0 {
+            return Ok(Vec::new());
+        }
+        Ok(transition_curves(&source, eps_max, 48, n_max_for(scenario))
+            .into_iter()
+            .map(|c| CurveSample {
+                n: c.n,
+                hi: c.side == Side::Hi,
+                epsilon: c.epsilon,
+                delta: c.delta,
+            })
+            .collect())
     }
 
-    fn readout(&self, _scenario: &Scenario, _d: f64, _e: f64) -> Result<Readout, String> {
-        Err("analysis layer not wired yet".into())
+    fn readout(&self, scenario: &Scenario, delta: f64, epsilon: f64) -> Result<Readout, String> {
+        let source = source_of(scenario)?;
+        let pe = source.at(delta, epsilon).map_err(|e| e.to_string())?;
+        let floquet = crate::analysis::floquet::floquet(&pe.equation);
+        Ok(Readout {
+            equation: pe.equation,
+            floquet,
+            physical: None,
+        })
     }
 
-    fn trajectory(&self, _s: &Scenario, _d: f64, _e: f64) -> Result<TrajectoryData, String> {
-        Err("analysis layer not wired yet".into())
+    fn trajectory(
+        &self,
+        scenario: &Scenario,
+        delta: f64,
+        epsilon: f64,
+    ) -> Result<TrajectoryData, String> {
+        use crate::analysis::response::{ResponseModel, simulate};
+        let source = source_of(scenario)?;
+        let pe = source.at(delta, epsilon).map_err(|e| e.to_string())?;
+        let t = &scenario.trajectory;
+        let run = |m| {
+            simulate(
+                &pe.equation,
+                m,
+                t.psi0,
+                t.psidot0,
+                t.periods,
+                SAMPLES_PER_PERIOD,
+            )
+        };
+        Ok(TrajectoryData {
+            homogeneous: Some(run(ResponseModel::Homogeneous)),
+            forced: Some(run(ResponseModel::Forced)),
+            nonlinear: None,
+        })
     }
 }
 

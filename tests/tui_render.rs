@@ -1,0 +1,130 @@
+//! Frames drawn from the real analysis (render_frame): what the panes show agrees with the
+//! analysis layer at the same point, and a rendered frame is byte-for-byte reproducible.
+
+use sleigh_roll::analysis::floquet::floquet;
+use sleigh_roll::analysis::hill::HillEquation;
+use sleigh_roll::app::preset;
+use sleigh_roll::app::scenario::{Mode, Scenario};
+use sleigh_roll::app::tui::{Marker, TuiOptions, render_frame};
+
+fn opts(marker: Marker) -> TuiOptions {
+    TuiOptions {
+        marker,
+        color: false,
+        mouse: false,
+    }
+}
+
+fn small_hill() -> Scenario {
+    let mut s = Scenario {
+        mode: Mode::Hill,
+        ..Scenario::default()
+    };
+    s.chart.grid = [60, 30];
+    s.trajectory.periods = 10;
+    s
+}
+
+#[test]
+fn hill_frame_shows_the_floquet_readout_of_the_cursor_point() {
+    let s = small_hill();
+    let t = render_frame(&s, "hill", 120, 40, Some((0.25, 0.1)), &opts(Marker::Ascii)).unwrap();
+    assert_eq!(t.lines().count(), 40);
+    assert!(t.lines().all(|l| l.chars().count() == 120));
+    // Independent: the analysis layer at the same point.
+    let f = floquet(&HillEquation::mathieu(0.25, 0.1));
+    assert!(
+        f.class.is_unstable(),
+        "the first Mathieu tongue at (0.25, 0.1)"
+    );
+    assert!(t.contains("unstable-2T"), "{t}");
+    assert!(t.contains(&format!("tr M  = {:.6}", f.trace)), "{t}");
+    assert!(t.contains("Floquet at (0.25, 0.1)"));
+    assert!(t.contains("chart done"));
+    // Stable point between the tongues.
+    let t = render_frame(&s, "hill", 120, 40, Some((0.5, 0.1)), &opts(Marker::Ascii)).unwrap();
+    assert!(t.contains("bounded"), "{t}");
+}
+
+#[test]
+fn the_chart_shows_tongues_dense_and_stable_sparse() {
+    let s = small_hill();
+    let t = render_frame(&s, "hill", 120, 40, None, &opts(Marker::Ascii)).unwrap();
+    // The bottom plot row (epsilon = 0 .. small) has stable dots; the negative-delta corner
+    // (delta < 0 is unstable for the Mathieu equation) is dense.
+    let rows: Vec<&str> = t.lines().collect();
+    let chart_row = rows
+        .iter()
+        .find(|l| l.contains("   0.0 "))
+        .expect("epsilon = 0 row");
+    let plot = &chart_row[chart_row.find("   0.0 ").unwrap() + 7..];
+    assert!(plot.starts_with('#'), "{chart_row}");
+    assert!(plot.contains('.'), "{chart_row}");
+}
+
+#[test]
+fn render_is_reproducible_byte_for_byte() {
+    let s = small_hill();
+    let a = render_frame(
+        &s,
+        "hill",
+        100,
+        30,
+        Some((1.0, 0.3)),
+        &opts(Marker::Braille),
+    )
+    .unwrap();
+    let b = render_frame(
+        &s,
+        "hill",
+        100,
+        30,
+        Some((1.0, 0.3)),
+        &opts(Marker::Braille),
+    )
+    .unwrap();
+    assert_eq!(a, b);
+}
+
+#[test]
+fn every_builtin_preset_renders_at_80x24_without_panicking() {
+    for p in preset::builtin() {
+        let mut s = preset::load(&p.name).unwrap();
+        s.chart.grid = [24, 12];
+        s.trajectory.periods = s.trajectory.periods.min(5);
+        let t = render_frame(&s, &p.name, 80, 24, None, &opts(Marker::Ascii)).unwrap();
+        assert_eq!(t.lines().count(), 24, "{}", p.name);
+        assert!(
+            t.contains(&p.name),
+            "{}: status bar names the preset",
+            p.name
+        );
+    }
+}
+
+#[test]
+fn tiny_and_zero_sizes() {
+    let s = small_hill();
+    for (w, h) in [(1, 1), (2, 1), (59, 40), (120, 19), (60, 20)] {
+        let t = render_frame(&s, "hill", w, h, None, &opts(Marker::Braille)).unwrap();
+        assert_eq!(t.lines().count(), h as usize);
+        if w < 60 || h < 20 {
+            assert!(
+                t.starts_with(&"terminal too small (need 60x20"[..w.min(30) as usize]),
+                "{t}"
+            );
+        }
+    }
+    assert_eq!(
+        render_frame(&s, "hill", 0, 0, None, &opts(Marker::Ascii)).unwrap(),
+        ""
+    );
+}
+
+#[test]
+fn an_invalid_scenario_is_an_error_not_a_panic() {
+    let mut s = small_hill();
+    s.chart.grid = [0, 10];
+    let e = render_frame(&s, "hill", 120, 40, None, &opts(Marker::Ascii)).unwrap_err();
+    assert!(e.to_string().contains("chart.grid"), "{e}");
+}
