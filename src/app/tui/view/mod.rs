@@ -179,28 +179,29 @@ fn status(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
             chart_status(state)
         )),
     ];
-    if state.interactive {
-        let t = &state.timings;
-        let ms = |v: Option<f64>| v.map(|x| format!("{x:.0}")).unwrap_or("-".into());
-        spans.push(Span::styled(
-            format!(
-                "| chart {} ms, readout {} ms, trajectory {} ms ",
-                ms(t.chart_ms),
-                ms(t.readout_ms),
-                ms(t.trajectory_ms)
-            ),
-            th.dim(),
-        ));
-    }
     match &state.message {
         Some(m) => spans.push(Span::styled(
             format!("| {} ", m.text),
             th.style(if m.error { Color::Red } else { Color::Green }),
         )),
         None => spans.push(Span::styled(
-            "| ? help  q quit  Tab focus  p presets  s save",
+            "| ? help  q quit  Tab focus  p presets  s save ",
             th.dim(),
         )),
+    }
+    if state.interactive {
+        // Last compute times: interactive only, never in a rendered frame.
+        let t = &state.timings;
+        let ms = |v: Option<f64>| v.map(|x| format!("{x:.0}")).unwrap_or("-".into());
+        spans.push(Span::styled(
+            format!(
+                "| chart {} ms, point {}+{} ms",
+                ms(t.chart_ms),
+                ms(t.readout_ms),
+                ms(t.trajectory_ms)
+            ),
+            th.dim(),
+        ));
     }
     Paragraph::new(Line::from(spans)).render(area, buf);
 }
