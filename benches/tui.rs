@@ -22,6 +22,10 @@ fn hill() -> Scenario {
     }
 }
 
+fn placeholder() -> sleigh_roll::app::tui::state::State {
+    sleigh_roll::app::tui::state::State::new(Scenario::default(), "", (1, 1))
+}
+
 fn keypress_to_frame(c: &mut Criterion) {
     for (name, mode, marker) in [
         (
@@ -44,7 +48,7 @@ fn keypress_to_frame(c: &mut Criterion) {
             mode,
             ..Scenario::default()
         };
-        let state = settled_state(&AnalysisEngine, &sc, "bench", 120, 40, None).expect("valid");
+        let mut state = settled_state(&AnalysisEngine, &sc, "bench", 120, 40, None).expect("valid");
         let opts = TuiOptions {
             marker,
             color: true,
@@ -58,8 +62,10 @@ fn keypress_to_frame(c: &mut Criterion) {
                 let code = if right { KeyCode::Right } else { KeyCode::Left };
                 right = !right;
                 let ev = Event::Key(KeyEvent::new(code, KeyModifiers::NONE));
-                let (s, cmds) = update(state.clone(), ev);
-                term.draw(|f| view(&s, f, &opts)).expect("draw");
+                // The event loop moves the state through update (no clone).
+                let (s, cmds) = update(std::mem::replace(&mut state, placeholder()), ev);
+                state = s;
+                term.draw(|f| view(&state, f, &opts)).expect("draw");
                 black_box(cmds.len())
             })
         });
