@@ -165,15 +165,22 @@ fn undamped_curves_follow_the_series_at_small_epsilon() {
 
 #[test]
 fn curves_match_brute_force_bisection() {
-    for &(xi0, eps) in &[(0.0, 0.6), (0.0, 1.0), (0.08, 0.5), (0.05, 1.0)] {
+    for &(xi0, eps) in &[
+        (0.0, 0.6),
+        (0.0, 1.0),
+        (0.08, 0.5),
+        (0.05, 1.0),
+        (0.0, 2.0),
+        (0.3, 2.5),
+    ] {
         let src = EquationSource::Hill(HillEquation {
             xi0,
             ..HillEquation::default()
         });
-        let c = transition_curves(&src, eps, 2, 2);
+        let c = transition_curves(&src, eps, 3, 2);
         // Multiplier -1 curves: n = 1; multiplier +1: n = 0 and n = 2.
-        let minus = brute_force_roots(eps, xi0, -1.0, -0.6, 2.0);
-        let plus = brute_force_roots(eps, xi0, 1.0, -0.6, 2.0);
+        let minus = brute_force_roots(eps, xi0, -1.0, -2.5, 2.2);
+        let plus = brute_force_roots(eps, xi0, 1.0, -2.5, 2.2);
         let ours_minus = [find(&c, 1, Side::Lo, eps), find(&c, 1, Side::Hi, eps)];
         let ours_plus: Vec<f64> = [
             find(&c, 0, Side::Hi, eps),
