@@ -1,7 +1,7 @@
 //! Floquet accuracy and invariants against an independent Taylor-series reference.
 
 use proptest::prelude::*;
-use sleigh_roll::analysis::floquet::{Class, floquet, stability};
+use sleigh_roll::analysis::floquet::{Class, floquet, stability, try_floquet};
 use sleigh_roll::analysis::hill::HillEquation;
 use sleigh_roll::analysis::integrate::{Coefficients, Method, monodromy_with};
 use std::f64::consts::{PI, TAU};
@@ -331,4 +331,30 @@ fn specialised_mathieu_step_equals_general_step() {
             );
         }
     }
+}
+
+#[test]
+fn absurd_coefficients_neither_panic_nor_hang() {
+    for eq in [
+        HillEquation::mathieu(1e300, 1.0),
+        HillEquation::mathieu(-1e12, 1e12),
+        HillEquation {
+            xi_cos: 1e200,
+            ..HillEquation::mathieu(0.5, 0.1)
+        },
+    ] {
+        // No panic, no endless loop, and no silent NaN: a typed error or finite-or-inf values.
+        match try_floquet(&eq) {
+            Ok(f) => assert!(!f.max_abs.is_nan() && !f.exponents[0].re.is_nan(), "{eq:?}"),
+            Err(e) => assert!(e.to_string().contains("out of the integrable range"), "{e}"),
+        }
+        let _ = stability(&eq);
+    }
+}
+
+#[test]
+fn non_finite_coefficients_are_typed_errors() {
+    let e = try_floquet(&HillEquation::mathieu(0.5, f64::NAN)).unwrap_err();
+    assert_eq!(e.to_string(), "hill.epsilon must be finite (got NaN)");
+    assert!(try_floquet(&HillEquation::mathieu(0.5, 0.1)).is_ok());
 }

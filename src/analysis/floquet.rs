@@ -3,7 +3,7 @@
 
 pub use nalgebra::Complex;
 
-use super::hill::HillEquation;
+use super::hill::{HillEquation, HillError};
 use super::integrate::{self, Coefficients, ScaledMonodromy};
 
 /// Stability class of the upright roll at one point.
@@ -87,6 +87,38 @@ pub fn floquet(eq: &HillEquation) -> FloquetResult {
         &integrate::monodromy_scaled(&Coefficients::of(eq)),
         zero_mean_damping(eq),
     )
+}
+
+/// Why [`try_floquet`] has no result.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FloquetError {
+    /// A coefficient is NaN or infinite.
+    #[error(transparent)]
+    NotFinite(#[from] HillError),
+    /// The integration broke down (coefficients far outside the range the integrator is built
+    /// for, e.g. |delta| ~ 1e300).
+    #[error(
+        "the Hill equation is out of the integrable range (|delta| + |epsilon| + xi^2 = {scale:e}): the monodromy is not finite"
+    )]
+    OutOfRange {
+        /// |delta| + |epsilon| + (|xi0| + |xi_cos| + |xi_sin|)^2.
+        scale: f64,
+    },
+}
+
+/// [`floquet`] that reports non-finite input and integration breakdown as typed errors instead
+/// of NaN values.
+pub fn try_floquet(eq: &HillEquation) -> Result<FloquetResult, FloquetError> {
+    eq.validate()?;
+    let r = floquet(eq);
+    let bad = r.exponents.iter().any(|z| z.re.is_nan() || z.im.is_nan()) || r.max_abs.is_nan();
+    if bad {
+        let xi = eq.xi0.abs() + eq.xi_cos.abs() + eq.xi_sin.abs();
+        return Err(FloquetError::OutOfRange {
+            scale: eq.delta.abs() + eq.epsilon.abs() + xi * xi,
+        });
+    }
+    Ok(r)
 }
 
 /// |xi0| below which the mean damping counts as zero (det M = 1 up to rounding), so that a pair

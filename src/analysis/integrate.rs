@@ -143,11 +143,15 @@ static HALF: [OnceLock<TauTable>; LADDER.len()] = [const { OnceLock::new() }; LA
 fn steps_for(w: f64, length: f64, density: f64) -> usize {
     let n = density * (w + 1.0).sqrt() * length;
     if n.is_finite() {
-        (n.ceil() as usize).max(4)
+        (n.ceil().min(MAX_STEPS as f64) as usize).max(4)
     } else {
-        4
+        MAX_STEPS
     }
 }
+
+/// Upper bound on Magnus steps per integration (reached only for |delta| + epsilon beyond
+/// ~1e6, far outside the accuracy box, where the result degrades instead of running away).
+pub const MAX_STEPS: usize = 1 << 16;
 
 /// Steps per unit tau per unit sqrt(w + 1) of the first pass (charts: multipliers only).
 const BASE_DENSITY: f64 = 2.0;
@@ -198,7 +202,8 @@ fn refined_steps(m: &Mat2, w: f64, length: f64, steps: usize) -> Option<usize> {
     // Beyond h sqrt(w + 1) = MIN_X the truncation error (< 1e-13) is below the rounding error
     // that more steps accumulate: refining further only adds noise.
     let cap = (length * (w + 1.0).sqrt() / MIN_X).ceil();
-    Some((steps as f64 * factor).min(cap).max(steps as f64).ceil() as usize)
+    let n = (steps as f64 * factor).min(cap).max(steps as f64).ceil();
+    Some(n.min(MAX_STEPS as f64) as usize)
 }
 
 /// Run `f` with the shared table of at least `steps` steps over [0, length] (length is 2 pi or

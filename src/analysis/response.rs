@@ -21,6 +21,11 @@ pub struct Trajectory {
     pub psi_dot: Vec<f64>,
 }
 
+/// Upper bound on RK4 steps per sample interval (and per 4 pi for the steady state): reached only
+/// for coefficients far outside the paper's range, where accuracy degrades instead of the run
+/// never ending.
+const MAX_RK4_STEPS: f64 = 1e5;
+
 /// Which linear roll equation a time series solves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ResponseModel {
@@ -48,7 +53,7 @@ pub fn simulate(
     let spp = samples_per_period.max(1);
     let n = periods as usize * spp;
     let dt = TAU / spp as f64;
-    let sub = (dt / rk4_step_bound(eq)).ceil().max(1.0) as usize;
+    let sub = (dt / rk4_step_bound(eq)).ceil().clamp(1.0, MAX_RK4_STEPS) as usize;
     let h = dt / sub as f64;
     let forced = model == ResponseModel::Forced;
     out.tau.reserve(n + 1);
@@ -98,7 +103,9 @@ pub fn steady_initial_state(eq: &HillEquation) -> Option<[f64; 2]> {
 }
 
 fn four_pi_steps(eq: &HillEquation) -> (f64, usize) {
-    let steps = (2.0 * TAU / rk4_step_bound(eq)).ceil().max(8.0) as usize;
+    let steps = (2.0 * TAU / rk4_step_bound(eq))
+        .ceil()
+        .clamp(8.0, MAX_RK4_STEPS) as usize;
     (2.0 * TAU / steps as f64, steps)
 }
 
