@@ -128,3 +128,33 @@ fn an_invalid_scenario_is_an_error_not_a_panic() {
     let e = render_frame(&s, "hill", 120, 40, None, &opts(Marker::Ascii)).unwrap_err();
     assert!(e.to_string().contains("chart.grid"), "{e}");
 }
+
+#[test]
+fn sleigh_readout_shows_the_physical_point_of_the_inverse_map() {
+    use sleigh_roll::app::tui::fields::num;
+    let mut s = preset::load("fig2-limit-cycle").unwrap();
+    s.chart.grid = [40, 20];
+    s.trajectory.periods = 4;
+    let t = render_frame(&s, "fig2-limit-cycle", 120, 40, None, &opts(Marker::Ascii)).unwrap();
+    // The preset's cursor is the image of the paper's gait A = 0.103 N m, Omega = 0.77 rad/s.
+    assert!(t.contains("A = 0.103 N m  Omega = 0.77 rad/s"), "{t}");
+    // Independent: the analysis layer's point at the same cursor.
+    let src = sleigh_roll::analysis::source::EquationSource::Sleigh(
+        sleigh_roll::analysis::source::SleighSource {
+            body: s.body().unwrap(),
+            xi_bar: None,
+        },
+    );
+    let pe = src.at(s.cursor.delta, s.cursor.epsilon).unwrap();
+    let p = pe.physical.unwrap();
+    assert!(
+        t.contains(&format!("u_c = {} m/s", num(p.limit_cycle.u_c))),
+        "{t}"
+    );
+    assert!(
+        t.contains(&format!("xi_bar = {}", num(pe.equation.xi0))),
+        "{t}"
+    );
+    // The trajectory legend offers the nonlinear model in sleigh mode.
+    assert!(t.contains("[3]n=nonlinear"), "{t}");
+}

@@ -180,25 +180,31 @@ pub struct AnalysisEngine;
 /// Samples per period of 2 pi in the trajectory pane.
 pub const SAMPLES_PER_PERIOD: usize = 48;
 
-/// Where the scenario's Hill equations come from.
+/// Where the scenario's Hill equations come from: `Scenario::source` (the same source the CLI
+/// uses); in sleigh mode, while the app layer cannot yet express it, the analysis layer's
+/// `EquationSource::Sleigh` built from the scenario's body and held damping.
 fn source_of(scenario: &Scenario) -> Result<crate::analysis::source::EquationSource, String> {
-    use crate::analysis::hill::HillEquation;
-    use crate::analysis::source::EquationSource;
+    use crate::analysis::source::{EquationSource, SleighSource};
     use crate::app::scenario::Mode;
-    match scenario.mode {
-        Mode::Hill => {
-            let h = &scenario.hill;
-            Ok(EquationSource::Hill(HillEquation {
-                delta: 0.0,
-                epsilon: 0.0,
-                gamma: h.gamma,
-                xi0: h.xi0,
-                xi_cos: h.xi_cos,
-                xi_sin: h.xi_sin,
-                forcing: h.forcing,
-            }))
-        }
-        Mode::Sleigh => Err("sleigh mode: the analysis source is not available yet".into()),
+    match scenario.source() {
+        Ok(src) => Ok(src),
+        Err(_) if scenario.mode == Mode::Sleigh => Ok(EquationSource::Sleigh(SleighSource {
+            body: scenario.body().map_err(|e| e.to_string())?,
+            xi_bar: scenario.damping.map(|d| d.xi_bar),
+        })),
+        Err(e) => Err(e.to_string()),
+    }
+}
+
+fn physical_info(p: &crate::model::inverse::PhysicalPoint, xi_bar: f64) -> PhysicalInfo {
+    PhysicalInfo {
+        amplitude: p.gait.amplitude,
+        omega: p.gait.omega,
+        u_c: p.limit_cycle.u_c,
+        alpha: (p.limit_cycle.alpha_s, p.limit_cycle.alpha_c),
+        beta: (p.limit_cycle.beta_s, p.limit_cycle.beta_c),
+        c_psi: p.c_psi,
+        xi_bar,
     }
 }
 
@@ -215,21 +221,15 @@ impl Engine for AnalysisEngine {
         cancel: &AtomicBool,
         progress: Option<Progress<'_>>,
     ) -> Result<ChartData, JobError> {
-        use crate::analysis::chart::{ChartSpec, Layers, sweep};
+        use crate::analysis::chart::sweep;
         let source = source_of(&req.scenario).map_err(JobError::Failed)?;
-        let c = &req.scenario.chart;
+        let mut spec = req.scenario.chart_spec();
+        spec.n_delta = req.n_delta;
+        spec.n_epsilon = req.n_epsilon;
         let (xi_bar, forcing, amplitude) = wanted_layers(&req.scenario);
-        let spec = ChartSpec {
-            delta: (c.delta[0], c.delta[1]),
-            epsilon: (c.epsilon[0], c.epsilon[1]),
-            n_delta: req.n_delta,
-            n_epsilon: req.n_epsilon,
-            layers: Layers {
-                xi_bar,
-                forcing,
-                amplitude,
-            },
-        };
+        spec.layers.xi_bar |= xi_bar;
+        spec.layers.forcing |= forcing;
+        spec.layers.amplitude |= amplitude;
         let chart = sweep(&spec, &source, cancel, progress).map_err(|_| JobError::Cancelled)?;
         Ok(ChartData {
             delta: spec.delta,
@@ -262,10 +262,14 @@ impl Engine for AnalysisEngine {
         let source = source_of(scenario)?;
         let pe = source.at(delta, epsilon).map_err(|e| e.to_string())?;
         let floquet = crate::analysis::floquet::floquet(&pe.equation);
+        let physical = pe
+            .physical
+            .as_ref()
+            .map(|p| physical_info(p, pe.equation.xi_bar()));
         Ok(Readout {
             equation: pe.equation,
             floquet,
-            physical: None,
+            physical,
         })
     }
 
@@ -275,7 +279,7 @@ impl Engine for AnalysisEngine {
         delta: f64,
         epsilon: f64,
     ) -> Result<TrajectoryData, String> {
-        use crate::analysis::response::{ResponseModel, simulate};
+        use crate::analysis::response::{ResponseModel, nonlinear, simulate};
         let source = source_of(scenario)?;
         let pe = source.at(delta, epsilon).map_err(|e| e.to_string())?;
         let t = &scenario.trajectory;
@@ -289,10 +293,21 @@ impl Engine for AnalysisEngine {
                 SAMPLES_PER_PERIOD,
             )
         };
+        // The full nonlinear sleigh at the same physical point (sleigh mode).
+        let nonlinear = pe.physical.as_ref().map(|p| {
+            let body = scenario.body().map_err(|e| e.to_string())?;
+            nonlinear(&body, p, t.psi0, t.psidot0, t.periods, SAMPLES_PER_PERIOD)
+                .map(|n| NonlinearData {
+                    roll: n.roll,
+                    u: n.u,
+                    theta_dot: n.theta_dot,
+                })
+                .map_err(|e| e.to_string())
+        });
         Ok(TrajectoryData {
             homogeneous: Some(run(ResponseModel::Homogeneous)),
             forced: Some(run(ResponseModel::Forced)),
-            nonlinear: None,
+            nonlinear,
         })
     }
 }
