@@ -139,3 +139,54 @@ fn progressive_charts_send_a_coarse_pass_first() {
     }
     assert_eq!(passes, vec![(true, 50, 25), (false, 200, 100)]);
 }
+
+struct Panicky;
+
+impl Engine for Panicky {
+    fn chart(
+        &self,
+        _: &ChartRequest,
+        _: &AtomicBool,
+        _: Option<Progress<'_>>,
+    ) -> Result<ChartData, JobError> {
+        panic!("boom (expected in this test)")
+    }
+    fn curves(&self, _: &Scenario) -> Result<Vec<CurveSample>, String> {
+        Ok(Vec::new())
+    }
+    fn readout(&self, _: &Scenario, _: f64, _: f64) -> Result<Readout, String> {
+        panic!("boom (expected in this test)")
+    }
+    fn trajectory(&self, s: &Scenario, d: f64, e: f64) -> Result<TrajectoryData, String> {
+        SyntheticEngine.trajectory(s, d, e)
+    }
+}
+
+#[test]
+fn a_panicking_job_is_reported_and_the_worker_survives() {
+    let (tx, rx) = mpsc::channel();
+    let rt = Runtime::new(Arc::new(Panicky), tx);
+    let s = Scenario::default();
+    for g in [1u64, 2] {
+        rt.dispatch(Command::Readout {
+            generation: g,
+            scenario: s.clone(),
+            delta: 0.5,
+            epsilon: 0.1,
+        });
+        let ev = rx
+            .recv_timeout(Duration::from_secs(5))
+            .expect("a result, not a hang");
+        match ev {
+            Event::ReadoutDone {
+                generation,
+                result: Err(e),
+                ..
+            } => {
+                assert_eq!(generation, g);
+                assert!(e.contains("internal error"));
+            }
+            other => panic!("unexpected {other:?}"),
+        }
+    }
+}

@@ -1,6 +1,6 @@
 //! The interactive event loop. Redraws on events only (keys, mouse, resize, job results);
-//! restores the terminal on every exit path: normal return, error (a drop guard) and panic
-//! (ratatui's hook plus ours for the mouse capture).
+//! restores the terminal on every exit path: normal return, error (a drop guard) and a panic on
+//! the UI thread (a panic hook); worker panics are caught and shown as failed jobs.
 
 use super::TuiOptions;
 use super::engine::{AnalysisEngine, Engine};
@@ -15,24 +15,37 @@ use std::io::stdout;
 use std::sync::Arc;
 use std::sync::mpsc;
 
+fn restore_terminal(mouse: bool) {
+    if mouse {
+        let _ = execute!(stdout(), DisableMouseCapture);
+    }
+    ratatui::restore();
+}
+
+/// Restores the terminal when dropped (normal return and `?` errors) and puts back the default
+/// panic hook.
 struct Restore {
     mouse: bool,
 }
 
 impl Drop for Restore {
     fn drop(&mut self) {
-        if self.mouse {
-            let _ = execute!(stdout(), DisableMouseCapture);
-        }
-        ratatui::restore();
+        restore_terminal(self.mouse);
+        let _ = std::panic::take_hook();
     }
 }
 
-fn install_mouse_panic_hook() {
+/// A panic on the UI thread restores the terminal, then reports as usual. A panic on a worker
+/// (or rayon) thread is caught by the worker and shown as a failed job; it is not printed,
+/// which would scribble over the alternate screen.
+fn install_panic_hook(mouse: bool) {
+    let ui = std::thread::current().id();
     let prev = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {
-        let _ = execute!(stdout(), DisableMouseCapture);
-        prev(info);
+        if std::thread::current().id() == ui {
+            restore_terminal(mouse);
+            prev(info);
+        }
     }));
 }
 
@@ -49,12 +62,14 @@ pub fn run_with(
     opts: TuiOptions,
 ) -> anyhow::Result<()> {
     super::fields::check(&scenario).map_err(|e| anyhow::anyhow!(e))?;
-    let mut terminal = ratatui::try_init()?;
+    install_panic_hook(opts.mouse);
     let _restore = Restore { mouse: opts.mouse };
+    crossterm::terminal::enable_raw_mode()?;
+    execute!(stdout(), crossterm::terminal::EnterAlternateScreen)?;
     if opts.mouse {
-        install_mouse_panic_hook();
         execute!(stdout(), EnableMouseCapture)?;
     }
+    let mut terminal = ratatui::Terminal::new(ratatui::backend::CrosstermBackend::new(stdout()))?;
     let (tx, rx) = mpsc::channel::<Event>();
     let input_tx = tx.clone();
     std::thread::spawn(move || {

@@ -255,6 +255,34 @@ pub fn render_with(
     Ok(frame_text(&s, width, height, opts))
 }
 
+/// The event reporting that `cmd` failed with an internal error.
+fn failure_event(cmd: &Command) -> Option<Event> {
+    const MSG: &str = "internal error while computing (see stderr)";
+    Some(match cmd {
+        Command::Chart { generation, .. } => Event::ChartDone {
+            generation: *generation,
+            coarse: false,
+            result: Err(MSG.to_string()),
+            ms: 0.0,
+        },
+        Command::Curves { generation, .. } => Event::CurvesDone {
+            generation: *generation,
+            result: Err(MSG.to_string()),
+        },
+        Command::Readout { generation, .. } => Event::ReadoutDone {
+            generation: *generation,
+            result: Err(MSG.to_string()),
+            ms: 0.0,
+        },
+        Command::Trajectory { generation, .. } => Event::TrajectoryDone {
+            generation: *generation,
+            result: Err(MSG.to_string()),
+            ms: 0.0,
+        },
+        _ => return None,
+    })
+}
+
 /// One job slot: at most one pending job (a new one replaces it) and the cancel flag of the
 /// running one.
 struct JobSlot {
@@ -328,7 +356,17 @@ impl Runtime {
                     let emit = |e: Event| {
                         let _ = tx.lock().expect("sender").send(e);
                     };
-                    execute(engine.as_ref(), cmd, &cancel, &emit);
+                    // A panicking computation must not kill the worker (its slot would hang):
+                    // report it as a failed job of the same generation.
+                    let failed = failure_event(&cmd);
+                    let run = std::panic::AssertUnwindSafe(|| {
+                        execute(engine.as_ref(), cmd, &cancel, &emit)
+                    });
+                    if std::panic::catch_unwind(run).is_err()
+                        && let Some(e) = failed
+                    {
+                        emit(e);
+                    }
                 }
             });
         }

@@ -193,13 +193,12 @@ fn status(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
         // Last compute times: interactive only, never in a rendered frame.
         let t = &state.timings;
         let ms = |v: Option<f64>| v.map(|x| format!("{x:.0}")).unwrap_or("-".into());
+        let point = match (t.readout_ms, t.trajectory_ms) {
+            (Some(a), Some(b)) => Some(a + b),
+            (a, b) => a.or(b),
+        };
         spans.push(Span::styled(
-            format!(
-                "| chart {} ms, point {}+{} ms",
-                ms(t.chart_ms),
-                ms(t.readout_ms),
-                ms(t.trajectory_ms)
-            ),
+            format!("| chart {} ms, point {} ms", ms(t.chart_ms), ms(point)),
             th.dim(),
         ));
     }
