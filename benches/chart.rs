@@ -62,10 +62,7 @@ fn bench_sleigh_chart(c: &mut Criterion) {
     let cancel = AtomicBool::new(false);
     let mut g = c.benchmark_group("chart");
     g.sample_size(30);
-    let plain = EquationSource::Sleigh(SleighSource {
-        body,
-        xi_bar: None,
-    });
+    let plain = EquationSource::Sleigh(SleighSource { body, xi_bar: None });
     g.bench_function("sleigh_100x50", |b| {
         b.iter(|| sweep(black_box(&spec), &plain, &cancel, None).unwrap())
     });

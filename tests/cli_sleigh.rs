@@ -337,6 +337,29 @@ fn curves_csv_matches_the_library() {
         assert_eq!(f(&r[3]), c.delta);
     }
     assert!(rows.iter().filter(|r| r[0] == "0").all(|r| r[1] == "hi"));
+    // Sleigh mode (the default preset, through the inverse map): the same as the library with
+    // the scenario's source; the damped tongues lift off the axis.
+    let out = stdout(&[
+        "curves",
+        "--epsilon-max",
+        "1",
+        "--samples",
+        "3",
+        "--n-max",
+        "2",
+    ]);
+    let (header, sleigh_rows) = csv(&out);
+    assert_eq!(header, "n,side,epsilon,delta");
+    let source = sleigh_roll::app::preset::load("default")
+        .unwrap()
+        .source()
+        .unwrap();
+    let lib = transition_curves(&source, 1.0, 3, 2);
+    assert_eq!(sleigh_rows.len(), lib.len());
+    assert!(!lib.is_empty());
+    for (r, c) in sleigh_rows.iter().zip(&lib) {
+        assert_eq!((f(&r[2]), f(&r[3])), (c.epsilon, c.delta));
+    }
     // Damped: the first tongue does not reach epsilon = 0.
     assert!(!rows.iter().any(|r| r[0] == "1" && f(&r[2]) == 0.0));
 }

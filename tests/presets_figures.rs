@@ -160,7 +160,7 @@ fn every_builtin_preset_renders_a_reduced_chart_without_nan() {
 #[test]
 fn fig3a_through_the_inverse_map_is_the_mathieu_chart() {
     let s = preset::load("fig3a-mathieu").unwrap();
-    let pts = s.points().unwrap();
+    let pts = s.source().unwrap();
     let at = |d, e| {
         let p = pts.at(d, e).unwrap();
         // The inverse map lands exactly on the requested point.
@@ -185,7 +185,7 @@ fn fig3a_through_the_inverse_map_is_the_mathieu_chart() {
 #[test]
 fn fig3b_damping_lifts_the_tongues_off_the_axis() {
     let s = preset::load("fig3b-mathieu-damped").unwrap();
-    let pts = s.points().unwrap();
+    let pts = s.source().unwrap();
     let class = |d, e| floquet(&pts.at(d, e).unwrap().equation).class;
     // Between the tongues the damped roll is asymptotically stable ...
     assert_eq!(class(0.5, 0.1), Class::Stable);
@@ -233,7 +233,7 @@ fn fig5_the_mean_damping_is_held_at_every_point() {
         ("fig5b-mean-damping-0.2", 0.2),
     ] {
         let s = preset::load(name).unwrap();
-        let pts = s.points().unwrap();
+        let pts = s.source().unwrap();
         let body = Body::new(s.body).unwrap();
         let mut c_psis = Vec::new();
         for d in [0.1, 0.25, 0.7, 1.0, 2.0] {
@@ -265,7 +265,7 @@ fn fig5_the_mean_damping_is_held_at_every_point() {
     // xi_bar = 0: Mathieu-like, bounded (not decaying) between the tongues, which still reach
     // down to the axis.
     let s = preset::load("fig5a-mean-damping-0").unwrap();
-    let pts = s.points().unwrap();
+    let pts = s.source().unwrap();
     assert_eq!(
         floquet(&pts.at(0.6, 0.1).unwrap().equation).class,
         Class::Bounded
@@ -278,7 +278,7 @@ fn fig5_the_mean_damping_is_held_at_every_point() {
     // xi_bar = 0.2: the point between the first tongues is asymptotically stable, and the
     // first tongue (delta = 1/4) is unstable at moderate epsilon.
     let s = preset::load("fig5b-mean-damping-0.2").unwrap();
-    let pts = s.points().unwrap();
+    let pts = s.source().unwrap();
     assert_eq!(
         floquet(&pts.at(0.6, 0.1).unwrap().equation).class,
         Class::Stable
@@ -297,7 +297,7 @@ fn fig7_forcing_layer_is_finite_and_peaks_near_a_quarter() {
         "fig7-forcing-coefficient-xi-bar-0.2",
     ] {
         let s = preset::load(name).unwrap();
-        let pts = s.points().unwrap();
+        let pts = s.source().unwrap();
         let forcing = |d: f64| {
             let eq = pts.at(d, 0.2).unwrap().equation;
             let v = sleigh_roll::analysis::response::forcing_coefficient(&eq).unwrap();
@@ -321,7 +321,7 @@ fn fig7_forcing_layer_is_finite_and_peaks_near_a_quarter() {
 #[test]
 fn fig9_amplitude_layer_is_large_near_a_quarter_with_mean_damping() {
     let s = preset::load("fig9-response-amplitude-xi-bar-0.2").unwrap();
-    let pts = s.points().unwrap();
+    let pts = s.source().unwrap();
     let amp = |d: f64, e: f64| {
         sleigh_roll::analysis::response::steady_amplitude(&pts.at(d, e).unwrap().equation)
     };

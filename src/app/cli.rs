@@ -5,7 +5,6 @@
 
 mod args;
 mod commands;
-mod nonlinear;
 
 pub use args::{Grid, Point, Size, Window};
 

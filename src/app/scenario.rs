@@ -2,18 +2,13 @@
 //! Loading, validation with file:line:col messages, `--set` overrides and atomic saving live in
 //! `app::preset`.
 
-use crate::analysis::chart::{self, Cancelled, Chart, ChartPoint, ChartSpec, Layers};
-use crate::analysis::floquet::{self, Class};
+use crate::analysis::chart::{self, Cancelled, Chart, ChartSpec, Layers};
 use crate::analysis::hill::Forcing;
 use crate::analysis::hill::HillEquation;
-use crate::analysis::response;
-use crate::analysis::source::{EquationSource, Unreachable};
+use crate::analysis::source::{EquationSource, SleighSource};
 use crate::model::body::{Body, BodyError, BodyParams};
-use crate::model::inverse::{self, InverseError, PhysicalPoint};
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::Instant;
+use std::sync::atomic::AtomicBool;
 
 /// The current preset format version.
 pub const VERSION: u32 = 1;
@@ -55,15 +50,6 @@ pub enum ScenarioError {
     /// An invalid `[body]` (checked by [`BodyParams::validate`]).
     #[error(transparent)]
     Body(#[from] BodyError),
-    /// The analysis layer cannot yet represent this scenario as an [`EquationSource`]
-    /// (sleigh mode until `EquationSource::Sleigh` lands; use [`Scenario::points`]).
-    #[error("{field}: {reason}")]
-    Unsupported {
-        /// TOML key path, e.g. `mode`.
-        field: String,
-        /// What is missing.
-        reason: String,
-    },
 }
 
 impl ScenarioError {
@@ -71,9 +57,9 @@ impl ScenarioError {
     pub fn field(&self) -> String {
         match self {
             ScenarioError::Version(_) => "version".into(),
-            ScenarioError::OutOfRange { field, .. }
-            | ScenarioError::EmptyWindow { field, .. }
-            | ScenarioError::Unsupported { field, .. } => field.clone(),
+            ScenarioError::OutOfRange { field, .. } | ScenarioError::EmptyWindow { field, .. } => {
+                field.clone()
+            }
             ScenarioError::Body(BodyError::NotPositive { field, .. })
             | ScenarioError::Body(BodyError::Negative { field, .. })
             | ScenarioError::Body(BodyError::NotFinite { field, .. }) => format!("body.{field}"),
@@ -398,38 +384,24 @@ impl Scenario {
         Ok(Body::new(self.body)?)
     }
 
-    /// The analysis layer's equation source of this scenario. Hill mode: the `[hill]` template.
-    /// Sleigh mode is not representable until `analysis::source::EquationSource::Sleigh` lands
-    /// (an [`ScenarioError::Unsupported`] naming `mode`); [`Scenario::points`] covers both modes.
+    /// The analysis layer's equation source of this scenario: hill mode, the `[hill]` template
+    /// (each point's delta and epsilon replace its own); sleigh mode, the validated body through
+    /// the inverse map, holding C_psi or (with `[damping]`) the mean damping xi_bar.
     pub fn source(&self) -> Result<EquationSource, ScenarioError> {
         self.validate()?;
-        match self.mode {
-            Mode::Hill => Ok(EquationSource::Hill(self.hill_equation(0.0, 0.0))),
-            Mode::Sleigh => Err(ScenarioError::Unsupported {
-                field: "mode".into(),
-                reason:
-                    "sleigh-mode transition curves need analysis::source::EquationSource::Sleigh, \
-                         which has not landed yet; use mode = \"hill\""
-                        .into(),
-            }),
-        }
-    }
-
-    /// How this scenario turns a point (delta, epsilon) into a Hill equation, in either mode.
-    pub fn points(&self) -> Result<PointSource, ScenarioError> {
-        self.validate()?;
         Ok(match self.mode {
-            Mode::Hill => PointSource::Hill(self.hill_equation(0.0, 0.0)),
-            Mode::Sleigh => PointSource::Sleigh {
+            Mode::Hill => EquationSource::Hill(self.hill_equation(0.0, 0.0)),
+            Mode::Sleigh => EquationSource::Sleigh(SleighSource {
                 body: self.body()?,
                 xi_bar: self.damping.map(|d| d.xi_bar),
-            },
+            }),
         })
     }
 
-    /// The chart of `spec` for this scenario (rayon-parallel, cancellable through `cancel`).
+    /// The chart of `spec` for this scenario (`analysis::chart::sweep`, rayon-parallel,
+    /// cancellable through `cancel`).
     pub fn chart(&self, spec: &ChartSpec, cancel: &AtomicBool) -> Result<Chart, ChartError> {
-        Ok(self.points()?.sweep(spec, cancel)?)
+        Ok(chart::sweep(spec, &self.source()?, cancel, None)?)
     }
 }
 
@@ -442,142 +414,6 @@ pub enum ChartError {
     /// The sweep was cancelled.
     #[error(transparent)]
     Cancelled(#[from] Cancelled),
-}
-
-/// The Hill equation at one point and (sleigh mode) the physical point behind it.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ScenarioPoint {
-    /// The linearised roll equation `eq:non_hom_lin` at this point.
-    pub equation: HillEquation,
-    /// Sleigh mode: the gait, C_psi, limit cycle and roll coefficients.
-    pub physical: Option<PhysicalPoint>,
-}
-
-/// Where a point's Hill equation comes from: the `[hill]` template (delta, epsilon replaced) or
-/// the physical sleigh through the inverse map (`model::inverse`), holding C_psi (`xi_bar` None)
-/// or the mean damping xi_bar (C_psi solved per point).
-#[derive(Debug, Clone, PartialEq)]
-pub enum PointSource {
-    /// Nondimensional mode.
-    Hill(HillEquation),
-    /// The physical sleigh.
-    Sleigh {
-        /// The validated body.
-        body: Body,
-        /// Held mean damping, if any.
-        xi_bar: Option<f64>,
-    },
-}
-
-impl PointSource {
-    /// The equation at (delta, epsilon); Err (with `unreachable` in its message) where no gait
-    /// maps to the point or a coefficient is not finite.
-    pub fn at(&self, delta: f64, epsilon: f64) -> Result<ScenarioPoint, Unreachable> {
-        let unreachable = |reason: String| Unreachable {
-            delta,
-            epsilon,
-            reason,
-        };
-        match self {
-            PointSource::Hill(template) => {
-                let p = EquationSource::Hill(*template).at(delta, epsilon)?;
-                Ok(ScenarioPoint {
-                    equation: p.equation,
-                    physical: None,
-                })
-            }
-            PointSource::Sleigh { body, xi_bar } => {
-                let p = match xi_bar {
-                    None => inverse::inverse(body, delta, epsilon),
-                    Some(x) => inverse::inverse_with_xi_bar(body, delta, epsilon, *x),
-                }
-                .map_err(|e| match e {
-                    InverseError::Unreachable { reason, .. } => unreachable(reason),
-                    InverseError::Model(m) => unreachable(m.to_string()),
-                })?;
-                let mut equation = HillEquation::from_roll(&p.roll);
-                if let Some(x) = xi_bar {
-                    // Held exactly (the inverse map reproduces it only to rounding), so that
-                    // xi_bar = 0 is recognised as zero mean damping by the classification.
-                    equation.xi0 = *x;
-                }
-                equation
-                    .validate()
-                    .map_err(|e| unreachable(e.to_string()))?;
-                Ok(ScenarioPoint {
-                    equation,
-                    physical: Some(p),
-                })
-            }
-        }
-    }
-
-    /// One chart point (the same values as `analysis::chart::evaluate`).
-    pub fn evaluate(&self, delta: f64, epsilon: f64, layers: Layers) -> ChartPoint {
-        if let PointSource::Hill(t) = self {
-            return chart::evaluate(&EquationSource::Hill(*t), delta, epsilon, layers);
-        }
-        let unreachable = ChartPoint {
-            delta,
-            epsilon,
-            max_abs: None,
-            class: Class::Unreachable,
-            xi_bar: None,
-            forcing: None,
-            amplitude: None,
-        };
-        let Ok(p) = self.at(delta, epsilon) else {
-            return unreachable;
-        };
-        let eq = &p.equation;
-        let (max_abs, class) = floquet::stability(eq);
-        if !max_abs.is_finite() {
-            return unreachable;
-        }
-        ChartPoint {
-            delta,
-            epsilon,
-            max_abs: Some(max_abs),
-            class,
-            xi_bar: layers.xi_bar.then_some(eq.xi_bar()),
-            forcing: if layers.forcing {
-                response::forcing_coefficient(eq)
-            } else {
-                None
-            },
-            amplitude: if layers.amplitude && class == Class::Stable {
-                response::steady_amplitude(eq)
-            } else {
-                None
-            },
-        }
-    }
-
-    /// The chart of `spec`: hill mode through `analysis::chart::sweep`; sleigh mode by the same
-    /// row-major parallel sweep with the inverse map per point (until the analysis layer's
-    /// `EquationSource::Sleigh` lands).
-    pub fn sweep(&self, spec: &ChartSpec, cancel: &AtomicBool) -> Result<Chart, Cancelled> {
-        if let PointSource::Hill(t) = self {
-            return chart::sweep(spec, &EquationSource::Hill(*t), cancel, None);
-        }
-        let start = Instant::now();
-        let points = (0..spec.len())
-            .into_par_iter()
-            .map(|idx| {
-                if cancel.load(Ordering::Relaxed) {
-                    return Err(Cancelled);
-                }
-                let (i, j) = (idx % spec.n_delta, idx / spec.n_delta);
-                Ok(self.evaluate(spec.delta_at(i), spec.epsilon_at(j), spec.layers))
-            })
-            .collect::<Result<Vec<_>, Cancelled>>()?;
-        Ok(Chart {
-            spec: *spec,
-            points,
-            elapsed: start.elapsed(),
-            threads: chart::threads(),
-        })
-    }
 }
 
 #[cfg(test)]

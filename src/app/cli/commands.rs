@@ -6,8 +6,9 @@ use crate::analysis::curves;
 use crate::analysis::floquet::{Complex, FloquetResult, floquet};
 use crate::analysis::hill::HillEquation;
 use crate::analysis::response::{self, ResponseModel};
+use crate::analysis::source::PointEquation;
 use crate::app::preset;
-use crate::app::scenario::{MAX_PERIODS, Mode, Scenario, ScenarioPoint};
+use crate::app::scenario::{MAX_PERIODS, Mode, Scenario};
 use crate::app::tui::{self, Marker, TuiOptions};
 use crate::model::body::Body;
 use crate::model::inverse;
@@ -53,10 +54,20 @@ pub fn dispatch(cli: Cli) -> Result<()> {
                 delta.unwrap_or(s.cursor.delta),
                 epsilon.unwrap_or(s.cursor.epsilon),
             );
-            let p = s.points()?.at(d, e).map_err(|u| anyhow::anyhow!("{u}"))?;
+            let p = s.source()?.at(d, e).map_err(|u| anyhow::anyhow!("{u}"))?;
             let eq = p.equation;
             let gait = p.physical.map(|ph| (ph.gait, ph.c_psi, ph.limit_cycle.u_c));
-            print_json(&FloquetJson::new(s.mode, &eq, &floquet(&eq), gait))
+            let fl = floquet(&eq);
+            if !(fl.max_abs.is_finite() && fl.trace.is_finite() && fl.det.is_finite()) {
+                anyhow::bail!(
+                    "the Floquet analysis at (delta = {}, epsilon = {}) gave a non-finite monodromy \
+                     (mean damping xi_bar = {}); not reporting it as a number",
+                    eq.delta,
+                    eq.epsilon,
+                    eq.xi_bar()
+                );
+            }
+            print_json(&FloquetJson::new(s.mode, &eq, &fl, gait))
         }
         Some(Command::Inverse {
             delta,
@@ -166,13 +177,13 @@ pub fn dispatch(cli: Cli) -> Result<()> {
                         p.c_psi = (d.xi_bar * w - body.xi2 * p.limit_cycle.u_c) / body.xi1;
                         p.roll.xi0 = d.xi_bar;
                     }
-                    ScenarioPoint {
+                    PointEquation {
                         equation: HillEquation::from_roll(&p.roll),
                         physical: Some(p),
                     }
                 }
                 _ => s
-                    .points()?
+                    .source()?
                     .at(
                         delta.unwrap_or(s.cursor.delta),
                         epsilon.unwrap_or(s.cursor.epsilon),
@@ -213,8 +224,8 @@ pub fn dispatch(cli: Cli) -> Result<()> {
                             "--model nonlinear simulates the physical sleigh: sleigh mode only"
                         );
                     };
-                    let body = s.body()?.with_c_psi(ph.c_psi);
-                    let tr = super::nonlinear::simulate(
+                    let body = s.body()?;
+                    let tr = response::nonlinear(
                         &body,
                         &ph,
                         psi0,
@@ -268,7 +279,7 @@ fn chart(s: &Scenario, layers: &[LayerArg], stats: bool) -> Result<()> {
         amplitude: layers.contains(&LayerArg::Amplitude),
     };
     let cancel = AtomicBool::new(false);
-    let chart = s.points()?.sweep(&spec, &cancel)?;
+    let chart = crate::analysis::chart::sweep(&spec, &s.source()?, &cancel, None)?;
     if stats {
         eprintln!(
             "computed {} points in {:.1} ms on {} threads",
