@@ -87,5 +87,26 @@ fn readout_and_trajectory(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, keypress_to_frame, readout_and_trajectory);
+fn readout_and_trajectory_sleigh(c: &mut Criterion) {
+    // Sleigh mode: inverse map + Floquet, and the linear plus full nonlinear (adaptive) runs.
+    let sc = Scenario::default();
+    let engine = AnalysisEngine;
+    let mut k = 0u32;
+    c.bench_function("new_cursor_point/sleigh_readout_plus_trajectory", |b| {
+        b.iter(|| {
+            k = (k + 1) % 50;
+            let d = 0.6 + 0.01 * k as f64;
+            let r = engine.readout(&sc, d, 0.02);
+            let t = engine.trajectory(&sc, d, 0.02);
+            black_box((r.is_ok(), t.is_ok()))
+        })
+    });
+}
+
+criterion_group!(
+    benches,
+    keypress_to_frame,
+    readout_and_trajectory,
+    readout_and_trajectory_sleigh
+);
 criterion_main!(benches);

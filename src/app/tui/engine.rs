@@ -180,20 +180,10 @@ pub struct AnalysisEngine;
 /// Samples per period of 2 pi in the trajectory pane.
 pub const SAMPLES_PER_PERIOD: usize = 48;
 
-/// Where the scenario's Hill equations come from: `Scenario::source` (the same source the CLI
-/// uses); in sleigh mode, while the app layer cannot yet express it, the analysis layer's
-/// `EquationSource::Sleigh` built from the scenario's body and held damping.
+/// Where the scenario's Hill equations come from: `Scenario::source`, the same source the CLI
+/// uses (hill template, or the sleigh body through the inverse map with C_psi or held xi_bar).
 fn source_of(scenario: &Scenario) -> Result<crate::analysis::source::EquationSource, String> {
-    use crate::analysis::source::{EquationSource, SleighSource};
-    use crate::app::scenario::Mode;
-    match scenario.source() {
-        Ok(src) => Ok(src),
-        Err(_) if scenario.mode == Mode::Sleigh => Ok(EquationSource::Sleigh(SleighSource {
-            body: scenario.body().map_err(|e| e.to_string())?,
-            xi_bar: scenario.damping.map(|d| d.xi_bar),
-        })),
-        Err(e) => Err(e.to_string()),
-    }
+    scenario.source().map_err(|e| e.to_string())
 }
 
 fn physical_info(p: &crate::model::inverse::PhysicalPoint, xi_bar: f64) -> PhysicalInfo {
