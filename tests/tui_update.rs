@@ -384,3 +384,15 @@ fn text_entry_ignores_control_chords_and_ctrl_u_clears() {
     let (s, _) = feed(s, [ctrl('u'), ch('2'), key(KeyCode::Enter)]);
     assert_eq!(s.scenario.hill.gamma, 2.0);
 }
+
+#[test]
+fn alt_chords_are_ignored() {
+    // Esc followed quickly by an arrow's escape sequence arrives as Alt+'[' then 'B'.
+    let s = settled(hill());
+    let before = s.scenario.clone();
+    let alt = |c| Event::Key(KeyEvent::new(KeyCode::Char(c), KeyModifiers::ALT));
+    let (s, cmds) = feed(s, [alt('['), alt('q'), alt('+')]);
+    assert!(cmds.is_empty());
+    assert_eq!(s.scenario, before);
+    assert!(!s.quit);
+}

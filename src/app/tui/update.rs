@@ -434,6 +434,11 @@ fn key(s: &mut State, k: KeyEvent, cmds: &mut Vec<Command>) {
         }
         return;
     }
+    // Alt chords are unbound: a fast Esc followed by a key sequence (Esc then an arrow, over a
+    // slow link or from tmux) reaches us as Alt+'[' etc., which must not pan or quit.
+    if k.modifiers.contains(KeyModifiers::ALT) {
+        return;
+    }
     let shift = k.modifiers.contains(KeyModifiers::SHIFT);
     let ctrl = k.modifiers.contains(KeyModifiers::CONTROL);
     match k.code {
