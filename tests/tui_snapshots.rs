@@ -155,3 +155,17 @@ fn rendering_is_deterministic() {
     assert_eq!(a, b);
     assert!(!a.contains(" ms"), "no compute times in a rendered frame");
 }
+
+#[test]
+fn stale_chart_while_recomputing_80x24_ascii() {
+    // After an edit the old chart stays on screen, marked in the title, until the new one lands.
+    let s = state(Mode::Hill, 80, 24);
+    let (s, _) = update(
+        s,
+        Event::Key(KeyEvent::new(KeyCode::Char('+'), KeyModifiers::NONE)),
+    );
+    assert!(s.chart.pending && s.chart.value.is_some());
+    let t = frame(&s, Marker::Ascii);
+    assert!(t.contains("(chart 0%)"), "{t}");
+    insta::assert_snapshot!(t);
+}

@@ -174,10 +174,7 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
     let sc = &state.scenario;
     let layer = sc.chart.layer;
     let stale = state.chart.pending && state.chart.value.is_some();
-    let mut title = format!(
-        " Stability chart: epsilon vs delta [{}] ",
-        layer_name(layer)
-    );
+    let mut title = format!(" Stability: epsilon vs delta [{}] ", layer_name(layer));
     if stale {
         title.push_str(&format!("({}) ", super::chart_status(state)));
     }
