@@ -104,6 +104,24 @@ fn every_builtin_preset_renders_at_80x24_without_panicking() {
             "{}: status bar names the preset",
             p.name
         );
+        // The Floquet readout (bottom right) fits: no row runs into the right border (nothing
+        // cut mid-number), and the last items of the compact form are on screen.
+        let rows: Vec<Vec<char>> = t.lines().map(|l| l.chars().collect()).collect();
+        let top = rows
+            .iter()
+            .position(|r| r.iter().collect::<String>().contains("Floquet at"))
+            .unwrap_or_else(|| panic!("{}: no readout pane\n{t}", p.name));
+        // (Rows 1-6 may hold the unit-circle inset, which reaches the border by design.)
+        for r in &rows[top + 8..rows.len() - 2] {
+            assert_eq!(r[78], ' ', "{}: readout row cut at the border\n{t}", p.name);
+        }
+        if s.mode == Mode::Sleigh && !t.contains("no readout here") {
+            for item in ["exp(-2 pi xi0) ", "beta ", "xi_bar ", "C_psi "] {
+                assert!(t.contains(item), "{}: {item} missing\n{t}", p.name);
+            }
+        } else {
+            assert!(t.contains("exp(-2 pi xi0) "), "{}\n{t}", p.name);
+        }
     }
 }
 
@@ -161,5 +179,31 @@ fn sleigh_readout_shows_the_physical_point_of_the_inverse_map() {
         "{t}"
     );
     // The trajectory legend offers the nonlinear model in sleigh mode.
-    assert!(t.contains("[3]n=nonlinea"), "{t}");
+    assert!(t.contains("[3]n=nonlin"), "{t}");
+}
+
+#[test]
+fn compact_readout_lines_fit_44_columns_and_9_rows_across_presets() {
+    // The 80x24 readout is 44 x 9 inside its border: the compact form of real readouts at
+    // points across every built-in preset's window fits it whole.
+    use sleigh_roll::app::tui::engine::{AnalysisEngine, Engine};
+    use sleigh_roll::app::tui::view::readout::compact_lines;
+    for p in preset::builtin() {
+        let s = preset::load(&p.name).unwrap();
+        let [d0, d1] = s.chart.delta;
+        let [e0, e1] = s.chart.epsilon;
+        for k in 0..9 {
+            let (fd, fe) = ((k % 3) as f64 / 2.0, (k / 3) as f64 / 2.0);
+            let (d, e) = (d0 + fd * (d1 - d0), e0 + fe * (e1 - e0));
+            let Ok(r) = AnalysisEngine.readout(&s, d, e) else {
+                continue;
+            };
+            let lines = compact_lines(&r, 44);
+            let text = lines.join("\n");
+            assert!(lines.len() <= 9, "{} at ({d}, {e}):\n{text}", p.name);
+            for l in &lines {
+                assert!(l.len() <= 44, "{} at ({d}, {e}): {l}", p.name);
+            }
+        }
+    }
 }

@@ -169,3 +169,36 @@ fn stale_chart_while_recomputing_80x24_ascii() {
     assert!(t.contains("(chart 0%)"), "{t}");
     insta::assert_snapshot!(t);
 }
+
+#[test]
+fn params_shown_on_focus_sleigh_80x24_braille() {
+    // Below 100 columns the chart takes the full width; Tab shows the parameters in place of
+    // the trajectory pane (the chart keeps its size, the readout stays).
+    let s = state(Mode::Sleigh, 80, 24);
+    let before = frame(&s, Marker::Braille);
+    assert!(!before.contains("Parameters"), "{before}");
+    assert!(before.contains("Roll psi(tau)"), "{before}");
+    let s = key(s, KeyCode::Tab);
+    let s = key(s, KeyCode::Down);
+    let t = frame(&s, Marker::Braille);
+    assert!(t.contains("Parameters"), "{t}");
+    assert!(!t.contains("Roll psi(tau)"), "{t}");
+    assert!(t.contains("Tab chart"), "{t}");
+    // The chart pane shows the same plot either way (only its focus border differs).
+    let chart_rows = |f: &str| {
+        f.lines()
+            .take(12)
+            .map(|l| l.chars().skip(1).take(78).collect::<String>())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(chart_rows(&before)[1..11], chart_rows(&t)[1..11]);
+    insta::assert_snapshot!(t);
+}
+
+#[test]
+fn hill_80x24_ascii_readout_compact_with_inset() {
+    let t = frame(&state(Mode::Hill, 80, 24), Marker::Ascii);
+    assert!(t.contains("det M "), "{t}");
+    assert!(t.contains("exp(-2 pi xi0) "), "{t}");
+    insta::assert_snapshot!(t);
+}

@@ -287,7 +287,7 @@ fn resize_and_mouse_click_place_the_cursor() {
     let s = settled(hill());
     let (s, _) = feed(s, [Event::Resize(80, 24)]);
     assert_eq!(s.size, (80, 24));
-    let r = layout::chart_plot(80, 24).unwrap();
+    let r = layout::chart_plot(80, 24, false).unwrap();
     // Click the middle cell of the plot.
     let click = Event::Mouse(MouseEvent {
         kind: MouseEventKind::Down(MouseButton::Left),

@@ -235,6 +235,9 @@ fn on_off(b: bool) -> String {
 
 /// A compact, deterministic number format (up to 6 significant digits, no trailing zeros).
 pub fn num(v: f64) -> String {
+    if let Some(w) = non_finite(v) {
+        return w.to_string();
+    }
     if v == 0.0 {
         return "0".into();
     }
@@ -248,6 +251,20 @@ pub fn num(v: f64) -> String {
         s.trim_end_matches('0').trim_end_matches('.').to_string()
     } else {
         s
+    }
+}
+
+/// A non-finite number in words ("overflow" for +-inf, i.e. beyond the f64 range, "n/a" for
+/// NaN), or None for a finite one: no frame ever shows "NaN" or "inf".
+pub fn non_finite(v: f64) -> Option<&'static str> {
+    if v.is_nan() {
+        Some("n/a")
+    } else if v == f64::INFINITY {
+        Some("overflow")
+    } else if v == f64::NEG_INFINITY {
+        Some("-overflow")
+    } else {
+        None
     }
 }
 

@@ -615,7 +615,7 @@ fn mouse(s: &mut State, m: MouseEvent, cmds: &mut Vec<Command>) {
     ) {
         return;
     }
-    let Some(r) = layout::chart_plot(s.size.0, s.size.1) else {
+    let Some(r) = layout::chart_plot(s.size.0, s.size.1, s.focus == Focus::Params) else {
         return;
     };
     if m.column < r.x || m.column >= r.x + r.width || m.row < r.y || m.row >= r.y + r.height {

@@ -108,14 +108,19 @@ pub fn view(state: &State, frame: &mut Frame, opts: &TuiOptions) {
 /// Draw the whole screen into a buffer (the frame's area is `area`).
 pub fn draw(state: &State, area: Rect, buf: &mut Buffer, opts: &TuiOptions) {
     let th = Theme::new(opts);
-    let Some(p) = layout::panes(area.width, area.height) else {
+    let params_focused = state.focus == super::state::Focus::Params;
+    let Some(p) = layout::panes(area.width, area.height, params_focused) else {
         too_small(area, buf);
         return;
     };
     let p = offset(p, area);
-    params::draw(state, p.params, buf, &th);
+    if p.params.width > 0 {
+        params::draw(state, p.params, buf, &th);
+    }
     chart::draw(state, p.chart, buf, &th);
-    trajectory::draw(state, p.trajectory, buf, &th);
+    if p.trajectory.width > 0 {
+        trajectory::draw(state, p.trajectory, buf, &th);
+    }
     readout::draw(state, p.readout, buf, &th);
     status(state, p.status, buf, &th);
     overlay::draw(state, area, buf, &th);
@@ -168,26 +173,37 @@ fn status(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
         crate::app::scenario::Mode::Sleigh => "sleigh",
         crate::app::scenario::Mode::Hill => "hill",
     };
-    let focus = match state.focus {
-        super::state::Focus::Chart => "chart",
-        super::state::Focus::Params => "params",
+    // Tab moves the focus to the other pane (and shows the parameters at narrow widths).
+    let other = match state.focus {
+        super::state::Focus::Chart => "params",
+        super::state::Focus::Params => "chart",
     };
-    let mut spans = vec![
-        Span::styled(format!(" {} ", state.preset_name), th.bold()),
-        Span::raw(format!(
-            "| {mode} | {} | focus {focus} ",
-            chart_status(state)
-        )),
-    ];
+    let head = format!(" {} ", state.preset_name);
+    let mid = format!("| {mode} | {} ", chart_status(state));
+    let room = (area.width as usize).saturating_sub(head.chars().count() + mid.chars().count());
+    let mut spans = vec![Span::styled(head, th.bold()), Span::raw(mid)];
     match &state.message {
         Some(m) => spans.push(Span::styled(
             format!("| {} ", m.text),
             th.style(if m.error { Color::Red } else { Color::Green }),
         )),
-        None => spans.push(Span::styled(
-            "| ? help  q quit  Tab focus  p presets  s save ",
-            th.dim(),
-        )),
+        None => {
+            // The longest key hint that fits.
+            let hints = [
+                format!("| ? help  q quit  Tab {other}  p presets  s save "),
+                format!("| ? help  q quit  Tab {other}  p/s preset "),
+                format!("| ? help  q quit  Tab {other} "),
+                "| ? help ".to_string(),
+            ];
+            let n = hints.len();
+            let h = hints
+                .into_iter()
+                .enumerate()
+                .find(|(i, h)| h.len() <= room || *i + 1 == n)
+                .map(|(_, h)| h)
+                .unwrap_or_default();
+            spans.push(Span::styled(h, th.dim()))
+        }
     }
     if state.interactive {
         // Last compute times: interactive only, never in a rendered frame.

@@ -14,7 +14,7 @@ use ratatui::widgets::{Clear, Paragraph, Widget, Wrap};
 pub const KEYS: &[(&str, &str)] = &[
     ("?", "toggle this help"),
     ("q / Ctrl-C", "quit"),
-    ("Tab", "switch focus: chart <-> parameters"),
+    ("Tab", "focus chart <-> params (shown below 100 cols)"),
     (
         "arrows / h j k l",
         "chart: move cursor; params: select, nudge",
@@ -24,7 +24,7 @@ pub const KEYS: &[(&str, &str)] = &[
         "chart: fine cursor step; params: coarse nudge",
     ),
     ("Enter", "params: type a value (Enter accept, Esc cancel)"),
-    ("mouse click", "place the chart cursor"),
+    ("mouse click", "place the chart cursor; select a parameter"),
     ("+ / -", "zoom in / out around the cursor"),
     ("Ctrl+arrows, [ ] { }", "pan the chart window"),
     ("0", "reset the window to the preset's"),

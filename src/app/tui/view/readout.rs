@@ -5,7 +5,7 @@ use super::Theme;
 use super::plot::{self, Item, Plot};
 use crate::analysis::floquet::{Class, Complex};
 use crate::app::tui::engine::Readout;
-use crate::app::tui::fields::num;
+use crate::app::tui::fields::{non_finite, num};
 use crate::app::tui::layout::inner;
 use crate::app::tui::state::State;
 use ratatui::buffer::Buffer;
@@ -27,11 +27,17 @@ pub fn class_words(c: Class) -> &'static str {
 }
 
 fn cnum(z: Complex<f64>) -> String {
+    if let Some(w) = non_finite(z.re).or(non_finite(z.im)) {
+        return w.to_string();
+    }
     let sign = if z.im < 0.0 { '-' } else { '+' };
     format!("{:.5} {sign} {:.5}i", z.re, z.im.abs())
 }
 
 fn fixed(v: f64) -> String {
+    if let Some(w) = non_finite(v) {
+        return w.to_string();
+    }
     if v.abs() >= 1e4 || (v != 0.0 && v.abs() < 1e-4) {
         format!("{v:.4e}")
     } else {
@@ -39,7 +45,53 @@ fn fixed(v: f64) -> String {
     }
 }
 
-/// The text lines of a readout.
+/// `v` to 4 significant digits, trailing zeros trimmed ("0.07248", "1.929e-6", "12.5").
+pub fn sig4(v: f64) -> String {
+    if let Some(w) = non_finite(v) {
+        return w.to_string();
+    }
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    let trim = |s: String| {
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    };
+    let plain = |digits: usize| trim(format!("{v:.digits$}"));
+    if (1e-3..1e5).contains(&a) {
+        let digits = (3 - a.log10().floor() as i32).clamp(0, 6) as usize;
+        let s = plain(digits);
+        // Rounding may carry into a new digit (9.9996 -> 10.000): still 4 significant digits.
+        if s.trim_start_matches('-').len() <= 8 {
+            return s;
+        }
+    }
+    let e = format!("{v:.3e}");
+    match e.split_once('e') {
+        Some((m, x)) => format!("{}e{x}", trim(m.to_string())),
+        None => e,
+    }
+}
+
+/// A complex number, 4 significant digits, no spaces ("0.4828+0.8758i", "-0.4177+0i"); a
+/// component below 1e-12 of the modulus is rounding residue and shows as 0 (the real part of
+/// the exponents of an undamped pair on the unit circle, ~1e-17).
+fn csig(z: Complex<f64>) -> String {
+    if let Some(w) = non_finite(z.re).or(non_finite(z.im)) {
+        return w.to_string();
+    }
+    let tiny = 1e-12 * z.norm();
+    let snap = |v: f64| if v.abs() < tiny { 0.0 } else { v };
+    let (re, im) = (snap(z.re), snap(z.im));
+    let sign = if im < 0.0 { '-' } else { '+' };
+    format!("{}{sign}{}i", sig4(re), sig4(im.abs()))
+}
+
+/// The text lines of a readout (the full form, for panes of 40 columns and more).
 pub fn lines(r: &Readout) -> Vec<String> {
     let f = &r.floquet;
     let mut out = vec![
@@ -52,10 +104,7 @@ pub fn lines(r: &Readout) -> Vec<String> {
         format!("mu2 = {}", cnum(f.exponents[1])),
         format!("tr M  = {}", fixed(f.trace)),
         format!("det M = {}", fixed(f.det)),
-        format!(
-            "exp(-2 pi xi0) = {}",
-            fixed((-2.0 * std::f64::consts::PI * r.equation.xi0).exp())
-        ),
+        format!("exp(-2 pi xi0) = {}", fixed(abel(r))),
     ];
     if let Some(p) = &r.physical {
         out.push(format!(
@@ -79,6 +128,72 @@ pub fn lines(r: &Readout) -> Vec<String> {
             num(p.c_psi),
             num(p.xi_bar)
         ));
+    }
+    out
+}
+
+/// Abel's det M = exp(-2 pi xi0) over one period 2 pi.
+fn abel(r: &Readout) -> f64 {
+    (-2.0 * std::f64::consts::PI * r.equation.xi0).exp()
+}
+
+/// The compact form for narrow or short panes: 4 significant digits, "name value", items
+/// packed greedily into lines of `width` columns without ever splitting an item (a number is
+/// never cut). Floquet items keep their order; the physical point's items fill the first line
+/// with room.
+pub fn compact_lines(r: &Readout, width: usize) -> Vec<String> {
+    let f = &r.floquet;
+    let [l1, l2] = f.multipliers;
+    let [m1, m2] = f.exponents;
+    let rows: Vec<Vec<String>> = vec![
+        vec![class_words(f.class).to_string()],
+        vec![format!("l1 {}", csig(l1)), format!("l2 {}", csig(l2))],
+        vec![
+            format!("|l1| {}", sig4(l1.norm())),
+            format!("|l2| {}", sig4(l2.norm())),
+            format!("tr M {}", sig4(f.trace)),
+        ],
+        vec![format!("mu1 {}", csig(m1)), format!("mu2 {}", csig(m2))],
+        vec![
+            format!("det M {}", sig4(f.det)),
+            format!("exp(-2 pi xi0) {}", sig4(abel(r))),
+        ],
+    ];
+    let mut out = Vec::new();
+    for row in rows {
+        let mut cur = String::new();
+        for item in row {
+            if !cur.is_empty() && cur.len() + 2 + item.len() > width {
+                out.push(std::mem::take(&mut cur));
+            }
+            if !cur.is_empty() {
+                cur.push_str("  ");
+            }
+            cur.push_str(&item);
+        }
+        out.push(cur);
+    }
+    if let Some(p) = &r.physical {
+        let items = [
+            format!("A {} N m", sig4(p.amplitude)),
+            format!("Omega {} rad/s", sig4(p.omega)),
+            format!("u_c {} m/s", sig4(p.u_c)),
+            format!("C_psi {} kg m2/s", sig4(p.c_psi)),
+            format!("alpha {}, {} m/s", sig4(p.alpha.0), sig4(p.alpha.1)),
+            format!("beta {}, {} rad/s", sig4(p.beta.0), sig4(p.beta.1)),
+            format!("xi_bar {}", sig4(p.xi_bar)),
+        ];
+        let mut phys: Vec<String> = Vec::new();
+        for item in items {
+            match phys.iter_mut().find(|l| l.len() + 2 + item.len() <= width) {
+                Some(l) => {
+                    l.push_str("  ");
+                    l.push_str(&item);
+                }
+                None => phys.push(item),
+            }
+        }
+        out.extend(phys);
     }
     out
 }
@@ -111,14 +226,36 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
             return;
         }
     };
-    let text = lines(rd);
+    let full = lines(rd);
     let inset_w = 14u16;
     let inset_h = 7u16;
-    let with_inset = r.width >= 38 && r.height >= inset_h;
-    let text_w = if with_inset {
+    let inset_fits = r.width >= 38 && r.height >= inset_h;
+    let text_w = if inset_fits {
         r.width - inset_w - 1
     } else {
         r.width
+    };
+    // Rows beside the inset are narrower; the class line and rows below it use the full width.
+    let row_w = |row: usize| {
+        if inset_fits && (1..inset_h as usize).contains(&row) {
+            text_w
+        } else {
+            r.width
+        }
+    };
+    let compact = full.len() > r.height as usize
+        || full
+            .iter()
+            .enumerate()
+            .any(|(i, l)| l.chars().count() > row_w(i) as usize);
+    // Compact: packed beside the inset when that still fits the height, else full width.
+    let beside = compact_lines(rd, text_w as usize);
+    let (text, with_inset) = if !compact {
+        (full, inset_fits)
+    } else if inset_fits && beside.len() <= r.height as usize {
+        (beside, true)
+    } else {
+        (compact_lines(rd, r.width as usize), false)
     };
     let class_style = if rd.floquet.class.is_unstable() {
         th.style(Color::Red)
@@ -136,17 +273,12 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
             }
         })
         .collect();
-    // Rows beside the inset are narrower; the class line and rows below it use the full width.
     for (i, l) in lines.into_iter().enumerate() {
         let row = i as u16;
         if row >= r.height {
             break;
         }
-        let w = if with_inset && row >= 1 && row < inset_h {
-            text_w
-        } else {
-            r.width
-        };
+        let w = if with_inset { row_w(i) } else { r.width };
         Paragraph::new(l).render(Rect::new(r.x, r.y + row, w, 1), buf);
     }
     if with_inset {

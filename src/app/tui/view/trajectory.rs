@@ -16,6 +16,7 @@ use ratatui::widgets::{Paragraph, Widget};
 
 struct Series<'a> {
     name: &'static str,
+    short: &'static str,
     key: char,
     ch: char,
     color: Color,
@@ -64,6 +65,7 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
     let series: Vec<Series> = vec![
         Series {
             name: "homogeneous",
+            short: "hom",
             key: '1',
             ch: 'h',
             color: Color::Cyan,
@@ -71,6 +73,7 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
         },
         Series {
             name: "forced",
+            short: "forced",
             key: '2',
             ch: 'f',
             color: Color::Yellow,
@@ -78,6 +81,7 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
         },
         Series {
             name: "nonlinear",
+            short: "nonlin",
             key: '3',
             ch: 'n',
             color: Color::Magenta,
@@ -117,6 +121,7 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
     let mut items: Vec<Item> = Vec::new();
     let mut all: Vec<(f64, f64)> = Vec::new();
     let mut legend = String::new();
+    let mut short_legend = String::new();
     let x_label;
     match view {
         TrajView::Time | TrajView::Phase => {
@@ -133,6 +138,7 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
                     String::new()
                 };
                 legend.push_str(&format!("[{mark}]{glyph}{} ", s.name));
+                short_legend.push_str(&format!("[{mark}]{glyph}{} ", s.short));
                 if !on {
                     continue;
                 }
@@ -159,6 +165,7 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
                 && state.shows(TrajectoryModel::Nonlinear)
             {
                 legend.push_str(&format!("(nonlinear: {e})"));
+                short_legend.push_str(&format!("(nonlin: {e})"));
             }
         }
         TrajView::Figure8 => {
@@ -239,6 +246,10 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
             );
             Paragraph::new(msg).render(mr, buf);
         }
+    }
+    // Narrow panes: abbreviated model names so every toggle stays visible.
+    if legend.trim_end().chars().count() > legend_r.width as usize && !short_legend.is_empty() {
+        legend = short_legend;
     }
     Paragraph::new(legend).render(legend_r, buf);
 }
