@@ -202,3 +202,56 @@ fn hill_80x24_ascii_readout_compact_with_inset() {
     assert!(t.contains("exp(-2 pi xi0) "), "{t}");
     insta::assert_snapshot!(t);
 }
+
+/// Cells of the chart's plot rows (1..=17 at 120x40) that differ between two frames.
+fn differing_plot_cells(a: &str, b: &str) -> Vec<char> {
+    let mut out = Vec::new();
+    for (la, lb) in a.lines().zip(b.lines()).skip(1).take(17) {
+        for (ca, cb) in la.chars().zip(lb.chars()).skip(34 + 8).take(76) {
+            if ca != cb {
+                out.push(cb);
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn xi_bar_locus_is_dotted_unlike_the_solid_curves_without_colour() {
+    use sleigh_roll::app::scenario::Overlay;
+    let mut sc = scenario(Mode::Sleigh);
+    sc.chart.overlays = vec![];
+    let cursor = Some((2.4, 0.95));
+    let plain = settled_state(&SyntheticEngine, &sc, "default", 120, 40, cursor).unwrap();
+    sc.chart.overlays = vec![Overlay::XiBarZero];
+    let locus = settled_state(&SyntheticEngine, &sc, "default", 120, 40, cursor).unwrap();
+    sc.chart.overlays = vec![Overlay::Curves];
+    let curves = settled_state(&SyntheticEngine, &sc, "default", 120, 40, cursor).unwrap();
+    let dots = |c: char| (c as u32).wrapping_sub(0x2800).count_ones();
+    // Braille: the synthetic xi_bar = delta - 1 locus is vertical at delta = 1; dotted means at
+    // most 2 of a cell's 4 dot rows are set, where a solid line sets all 4.
+    let (p, l, c) = (
+        frame(&plain, Marker::Braille),
+        frame(&locus, Marker::Braille),
+        frame(&curves, Marker::Braille),
+    );
+    let cells = differing_plot_cells(&p, &l);
+    assert!(cells.len() >= 10, "{l}");
+    assert!(cells.iter().all(|&ch| dots(ch) <= 2), "{cells:?}\n{l}");
+    let curve_cells = differing_plot_cells(&p, &c);
+    assert!(curve_cells.iter().any(|&ch| dots(ch) >= 3), "{c}");
+    assert!(l.contains("\u{2805} xi_bar=0 dotted"), "{l}");
+    // Half blocks: the locus is a light shade, a glyph nothing else in the chart uses.
+    let (p, l, c) = (
+        frame(&plain, Marker::HalfBlock),
+        frame(&locus, Marker::HalfBlock),
+        frame(&curves, Marker::HalfBlock),
+    );
+    let cells = differing_plot_cells(&p, &l);
+    assert!(
+        cells.len() >= 10 && cells.iter().all(|&ch| ch == '\u{2591}'),
+        "{l}"
+    );
+    assert!(!differing_plot_cells(&p, &c).contains(&'\u{2591}'), "{c}");
+    assert!(l.contains("\u{2591} xi_bar=0"), "{l}");
+}

@@ -223,7 +223,8 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
         && sc.chart.overlays.contains(&Overlay::XiBarZero)
         && let Some(c) = chart
     {
-        items.push(Item::Points {
+        // Dotted, so that without colour it differs from the solid transition curves.
+        items.push(Item::Dotted {
             pts: xi_bar_zero_locus(c),
             color: Color::Magenta,
             ch: 'o',
@@ -276,7 +277,15 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
         }
     }
     // Legend.
-    let legend = legend(state, chart, th);
+    let mut legend = legend(state, chart, th);
+    // Narrow panes: the locus glyph itself shows the dots; then single spaces.
+    let w = legend_r.width as usize;
+    if legend.chars().count() > w {
+        legend = legend.replace(" dotted", "");
+    }
+    if legend.chars().count() > w {
+        legend = legend.replace("  ", " ");
+    }
     Paragraph::new(Line::from(legend)).render(legend_r, buf);
 }
 
@@ -290,10 +299,12 @@ fn legend(state: &State, chart: Option<&ChartData>, th: &Theme) -> String {
     let cur = format!("+ ({}, {})", num(cd), num(ce));
     let sleigh = state.scenario.mode == Mode::Sleigh;
     let overlays = &state.scenario.chart.overlays;
+    // Glyphs as drawn: the curves are solid lines, the xi_bar = 0 locus is dotted.
     let curves = if overlays.contains(&Overlay::Curves) {
         match th.marker {
             Marker::Ascii => "  * curves",
-            _ => "  ~ curves",
+            Marker::Braille => "  \u{2847} curves",
+            Marker::HalfBlock => "  \u{2588} curves",
         }
     } else {
         ""
@@ -301,7 +312,8 @@ fn legend(state: &State, chart: Option<&ChartData>, th: &Theme) -> String {
     let locus = if sleigh && overlays.contains(&Overlay::XiBarZero) {
         match th.marker {
             Marker::Ascii => "  o xi_bar=0",
-            _ => "  ~ xi_bar=0",
+            Marker::Braille => "  \u{2805} xi_bar=0 dotted",
+            Marker::HalfBlock => "  \u{2591} xi_bar=0",
         }
     } else {
         ""

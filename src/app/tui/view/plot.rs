@@ -35,6 +35,17 @@ pub enum Item<'a> {
         /// ASCII character.
         ch: char,
     },
+    /// A dotted set of points (braille / half-block): at most one painted subpixel in any 3x3
+    /// subpixel block, so a dense locus reads as a dotted line, unlike a solid `Line`. ASCII
+    /// draws every point with `ch`.
+    Dotted {
+        /// Points.
+        pts: Vec<(f64, f64)>,
+        /// Colour.
+        color: Color,
+        /// ASCII character.
+        ch: char,
+    },
     /// Isolated points; `ch` is their ASCII character.
     Points {
         /// Points.
@@ -238,6 +249,12 @@ fn draw_canvas(buf: &mut Buffer, r: Rect, plot: &Plot, th: &Theme, m: Marker) {
                             }
                         }
                     }
+                    // Half blocks cannot dot a line distinctly: stamped after rendering.
+                    Item::Dotted { .. } if m == Marker::HalfBlock => {}
+                    Item::Dotted { pts, color, .. } => ctx.draw(&DottedShape {
+                        pts,
+                        color: th.fg(*color),
+                    }),
                     Item::Points { pts, color, .. } => ctx.draw(&Points {
                         coords: pts,
                         color: th.fg(*color),
@@ -246,6 +263,65 @@ fn draw_canvas(buf: &mut Buffer, r: Rect, plot: &Plot, th: &Theme, m: Marker) {
             }
         });
     canvas.render(r, buf);
+    if m == Marker::HalfBlock {
+        stamp_dotted(buf, r, plot, th);
+    }
+}
+
+/// Half-block mode: the cells of a dotted item get a light shade (U+2591), a texture no
+/// half-block fill or line uses.
+fn stamp_dotted(buf: &mut Buffer, r: Rect, plot: &Plot, th: &Theme) {
+    let (x0, x1) = plot.x;
+    let (y0, y1) = plot.y;
+    let (rw, rh) = resolution(Marker::HalfBlock, r);
+    for item in &plot.items {
+        let Item::Dotted { pts, color, .. } = item else {
+            continue;
+        };
+        for &(x, y) in pts {
+            if !(x >= x0 && x <= x1 && y >= y0 && y <= y1) {
+                continue;
+            }
+            let px = ((x - x0) * (rw - 1) as f64 / (x1 - x0)).round() as u16;
+            let py = ((y1 - y) * (rh - 1) as f64 / (y1 - y0)).round() as u16;
+            if let Some(cell) = buf.cell_mut((r.x + px, r.y + py / 2)) {
+                cell.set_char('\u{2591}').set_style(th.style(*color));
+            }
+        }
+    }
+}
+
+struct DottedShape<'a> {
+    pts: &'a [(f64, f64)],
+    color: Color,
+}
+
+impl Shape for DottedShape<'_> {
+    fn draw(&self, painter: &mut Painter) {
+        let mut px: Vec<(usize, usize)> = self
+            .pts
+            .iter()
+            .filter_map(|&(x, y)| painter.get_point(x, y))
+            .collect();
+        px.sort_unstable_by_key(|&(x, y)| (y, x));
+        px.dedup();
+        // Greedy thinning in a fixed order (deterministic): keep a subpixel only when no kept
+        // one is within Chebyshev distance 1, leaving gaps along the locus.
+        let mut kept: Vec<(usize, usize)> = Vec::new();
+        for p in px {
+            if kept
+                .iter()
+                .rev()
+                .take_while(|k| k.1 + 1 >= p.1)
+                .all(|k| k.0.abs_diff(p.0) > 1 || k.1.abs_diff(p.1) > 1)
+            {
+                kept.push(p);
+            }
+        }
+        for (x, y) in kept {
+            painter.paint(x, y, self.color);
+        }
+    }
 }
 
 type Segment = (Option<(f64, f64)>, Option<(f64, f64)>);
@@ -327,7 +403,7 @@ fn draw_ascii(buf: &mut Buffer, r: Rect, plot: &Plot, th: &Theme) {
                     }
                 }
             }
-            Item::Points { pts, color, ch } => {
+            Item::Points { pts, color, ch } | Item::Dotted { pts, color, ch } => {
                 for &(x, y) in pts {
                     if let Some((cx, cy)) = to_cell(x, y) {
                         grid[cy * w + cx] = Some((*ch, *color));
