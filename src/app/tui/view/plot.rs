@@ -255,10 +255,18 @@ fn draw_canvas(buf: &mut Buffer, r: Rect, plot: &Plot, th: &Theme, m: Marker) {
                         pts,
                         color: th.fg(*color),
                     }),
-                    Item::Points { pts, color, .. } => ctx.draw(&Points {
-                        coords: pts,
-                        color: th.fg(*color),
-                    }),
+                    Item::Points { pts, color, .. } => {
+                        // A NaN coordinate would map to subpixel (0, 0): skip non-finite points.
+                        let finite: Vec<(f64, f64)> = pts
+                            .iter()
+                            .copied()
+                            .filter(|p| p.0.is_finite() && p.1.is_finite())
+                            .collect();
+                        ctx.draw(&Points {
+                            coords: &finite,
+                            color: th.fg(*color),
+                        })
+                    }
                 }
             }
         });
@@ -301,6 +309,7 @@ impl Shape for DottedShape<'_> {
         let mut px: Vec<(usize, usize)> = self
             .pts
             .iter()
+            .filter(|p| p.0.is_finite() && p.1.is_finite())
             .filter_map(|&(x, y)| painter.get_point(x, y))
             .collect();
         px.sort_unstable_by_key(|&(x, y)| (y, x));

@@ -62,13 +62,10 @@ pub fn sig4(v: f64) -> String {
         }
     };
     let plain = |digits: usize| trim(format!("{v:.digits$}"));
-    if (1e-3..1e5).contains(&a) {
+    // Plain below 9999.5 (which would round to 5 digits), else e-notation.
+    if (1e-3..9999.5).contains(&a) {
         let digits = (3 - a.log10().floor() as i32).clamp(0, 6) as usize;
-        let s = plain(digits);
-        // Rounding may carry into a new digit (9.9996 -> 10.000): still 4 significant digits.
-        if s.trim_start_matches('-').len() <= 8 {
-            return s;
-        }
+        return plain(digits);
     }
     let e = format!("{v:.3e}");
     match e.split_once('e') {
