@@ -396,3 +396,71 @@ fn alt_chords_are_ignored() {
     assert_eq!(s.scenario, before);
     assert!(!s.quit);
 }
+
+fn click(column: u16, row: u16) -> Event {
+    Event::Mouse(MouseEvent {
+        kind: MouseEventKind::Down(MouseButton::Left),
+        column,
+        row,
+        modifiers: KeyModifiers::NONE,
+    })
+}
+
+#[test]
+fn clicking_a_parameter_row_selects_that_field() {
+    use sleigh_roll::app::tui::worker::frame_text;
+    use sleigh_roll::app::tui::{Marker, TuiOptions};
+    let opts = TuiOptions {
+        marker: Marker::Ascii,
+        color: false,
+        mouse: true,
+    };
+    // 120x40: the pane is the left column; row 1 is the "[mode]" header, row 4 hill's gamma.
+    let s = settled(hill());
+    let (s, cmds) = feed(s, [click(5, 4)]);
+    assert!(cmds.is_empty(), "selecting computes nothing");
+    assert_eq!(s.focus, Focus::Params);
+    assert_eq!(s.selected_field(), FieldId::Gamma);
+    let (s2, _) = feed(s.clone(), [click(5, 3)]); // the "[hill]" header
+    assert_eq!(s2.selected, s.selected);
+    // Every row that maps to a field shows the selection mark there after the click, also
+    // once the list has scrolled (select the last field first) and at 80x24 (after Tab the
+    // pane sits where the trajectory was).
+    for (size, pre) in [
+        ((120, 40), vec![]),
+        ((120, 24), vec![key(KeyCode::Tab)]),
+        ((80, 24), vec![key(KeyCode::Tab)]),
+    ] {
+        let mut s = settled(hill());
+        s.size = size;
+        let (mut s, _) = feed(s, pre);
+        for _ in 0..40 {
+            if s.size.1 == 24 && s.size.0 == 120 {
+                s = feed(s, [key(KeyCode::Down)]).0;
+            }
+        }
+        let p = layout::panes(size.0, size.1, s.focus == Focus::Params).unwrap();
+        let mut hits = 0;
+        for row in p.params.y..p.params.y + p.params.height {
+            let (n, _) = feed(s.clone(), [click(p.params.x + 3, row)]);
+            if n.selected != s.selected || n.focus != s.focus {
+                hits += 1;
+                let t = frame_text(&n, size.0, size.1, &opts);
+                let line: Vec<char> = t.lines().nth(row as usize).unwrap().chars().collect();
+                assert_eq!(
+                    line[p.params.x as usize + 1],
+                    '>',
+                    "{size:?} row {row}\n{t}"
+                );
+            }
+        }
+        assert!(hits >= 5, "{size:?}: {hits} clickable rows");
+    }
+    // At 80x24 with the chart focused the parameters are hidden: a click there is the
+    // trajectory pane and selects nothing.
+    let mut s = settled(hill());
+    s.size = (80, 24);
+    let (n, cmds) = feed(s.clone(), [click(3, 15)]);
+    assert!(cmds.is_empty());
+    assert_eq!((n.selected, n.focus), (s.selected, Focus::Chart));
+}

@@ -18,6 +18,7 @@ struct Slow {
     readouts: AtomicUsize,
     charts_started: AtomicUsize,
     charts_cancelled: AtomicUsize,
+    curves_calls: std::sync::Mutex<Vec<u32>>,
 }
 
 impl Engine for Slow {
@@ -38,8 +39,10 @@ impl Engine for Slow {
         }
         SyntheticEngine.chart(req, cancel, p)
     }
-    fn curves(&self, s: &Scenario) -> Result<Vec<CurveSample>, String> {
-        SyntheticEngine.curves(s)
+    fn curves(&self, s: &Scenario, n_max: u32) -> Result<Vec<CurveSample>, String> {
+        self.curves_calls.lock().unwrap().push(n_max);
+        std::thread::sleep(Duration::from_millis(80));
+        SyntheticEngine.curves(s, n_max)
     }
     fn readout(&self, s: &Scenario, d: f64, e: f64) -> Result<Readout, String> {
         self.readouts.fetch_add(1, Ordering::SeqCst);
@@ -151,7 +154,7 @@ impl Engine for Panicky {
     ) -> Result<ChartData, JobError> {
         panic!("boom (expected in this test)")
     }
-    fn curves(&self, _: &Scenario) -> Result<Vec<CurveSample>, String> {
+    fn curves(&self, _: &Scenario, _: u32) -> Result<Vec<CurveSample>, String> {
         Ok(Vec::new())
     }
     fn readout(&self, _: &Scenario, _: f64, _: f64) -> Result<Readout, String> {
@@ -189,4 +192,65 @@ fn a_panicking_job_is_reported_and_the_worker_survives() {
             other => panic!("unexpected {other:?}"),
         }
     }
+}
+
+fn curves_events(rx: &mpsc::Receiver<Event>, until_gen: u64) -> Vec<(u64, bool)> {
+    let mut out = Vec::new();
+    let deadline = Instant::now() + Duration::from_secs(5);
+    while !out.contains(&(until_gen, false)) && Instant::now() < deadline {
+        if let Ok(Event::CurvesDone {
+            generation,
+            partial,
+            result,
+        }) = rx.recv_timeout(Duration::from_millis(500))
+        {
+            assert!(result.is_ok());
+            out.push((generation, partial));
+        }
+    }
+    out
+}
+
+#[test]
+fn a_burst_of_curves_jobs_is_debounced_to_the_newest() {
+    // Holding a nudge key: 20 scenario changes 10 ms apart; only the last curves job runs.
+    let engine = Arc::new(Slow::default());
+    let (tx, rx) = mpsc::channel();
+    let rt = Runtime::new(engine.clone(), tx);
+    let s = Scenario::default(); // window reaches tongue 5: two stages (n <= 2, then n <= 5)
+    let n_full = sleigh_roll::app::tui::engine::curves_n_max(&s);
+    assert!(n_full > 2);
+    for g in 1..=20u64 {
+        rt.dispatch(Command::Curves {
+            generation: g,
+            scenario: s.clone(),
+        });
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    let events = curves_events(&rx, 20);
+    assert_eq!(events, vec![(20, true), (20, false)]);
+    assert_eq!(*engine.curves_calls.lock().unwrap(), vec![2, n_full]);
+}
+
+#[test]
+fn a_superseded_curves_job_stops_after_its_first_stage() {
+    let engine = Arc::new(Slow::default());
+    let (tx, rx) = mpsc::channel();
+    let rt = Runtime::new(engine.clone(), tx);
+    let s = Scenario::default();
+    let n_full = sleigh_roll::app::tui::engine::curves_n_max(&s);
+    rt.dispatch(Command::Curves {
+        generation: 1,
+        scenario: s.clone(),
+    });
+    // Past the quiet period, inside the first stage (80 ms per call here).
+    std::thread::sleep(Duration::from_millis(140));
+    rt.dispatch(Command::Curves {
+        generation: 2,
+        scenario: s.clone(),
+    });
+    let events = curves_events(&rx, 2);
+    assert_eq!(events, vec![(1, true), (2, true), (2, false)]);
+    // Generation 1 never computed its full stage.
+    assert_eq!(*engine.curves_calls.lock().unwrap(), vec![2, 2, n_full]);
 }

@@ -150,8 +150,8 @@ pub trait Engine: Send + Sync {
         cancel: &AtomicBool,
         progress: Option<Progress<'_>>,
     ) -> Result<ChartData, JobError>;
-    /// Transition curves inside the scenario's window.
-    fn curves(&self, scenario: &Scenario) -> Result<Vec<CurveSample>, String>;
+    /// Transition curves of the tongues n = 0 ..= `n_max` (see [`curves_n_max`]).
+    fn curves(&self, scenario: &Scenario, n_max: u32) -> Result<Vec<CurveSample>, String>;
     /// Floquet readout at (delta, epsilon).
     fn readout(&self, scenario: &Scenario, delta: f64, epsilon: f64) -> Result<Readout, String>;
     /// Roll trajectories at (delta, epsilon).
@@ -199,7 +199,7 @@ fn physical_info(p: &crate::model::inverse::PhysicalPoint, xi_bar: f64) -> Physi
 }
 
 /// Highest tongue index whose transition curves can enter the window.
-fn n_max_for(scenario: &Scenario) -> u32 {
+pub fn curves_n_max(scenario: &Scenario) -> u32 {
     let top = scenario.chart.delta[1] + scenario.chart.epsilon[1];
     ((2.0 * top.max(0.0).sqrt()).ceil() as u32 + 1).min(10)
 }
@@ -230,14 +230,14 @@ impl Engine for AnalysisEngine {
         })
     }
 
-    fn curves(&self, scenario: &Scenario) -> Result<Vec<CurveSample>, String> {
+    fn curves(&self, scenario: &Scenario, n_max: u32) -> Result<Vec<CurveSample>, String> {
         use crate::analysis::curves::{Side, transition_curves};
         let source = source_of(scenario)?;
         let eps_max = scenario.chart.epsilon[1];
         if eps_max <= 0.0 {
             return Ok(Vec::new());
         }
-        Ok(transition_curves(&source, eps_max, 48, n_max_for(scenario))
+        Ok(transition_curves(&source, eps_max, 48, n_max)
             .into_iter()
             .map(|c| CurveSample {
                 n: c.n,
@@ -365,9 +365,9 @@ impl Engine for SyntheticEngine {
         })
     }
 
-    fn curves(&self, scenario: &Scenario) -> Result<Vec<CurveSample>, String> {
+    fn curves(&self, scenario: &Scenario, n_max: u32) -> Result<Vec<CurveSample>, String> {
         let mut out = Vec::new();
-        for n in 1..4u32 {
+        for n in (1..4u32).filter(|n| *n <= n_max) {
             for k in 0..=20 {
                 let e = scenario.chart.epsilon[1] * k as f64 / 20.0;
                 let c = (n * n) as f64 / 4.0;

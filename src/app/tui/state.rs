@@ -136,6 +136,9 @@ pub struct State {
     pub focus: Focus,
     /// Index into `fields::visible(mode)`.
     pub selected: usize,
+    /// First line of the Parameters list on screen (scrolled minimally to keep the selection
+    /// visible; kept by `update` so a click does not make the list jump).
+    pub params_first: usize,
     /// Text being typed for the selected field (Enter .. Enter/Esc).
     pub edit: Option<String>,
     /// Status message.
@@ -182,6 +185,7 @@ impl State {
             size,
             focus: Focus::Chart,
             selected: 0,
+            params_first: 0,
             edit: None,
             message: None,
             chart: Slot::default(),

@@ -43,12 +43,14 @@ pub enum Event {
         /// True during the coarse pass.
         coarse: bool,
     },
-    /// Transition curves finished.
+    /// Transition curves finished (`partial`: the low tongues only, more to come).
     CurvesDone {
         /// Generation.
         generation: u64,
         /// The curves or an error.
         result: Result<Vec<CurveSample>, String>,
+        /// True for the first stage (tongues n <= 2) of a staged computation.
+        partial: bool,
     },
     /// The readout at the cursor finished.
     ReadoutDone {
@@ -206,7 +208,18 @@ fn error(s: &mut State, text: impl Into<String>) {
 }
 
 /// The pure transition.
-pub fn update(mut s: State, ev: Event) -> (State, Vec<Command>) {
+pub fn update(s: State, ev: Event) -> (State, Vec<Command>) {
+    let (mut s, cmds) = transition(s, ev);
+    // Keep the Parameters list scrolled minimally around the selection for this layout.
+    if let Some(p) = layout::panes(s.size.0, s.size.1, s.focus == Focus::Params)
+        && p.params.width > 0
+    {
+        s.params_first = super::view::params::first_line(&s, p.params);
+    }
+    (s, cmds)
+}
+
+fn transition(mut s: State, ev: Event) -> (State, Vec<Command>) {
     let mut cmds = Vec::new();
     match ev {
         Event::Key(k) => {
@@ -246,10 +259,14 @@ pub fn update(mut s: State, ev: Event) -> (State, Vec<Command>) {
                 s.progress.coarse = coarse;
             }
         }
-        Event::CurvesDone { generation, result } => {
+        Event::CurvesDone {
+            generation,
+            result,
+            partial,
+        } => {
             if generation == s.chart_gen {
                 s.curves.value = Some(result);
-                s.curves.pending = false;
+                s.curves.pending = partial;
             }
         }
         Event::ReadoutDone {
@@ -615,7 +632,21 @@ fn mouse(s: &mut State, m: MouseEvent, cmds: &mut Vec<Command>) {
     ) {
         return;
     }
-    let Some(r) = layout::chart_plot(s.size.0, s.size.1, s.focus == Focus::Params) else {
+    let params_focused = s.focus == Focus::Params;
+    // A click on a Parameters row selects that field (and gives the pane the focus).
+    if let Some(p) = layout::panes(s.size.0, s.size.1, params_focused)
+        && m.kind == MouseEventKind::Down(MouseButton::Left)
+        && p.params.width > 0
+        && (p.params.x..p.params.x + p.params.width).contains(&m.column)
+    {
+        if let Some(i) = super::view::params::field_at_row(s, p.params, m.row) {
+            s.selected = i;
+            s.focus = Focus::Params;
+            s.message = None;
+        }
+        return;
+    }
+    let Some(r) = layout::chart_plot(s.size.0, s.size.1, params_focused) else {
         return;
     };
     if m.column < r.x || m.column >= r.x + r.width || m.row < r.y || m.row >= r.y + r.height {

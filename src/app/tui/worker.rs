@@ -11,7 +11,7 @@ use std::collections::VecDeque;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc::Sender;
 use std::sync::{Arc, Condvar, Mutex};
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 /// Sink for job results (called from worker and rayon threads).
 pub type Emit<'a> = &'a (dyn Fn(Event) + Sync);
@@ -90,6 +90,43 @@ pub fn run_chart(
     }
 }
 
+/// Tongues of the first stage of a curves job.
+pub const CURVES_FIRST_STAGE: u32 = 2;
+
+/// Compute the transition curves in two stages, tongues n <= 2 first (shown at once, the main
+/// tongues) then all of them, checking `cancel` before and between the stages, so a superseded
+/// job stops early. (The analysis API computes tongues 0 ..= n_max per call, so finer stages
+/// would recompute the low tongues each time; two stages cost ~20% extra, measured.)
+pub fn run_curves(
+    engine: &dyn Engine,
+    generation: u64,
+    scenario: &Scenario,
+    cancel: &AtomicBool,
+    emit: Emit<'_>,
+) {
+    let n_full = super::engine::curves_n_max(scenario);
+    let mut stages = vec![n_full];
+    if n_full > CURVES_FIRST_STAGE {
+        stages.insert(0, CURVES_FIRST_STAGE);
+    }
+    let last = stages.len() - 1;
+    for (k, n_max) in stages.into_iter().enumerate() {
+        if cancel.load(Ordering::Relaxed) {
+            return;
+        }
+        let result = engine.curves(scenario, n_max);
+        let failed = result.is_err();
+        emit(Event::CurvesDone {
+            generation,
+            result,
+            partial: k < last && !failed,
+        });
+        if failed {
+            return;
+        }
+    }
+}
+
 /// Execute one compute command synchronously, emitting its events (I/O commands included).
 pub fn execute(engine: &dyn Engine, cmd: Command, cancel: &AtomicBool, emit: Emit<'_>) {
     match cmd {
@@ -101,10 +138,7 @@ pub fn execute(engine: &dyn Engine, cmd: Command, cancel: &AtomicBool, emit: Emi
         Command::Curves {
             generation,
             scenario,
-        } => emit(Event::CurvesDone {
-            generation,
-            result: engine.curves(&scenario),
-        }),
+        } => run_curves(engine, generation, &scenario, cancel, emit),
         Command::Readout {
             generation,
             scenario,
@@ -268,6 +302,7 @@ fn failure_event(cmd: &Command) -> Option<Event> {
         Command::Curves { generation, .. } => Event::CurvesDone {
             generation: *generation,
             result: Err(MSG.to_string()),
+            partial: false,
         },
         Command::Readout { generation, .. } => Event::ReadoutDone {
             generation: *generation,
@@ -283,22 +318,28 @@ fn failure_event(cmd: &Command) -> Option<Event> {
     })
 }
 
-/// One job slot: at most one pending job (a new one replaces it) and the cancel flag of the
-/// running one.
+/// Quiet period before a transition-curves job starts: a newer job arriving meanwhile replaces
+/// it unstarted (holding a nudge key never starts the ~0.1-0.5 s curves computation).
+pub const CURVES_QUIET: Duration = Duration::from_millis(100);
+
+/// One job slot: at most one pending job (a new one replaces it), the cancel flag of the
+/// running one, and an optional quiet period (debounce) before a job starts.
 struct JobSlot {
     pending: Mutex<Option<Command>>,
     cv: Condvar,
     running_cancel: Mutex<Arc<AtomicBool>>,
     shutdown: AtomicBool,
+    quiet: Duration,
 }
 
 impl JobSlot {
-    fn new() -> Self {
+    fn new(quiet: Duration) -> Self {
         Self {
             pending: Mutex::new(None),
             cv: Condvar::new(),
             running_cancel: Mutex::new(Arc::new(AtomicBool::new(false))),
             shutdown: AtomicBool::new(false),
+            quiet,
         }
     }
 
@@ -317,7 +358,24 @@ impl JobSlot {
             if self.shutdown.load(Ordering::Relaxed) {
                 return None;
             }
-            if let Some(cmd) = p.take() {
+            if let Some(mut cmd) = p.take() {
+                // Debounce: wait until no newer job arrives for `quiet`; newer ones replace
+                // this one before it starts (skipped, never computed).
+                let mut since = Instant::now();
+                while !self.quiet.is_zero() {
+                    let left = self.quiet.saturating_sub(since.elapsed());
+                    if left.is_zero() {
+                        break;
+                    }
+                    p = self.cv.wait_timeout(p, left).expect("slot").0;
+                    if self.shutdown.load(Ordering::Relaxed) {
+                        return None;
+                    }
+                    if let Some(newer) = p.take() {
+                        cmd = newer;
+                        since = Instant::now();
+                    }
+                }
                 let flag = Arc::new(AtomicBool::new(false));
                 *self.running_cancel.lock().expect("slot") = flag.clone();
                 return Some((cmd, flag));
@@ -345,7 +403,13 @@ pub struct Runtime {
 impl Runtime {
     /// Start the worker threads; results go to `tx`.
     pub fn new(engine: Arc<dyn Engine>, tx: Sender<Event>) -> Self {
-        let slots: [Arc<JobSlot>; 4] = std::array::from_fn(|_| Arc::new(JobSlot::new()));
+        let slots: [Arc<JobSlot>; 4] = std::array::from_fn(|k| {
+            Arc::new(JobSlot::new(if k == 1 {
+                CURVES_QUIET
+            } else {
+                Duration::ZERO
+            }))
+        });
         for slot in &slots {
             let slot = slot.clone();
             let engine = engine.clone();

@@ -64,23 +64,16 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
         }
         lines.push(Line::from(Span::styled(text, style)));
     }
-    // Inline message (a refused value names the limit) at the bottom of the pane.
-    let msg_lines: Vec<Line> = match (&state.message, focused || state.edit.is_some()) {
-        (Some(m), true) if m.error => {
-            let wrapped = wrap(&m.text, w);
-            wrapped
-                .into_iter()
-                .map(|l| Line::from(Span::styled(l, th.style(Color::Red))))
-                .collect()
-        }
-        _ => Vec::new(),
-    };
-    let avail = (r.height as usize).saturating_sub(msg_lines.len()).max(1);
-    let first = if sel_line >= avail {
-        sel_line + 1 - avail
-    } else {
-        0
-    };
+    let msg_lines: Vec<Line> = message_lines(state, w)
+        .into_iter()
+        .map(|l| Line::from(Span::styled(l, th.style(Color::Red))))
+        .collect();
+    let (avail, first) = scroll(
+        r.height as usize,
+        msg_lines.len(),
+        sel_line,
+        state.params_first,
+    );
     let shown: Vec<Line> = lines.into_iter().skip(first).take(avail).collect();
     let list_area = Rect::new(r.x, r.y, r.width, avail.min(r.height as usize) as u16);
     Paragraph::new(shown).render(list_area, buf);
@@ -91,6 +84,73 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
             .wrap(Wrap { trim: false })
             .render(ma, buf);
     }
+}
+
+/// The inline message (a refused value names the limit) shown at the bottom of the pane.
+fn message_lines(state: &State, w: usize) -> Vec<String> {
+    let focused = state.focus == Focus::Params;
+    match (&state.message, focused || state.edit.is_some()) {
+        (Some(m), true) if m.error => wrap(&m.text, w),
+        _ => Vec::new(),
+    }
+}
+
+/// Rows of the field list and the first list line shown: `prev` moved as little as needed to
+/// keep the selection visible.
+fn scroll(height: usize, msg: usize, sel_line: usize, prev: usize) -> (usize, usize) {
+    let avail = height.saturating_sub(msg).max(1);
+    let first = if sel_line < prev {
+        sel_line
+    } else if sel_line >= prev + avail {
+        sel_line + 1 - avail
+    } else {
+        prev
+    };
+    (avail, first)
+}
+
+/// The list lines (None: a group header, Some(i): field i) and the selection's line.
+fn list_lines(state: &State) -> (Vec<Option<usize>>, usize) {
+    let fields = state.fields();
+    let sel = state.selected.min(fields.len() - 1);
+    let mut lines: Vec<Option<usize>> = Vec::new();
+    let mut group = "";
+    for (i, id) in fields.iter().enumerate() {
+        let g = fields::spec(*id).group;
+        if g != group {
+            group = g;
+            lines.push(None);
+        }
+        lines.push(Some(i));
+    }
+    let sel_line = lines.iter().position(|l| *l == Some(sel)).unwrap_or(0);
+    (lines, sel_line)
+}
+
+/// The first list line the Parameters pane at `area` shows for `state` (what `update` stores
+/// in `State::params_first`).
+pub fn first_line(state: &State, area: Rect) -> usize {
+    let r = inner(area);
+    let (_, sel_line) = list_lines(state);
+    let msg = message_lines(state, r.width as usize).len();
+    scroll(r.height as usize, msg, sel_line, state.params_first).1
+}
+
+/// The field index drawn at terminal row `row` of a Parameters pane at `area` (None for a
+/// group header, the message or the border): a mouse click there selects that field.
+pub fn field_at_row(state: &State, area: Rect, row: u16) -> Option<usize> {
+    let r = inner(area);
+    if r.width == 0 || row < r.y || row >= r.y + r.height {
+        return None;
+    }
+    let (lines, sel_line) = list_lines(state);
+    let msg = message_lines(state, r.width as usize).len();
+    let (avail, first) = scroll(r.height as usize, msg, sel_line, state.params_first);
+    let k = (row - r.y) as usize;
+    if k >= avail {
+        return None;
+    }
+    lines.get(first + k).copied().flatten()
 }
 
 fn truncate(s: &str, w: usize) -> String {
