@@ -139,6 +139,17 @@ fn abel(r: &Readout) -> f64 {
 /// never cut). Floquet items keep their order; the physical point's items fill the first line
 /// with room.
 pub fn compact_lines(r: &Readout, width: usize) -> Vec<String> {
+    compact_lines_within(r, width, |_| width, 0)
+}
+
+/// [`compact_lines`] with the physical point's lines starting at row k packed to
+/// `phys_width(k)` columns, kept in order when that still fits `height` rows.
+fn compact_lines_within(
+    r: &Readout,
+    width: usize,
+    phys_width: impl Fn(usize) -> usize,
+    height: usize,
+) -> Vec<String> {
     let f = &r.floquet;
     let [l1, l2] = f.multipliers;
     let [m1, m2] = f.exponents;
@@ -171,6 +182,7 @@ pub fn compact_lines(r: &Readout, width: usize) -> Vec<String> {
         out.push(cur);
     }
     if let Some(p) = &r.physical {
+        let width = phys_width(out.len());
         let items = [
             format!("A {} N m", sig4(p.amplitude)),
             format!("Omega {} rad/s", sig4(p.omega)),
@@ -180,17 +192,31 @@ pub fn compact_lines(r: &Readout, width: usize) -> Vec<String> {
             format!("beta {}, {} rad/s", sig4(p.beta.0), sig4(p.beta.1)),
             format!("xi_bar {}", sig4(p.xi_bar)),
         ];
-        let mut phys: Vec<String> = Vec::new();
-        for item in items {
-            match phys.iter_mut().find(|l| l.len() + 2 + item.len() <= width) {
-                Some(l) => {
-                    l.push_str("  ");
-                    l.push_str(&item);
+        let pack = |first_fit: bool| {
+            let mut phys: Vec<String> = Vec::new();
+            for item in items.iter() {
+                let fits = |l: &&mut String| l.len() + 2 + item.len() <= width;
+                let slot = if first_fit {
+                    phys.iter_mut().find(fits)
+                } else {
+                    phys.last_mut().filter(fits)
+                };
+                match slot {
+                    Some(l) => {
+                        l.push_str("  ");
+                        l.push_str(item);
+                    }
+                    None => phys.push(item.clone()),
                 }
-                None => phys.push(item),
             }
+            phys
+        };
+        let in_order = pack(false);
+        if out.len() + in_order.len() <= height {
+            out.extend(in_order);
+        } else {
+            out.extend(pack(true));
         }
-        out.extend(phys);
     }
     out
 }
@@ -246,13 +272,23 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
             .enumerate()
             .any(|(i, l)| l.chars().count() > row_w(i) as usize);
     // Compact: packed beside the inset when that still fits the height, else full width.
-    let beside = compact_lines(rd, text_w as usize);
+    let h = r.height as usize;
+    // Physical lines that start below the inset may use the full width.
+    let below = |row: usize| {
+        if row >= inset_h as usize {
+            r.width as usize
+        } else {
+            text_w as usize
+        }
+    };
+    let beside = compact_lines_within(rd, text_w as usize, below, h);
     let (text, with_inset) = if !compact {
         (full, inset_fits)
-    } else if inset_fits && beside.len() <= r.height as usize {
+    } else if inset_fits && beside.len() <= h {
         (beside, true)
     } else {
-        (compact_lines(rd, r.width as usize), false)
+        let w = r.width as usize;
+        (compact_lines_within(rd, w, |_| w, h), false)
     };
     let class_style = if rd.floquet.class.is_unstable() {
         th.style(Color::Red)
