@@ -56,8 +56,15 @@ fn taylor_monodromy(eq: &HillEquation, steps: usize) -> [[f64; 2]; 2] {
     [[cols[0][0], cols[1][0]], [cols[0][1], cols[1][1]]]
 }
 
+/// max |lambda| of a 2x2 matrix, computed here (not by the library's multiplier code):
+/// eigenvalues tr/2 +- sqrt(tr^2/4 - det) in complex arithmetic.
 fn max_abs_of(m: &[[f64; 2]; 2]) -> f64 {
-    sleigh_roll::analysis::floquet::from_monodromy(*m, false).max_abs
+    use sleigh_roll::analysis::floquet::Complex;
+    let tr = m[0][0] + m[1][1];
+    let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+    let root = Complex::new(0.25 * tr * tr - det, 0.0).sqrt();
+    let half = Complex::new(0.5 * tr, 0.0);
+    (half + root).norm().max((half - root).norm())
 }
 
 struct Rng(u64);
@@ -357,4 +364,52 @@ fn non_finite_coefficients_are_typed_errors() {
     let e = try_floquet(&HillEquation::mathieu(0.5, f64::NAN)).unwrap_err();
     assert_eq!(e.to_string(), "hill.epsilon must be finite (got NaN)");
     assert!(try_floquet(&HillEquation::mathieu(0.5, 0.1)).is_ok());
+}
+
+#[test]
+fn strongly_unstable_points_keep_their_accuracy() {
+    // Outside the contract box, where M grows to 1e86: the half-period trick used to divide by
+    // a det p lost to cancellation (max|lambda| off by 6e-5 at delta = -20, NaN at -50).
+    // Reference: eps = 0 is psi'' + delta psi = 0, max|lambda| = exp(2 pi sqrt(-delta)).
+    for d in [-5.0f64, -20.0, -50.0, -100.0, -400.0, -1000.0] {
+        let exact = (TAU * (-d).sqrt()).exp();
+        for eq in [
+            HillEquation::mathieu(d, 0.0),
+            HillEquation {
+                xi_cos: 1e-300, // forces the full-period path
+                ..HillEquation::mathieu(d, 0.0)
+            },
+        ] {
+            let f = floquet(&eq);
+            let (fast, class) = stability(&eq);
+            for got in [f.max_abs, fast] {
+                assert!(
+                    ((got - exact) / exact).abs() < 1e-11,
+                    "{d}: {got:e} vs {exact:e}"
+                );
+            }
+            assert_eq!((f.class, class), (Class::UnstableT, Class::UnstableT));
+            // Abel: det M = 1; lambda_1 lambda_2 = det; exponents +-sqrt(-delta).
+            assert!((f.det - 1.0).abs() < 1e-14, "{d}: det {}", f.det);
+            let prod = f.multipliers[0] * f.multipliers[1];
+            assert!((prod.re - 1.0).abs() < 1e-9, "{d}: {prod}");
+            let mu = (-d).sqrt();
+            assert!((f.exponents[0].re - mu).abs() < 1e-11 * mu);
+            assert!((f.exponents[1].re + mu).abs() < 1e-11 * mu);
+        }
+    }
+    // With epsilon and damping, against the Taylor reference.
+    for (d, e, x0) in [(-20.0, 1.0, 0.0), (-30.0, 2.0, 0.3), (-50.0, 0.5, -0.2)] {
+        let eq = HillEquation {
+            xi0: x0,
+            ..HillEquation::mathieu(d, e)
+        };
+        let reference = max_abs_of(&taylor_monodromy(&eq, 64));
+        for got in [floquet(&eq).max_abs, stability(&eq).0] {
+            assert!(
+                ((got - reference) / reference).abs() < 1e-9,
+                "{eq:?}: {got:e} vs {reference:e}"
+            );
+        }
+    }
 }

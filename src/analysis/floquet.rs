@@ -83,8 +83,9 @@ pub const BOUNDED_TOLERANCE: f64 = 1e-9;
 /// `trace`, `det` and the monodromy saturate at +-inf, while `exponents` and `class` stay exact.
 /// Coefficients must be finite (see [`HillEquation::validate`]); otherwise the result holds NaN.
 pub fn floquet(eq: &HillEquation) -> FloquetResult {
-    from_scaled(
+    from_scaled_abel(
         &integrate::monodromy_scaled(&Coefficients::of(eq)),
+        eq.xi0,
         zero_mean_damping(eq),
     )
 }
@@ -138,24 +139,74 @@ fn scale_complex(z: Complex<f64>, f: f64) -> Complex<f64> {
 
 /// Multipliers, exponents and class of M = exp(log_scale) p. `zero_mean_damping`: the equation
 /// has xi0 = 0 exactly, so det M = 1 and multipliers on the unit circle (within
-/// [`BOUNDED_TOLERANCE`]) mean `Bounded`.
+/// [`BOUNDED_TOLERANCE`]) mean `Bounded`. det p is computed from the entries of p.
 pub fn from_scaled(m: &ScaledMonodromy, zero_mean_damping: bool) -> FloquetResult {
     let p = m.p;
-    let (tr_p, det_p) = (p[0] + p[3], p[0] * p[3] - p[1] * p[2]);
+    let det_p = p[0] * p[3] - p[1] * p[2];
+    from_parts(
+        m,
+        det_p,
+        det_p.abs().ln() + 2.0 * m.log_scale,
+        zero_mean_damping,
+    )
+}
+
+/// [`from_scaled`] for a monodromy of the Hill equation with mean damping xi0, whose
+/// determinant is known exactly (Abel, `eq:hom_lin`): det M = exp(-2 pi xi0). Computing it from
+/// the entries instead cancels catastrophically once M grows (|M_ij|^2 >> det M).
+pub fn from_scaled_abel(m: &ScaledMonodromy, xi0: f64, zero_mean_damping: bool) -> FloquetResult {
+    let log_det = -std::f64::consts::TAU * xi0;
+    from_parts(
+        m,
+        (log_det - 2.0 * m.log_scale).exp(),
+        log_det,
+        zero_mean_damping,
+    )
+}
+
+/// det_p = det p (possibly underflowed), log_det = ln |det M| (exact where known).
+fn from_parts(
+    m: &ScaledMonodromy,
+    det_p: f64,
+    log_det: f64,
+    zero_mean_damping: bool,
+) -> FloquetResult {
+    let p = m.p;
+    let tr_p = p[0] + p[3];
     let (lp, max_p) = multipliers(tr_p, det_p);
     let f = m.log_scale.exp();
     let log_max = m.log_scale + max_p.ln();
-    let exponents = lp.map(|l| {
-        Complex::new(m.log_scale + l.norm().ln(), l.im.atan2(l.re)) / std::f64::consts::TAU
-    });
+    let tau = std::f64::consts::TAU;
+    let mut exponents =
+        lp.map(|l| Complex::new(m.log_scale + l.norm().ln(), l.im.atan2(l.re)) / tau);
+    let mut multipliers = lp.map(|l| scale_complex(l, f));
+    if lp[0].im == 0.0 && lp[0].re != 0.0 && log_det.is_finite() {
+        // Real pair: |lambda_2| = |det M| / |lambda_1| in logarithms (lambda_2 = det_p / l1
+        // underflows or loses all digits when lambda_1 is huge).
+        let ln2 = log_det - log_max;
+        let sign = (det_p.signum() * lp[0].re.signum()).signum();
+        exponents[1] = Complex::new(
+            ln2,
+            if sign < 0.0 {
+                std::f64::consts::PI
+            } else {
+                0.0
+            },
+        ) / tau;
+        multipliers[1] = Complex::new(sign * ln2.exp(), 0.0);
+    }
     let mm = m.matrix();
     FloquetResult {
         monodromy: [[mm[0], mm[1]], [mm[2], mm[3]]],
-        multipliers: lp.map(|l| scale_complex(l, f)),
+        multipliers,
         exponents,
         max_abs: log_max.exp(),
         trace: if tr_p == 0.0 { 0.0 } else { tr_p * f },
-        det: det_p * (2.0 * m.log_scale).exp(),
+        det: if det_p == 0.0 && !log_det.is_finite() {
+            0.0
+        } else {
+            log_det.exp() * det_p.signum()
+        },
         class: classify_parts(&lp, log_max, zero_mean_damping),
     }
 }
@@ -228,7 +279,9 @@ pub fn classify(trace: f64, det: f64, zero_mean_damping: bool) -> Class {
 pub fn stability(eq: &HillEquation) -> (f64, Class) {
     let m = integrate::spectrum(&Coefficients::of(eq));
     let p = m.p;
-    let (lp, max_p) = multipliers(p[0] + p[3], p[0] * p[3] - p[1] * p[2]);
+    // det p from Abel (det M = exp(-2 pi xi0)), not from the entries (see `from_scaled_abel`).
+    let det_p = (-std::f64::consts::TAU * eq.xi0 - 2.0 * m.log_scale).exp();
+    let (lp, max_p) = multipliers(p[0] + p[3], det_p);
     let log_max = m.log_scale + max_p.ln();
     (
         log_max.exp(),

@@ -415,20 +415,25 @@ pub fn unfold_half(p: &Mat2) -> Mat2 {
     ]
 }
 
-/// [`unfold_half`] for Phi(pi) = e^log p: returns (q, l) with M = e^l q. The scale of p cancels
-/// (M = R p^{-1} R p), and 1/det p is kept as a logarithm.
-fn unfold_half_scaled(p: &Mat2) -> (Mat2, f64) {
-    let det = p[0] * p[3] - p[1] * p[2];
+/// [`unfold_half`] for Phi(pi) = e^log p: returns (q, l) with M = e^l q, max |q_ij| = 1.
+/// det Phi = 1 exactly (the Mathieu propagator is traceless), so Phi^{-1} = adj Phi = e^log adj p
+/// and M = e^{2 log} R adj(p) R p. Dividing by the computed det p instead would be wrong once
+/// Phi grows: det p = e^{-2 log} is then the difference of two products ~|p|^2 that cancel
+/// (relative error ~1e-16 |Phi|^2: max |lambda| off by 6e-5 at delta = -20, NaN at -50).
+fn unfold_half_scaled(p: &Mat2, log: f64) -> (Mat2, f64) {
     let a = [p[3], p[1], p[2], p[0]];
-    (
-        [
-            a[0] * p[0] + a[1] * p[2],
-            a[0] * p[1] + a[1] * p[3],
-            a[2] * p[0] + a[3] * p[2],
-            a[2] * p[1] + a[3] * p[3],
-        ],
-        -det.ln(),
-    )
+    let q = [
+        a[0] * p[0] + a[1] * p[2],
+        a[0] * p[1] + a[1] * p[3],
+        a[2] * p[0] + a[3] * p[2],
+        a[2] * p[1] + a[3] * p[3],
+    ];
+    let big = q.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    if big > 0.0 && big.is_finite() {
+        (q.map(|x| x / big), 2.0 * log + big.ln())
+    } else {
+        (q, 2.0 * log)
+    }
 }
 
 /// Which algorithm [`monodromy_of`] uses.
@@ -500,7 +505,8 @@ fn monodromy_density(c: &Coefficients, method: Method, density: f64) -> ScaledMo
         let w = mathieu.frequency_scale();
         let steps = steps_for(w, PI, density);
         let run = |t: &TauTable| {
-            unfold_half_scaled(&propagate_mathieu_log(mathieu.delta, mathieu.ec, t).0)
+            let (p, log) = propagate_mathieu_log(mathieu.delta, mathieu.ec, t);
+            unfold_half_scaled(&p, log)
         };
         let (mut mphi, mut log_phi) = with_table(steps, true, run);
         if let Some(n) = refined_steps(&mphi, w, PI, steps) {

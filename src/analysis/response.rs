@@ -150,19 +150,25 @@ pub fn steady_amplitude(eq: &HillEquation) -> Option<f64> {
     amp.is_finite().then_some(amp)
 }
 
+/// Largest (odd) harmonic index k of the harmonic balance: 512 unknowns a_k.
+const MAX_HARMONIC: usize = 1023;
+
 /// The coefficients a_k (k = 1, 3, 5, ...) of the steady response
 /// psi = 2 Re sum_k a_k e^{i k tau / 2}; None if the balance is singular (resonance).
 pub fn steady_harmonics(eq: &HillEquation) -> Option<Vec<Complex<f64>>> {
     let w = eq.delta.abs() + eq.epsilon.abs() + eq.xi0.abs() + eq.xi_cos.hypot(eq.xi_sin);
-    let mut k_max = 2 * ((2.0 * w.sqrt()) as usize) + 15;
+    // Harmonics up to about 2 sqrt(w) matter; never more than MAX_HARMONIC (the float-to-int
+    // cast saturates, so absurd coefficients cannot overflow or allocate without bound).
+    let mut k_max =
+        (2 * ((2.0 * w.sqrt()).min(MAX_HARMONIC as f64) as usize) + 15).min(MAX_HARMONIC);
     loop {
         let a = solve_balance(eq, k_max)?;
         let big = a.iter().fold(0.0f64, |m, z| m.max(z.norm()));
         let tail = a[a.len() - 2..].iter().fold(0.0f64, |m, z| m.max(z.norm()));
-        if tail <= 1e-14 * big || k_max >= 1023 {
+        if tail <= 1e-14 * big || k_max >= MAX_HARMONIC {
             return Some(a);
         }
-        k_max = 2 * k_max + 1;
+        k_max = (2 * k_max + 1).min(MAX_HARMONIC);
     }
 }
 
