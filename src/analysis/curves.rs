@@ -69,8 +69,11 @@ const MAX_EPS_STEP: f64 = 0.02;
 /// f(delta) = s tr M - (1 + det M) at (delta, epsilon); None where the source has no equation.
 fn indicator(source: &EquationSource, s: f64, delta: f64, epsilon: f64) -> Option<f64> {
     let p = source.at(delta, epsilon).ok()?;
-    let f = floquet(&p.equation);
-    let v = s * f.trace - (1.0 + f.det);
+    let m = floquet(&p.equation).monodromy;
+    // s tr M - (1 + det M) = m12 m21 - (m11 - s)(m22 - s), all from the entries: the exact Abel
+    // determinant would not share the integration error of the trace, and the difference
+    // matters inside narrow tongues (width eps^3/16 for n = 3).
+    let v = m[0][1] * m[1][0] - (m[0][0] - s) * (m[1][1] - s);
     v.is_finite().then_some(v)
 }
 
