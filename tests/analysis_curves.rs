@@ -294,3 +294,25 @@ fn sleigh_mode_curves_are_multiplier_crossings() {
         assert!(!at(p.delta - inward * 1e-5).is_unstable(), "{p:?}");
     }
 }
+
+#[test]
+fn absurd_requests_finish() {
+    // A huge epsilon_max (or tongue count) must neither hang nor panic: the continuation grid
+    // and the tongue index are bounded. Rows present must still be multiplier crossings.
+    use sleigh_roll::analysis::floquet::floquet;
+    let src = EquationSource::Hill(HillEquation::default());
+    for (e_max, samples) in [(200.0, 2), (f64::MAX, 3), (1e300, 2)] {
+        let t = std::time::Instant::now();
+        let c = transition_curves(&src, e_max, samples, 1);
+        eprintln!("epsilon_max {e_max:e}: {} rows in {:?}", c.len(), t.elapsed());
+        for p in &c {
+            assert!(p.delta.is_finite() && p.epsilon.is_finite(), "{p:?}");
+            if p.epsilon <= 2.0 {
+                let m = floquet(&HillEquation::mathieu(p.delta, p.epsilon));
+                let s = if p.n % 2 == 0 { 1.0 } else { -1.0 };
+                assert!((s * m.trace - (1.0 + m.det)).abs() < 1e-8, "{p:?}");
+            }
+        }
+    }
+    assert!(transition_curves(&src, f64::INFINITY, 3, 1).is_empty());
+}

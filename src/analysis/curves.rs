@@ -63,12 +63,27 @@ const DELTA_TOL: f64 = 1e-12;
 /// multiplier sign (a tongue of the other sign, where f << 0, lies between).
 const MAX_REACH: f64 = 16.0;
 
+/// |delta| + |epsilon| + xi^2 beyond which no curve point is computed.
+const MAX_SCALE: f64 = 1e8;
+
+/// Most internal continuation values of one [`transition_curves`] call.
+const MAX_GRID: usize = 2_000;
+
+/// Highest tongue index traced (delta = n^2/4 = 2500 at the top): larger `n_max` are clamped.
+pub const MAX_TONGUE: u32 = 100;
+
 /// Largest epsilon step of the internal continuation grid.
 const MAX_EPS_STEP: f64 = 0.02;
 
 /// f(delta) = s tr M - (1 + det M) at (delta, epsilon); None where the source has no equation.
 fn indicator(source: &EquationSource, s: f64, delta: f64, epsilon: f64) -> Option<f64> {
     let p = source.at(delta, epsilon).ok()?;
+    let e = &p.equation;
+    let xi = e.xi0.abs() + e.xi_cos.abs() + e.xi_sin.abs();
+    if e.delta.abs() + e.epsilon.abs() + xi * xi > MAX_SCALE {
+        // Beyond what the fixed-step integrator resolves (h sqrt(w) > 1 at its step cap).
+        return None;
+    }
     let m = floquet(&p.equation).monodromy;
     // s tr M - (1 + det M) = m12 m21 - (m11 - s)(m22 - s), all from the entries: the exact Abel
     // determinant would not share the integration error of the trace, and the difference
@@ -243,7 +258,7 @@ fn find_hi0(g: &mut dyn FnMut(f64) -> Option<f64>, guess: f64, reach: f64) -> Op
 }
 
 /// The transition curves of tongues n = 0..=n_max at `samples` equally spaced epsilon values
-/// from 0 to `epsilon_max` inclusive. Ordered by n, then side (lo before hi), then epsilon.
+/// from 0 to `epsilon_max` inclusive (n_max is clamped to [`MAX_TONGUE`]). Ordered by n, then side (lo before hi), then epsilon.
 /// Rows are absent where a damped tongue does not reach down to that epsilon, or where the
 /// source has no equation (unreachable points in sleigh mode).
 pub fn transition_curves(
@@ -272,7 +287,11 @@ pub fn transition_curves(
     } else {
         0.0
     };
-    let sub = ((gap / MAX_EPS_STEP).ceil() as usize).max(1);
+    // At most MAX_GRID continuation values in all (a huge epsilon_max must not hang: the
+    // continuation then takes coarser epsilon steps).
+    let sub = ((gap / MAX_EPS_STEP).ceil().min(MAX_GRID as f64) as usize)
+        .min(MAX_GRID / samples)
+        .max(1);
     let mut grid = Vec::new();
     let mut is_sample = Vec::new();
     for (k, &e) in sample_eps.iter().enumerate() {
@@ -287,7 +306,7 @@ pub fn transition_curves(
         is_sample.push(true);
     }
     let mut out = Vec::new();
-    for n in 0..=n_max {
+    for n in 0..=n_max.min(MAX_TONGUE) {
         let rows: Vec<_> = trace_tongue(source, n, &grid)
             .into_iter()
             .filter(|(e, _, _)| {
