@@ -150,7 +150,7 @@ pub enum BodyError {
     /// A value is NaN or infinite.
     #[error("body.{field} must be a finite number (got {value})")]
     NotFinite {
-        /// Field name.
+        /// Field name (or a derived quantity, e.g. `sigma1`, that overflows for extreme inputs).
         field: &'static str,
         /// The offending value.
         value: f64,
@@ -316,7 +316,10 @@ pub struct Body {
 }
 
 impl Body {
-    /// Validate `params` and derive everything.
+    /// Validate `params` and derive everything. Inputs that pass [`BodyParams::validate`] but
+    /// are so extreme that a derived quantity over- or underflows (e.g. density 1e308, or
+    /// semi_minor 1e-300) are rejected with the derived quantity's name (`body.sigma1 must be a
+    /// finite number`, `body.mass must be > 0`).
     pub fn new(params: BodyParams) -> Result<Body, BodyError> {
         params.validate()?;
         let (a, c) = (params.semi_major, params.semi_minor);
@@ -349,6 +352,36 @@ impl Body {
         let sigma3 = (i_y - i_z) * sigma4 + sigma2 * h * h;
         let xi1 = sigma4 / (2.0 * sigma1);
         let xi2 = mm2 * (m11 - m22) * b * h * h / (2.0 * sigma1);
+        // Extreme (but finite, positive) inputs can over- or underflow the derived quantities:
+        // report the first one that is not a positive (or, for the signed ones, finite) number.
+        for (field, value) in [
+            ("volume", volume),
+            ("mass", mass),
+            ("i_x", i_x),
+            ("i_z", i_z),
+            ("sigma1", sigma1),
+            ("sigma4", sigma4),
+            ("xi1", xi1),
+        ] {
+            if !value.is_finite() {
+                return Err(BodyError::NotFinite { field, value });
+            }
+            if value <= 0.0 {
+                return Err(BodyError::NotPositive { field, value });
+            }
+        }
+        for (field, value) in [
+            ("m11", m11),
+            ("m22", m22),
+            ("m55", m55),
+            ("sigma2", sigma2),
+            ("sigma3", sigma3),
+            ("xi2", xi2),
+        ] {
+            if !value.is_finite() {
+                return Err(BodyError::NotFinite { field, value });
+            }
+        }
         Ok(Body {
             params,
             volume,

@@ -60,9 +60,15 @@ pub enum InverseError {
 }
 
 /// The forward map: (A, Omega) -> limit cycle -> roll coefficients, with body.params.c_psi.
+/// Every returned number is finite (extreme gaits are a typed error).
 pub fn forward(body: &Body, gait: Gait) -> Result<PhysicalPoint, ModelError> {
     let lc = LimitCycle::solve(body, gait)?;
     let roll = RollCoefficients::compute(body, gait, &lc);
+    if !roll.is_finite() {
+        return Err(ModelError::NoLimitCycle(
+            "the roll coefficients overflow f64 for this gait (Omega extreme)",
+        ));
+    }
     Ok(PhysicalPoint {
         gait,
         c_psi: body.params.c_psi,
@@ -141,6 +147,13 @@ pub fn inverse_with_xi_bar(
     let c_psi = (xi_bar * om - body.xi2 * p.limit_cycle.u_c) / body.xi1;
     p.c_psi = c_psi;
     p.roll.xi0 = (body.xi1 * c_psi + body.xi2 * p.limit_cycle.u_c) / om;
+    if !(c_psi.is_finite() && p.roll.xi0.is_finite()) {
+        return Err(InverseError::Unreachable {
+            delta,
+            epsilon,
+            reason: format!("xi_bar = {xi_bar} needs a C_psi beyond the f64 range"),
+        });
+    }
     Ok(p)
 }
 

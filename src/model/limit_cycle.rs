@@ -165,8 +165,25 @@ impl LimitCycle {
             ));
         }
         let cubic = HbCubic::new(body, gait.omega);
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        if !finite(&[
+            cubic.c1,
+            cubic.c2,
+            cubic.c3,
+            gait.amplitude * gait.amplitude,
+        ]) {
+            return Err(ModelError::NoLimitCycle(
+                "the harmonic balance overflows f64 for this gait (A or Omega extreme)",
+            ));
+        }
         let s = cubic.solve(gait.amplitude);
-        Ok(Self::from_b2_with(&cubic, s, gait.amplitude))
+        let lc = Self::from_b2_with(&cubic, s, gait.amplitude);
+        if !finite(&[s, lc.u_c, lc.alpha_s, lc.alpha_c, lc.beta_s, lc.beta_c]) {
+            return Err(ModelError::NoLimitCycle(
+                "the harmonic balance has no finite root in f64 for this gait (A or Omega extreme)",
+            ));
+        }
+        Ok(lc)
     }
 
     /// The limit cycle at frequency Omega whose yaw-rate amplitude squared is s = B2 (rad^2/s^2),
