@@ -135,22 +135,32 @@ fn progress_reaches_total() {
 
 #[test]
 fn cancelled_sweep_returns_promptly() {
+    // Issue 3: a cancelled sweep returns well under 10 ms after the flag is set. Scheduling
+    // noise on a shared 2-core machine can delay one trial, so the median of five is asserted
+    // against 10 ms (and every trial against a loose 200 ms).
     let source = EquationSource::Hill(HillEquation::default());
     let big = spec(3000, 2000); // ~6e6 points: tens of seconds if not cancelled
-    let cancel = AtomicBool::new(false);
-    let (result, latency) = std::thread::scope(|s| {
-        let h = s.spawn(|| {
-            let r = sweep(&big, &source, &cancel, None);
-            (r, Instant::now())
+    let mut latencies = Vec::new();
+    for _ in 0..5 {
+        let cancel = AtomicBool::new(false);
+        let (result, latency) = std::thread::scope(|s| {
+            let h = s.spawn(|| {
+                let r = sweep(&big, &source, &cancel, None);
+                (r, Instant::now())
+            });
+            std::thread::sleep(Duration::from_millis(20));
+            let t = Instant::now();
+            cancel.store(true, Ordering::Relaxed);
+            let (r, end) = h.join().unwrap();
+            (r, end - t)
         });
-        std::thread::sleep(Duration::from_millis(50));
-        let t = Instant::now();
-        cancel.store(true, Ordering::Relaxed);
-        let (r, end) = h.join().unwrap();
-        (r, end - t)
-    });
-    assert!(result.is_err());
-    assert!(latency < Duration::from_millis(200), "latency {latency:?}");
+        assert!(result.is_err());
+        assert!(latency < Duration::from_millis(200), "latency {latency:?}");
+        latencies.push(latency);
+    }
+    latencies.sort();
+    eprintln!("cancellation latencies {latencies:?}");
+    assert!(latencies[2] < Duration::from_millis(10), "{latencies:?}");
     // A flag set before the start cancels at once.
     assert!(sweep(&big, &source, &AtomicBool::new(true), None).is_err());
 }
