@@ -159,19 +159,6 @@ impl HillEquation {
 
     /// True when every coefficient is finite.
     pub fn is_finite(&self) -> bool {
-        [
-            self.delta,
-            self.epsilon,
-            self.gamma,
-            self.xi0,
-            self.xi_cos,
-            self.xi_sin,
-            self.forcing.c1,
-            self.forcing.s1,
-            self.forcing.c3,
-            self.forcing.s3,
-        ]
-        .iter()
-        .all(|v| v.is_finite())
+        self.validate().is_ok()
     }
 }

@@ -15,6 +15,25 @@ pub struct PointEquation {
     pub physical: Option<PhysicalPoint>,
 }
 
+impl PointEquation {
+    /// The point, or `Unreachable` naming the first non-finite coefficient.
+    fn checked(
+        equation: HillEquation,
+        physical: Option<PhysicalPoint>,
+        delta: f64,
+        epsilon: f64,
+    ) -> Result<PointEquation, Unreachable> {
+        match equation.validate() {
+            Ok(()) => Ok(PointEquation { equation, physical }),
+            Err(e) => Err(Unreachable {
+                delta,
+                epsilon,
+                reason: e.to_string(),
+            }),
+        }
+    }
+}
+
 /// Sleigh mode: the physical body; each (delta, epsilon) goes through the inverse map.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SleighSource {
@@ -64,17 +83,7 @@ impl EquationSource {
                     epsilon,
                     ..*template
                 };
-                if let Err(e) = equation.validate() {
-                    return Err(Unreachable {
-                        delta,
-                        epsilon,
-                        reason: e.to_string(),
-                    });
-                }
-                Ok(PointEquation {
-                    equation,
-                    physical: None,
-                })
+                PointEquation::checked(equation, None, delta, epsilon)
             }
             EquationSource::Sleigh(sleigh) => {
                 let result = match sleigh.xi_bar {
@@ -94,17 +103,7 @@ impl EquationSource {
                     // Held exactly (the inverse map reproduces it to rounding).
                     equation.xi0 = x;
                 }
-                if let Err(e) = equation.validate() {
-                    return Err(Unreachable {
-                        delta,
-                        epsilon,
-                        reason: e.to_string(),
-                    });
-                }
-                Ok(PointEquation {
-                    equation,
-                    physical: Some(physical),
-                })
+                PointEquation::checked(equation, Some(physical), delta, epsilon)
             }
         }
     }

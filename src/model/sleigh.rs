@@ -246,9 +246,22 @@ pub fn simulate_with(
     samples: &[f64],
     opts: &Dopri5Options,
 ) -> Result<Vec<SleighState>, ModelError> {
+    adaptive(rhs_full, body, gait, initial, t_end, samples, opts)
+}
+
+/// Validate, then integrate `rhs` adaptively from t = 0 and sample it.
+fn adaptive(
+    rhs: fn(&Body, Gait, f64, &[f64; 7]) -> [f64; 7],
+    body: &Body,
+    gait: Gait,
+    initial: SleighState,
+    t_end: f64,
+    samples: &[f64],
+    opts: &Dopri5Options,
+) -> Result<Vec<SleighState>, ModelError> {
     validate_run(gait, &initial, t_end)?;
     let ys = dopri5(
-        |t, y| rhs_full(body, gait, t, y),
+        |t, y| rhs(body, gait, t, y),
         0.0,
         initial.to_array(),
         t_end,
@@ -267,21 +280,20 @@ pub fn simulate_planar(
     t_end: f64,
     samples: &[f64],
 ) -> Result<Vec<SleighState>, ModelError> {
-    validate_run(gait, &initial, t_end)?;
     let y0 = SleighState {
         psi: 0.0,
         psi_dot: 0.0,
         ..initial
     };
-    let ys = dopri5(
-        |t, y| rhs_planar(body, gait, t, y),
-        0.0,
-        y0.to_array(),
+    adaptive(
+        rhs_planar,
+        body,
+        gait,
+        y0,
         t_end,
-        &default_options(),
         samples,
-    )?;
-    Ok(ys.iter().map(SleighState::from_array).collect())
+        &default_options(),
+    )
 }
 
 /// The full sleigh with fixed-step RK4: `steps` steps of `dt` (s) from t = 0; returns the
