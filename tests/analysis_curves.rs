@@ -304,7 +304,11 @@ fn absurd_requests_finish() {
     for (e_max, samples) in [(200.0, 2), (f64::MAX, 3), (1e300, 2)] {
         let t = std::time::Instant::now();
         let c = transition_curves(&src, e_max, samples, 1);
-        eprintln!("epsilon_max {e_max:e}: {} rows in {:?}", c.len(), t.elapsed());
+        eprintln!(
+            "epsilon_max {e_max:e}: {} rows in {:?}",
+            c.len(),
+            t.elapsed()
+        );
         for p in &c {
             assert!(p.delta.is_finite() && p.epsilon.is_finite(), "{p:?}");
             if p.epsilon <= 2.0 {
