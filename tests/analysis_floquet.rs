@@ -238,6 +238,11 @@ fn mathieu_tongues_start_at_n_squared_over_four() {
         let f = floquet(&HillEquation::mathieu(d, 0.0));
         let expect = if n % 2 == 0 { 2.0 } else { -2.0 };
         assert!((f.trace - expect).abs() < 1e-12, "n={n}: tr {}", f.trace);
+        // M = +-I there (semisimple double multiplier): bounded, |lambda| = 1. Computing the
+        // discriminant as tr^2/4 - det would turn rounding into sqrt(1e-16) = 1e-8.
+        let (fast, class) = stability(&HillEquation::mathieu(d, 0.0));
+        assert_eq!((f.class, class), (Class::Bounded, Class::Bounded), "n={n}");
+        assert!((f.max_abs - 1.0).abs() < 1e-12 && (fast - 1.0).abs() < 1e-12, "n={n}");
     }
     // At small eps the tongue centre (series midpoint) is unstable with the right class, and
     // points just outside the series boundaries are bounded.

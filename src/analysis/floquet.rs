@@ -173,7 +173,7 @@ fn from_parts(
 ) -> FloquetResult {
     let p = m.p;
     let tr_p = p[0] + p[3];
-    let (lp, max_p) = multipliers(tr_p, det_p);
+    let (lp, max_p) = multipliers_of(&p, det_p);
     let f = m.log_scale.exp();
     let log_max = m.log_scale + max_p.ln();
     let tau = std::f64::consts::TAU;
@@ -251,6 +251,28 @@ pub fn multipliers(trace: f64, det: f64) -> ([Complex<f64>; 2], f64) {
     }
 }
 
+/// [`multipliers`] of a 2x2 matrix p (row-major) with determinant det_p. The discriminant is
+/// taken from the entries as ((p11 - p22)/2)^2 + p12 p21, which is free of the cancellation of
+/// tr^2/4 - det near a double multiplier (M close to +-I at the tongue vertices), while det_p
+/// (exact where Abel's identity gives it) fixes the modulus of a complex pair and the smaller
+/// real multiplier.
+fn multipliers_of(p: &[f64; 4], det_p: f64) -> ([Complex<f64>; 2], f64) {
+    let half = 0.5 * (p[0] + p[3]);
+    let skew = 0.5 * (p[0] - p[3]);
+    let disc = skew * skew + p[1] * p[2];
+    if disc >= 0.0 {
+        let l1 = half + half.signum() * disc.sqrt();
+        let l2 = if l1 != 0.0 { det_p / l1 } else { 0.0 };
+        ([Complex::new(l1, 0.0), Complex::new(l2, 0.0)], l1.abs())
+    } else {
+        let im = (-disc).sqrt();
+        (
+            [Complex::new(half, im), Complex::new(half, -im)],
+            det_p.max(0.0).sqrt(),
+        )
+    }
+}
+
 fn classify_parts(lambda: &[Complex<f64>; 2], log_max: f64, zero_mean_damping: bool) -> Class {
     if zero_mean_damping && (log_max.exp() - 1.0).abs() < BOUNDED_TOLERANCE {
         return Class::Bounded;
@@ -281,7 +303,7 @@ pub fn stability(eq: &HillEquation) -> (f64, Class) {
     let p = m.p;
     // det p from Abel (det M = exp(-2 pi xi0)), not from the entries (see `from_scaled_abel`).
     let det_p = (-std::f64::consts::TAU * eq.xi0 - 2.0 * m.log_scale).exp();
-    let (lp, max_p) = multipliers(p[0] + p[3], det_p);
+    let (lp, max_p) = multipliers_of(&p, det_p);
     let log_max = m.log_scale + max_p.ln();
     (
         log_max.exp(),
