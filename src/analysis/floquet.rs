@@ -141,7 +141,7 @@ fn scale_complex(z: Complex<f64>, f: f64) -> Complex<f64> {
 /// [`BOUNDED_TOLERANCE`]) mean `Bounded`.
 pub fn from_scaled(m: &ScaledMonodromy, zero_mean_damping: bool) -> FloquetResult {
     let p = m.p;
-    let (tr_p, det_p) = (p[0] + p[3], integrate::measured_det(&p).unwrap_or(m.det_p));
+    let (tr_p, det_p) = (p[0] + p[3], p[0] * p[3] - p[1] * p[2]);
     let (lp, max_p) = multipliers(tr_p, det_p);
     let f = m.log_scale.exp();
     let log_max = m.log_scale + max_p.ln();
@@ -174,7 +174,6 @@ pub fn from_monodromy(monodromy: [[f64; 2]; 2], zero_mean_damping: bool) -> Floq
         &ScaledMonodromy {
             p: [a / s, b / s, c / s, d / s],
             log_scale: s.ln(),
-            det_p: (a / s) * (d / s) - (b / s) * (c / s),
         },
         zero_mean_damping,
     );
@@ -229,8 +228,7 @@ pub fn classify(trace: f64, det: f64, zero_mean_damping: bool) -> Class {
 pub fn stability(eq: &HillEquation) -> (f64, Class) {
     let m = integrate::spectrum(&Coefficients::of(eq));
     let p = m.p;
-    let det_p = integrate::measured_det(&p).unwrap_or(m.det_p);
-    let (lp, max_p) = multipliers(p[0] + p[3], det_p);
+    let (lp, max_p) = multipliers(p[0] + p[3], p[0] * p[3] - p[1] * p[2]);
     let log_max = m.log_scale + max_p.ln();
     (
         log_max.exp(),

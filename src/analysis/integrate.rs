@@ -174,8 +174,9 @@ const TARGET: f64 = 1e-10;
 /// relative error of max |lambda| below `TARGET` (None if the first pass already does).
 /// With real multipliers, max |lambda| = |tr|/2 + sqrt(disc) amplifies the error of tr by
 /// cond = max|M_ij| (1/2 + |tr| / (4 sqrt disc)) / max|lambda|.
-fn refined_steps(m: &Mat2, det: f64, w: f64, length: f64, steps: usize) -> Option<usize> {
+fn refined_steps(m: &Mat2, w: f64, length: f64, steps: usize) -> Option<usize> {
     let tr = m[0] + m[3];
+    let det = m[0] * m[3] - m[1] * m[2];
     let disc = 0.25 * tr * tr - det;
     let big = m.iter().fold(0.0f64, |a, x| a.max(x.abs()));
     let x = length / steps as f64 * (w + 1.0).sqrt();
@@ -414,26 +415,20 @@ pub fn unfold_half(p: &Mat2) -> Mat2 {
     ]
 }
 
-/// det m from its entries when they do not cancel (|m11 m22| + |m12 m21| < 1e4 |det|, so the
-/// result is good to ~1e-12 relative), None otherwise.
-pub fn measured_det(m: &Mat2) -> Option<f64> {
-    let (a, b) = (m[0] * m[3], m[1] * m[2]);
-    let det = a - b;
-    (det > 0.0 && a.abs() + b.abs() < 1e4 * det).then_some(det)
-}
-
-/// [`unfold_half`] for Phi(pi) = e^log p with det Phi(pi) = 1 (so det p = e^(-2 log) exactly):
-/// returns q = R adj(p) R p, with M = e^(2 log) q and det q = e^(-4 log). The determinant is
-/// never formed from the entries: when they are large (strongly hyperbolic Phi) p11 p22 - p12 p21
-/// cancels catastrophically.
-fn unfold_half_scaled(p: &Mat2) -> Mat2 {
+/// [`unfold_half`] for Phi(pi) = e^log p: returns (q, l) with M = e^l q. The scale of p cancels
+/// (M = R p^{-1} R p), and 1/det p is kept as a logarithm.
+fn unfold_half_scaled(p: &Mat2) -> (Mat2, f64) {
+    let det = p[0] * p[3] - p[1] * p[2];
     let a = [p[3], p[1], p[2], p[0]];
-    [
-        a[0] * p[0] + a[1] * p[2],
-        a[0] * p[1] + a[1] * p[3],
-        a[2] * p[0] + a[3] * p[2],
-        a[2] * p[1] + a[3] * p[3],
-    ]
+    (
+        [
+            a[0] * p[0] + a[1] * p[2],
+            a[0] * p[1] + a[1] * p[3],
+            a[2] * p[0] + a[3] * p[2],
+            a[2] * p[1] + a[3] * p[3],
+        ],
+        -det.ln(),
+    )
 }
 
 /// Which algorithm [`monodromy_of`] uses.
@@ -454,9 +449,6 @@ pub struct ScaledMonodromy {
     pub p: Mat2,
     /// ln of the scalar factor.
     pub log_scale: f64,
-    /// det p, known by construction (each Magnus step is unimodular), never computed from the
-    /// entries of p (which cancel catastrophically when they are large).
-    pub det_p: f64,
 }
 
 impl ScaledMonodromy {
@@ -507,43 +499,38 @@ fn monodromy_density(c: &Coefficients, method: Method, density: f64) -> ScaledMo
         };
         let w = mathieu.frequency_scale();
         let steps = steps_for(w, PI, density);
-        // M_phi = e^(2 log) q with det M_phi = 1. Normalise by det p from the entries where that
-        // is accurate (it also removes the unimodularity drift accumulated by rounding), by the
-        // structural value det p = e^(-2 log) where the entries cancel.
         let run = |t: &TauTable| {
-            let (p, log) = propagate_mathieu_log(mathieu.delta, mathieu.ec, t);
-            let (log_phi, det_q) = match measured_det(&p) {
-                Some(det_p) => (-det_p.ln(), det_p * det_p),
-                None => (2.0 * log, (-4.0 * log).exp()),
-            };
-            (unfold_half_scaled(&p), log_phi, det_q)
+            unfold_half_scaled(&propagate_mathieu_log(mathieu.delta, mathieu.ec, t).0)
         };
-        let (mut q, mut log_phi, mut det_q) = with_table(steps, true, run);
-        if let Some(n) = refined_steps(&q, det_q, w, PI, steps) {
-            (q, log_phi, det_q) = with_table(n, true, run);
+        let (mut mphi, mut log_phi) = with_table(steps, true, run);
+        if let Some(n) = refined_steps(&mphi, w, PI, steps) {
+            (mphi, log_phi) = with_table(n, true, run);
         }
         // M_psi = exp(-pi x0) S M_phi S^{-1}, S = [[1, 0], [-x0/2, 1]].
         let s = -0.5 * c.x0;
         // S M: row2 += s row1; then (S M) S^{-1}: col1 -= s col2.
-        let sm = [q[0], q[1], q[2] + s * q[0], q[3] + s * q[1]];
+        let sm = [
+            mphi[0],
+            mphi[1],
+            mphi[2] + s * mphi[0],
+            mphi[3] + s * mphi[1],
+        ];
         let p = [sm[0] - s * sm[1], sm[1], sm[2] - s * sm[3], sm[3]];
         ScaledMonodromy {
             p,
             log_scale: log_scale + log_phi,
-            det_p: det_q,
         }
     } else {
         let w = c.frequency_scale();
         let steps = steps_for(w, TAU, density);
         let (mut p, mut log_p) = with_table(steps, false, |t| propagate_log(c, t));
         // The refinement criterion is invariant under scaling, so p stands in for M.
-        if let Some(n) = refined_steps(&p, (-2.0 * log_p).exp(), w, TAU, steps) {
+        if let Some(n) = refined_steps(&p, w, TAU, steps) {
             (p, log_p) = with_table(n, false, |t| propagate_log(c, t));
         }
         ScaledMonodromy {
             p,
             log_scale: log_scale + log_p,
-            det_p: measured_det(&p).unwrap_or((-2.0 * log_p).exp()),
         }
     }
 }
@@ -564,7 +551,6 @@ pub fn monodromy_steps(c: &Coefficients, steps: usize) -> Mat2 {
     ScaledMonodromy {
         p: propagate(c, &TauTable::new(steps, TAU)),
         log_scale: -PI * c.x0,
-        det_p: 1.0,
     }
     .matrix()
 }
@@ -588,9 +574,8 @@ pub fn spectrum(c: &Coefficients) -> ScaledMonodromy {
 /// Trace and determinant of M from the fast path (they overflow to inf for very strong negative
 /// damping; use [`spectrum`] then).
 pub fn trace_det(c: &Coefficients) -> (f64, f64) {
-    let s = spectrum(c);
-    let m = s.matrix();
-    (m[0] + m[3], s.det_p * (2.0 * s.log_scale).exp())
+    let m = spectrum(c).matrix();
+    (m[0] + m[3], m[0] * m[3] - m[1] * m[2])
 }
 
 /// Right-hand side of the forced equation `eq:non_hom_lin`: (psi, psi') -> (psi', psi'').
