@@ -242,7 +242,10 @@ fn mathieu_tongues_start_at_n_squared_over_four() {
         // discriminant as tr^2/4 - det would turn rounding into sqrt(1e-16) = 1e-8.
         let (fast, class) = stability(&HillEquation::mathieu(d, 0.0));
         assert_eq!((f.class, class), (Class::Bounded, Class::Bounded), "n={n}");
-        assert!((f.max_abs - 1.0).abs() < 1e-12 && (fast - 1.0).abs() < 1e-12, "n={n}");
+        assert!(
+            (f.max_abs - 1.0).abs() < 1e-12 && (fast - 1.0).abs() < 1e-12,
+            "n={n}"
+        );
     }
     // At small eps the tongue centre (series midpoint) is unstable with the right class, and
     // points just outside the series boundaries are bounded.
@@ -415,6 +418,58 @@ fn strongly_unstable_points_keep_their_accuracy() {
                 ((got - reference) / reference).abs() < 1e-9,
                 "{eq:?}: {got:e} vs {reference:e}"
             );
+        }
+    }
+}
+
+/// Regression: strong constant damping (xi0^2/4 > delta) makes the traceless propagator strongly
+/// hyperbolic (entries ~ e^(2 pi sqrt(xi0^2/4 - delta))); its determinant must not be formed from
+/// the entries (catastrophic cancellation gave max |lambda| off by a factor 2 at xi0 = 12 and
+/// NaN beyond). Exact: the multipliers are exp(2 pi r), r^2 + xi0 r + delta = 0.
+#[test]
+fn strong_constant_damping_is_exact_on_both_paths() {
+    for &delta in &[0.9, 0.25, 2.0, -0.3] {
+        for &xi0 in &[3.0, 6.0, 8.0, 10.0, 12.0, 12.77, 20.0, 50.0, 100.0] {
+            let disc: f64 = xi0 * xi0 / 4.0 - delta;
+            let expected = if disc > 0.0 {
+                (TAU * (-xi0 / 2.0 + disc.sqrt())).exp()
+            } else {
+                (-PI * xi0).exp()
+            };
+            // Half-period path (no periodic damping) and full-period path (a negligible
+            // periodic damping term forces it).
+            for xi_cos in [0.0, 1e-300] {
+                let eq = HillEquation {
+                    delta,
+                    xi0,
+                    xi_cos,
+                    ..HillEquation::default()
+                };
+                let r = floquet(&eq);
+                let rel = (r.max_abs - expected).abs() / expected;
+                assert!(
+                    rel < 1e-9,
+                    "delta {delta} xi0 {xi0} xi_cos {xi_cos}: {} vs {expected}",
+                    r.max_abs
+                );
+                let class_expected = if expected > 1.0 {
+                    Class::UnstableT
+                } else {
+                    Class::Stable
+                };
+                assert_eq!(
+                    r.class, class_expected,
+                    "delta {delta} xi0 {xi0} xi_cos {xi_cos}"
+                );
+                let (fast, class) = stability(&eq);
+                assert!(
+                    (fast - expected).abs() / expected < 1e-8,
+                    "fast path {fast} vs {expected}"
+                );
+                assert_eq!(class, class_expected);
+                let det = (-TAU * xi0).exp();
+                assert!((r.det - det).abs() <= 1e-10 * det, "det {} vs {det}", r.det);
+            }
         }
     }
 }
