@@ -168,9 +168,33 @@ fn floquet_negative_numbers_in_both_spellings_and_abel() {
 }
 
 #[test]
-fn hill_flags_in_sleigh_mode_are_refused_with_a_hint() {
+fn hill_flags_imply_hill_mode_and_explicit_sleigh_refuses_them() {
+    // From the (sleigh-mode) default preset, --xi0 selects the Hill equation: Abel's identity
+    // det M = exp(-2 pi xi0) for that xi0, and the JSON says hill.
     let o = run(&[
         "floquet",
+        "--delta",
+        "0.7",
+        "--epsilon",
+        "0.02",
+        "--xi0",
+        "0.1",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["mode"], "hill");
+    let det = v["det"].as_f64().unwrap();
+    let abel = (-std::f64::consts::TAU * 0.1).exp();
+    assert!((det - abel).abs() < 1e-10 * abel, "{det} vs {abel}");
+    let o = run(&[
+        "floquet",
+        "--mode",
+        "sleigh",
         "--delta",
         "0.7",
         "--epsilon",
@@ -183,6 +207,43 @@ fn hill_flags_in_sleigh_mode_are_refused_with_a_hint() {
     assert!(
         err.contains("--xi0") && err.contains("--mode hill"),
         "{err}"
+    );
+}
+
+#[test]
+fn closed_stdout_ends_quietly() {
+    use std::io::Read;
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_sleigh-roll"))
+        .args([
+            "simulate",
+            "--model",
+            "homogeneous",
+            "--delta",
+            "0.7",
+            "--epsilon",
+            "0.02",
+        ])
+        .args(["--mode", "hill", "--periods", "2000"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = [0u8; 16];
+    child
+        .stdout
+        .as_mut()
+        .unwrap()
+        .read_exact(&mut first)
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    assert!(first.starts_with(b"tau,psi,psi_dot"));
+    assert_eq!(out.status.code(), Some(0));
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
     );
 }
 

@@ -283,11 +283,20 @@ where
     };
     match commands::dispatch(cli) {
         Ok(()) => ExitCode::SUCCESS,
+        // A closed stdout (`sleigh-roll chart | head`) ends the output quietly.
+        Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("sleigh-roll: error: {e:#}");
             ExitCode::FAILURE
         }
     }
+}
+
+fn is_broken_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<std::io::Error>()
+            .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+    })
 }
 
 /// Parse a command line (including the program name).
@@ -355,11 +364,15 @@ impl EquationFlags {
             }
         }
         if s.mode == Mode::Sleigh && !given.is_empty() {
-            anyhow::bail!(
-                "{} set(s) the nondimensional Hill equation, but the scenario is in sleigh mode \
-                 (its coefficients come from the physical model); add --mode hill",
-                given.join(", ")
-            );
+            // The Hill-equation flags imply hill mode unless sleigh mode was asked for.
+            if self.mode == Some(ModeArg::Sleigh) {
+                anyhow::bail!(
+                    "{} set(s) the nondimensional Hill equation, but --mode sleigh takes its \
+                     coefficients from the physical model; use --mode hill",
+                    given.join(", ")
+                );
+            }
+            s.mode = Mode::Hill;
         }
         if let Some(x) = self.xi_bar {
             if s.mode == Mode::Hill {
@@ -445,14 +458,24 @@ mod tests {
     }
 
     #[test]
-    fn hill_flags_refused_in_sleigh_mode() {
+    fn hill_flags_imply_hill_mode_unless_sleigh_is_explicit() {
+        let mut s = Scenario::default();
+        assert_eq!(s.mode, Mode::Sleigh);
+        let f = EquationFlags {
+            xi0: Some(0.1),
+            ..EquationFlags::default()
+        };
+        f.apply(&mut s).unwrap();
+        assert_eq!((s.mode, s.hill.xi0), (Mode::Hill, 0.1));
         let mut s = Scenario::default();
         let f = EquationFlags {
+            mode: Some(ModeArg::Sleigh),
             xi0: Some(0.1),
             ..EquationFlags::default()
         };
         let e = f.apply(&mut s).unwrap_err().to_string();
         assert!(e.contains("--xi0") && e.contains("--mode hill"), "{e}");
+        let mut s = Scenario::default();
         let f = EquationFlags {
             mode: Some(ModeArg::Hill),
             xi0: Some(0.1),
