@@ -1,5 +1,5 @@
 //! TUI latency: keypress -> updated frame (pure update + full redraw into ratatui's TestBackend
-//! at 120x40), and the readout + trajectory jobs for a new cursor point in hill mode.
+//! at 120x40 and 80x24), and the readout + trajectory jobs for a new cursor point in hill mode.
 //!
 //! Run: `cargo bench --bench tui`
 
@@ -27,34 +27,43 @@ fn placeholder() -> sleigh_roll::app::tui::state::State {
 }
 
 fn keypress_to_frame(c: &mut Criterion) {
-    for (name, mode, marker) in [
+    for (name, mode, marker, (w, h)) in [
         (
             "keypress_to_frame/hill_braille_120x40",
             Mode::Hill,
             Marker::Braille,
+            (120, 40),
         ),
         (
             "keypress_to_frame/sleigh_braille_120x40",
             Mode::Sleigh,
             Marker::Braille,
+            (120, 40),
         ),
         (
             "keypress_to_frame/hill_ascii_120x40",
             Mode::Hill,
             Marker::Ascii,
+            (120, 40),
+        ),
+        (
+            "keypress_to_frame/sleigh_braille_80x24",
+            Mode::Sleigh,
+            Marker::Braille,
+            (80, 24),
         ),
     ] {
         let sc = Scenario {
             mode,
             ..Scenario::default()
         };
-        let mut state = settled_state(&AnalysisEngine, &sc, "bench", 120, 40, None).expect("valid");
+        let mut state = settled_state(&AnalysisEngine, &sc, "bench", w, h, None).expect("valid");
         let opts = TuiOptions {
             marker,
             color: true,
             mouse: false,
         };
-        let mut term = Terminal::new(TestBackend::new(120, 40)).expect("test backend");
+        let mut term = Terminal::new(TestBackend::new(w, h)).expect("test backend");
         let mut right = true;
         c.bench_function(name, |b| {
             b.iter(|| {
