@@ -265,16 +265,7 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
             Some(Err(e)) => format!("chart failed: {e}"),
             _ => format!("computing chart... {}", super::chart_status(state)),
         };
-        let pr = crate::app::tui::layout::plot_area(plot_r);
-        if pr.height > 0 {
-            let mr = Rect::new(
-                pr.x + 1,
-                pr.y + pr.height / 2,
-                pr.width.saturating_sub(2),
-                1,
-            );
-            Paragraph::new(msg).render(mr, buf);
-        }
+        plot::message(buf, plot_r, &msg);
     }
     // Legend.
     let mut legend = legend(state, chart, th);

@@ -11,8 +11,8 @@ use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::style::{Color, Style};
 use ratatui::symbols;
-use ratatui::widgets::Widget;
 use ratatui::widgets::canvas::{Canvas, Line as CLine, Painter, Points, Shape};
+use ratatui::widgets::{Paragraph, Widget};
 
 /// A fill painted per subpixel (braille / half-block) or per cell (ASCII).
 pub trait Fill {
@@ -128,6 +128,21 @@ fn put_str(buf: &mut Buffer, x: u16, y: u16, s: &str, max_x: u16, style: Style) 
         if let Some(cell) = buf.cell_mut((cx, y)) {
             cell.set_char(ch).set_style(style);
         }
+    }
+}
+
+/// A one-line message across the middle of the plotting rectangle of `area` (as laid out by
+/// [`draw`] with axes), e.g. while the data is computing.
+pub fn message(buf: &mut Buffer, area: Rect, msg: &str) {
+    let pr = plot_area(area);
+    if pr.height > 0 {
+        let mr = Rect::new(
+            pr.x + 1,
+            pr.y + pr.height / 2,
+            pr.width.saturating_sub(2),
+            1,
+        );
+        Paragraph::new(msg).render(mr, buf);
     }
 }
 

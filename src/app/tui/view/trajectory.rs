@@ -236,16 +236,7 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
         _ => None,
     };
     if let Some(msg) = msg {
-        let pr = crate::app::tui::layout::plot_area(plot_r);
-        if pr.height > 0 {
-            let mr = Rect::new(
-                pr.x + 1,
-                pr.y + pr.height / 2,
-                pr.width.saturating_sub(2),
-                1,
-            );
-            Paragraph::new(msg).render(mr, buf);
-        }
+        plot::message(buf, plot_r, &msg);
     }
     // Narrow panes: abbreviated model names so every toggle stays visible.
     if legend.trim_end().chars().count() > legend_r.width as usize && !short_legend.is_empty() {
