@@ -48,7 +48,6 @@ pub fn run_chart(
             n_delta: nd,
             n_epsilon: ne,
         };
-        let t0 = Instant::now();
         let last = AtomicUsize::new(0);
         let progress = |done: usize, total: usize| {
             // At most about 20 progress events per pass.
@@ -67,8 +66,7 @@ pub fn run_chart(
                 });
             }
         };
-        let result = engine.chart(&req, cancel, Some(&progress));
-        let ms = t0.elapsed().as_secs_f64() * 1e3;
+        let (result, ms) = timed(|| engine.chart(&req, cancel, Some(&progress)));
         match result {
             Err(JobError::Cancelled) => return,
             Err(JobError::Failed(e)) => {
@@ -127,6 +125,13 @@ pub fn run_curves(
     }
 }
 
+/// `f()` and its wall time in milliseconds.
+fn timed<T>(f: impl FnOnce() -> T) -> (T, f64) {
+    let t0 = Instant::now();
+    let v = f();
+    (v, t0.elapsed().as_secs_f64() * 1e3)
+}
+
 /// Execute one compute command synchronously, emitting its events (I/O commands included).
 pub fn execute(engine: &dyn Engine, cmd: Command, cancel: &AtomicBool, emit: Emit<'_>) {
     match cmd {
@@ -145,12 +150,11 @@ pub fn execute(engine: &dyn Engine, cmd: Command, cancel: &AtomicBool, emit: Emi
             delta,
             epsilon,
         } => {
-            let t0 = Instant::now();
-            let result = engine.readout(&scenario, delta, epsilon);
+            let (result, ms) = timed(|| engine.readout(&scenario, delta, epsilon));
             emit(Event::ReadoutDone {
                 generation,
                 result,
-                ms: t0.elapsed().as_secs_f64() * 1e3,
+                ms,
             });
         }
         Command::Trajectory {
@@ -159,12 +163,11 @@ pub fn execute(engine: &dyn Engine, cmd: Command, cancel: &AtomicBool, emit: Emi
             delta,
             epsilon,
         } => {
-            let t0 = Instant::now();
-            let result = engine.trajectory(&scenario, delta, epsilon);
+            let (result, ms) = timed(|| engine.trajectory(&scenario, delta, epsilon));
             emit(Event::TrajectoryDone {
                 generation,
                 result,
-                ms: t0.elapsed().as_secs_f64() * 1e3,
+                ms,
             });
         }
         Command::ListPresets => emit(Event::PresetList(io::list_presets())),
