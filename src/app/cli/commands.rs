@@ -372,15 +372,8 @@ struct PhysicalJson {
     beta_c: f64,
     delta: f64,
     epsilon: f64,
-    gamma: f64,
-    xi0: f64,
-    xi_cos: f64,
-    xi_sin: f64,
-    xi_bar: f64,
-    c1: f64,
-    s1: f64,
-    c3: f64,
-    s3: f64,
+    #[serde(flatten)]
+    coefficients: CoefficientsJson,
 }
 
 impl PhysicalJson {
@@ -396,15 +389,38 @@ impl PhysicalJson {
             beta_c: lc.beta_c,
             delta: r.delta,
             epsilon: r.epsilon,
-            gamma: r.gamma,
-            xi0: r.xi0,
-            xi_cos: r.xi_cos,
-            xi_sin: r.xi_sin,
-            xi_bar: r.xi_bar(),
-            c1: r.c1,
-            s1: r.s1,
-            c3: r.c3,
-            s3: r.s3,
+            coefficients: CoefficientsJson::new(&HillEquation::from_roll(r)),
+        }
+    }
+}
+
+/// The Hill equation's coefficients after delta and epsilon, shared by the `limit-cycle`,
+/// `inverse` and `floquet` output.
+#[derive(Serialize)]
+struct CoefficientsJson {
+    gamma: f64,
+    xi0: f64,
+    xi_cos: f64,
+    xi_sin: f64,
+    xi_bar: f64,
+    c1: f64,
+    s1: f64,
+    c3: f64,
+    s3: f64,
+}
+
+impl CoefficientsJson {
+    fn new(eq: &HillEquation) -> Self {
+        Self {
+            gamma: eq.gamma,
+            xi0: eq.xi0,
+            xi_cos: eq.xi_cos,
+            xi_sin: eq.xi_sin,
+            xi_bar: eq.xi_bar(),
+            c1: eq.forcing.c1,
+            s1: eq.forcing.s1,
+            c3: eq.forcing.c3,
+            s3: eq.forcing.s3,
         }
     }
 }
@@ -436,15 +452,8 @@ struct FloquetJson {
     trace: f64,
     det: f64,
     class: &'static str,
-    gamma: f64,
-    xi0: f64,
-    xi_cos: f64,
-    xi_sin: f64,
-    xi_bar: f64,
-    c1: f64,
-    s1: f64,
-    c3: f64,
-    s3: f64,
+    #[serde(flatten)]
+    coefficients: CoefficientsJson,
     #[serde(skip_serializing_if = "Option::is_none")]
     amplitude: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -473,15 +482,7 @@ impl FloquetJson {
             trace: f.trace,
             det: f.det,
             class: f.class.as_str(),
-            gamma: eq.gamma,
-            xi0: eq.xi0,
-            xi_cos: eq.xi_cos,
-            xi_sin: eq.xi_sin,
-            xi_bar: eq.xi_bar(),
-            c1: eq.forcing.c1,
-            s1: eq.forcing.s1,
-            c3: eq.forcing.c3,
-            s3: eq.forcing.s3,
+            coefficients: CoefficientsJson::new(eq),
             amplitude: gait.map(|g| g.0.amplitude),
             omega: gait.map(|g| g.0.omega),
             c_psi: gait.map(|g| g.1),
