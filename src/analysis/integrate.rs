@@ -400,22 +400,9 @@ fn propagate_log(c: &Coefficients, table: &TauTable) -> (Mat2, f64) {
     (m, log)
 }
 
-/// M from the propagator Phi(pi) of an equation with even coefficients and no damping:
-/// Phi(-pi) = R Phi(pi) R with R = diag(1, -1), so M = R Phi(pi)^{-1} R Phi(pi).
-#[inline]
-pub fn unfold_half(p: &Mat2) -> Mat2 {
-    let det = p[0] * p[3] - p[1] * p[2];
-    // R Phi^{-1} R = [[p22, p12], [p21, p11]] / det.
-    let a = [p[3] / det, p[1] / det, p[2] / det, p[0] / det];
-    [
-        a[0] * p[0] + a[1] * p[2],
-        a[0] * p[1] + a[1] * p[3],
-        a[2] * p[0] + a[3] * p[2],
-        a[2] * p[1] + a[3] * p[3],
-    ]
-}
-
-/// [`unfold_half`] for Phi(pi) = e^log p: returns (q, l) with M = e^l q, max |q_ij| = 1.
+/// M from the propagator Phi(pi) = e^log p of an equation with even coefficients and no damping:
+/// Phi(-pi) = R Phi(pi) R with R = diag(1, -1), so M = R Phi(pi)^{-1} R Phi(pi); returns (q, l)
+/// with M = e^l q, max |q_ij| = 1.
 /// det Phi = 1 exactly (the Mathieu propagator is traceless), so Phi^{-1} = adj Phi = e^log adj p
 /// and M = e^{2 log} R adj(p) R p. Dividing by the computed det p instead would be wrong once
 /// Phi grows: det p = e^{-2 log} is then the difference of two products ~|p|^2 that cancel
@@ -541,26 +528,6 @@ fn monodromy_density(c: &Coefficients, method: Method, density: f64) -> ScaledMo
     }
 }
 
-/// Monodromy by the half-period trick with an explicit step count over [0, pi] (requires
-/// xc = xs = es = 0 and no damping; for convergence studies).
-#[doc(hidden)]
-pub fn mathieu_half_steps(delta: f64, epsilon: f64, steps: usize) -> Mat2 {
-    unfold_half(&propagate_mathieu(
-        delta,
-        epsilon,
-        &TauTable::new(steps, PI),
-    ))
-}
-
-/// Monodromy with an explicit number of full-period Magnus steps (for convergence studies).
-pub fn monodromy_steps(c: &Coefficients, steps: usize) -> Mat2 {
-    ScaledMonodromy {
-        p: propagate(c, &TauTable::new(steps, TAU)),
-        log_scale: -PI * c.x0,
-    }
-    .matrix()
-}
-
 /// The chart's fast path: a monodromy good for the multipliers (max |lambda| to ~1e-10) but not
 /// necessarily for every entry. Without periodic damping the phase gamma only shifts time (M is
 /// similar to the gamma = 0 one), so the half-period trick applies for every gamma.
@@ -575,13 +542,6 @@ pub fn spectrum(c: &Coefficients) -> ScaledMonodromy {
         *c
     };
     monodromy_density(&c, best_method(&c), BASE_DENSITY)
-}
-
-/// Trace and determinant of M from the fast path (they overflow to inf for very strong negative
-/// damping; use [`spectrum`] then).
-pub fn trace_det(c: &Coefficients) -> (f64, f64) {
-    let m = spectrum(c).matrix();
-    (m[0] + m[3], m[0] * m[3] - m[1] * m[2])
 }
 
 /// Right-hand side of the forced equation `eq:non_hom_lin`: (psi, psi') -> (psi', psi'').
