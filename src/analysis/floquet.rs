@@ -237,18 +237,7 @@ pub fn from_monodromy(monodromy: [[f64; 2]; 2], zero_mean_damping: bool) -> Floq
 /// lambda2 = det / lambda1; a complex pair has modulus sqrt(det).
 pub fn multipliers(trace: f64, det: f64) -> ([Complex<f64>; 2], f64) {
     let half = 0.5 * trace;
-    let disc = half * half - det;
-    if disc >= 0.0 {
-        let l1 = half + half.signum() * disc.sqrt();
-        let l2 = if l1 != 0.0 { det / l1 } else { 0.0 };
-        ([Complex::new(l1, 0.0), Complex::new(l2, 0.0)], l1.abs())
-    } else {
-        let im = (-disc).sqrt();
-        (
-            [Complex::new(half, im), Complex::new(half, -im)],
-            det.max(0.0).sqrt(),
-        )
-    }
+    roots(half, half * half - det, det)
 }
 
 /// [`multipliers`] of a 2x2 matrix p (row-major) with determinant det_p. The discriminant is
@@ -259,16 +248,22 @@ pub fn multipliers(trace: f64, det: f64) -> ([Complex<f64>; 2], f64) {
 fn multipliers_of(p: &[f64; 4], det_p: f64) -> ([Complex<f64>; 2], f64) {
     let half = 0.5 * (p[0] + p[3]);
     let skew = 0.5 * (p[0] - p[3]);
-    let disc = skew * skew + p[1] * p[2];
+    roots(half, skew * skew + p[1] * p[2], det_p)
+}
+
+/// The roots half +- sqrt(disc) of lambda^2 - 2 half lambda + det = 0 (disc = half^2 - det,
+/// however computed), larger modulus first, and max |lambda|: see [`multipliers`].
+#[inline]
+fn roots(half: f64, disc: f64, det: f64) -> ([Complex<f64>; 2], f64) {
     if disc >= 0.0 {
         let l1 = half + half.signum() * disc.sqrt();
-        let l2 = if l1 != 0.0 { det_p / l1 } else { 0.0 };
+        let l2 = if l1 != 0.0 { det / l1 } else { 0.0 };
         ([Complex::new(l1, 0.0), Complex::new(l2, 0.0)], l1.abs())
     } else {
         let im = (-disc).sqrt();
         (
             [Complex::new(half, im), Complex::new(half, -im)],
-            det_p.max(0.0).sqrt(),
+            det.max(0.0).sqrt(),
         )
     }
 }
