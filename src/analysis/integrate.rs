@@ -17,7 +17,7 @@
 //! cos/sin values are computed once; with cos(tau - gamma) = cos gamma cos tau + sin gamma sin tau
 //! a point only supplies six numbers ([`Coefficients`]).
 //!
-//! Structure exploited ([`monodromy`]): without periodic damping, psi = exp(-xi0 tau/2) phi turns
+//! Structure exploited ([`monodromy_of`]): without periodic damping, psi = exp(-xi0 tau/2) phi turns
 //! the equation into Mathieu's with delta - xi0^2/4, whose even coefficients (gamma = 0 or pi)
 //! give M from an integration over [0, pi] only (the half-period trick).
 

@@ -49,17 +49,17 @@ pub enum FieldId {
     C3,
     /// hill.forcing.s3.
     S3,
-    /// chart.delta[0].
+    /// `chart.delta[0]`.
     DeltaMin,
-    /// chart.delta[1].
+    /// `chart.delta[1]`.
     DeltaMax,
-    /// chart.epsilon[0].
+    /// `chart.epsilon[0]`.
     EpsMin,
-    /// chart.epsilon[1].
+    /// `chart.epsilon[1]`.
     EpsMax,
-    /// chart.grid[0].
+    /// `chart.grid[0]`.
     NDelta,
-    /// chart.grid[1].
+    /// `chart.grid[1]`.
     NEps,
     /// chart.layer.
     Layer,
