@@ -354,32 +354,26 @@ impl Body {
         let xi2 = mm2 * (m11 - m22) * b * h * h / (2.0 * sigma1);
         // Extreme (but finite, positive) inputs can over- or underflow the derived quantities:
         // report the first one that is not a positive (or, for the signed ones, finite) number.
-        for (field, value) in [
-            ("volume", volume),
-            ("mass", mass),
-            ("i_x", i_x),
-            ("i_z", i_z),
-            ("sigma1", sigma1),
-            ("sigma4", sigma4),
-            ("xi1", xi1),
+        for (field, value, positive) in [
+            ("volume", volume, true),
+            ("mass", mass, true),
+            ("i_x", i_x, true),
+            ("i_z", i_z, true),
+            ("sigma1", sigma1, true),
+            ("sigma4", sigma4, true),
+            ("xi1", xi1, true),
+            ("m11", m11, false),
+            ("m22", m22, false),
+            ("m55", m55, false),
+            ("sigma2", sigma2, false),
+            ("sigma3", sigma3, false),
+            ("xi2", xi2, false),
         ] {
             if !value.is_finite() {
                 return Err(BodyError::NotFinite { field, value });
             }
-            if value <= 0.0 {
+            if positive && value <= 0.0 {
                 return Err(BodyError::NotPositive { field, value });
-            }
-        }
-        for (field, value) in [
-            ("m11", m11),
-            ("m22", m22),
-            ("m55", m55),
-            ("sigma2", sigma2),
-            ("sigma3", sigma3),
-            ("xi2", xi2),
-        ] {
-            if !value.is_finite() {
-                return Err(BodyError::NotFinite { field, value });
             }
         }
         Ok(Body {
