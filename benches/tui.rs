@@ -81,35 +81,44 @@ fn keypress_to_frame(c: &mut Criterion) {
     }
 }
 
-fn readout_and_trajectory(c: &mut Criterion) {
-    let sc = hill();
+/// Readout + trajectory for a new cursor point (the two background jobs a cursor move starts),
+/// cycling delta over `cycle` values from `delta0` in steps of 0.01 at fixed epsilon.
+fn new_cursor_point(
+    c: &mut Criterion,
+    name: &str,
+    sc: Scenario,
+    delta0: f64,
+    cycle: u32,
+    eps: f64,
+) {
     let engine = AnalysisEngine;
     let mut k = 0u32;
-    c.bench_function("new_cursor_point/hill_readout_plus_trajectory", |b| {
+    c.bench_function(name, |b| {
         b.iter(|| {
-            k = (k + 1) % 100;
-            let d = 0.3 + 0.01 * k as f64;
-            let r = engine.readout(&sc, d, 0.4);
-            let t = engine.trajectory(&sc, d, 0.4);
+            k = (k + 1) % cycle;
+            let d = delta0 + 0.01 * k as f64;
+            let r = engine.readout(&sc, d, eps);
+            let t = engine.trajectory(&sc, d, eps);
             black_box((r.is_ok(), t.is_ok()))
         })
     });
 }
 
+fn readout_and_trajectory(c: &mut Criterion) {
+    new_cursor_point(
+        c,
+        "new_cursor_point/hill_readout_plus_trajectory",
+        hill(),
+        0.3,
+        100,
+        0.4,
+    );
+}
+
 fn readout_and_trajectory_sleigh(c: &mut Criterion) {
     // Sleigh mode: inverse map + Floquet, and the linear plus full nonlinear (adaptive) runs.
-    let sc = Scenario::default();
-    let engine = AnalysisEngine;
-    let mut k = 0u32;
-    c.bench_function("new_cursor_point/sleigh_readout_plus_trajectory", |b| {
-        b.iter(|| {
-            k = (k + 1) % 50;
-            let d = 0.6 + 0.01 * k as f64;
-            let r = engine.readout(&sc, d, 0.02);
-            let t = engine.trajectory(&sc, d, 0.02);
-            black_box((r.is_ok(), t.is_ok()))
-        })
-    });
+    let name = "new_cursor_point/sleigh_readout_plus_trajectory";
+    new_cursor_point(c, name, Scenario::default(), 0.6, 50, 0.02);
 }
 
 criterion_group!(
