@@ -6,7 +6,10 @@
 pub mod chart;
 pub mod curves;
 pub mod floquet;
+pub mod full_floquet;
 pub mod hill;
 pub mod integrate;
+pub mod orbit;
 pub mod response;
+pub mod settle;
 pub mod source;

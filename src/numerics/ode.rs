@@ -276,6 +276,30 @@ pub fn dopri5<const N: usize, F: FnMut(f64, &[f64; N]) -> [f64; N]>(
     Ok(out)
 }
 
+/// One classical Runge-Kutta (order 4) step of size `dt` from (t, y).
+#[inline]
+pub fn rk4_step<const N: usize, F: FnMut(f64, &[f64; N]) -> [f64; N]>(
+    f: &mut F,
+    t: f64,
+    y: &[f64; N],
+    dt: f64,
+) -> [f64; N] {
+    let k1 = f(t, y);
+    let k2 = f(t + 0.5 * dt, &comb(y, 0.5 * dt, &[(1.0, &k1)]));
+    let k3 = f(t + 0.5 * dt, &comb(y, 0.5 * dt, &[(1.0, &k2)]));
+    let k4 = f(t + dt, &comb(y, dt, &[(1.0, &k3)]));
+    comb(
+        y,
+        dt,
+        &[
+            (1.0 / 6.0, &k1),
+            (1.0 / 3.0, &k2),
+            (1.0 / 3.0, &k3),
+            (1.0 / 6.0, &k4),
+        ],
+    )
+}
+
 /// Fixed-step classical Runge-Kutta (order 4): `steps` steps of size `dt` from (t0, y0).
 /// Returns the `steps + 1` states y(t0), y(t0 + dt), ..., y(t0 + steps dt).
 pub fn rk4<const N: usize, F: FnMut(f64, &[f64; N]) -> [f64; N]>(
@@ -293,20 +317,7 @@ pub fn rk4<const N: usize, F: FnMut(f64, &[f64; N]) -> [f64; N]>(
     out.push(y);
     for n in 0..steps {
         let t = t0 + n as f64 * dt;
-        let k1 = f(t, &y);
-        let k2 = f(t + 0.5 * dt, &comb(&y, 0.5 * dt, &[(1.0, &k1)]));
-        let k3 = f(t + 0.5 * dt, &comb(&y, 0.5 * dt, &[(1.0, &k2)]));
-        let k4 = f(t + dt, &comb(&y, dt, &[(1.0, &k3)]));
-        y = comb(
-            &y,
-            dt,
-            &[
-                (1.0 / 6.0, &k1),
-                (1.0 / 3.0, &k2),
-                (1.0 / 3.0, &k3),
-                (1.0 / 6.0, &k4),
-            ],
-        );
+        y = rk4_step(&mut f, t, &y, dt);
         if !finite(&y) {
             return Err(OdeError::NotFinite { t: t + dt });
         }

@@ -1,0 +1,539 @@
+//! The forced periodic orbit of the full sleigh `eq:full` (beyond the paper): the T-periodic
+//! solution y(t) = (u, thetadot, psidot, psi), T = 2 pi / Omega (tau = 2 Omega t from 0 to
+//! 4 pi), by Newton shooting on y(T) = y(0), with the monodromy matrix from the variational
+//! equations Phi' = J(t, y) Phi integrated together with the state.
+//!
+//! Integrator: fixed-step classical RK4, [`OrbitOptions::steps_per_period`] steps per period,
+//! deterministic. The variational equations are integrated with the same stages as the state,
+//! so the monodromy is the exact derivative of the discrete period map and Newton converges
+//! quadratically on it.
+//!
+//! Start: the harmonic-balance gait (`eq:lc`) plus the linear forced roll (the 4 pi-periodic
+//! solution of `eq:non_hom_lin`); where Newton fails from there, continuation in A from the
+//! upright rest state at A = 0.
+
+use super::floquet::{Class, Complex};
+use super::hill::HillEquation;
+use super::response;
+use crate::model::body::Body;
+use crate::model::full::{self, PSI, PSI_DOT, State, U};
+use crate::model::limit_cycle::{Gait, LimitCycle};
+use crate::numerics::ode::rk4_step;
+use nalgebra::{Matrix4, Vector4};
+use std::f64::consts::TAU;
+
+/// Numerical settings of the orbit search.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OrbitOptions {
+    /// RK4 steps per period T (at least; see [`steps_for`]).
+    pub steps_per_period: usize,
+    /// Newton stops once max_i |y_i(T) - y_i(0)| (SI units) is below this.
+    pub tolerance: f64,
+    /// Newton iterations per attempt.
+    pub max_newton: usize,
+}
+
+impl Default for OrbitOptions {
+    fn default() -> Self {
+        Self {
+            steps_per_period: 128,
+            tolerance: 1e-12,
+            max_newton: 25,
+        }
+    }
+}
+
+/// Steps per period for `gait`: at least `min_steps`, and enough that h ||J||_inf <= 2 at the
+/// reference state `y_ref` and at rest (||J||_inf bounds the spectral radius; RK4 is stable for
+/// |h lambda| < 2.78 on the negative real axis, and the yaw mode of the default body decays at
+/// about 26 /s). A multiple of 8, at most 16384.
+pub fn steps_for(body: &Body, gait: Gait, y_ref: &State, min_steps: usize) -> usize {
+    let norm = |y: &State| {
+        let (_, j) = full::field_and_jacobian(body, gait, 0.0, y);
+        j.iter()
+            .map(|r| r.iter().map(|v| v.abs()).sum::<f64>())
+            .fold(0.0, f64::max)
+    };
+    let rho = norm(y_ref).max(norm(&[0.0; 4]));
+    let need = (TAU / gait.omega * rho / 2.0).ceil();
+    let n = if need.is_finite() {
+        need.min(16384.0) as usize
+    } else {
+        16384
+    };
+    n.max(min_steps).max(8).div_ceil(8) * 8
+}
+
+/// The residual below which an orbit counts as found (the 1e-10).
+pub const ACCEPT_RESIDUAL: f64 = 1e-10;
+
+/// Bound on the periods integrated with the variational equations by one [`find`] (Newton
+/// iterations, step halvings and continuation together), so that a point without an orbit
+/// costs a bounded time.
+pub const MAX_PERIODS_INTEGRATED: usize = 200;
+
+/// |psi| beyond which a Newton iterate is abandoned (the sleigh would have rolled over).
+const PSI_LIMIT: f64 = std::f64::consts::PI;
+
+/// Why no periodic orbit was found.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum OrbitError {
+    /// A gait or body value is outside its range.
+    #[error("invalid input: {field} must be {range} (got {value})")]
+    Input {
+        /// The field.
+        field: &'static str,
+        /// Its valid range.
+        range: &'static str,
+        /// The value.
+        value: f64,
+    },
+    /// Newton shooting (with continuation in A) did not converge.
+    #[error(
+        "no periodic orbit of eq:full found at A = {amplitude}, Omega = {omega} (continuation reached A = {reached}, residual {residual:e})"
+    )]
+    NoConvergence {
+        /// Torque amplitude A, N m.
+        amplitude: f64,
+        /// Frequency Omega, rad/s.
+        omega: f64,
+        /// Largest A at which an orbit was found on the continuation path.
+        reached: f64,
+        /// Best residual at the target A.
+        residual: f64,
+    },
+}
+
+/// The forced periodic orbit and its Floquet analysis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PeriodicOrbit {
+    /// The gait.
+    pub gait: Gait,
+    /// Period T = 2 pi / Omega, s.
+    pub period: f64,
+    /// y(0) = (u, thetadot, psidot, psi) at t = 0 (torque phase 0).
+    pub y0: State,
+    /// max_i |y_i(T) - y_i(0)| of the discrete period map, SI units.
+    pub residual: f64,
+    /// Monodromy matrix Phi(T), `monodromy[row][col]`.
+    pub monodromy: [[f64; 4]; 4],
+    /// The 4 Floquet multipliers over one period T, larger modulus first.
+    pub multipliers: [Complex<f64>; 4],
+    /// Indices into `multipliers` of the roll pair (eigenvectors mostly in (psidot, psi)).
+    pub roll_pair: [usize; 2],
+    /// max |multiplier|.
+    pub max_abs: f64,
+    /// Stability class over T (a real multiplier > 1: `unstable-T`, < -1: `unstable-2T`).
+    pub class: Class,
+    /// max |psi| over one period, rad.
+    pub max_abs_psi: f64,
+    /// Mean forward speed (1/T) int u dt, m/s.
+    pub mean_u: f64,
+    /// int_0^T tr J dt along the orbit (Liouville: det Phi(T) = exp of it).
+    pub trace_integral: f64,
+    /// Newton iterations used in the final solve.
+    pub iterations: usize,
+    /// RK4 steps per period of the integration.
+    pub steps_per_period: usize,
+    /// True when continuation in A was needed.
+    pub continued: bool,
+}
+
+impl PeriodicOrbit {
+    /// max |multiplier| of the roll pair (compare with |lambda_reduced|^2: the Hill equation's
+    /// period is T/2).
+    pub fn roll_max_abs(&self) -> f64 {
+        self.roll_pair
+            .iter()
+            .map(|&i| self.multipliers[i].norm())
+            .fold(0.0, f64::max)
+    }
+}
+
+/// One period of the state alone (no variational equations), from t = t0.
+pub fn period_map(body: &Body, gait: Gait, t0: f64, y0: &State, steps: usize) -> State {
+    advance(body, gait, t0, y0, steps, steps)
+}
+
+/// `n` RK4 steps of the state from t = t0, with `steps` steps per period.
+pub fn advance(body: &Body, gait: Gait, t0: f64, y0: &State, n: usize, steps: usize) -> State {
+    let dt = TAU / gait.omega / steps as f64;
+    let mut f = |t: f64, y: &State| full::field(body, gait, t, y);
+    let mut y = *y0;
+    for k in 0..n {
+        y = rk4_step(&mut f, t0 + k as f64 * dt, &y, dt);
+    }
+    y
+}
+
+/// What one period with the variational equations gives.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Variational {
+    /// y(T).
+    pub end: State,
+    /// Phi(T), `[row][col]`.
+    pub monodromy: [[f64; 4]; 4],
+    /// int_0^T tr J dt.
+    pub trace_integral: f64,
+    /// int_0^T u dt / T.
+    pub mean_u: f64,
+    /// max |psi| at the steps (parabola-refined at the largest).
+    pub max_abs_psi: f64,
+}
+
+/// Augmented state: y (4), Phi row-major (16), int tr J, int u.
+const AUG: usize = 22;
+
+/// One period [t0, t0 + T] of the state and its variational equations Phi' = J Phi,
+/// Phi(t0) = I, with the same RK4 stages; also int tr J dt, the mean of u and max |psi|.
+pub fn variational(body: &Body, gait: Gait, t0: f64, y0: &State, steps: usize) -> Variational {
+    let period = TAU / gait.omega;
+    let dt = period / steps as f64;
+    let mut f = |t: f64, z: &[f64; AUG]| {
+        let y = [z[0], z[1], z[2], z[3]];
+        let (fy, j) = full::field_and_jacobian(body, gait, t, &y);
+        let mut out = [0.0; AUG];
+        out[..4].copy_from_slice(&fy);
+        for r in 0..4 {
+            for c in 0..4 {
+                out[4 + 4 * r + c] = (0..4).map(|k| j[r][k] * z[4 + 4 * k + c]).sum();
+            }
+        }
+        out[20] = j[0][0] + j[1][1] + j[2][2] + j[3][3];
+        out[21] = y[U];
+        out
+    };
+    let mut z = [0.0; AUG];
+    z[..4].copy_from_slice(y0);
+    for i in 0..4 {
+        z[4 + 5 * i] = 1.0;
+    }
+    let mut psi = Vec::with_capacity(steps + 1);
+    psi.push(z[PSI]);
+    for n in 0..steps {
+        z = rk4_step(&mut f, t0 + n as f64 * dt, &z, dt);
+        psi.push(z[PSI]);
+    }
+    let mut monodromy = [[0.0; 4]; 4];
+    for (r, row) in monodromy.iter_mut().enumerate() {
+        row.copy_from_slice(&z[4 + 4 * r..8 + 4 * r]);
+    }
+    Variational {
+        end: [z[0], z[1], z[2], z[3]],
+        monodromy,
+        trace_integral: z[20],
+        mean_u: z[21] / period,
+        max_abs_psi: max_abs_periodic(&psi),
+    }
+}
+
+/// max |x| of samples of a periodic function (last sample = first), refined by the parabola
+/// through the largest sample and its neighbours.
+pub fn max_abs_periodic(x: &[f64]) -> f64 {
+    let n = x.len().saturating_sub(1).max(1);
+    let (k, m) =
+        x[..n].iter().enumerate().fold(
+            (0, 0.0f64),
+            |b, (i, v)| if v.abs() > b.1 { (i, v.abs()) } else { b },
+        );
+    if x.len() < 4 {
+        return m;
+    }
+    let (a, b, c) = (x[(k + n - 1) % n].abs(), m, x[(k + 1) % n].abs());
+    let den = a - 2.0 * b + c;
+    if den < 0.0 {
+        let s = 0.5 * (a - c) / den;
+        let v = b - 0.25 * (a - c) * s;
+        if v.is_finite() && v >= m { v } else { m }
+    } else {
+        m
+    }
+}
+
+fn residual(a: &State, b: &State) -> f64 {
+    (0..4).fold(0.0f64, |m, i| m.max((a[i] - b[i]).abs()))
+}
+
+fn finite(y: &State) -> bool {
+    y.iter().all(|v| v.is_finite())
+}
+
+/// The start of Newton: the harmonic-balance state at t = 0 (u = u_c + alpha_c,
+/// thetadot = beta_c) with the linear forced roll of `eq:non_hom_lin` at tau = 0 (its 4 pi-periodic
+/// solution by harmonic balance; psidot = 2 Omega dpsi/dtau). The roll is 0 where that
+/// balance is singular.
+pub fn harmonic_start(gait: Gait, lc: &LimitCycle, hill: &HillEquation) -> State {
+    let (psi, dpsi) = response::steady_harmonics(hill)
+        .map(|a| {
+            a.iter().enumerate().fold((0.0, 0.0), |(p, d), (j, ak)| {
+                let k = (2 * j + 1) as f64;
+                (p + 2.0 * ak.re, d - k * ak.im)
+            })
+        })
+        .filter(|(p, d): &(f64, f64)| p.is_finite() && d.is_finite())
+        .unwrap_or((0.0, 0.0));
+    [
+        lc.u(gait.omega, 0.0),
+        lc.theta_dot(gait.omega, 0.0),
+        2.0 * gait.omega * dpsi,
+        psi,
+    ]
+}
+
+/// Newton on y(T) = y(0) from `start`; the best iterate and its variational period.
+fn newton(
+    body: &Body,
+    gait: Gait,
+    start: State,
+    opts: &OrbitOptions,
+    budget: &mut usize,
+) -> (State, Variational, usize, bool) {
+    let steps = opts.steps_per_period;
+    let mut y = start;
+    let mut v = variational(body, gait, 0.0, &y, steps);
+    *budget = budget.saturating_sub(1);
+    let mut r = residual(&v.end, &y);
+    for it in 0..opts.max_newton {
+        if !(r.is_finite()) {
+            return (y, v, it, false);
+        }
+        if r < opts.tolerance {
+            return (y, v, it, true);
+        }
+        if *budget == 0 {
+            return (y, v, it, r < ACCEPT_RESIDUAL);
+        }
+        let j = Matrix4::from_fn(|i, k| v.monodromy[i][k] - if i == k { 1.0 } else { 0.0 });
+        let rhs = Vector4::from_fn(|i, _| y[i] - v.end[i]);
+        let Some(dy) = j.lu().solve(&rhs) else {
+            return (y, v, it, false);
+        };
+        // Damped step: halve until the residual decreases (at most 6 halvings).
+        let mut lambda = 1.0;
+        let mut accepted = false;
+        for _ in 0..7 {
+            let trial: State = std::array::from_fn(|i| y[i] + lambda * dy[i]);
+            if finite(&trial) && trial[PSI].abs() < PSI_LIMIT {
+                let tv = variational(body, gait, 0.0, &trial, steps);
+                *budget = budget.saturating_sub(1);
+                let tr = residual(&tv.end, &trial);
+                if tr < r || (tr.is_finite() && r > 1e3 * opts.tolerance && lambda < 0.02) {
+                    y = trial;
+                    v = tv;
+                    r = tr;
+                    accepted = true;
+                    break;
+                }
+            }
+            lambda *= 0.5;
+        }
+        if !accepted {
+            return (y, v, it + 1, r < ACCEPT_RESIDUAL);
+        }
+    }
+    (y, v, opts.max_newton, r < ACCEPT_RESIDUAL)
+}
+
+fn check(field: &'static str, value: f64, range: &'static str, ok: bool) -> Result<(), OrbitError> {
+    if value.is_finite() && ok {
+        Ok(())
+    } else {
+        Err(OrbitError::Input {
+            field,
+            range,
+            value,
+        })
+    }
+}
+
+/// The forced periodic orbit of `eq:full` for `gait` (body with the point's C_psi), by Newton
+/// shooting from `start` (e.g. [`harmonic_start`] or a neighbour's orbit); where that fails,
+/// by continuation in A from the rest state at A = 0 (steps halved down to A/1024).
+pub fn find(
+    body: &Body,
+    gait: Gait,
+    start: State,
+    opts: &OrbitOptions,
+) -> Result<PeriodicOrbit, OrbitError> {
+    check(
+        "gait.amplitude",
+        gait.amplitude,
+        ">= 0 and finite",
+        gait.amplitude >= 0.0,
+    )?;
+    check("gait.omega", gait.omega, "> 0 and finite", gait.omega > 0.0)?;
+    let steps = opts.steps_per_period as f64;
+    check("steps_per_period", steps, ">= 8", steps >= 8.0)?;
+    let mut budget = MAX_PERIODS_INTEGRATED;
+    let (y, v, it, ok) = newton(body, gait, start, opts, &mut budget);
+    if ok {
+        return Ok(finish(body, gait, y, v, it, false, opts.steps_per_period));
+    }
+    continuation(body, gait, opts, &mut budget)
+}
+
+/// Newton shooting from `start` only (no continuation): for a neighbour's orbit as the start.
+pub fn find_newton_only(
+    body: &Body,
+    gait: Gait,
+    start: State,
+    opts: &OrbitOptions,
+) -> Result<PeriodicOrbit, OrbitError> {
+    check("gait.omega", gait.omega, "> 0 and finite", gait.omega > 0.0)?;
+    let mut budget = opts.max_newton * 2 + 1;
+    let (y, v, it, ok) = newton(body, gait, start, opts, &mut budget);
+    if ok {
+        Ok(finish(body, gait, y, v, it, false, opts.steps_per_period))
+    } else {
+        Err(OrbitError::NoConvergence {
+            amplitude: gait.amplitude,
+            omega: gait.omega,
+            reached: 0.0,
+            residual: residual(&v.end, &y),
+        })
+    }
+}
+
+/// Continuation in A from y = 0 at A = 0 (the upright sleigh at rest), secant predictor.
+fn continuation(
+    body: &Body,
+    gait: Gait,
+    opts: &OrbitOptions,
+    budget: &mut usize,
+) -> Result<PeriodicOrbit, OrbitError> {
+    let target = gait.amplitude;
+    let mut a = 0.0;
+    let mut prev: Option<(f64, State)> = None;
+    let mut y: State = [0.0; 4];
+    let mut step = target / 8.0;
+    let min_step = target / 1024.0;
+    let mut best_r = f64::INFINITY;
+    while a < target {
+        let next = (a + step).min(target);
+        let guess = match prev {
+            Some((pa, py)) if a > pa => {
+                let s = (next - a) / (a - pa);
+                std::array::from_fn(|i| y[i] + s * (y[i] - py[i]))
+            }
+            _ => y,
+        };
+        let g = Gait {
+            amplitude: next,
+            omega: gait.omega,
+        };
+        let (yn, v, it, ok) = newton(body, g, guess, opts, budget);
+        if ok {
+            if next >= target {
+                return Ok(finish(body, gait, yn, v, it, true, opts.steps_per_period));
+            }
+            prev = Some((a, y));
+            a = next;
+            y = yn;
+            step = (step * 1.5).min(target / 4.0);
+        } else {
+            if next >= target {
+                best_r = best_r.min(residual(&v.end, &yn));
+            }
+            step *= 0.5;
+            if step < min_step || *budget == 0 {
+                break;
+            }
+        }
+    }
+    Err(OrbitError::NoConvergence {
+        amplitude: target,
+        omega: gait.omega,
+        reached: a,
+        residual: best_r,
+    })
+}
+
+/// Multipliers (eigenvalues of Phi(T)), larger modulus first.
+pub fn multipliers(m: &[[f64; 4]; 4]) -> [Complex<f64>; 4] {
+    let mat = Matrix4::from_fn(|i, j| m[i][j]);
+    let ev = mat.complex_eigenvalues();
+    let mut l: [Complex<f64>; 4] = std::array::from_fn(|i| ev[i]);
+    l.sort_by(|a, b| b.norm().total_cmp(&a.norm()));
+    l
+}
+
+/// Indices of the two multipliers whose eigenvectors lie most in the roll plane (psidot, psi),
+/// in the nondimensional scaling (u / (2 Omega b), thetadot / (2 Omega), psidot / (2 Omega), psi).
+pub fn roll_pair(m: &[[f64; 4]; 4], lambda: &[Complex<f64>; 4], omega: f64, b: f64) -> [usize; 2] {
+    let d = [
+        1.0 / (2.0 * omega * b),
+        1.0 / (2.0 * omega),
+        1.0 / (2.0 * omega),
+        1.0,
+    ];
+    let scaled = Matrix4::from_fn(|i, j| Complex::new(d[i] * m[i][j] / d[j], 0.0));
+    let fraction = |l: Complex<f64>| {
+        let a = scaled - Matrix4::from_diagonal_element(l);
+        let svd = a.svd(false, true);
+        let Some(vt) = svd.v_t else { return 0.0 };
+        let (k, _) =
+            svd.singular_values
+                .iter()
+                .enumerate()
+                .fold(
+                    (0, f64::INFINITY),
+                    |b, (i, s)| if *s < b.1 { (i, *s) } else { b },
+                );
+        let v: [f64; 4] = std::array::from_fn(|j| vt[(k, j)].norm_sqr());
+        let total: f64 = v.iter().sum();
+        if total > 0.0 {
+            (v[PSI_DOT] + v[PSI]) / total
+        } else {
+            0.0
+        }
+    };
+    let f: [f64; 4] = std::array::from_fn(|i| fraction(lambda[i]));
+    let mut idx = [0usize, 1, 2, 3];
+    idx.sort_by(|&a, &b| f[b].total_cmp(&f[a]).then(a.cmp(&b)));
+    let mut pair = [idx[0], idx[1]];
+    pair.sort();
+    pair
+}
+
+/// The class over T of the multipliers (larger modulus first), as for the Hill equation.
+pub fn classify(lambda: &[Complex<f64>; 4]) -> Class {
+    let l = lambda[0];
+    if l.norm() < 1.0 {
+        Class::Stable
+    } else if l.im.abs() > 1e-12 * l.norm() {
+        Class::UnstableComplex
+    } else if l.re > 0.0 {
+        Class::UnstableT
+    } else {
+        Class::UnstableTwoT
+    }
+}
+
+fn finish(
+    body: &Body,
+    gait: Gait,
+    y0: State,
+    v: Variational,
+    iterations: usize,
+    continued: bool,
+    steps_per_period: usize,
+) -> PeriodicOrbit {
+    let multipliers = multipliers(&v.monodromy);
+    PeriodicOrbit {
+        gait,
+        period: TAU / gait.omega,
+        y0,
+        residual: residual(&v.end, &y0),
+        monodromy: v.monodromy,
+        roll_pair: roll_pair(&v.monodromy, &multipliers, gait.omega, body.params.b),
+        max_abs: multipliers[0].norm(),
+        class: classify(&multipliers),
+        max_abs_psi: v.max_abs_psi,
+        mean_u: v.mean_u,
+        trace_integral: v.trace_integral,
+        iterations,
+        continued,
+        steps_per_period,
+        multipliers,
+    }
+}

@@ -1,0 +1,150 @@
+//! Where the full sleigh `eq:full` settles (beyond the paper): from the upright gait (the
+//! harmonic-balance state at t = 0 with a small roll psi0) integrate whole periods T and
+//! classify the Poincare map y_k = y(kT):
+//!
+//! - `capsized`: |psi| passed pi/2 (the body would lie on its side);
+//! - `periodic`: the map converged (scaled step below [`CONVERGED`]), or it came within
+//!   [`SAME_ORBIT`] of the stable periodic orbit already found (then `same_orbit`);
+//! - `not-settled`: neither within [`MAX_PERIODS`] periods (quasi-periodic, period-2T or
+//!   chaotic motion, or a convergence slower than that).
+//!
+//! Distances use the nondimensional state (u / (2 Omega b), thetadot / (2 Omega),
+//! psidot / (2 Omega), psi), max norm.
+
+use super::orbit::PeriodicOrbit;
+use crate::analysis::floquet::Class;
+use crate::model::body::Body;
+use crate::model::full::{self, PSI, State};
+use crate::model::limit_cycle::Gait;
+use crate::numerics::ode::rk4_step;
+use std::f64::consts::{FRAC_PI_2, TAU};
+
+/// Periods integrated before a motion counts as not settled.
+pub const MAX_PERIODS: usize = 300;
+/// Scaled |y_k - y_{k-1}| below which the Poincare map has converged.
+pub const CONVERGED: f64 = 1e-9;
+/// Scaled distance below which the motion is on the orbit of [`super::orbit::find`].
+pub const SAME_ORBIT: f64 = 1e-6;
+/// Periods whose max |psi| is reported.
+pub const LAST_PERIODS: usize = 4;
+
+/// How the motion ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum SettledClass {
+    /// The Poincare map converged to a fixed point (a T-periodic motion).
+    Periodic,
+    /// |psi| passed pi/2.
+    Capsized,
+    /// No convergence within [`MAX_PERIODS`] periods.
+    NotSettled,
+}
+
+impl SettledClass {
+    /// The contract spelling (`periodic`, `capsized`, `not-settled`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            SettledClass::Periodic => "periodic",
+            SettledClass::Capsized => "capsized",
+            SettledClass::NotSettled => "not-settled",
+        }
+    }
+}
+
+impl std::fmt::Display for SettledClass {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// The outcome of [`settle`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Settled {
+    /// How the motion ended.
+    pub class: SettledClass,
+    /// max |psi| over the last [`LAST_PERIODS`] periods integrated (capsized: the |psi| at
+    /// which it passed pi/2, at the step where it did), rad.
+    pub max_abs_psi: f64,
+    /// Periodic and within [`SAME_ORBIT`] of the orbit of [`super::orbit::find`].
+    pub same_orbit: bool,
+    /// Periods integrated.
+    pub periods: usize,
+}
+
+/// The nondimensional max-norm distance of two states at frequency Omega, body length b.
+pub fn distance(a: &State, b: &State, omega: f64, length_b: f64) -> f64 {
+    let w = [
+        1.0 / (2.0 * omega * length_b),
+        1.0 / (2.0 * omega),
+        1.0 / (2.0 * omega),
+        1.0,
+    ];
+    (0..4).fold(0.0f64, |m, i| m.max(w[i] * (a[i] - b[i]).abs()))
+}
+
+/// Integrate whole periods from `start` (at t = 0) with `steps` RK4 steps per period and
+/// classify (see the module doc). `orbit`: the periodic orbit found for this gait, if any.
+pub fn settle(
+    body: &Body,
+    gait: Gait,
+    start: State,
+    orbit: Option<&PeriodicOrbit>,
+    steps: usize,
+) -> Settled {
+    let steps = steps.max(8);
+    let dt = TAU / gait.omega / steps as f64;
+    let b = body.params.b;
+    let mut f = |t: f64, y: &State| full::field(body, gait, t, y);
+    let mut y = start;
+    let mut maxima = [0.0f64; LAST_PERIODS];
+    let recent = |maxima: &[f64; LAST_PERIODS], k: usize| {
+        maxima[..k.min(LAST_PERIODS)]
+            .iter()
+            .fold(0.0f64, |m, v| m.max(*v))
+    };
+    let stable_orbit = orbit.filter(|o| o.class == Class::Stable);
+    for k in 1..=MAX_PERIODS {
+        let prev = y;
+        let mut peak = y[PSI].abs();
+        for n in 0..steps {
+            y = rk4_step(&mut f, n as f64 * dt, &y, dt);
+            let a = y[PSI].abs();
+            if !(a <= FRAC_PI_2) {
+                // Passed pi/2 (or the motion blew up to non-finite values).
+                return Settled {
+                    class: SettledClass::Capsized,
+                    max_abs_psi: if a.is_finite() { a } else { FRAC_PI_2 },
+                    same_orbit: false,
+                    periods: k,
+                };
+            }
+            peak = peak.max(a);
+        }
+        maxima[(k - 1) % LAST_PERIODS] = peak;
+        let on_orbit =
+            |y: &State, o: &PeriodicOrbit| distance(y, &o.y0, gait.omega, b) < SAME_ORBIT;
+        if let Some(o) = stable_orbit
+            && on_orbit(&y, o)
+        {
+            return Settled {
+                class: SettledClass::Periodic,
+                max_abs_psi: recent(&maxima, k),
+                same_orbit: true,
+                periods: k,
+            };
+        }
+        if distance(&y, &prev, gait.omega, b) < CONVERGED {
+            return Settled {
+                class: SettledClass::Periodic,
+                max_abs_psi: recent(&maxima, k),
+                same_orbit: orbit.is_some_and(|o| on_orbit(&y, o)),
+                periods: k,
+            };
+        }
+    }
+    Settled {
+        class: SettledClass::NotSettled,
+        max_abs_psi: recent(&maxima, MAX_PERIODS),
+        same_orbit: false,
+        periods: MAX_PERIODS,
+    }
+}

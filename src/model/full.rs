@@ -1,0 +1,152 @@
+//! The vector field of `eq:full` on the reduced state y = (u, thetadot, psidot, psi) and its
+//! analytic Jacobian, for periodic orbits and their variational equations (the path x, y,
+//! theta does not enter `eq:full`, so these four components form a closed system).
+//!
+//! With eta = (u, thetadot, psidot) and r = Gamma - C eta - G:
+//! etadot = M(psi)^-1 r, psidot' = psidot. Differentiating M etadot = r,
+//! d etadot / d eta_j = M^-1 (-C e_j - (dC/d eta_j) eta),
+//! d etadot / d psi = M^-1 (dGamma/dpsi - (dC/dpsi) eta - dG/dpsi - (dM/dpsi) etadot).
+
+use super::body::Body;
+use super::limit_cycle::Gait;
+use super::sleigh::{coriolis, mass_matrix};
+
+/// Index of u in the reduced state.
+pub const U: usize = 0;
+/// Index of thetadot.
+pub const THETA_DOT: usize = 1;
+/// Index of psidot.
+pub const PSI_DOT: usize = 2;
+/// Index of psi.
+pub const PSI: usize = 3;
+
+/// The reduced state (u m/s, thetadot rad/s, psidot rad/s, psi rad).
+pub type State = [f64; 4];
+
+/// The inverse of a 3x3 matrix (adjugate over determinant).
+#[inline]
+fn inverse3(m: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    let c = |i: usize, j: usize| {
+        let (i1, i2) = ((i + 1) % 3, (i + 2) % 3);
+        let (j1, j2) = ((j + 1) % 3, (j + 2) % 3);
+        m[i1][j1] * m[i2][j2] - m[i1][j2] * m[i2][j1]
+    };
+    let det = m[0][0] * c(0, 0) + m[0][1] * c(0, 1) + m[0][2] * c(0, 2);
+    let mut inv = [[0.0; 3]; 3];
+    for (i, row) in inv.iter_mut().enumerate() {
+        for (j, v) in row.iter_mut().enumerate() {
+            *v = c(j, i) / det;
+        }
+    }
+    inv
+}
+
+#[inline]
+fn mul3(a: &[[f64; 3]; 3], v: &[f64; 3]) -> [f64; 3] {
+    [
+        a[0][0] * v[0] + a[0][1] * v[1] + a[0][2] * v[2],
+        a[1][0] * v[0] + a[1][1] * v[1] + a[1][2] * v[2],
+        a[2][0] * v[0] + a[2][1] * v[1] + a[2][2] * v[2],
+    ]
+}
+
+/// The pieces shared by the field and its Jacobian at one (t, y).
+struct Terms {
+    m_inv: [[f64; 3]; 3],
+    c: [[f64; 3]; 3],
+    eta: [f64; 3],
+    eta_dot: [f64; 3],
+}
+
+fn terms(body: &Body, gait: Gait, t: f64, y: &State) -> Terms {
+    let psi = y[PSI];
+    let eta = [y[U], y[THETA_DOT], y[PSI_DOT]];
+    let m_inv = inverse3(&mass_matrix(body, psi));
+    let c = coriolis(body, psi, eta[2], eta[1]);
+    let g = body.net_mass() * body.params.gravity * body.params.h * psi.sin();
+    let torque = -gait.amplitude * (gait.omega * t).sin() * psi.cos();
+    let ce = mul3(&c, &eta);
+    let r = [-ce[0], torque - ce[1], -g - ce[2]];
+    Terms {
+        eta_dot: mul3(&m_inv, &r),
+        m_inv,
+        c,
+        eta,
+    }
+}
+
+/// y' = f(t, y) of `eq:full` (torque A sin(Omega t), t in s).
+pub fn field(body: &Body, gait: Gait, t: f64, y: &State) -> State {
+    let e = terms(body, gait, t, y).eta_dot;
+    [e[0], e[1], e[2], y[PSI_DOT]]
+}
+
+/// The field and its Jacobian J[i][j] = d f_i / d y_j at (t, y).
+pub fn field_and_jacobian(body: &Body, gait: Gait, t: f64, y: &State) -> (State, [[f64; 4]; 4]) {
+    let Terms {
+        m_inv,
+        c,
+        eta,
+        eta_dot,
+    } = terms(body, gait, t, y);
+    let p = &body.params;
+    let (b, h) = (p.b, p.h);
+    let (m, m11, m22) = (body.mass, body.m11, body.m22);
+    let (mm1, mm2) = (m + m11, m + m22);
+    let x = mm1 * h * h + body.i_y - body.i_z;
+    let psi = y[PSI];
+    let (s, co) = psi.sin_cos();
+    let (s2, c2) = (2.0 * psi).sin_cos();
+    let (thd, psd) = (eta[1], eta[2]);
+    // dC/dthetadot eta and dC/dpsidot eta (only C_12, C_21, C_22, C_23, C_31, C_32 vary).
+    let dc_dthd_eta = [
+        mm2 * b * eta[1],
+        -mm2 * b * eta[0],
+        -mm1 * h * co * eta[0] + 0.5 * s2 * x * eta[1],
+    ];
+    let k = (2.0 * m + m11 + m22) * h;
+    let dc_dpsd_eta = [
+        k * co * eta[1],
+        (m11 - m22) * h * co * eta[0] - s2 * x * eta[1] + mm2 * b * h * s * eta[2],
+        0.0,
+    ];
+    let dc_dpsi_eta = [
+        -k * psd * s * eta[1],
+        -(m11 - m22) * h * psd * s * eta[0] - 2.0 * psd * c2 * x * eta[1]
+            + mm2 * b * h * psd * co * eta[2],
+        mm1 * h * thd * s * eta[0] + thd * c2 * x * eta[1],
+    ];
+    // dM/dpsi etadot.
+    let dm_ed = [
+        mm1 * h * co * eta_dot[1],
+        mm1 * h * co * eta_dot[0] - s2 * x * eta_dot[1] + mm2 * b * h * s * eta_dot[2],
+        mm2 * b * h * s * eta_dot[1],
+    ];
+    let torque_dpsi = gait.amplitude * (gait.omega * t).sin() * s;
+    let g_dpsi = body.net_mass() * p.gravity * h * co;
+    let dr_dpsi = [
+        -dc_dpsi_eta[0] - dm_ed[0],
+        torque_dpsi - dc_dpsi_eta[1] - dm_ed[1],
+        -g_dpsi - dc_dpsi_eta[2] - dm_ed[2],
+    ];
+    let col = |j: usize, extra: [f64; 3]| {
+        mul3(
+            &m_inv,
+            &[
+                -c[0][j] - extra[0],
+                -c[1][j] - extra[1],
+                -c[2][j] - extra[2],
+            ],
+        )
+    };
+    let d_u = col(0, [0.0; 3]);
+    let d_thd = col(1, dc_dthd_eta);
+    let d_psd = col(2, dc_dpsd_eta);
+    let d_psi = mul3(&m_inv, &dr_dpsi);
+    let mut jac = [[0.0; 4]; 4];
+    for i in 0..3 {
+        jac[i] = [d_u[i], d_thd[i], d_psd[i], d_psi[i]];
+    }
+    jac[PSI][PSI_DOT] = 1.0;
+    ([eta_dot[0], eta_dot[1], eta_dot[2], y[PSI_DOT]], jac)
+}
