@@ -22,10 +22,19 @@ pub trait Fill {
     fn cell(&self, x: f64, y: f64, cx: usize, cy: usize) -> Option<(char, Color)>;
 }
 
+/// A background colour per cell (a heat map under the glyphs), applied after the glyphs to
+/// every cell whose background is still the default.
+pub trait Background {
+    /// Background colour of the cell whose centre is at plot coordinates (x, y).
+    fn bg(&self, x: f64, y: f64) -> Option<Color>;
+}
+
 /// Something drawn in a plot, in order (later items on top).
 pub enum Item<'a> {
     /// A per-subpixel fill.
     Fill(&'a dyn Fill),
+    /// Cell backgrounds (drawn under everything, whatever its position in the list).
+    Background(&'a dyn Background),
     /// A polyline; `ch` is its ASCII character.
     Line {
         /// Vertices.
@@ -83,44 +92,12 @@ pub fn resolution(marker: Marker, r: Rect) -> (usize, usize) {
 
 /// "Nice" tick values (1, 2, 5 x 10^k) inside [lo, hi], at most about `max_n` of them.
 pub fn ticks(lo: f64, hi: f64, max_n: usize) -> Vec<f64> {
-    if hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater)
-        || !lo.is_finite()
-        || !hi.is_finite()
-        || max_n == 0
-    {
-        return Vec::new();
-    }
-    let raw = (hi - lo) / max_n.max(1) as f64;
-    let mag = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 5.0, 10.0]
-        .iter()
-        .map(|m| m * mag)
-        .find(|s| *s >= raw)
-        .unwrap_or(10.0 * mag);
-    let first = (lo / step).ceil() as i64;
-    let last = (hi / step).floor() as i64;
-    if last - first > 1000 {
-        return Vec::new();
-    }
-    (first..=last)
-        .map(|k| {
-            let v = k as f64 * step;
-            if v.abs() < step * 1e-9 { 0.0 } else { v }
-        })
-        .collect()
+    crate::app::colormap::nice_ticks(lo, hi, max_n)
 }
 
 /// Tick label with as many decimals as the spacing needs.
 pub fn tick_label(v: f64, step: f64) -> String {
-    let dec = if step > 0.0 {
-        (-step.log10().floor()).clamp(0.0, 6.0) as usize
-    } else {
-        2
-    };
-    if v.abs() >= 1e5 || (v != 0.0 && v.abs() < 1e-4 && dec > 5) {
-        return format!("{v:.0e}");
-    }
-    format!("{v:.dec$}")
+    crate::app::colormap::tick_label(v, step)
 }
 
 fn put_str(buf: &mut Buffer, x: u16, y: u16, s: &str, max_x: u16, style: Style) {
@@ -201,8 +178,32 @@ pub fn draw(buf: &mut Buffer, area: Rect, plot: &Plot, th: &Theme) {
         put_str(buf, area.x, row, &name, r.x, th.style(Color::White));
     }
     match th.marker {
-        Marker::Ascii => draw_ascii(buf, r, plot, th),
+        Marker::Ascii => draw_ascii(buf, r, plot, th, true),
         m => draw_canvas(buf, r, plot, th, m),
+    }
+    paint_background(buf, r, plot, th);
+}
+
+/// Apply the [`Item::Background`] items: the cell centre in the marker's subpixel coordinates.
+fn paint_background(buf: &mut Buffer, r: Rect, plot: &Plot, th: &Theme) {
+    let (rw, rh) = resolution(th.marker, r);
+    let (kx, ky) = (rw as f64 / r.width as f64, rh as f64 / r.height as f64);
+    let sx = (plot.x.1 - plot.x.0) / (rw.max(2) - 1) as f64;
+    let sy = (plot.y.1 - plot.y.0) / (rh.max(2) - 1) as f64;
+    for item in &plot.items {
+        let Item::Background(b) = item else { continue };
+        for cy in 0..r.height {
+            let y = plot.y.1 - ((cy as f64 + 0.5) * ky - 0.5) * sy;
+            for cx in 0..r.width {
+                let x = plot.x.0 + ((cx as f64 + 0.5) * kx - 0.5) * sx;
+                let Some(c) = b.bg(x, y) else { continue };
+                if let Some(cell) = buf.cell_mut((r.x + cx, r.y + cy))
+                    && cell.bg == Color::Reset
+                {
+                    cell.set_bg(c);
+                }
+            }
+        }
     }
 }
 
@@ -242,10 +243,19 @@ fn draw_canvas(buf: &mut Buffer, r: Rect, plot: &Plot, th: &Theme, m: Marker) {
         .y_bounds([plot.y.0, plot.y.1])
         .paint(|ctx| {
             for (k, item) in plot.items.iter().enumerate() {
-                if k > 0 {
+                // A new canvas layer replaces the cells it touches. Without colour, lines and
+                // points share one layer so that crossing curves keep each other's dots.
+                let is_fill = |i: &Item| matches!(i, Item::Fill(_) | Item::Background(_));
+                let merge = !th.color && k > 0 && !is_fill(item) && !is_fill(&plot.items[k - 1]);
+                if k > 0 && !merge {
                     ctx.layer();
                 }
                 match item {
+                    Item::Background(_) => {}
+                    // Half blocks without colour cannot tell a line from a fill: drawn as
+                    // characters on top after rendering.
+                    Item::Line { .. } | Item::Points { .. }
+                        if m == Marker::HalfBlock && !th.color => {}
                     Item::Fill(f) => ctx.draw(&FillShape {
                         fill: *f,
                         res,
@@ -288,6 +298,9 @@ fn draw_canvas(buf: &mut Buffer, r: Rect, plot: &Plot, th: &Theme, m: Marker) {
     canvas.render(r, buf);
     if m == Marker::HalfBlock {
         stamp_dotted(buf, r, plot, th);
+        if !th.color {
+            draw_ascii(buf, r, plot, th, false);
+        }
     }
 }
 
@@ -383,7 +396,9 @@ fn clip(a: (f64, f64), b: (f64, f64), xr: (f64, f64), yr: (f64, f64)) -> Segment
     )
 }
 
-fn draw_ascii(buf: &mut Buffer, r: Rect, plot: &Plot, th: &Theme) {
+/// The ASCII raster: fills (when `fills`), lines and points one character per cell; cells no
+/// item touches are left as they are.
+fn draw_ascii(buf: &mut Buffer, r: Rect, plot: &Plot, th: &Theme, fills: bool) {
     let (w, h) = (r.width as usize, r.height as usize);
     let mut grid: Vec<Option<(char, Color)>> = vec![None; w * h];
     let (x0, x1) = plot.x;
@@ -398,6 +413,9 @@ fn draw_ascii(buf: &mut Buffer, r: Rect, plot: &Plot, th: &Theme) {
     };
     for item in &plot.items {
         match item {
+            Item::Background(_) => {}
+            Item::Dotted { .. } if !fills => {}
+            Item::Fill(_) if !fills => {}
             Item::Fill(f) => {
                 for cy in 0..h {
                     let y = y1 - cy as f64 / (h - 1) as f64 * (y1 - y0);
