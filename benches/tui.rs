@@ -12,7 +12,7 @@ use sleigh_roll::app::tui::engine::{AnalysisEngine, Engine};
 use sleigh_roll::app::tui::update::{Event, update};
 use sleigh_roll::app::tui::view::view;
 use sleigh_roll::app::tui::worker::settled_state;
-use sleigh_roll::app::tui::{Marker, TuiOptions};
+use sleigh_roll::app::tui::{ColorDepth, Marker, TuiOptions};
 use std::hint::black_box;
 
 fn hill() -> Scenario {
@@ -60,7 +60,7 @@ fn keypress_to_frame(c: &mut Criterion) {
         let mut state = settled_state(&AnalysisEngine, &sc, "bench", w, h, None).expect("valid");
         let opts = TuiOptions {
             marker,
-            color: true,
+            color: ColorDepth::TrueColor,
             mouse: false,
         };
         let mut term = Terminal::new(TestBackend::new(w, h)).expect("test backend");

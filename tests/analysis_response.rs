@@ -4,8 +4,8 @@
 use sleigh_roll::analysis::floquet::floquet;
 use sleigh_roll::analysis::hill::{Forcing, HillEquation};
 use sleigh_roll::analysis::response::{
-    ResponseModel, forcing_coefficient, simulate, steady_amplitude, steady_amplitude_rk4,
-    steady_harmonics, steady_initial_state,
+    ResponseModel, forced_response, forcing_coefficient, periodic_amplitude_rk4, simulate,
+    steady_amplitude, steady_amplitude_rk4, steady_harmonics, steady_initial_state,
 };
 
 fn forced_eq() -> HillEquation {
@@ -201,4 +201,36 @@ fn harmonic_balance_solution_is_the_periodic_orbit() {
         (psi0 - x0[0]).abs() < 1e-7 && (dpsi0 - x0[1]).abs() < 1e-7,
         "{psi0} {dpsi0} vs {x0:?}"
     );
+}
+
+#[test]
+fn forced_response_exists_without_stability_and_not_on_transition_curves() {
+    // Undamped Mathieu with forcing, between the tongues (bounded) and inside the n = 1 tongue
+    // (unstable): the periodic response exists and does not attract; the harmonic balance agrees
+    // with the monodromy route x0 = (I - M_{4 pi})^{-1} p.
+    let mut eq = forced_eq();
+    eq.xi0 = 0.0;
+    eq.xi_cos = 0.0;
+    eq.xi_sin = 0.0;
+    for (d, e) in [(0.7, 0.1), (0.25, 0.5), (1.6, 0.3)] {
+        eq.delta = d;
+        eq.epsilon = e;
+        let r = forced_response(&eq).expect("M(4 pi) - I invertible");
+        assert!(!r.attracting);
+        let b = periodic_amplitude_rk4(&eq).unwrap();
+        assert!(
+            (r.amplitude - b).abs() < 1e-6 * b,
+            "{d} {e}: {} vs {b}",
+            r.amplitude
+        );
+    }
+    // A damped stable point: attracting, the same as steady_amplitude.
+    let stable = forced_eq();
+    let r = forced_response(&stable).unwrap();
+    assert!(r.attracting);
+    assert_eq!(Some(r.amplitude), steady_amplitude(&stable));
+    // epsilon = 0, delta = 1: lambda = e^{+-2 pi i}, M(4 pi) = I: no periodic response.
+    eq.delta = 1.0;
+    eq.epsilon = 0.0;
+    assert_eq!(forced_response(&eq), None);
 }

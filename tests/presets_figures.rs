@@ -331,14 +331,56 @@ fn fig9_amplitude_layer_is_large_near_a_quarter_with_mean_damping() {
     let chart = reduced_chart(&s, 20, 10);
     let amps: Vec<f64> = chart.points.iter().filter_map(|p| p.amplitude).collect();
     assert!(amps.len() >= 20 && amps.iter().all(|a| a.is_finite() && *a >= 0.0));
-    // The xi_bar = 0 panel: no asymptotically stable point has zero mean damping unless the
-    // periodic part stabilises it, so the layer is mostly empty but never NaN.
-    let s0 = preset::load("fig9-response-amplitude").unwrap();
-    let c0 = reduced_chart(&s0, 20, 10);
+}
+
+#[test]
+fn fig9_with_zero_mean_damping_shows_the_large_response_around_a_quarter() {
+    // xi_bar = 0: no point is asymptotically stable, but the 4 pi-periodic response exists
+    // wherever M(4 pi) - I is invertible, and the layer shows it (not attracting).
+    let s = preset::load("fig9-response-amplitude").unwrap();
+    let chart = reduced_chart(&s, 28, 6);
+    let defined: Vec<_> = chart
+        .points
+        .iter()
+        .filter(|p| p.amplitude.is_some())
+        .collect();
+    assert!(defined.len() * 2 > chart.points.len(), "{}", defined.len());
+    assert!(defined.iter().all(|p| p.amplitude.unwrap().is_finite()));
     assert!(
-        c0.points
+        defined
             .iter()
-            .filter_map(|p| p.amplitude)
-            .all(f64::is_finite)
+            .all(|p| p.amplitude_attracting == Some(false))
     );
+    // Independent check at two points: the periodic orbit by time stepping,
+    // x0 = (I - M_{4 pi})^{-1} p, then max |psi| over 4 pi.
+    let pts = s.source().unwrap();
+    let amp = |d: f64| {
+        let eq = pts.at(d, 0.01).unwrap().equation;
+        let r = sleigh_roll::analysis::response::forced_response(&eq).expect("exists");
+        let rk4 = sleigh_roll::analysis::response::periodic_amplitude_rk4(&eq).unwrap();
+        assert!(
+            (r.amplitude - rk4).abs() < 1e-4 * rk4,
+            "{d}: {} vs {rk4}",
+            r.amplitude
+        );
+        r.amplitude
+    };
+    let (near, far) = (amp(0.23), amp(1.5));
+    assert!(near > 5.0 * far, "near {near} far {far}");
+    // In the chart: the median amplitude around delta = 1/4 (0.1 ..= 0.4) is several times the
+    // median far from it (1.2 ..= 2), over epsilon in (0, 0.5]. (Near the transition curves it
+    // grows without bound: there M(4 pi) - I is nearly singular.)
+    let median = |lo: f64, hi: f64| {
+        let mut v: Vec<f64> = chart
+            .points
+            .iter()
+            .filter(|p| p.epsilon > 0.0 && p.epsilon <= 0.5 && p.delta >= lo && p.delta <= hi)
+            .filter_map(|p| p.amplitude)
+            .collect();
+        assert!(v.len() >= 6, "{lo}..{hi}: {}", v.len());
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let (near, far) = (median(0.1, 0.4), median(1.2, 2.0));
+    assert!(near > 5.0 * far, "median near 1/4 {near}, far {far}");
 }

@@ -7,7 +7,7 @@ use sleigh_roll::app::preset;
 use sleigh_roll::app::scenario::Overlay;
 use sleigh_roll::app::tui::fields::num;
 use sleigh_roll::app::tui::view::readout::sig4;
-use sleigh_roll::app::tui::{Marker, TuiOptions, render_frame};
+use sleigh_roll::app::tui::{ColorDepth, Marker, TuiOptions, render_frame};
 
 fn assert_finite_text(t: &str, what: &str) {
     for bad in ["NaN", "nan", "inf"] {
@@ -54,7 +54,7 @@ proptest! {
         let [e0, e1] = s.chart.epsilon;
         let cursor = (d0 + fd * (d1 - d0), e0 + fe * (e1 - e0));
         let (w, h) = if narrow { (80, 24) } else { (120, 40) };
-        let opts = TuiOptions { marker: Marker::Ascii, color: false, mouse: false };
+        let opts = TuiOptions { marker: Marker::Ascii, color: ColorDepth::None, mouse: false };
         let t = render_frame(&s, &p.name, w, h, Some(cursor), &opts).unwrap();
         assert_finite_text(&t, &format!("{} at {cursor:?} {w}x{h}", p.name));
     }
@@ -94,7 +94,7 @@ fn the_edge_of_the_reachable_region_shows_overflow_not_nan() {
     );
     let opts = TuiOptions {
         marker: Marker::Braille,
-        color: false,
+        color: ColorDepth::None,
         mouse: false,
     };
     for d in points {

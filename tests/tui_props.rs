@@ -8,7 +8,7 @@ use sleigh_roll::app::tui::engine::SyntheticEngine;
 use sleigh_roll::app::tui::state::State;
 use sleigh_roll::app::tui::update::{Event, start, update};
 use sleigh_roll::app::tui::worker::{frame_text, run_sync};
-use sleigh_roll::app::tui::{Marker, TuiOptions};
+use sleigh_roll::app::tui::{ColorDepth, Marker, TuiOptions};
 
 fn key_strategy() -> impl Strategy<Value = Event> {
     let codes = prop_oneof![
@@ -62,7 +62,7 @@ proptest! {
         let sc = Scenario { mode: if hill { Mode::Hill } else { Mode::Sleigh }, ..Scenario::default() };
         let opts = TuiOptions {
             marker: if ascii { Marker::Ascii } else { Marker::Braille },
-            color: !ascii,
+            color: if ascii { ColorDepth::None } else { ColorDepth::TrueColor },
             mouse: true,
         };
         let (mut s, mut pending) = start(State::new(sc, "prop", size));

@@ -5,12 +5,12 @@ use sleigh_roll::analysis::floquet::floquet;
 use sleigh_roll::analysis::hill::HillEquation;
 use sleigh_roll::app::preset;
 use sleigh_roll::app::scenario::{Mode, Scenario};
-use sleigh_roll::app::tui::{Marker, TuiOptions, render_frame};
+use sleigh_roll::app::tui::{ColorDepth, Marker, TuiOptions, render_frame};
 
 fn opts(marker: Marker) -> TuiOptions {
     TuiOptions {
         marker,
-        color: false,
+        color: ColorDepth::None,
         mouse: false,
     }
 }

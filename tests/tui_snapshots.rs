@@ -9,12 +9,12 @@ use sleigh_roll::app::tui::engine::SyntheticEngine;
 use sleigh_roll::app::tui::state::{Focus, Overlay, PresetEntry, State, TrajView};
 use sleigh_roll::app::tui::update::{Event, update};
 use sleigh_roll::app::tui::worker::{frame_text, run_sync, settled_state};
-use sleigh_roll::app::tui::{Marker, TuiOptions};
+use sleigh_roll::app::tui::{ColorDepth, Marker, TuiOptions};
 
 fn opts(marker: Marker) -> TuiOptions {
     TuiOptions {
         marker,
-        color: false,
+        color: ColorDepth::None,
         mouse: false,
     }
 }

@@ -409,10 +409,10 @@ fn click(column: u16, row: u16) -> Event {
 #[test]
 fn clicking_a_parameter_row_selects_that_field() {
     use sleigh_roll::app::tui::worker::frame_text;
-    use sleigh_roll::app::tui::{Marker, TuiOptions};
+    use sleigh_roll::app::tui::{ColorDepth, Marker, TuiOptions};
     let opts = TuiOptions {
         marker: Marker::Ascii,
-        color: false,
+        color: ColorDepth::None,
         mouse: true,
     };
     // 120x40: the pane is the left column; row 1 is the "[mode]" header, row 4 hill's gamma.

@@ -25,8 +25,12 @@ pub struct ChartPoint {
     pub xi_bar: Option<f64>,
     /// Forcing coefficient |C1 / (4 delta - 1)| (Fig. 7).
     pub forcing: Option<f64>,
-    /// Steady forced-response amplitude of psi, rad (Fig. 9).
+    /// Amplitude of the 4 pi-periodic forced response of psi, rad (Fig. 9), wherever it exists
+    /// (M(4 pi) - I invertible), attracting or not.
     pub amplitude: Option<f64>,
+    /// Whether that response attracts (asymptotically stable homogeneous equation); None where
+    /// `amplitude` is None.
+    pub amplitude_attracting: Option<bool>,
 }
 
 /// Which optional values each point carries (max |lambda| and the class always).
@@ -36,7 +40,7 @@ pub struct Layers {
     pub xi_bar: bool,
     /// Forcing coefficient |C1 / (4 delta - 1)|.
     pub forcing: bool,
-    /// Steady forced-response amplitude (costs a forced integration per stable point).
+    /// Forced-response amplitude (costs a harmonic balance per point).
     pub amplitude: bool,
 }
 
@@ -164,6 +168,7 @@ pub fn evaluate(source: &EquationSource, delta: f64, epsilon: f64, layers: Layer
         xi_bar: None,
         forcing: None,
         amplitude: None,
+        amplitude_attracting: None,
     };
     let Ok(point) = source.at(delta, epsilon) else {
         return unreachable;
@@ -173,6 +178,11 @@ pub fn evaluate(source: &EquationSource, delta: f64, epsilon: f64, layers: Layer
     if max_abs.is_nan() {
         return unreachable;
     }
+    let response = if layers.amplitude {
+        response::forced_response(eq)
+    } else {
+        None
+    };
     ChartPoint {
         delta,
         epsilon,
@@ -184,11 +194,8 @@ pub fn evaluate(source: &EquationSource, delta: f64, epsilon: f64, layers: Layer
         } else {
             None
         },
-        amplitude: if layers.amplitude && class == Class::Stable {
-            response::steady_amplitude(eq)
-        } else {
-            None
-        },
+        amplitude: response.map(|r| r.amplitude),
+        amplitude_attracting: response.map(|r| r.attracting),
     }
 }
 

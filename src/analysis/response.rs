@@ -88,7 +88,16 @@ pub fn forcing_coefficient(eq: &HillEquation) -> Option<f64> {
 /// where p is the state at 4 pi from rest and M_{4 pi} the homogeneous propagator over 4 pi.
 /// None unless the homogeneous equation is asymptotically stable (all |lambda| < 1).
 pub fn steady_initial_state(eq: &HillEquation) -> Option<[f64; 2]> {
-    if eq.validate().is_err() || floquet::stability(eq).1 != Class::Stable {
+    if floquet::stability(eq).1 != Class::Stable {
+        return None;
+    }
+    periodic_initial_state(eq)
+}
+
+/// The initial state x0 = (I - M_{4 pi})^{-1} p of the 4 pi-periodic forced response, whether
+/// it attracts or not; None where I - M_{4 pi} is singular (or the coefficients not finite).
+pub fn periodic_initial_state(eq: &HillEquation) -> Option<[f64; 2]> {
+    if eq.validate().is_err() {
         return None;
     }
     let (h, steps) = four_pi_steps(eq);
@@ -109,9 +118,48 @@ fn four_pi_steps(eq: &HillEquation) -> (f64, usize) {
     (2.0 * TAU / steps as f64, steps)
 }
 
+/// The 4 pi-periodic solution of the forced roll equation `eq:non_hom_lin`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ForcedResponse {
+    /// Max |psi| over a period, rad.
+    pub amplitude: f64,
+    /// True when the homogeneous equation is asymptotically stable (all |lambda| < 1): every
+    /// solution tends to this one, the steady response of Fig. 9. False: it exists but an
+    /// undamped or growing homogeneous part does not decay.
+    pub attracting: bool,
+}
+
+/// |lambda^2 - 1| below which M_{4 pi} = M^2 is taken to have the eigenvalue 1 (a multiplier
+/// +-1: on a transition curve, where the periodic response does not exist).
+pub const RESONANCE_TOLERANCE: f64 = 1e-9;
+
+/// The 4 pi-periodic forced response wherever it exists, i.e. where M_{4 pi} - I is invertible
+/// (no Floquet multiplier lambda with lambda^2 = 1), attracting or not (Fig. 9 with xi_bar = 0
+/// has no asymptotically stable point, yet the response exists and is large near delta = 1/4).
+/// None on the transition curves and for non-finite coefficients. Amplitude by harmonic balance
+/// as in [`steady_amplitude`].
+pub fn forced_response(eq: &HillEquation) -> Option<ForcedResponse> {
+    if eq.validate().is_err() {
+        return None;
+    }
+    let f = floquet::floquet(eq);
+    let one = Complex::new(1.0, 0.0);
+    let resonant = f.multipliers.iter().any(|l| {
+        !(l.re.is_finite() && l.im.is_finite()) || (l * l - one).norm() < RESONANCE_TOLERANCE
+    });
+    if resonant {
+        return None;
+    }
+    let amplitude = periodic_amplitude(eq)?;
+    Some(ForcedResponse {
+        amplitude,
+        attracting: f.class == Class::Stable,
+    })
+}
+
 /// Max |psi| (rad) of the steady (4 pi-periodic) forced response (Fig. 9); None when the
 /// homogeneous equation is not asymptotically stable (all |lambda| < 1), or the coefficients are
-/// not finite.
+/// not finite. [`forced_response`] also gives it where it exists without attracting.
 ///
 /// Method: harmonic balance. C(tau) holds the odd half-harmonics e^{i k tau/2}, k = +-1, +-3, and
 /// the coefficients shift harmonics by +-2 (in units of tau/2), so the periodic solution is
@@ -124,6 +172,11 @@ pub fn steady_amplitude(eq: &HillEquation) -> Option<f64> {
     if eq.validate().is_err() || floquet::stability(eq).1 != Class::Stable {
         return None;
     }
+    periodic_amplitude(eq)
+}
+
+/// Max |psi| of the harmonic-balance periodic solution (no stability check).
+fn periodic_amplitude(eq: &HillEquation) -> Option<f64> {
     let a = steady_harmonics(eq)?;
     let m = 8 * a.len().max(8);
     let mut best = (0.0f64, 0.0f64);
@@ -290,7 +343,14 @@ fn gtsv(
 /// 4 pi, with the maximum refined between steps by the cubic Hermite interpolant of
 /// (psi, psi'). Accurate to about 1e-6; an independent check of [`steady_amplitude`].
 pub fn steady_amplitude_rk4(eq: &HillEquation) -> Option<f64> {
-    let x0 = steady_initial_state(eq)?;
+    steady_initial_state(eq)?;
+    periodic_amplitude_rk4(eq)
+}
+
+/// [`steady_amplitude_rk4`] for the periodic response whether it attracts or not (from
+/// [`periodic_initial_state`]): the independent check of [`forced_response`].
+pub fn periodic_amplitude_rk4(eq: &HillEquation) -> Option<f64> {
+    let x0 = periodic_initial_state(eq)?;
     let (h, steps) = four_pi_steps(eq);
     let mut best = x0[0].abs();
     let mut prev = x0;

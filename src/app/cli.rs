@@ -55,13 +55,27 @@ pub enum MarkerArg {
     Ascii,
 }
 
+/// `--color`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ColorArg {
+    /// Follow NO_COLOR, FORCE_COLOR / CLICOLOR_FORCE, COLORTERM, TERM and the terminal.
+    Auto,
+    /// Always colour.
+    Always,
+    /// Never colour (the same as --no-color and NO_COLOR).
+    Never,
+}
+
 /// Terminal display options (the explorer and `render`).
 #[derive(Debug, Clone, Default, Args)]
 pub struct Display {
-    /// Chart marker style.
-    #[arg(long, value_enum, default_value_t = MarkerArg::Braille)]
-    pub marker: MarkerArg,
-    /// No colours (the NO_COLOR environment variable does the same).
+    /// Chart marker style [default: braille; ascii in a non-UTF-8 locale].
+    #[arg(long, value_enum)]
+    pub marker: Option<MarkerArg>,
+    /// Colour: auto (explorer default), always, never (`render` default).
+    #[arg(long, value_enum, value_name = "WHEN")]
+    pub color: Option<ColorArg>,
+    /// No colours: the same as --color never and as the NO_COLOR environment variable.
     #[arg(long)]
     pub no_color: bool,
     /// Do not capture the mouse.

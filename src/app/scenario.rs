@@ -118,6 +118,8 @@ pub enum LayerName {
     /// Stable / unstable regions from max |lambda|.
     #[default]
     Stability,
+    /// max |lambda| itself as a heat map (log scale).
+    MaxAbs,
     /// Mean damping xi_bar.
     XiBar,
     /// Forcing coefficient |C1 / (4 delta - 1)|.

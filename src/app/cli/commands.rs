@@ -1,6 +1,6 @@
 //! The subcommands' bodies: build the scenario or equation, call the library, format.
 
-use super::{Cli, Command, Display, Global, LayerArg, MarkerArg, ModelArg};
+use super::{Cli, ColorArg, Command, Display, Global, LayerArg, MarkerArg, ModelArg};
 use crate::analysis::chart::Layers;
 use crate::analysis::curves;
 use crate::analysis::floquet::{Complex, FloquetResult, floquet};
@@ -9,7 +9,8 @@ use crate::analysis::response::{self, ResponseModel};
 use crate::analysis::source::PointEquation;
 use crate::app::preset;
 use crate::app::scenario::{MAX_PERIODS, Mode, Scenario};
-use crate::app::tui::{self, Marker, TuiOptions};
+use crate::app::tui::detect::{ColorChoice, Env};
+use crate::app::tui::{self, ColorDepth, Marker, TuiOptions};
 use crate::model::body::Body;
 use crate::model::inverse;
 use crate::model::limit_cycle::{Gait, LimitCycle};
@@ -257,7 +258,21 @@ pub fn dispatch(cli: Cli) -> Result<()> {
             display,
         }) => {
             let (s, name) = super::scenario(&global)?;
-            let opts = tui_options(&display);
+            // Deterministic output: braille unless --marker is given (whatever the locale), no
+            // colour unless asked for, and then 24-bit (`auto`: when stdout supports colour).
+            let env = Env::from_process();
+            let env = Env {
+                detected: env.detected.map(|_| ColorDepth::TrueColor),
+                ..env
+            };
+            let mut opts = tui_options(&display, &env, ColorChoice::Never);
+            if display.marker.is_none() {
+                opts.marker = Marker::Braille;
+            }
+            if display.color == Some(ColorArg::Always) && !display.no_color {
+                opts.color = ColorDepth::TrueColor;
+            }
+            opts.mouse = false;
             let frame =
                 tui::render_frame(&s, &name, size.0, size.1, cursor.map(|p| (p.0, p.1)), &opts)?;
             let mut out = std::io::stdout().lock();
@@ -292,6 +307,9 @@ fn chart(s: &Scenario, layers: &[LayerArg], stats: bool) -> Result<()> {
     write!(out, "delta,epsilon,max_abs,class")?;
     for l in layers {
         write!(out, ",{}", layer_name(*l))?;
+        if *l == LayerArg::Amplitude {
+            write!(out, ",amplitude_attracting")?;
+        }
     }
     writeln!(out)?;
     let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
@@ -311,6 +329,10 @@ fn chart(s: &Scenario, layers: &[LayerArg], stats: bool) -> Result<()> {
                 LayerArg::Amplitude => p.amplitude,
             };
             write!(out, ",{}", opt(v))?;
+            if *l == LayerArg::Amplitude {
+                let a = p.amplitude_attracting.map(|b| b.to_string());
+                write!(out, ",{}", a.unwrap_or_default())?;
+            }
         }
         writeln!(out)?;
     }
@@ -326,19 +348,36 @@ fn layer_name(l: LayerArg) -> &'static str {
     }
 }
 
-/// No subcommand: the interactive explorer.
+/// No subcommand: the interactive explorer; refused (one line, nothing on stdout) where it
+/// cannot run: TERM=dumb or no terminal.
 fn explorer(global: &Global, display: &Display) -> Result<()> {
+    let env = Env::from_process();
+    if let Some(why) = env.refusal() {
+        anyhow::bail!(why);
+    }
     let (s, name) = super::scenario(global)?;
-    tui::run(s, name, tui_options(display))
+    tui::run(s, name, tui_options(display, &env, ColorChoice::Auto))
 }
 
-fn tui_options(d: &Display) -> TuiOptions {
-    let marker = match d.marker {
+/// Options from the flags and the environment; `default` is the `--color` of the command.
+fn tui_options(d: &Display, env: &Env, default: ColorChoice) -> TuiOptions {
+    let marker = d.marker.map(|m| match m {
         MarkerArg::Braille => Marker::Braille,
         MarkerArg::Halfblock => Marker::HalfBlock,
         MarkerArg::Ascii => Marker::Ascii,
+    });
+    let choice = match (d.no_color, d.color) {
+        (true, _) => ColorChoice::Never,
+        (false, Some(ColorArg::Auto)) => ColorChoice::Auto,
+        (false, Some(ColorArg::Always)) => ColorChoice::Always,
+        (false, Some(ColorArg::Never)) => ColorChoice::Never,
+        (false, None) => default,
     };
-    TuiOptions::from_flags(marker, d.no_color, !d.no_mouse)
+    TuiOptions {
+        marker: env.marker(marker),
+        color: env.color_depth(choice),
+        mouse: !d.no_mouse,
+    }
 }
 
 fn mode_str(m: Mode) -> &'static str {

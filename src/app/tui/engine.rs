@@ -329,6 +329,7 @@ impl SyntheticEngine {
             xi_bar: (!unreachable).then_some(delta - 1.0),
             forcing: Some((1.0 / (4.0 * delta - 1.0)).abs().min(1e6)),
             amplitude: Some(epsilon + 0.01),
+            amplitude_attracting: Some(!unstable),
         }
     }
 }

@@ -223,6 +223,7 @@ pub fn display(s: &Scenario, id: FieldId) -> String {
 pub fn layer_name(l: LayerName) -> &'static str {
     match l {
         LayerName::Stability => "stability",
+        LayerName::MaxAbs => "max_abs",
         LayerName::XiBar => "xi_bar",
         LayerName::Forcing => "forcing",
         LayerName::Amplitude => "amplitude",
@@ -306,15 +307,17 @@ fn toggle_overlay(s: &mut Scenario, o: Overlay) {
     }
 }
 
-fn cycle_layer(l: LayerName, dir: i32) -> LayerName {
-    const ORDER: [LayerName; 4] = [
+/// The next (`dir` = 1) or previous (-1) chart layer, wrapping around.
+pub fn cycle_layer(l: LayerName, dir: i32) -> LayerName {
+    const ORDER: [LayerName; 5] = [
         LayerName::Stability,
+        LayerName::MaxAbs,
         LayerName::XiBar,
         LayerName::Forcing,
         LayerName::Amplitude,
     ];
     let i = ORDER.iter().position(|x| *x == l).unwrap_or(0) as i32;
-    ORDER[(i + dir).rem_euclid(4) as usize]
+    ORDER[(i + dir).rem_euclid(ORDER.len() as i32) as usize]
 }
 
 /// Rounds away floating-point noise from repeated nudges (12 significant digits).
@@ -424,12 +427,13 @@ pub fn set_text(s: &Scenario, id: FieldId, text: &str) -> Result<Scenario, Strin
         Layer => {
             out.chart.layer = match t {
                 "stability" => LayerName::Stability,
+                "max_abs" => LayerName::MaxAbs,
                 "xi_bar" => LayerName::XiBar,
                 "forcing" => LayerName::Forcing,
                 "amplitude" => LayerName::Amplitude,
                 _ => {
                     return Err(format!(
-                        "layer must be stability, xi_bar, forcing or amplitude (got {t:?})"
+                        "layer must be stability, max_abs, xi_bar, forcing or amplitude (got {t:?})"
                     ));
                 }
             }

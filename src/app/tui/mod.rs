@@ -8,7 +8,9 @@
 //! - [`worker`]: background jobs with generations and coalescing (newest wins), and the
 //!   synchronous runner used by [`render_frame`].
 //! - [`terminal`]: the interactive event loop; restores the terminal on every exit path.
+//! - [`detect`]: colour depth, locale and terminal checks from the flags and the environment.
 
+pub mod detect;
 pub mod engine;
 pub mod fields;
 pub mod layout;
@@ -58,13 +60,34 @@ impl FromStr for Marker {
     }
 }
 
+/// How many colours the terminal shows (what `--color` and the environment select).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, PartialOrd, Ord)]
+pub enum ColorDepth {
+    /// No colour: regions by shading density, layers by an ordered-dither ramp.
+    None,
+    /// The 16 ANSI colours (layers on a coarse 8-step map).
+    Ansi16,
+    /// The xterm 256-colour palette.
+    Ansi256,
+    /// 24-bit RGB.
+    #[default]
+    TrueColor,
+}
+
+impl ColorDepth {
+    /// True when any colour is drawn.
+    pub fn on(self) -> bool {
+        self != ColorDepth::None
+    }
+}
+
 /// Display options of the TUI (and of `render`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct TuiOptions {
     /// Plot marker.
     pub marker: Marker,
-    /// Use colours (false for `--no-color` or when `NO_COLOR` is set).
-    pub color: bool,
+    /// Colour depth (`ColorDepth::None` for `--color never`, `--no-color` or `NO_COLOR`).
+    pub color: ColorDepth,
     /// Capture the mouse (click on the chart places the cursor).
     pub mouse: bool,
 }
@@ -73,21 +96,19 @@ impl Default for TuiOptions {
     fn default() -> Self {
         Self {
             marker: Marker::Braille,
-            color: true,
+            color: ColorDepth::TrueColor,
             mouse: true,
         }
     }
 }
 
 impl TuiOptions {
-    /// Options from the command line, honouring the `NO_COLOR` environment variable
-    /// (<https://no-color.org>: set and non-empty disables colour).
-    pub fn from_flags(marker: Marker, no_color: bool, mouse: bool) -> Self {
-        let env_no_color = std::env::var_os("NO_COLOR").is_some_and(|v| !v.is_empty());
+    /// Plain options: no colour, no mouse (snapshots, `render`).
+    pub fn plain(marker: Marker) -> Self {
         Self {
             marker,
-            color: !(no_color || env_no_color),
-            mouse,
+            color: ColorDepth::None,
+            mouse: false,
         }
     }
 }
@@ -99,7 +120,8 @@ pub fn run(scenario: Scenario, preset_name: String, opts: TuiOptions) -> anyhow:
 }
 
 /// Draw the frame the TUI would show for this state once all background work has finished:
-/// `height` lines of exactly `width` columns, plain text, `\n`-separated (no trailing newline).
+/// `height` lines of exactly `width` columns, `\n`-separated (no trailing newline): plain text, or
+/// ANSI-coloured (SGR codes, each line ending with a reset) when `opts.color` is on.
 /// `cursor` is (delta, epsilon); `None` keeps the scenario's cursor. Nothing time-dependent is drawn.
 pub fn render_frame(
     scenario: &Scenario,

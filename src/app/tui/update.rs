@@ -510,6 +510,14 @@ fn key(s: &mut State, k: KeyEvent, cmds: &mut Vec<Command>) {
         KeyCode::Char(']') => return pan(s, 0.25, 0.0, cmds),
         KeyCode::Char('{') => return pan(s, 0.0, -0.25, cmds),
         KeyCode::Char('}') => return pan(s, 0.0, 0.25, cmds),
+        KeyCode::Char('c') | KeyCode::Char('C') => {
+            // Cycle the chart layer (Shift: backwards) without going through Parameters.
+            let dir = if k.code == KeyCode::Char('C') { -1 } else { 1 };
+            let mut next = s.scenario.clone();
+            next.chart.layer = fields::cycle_layer(next.chart.layer, dir);
+            apply(s, FieldId::Layer, next, cmds);
+            return;
+        }
         KeyCode::Char('v') => {
             s.traj_view = match s.traj_view {
                 TrajView::Time => TrajView::Phase,

@@ -251,6 +251,71 @@ pub fn buffer_text(buf: &ratatui::buffer::Buffer) -> String {
     out
 }
 
+/// The buffer as ANSI-coloured text (SGR codes; lines `\n`-separated, each ending with a
+/// reset): what `render --color always` prints, for colour snapshots.
+pub fn buffer_ansi(buf: &ratatui::buffer::Buffer) -> String {
+    use ratatui::style::{Color, Modifier};
+    fn code(c: Color, fg: bool) -> String {
+        let base = if fg { 30 } else { 40 };
+        match c {
+            Color::Reset => format!("{}", base + 9),
+            Color::Rgb(r, g, b) => format!("{};2;{r};{g};{b}", base + 8),
+            Color::Indexed(i) => format!("{};5;{i}", base + 8),
+            named => {
+                let i = match named {
+                    Color::Black => 0,
+                    Color::Red => 1,
+                    Color::Green => 2,
+                    Color::Yellow => 3,
+                    Color::Blue => 4,
+                    Color::Magenta => 5,
+                    Color::Cyan => 6,
+                    Color::Gray => 7,
+                    Color::DarkGray => 8,
+                    Color::LightRed => 9,
+                    Color::LightGreen => 10,
+                    Color::LightYellow => 11,
+                    Color::LightBlue => 12,
+                    Color::LightMagenta => 13,
+                    Color::LightCyan => 14,
+                    _ => 15,
+                };
+                if i < 8 {
+                    format!("{}", base + i)
+                } else {
+                    format!("{}", base + 60 + i - 8)
+                }
+            }
+        }
+    }
+    let a = buf.area;
+    let mut out = String::new();
+    for y in a.y..a.y + a.height {
+        if y > a.y {
+            out.push('\n');
+        }
+        let mut cur = None;
+        for x in a.x..a.x + a.width {
+            let cell = &buf[(x, y)];
+            let bold = cell.modifier.contains(Modifier::BOLD);
+            let style = (cell.fg, cell.bg, bold);
+            if cur != Some(style) {
+                let b = if bold { "1;" } else { "" };
+                out.push_str(&format!(
+                    "\x1b[0;{b}{};{}m",
+                    code(cell.fg, true),
+                    code(cell.bg, false)
+                ));
+                cur = Some(style);
+            }
+            let s = cell.symbol();
+            out.push_str(if s.is_empty() { " " } else { s });
+        }
+        out.push_str("\x1b[0m");
+    }
+    out
+}
+
 /// The settled state for a scenario: all background work run to completion.
 pub fn settled_state(
     engine: &dyn Engine,
@@ -270,12 +335,27 @@ pub fn settled_state(
     Ok(run_sync(engine, s, cmds))
 }
 
-/// Draw a state into a `width` x `height` text frame.
-pub fn frame_text(state: &State, width: u16, height: u16, opts: &TuiOptions) -> String {
+/// Draw a state into a `width` x `height` buffer.
+pub fn frame_buffer(
+    state: &State,
+    width: u16,
+    height: u16,
+    opts: &TuiOptions,
+) -> ratatui::buffer::Buffer {
     let area = ratatui::layout::Rect::new(0, 0, width, height);
     let mut buf = ratatui::buffer::Buffer::empty(area);
     view::draw(state, area, &mut buf, opts);
-    buffer_text(&buf)
+    buf
+}
+
+/// Draw a state into a `width` x `height` plain-text frame (colours dropped).
+pub fn frame_text(state: &State, width: u16, height: u16, opts: &TuiOptions) -> String {
+    buffer_text(&frame_buffer(state, width, height, opts))
+}
+
+/// Draw a state into a `width` x `height` ANSI-coloured frame ([`buffer_ansi`]).
+pub fn frame_ansi(state: &State, width: u16, height: u16, opts: &TuiOptions) -> String {
+    buffer_ansi(&frame_buffer(state, width, height, opts))
 }
 
 /// `render_frame` with an explicit engine.
@@ -289,7 +369,11 @@ pub fn render_with(
     opts: &TuiOptions,
 ) -> anyhow::Result<String> {
     let s = settled_state(engine, scenario, preset_name, width, height, cursor)?;
-    Ok(frame_text(&s, width, height, opts))
+    Ok(if opts.color.on() {
+        frame_ansi(&s, width, height, opts)
+    } else {
+        frame_text(&s, width, height, opts)
+    })
 }
 
 /// The event reporting that `cmd` failed with an internal error.

@@ -5,10 +5,10 @@
 //! one dot per cell, unreachable a diagonal hatch; layers use ordered dithering.
 
 use super::Theme;
+use super::heatmap::{self, HeatFill, LayerSpec};
 use super::plot::{self, Fill, Item, Plot};
-use crate::analysis::chart::ChartPoint;
 use crate::analysis::floquet::Class;
-use crate::app::scenario::{LayerName, Mode, Overlay};
+use crate::app::scenario::{Mode, Overlay};
 use crate::app::tui::Marker;
 use crate::app::tui::engine::ChartData;
 use crate::app::tui::fields::{layer_name, num};
@@ -17,48 +17,19 @@ use crate::app::tui::state::{Focus, State};
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::style::Color;
-use ratatui::text::Line;
+use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Widget};
-
-const BAYER4: [[u8; 4]; 4] = [[0, 8, 2, 10], [12, 4, 14, 6], [3, 11, 1, 9], [15, 7, 13, 5]];
-const ASCII_RAMP: &[u8] = b" .:-=+*#%@";
-
-/// The layer value of a point, mapped for display (log10 for forcing and amplitude).
-fn layer_value(p: &ChartPoint, layer: LayerName) -> Option<f64> {
-    let v = match layer {
-        LayerName::Stability => p.max_abs,
-        LayerName::XiBar => p.xi_bar,
-        LayerName::Forcing => p.forcing.map(|f| f.max(1e-12).log10()),
-        LayerName::Amplitude => p.amplitude.map(|a| a.max(1e-12).log10()),
-    };
-    v.filter(|x| x.is_finite())
-}
-
-/// Range of the layer values over a chart (None when no finite values).
-pub fn layer_range(c: &ChartData, layer: LayerName) -> Option<(f64, f64)> {
-    let mut lo = f64::INFINITY;
-    let mut hi = f64::NEG_INFINITY;
-    for p in &c.points {
-        if let Some(v) = layer_value(p, layer) {
-            lo = lo.min(v);
-            hi = hi.max(v);
-        }
-    }
-    (lo <= hi).then_some((lo, hi))
-}
 
 struct ChartFill<'a> {
     chart: &'a ChartData,
-    layer: LayerName,
-    range: Option<(f64, f64)>,
     stale: bool,
+    marker: Marker,
 }
 
 enum Look {
     Unstable,
     Stable,
     Unreachable,
-    Level(f64),
 }
 
 impl ChartFill<'_> {
@@ -74,20 +45,13 @@ impl ChartFill<'_> {
             return None;
         }
         let p = c.nearest(x, y)?;
-        if p.class == Class::Unreachable {
-            return Some(Look::Unreachable);
-        }
-        if self.layer == LayerName::Stability {
-            return Some(if p.class.is_unstable() {
-                Look::Unstable
-            } else {
-                Look::Stable
-            });
-        }
-        let (lo, hi) = self.range?;
-        let v = layer_value(p, self.layer)?;
-        let t = if hi > lo { (v - lo) / (hi - lo) } else { 0.5 };
-        Some(Look::Level(t.clamp(0.0, 1.0)))
+        Some(if p.class == Class::Unreachable {
+            Look::Unreachable
+        } else if p.class.is_unstable() {
+            Look::Unstable
+        } else {
+            Look::Stable
+        })
     }
 
     fn color(&self, look: &Look) -> Color {
@@ -98,17 +62,6 @@ impl ChartFill<'_> {
             Look::Unstable => Color::Red,
             Look::Stable => Color::Green,
             Look::Unreachable => Color::DarkGray,
-            Look::Level(t) => {
-                if *t < 0.25 {
-                    Color::Blue
-                } else if *t < 0.5 {
-                    Color::Cyan
-                } else if *t < 0.75 {
-                    Color::Yellow
-                } else {
-                    Color::Red
-                }
-            }
         }
     }
 }
@@ -116,11 +69,13 @@ impl ChartFill<'_> {
 impl Fill for ChartFill<'_> {
     fn sub(&self, x: f64, y: f64, px: usize, py: usize) -> Option<Color> {
         let look = self.look(x, y)?;
+        // Half blocks: stable sparse upper halves on alternate rows, unreachable full columns
+        // on alternate columns, unstable solid (distinct without colour too).
         let on = match look {
             Look::Unstable => true,
             Look::Stable => px.is_multiple_of(2) && py.is_multiple_of(4),
+            Look::Unreachable if self.marker == Marker::HalfBlock => px.is_multiple_of(3),
             Look::Unreachable => (px + py).is_multiple_of(4),
-            Look::Level(t) => (BAYER4[py % 4][px % 4] as f64) < t * 16.0,
         };
         on.then(|| self.color(&look))
     }
@@ -137,10 +92,6 @@ impl Fill for ChartFill<'_> {
                 }
             }
             Look::Unreachable => '/',
-            Look::Level(t) => {
-                let i = (t * (ASCII_RAMP.len() - 1) as f64).round() as usize;
-                ASCII_RAMP[i.min(ASCII_RAMP.len() - 1)] as char
-            }
         };
         Some((ch, self.color(&look)))
     }
@@ -184,21 +135,56 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
     if r.width < 12 || r.height < 4 {
         return;
     }
-    let plot_r = Rect::new(r.x, r.y, r.width, r.height - 1);
+    let spec = LayerSpec::of(layer);
+    let chart = state.chart.ok();
+    let heat = spec
+        .zip(chart)
+        .and_then(|(sp, c)| sp.map(c).map(|m| (sp, c, m)));
+    // A heat map takes a colour bar at the right when the pane is wide enough.
+    let bar_w = if spec.is_some() && r.width >= 40 {
+        heatmap::BAR_WIDTH
+    } else {
+        0
+    };
+    let plot_r = Rect::new(r.x, r.y, r.width - bar_w, r.height - 1);
     let legend_r = Rect::new(r.x, r.y + r.height - 1, r.width, 1);
     let x = (sc.chart.delta[0], sc.chart.delta[1]);
     let y = (sc.chart.epsilon[0], sc.chart.epsilon[1]);
-    let chart = state.chart.ok();
-    let fill = chart.map(|c| ChartFill {
+    let pr = crate::app::tui::layout::plot_area(plot_r);
+    let step = |(w, h): (usize, usize)| {
+        (
+            (x.1 - x.0) / (w.max(2) - 1) as f64,
+            (y.1 - y.0) / (h.max(2) - 1) as f64,
+        )
+    };
+    let class_fill = chart.filter(|_| spec.is_none()).map(|c| ChartFill {
         chart: c,
-        layer,
-        range: layer_range(c, layer),
+        stale: stale && th.color,
+        marker: th.marker,
+    });
+    let heat_fill = heat.as_ref().map(|(sp, c, (m, _))| HeatFill {
+        chart: c,
+        spec: *sp,
+        map: *m,
+        theme: *th,
+        sub_step: step(plot::resolution(th.marker, pr)),
+        cell_step: step((pr.width as usize, pr.height as usize)),
         stale: stale && th.color,
     });
     let mut items: Vec<Item> = Vec::new();
-    if let Some(f) = &fill {
+    if let Some(f) = &class_fill {
         items.push(Item::Fill(f));
     }
+    if let Some(f) = &heat_fill {
+        items.push(Item::Fill(f));
+        items.push(Item::Background(f));
+    }
+    // Over a heat map: colours the viridis map never uses.
+    let (curve_color, cursor_color) = if spec.is_some() {
+        (Color::LightRed, Color::White)
+    } else {
+        (Color::Yellow, Color::Cyan)
+    };
     if sc.chart.overlays.contains(&Overlay::Curves)
         && let Some(curves) = state.curves.ok()
     {
@@ -214,7 +200,7 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
             pts.sort_by(|a, b| a.0.total_cmp(&b.0));
             items.push(Item::Line {
                 pts: pts.into_iter().map(|(e, d)| (d, e)).collect(),
-                color: Color::Yellow,
+                color: curve_color,
                 ch: '*',
             });
         }
@@ -232,19 +218,18 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
     }
     // Crosshair: short arms around the cursor.
     let (cd, ce) = state.cursor;
-    let pr = crate::app::tui::layout::plot_area(plot_r);
     let (cw, ch) = (
         (x.1 - x.0) / pr.width.max(1) as f64,
         (y.1 - y.0) / pr.height.max(1) as f64,
     );
     items.push(Item::Line {
         pts: vec![(cd - 3.0 * cw, ce), (cd + 3.0 * cw, ce)],
-        color: Color::Cyan,
+        color: cursor_color,
         ch: '-',
     });
     items.push(Item::Line {
         pts: vec![(cd, ce - 1.5 * ch), (cd, ce + 1.5 * ch)],
-        color: Color::Cyan,
+        color: cursor_color,
         ch: '|',
     });
     items.push(Item::Points {
@@ -260,6 +245,12 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
         axes: true,
     };
     plot::draw(buf, plot_r, &p, th);
+    if let Some((_, _, (m, sat))) = &heat
+        && bar_w > 0
+    {
+        let bar = Rect::new(plot_r.x + plot_r.width, pr.y, bar_w, pr.height);
+        heatmap::draw_bar(buf, bar, m, *sat, th);
+    }
     if chart.is_none() {
         let msg = match &state.chart.value {
             Some(Err(e)) => format!("chart failed: {e}"),
@@ -267,67 +258,89 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
         };
         plot::message(buf, plot_r, &msg);
     }
-    // Legend.
-    let mut legend = legend(state, chart, th);
-    // Narrow panes: the locus glyph itself shows the dots; then single spaces.
+    // Legend: shortened until it fits (the locus glyph itself shows the dots; then single
+    // spaces).
+    let mut spans = legend(state, chart, th);
+    let width = |sp: &[Span]| sp.iter().map(|s| s.content.chars().count()).sum::<usize>();
     let w = legend_r.width as usize;
-    if legend.chars().count() > w {
-        legend = legend.replace(" dotted", "");
+    for (from, to) in [(" dotted", ""), ("  ", " "), (" edge", "")] {
+        if width(&spans) > w {
+            for sp in spans.iter_mut() {
+                sp.content = sp.content.replace(from, to).into();
+            }
+        }
     }
-    if legend.chars().count() > w {
-        legend = legend.replace("  ", " ");
-    }
-    Paragraph::new(Line::from(legend)).render(legend_r, buf);
+    Paragraph::new(Line::from(spans)).render(legend_r, buf);
 }
 
-fn legend(state: &State, chart: Option<&ChartData>, th: &Theme) -> String {
+fn legend(state: &State, chart: Option<&ChartData>, th: &Theme) -> Vec<Span<'static>> {
     let (unst, stab, unr) = match th.marker {
         Marker::Ascii => ("#", ".", "/"),
         Marker::Braille => ("\u{28ff}", "\u{2801}", "\u{2811}"),
-        Marker::HalfBlock => ("\u{2588}", "\u{2580}", "\u{2580}"),
+        Marker::HalfBlock => ("\u{2588}", "\u{2580}", "\u{2588} \u{2588}"),
     };
     let (cd, ce) = state.cursor;
     let cur = format!("+ ({}, {})", num(cd), num(ce));
     let sleigh = state.scenario.mode == Mode::Sleigh;
     let overlays = &state.scenario.chart.overlays;
-    // Glyphs as drawn: the curves are solid lines, the xi_bar = 0 locus is dotted.
-    let curves = if overlays.contains(&Overlay::Curves) {
-        match th.marker {
-            Marker::Ascii => "  * curves",
-            Marker::Braille => "  \u{2847} curves",
-            Marker::HalfBlock => "  \u{2588} curves",
-        }
+    let spec = LayerSpec::of(state.scenario.chart.layer);
+    // Glyphs as drawn, in their colours: the curves are solid lines, the xi_bar = 0 locus is
+    // dotted; without colour half blocks draw the curves as `*`.
+    let curves = overlays
+        .contains(&Overlay::Curves)
+        .then_some(match th.marker {
+            Marker::Ascii => "*",
+            Marker::HalfBlock if !th.color => "*",
+            Marker::Braille => "\u{2847}",
+            Marker::HalfBlock => "\u{2588}",
+        });
+    let locus = (sleigh && overlays.contains(&Overlay::XiBarZero)).then_some(match th.marker {
+        Marker::Ascii => ("o", " xi_bar=0"),
+        Marker::Braille => ("\u{2805}", " xi_bar=0 dotted"),
+        Marker::HalfBlock => ("\u{2591}", " xi_bar=0"),
+    });
+    let (curve_color, cursor_color) = if spec.is_some() {
+        (Color::LightRed, Color::White)
     } else {
-        ""
+        (Color::Yellow, Color::Cyan)
     };
-    let locus = if sleigh && overlays.contains(&Overlay::XiBarZero) {
-        match th.marker {
-            Marker::Ascii => "  o xi_bar=0",
-            Marker::Braille => "  \u{2805} xi_bar=0 dotted",
-            Marker::HalfBlock => "  \u{2591} xi_bar=0",
+    let mut out: Vec<Span<'static>> = Vec::new();
+    let mut key = |glyph: &str, color: Color, text: &str| {
+        out.push(Span::styled(glyph.to_string(), th.style(color)));
+        out.push(Span::raw(format!("{text}  ")));
+    };
+    match spec {
+        None => {
+            key(unst, Color::Red, " unstable");
+            key(stab, Color::Green, " stable");
+            if sleigh {
+                key(unr, Color::DarkGray, " unreachable");
+            }
         }
-    } else {
-        ""
-    };
-    match state.scenario.chart.layer {
-        LayerName::Stability => {
-            let unr = if sleigh {
-                format!("  {unr} unreachable")
+        Some(sp) => {
+            let map = chart.and_then(|c| sp.map(c));
+            let at = chart
+                .and_then(|c| c.nearest(cd, ce))
+                .and_then(|p| sp.value(p));
+            // The cursor's value first: it is what the user looks for.
+            let text = heatmap::legend(&sp, map.as_ref().map(|m| &m.0), at);
+            out.push(Span::raw(format!("{text}  ")));
+            let outline = if th.marker == Marker::Ascii {
+                "#"
             } else {
-                String::new()
+                unst
             };
-            format!("{unst} unstable  {stab} stable{unr}{curves}{locus}  {cur}")
-        }
-        l => {
-            let range = chart
-                .and_then(|c| layer_range(c, l))
-                .map(|(lo, hi)| {
-                    let log = matches!(l, LayerName::Forcing | LayerName::Amplitude);
-                    let pre = if log { "log10 " } else { "" };
-                    format!("{pre}{} .. {} (sparse..dense)", num(lo), num(hi))
-                })
-                .unwrap_or_else(|| "no values".into());
-            format!("{}: {range}{locus}  {cur}", layer_name(l))
+            out.push(Span::raw(format!("{outline} unstable edge  ")));
         }
     }
+    if let Some(g) = curves {
+        out.push(Span::styled(g.to_string(), th.style(curve_color)));
+        out.push(Span::raw(" curves  "));
+    }
+    if let Some((g, text)) = locus {
+        out.push(Span::styled(g.to_string(), th.style(Color::Magenta)));
+        out.push(Span::raw(format!("{text}  ")));
+    }
+    out.push(Span::styled(cur, th.style(cursor_color)));
+    out
 }

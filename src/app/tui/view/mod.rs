@@ -2,6 +2,7 @@
 //! and the options. Nothing time-dependent is drawn unless `state.interactive`.
 
 pub mod chart;
+pub mod heatmap;
 pub mod overlay;
 pub mod params;
 pub mod plot;
@@ -10,7 +11,8 @@ pub mod trajectory;
 
 use super::layout::{self, MIN_HEIGHT, MIN_WIDTH};
 use super::state::State;
-use super::{Marker, TuiOptions};
+use super::{ColorDepth, Marker, TuiOptions};
+use crate::app::colormap::{self, ColorMap};
 use ratatui::Frame;
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
@@ -36,6 +38,8 @@ pub const ASCII_BORDER: border::Set = border::Set {
 pub struct Theme {
     /// Colours on.
     pub color: bool,
+    /// How many colours.
+    pub depth: ColorDepth,
     /// Plot marker.
     pub marker: Marker,
 }
@@ -44,8 +48,23 @@ impl Theme {
     /// From the options.
     pub fn new(opts: &TuiOptions) -> Self {
         Self {
-            color: opts.color,
+            color: opts.color.on(),
+            depth: opts.color,
             marker: opts.marker,
+        }
+    }
+
+    /// The terminal colour of a colour-map position: 24-bit, the nearest xterm-256 colour, or
+    /// the coarse 16-colour ramp (Reset without colour).
+    pub fn heat(&self, map: &ColorMap, t: f64) -> Color {
+        match self.depth {
+            ColorDepth::None => Color::Reset,
+            ColorDepth::TrueColor => {
+                let c = map.rgb_at(t);
+                Color::Rgb(c.r, c.g, c.b)
+            }
+            ColorDepth::Ansi256 => Color::Indexed(colormap::xterm256(map.rgb_at(t))),
+            ColorDepth::Ansi16 => Color::Indexed(colormap::ansi16(t)),
         }
     }
 

@@ -28,6 +28,7 @@ pub const KEYS: &[(&str, &str)] = &[
     ("+ / -", "zoom in / out around the cursor"),
     ("Ctrl+arrows, [ ] { }", "pan the chart window"),
     ("0", "reset the window to the preset's"),
+    ("c / C", "chart layer: next / previous (heat maps)"),
     ("1 / 2 / 3", "toggle homogeneous / forced / nonlinear"),
     ("v", "trajectory: psi(tau) <-> phase portrait"),
     ("8", "sleigh mode: (u, thetadot) figure-8"),

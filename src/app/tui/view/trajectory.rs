@@ -12,6 +12,7 @@ use crate::app::tui::state::{State, TrajView};
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::style::Color;
+use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Widget};
 
 struct Series<'a> {
@@ -19,9 +20,15 @@ struct Series<'a> {
     short: &'static str,
     key: char,
     ch: char,
+    /// Legend glyph of the pattern drawn without colour.
+    pattern: char,
     color: Color,
     traj: Option<&'a Trajectory>,
 }
+
+const SOLID: char = '\u{2500}';
+const DOTTED: char = '\u{2504}';
+const DASHED: char = '\u{254c}';
 
 /// At most `n` evenly strided samples (keeps every plotted frame cheap).
 fn decimate(pts: Vec<(f64, f64)>, n: usize) -> Vec<(f64, f64)> {
@@ -68,6 +75,7 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
             short: "hom",
             key: '1',
             ch: 'h',
+            pattern: SOLID,
             color: Color::Cyan,
             traj: data.and_then(|d| d.homogeneous.as_ref()),
         },
@@ -76,6 +84,7 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
             short: "forced",
             key: '2',
             ch: 'f',
+            pattern: DOTTED,
             color: Color::Yellow,
             traj: data.and_then(|d| d.forced.as_ref()),
         },
@@ -84,6 +93,7 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
             short: "nonlin",
             key: '3',
             ch: 'n',
+            pattern: DASHED,
             color: Color::Magenta,
             traj: data.and_then(|d| match &d.nonlinear {
                 Some(Ok(n)) => Some(&n.roll),
@@ -117,11 +127,14 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
     let plot_r = Rect::new(r.x, r.y, r.width, r.height - 1);
     let legend_r = Rect::new(r.x, r.y + r.height - 1, r.width, 1);
     let max_pts = (plot_r.width as usize * 4).max(16);
-    let ascii = th.marker == Marker::Ascii;
+    // Letters mark the curves where a line is one character per cell (ASCII, and half blocks
+    // without colour); braille without colour: solid, dotted, dashed.
+    let letters = th.marker == Marker::Ascii || (th.marker == Marker::HalfBlock && !th.color);
+    let patterns = !th.color && !letters;
     let mut items: Vec<Item> = Vec::new();
     let mut all: Vec<(f64, f64)> = Vec::new();
-    let mut legend = String::new();
-    let mut short_legend = String::new();
+    let mut legend: Vec<Span> = Vec::new();
+    let mut short_legend: Vec<Span> = Vec::new();
     let x_label;
     match view {
         TrajView::Time | TrajView::Phase => {
@@ -132,13 +145,20 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
                 }
                 let on = state.shows(m);
                 let mark = if on { s.key.to_string() } else { "-".into() };
-                let glyph = if ascii {
+                let glyph = if letters {
                     format!("{}=", s.ch)
+                } else if patterns {
+                    format!("{}", s.pattern)
                 } else {
-                    String::new()
+                    "\u{2500}".to_string()
                 };
-                legend.push_str(&format!("[{mark}]{glyph}{} ", s.name));
-                short_legend.push_str(&format!("[{mark}]{glyph}{} ", s.short));
+                // Entries in their curve's colour.
+                let style = th.style(s.color);
+                for (out, name) in [(&mut legend, s.name), (&mut short_legend, s.short)] {
+                    out.push(Span::raw(format!("[{mark}]")));
+                    out.push(Span::styled(glyph.clone(), style));
+                    out.push(Span::styled(format!("{name} "), style));
+                }
                 if !on {
                     continue;
                 }
@@ -154,18 +174,14 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
                 };
                 let pts = decimate(pts, max_pts);
                 all.extend_from_slice(&pts);
-                items.push(Item::Line {
-                    pts,
-                    color: s.color,
-                    ch: s.ch,
-                });
+                push_series(&mut items, pts, s, patterns);
             }
             if let Some(Some(Err(e))) = data.map(|d| &d.nonlinear)
                 && sleigh
                 && state.shows(TrajectoryModel::Nonlinear)
             {
-                legend.push_str(&format!("(nonlinear: {e})"));
-                short_legend.push_str(&format!("(nonlin: {e})"));
+                legend.push(Span::raw(format!("(nonlinear: {e})")));
+                short_legend.push(Span::raw(format!("(nonlin: {e})")));
             }
         }
         TrajView::Figure8 => {
@@ -185,11 +201,14 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
                     color: Color::Cyan,
                     ch: '*',
                 });
-                legend.push_str(if ascii {
-                    "*=harmonic balance (eq:lc) "
-                } else {
-                    "harmonic balance (eq:lc) "
-                });
+                legend.push(Span::styled(
+                    if letters {
+                        "*=harmonic balance (eq:lc) "
+                    } else {
+                        "\u{2500}harmonic balance (eq:lc) "
+                    },
+                    th.style(Color::Cyan),
+                ));
             }
             if let Some(Some(Ok(n))) = data.map(|d| &d.nonlinear) {
                 let pts: Vec<(f64, f64)> =
@@ -204,7 +223,14 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
                     color: Color::Magenta,
                     ch: 'n',
                 });
-                legend.push_str(if ascii { "n=nonlinear" } else { "nonlinear" });
+                legend.push(Span::styled(
+                    if letters {
+                        "n=nonlinear"
+                    } else {
+                        "\u{2500}nonlinear"
+                    },
+                    th.style(Color::Magenta),
+                ));
             }
         }
     }
@@ -239,8 +265,51 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
         plot::message(buf, plot_r, &msg);
     }
     // Narrow panes: abbreviated model names so every toggle stays visible.
-    if legend.trim_end().chars().count() > legend_r.width as usize && !short_legend.is_empty() {
+    let width = |l: &[Span]| l.iter().map(|s| s.content.chars().count()).sum::<usize>();
+    if width(&legend) > legend_r.width as usize + 1 && !short_legend.is_empty() {
         legend = short_legend;
     }
-    Paragraph::new(legend).render(legend_r, buf);
+    Paragraph::new(Line::from(legend)).render(legend_r, buf);
+}
+
+/// A series as drawn: a solid line, or without colour its pattern (solid, dotted or dashed).
+fn push_series<'a>(items: &mut Vec<Item<'a>>, pts: Vec<(f64, f64)>, s: &Series, patterns: bool) {
+    let (color, ch) = (s.color, s.ch);
+    match (patterns, s.pattern) {
+        (true, DOTTED) => items.push(Item::Dotted {
+            pts: densify(&pts, 4),
+            color,
+            ch,
+        }),
+        (true, DASHED) => {
+            // Dashes of 6 samples, gaps of 4 (samples are about 4 per column).
+            let mut k = 0;
+            while k + 1 < pts.len() {
+                let end = (k + 6).min(pts.len() - 1);
+                items.push(Item::Line {
+                    pts: pts[k..=end].to_vec(),
+                    color,
+                    ch,
+                });
+                k = end + 4;
+            }
+        }
+        _ => items.push(Item::Line { pts, color, ch }),
+    }
+}
+
+/// `k` points per segment (linear interpolation), so a dotted locus follows the curve.
+fn densify(pts: &[(f64, f64)], k: usize) -> Vec<(f64, f64)> {
+    let mut out = Vec::with_capacity(pts.len() * k);
+    for w in pts.windows(2) {
+        for j in 0..k {
+            let t = j as f64 / k as f64;
+            out.push((
+                w[0].0 + t * (w[1].0 - w[0].0),
+                w[0].1 + t * (w[1].1 - w[0].1),
+            ));
+        }
+    }
+    out.extend(pts.last().copied());
+    out
 }
