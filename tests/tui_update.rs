@@ -345,10 +345,15 @@ fn quit_help_and_toggles() {
     let (s1, cmds) = feed(s.clone(), [ch('q')]);
     assert!(s1.quit && cmds == vec![Command::Quit]);
     let ctrl_c = Event::Key(KeyEvent::new(KeyCode::Char('c'), KeyModifiers::CONTROL));
-    let (s2, cmds) = feed(s, [key(KeyCode::Tab), key(KeyCode::Enter), ctrl_c]);
+    let (s2, cmds) = feed(s.clone(), [key(KeyCode::Tab), key(KeyCode::Enter), ctrl_c]);
     assert!(
         s2.quit && cmds == vec![Command::Quit],
         "Ctrl-C quits even while typing"
+    );
+    let (s3, cmds) = feed(s, [ch('s'), Event::Hangup]);
+    assert!(
+        s3.quit && cmds == vec![Command::Quit],
+        "a hangup quits even in the save prompt"
     );
 }
 

@@ -78,6 +78,9 @@ pub enum Event {
     Saved(Result<String, String>),
     /// Save refused: the file exists (ask before overwriting).
     SaveExists(String),
+    /// The terminal went away or the session is being closed (SSH disconnect, idle timeout,
+    /// server shutdown): quit.
+    Hangup,
 }
 
 /// Work for the runtime.
@@ -334,6 +337,10 @@ fn transition(mut s: State, ev: Event) -> (State, Vec<Command>) {
             error(&mut s, e);
         }
         Event::SaveExists(path) => s.overlay = Overlay::ConfirmOverwrite { path },
+        Event::Hangup => {
+            s.quit = true;
+            cmds.push(Command::Quit);
+        }
     }
     (s, cmds)
 }
