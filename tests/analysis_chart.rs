@@ -107,7 +107,17 @@ fn layers_are_filled_when_asked_and_never_nan() {
                 .unwrap_or_else(|| panic!("no amplitude at {p:?}"));
             assert!(a.is_finite() && a > 0.0);
         } else if p.class != Class::Stable {
-            assert_eq!(p.amplitude, None);
+            // The periodic response exists off the transition curves, but does not attract.
+            match p.amplitude {
+                Some(a) => {
+                    assert!(a.is_finite() && a >= 0.0, "{p:?}");
+                    assert_eq!(p.amplitude_attracting, Some(false), "{p:?}");
+                }
+                None => assert_eq!(p.amplitude_attracting, None),
+            }
+        }
+        if p.class == Class::Stable && p.amplitude.is_some() {
+            assert_eq!(p.amplitude_attracting, Some(true), "{p:?}");
         }
         // delta = 0, eps = 0 has the multiplier 1 (psi = const): marginal, whatever the class.
     }
