@@ -78,6 +78,9 @@ pub enum Event {
     Saved(Result<String, String>),
     /// Save refused: the file exists (ask before overwriting).
     SaveExists(String),
+    /// The terminal went away or the session is being closed (SSH disconnect, idle timeout,
+    /// server shutdown): quit.
+    Hangup,
 }
 
 /// Work for the runtime.
@@ -334,6 +337,10 @@ fn transition(mut s: State, ev: Event) -> (State, Vec<Command>) {
             error(&mut s, e);
         }
         Event::SaveExists(path) => s.overlay = Overlay::ConfirmOverwrite { path },
+        Event::Hangup => {
+            s.quit = true;
+            cmds.push(Command::Quit);
+        }
     }
     (s, cmds)
 }
@@ -510,6 +517,14 @@ fn key(s: &mut State, k: KeyEvent, cmds: &mut Vec<Command>) {
         KeyCode::Char(']') => return pan(s, 0.25, 0.0, cmds),
         KeyCode::Char('{') => return pan(s, 0.0, -0.25, cmds),
         KeyCode::Char('}') => return pan(s, 0.0, 0.25, cmds),
+        KeyCode::Char('c') | KeyCode::Char('C') => {
+            // Cycle the chart layer (Shift: backwards) without going through Parameters.
+            let dir = if k.code == KeyCode::Char('C') { -1 } else { 1 };
+            let mut next = s.scenario.clone();
+            next.chart.layer = fields::cycle_layer(next.chart.layer, dir);
+            apply(s, FieldId::Layer, next, cmds);
+            return;
+        }
         KeyCode::Char('v') => {
             s.traj_view = match s.traj_view {
                 TrajView::Time => TrajView::Phase,
