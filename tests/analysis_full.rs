@@ -313,7 +313,7 @@ fn with_free_yaw_the_small_torque_limit_is_the_reduced_hill_equation() {
 fn a_stable_orbit_is_where_a_long_direct_simulation_goes() {
     let body = body();
     let p = paper_point(&body);
-    let ph = p.physical.clone().unwrap();
+    let ph = p.physical.unwrap();
     let o = orbit_at(&body, &p);
     assert_eq!(o.class, Class::Stable);
     // Adaptive Dormand-Prince (rtol 1e-10) from the upright gait with psi0 = 0.01, 40 periods.

@@ -108,7 +108,7 @@ pub fn settle(
         for n in 0..steps {
             y = rk4_step(&mut f, n as f64 * dt, &y, dt);
             let a = y[PSI].abs();
-            if !(a <= FRAC_PI_2) {
+            if a > FRAC_PI_2 || a.is_nan() {
                 // Passed pi/2 (or the motion blew up to non-finite values).
                 return Settled {
                     class: SettledClass::Capsized,
