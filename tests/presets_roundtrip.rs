@@ -4,8 +4,8 @@ use proptest::prelude::*;
 use sleigh_roll::analysis::hill::Forcing;
 use sleigh_roll::app::preset::{self, PresetError};
 use sleigh_roll::app::scenario::{
-    ChartParams, CursorParams, DampingTarget, HillParams, LayerName, Mode, Overlay, Scenario,
-    TrajectoryModel, TrajectoryParams,
+    Bookmark, ChartParams, CursorParams, DampingTarget, HillParams, LayerName, Mode, Overlay,
+    Scenario, TrajectoryModel, TrajectoryParams, TrajectoryView,
 };
 use sleigh_roll::model::body::{AddedMass, BodyParams};
 use std::path::PathBuf;
@@ -215,6 +215,8 @@ prop_compose! {
         periods in 1u32..=10_000,
         models in proptest::collection::vec(0..3u8, 0..4),
         psi in proptest::array::uniform2(finite(-1.0, 1.0)),
+        view in 0..3u8,
+        marks in proptest::collection::vec(("[a-zA-Z]", finite(-10.0, 10.0), finite(0.0, 10.0)), 0..3),
     ) -> Scenario {
         Scenario {
             version: 1,
@@ -239,7 +241,9 @@ prop_compose! {
                 models: models.into_iter().map(|m| [TrajectoryModel::Homogeneous, TrajectoryModel::Forced, TrajectoryModel::Nonlinear][m as usize]).collect(),
                 psi0: psi[0],
                 psidot0: psi[1],
+                view: [TrajectoryView::Time, TrajectoryView::Phase, TrajectoryView::Figure8][view as usize],
             },
+            bookmarks: marks.into_iter().map(|(name, delta, epsilon)| Bookmark { name, delta, epsilon }).collect(),
         }
     }
 }

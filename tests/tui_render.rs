@@ -38,7 +38,12 @@ fn hill_frame_shows_the_floquet_readout_of_the_cursor_point() {
         "the first Mathieu tongue at (0.25, 0.1)"
     );
     assert!(t.contains("unstable-2T"), "{t}");
-    assert!(t.contains(&format!("tr M  = {:.6}", f.trace)), "{t}");
+    let tr = sleigh_roll::app::tui::view::readout::sig(f.trace, 5);
+    assert!(t.contains(&format!("tr M = {tr}")), "{t}");
+    // det M from the monodromy's entries next to Abel's exp(-2 pi xi0) = 1 (undamped).
+    let de = sleigh_roll::app::tui::view::readout::sig(f.det_from_entries(), 5);
+    assert!(t.contains(&format!("det M = {de} (entries)")), "{t}");
+    assert!(t.contains("exp(-2 pi xi0) = 1"), "{t}");
     assert!(t.contains("Floquet at (0.25, 0.1)"));
     assert!(t.contains("chart done"));
     // Stable point between the tongues.
@@ -116,11 +121,11 @@ fn every_builtin_preset_renders_at_80x24_without_panicking() {
             assert_eq!(r[78], ' ', "{}: readout row cut at the border\n{t}", p.name);
         }
         if s.mode == Mode::Sleigh && !t.contains("no readout here") {
-            for item in ["exp(-2 pi xi0) ", "beta ", "xi_bar ", "C_psi "] {
+            for item in ["Abel ", "rel ", "beta ", "xi_bar ", "C_psi "] {
                 assert!(t.contains(item), "{}: {item} missing\n{t}", p.name);
             }
         } else {
-            assert!(t.contains("exp(-2 pi xi0) "), "{}\n{t}", p.name);
+            assert!(t.contains("Abel "), "{}\n{t}", p.name);
         }
     }
 }
@@ -154,13 +159,13 @@ fn an_invalid_scenario_is_an_error_not_a_panic() {
 
 #[test]
 fn sleigh_readout_shows_the_physical_point_of_the_inverse_map() {
-    use sleigh_roll::app::tui::fields::num;
+    use sleigh_roll::app::tui::view::readout::sig4;
     let mut s = preset::load("fig2-limit-cycle").unwrap();
     s.chart.grid = [40, 20];
     s.trajectory.periods = 4;
     let t = render_frame(&s, "fig2-limit-cycle", 120, 40, None, &opts(Marker::Ascii)).unwrap();
     // The preset's cursor is the image of the paper's gait A = 0.103 N m, Omega = 0.77 rad/s.
-    assert!(t.contains("A = 0.103 N m  Omega = 0.77 rad/s"), "{t}");
+    assert!(t.contains("A 0.103 N m  Omega 0.77 rad/s"), "{t}");
     // Independent: the analysis layer's point at the same cursor.
     let src = sleigh_roll::analysis::source::EquationSource::Sleigh(
         sleigh_roll::analysis::source::SleighSource {
@@ -171,14 +176,19 @@ fn sleigh_readout_shows_the_physical_point_of_the_inverse_map() {
     let pe = src.at(s.cursor.delta, s.cursor.epsilon).unwrap();
     let p = pe.physical.unwrap();
     assert!(
-        t.contains(&format!("u_c = {} m/s", num(p.limit_cycle.u_c))),
+        t.contains(&format!("u_c {} m/s", sig4(p.limit_cycle.u_c))),
         "{t}"
     );
     assert!(
-        t.contains(&format!("xi_bar = {}", num(pe.equation.xi0))),
+        t.contains(&format!("xi_bar {}", sig4(pe.equation.xi0))),
         "{t}"
     );
-    // The trajectory legend offers the nonlinear model in sleigh mode.
+    // fig2 opens on its figure-8, with the nonlinear sleigh in the legend.
+    assert!(t.contains("Limit cycle thetadot vs u"), "{t}");
+    assert!(t.contains("n=nonlinear"), "{t}");
+    // In psi(tau) the trajectory legend offers the nonlinear model in sleigh mode.
+    s.trajectory.view = sleigh_roll::app::scenario::TrajectoryView::Time;
+    let t = render_frame(&s, "fig2-limit-cycle", 120, 40, None, &opts(Marker::Ascii)).unwrap();
     assert!(t.contains("[3]n=nonlin"), "{t}");
 }
 
@@ -187,7 +197,7 @@ fn compact_readout_lines_fit_44_columns_and_9_rows_across_presets() {
     // The 80x24 readout is 44 x 9 inside its border: the compact form of real readouts at
     // points across every built-in preset's window fits it whole.
     use sleigh_roll::app::tui::engine::{AnalysisEngine, Engine};
-    use sleigh_roll::app::tui::view::readout::compact_lines;
+    use sleigh_roll::app::tui::view::readout::{Glyphs, compact_lines};
     for p in preset::builtin() {
         let s = preset::load(&p.name).unwrap();
         let [d0, d1] = s.chart.delta;
@@ -198,11 +208,11 @@ fn compact_readout_lines_fit_44_columns_and_9_rows_across_presets() {
             let Ok(r) = AnalysisEngine.readout(&s, d, e) else {
                 continue;
             };
-            let lines = compact_lines(&r, 44);
+            let lines = compact_lines(&r, 44, &Glyphs::UNICODE);
             let text = lines.join("\n");
             assert!(lines.len() <= 9, "{} at ({d}, {e}):\n{text}", p.name);
             for l in &lines {
-                assert!(l.len() <= 44, "{} at ({d}, {e}): {l}", p.name);
+                assert!(l.chars().count() <= 44, "{} at ({d}, {e}): {l}", p.name);
             }
         }
     }

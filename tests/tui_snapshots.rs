@@ -86,7 +86,7 @@ fn below_minimum_59x19() {
 #[test]
 fn help_overlay_120x40_ascii() {
     let s = key(state(Mode::Sleigh, 120, 40), KeyCode::Char('?'));
-    assert_eq!(s.overlay, Overlay::Help);
+    assert_eq!(s.overlay, Overlay::Help { first: 0 });
     insta::assert_snapshot!(frame(&s, Marker::Ascii));
 }
 
@@ -143,6 +143,7 @@ fn preset_picker_80x24() {
             description: "user file".into(),
         },
     ];
+    let s = key(s, KeyCode::Char('p'));
     let (s, _) = update(s, Event::PresetList(entries));
     let s = key(s, KeyCode::Down);
     insta::assert_snapshot!(frame(&s, Marker::Ascii));
@@ -196,10 +197,10 @@ fn params_shown_on_focus_sleigh_80x24_braille() {
 }
 
 #[test]
-fn hill_80x24_ascii_readout_compact_with_inset() {
+fn hill_80x24_ascii_readout_compact() {
     let t = frame(&state(Mode::Hill, 80, 24), Marker::Ascii);
     assert!(t.contains("det M "), "{t}");
-    assert!(t.contains("exp(-2 pi xi0) "), "{t}");
+    assert!(t.contains("Abel "), "{t}");
     insta::assert_snapshot!(t);
 }
 

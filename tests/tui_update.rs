@@ -6,6 +6,7 @@ use sleigh_roll::app::tui::engine::SyntheticEngine;
 use sleigh_roll::app::tui::fields::FieldId;
 use sleigh_roll::app::tui::layout;
 use sleigh_roll::app::tui::state::{Focus, Overlay, PresetEntry, State};
+use sleigh_roll::app::tui::state::{Picker, TrajView};
 use sleigh_roll::app::tui::update::{Command, Event, start, update};
 use sleigh_roll::app::tui::worker::run_sync;
 
@@ -44,8 +45,10 @@ fn feed(mut s: State, evs: impl IntoIterator<Item = Event>) -> (State, Vec<Comma
     (s, all)
 }
 
+/// The commands' kinds, without the status message timers.
 fn kinds(cmds: &[Command]) -> Vec<&'static str> {
     cmds.iter()
+        .filter(|c| !matches!(c, Command::ExpireMessage(_)))
         .map(|c| match c {
             Command::Chart { .. } => "chart",
             Command::Curves { .. } => "curves",
@@ -54,6 +57,9 @@ fn kinds(cmds: &[Command]) -> Vec<&'static str> {
             Command::ListPresets => "list",
             Command::LoadPreset(_) => "load",
             Command::Save { .. } => "save",
+            Command::Export(_) => "export",
+            Command::ExpireMessage(_) => "expire",
+            Command::Suspend => "suspend",
             Command::Quit => "quit",
         })
         .collect()
@@ -181,7 +187,7 @@ fn invalid_values_are_refused_naming_the_limit() {
             key(KeyCode::Enter),
         ],
     );
-    assert!(cmds.is_empty());
+    assert!(kinds(&cmds).is_empty());
     assert_eq!(s.scenario.chart.delta, [-0.25, 2.5]);
     let m = s.message.clone().unwrap();
     assert!(m.error && m.text.contains("chart.delta"), "{}", m.text);
@@ -299,9 +305,9 @@ fn resize_and_mouse_click_place_the_cursor() {
     assert_eq!(kinds(&cmds), ["readout", "trajectory"]);
     let cell_d = 2.75 / r.width as f64;
     let cell_e = 1.0 / r.height as f64;
-    assert!(
-        (s.cursor.0 - (-0.25 + 2.75 * ((r.width / 2) as f64 + 0.5) / r.width as f64)).abs() < 1e-12
-    );
+    // Inside the clicked cell (snapped to a round step smaller than a cell).
+    let centre = -0.25 + 2.75 * ((r.width / 2) as f64 + 0.5) / r.width as f64;
+    assert!((s.cursor.0 - centre).abs() <= cell_d / 2.0 + 1e-12);
     assert!((s.cursor.0 - 1.125).abs() <= cell_d);
     assert!((s.cursor.1 - 0.5).abs() <= cell_e);
     // A click outside the plot does nothing.
@@ -335,7 +341,7 @@ fn zoom_pan_and_reset() {
 fn quit_help_and_toggles() {
     let s = settled(hill());
     let (s, _) = feed(s, [ch('?')]);
-    assert_eq!(s.overlay, Overlay::Help);
+    assert_eq!(s.overlay, Overlay::Help { first: 0 });
     let (s, cmds) = feed(s, [ch('x')]);
     assert_eq!(s.overlay, Overlay::None);
     assert!(cmds.is_empty());
@@ -463,4 +469,523 @@ fn clicking_a_parameter_row_selects_that_field() {
     let (n, cmds) = feed(s.clone(), [click(3, 15)]);
     assert!(cmds.is_empty());
     assert_eq!((n.selected, n.focus), (s.selected, Focus::Chart));
+}
+
+fn ctrl(c: char) -> Event {
+    Event::Key(KeyEvent::new(KeyCode::Char(c), KeyModifiers::CONTROL))
+}
+
+/// A capital letter as terminals send it (with the Shift modifier).
+fn cap(c: char) -> Event {
+    Event::Key(KeyEvent::new(KeyCode::Char(c), KeyModifiers::SHIFT))
+}
+
+/// Commands other than the message timers.
+fn work(cmds: &[Command]) -> Vec<&'static str> {
+    kinds(cmds)
+}
+
+fn text(s: &State) -> String {
+    s.message
+        .as_ref()
+        .map(|m| m.text.clone())
+        .unwrap_or_default()
+}
+
+#[test]
+fn capital_hjkl_step_a_tenth_of_hjkl() {
+    // The case: from (0.7, 0.02) `l` moves +0.055 (2.75 / 50), `L` +0.0055.
+    let s = settled(hill());
+    assert_eq!(s.cursor, (0.7, 0.02));
+    let (l, _) = feed(s.clone(), [ch('l')]);
+    assert!((l.cursor.0 - 0.755).abs() < 1e-12, "{:?}", l.cursor);
+    for e in [cap('L'), ch('L'), shift(KeyCode::Right)] {
+        let (big, _) = feed(s.clone(), [e]);
+        assert!((big.cursor.0 - 0.7055).abs() < 1e-12, "{:?}", big.cursor);
+    }
+    let (k, _) = feed(s.clone(), [cap('K')]);
+    assert!((k.cursor.1 - 0.024).abs() < 1e-12, "{:?}", k.cursor);
+    let (h, _) = feed(s.clone(), [cap('H')]);
+    assert!((h.cursor.0 - 0.6945).abs() < 1e-12);
+    let (j, _) = feed(
+        s,
+        [cap('J'), cap('J'), cap('J'), cap('J'), cap('J'), cap('J')],
+    );
+    assert_eq!(j.cursor.1, 0.0, "clamped at the window");
+}
+
+#[test]
+fn keys_typed_ahead_after_p_go_to_the_picker() {
+    // `p fig3 Enter` in one burst: the picker opens at once with the built-ins (the user
+    // files arrive later), the filter takes the letters and Enter loads the first match.
+    let s = settled(hill());
+    let before = s.cursor;
+    let mut evs = vec![ch('p')];
+    evs.extend("fig3".chars().map(ch));
+    evs.push(key(KeyCode::Enter));
+    let (s, cmds) = feed(s, evs);
+    assert_eq!(s.cursor, before, "no key reached the chart");
+    assert_eq!(
+        cmds.iter()
+            .filter(|c| !matches!(c, Command::ExpireMessage(_)))
+            .cloned()
+            .collect::<Vec<_>>(),
+        vec![
+            Command::ListPresets,
+            Command::LoadPreset("fig3a-mathieu".into())
+        ]
+    );
+    assert_eq!(s.overlay, Overlay::None);
+    // The list arriving after the picker closed does not reopen it.
+    let (s, _) = feed(s, [Event::PresetList(vec![])]);
+    assert_eq!(s.overlay, Overlay::None);
+    // `p j j Enter`: j types into the filter; no match, Enter loads nothing.
+    let (s, cmds) = feed(s, [ch('p'), ch('j'), ch('j'), key(KeyCode::Enter)]);
+    assert_eq!(work(&cmds), ["list"]);
+    assert!(matches!(&s.overlay, Overlay::Picker(p) if p.filter == "jj"));
+}
+
+fn entries(names: &[&str]) -> Vec<PresetEntry> {
+    names
+        .iter()
+        .map(|n| PresetEntry {
+            name: n.to_string(),
+            description: format!("about {n}"),
+        })
+        .collect()
+}
+
+fn picker(s: &State) -> &Picker {
+    match &s.overlay {
+        Overlay::Picker(p) => p,
+        o => panic!("no picker: {o:?}"),
+    }
+}
+
+#[test]
+fn picker_opens_on_the_current_preset_and_moves_like_a_list() {
+    let mut s = settled(hill());
+    s.preset_source = "fig5a-mean-damping-0".into();
+    let (s, _) = feed(s, [ch('p')]);
+    let n = sleigh_roll::app::preset::builtin_names().len();
+    assert_eq!(picker(&s).entries.len(), n);
+    assert_eq!(
+        picker(&s).selected_entry().unwrap().name,
+        "fig5a-mean-damping-0"
+    );
+    // User files arrive: the selection stays on the same entry.
+    let mut all = sleigh_roll::app::tui::update::builtin_entries();
+    all.extend(entries(&["./mine.toml"]));
+    let (s, _) = feed(s, [Event::PresetList(all)]);
+    assert_eq!(picker(&s).entries.len(), n + 1);
+    assert_eq!(
+        picker(&s).selected_entry().unwrap().name,
+        "fig5a-mean-damping-0"
+    );
+    let (s, _) = feed(s, [key(KeyCode::End)]);
+    assert_eq!(picker(&s).selected_entry().unwrap().name, "./mine.toml");
+    let (s, _) = feed(s, [key(KeyCode::Home)]);
+    assert_eq!(picker(&s).selected, 0);
+    let (s, _) = feed(s, [key(KeyCode::PageDown)]);
+    assert_eq!(picker(&s).selected, 10);
+    let (s, _) = feed(s, [key(KeyCode::PageDown), key(KeyCode::PageDown)]);
+    assert_eq!(picker(&s).selected, n, "PageDown stops at the last");
+    let (s, _) = feed(s, [key(KeyCode::PageUp), key(KeyCode::Up)]);
+    assert_eq!(picker(&s).selected, n - 11);
+    // Tab: list keys; g G j k move, letters no longer type.
+    let (s, _) = feed(s, [key(KeyCode::Tab), ch('g')]);
+    assert_eq!(picker(&s).selected, 0);
+    let (s, _) = feed(s, [ch('G')]);
+    assert_eq!(picker(&s).selected, n);
+    let (s, _) = feed(s, [ch('k'), ch('k'), ch('j')]);
+    assert_eq!(picker(&s).selected, n - 1);
+    assert_eq!(picker(&s).filter, "");
+    // `/` types again; the filter matches descriptions too, case-insensitively.
+    let (s, _) = feed(s, "/mathieu".chars().map(ch));
+    let p = picker(&s);
+    let names: Vec<&str> = p
+        .matches()
+        .iter()
+        .map(|&i| p.entries[i].name.as_str())
+        .collect();
+    assert!(
+        names.starts_with(&["fig3a-mathieu", "fig3b-mathieu-damped"]),
+        "{names:?}"
+    );
+    assert!(
+        names.contains(&"hill"),
+        "hill's description names Mathieu: {names:?}"
+    );
+    let (s, _) = feed(s, std::iter::repeat_n(key(KeyCode::Backspace), 7));
+    assert_eq!(picker(&s).filter, "");
+    let (s, _) = feed(s, [key(KeyCode::Esc)]);
+    assert_eq!(s.overlay, Overlay::None);
+}
+
+#[test]
+fn zooming_out_at_the_preset_window_clamps_to_epsilon_ge_0() {
+    // The case: `-` at [0, 1] around epsilon = 0.02 would give [-0.02, 1.98].
+    let s = settled(hill());
+    let (s, cmds) = feed(s, [ch('-')]);
+    assert_eq!(s.scenario.chart.epsilon, [0.0, 2.0]);
+    assert!((s.scenario.chart.delta[1] - s.scenario.chart.delta[0] - 5.5).abs() < 1e-12);
+    assert!(work(&cmds).contains(&"chart"));
+    let m = s.message.clone().unwrap();
+    assert!(!m.error && m.text.contains("epsilon >= 0"), "{m:?}");
+    // Panning down at epsilon.min = 0 moves nothing and says why, without an error.
+    let (s2, cmds) = feed(s.clone(), [ch('{')]);
+    assert_eq!(s2.scenario.chart.epsilon, [0.0, 2.0]);
+    assert!(work(&cmds).is_empty());
+    assert!(!s2.message.as_ref().unwrap().error, "{:?}", s2.message);
+    // Ctrl+Down too.
+    let (s2, _) = feed(
+        s2,
+        [Event::Key(KeyEvent::new(
+            KeyCode::Down,
+            KeyModifiers::CONTROL,
+        ))],
+    );
+    assert_eq!(s2.scenario.chart.epsilon, [0.0, 2.0]);
+    // A pan down from [0.5, 2.5] stops at 0 with the height kept.
+    let mut s3 = s;
+    s3.scenario.chart.epsilon = [0.2, 2.2];
+    let (s3, _) = feed(s3, [ch('{')]);
+    assert_eq!(s3.scenario.chart.epsilon, [0.0, 2.0]);
+}
+
+#[test]
+fn a_typed_negative_epsilon_min_is_clamped_to_0() {
+    let mut sc = hill();
+    sc.chart.epsilon = [0.5, 1.0];
+    let s = select(settled(sc), FieldId::EpsMin);
+    let (s, _) = feed(
+        s,
+        [
+            key(KeyCode::Enter),
+            ctrl('u'),
+            ch('-'),
+            ch('1'),
+            key(KeyCode::Enter),
+        ],
+    );
+    assert_eq!(s.scenario.chart.epsilon, [0.0, 1.0]);
+    assert_eq!(s.edit, None);
+    assert!(text(&s).contains("clamped to 0"), "{:?}", s.message);
+}
+
+#[test]
+fn fig2_limit_cycle_opens_on_the_figure8() {
+    let sc = sleigh_roll::app::preset::load("fig2-limit-cycle").unwrap();
+    let s = State::new(sc.clone(), "fig2-limit-cycle", (120, 40));
+    assert_eq!(s.traj_view, TrajView::Figure8);
+    // Also when picked from another preset's session.
+    let s = settled(hill());
+    let (s, _) = feed(
+        s,
+        [Event::PresetLoaded(Ok(("fig2-limit-cycle".into(), sc)))],
+    );
+    assert_eq!(s.traj_view, TrajView::Figure8);
+    // Other presets open on psi(tau).
+    let (s, _) = feed(
+        s,
+        [Event::PresetLoaded(Ok((
+            "default".into(),
+            sleigh_roll::app::preset::load("default").unwrap(),
+        )))],
+    );
+    assert_eq!(s.traj_view, TrajView::Time);
+}
+
+#[test]
+fn xi_bar_nudges_treat_off_as_below_zero() {
+    use sleigh_roll::app::scenario::DampingTarget;
+    let s = select(settled(Scenario::default()), FieldId::XiBarTarget);
+    assert_eq!(s.scenario.damping, None);
+    let (s, cmds) = feed(s.clone(), [key(KeyCode::Left)]);
+    assert_eq!(s.scenario.damping, None, "left from off stays off");
+    assert!(work(&cmds).is_empty());
+    let (s, _) = feed(s, [key(KeyCode::Right)]);
+    assert_eq!(s.scenario.damping, Some(DampingTarget { xi_bar: 0.0 }));
+    let (s, _) = feed(s, [key(KeyCode::Right), key(KeyCode::Right)]);
+    assert_eq!(s.scenario.damping, Some(DampingTarget { xi_bar: 0.1 }));
+    let (s, _) = feed(s, [key(KeyCode::Left), key(KeyCode::Left)]);
+    assert_eq!(s.scenario.damping, Some(DampingTarget { xi_bar: 0.0 }));
+    let (s, _) = feed(s, [key(KeyCode::Left)]);
+    assert_eq!(s.scenario.damping, None, "left from 0 is off again");
+    // A coarse nudge from 0.2 stops at 0 first.
+    let mut s2 = s.clone();
+    s2.scenario.damping = Some(DampingTarget { xi_bar: 0.2 });
+    let (s2, _) = feed(s2, [shift(KeyCode::Left)]);
+    assert_eq!(s2.scenario.damping, Some(DampingTarget { xi_bar: 0.0 }));
+    // The editing hint says how to get back to off.
+    let (s, _) = feed(s, [key(KeyCode::Enter)]);
+    assert_eq!(s.edit.as_deref(), Some("off"));
+    assert!(sleigh_roll::app::tui::fields::valid_range(FieldId::XiBarTarget).contains("off"));
+}
+
+#[test]
+fn clicks_snap_to_round_coordinates_inside_the_cell() {
+    use sleigh_roll::app::tui::fields::num;
+    use sleigh_roll::app::tui::update::nice_step;
+    let s = settled(hill());
+    let r = layout::chart_plot(120, 40, false).unwrap();
+    let cd = 2.75 / r.width as f64;
+    let ce = 1.0 / r.height as f64;
+    let (sd, se) = (nice_step(cd), nice_step(ce));
+    assert!(
+        sd <= cd && sd > cd / 5.0 && se <= ce && se > ce / 5.0,
+        "{sd} {se}"
+    );
+    for (col, row) in [
+        (r.x, r.y),
+        (r.x + 17, r.y + 5),
+        (r.x + r.width - 1, r.y + r.height - 1),
+    ] {
+        let (n, _) = feed(s.clone(), [click(col, row)]);
+        let (d, e) = n.cursor;
+        let (i, j) = ((col - r.x) as f64, (row - r.y) as f64);
+        assert!(
+            d >= -0.25 + i * cd - 1e-12 && d <= -0.25 + (i + 1.0) * cd + 1e-12,
+            "{d}"
+        );
+        assert!(
+            e <= 1.0 - j * ce + 1e-12 && e >= 1.0 - (j + 1.0) * ce - 1e-12,
+            "{e}"
+        );
+        // Multiples of the step, shown with few digits (not 1.44643, 0.382353).
+        assert!(((d / sd) - (d / sd).round()).abs() < 1e-9, "{d}");
+        assert!(((e / se) - (e / se).round()).abs() < 1e-9, "{e}");
+        assert!(
+            num(d).len() <= 5 && num(e).len() <= 5,
+            "{} {}",
+            num(d),
+            num(e)
+        );
+    }
+}
+
+#[test]
+fn the_wheel_zooms_about_the_pointer() {
+    let s = settled(hill());
+    let r = layout::chart_plot(120, 40, false).unwrap();
+    let at = |s: &State, col: u16, row: u16| {
+        let [d0, d1] = s.scenario.chart.delta;
+        let [e0, e1] = s.scenario.chart.epsilon;
+        (
+            d0 + ((col - r.x) as f64 + 0.5) / r.width as f64 * (d1 - d0),
+            e1 - ((row - r.y) as f64 + 0.5) / r.height as f64 * (e1 - e0),
+        )
+    };
+    let (col, row) = (r.x + 10, r.y + 4);
+    let p0 = at(&s, col, row);
+    let wheel = |kind| {
+        Event::Mouse(MouseEvent {
+            kind,
+            column: col,
+            row,
+            modifiers: KeyModifiers::NONE,
+        })
+    };
+    let (s, cmds) = feed(s, [wheel(MouseEventKind::ScrollUp)]);
+    assert!(work(&cmds).contains(&"chart"));
+    let [d0, d1] = s.scenario.chart.delta;
+    assert!((d1 - d0 - 0.8 * 2.75).abs() < 1e-9);
+    let p1 = at(&s, col, row);
+    assert!(
+        (p1.0 - p0.0).abs() < 1e-9 && (p1.1 - p0.1).abs() < 1e-9,
+        "{p0:?} {p1:?}"
+    );
+    assert!(s.cursor.0 >= d0 && s.cursor.0 <= d1, "cursor kept inside");
+    let (s, _) = feed(s, [wheel(MouseEventKind::ScrollDown)]);
+    assert!((s.scenario.chart.delta[1] - s.scenario.chart.delta[0] - 2.75).abs() < 1e-9);
+}
+
+#[test]
+fn undo_redo_and_the_modified_marker() {
+    let s = select(settled(hill()), FieldId::Xi0);
+    assert!(!s.modified());
+    let (s, _) = feed(s, [key(KeyCode::Right), key(KeyCode::Right)]);
+    assert_eq!(s.scenario.hill.xi0, 0.02);
+    assert!(s.modified());
+    // Cursor moves and views are not edits; undo keeps the cursor where it is.
+    let (s, _) = feed(s, [key(KeyCode::Tab), ch('l'), ch('v')]);
+    let cursor = s.cursor;
+    let (s, cmds) = feed(s, [ch('u')]);
+    assert_eq!(s.scenario.hill.xi0, 0.01);
+    assert_eq!(work(&cmds), ["chart", "curves", "readout", "trajectory"]);
+    let (s, _) = feed(s, [ch('u')]);
+    assert_eq!(s.scenario.hill.xi0, 0.0);
+    assert!(!s.modified(), "back to the loaded values: no [+]");
+    assert_eq!(s.cursor, cursor);
+    assert_eq!(s.traj_view, TrajView::Phase);
+    let (s, cmds) = feed(s, [ch('u')]);
+    assert!(text(&s).contains("nothing to undo") && work(&cmds).is_empty());
+    let (s, _) = feed(s, [ctrl('r')]);
+    assert_eq!(s.scenario.hill.xi0, 0.01);
+    assert!(s.modified());
+    // A new edit drops the redo branch.
+    let (s, _) = feed(s, [ch('+')]);
+    let (s, _) = feed(s, [ctrl('r')]);
+    assert!(text(&s).contains("nothing to redo"));
+    let (s, _) = feed(s, [ch('u'), ch('u')]);
+    assert_eq!(s.scenario.chart.delta, [-0.25, 2.5]);
+    assert_eq!(s.scenario.hill.xi0, 0.0);
+    // Saving makes the current scenario the reference.
+    let (s, _) = feed(s, [ctrl('r')]);
+    assert!(s.modified());
+    let (s, _) = feed(s, [ch('s'), key(KeyCode::Enter)]);
+    let (s, _) = feed(s, [Event::Saved(Ok("x.toml".into()))]);
+    assert!(!s.modified());
+}
+
+#[test]
+fn quitting_with_unsaved_edits_asks() {
+    let s = settled(hill());
+    let (s1, cmds) = feed(s.clone(), [ch('q')]);
+    assert!(
+        s1.quit && cmds == vec![Command::Quit],
+        "nothing to lose: quits"
+    );
+    let (s, _) = feed(s, [ch('+')]);
+    let (s1, cmds) = feed(s.clone(), [ch('q')]);
+    assert_eq!(s1.overlay, Overlay::ConfirmQuit);
+    assert!(!s1.quit && work(&cmds).is_empty());
+    let (s2, _) = feed(s1.clone(), [ch('n')]);
+    assert!(!s2.quit && s2.overlay == Overlay::None);
+    for k in [ch('q'), ch('y')] {
+        let (s3, cmds) = feed(s1.clone(), [k]);
+        assert!(s3.quit && cmds.contains(&Command::Quit));
+    }
+    let (s4, cmds) = feed(s, [cap('Q')]);
+    assert!(s4.quit && cmds.contains(&Command::Quit), "Q quits at once");
+}
+
+#[test]
+fn bookmarks_mark_and_jump_and_are_saved() {
+    let s = settled(hill());
+    let (s, _) = feed(s, [ch('m'), ch('a')]);
+    assert_eq!(s.scenario.bookmarks.len(), 1);
+    assert_eq!(s.scenario.bookmarks[0].name, "a");
+    assert_eq!(
+        (
+            s.scenario.bookmarks[0].delta,
+            s.scenario.bookmarks[0].epsilon
+        ),
+        (0.7, 0.02)
+    );
+    assert!(s.modified(), "marks are saved with the scenario");
+    let (s, _) = feed(s, [ch('l'), ch('l'), ch('k'), ch('m'), ch('b')]);
+    let b = s.cursor;
+    let (s, cmds) = feed(s, [ch('\''), ch('a')]);
+    assert_eq!(s.cursor, (0.7, 0.02));
+    assert_eq!(work(&cmds), ["readout", "trajectory"]);
+    let (s, _) = feed(s, [ch('\''), ch('b')]);
+    assert_eq!(s.cursor, b);
+    let (s, cmds) = feed(s, [ch('\''), ch('z')]);
+    assert!(
+        s.message.as_ref().unwrap().error && text(&s).contains("a b"),
+        "{:?}",
+        s.message
+    );
+    assert!(work(&cmds).is_empty());
+    // A mark outside the window brings the window along.
+    let (s, _) = feed(s, [ch('+'), ch('+'), ch('+')]);
+    let (s, _) = feed(s, [ch('\''), ch('a')]);
+    assert_eq!(s.cursor, (0.7, 0.02));
+    // m then a non-letter cancels; the key does nothing else.
+    let (s2, cmds) = feed(s.clone(), [ch('m'), ch('q')]);
+    assert!(!s2.quit && work(&cmds).is_empty());
+    // The marks round-trip through the preset file ([[bookmarks]], schema version 1).
+    let text = sleigh_roll::app::preset::to_toml(&s.scenario);
+    assert!(text.contains("[[bookmarks]]"), "{text}");
+    assert!(text.contains("version = 1"));
+    let back = sleigh_roll::app::preset::parse(&text, "saved").unwrap();
+    assert_eq!(back.bookmarks, s.scenario.bookmarks);
+    assert_eq!(back, s.scenario);
+}
+
+#[test]
+fn messages_clear_on_the_next_key_and_after_a_while() {
+    let s = settled(hill());
+    let (s, cmds) = feed(s, [ch('u')]);
+    let id = s.message.as_ref().unwrap().id;
+    assert_eq!(cmds, vec![Command::ExpireMessage(id)]);
+    // An older timer does not clear a newer message.
+    let (s, _) = feed(s, [ch('u')]);
+    let (s, _) = feed(s, [Event::MessageExpired(id)]);
+    assert!(s.message.is_some());
+    let id2 = s.message.as_ref().unwrap().id;
+    let (s2, _) = feed(s.clone(), [Event::MessageExpired(id2)]);
+    assert_eq!(s2.message, None);
+    let (s3, _) = feed(s, [ch('l')]);
+    assert_eq!(s3.message, None, "the next key clears it");
+}
+
+#[test]
+fn export_writes_chart_and_trajectory_csv_and_asks_before_overwriting() {
+    use sleigh_roll::app::tui::worker::io;
+    let dir = std::env::temp_dir().join(format!("sleigh-w9-export-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut sc = Scenario::default();
+    sc.chart.layer = sleigh_roll::app::scenario::LayerName::XiBar;
+    sc.chart.grid = [5, 4];
+    let s = settled(sc);
+    let (s, cmds) = feed(s, [ch('e')]);
+    let mut req = match &cmds[..] {
+        [Command::Export(r)] => r.as_ref().clone(),
+        c => panic!("{c:?}"),
+    };
+    assert_eq!(req.stem, "test");
+    req.stem = dir.join("test").display().to_string();
+    let ev = io::export(&req);
+    let Event::Exported(Ok(paths)) = &ev else {
+        panic!("{ev:?}")
+    };
+    let names: Vec<String> = paths
+        .iter()
+        .map(|p| {
+            std::path::Path::new(p)
+                .file_name()
+                .unwrap()
+                .to_string_lossy()
+                .into_owned()
+        })
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "test-chart.csv",
+            "test-homogeneous.csv",
+            "test-forced.csv",
+            "test-nonlinear.csv"
+        ]
+    );
+    let chart = std::fs::read_to_string(&paths[0]).unwrap();
+    let mut lines = chart.lines();
+    assert_eq!(lines.next(), Some("delta,epsilon,max_abs,class,xi_bar"));
+    assert_eq!(lines.count(), 5 * 4);
+    let hom = std::fs::read_to_string(&paths[1]).unwrap();
+    assert!(hom.starts_with("tau,psi,psi_dot\n0,0.01,"), "{hom}");
+    let nl = std::fs::read_to_string(&paths[3]).unwrap();
+    assert!(nl.starts_with("tau,psi,psi_dot,t,u,theta_dot\n"), "{nl}");
+    let (s, _) = feed(s, [ev]);
+    assert!(
+        text(&s).contains("test-chart.csv"),
+        "paths shown: {:?}",
+        s.message
+    );
+    // Again: the files exist, so it asks; n keeps them, y overwrites.
+    let again = io::export(&req);
+    let Event::ExportExists(existing) = &again else {
+        panic!("{again:?}")
+    };
+    assert_eq!(existing.len(), 4);
+    let (s, _) = feed(s, [again]);
+    assert!(matches!(s.overlay, Overlay::ConfirmExport { .. }));
+    let (s2, cmds) = feed(s.clone(), [ch('n')]);
+    assert!(work(&cmds).is_empty() && s2.overlay == Overlay::None);
+    let (_, cmds) = feed(s, [ch('y')]);
+    assert!(matches!(&cmds[..], [Command::Export(r)] if r.force));
+    std::fs::remove_dir_all(&dir).unwrap();
 }

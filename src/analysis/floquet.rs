@@ -71,6 +71,21 @@ pub struct FloquetResult {
     pub class: Class,
 }
 
+impl FloquetResult {
+    /// det M from the monodromy's entries, M11 M22 - M12 M21 (scaled by the largest entry so
+    /// it overflows only with det M itself): an independent check of [`FloquetResult::det`],
+    /// which is set from Abel's identity det M = exp(-2 pi xi0) (`eq:hom_lin`). It loses digits
+    /// once |M_ij|^2 >> |det M| (cancellation), which is why `det` does not use it.
+    pub fn det_from_entries(&self) -> f64 {
+        let [[a, b], [c, d]] = self.monodromy;
+        let s = [a, b, c, d].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        if s == 0.0 || !s.is_finite() {
+            return a * d - b * c;
+        }
+        ((a / s) * (d / s) - (b / s) * (c / s)) * s * s
+    }
+}
+
 /// | |lambda| - 1 | below which an equation with zero mean damping (det M = 1 by Abel's
 /// identity) is classified `Bounded`: the integrator's accuracy, with margin.
 pub const BOUNDED_TOLERANCE: f64 = 1e-9;

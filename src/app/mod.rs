@@ -2,6 +2,7 @@
 //! The only layer that does I/O or knows about terminals.
 
 pub mod cli;
+pub mod csv;
 pub mod preset;
 pub mod scenario;
 pub mod tui;

@@ -395,6 +395,12 @@ pub fn to_toml(scenario: &Scenario) -> String {
 /// Write `scenario` to `path` atomically (temp file in the same directory, fsync, then
 /// link/rename into place). Refuses to overwrite an existing file unless `force`.
 pub fn save(scenario: &Scenario, path: &Path, force: bool) -> Result<(), PresetError> {
+    write_atomic(path, to_toml(scenario).as_bytes(), force)
+}
+
+/// Write `bytes` to `path` atomically (as [`save`] does; also used by the explorer's CSV
+/// export). Refuses to overwrite an existing file unless `force`.
+pub fn write_atomic(path: &Path, bytes: &[u8], force: bool) -> Result<(), PresetError> {
     let io = |error: std::io::Error| PresetError::Io {
         path: path.to_path_buf(),
         error,
@@ -416,7 +422,7 @@ pub fn save(scenario: &Scenario, path: &Path, force: bool) -> Result<(), PresetE
     let tmp = dir.join(format!(".{file_name}.{}.tmp", std::process::id()));
     let result = (|| {
         let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(to_toml(scenario).as_bytes())?;
+        f.write_all(bytes)?;
         f.sync_all()?;
         drop(f);
         if force {

@@ -219,6 +219,38 @@ impl Default for CursorParams {
     }
 }
 
+/// What the explorer's roll pane shows first (`[trajectory] view`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TrajectoryView {
+    /// psi(tau).
+    #[default]
+    Time,
+    /// Phase portrait (psi, psi').
+    Phase,
+    /// The (u, thetadot) figure-8 of the limit cycle (sleigh mode; psi(tau) in hill mode).
+    Figure8,
+}
+
+impl TrajectoryView {
+    /// True for the default view (not written to a saved file).
+    pub fn is_time(&self) -> bool {
+        *self == TrajectoryView::Time
+    }
+}
+
+/// `[[bookmarks]]`: a named chart point (the explorer's `m` / `'` marks).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Bookmark {
+    /// Name (the explorer uses one letter).
+    pub name: String,
+    /// delta of the point.
+    pub delta: f64,
+    /// epsilon of the point.
+    pub epsilon: f64,
+}
+
 /// `[trajectory]`: what the roll pane shows.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -231,6 +263,9 @@ pub struct TrajectoryParams {
     pub psi0: f64,
     /// Initial roll rate psi'(0) (per unit tau).
     pub psidot0: f64,
+    /// The view the explorer opens on (optional; default psi(tau)).
+    #[serde(skip_serializing_if = "TrajectoryView::is_time")]
+    pub view: TrajectoryView,
 }
 
 impl Default for TrajectoryParams {
@@ -244,6 +279,7 @@ impl Default for TrajectoryParams {
             ],
             psi0: 0.01,
             psidot0: 0.0,
+            view: TrajectoryView::Time,
         }
     }
 }
@@ -270,6 +306,9 @@ pub struct Scenario {
     pub cursor: CursorParams,
     /// Trajectory pane.
     pub trajectory: TrajectoryParams,
+    /// Named chart points (optional; written last, as `[[bookmarks]]`).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub bookmarks: Vec<Bookmark>,
 }
 
 impl Default for Scenario {
@@ -284,6 +323,7 @@ impl Default for Scenario {
             chart: ChartParams::default(),
             cursor: CursorParams::default(),
             trajectory: TrajectoryParams::default(),
+            bookmarks: Vec::new(),
         }
     }
 }
@@ -340,6 +380,17 @@ impl Scenario {
         }
         finite("trajectory.psi0", t.psi0)?;
         finite("trajectory.psidot0", t.psidot0)?;
+        for b in &self.bookmarks {
+            if b.name.trim().is_empty() {
+                return Err(ScenarioError::range(
+                    "bookmarks.name",
+                    "a non-empty name",
+                    format!("{:?}", b.name),
+                ));
+            }
+            finite("bookmarks.delta", b.delta)?;
+            finite("bookmarks.epsilon", b.epsilon)?;
+        }
         Ok(())
     }
 }

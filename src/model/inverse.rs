@@ -216,9 +216,10 @@ impl Map {
             let r_inf = self.num / self.abs_s3;
             let edge = epsilon * r_inf + delta;
             if edge <= 0.0 {
+                // One number to beat, then the edge's law (rounded; + 0.0 turns -0 into 0).
+                let bound = (-epsilon * r_inf * 1e6).round() / 1e6 + 0.0;
                 return Err(format!(
-                    "delta must exceed -{r_inf:.6} epsilon = {:.6} (A grows without bound at that edge)",
-                    -epsilon * r_inf
+                    "delta must exceed {bound} here (the edge delta = -{r_inf:.6} x epsilon, where A grows without bound)"
                 ));
             }
             // H(y) >= a0/y^2 - edge, so H > 0 below y_lo.

@@ -8,7 +8,7 @@ use crate::analysis::hill::HillEquation;
 use crate::analysis::response::{self, ResponseModel};
 use crate::analysis::source::PointEquation;
 use crate::app::preset;
-use crate::app::scenario::{MAX_PERIODS, Mode, Scenario};
+use crate::app::scenario::{LayerName, MAX_PERIODS, Mode, Scenario};
 use crate::app::tui::{self, Marker, TuiOptions};
 use crate::model::body::Body;
 use crate::model::inverse;
@@ -206,10 +206,7 @@ pub fn dispatch(cli: Cli) -> Result<()> {
                         periods,
                         samples_per_period,
                     );
-                    writeln!(out, "tau,psi,psi_dot")?;
-                    for k in 0..tr.tau.len() {
-                        writeln!(out, "{},{},{}", tr.tau[k], tr.psi[k], tr.psi_dot[k])?;
-                    }
+                    crate::app::csv::write_roll(&mut out, &tr)?;
                     if tr.tau.len() < periods as usize * samples_per_period + 1 {
                         out.flush()?;
                         anyhow::bail!(
@@ -233,19 +230,13 @@ pub fn dispatch(cli: Cli) -> Result<()> {
                         periods,
                         samples_per_period,
                     )?;
-                    writeln!(out, "tau,psi,psi_dot,t,u,theta_dot")?;
-                    for k in 0..tr.t.len() {
-                        writeln!(
-                            out,
-                            "{},{},{},{},{},{}",
-                            tr.roll.tau[k],
-                            tr.roll.psi[k],
-                            tr.roll.psi_dot[k],
-                            tr.t[k],
-                            tr.u[k],
-                            tr.theta_dot[k]
-                        )?;
-                    }
+                    crate::app::csv::write_nonlinear(
+                        &mut out,
+                        &tr.roll,
+                        &tr.t,
+                        &tr.u,
+                        &tr.theta_dot,
+                    )?;
                 }
             }
             out.flush()?;
@@ -289,40 +280,17 @@ fn chart(s: &Scenario, layers: &[LayerArg], stats: bool) -> Result<()> {
         );
     }
     let mut out = std::io::BufWriter::new(std::io::stdout().lock());
-    write!(out, "delta,epsilon,max_abs,class")?;
-    for l in layers {
-        write!(out, ",{}", layer_name(*l))?;
-    }
-    writeln!(out)?;
-    let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
-    for p in &chart.points {
-        write!(
-            out,
-            "{},{},{},{}",
-            p.delta,
-            p.epsilon,
-            opt(p.max_abs),
-            p.class.as_str()
-        )?;
-        for l in layers {
-            let v = match l {
-                LayerArg::XiBar => p.xi_bar,
-                LayerArg::Forcing => p.forcing,
-                LayerArg::Amplitude => p.amplitude,
-            };
-            write!(out, ",{}", opt(v))?;
-        }
-        writeln!(out)?;
-    }
+    let names: Vec<LayerName> = layers.iter().map(|l| layer_name(*l)).collect();
+    crate::app::csv::write_chart(&mut out, &chart.points, &names, true)?;
     out.flush()?;
     Ok(())
 }
 
-fn layer_name(l: LayerArg) -> &'static str {
+fn layer_name(l: LayerArg) -> LayerName {
     match l {
-        LayerArg::XiBar => "xi_bar",
-        LayerArg::Forcing => "forcing",
-        LayerArg::Amplitude => "amplitude",
+        LayerArg::XiBar => LayerName::XiBar,
+        LayerArg::Forcing => LayerName::Forcing,
+        LayerArg::Amplitude => LayerName::Amplitude,
     }
 }
 

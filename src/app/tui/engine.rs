@@ -101,6 +101,8 @@ pub struct Readout {
 pub struct NonlinearData {
     /// Roll: tau, psi, dpsi/dtau.
     pub roll: Trajectory,
+    /// Time t, s, at the same samples.
+    pub t: Vec<f64>,
     /// Forward speed u, m/s, at the same samples.
     pub u: Vec<f64>,
     /// Yaw rate thetadot, rad/s, at the same samples.
@@ -289,6 +291,7 @@ impl Engine for AnalysisEngine {
             nonlinear(&body, p, t.psi0, t.psidot0, t.periods, SAMPLES_PER_PERIOD)
                 .map(|n| NonlinearData {
                     roll: n.roll,
+                    t: n.t,
                     u: n.u,
                     theta_dot: n.theta_dot,
                 })
@@ -405,7 +408,8 @@ impl Engine for SyntheticEngine {
         Ok(Readout {
             equation: HillEquation::mathieu(delta, epsilon),
             floquet: FloquetResult {
-                monodromy: [[l1.re, 0.0], [0.0, l2.re]],
+                // The companion matrix of lambda^2 - tr lambda + det: the same multipliers.
+                monodromy: [[0.0, -(l1 * l2).re], [1.0, (l1 + l2).re]],
                 multipliers: [l1, l2],
                 exponents: [ln(l1), ln(l2)],
                 max_abs: m,
@@ -451,6 +455,7 @@ impl Engine for SyntheticEngine {
             nonlinear: sleigh.then(|| {
                 Ok(NonlinearData {
                     roll: mk(1.5 * t.psi0),
+                    t: tau.iter().map(|x| x / 0.77).collect(),
                     u: tau.iter().map(|x| 0.2 + 0.01 * (2.0 * x).sin()).collect(),
                     theta_dot: tau.iter().map(|x| 0.5 * x.sin()).collect(),
                 })

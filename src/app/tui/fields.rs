@@ -349,8 +349,18 @@ pub fn nudge(s: &Scenario, id: FieldId, dir: i32, coarse: bool) -> Scenario {
             }
         }
         XiBarTarget => {
+            // `off` sits below 0: right from off holds xi_bar = 0, left from 0 goes back to
+            // off, left from off stays (a negative target can still be typed).
             out.damping = match s.damping {
-                None => Some(DampingTarget { xi_bar: 0.0 }),
+                None if dir > 0 => Some(DampingTarget { xi_bar: 0.0 }),
+                None => None,
+                Some(d) if dir < 0 && d.xi_bar >= 0.0 && d.xi_bar + step < 0.0 => {
+                    if d.xi_bar > 0.0 {
+                        Some(DampingTarget { xi_bar: 0.0 })
+                    } else {
+                        None
+                    }
+                }
                 Some(d) => Some(DampingTarget {
                     xi_bar: tidy(d.xi_bar + step),
                 }),
@@ -463,4 +473,26 @@ pub fn set_text(s: &Scenario, id: FieldId, text: &str) -> Result<Scenario, Strin
 /// the field (TOML key path) and its valid range.
 pub fn check(s: &Scenario) -> Result<(), String> {
     s.validate().map_err(|e| e.to_string())
+}
+
+/// The field's valid values in words (the editing hint), as `Scenario::validate` checks them.
+pub fn valid_range(id: FieldId) -> &'static str {
+    match id {
+        Mode => "sleigh or hill",
+        Density | WaterDensity | B | H | Gravity => "> 0",
+        SemiMajor => "> 0, >= semi_minor (prolate)",
+        SemiMinor => "> 0, <= semi_major (prolate)",
+        CU | CTheta | CPsi => ">= 0",
+        AddedMass => "lamb or none",
+        XiBarTarget => "a number, or off (hold c_psi instead)",
+        Gamma | Xi0 | XiCos | XiSin | C1 | S1 | C3 | S3 | Psi0 | Psidot0 => "a finite number",
+        DeltaMin => "< delta.max",
+        DeltaMax => "> delta.min",
+        EpsMin => ">= 0, < epsilon.max (below 0 clamps to 0)",
+        EpsMax => "> epsilon.min",
+        NDelta | NEps => "2..=2000",
+        Layer => "stability, xi_bar, forcing or amplitude",
+        OverlayCurves | OverlayXiZero => "on or off",
+        Periods => "1..=10000",
+    }
 }

@@ -11,6 +11,7 @@
 
 pub mod engine;
 pub mod fields;
+pub mod keymap;
 pub mod layout;
 pub mod state;
 pub mod terminal;

@@ -4,6 +4,8 @@ use super::engine::{ChartData, CurveSample, Readout, TrajectoryData};
 use super::fields::{self, FieldId};
 use crate::app::scenario::{Scenario, TrajectoryModel};
 
+pub use crate::app::scenario::TrajectoryView as TrajView;
+
 /// Which pane receives the arrow keys.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Focus {
@@ -12,18 +14,6 @@ pub enum Focus {
     Chart,
     /// The parameters: arrows select and nudge fields.
     Params,
-}
-
-/// What the trajectory pane draws.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum TrajView {
-    /// psi(tau).
-    #[default]
-    Time,
-    /// Phase portrait (psi, psi').
-    Phase,
-    /// The (u, thetadot) figure-8 of the limit cycle (sleigh mode).
-    Figure8,
 }
 
 /// A preset the picker offers.
@@ -35,21 +25,79 @@ pub struct PresetEntry {
     pub description: String,
 }
 
+/// The preset picker: every entry, a filter typed by the user, the selection among the matches.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Picker {
+    /// Entries (built-ins then user files).
+    pub entries: Vec<PresetEntry>,
+    /// Filter text: every whitespace-separated term must occur (case-insensitively) in the
+    /// name or the description.
+    pub filter: String,
+    /// Selected position in [`Picker::matches`].
+    pub selected: usize,
+    /// List keys mode (after Tab): j k g G move instead of typing into the filter.
+    pub list_keys: bool,
+}
+
+impl Picker {
+    /// Indices of the entries matching the filter, name matches first, then list order.
+    pub fn matches(&self) -> Vec<usize> {
+        let terms: Vec<String> = self
+            .filter
+            .split_whitespace()
+            .map(|t| t.to_lowercase())
+            .collect();
+        let mut hits: Vec<(bool, usize)> = self
+            .entries
+            .iter()
+            .enumerate()
+            .filter_map(|(i, e)| {
+                let name = e.name.to_lowercase();
+                let text = format!("{name} {}", e.description.to_lowercase());
+                terms
+                    .iter()
+                    .all(|t| text.contains(t.as_str()))
+                    .then(|| (!terms.iter().all(|t| name.contains(t.as_str())), i))
+            })
+            .collect();
+        hits.sort();
+        hits.into_iter().map(|(_, i)| i).collect()
+    }
+
+    /// The selected entry, if any matches.
+    pub fn selected_entry(&self) -> Option<&PresetEntry> {
+        let m = self.matches();
+        m.get(self.selected.min(m.len().saturating_sub(1)))
+            .map(|&i| &self.entries[i])
+    }
+
+    /// Select the entry named `name` (clearing the filter when it hides it); false if absent.
+    pub fn select_name(&mut self, name: &str) -> bool {
+        if let Some(p) = self
+            .matches()
+            .iter()
+            .position(|&i| self.entries[i].name == name)
+        {
+            self.selected = p;
+            return true;
+        }
+        false
+    }
+}
+
 /// A modal overlay on top of the panes.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub enum Overlay {
     /// None.
     #[default]
     None,
-    /// The key help.
-    Help,
-    /// The preset picker.
-    Picker {
-        /// Entries (built-ins then user files).
-        entries: Vec<PresetEntry>,
-        /// Selected index.
-        selected: usize,
+    /// The key help, scrolled by `first` lines.
+    Help {
+        /// First line shown.
+        first: usize,
     },
+    /// The preset picker.
+    Picker(Picker),
     /// Asking for a file name to save to.
     SavePrompt {
         /// Typed text.
@@ -59,6 +107,13 @@ pub enum Overlay {
     ConfirmOverwrite {
         /// Target path.
         path: String,
+    },
+    /// Unsaved edits: quit anyway? (y / q quit, anything else stays)
+    ConfirmQuit,
+    /// Export files exist: overwrite them?
+    ConfirmExport {
+        /// The existing targets.
+        paths: Vec<String>,
     },
 }
 
@@ -112,14 +167,41 @@ pub struct Timings {
     pub trajectory_ms: Option<f64>,
 }
 
-/// A one-line message in the status bar (edit refusals, load/save results).
+/// A one-line message in the status bar (edit refusals, load/save results). It clears on the
+/// next key or after [`MESSAGE_SECONDS`] (the runtime sends `Event::MessageExpired(id)`).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Message {
     /// Text.
     pub text: String,
     /// True for errors.
     pub error: bool,
+    /// Serial number (a timer for an older message does not clear a newer one).
+    pub id: u64,
 }
+
+/// Seconds a status message stays (unless a key clears it sooner).
+pub const MESSAGE_SECONDS: u64 = 5;
+
+/// A key that waits for a letter: `m` (set a mark) or `'` (jump to one).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Pending {
+    /// `m`: the next letter names a bookmark at the cursor.
+    Mark,
+    /// `'`: the next letter jumps to that bookmark.
+    Jump,
+}
+
+/// Undo / redo of parameter edits: scenarios before (undo) and after (redo) the current one.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct History {
+    /// Older scenarios, newest last.
+    pub undo: Vec<Scenario>,
+    /// Undone scenarios, newest undo last.
+    pub redo: Vec<Scenario>,
+}
+
+/// Most undo steps kept.
+pub const MAX_UNDO: usize = 200;
 
 /// Everything on screen.
 #[derive(Debug, Clone, PartialEq)]
@@ -128,6 +210,20 @@ pub struct State {
     pub scenario: Scenario,
     /// Preset name shown in the status bar.
     pub preset_name: String,
+    /// What the preset was loaded from (built-in name or path; the picker opens on it).
+    pub preset_source: String,
+    /// The scenario as loaded or last saved (the `[+]` marker compares with it).
+    pub saved: Scenario,
+    /// Undo / redo stacks.
+    pub history: History,
+    /// A key waiting for its letter (`m` / `'`).
+    pub pending: Option<Pending>,
+    /// Serial number of the last message.
+    pub message_seq: u64,
+    /// The preset being loaded (from the picker), until it arrives.
+    pub loading: Option<String>,
+    /// The scenario being saved, until the save is confirmed.
+    pub saving: Option<Scenario>,
     /// The chart window of the loaded preset (reset with `0`).
     pub base_window: ([f64; 2], [f64; 2]),
     /// Terminal size (columns, rows).
@@ -179,8 +275,16 @@ impl State {
         let base_window = (scenario.chart.delta, scenario.chart.epsilon);
         let mut s = Self {
             cursor: (scenario.cursor.delta, scenario.cursor.epsilon),
+            traj_view: scenario.trajectory.view,
+            saved: scenario.clone(),
             scenario,
             preset_name: preset_name.to_string(),
+            preset_source: preset_name.to_string(),
+            history: History::default(),
+            pending: None,
+            message_seq: 0,
+            loading: None,
+            saving: None,
             base_window,
             size,
             focus: Focus::Chart,
@@ -193,7 +297,6 @@ impl State {
             curves: Slot::default(),
             readout: Slot::default(),
             trajectory: Slot::default(),
-            traj_view: TrajView::Time,
             overlay: Overlay::None,
             chart_gen: 0,
             point_gen: 0,
@@ -202,6 +305,10 @@ impl State {
             timings: Timings::default(),
             quit: false,
         };
+        if s.traj_view == TrajView::Figure8 && s.scenario.mode != crate::app::scenario::Mode::Sleigh
+        {
+            s.traj_view = TrajView::Time;
+        }
         s.clamp_cursor();
         s
     }
@@ -234,6 +341,19 @@ impl State {
         );
         self.scenario.cursor.delta = self.cursor.0;
         self.scenario.cursor.epsilon = self.cursor.1;
+    }
+
+    /// True when the parameters differ from the loaded or saved scenario (the cursor and the
+    /// roll pane's view do not count).
+    pub fn modified(&self) -> bool {
+        let strip = |s: &Scenario| {
+            let mut s = s.clone();
+            s.cursor = Default::default();
+            s.trajectory.view = Default::default();
+            s.trajectory.models.clear();
+            s
+        };
+        strip(&self.scenario) != strip(&self.saved)
     }
 
     /// True when a trajectory model is shown.

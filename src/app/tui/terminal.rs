@@ -49,6 +49,29 @@ fn install_panic_hook(mouse: bool) {
     }));
 }
 
+/// Ctrl-Z: give the terminal back to the shell, stop the process as job control expects
+/// (SIGTSTP), and after `fg` take the terminal again and clear it so the next draw repaints
+/// everything.
+fn suspend<B: ratatui::backend::Backend>(
+    terminal: &mut ratatui::Terminal<B>,
+    mouse: bool,
+) -> anyhow::Result<()>
+where
+    B::Error: Send + Sync + 'static,
+{
+    restore_terminal(mouse);
+    #[cfg(unix)]
+    signal_hook::low_level::raise(signal_hook::consts::SIGTSTP)?;
+    // Execution continues here after SIGCONT (`fg`).
+    crossterm::terminal::enable_raw_mode()?;
+    execute!(stdout(), crossterm::terminal::EnterAlternateScreen)?;
+    if mouse {
+        execute!(stdout(), EnableMouseCapture)?;
+    }
+    terminal.clear()?;
+    Ok(())
+}
+
 /// Run the explorer with the analysis engine.
 pub fn run(scenario: Scenario, preset_name: String, opts: TuiOptions) -> anyhow::Result<()> {
     run_with(Arc::new(AnalysisEngine), scenario, preset_name, opts)
@@ -72,6 +95,7 @@ pub fn run_with(
     let mut terminal = ratatui::Terminal::new(ratatui::backend::CrosstermBackend::new(stdout()))?;
     let (tx, rx) = mpsc::channel::<Event>();
     let input_tx = tx.clone();
+    let resume_tx = tx.clone();
     std::thread::spawn(move || {
         while let Ok(ev) = ct::read() {
             let e = match ev {
@@ -103,11 +127,17 @@ pub fn run_with(
             let (s, cmds) = update(state, ev);
             state = s;
             for c in cmds {
-                if matches!(c, Command::Quit) {
-                    runtime.shutdown();
-                    return Ok(());
+                match c {
+                    Command::Quit => {
+                        runtime.shutdown();
+                        return Ok(());
+                    }
+                    Command::Suspend => {
+                        suspend(&mut terminal, opts.mouse)?;
+                        let _ = resume_tx.send(Event::Resumed);
+                    }
+                    c => runtime.dispatch(c),
                 }
-                runtime.dispatch(c);
             }
         }
         if state.quit {

@@ -5,9 +5,12 @@
 
 use super::engine::{ChartData, CurveSample, Readout, TrajectoryData};
 use super::fields::{self, FieldId};
+use super::keymap::{Action, Section, lookup};
 use super::layout;
-use super::state::{Focus, Message, Overlay, PresetEntry, State, TrajView};
-use crate::app::scenario::{Mode, Scenario, TrajectoryModel};
+use super::state::{
+    Focus, MAX_UNDO, Message, Overlay, Pending, Picker, PresetEntry, State, TrajView,
+};
+use crate::app::scenario::{Bookmark, Mode, Scenario, TrajectoryModel};
 use crossterm::event::{
     KeyCode, KeyEvent, KeyEventKind, KeyModifiers, MouseButton, MouseEvent, MouseEventKind,
 };
@@ -70,8 +73,17 @@ pub enum Event {
         /// Compute time, ms.
         ms: f64,
     },
-    /// The list of presets for the picker.
+    /// The full list of presets (built-ins and user files with their descriptions) for an
+    /// open picker; ignored when the picker is closed.
     PresetList(Vec<PresetEntry>),
+    /// The status message with this id has been shown long enough.
+    MessageExpired(u64),
+    /// Export finished: the paths written, or an error.
+    Exported(Result<Vec<String>, String>),
+    /// Export refused: these targets exist (ask before overwriting).
+    ExportExists(Vec<String>),
+    /// The terminal came back from a suspend (Ctrl-Z, then `fg`): redraw everything.
+    Resumed,
     /// A preset was loaded (name, scenario) or failed (message naming file, line, field).
     PresetLoaded(Result<(String, Scenario), String>),
     /// Save finished: Ok(path) or an error.
@@ -121,7 +133,7 @@ pub enum Command {
         /// epsilon.
         epsilon: f64,
     },
-    /// List presets (built-ins and user files) for the picker.
+    /// List presets (built-ins and user files) for the open picker.
     ListPresets,
     /// Load a preset by name or path.
     LoadPreset(String),
@@ -134,8 +146,30 @@ pub enum Command {
         /// Overwrite an existing file.
         force: bool,
     },
+    /// Write the chart and the trajectories as CSV (atomic; `force` overwrites).
+    Export(Box<ExportRequest>),
+    /// Clear message `id` after [`super::state::MESSAGE_SECONDS`] (ignored by `run_sync`).
+    ExpireMessage(u64),
+    /// Suspend the process (terminal restored; `Event::Resumed` after `fg`).
+    Suspend,
     /// Leave the TUI.
     Quit,
+}
+
+/// What `e` exports: the chart on screen and the trajectories at the cursor, to files named
+/// after the preset in the working directory.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExportRequest {
+    /// File name stem (the preset name, path separators replaced).
+    pub stem: String,
+    /// The scenario (which layer the chart CSV adds).
+    pub scenario: Scenario,
+    /// The chart shown.
+    pub chart: ChartData,
+    /// The trajectories shown, with their models.
+    pub trajectory: TrajectoryData,
+    /// Overwrite existing files.
+    pub force: bool,
 }
 
 /// Commands that (re)compute everything for the current state; bumps both generations.
@@ -193,28 +227,38 @@ fn recompute_point(s: &mut State, cmds: &mut Vec<Command>) {
     });
 }
 
-fn info(s: &mut State, text: impl Into<String>) {
+fn say(s: &mut State, text: String, error: bool) {
+    s.message_seq += 1;
     s.message = Some(Message {
-        text: text.into(),
-        error: false,
+        text,
+        error,
+        id: s.message_seq,
     });
 }
 
+fn info(s: &mut State, text: impl Into<String>) {
+    say(s, text.into(), false);
+}
+
 fn error(s: &mut State, text: impl Into<String>) {
-    s.message = Some(Message {
-        text: text.into(),
-        error: true,
-    });
+    say(s, text.into(), true);
 }
 
 /// The pure transition.
 pub fn update(s: State, ev: Event) -> (State, Vec<Command>) {
-    let (mut s, cmds) = transition(s, ev);
+    let shown = s.message.as_ref().map(|m| m.id);
+    let (mut s, mut cmds) = transition(s, ev);
     // Keep the Parameters list scrolled minimally around the selection for this layout.
     if let Some(p) = layout::panes(s.size.0, s.size.1, s.focus == Focus::Params)
         && p.params.width > 0
     {
         s.params_first = super::view::params::first_line(&s, p.params);
+    }
+    // A new message clears itself after a while.
+    if let Some(m) = &s.message
+        && Some(m.id) != shown
+    {
+        cmds.push(Command::ExpireMessage(m.id));
     }
     (s, cmds)
 }
@@ -292,147 +336,123 @@ fn transition(mut s: State, ev: Event) -> (State, Vec<Command>) {
             }
         }
         Event::PresetList(entries) => {
-            if entries.is_empty() {
-                error(&mut s, "no presets found");
-            } else {
-                s.overlay = Overlay::Picker {
-                    entries,
-                    selected: 0,
-                };
+            if let Overlay::Picker(p) = &mut s.overlay {
+                let keep = p.selected_entry().map(|e| e.name.clone());
+                p.entries = entries;
+                if !keep.is_some_and(|n| p.select_name(&n)) {
+                    p.selected = 0;
+                }
             }
         }
         Event::PresetLoaded(Ok((name, scenario))) => {
             let size = s.size;
-            let (interactive, progressive, traj_view) = (s.interactive, s.progressive, s.traj_view);
-            let (cg, pg, timings) = (s.chart_gen, s.point_gen, s.timings);
+            let (interactive, progressive) = (s.interactive, s.progressive);
+            let (cg, pg, timings, seq) = (s.chart_gen, s.point_gen, s.timings, s.message_seq);
             let mut n = State::new(scenario, &name, size);
+            n.preset_source = s.loading.take().unwrap_or(name.clone());
             n.interactive = interactive;
             n.progressive = progressive;
-            n.traj_view = traj_view;
             n.chart_gen = cg;
             n.point_gen = pg;
             n.timings = timings;
+            n.message_seq = seq;
             // Keep the old pictures visible (marked stale) until the new ones arrive.
             n.chart.value = s.chart.value.take();
             n.curves.value = s.curves.value.take();
             n.readout.value = s.readout.value.take();
             n.trajectory.value = s.trajectory.value.take();
-            if n.traj_view == TrajView::Figure8 && n.scenario.mode != Mode::Sleigh {
-                n.traj_view = TrajView::Time;
-            }
             info(&mut n, format!("loaded preset {name}"));
             let (n, c) = start(n);
             return (n, c);
         }
-        Event::PresetLoaded(Err(e)) => error(&mut s, e),
+        Event::PresetLoaded(Err(e)) => {
+            s.loading = None;
+            error(&mut s, e)
+        }
         Event::Saved(Ok(path)) => {
             s.overlay = Overlay::None;
+            if let Some(saved) = s.saving.take() {
+                s.saved = saved;
+            }
             info(&mut s, format!("saved {path}"));
         }
         Event::Saved(Err(e)) => {
             s.overlay = Overlay::None;
+            s.saving = None;
             error(&mut s, e);
         }
         Event::SaveExists(path) => s.overlay = Overlay::ConfirmOverwrite { path },
+        Event::MessageExpired(id) => {
+            if s.message.as_ref().is_some_and(|m| m.id == id) {
+                s.message = None;
+            }
+        }
+        Event::Exported(Ok(paths)) => {
+            s.overlay = Overlay::None;
+            info(&mut s, format!("exported {}", paths.join(", ")));
+        }
+        Event::Exported(Err(e)) => {
+            s.overlay = Overlay::None;
+            error(&mut s, format!("export failed: {e}"));
+        }
+        Event::ExportExists(paths) => s.overlay = Overlay::ConfirmExport { paths },
+        Event::Resumed => info(&mut s, "resumed"),
     }
     (s, cmds)
 }
 
-/// Apply a key to a text being typed: printable characters append, Backspace deletes,
-/// Ctrl-U clears; other control combinations are ignored.
-fn type_into(text: &mut String, k: &KeyEvent) {
-    let ctrl =
-        k.modifiers.contains(KeyModifiers::CONTROL) || k.modifiers.contains(KeyModifiers::ALT);
-    match k.code {
-        KeyCode::Backspace => {
+/// Apply a typing key to a text: printable characters append; Backspace and Ctrl-U edit
+/// (through the key map); other control combinations are ignored. Returns the action taken
+/// by the key map, if any (Enter / Esc are the caller's).
+fn type_into(text: &mut String, k: &KeyEvent, section: Section) -> Option<Action> {
+    match lookup(section, k) {
+        Some(Action::DeleteChar) => {
             text.pop();
+            None
         }
-        KeyCode::Char('u') if ctrl => text.clear(),
-        KeyCode::Char(c) if !ctrl && !c.is_control() => text.push(c),
-        _ => {}
+        Some(Action::ClearText) => {
+            text.clear();
+            None
+        }
+        Some(a) => Some(a),
+        None => {
+            let chord = k.modifiers.contains(KeyModifiers::CONTROL)
+                || k.modifiers.contains(KeyModifiers::ALT);
+            if let KeyCode::Char(c) = k.code
+                && !chord
+                && !c.is_control()
+            {
+                text.push(c);
+            }
+            None
+        }
     }
 }
 
-fn is_ctrl_c(k: &KeyEvent) -> bool {
-    k.modifiers.contains(KeyModifiers::CONTROL) && matches!(k.code, KeyCode::Char('c' | 'C'))
+fn quit(s: &mut State, cmds: &mut Vec<Command>) {
+    s.quit = true;
+    cmds.push(Command::Quit);
 }
 
 fn key(s: &mut State, k: KeyEvent, cmds: &mut Vec<Command>) {
-    if is_ctrl_c(&k) {
-        s.quit = true;
-        cmds.push(Command::Quit);
-        return;
+    if lookup(Section::Main, &k) == Some(Action::QuitNow)
+        && k.modifiers.contains(KeyModifiers::CONTROL)
+    {
+        return quit(s, cmds); // Ctrl-C, everywhere
     }
-    // Modal overlays first.
-    match &mut s.overlay {
-        Overlay::Help => {
-            s.overlay = Overlay::None;
-            if matches!(k.code, KeyCode::Char('q')) {
-                s.quit = true;
-                cmds.push(Command::Quit);
-            }
-            return;
-        }
-        Overlay::Picker { entries, selected } => {
-            match k.code {
-                KeyCode::Esc => s.overlay = Overlay::None,
-                KeyCode::Up | KeyCode::Char('k') => *selected = selected.saturating_sub(1),
-                KeyCode::Down | KeyCode::Char('j') => {
-                    *selected = (*selected + 1).min(entries.len().saturating_sub(1))
-                }
-                KeyCode::Enter => {
-                    if let Some(e) = entries.get(*selected) {
-                        cmds.push(Command::LoadPreset(e.name.clone()));
-                    }
-                    s.overlay = Overlay::None;
-                }
-                _ => {}
-            }
-            return;
-        }
-        Overlay::SavePrompt { text } => {
-            match k.code {
-                KeyCode::Esc => s.overlay = Overlay::None,
-                KeyCode::Enter => {
-                    let path = text.trim().to_string();
-                    if path.is_empty() {
-                        s.overlay = Overlay::None;
-                        error(s, "save cancelled: empty file name");
-                    } else {
-                        cmds.push(Command::Save {
-                            scenario: s.scenario.clone(),
-                            path,
-                            force: false,
-                        });
-                    }
-                }
-                _ => type_into(text, &k),
-            }
-            return;
-        }
-        Overlay::ConfirmOverwrite { path } => {
-            if matches!(k.code, KeyCode::Char('y' | 'Y')) {
-                cmds.push(Command::Save {
-                    scenario: s.scenario.clone(),
-                    path: path.clone(),
-                    force: true,
-                });
-            } else {
-                info(s, "not overwritten");
-            }
-            s.overlay = Overlay::None;
-            return;
-        }
-        Overlay::None => {}
+    // Any key clears the status message; the key may set a new one.
+    s.message = None;
+    if overlay_key(s, &k, cmds) {
+        return;
     }
     // Typing a value.
     if let Some(text) = &mut s.edit {
-        match k.code {
-            KeyCode::Esc => {
+        match type_into(text, &k, Section::Typing) {
+            Some(Action::Cancel) => {
                 s.edit = None;
                 info(s, "edit cancelled");
             }
-            KeyCode::Enter => {
+            Some(Action::Accept) => {
                 let text = s.edit.take().unwrap_or_default();
                 let id = s.selected_field();
                 match fields::set_text(&s.scenario, id, &text) {
@@ -447,91 +467,272 @@ fn key(s: &mut State, k: KeyEvent, cmds: &mut Vec<Command>) {
                     }
                 }
             }
-            _ => type_into(text, &k),
+            _ => {}
         }
         return;
     }
     // Alt chords are unbound: a fast Esc followed by a key sequence (Esc then an arrow, over a
     // slow link or from tmux) reaches us as Alt+'[' etc., which must not pan or quit.
     if k.modifiers.contains(KeyModifiers::ALT) {
+        s.pending = None;
         return;
     }
-    let shift = k.modifiers.contains(KeyModifiers::SHIFT);
-    let ctrl = k.modifiers.contains(KeyModifiers::CONTROL);
-    match k.code {
-        KeyCode::Char('q') => {
-            s.quit = true;
-            cmds.push(Command::Quit);
-            return;
+    if let Some(p) = s.pending.take() {
+        return mark_key(s, p, &k, cmds);
+    }
+    let Some(action) = lookup(Section::Main, &k) else {
+        return;
+    };
+    main_action(s, action, cmds);
+}
+
+/// Keys for an open overlay; false when none is open.
+fn overlay_key(s: &mut State, k: &KeyEvent, cmds: &mut Vec<Command>) -> bool {
+    match &mut s.overlay {
+        Overlay::None => return false,
+        Overlay::Help { first } => match lookup(Section::Help, k) {
+            Some(Action::Scroll(n)) => *first = first.saturating_add_signed(n as isize),
+            _ => {
+                s.overlay = Overlay::None;
+                if lookup(Section::Main, k) == Some(Action::Quit) {
+                    request_quit(s, cmds);
+                }
+            }
+        },
+        Overlay::Picker(p) => {
+            if picker_key(p, k, cmds, &mut s.loading) {
+                s.overlay = Overlay::None;
+            }
         }
-        KeyCode::Esc => {
-            s.message = None;
-            return;
+        Overlay::SavePrompt { text } => match type_into(text, k, Section::Typing) {
+            Some(Action::Cancel) => s.overlay = Overlay::None,
+            Some(Action::Accept) => {
+                let path = text.trim().to_string();
+                if path.is_empty() {
+                    s.overlay = Overlay::None;
+                    error(s, "save cancelled: empty file name");
+                } else {
+                    s.saving = Some(s.scenario.clone());
+                    cmds.push(Command::Save {
+                        scenario: s.scenario.clone(),
+                        path,
+                        force: false,
+                    });
+                }
+            }
+            _ => {}
+        },
+        Overlay::ConfirmOverwrite { path } => {
+            if matches!(k.code, KeyCode::Char('y' | 'Y')) {
+                let path = path.clone();
+                s.saving = Some(s.scenario.clone());
+                cmds.push(Command::Save {
+                    scenario: s.scenario.clone(),
+                    path,
+                    force: true,
+                });
+            } else {
+                s.saving = None;
+                info(s, "not overwritten");
+            }
+            s.overlay = Overlay::None;
         }
-        KeyCode::Char('?') => {
-            s.overlay = Overlay::Help;
-            return;
+        Overlay::ConfirmQuit => {
+            s.overlay = Overlay::None;
+            if matches!(k.code, KeyCode::Char('y' | 'Y' | 'q' | 'Q')) {
+                quit(s, cmds);
+            } else {
+                info(s, "not quitting (Q quits at once)");
+            }
         }
-        KeyCode::Tab | KeyCode::BackTab => {
+        Overlay::ConfirmExport { .. } => {
+            s.overlay = Overlay::None;
+            if matches!(k.code, KeyCode::Char('y' | 'Y')) {
+                export(s, true, cmds);
+            } else {
+                info(s, "export: nothing overwritten");
+            }
+        }
+    }
+    true
+}
+
+/// A key in the picker; true when the picker closes.
+fn picker_key(
+    p: &mut Picker,
+    k: &KeyEvent,
+    cmds: &mut Vec<Command>,
+    loading: &mut Option<String>,
+) -> bool {
+    let listed = if p.list_keys {
+        lookup(Section::PickerList, k)
+    } else {
+        None
+    };
+    let action = match listed.or_else(|| lookup(Section::Picker, k)) {
+        Some(a) => Some(a),
+        None if p.list_keys => None,
+        None => {
+            let before = p.filter.clone();
+            type_into(&mut p.filter, k, Section::Picker);
+            if p.filter != before {
+                p.selected = 0;
+            }
+            None
+        }
+    };
+    let n = p.matches().len();
+    match action {
+        Some(Action::Scroll(d)) => {
+            let last = n.saturating_sub(1);
+            p.selected = match d {
+                i16::MIN => 0,
+                i16::MAX => last,
+                d => p.selected.saturating_add_signed(d as isize).min(last),
+            };
+        }
+        Some(Action::DeleteChar) => {
+            p.filter.pop();
+            p.selected = 0;
+        }
+        Some(Action::ClearText) => {
+            p.filter.clear();
+            p.selected = 0;
+        }
+        Some(Action::ListKeys) => p.list_keys = !p.list_keys,
+        Some(Action::Load) => {
+            if let Some(e) = p.selected_entry() {
+                *loading = Some(e.name.clone());
+                cmds.push(Command::LoadPreset(e.name.clone()));
+                return true;
+            }
+        }
+        Some(Action::Close) => return true,
+        _ => {}
+    }
+    false
+}
+
+/// The letter after `m` (set a mark at the cursor) or `'` (jump to it).
+fn mark_key(s: &mut State, p: Pending, k: &KeyEvent, cmds: &mut Vec<Command>) {
+    let KeyCode::Char(c) = k.code else {
+        return info(s, "mark cancelled");
+    };
+    if !c.is_ascii_alphabetic() || k.modifiers.contains(KeyModifiers::CONTROL) {
+        return info(s, "mark cancelled (marks are letters)");
+    }
+    let name = c.to_string();
+    match p {
+        Pending::Mark => {
+            let (delta, epsilon) = s.cursor;
+            let mark = Bookmark {
+                name: name.clone(),
+                delta,
+                epsilon,
+            };
+            let marks = &mut s.scenario.bookmarks;
+            match marks.iter_mut().find(|b| b.name == name) {
+                Some(b) => *b = mark,
+                None => marks.push(mark),
+            }
+            info(
+                s,
+                format!(
+                    "mark {name} at ({}, {})",
+                    fields::num(delta),
+                    fields::num(epsilon)
+                ),
+            );
+        }
+        Pending::Jump => {
+            let marks = &s.scenario.bookmarks;
+            let Some(b) = marks.iter().find(|b| b.name == name).cloned() else {
+                let have: Vec<&str> = marks.iter().map(|b| b.name.as_str()).collect();
+                let msg = if have.is_empty() {
+                    format!("no mark {name} (m + letter sets one)")
+                } else {
+                    format!("no mark {name} (marks: {})", have.join(" "))
+                };
+                return error(s, msg);
+            };
+            // Bring the window to the mark when it lies outside.
+            let [d0, d1] = s.scenario.chart.delta;
+            let [e0, e1] = s.scenario.chart.epsilon;
+            if !(d0..=d1).contains(&b.delta) || !(e0..=e1).contains(&b.epsilon) {
+                let mut next = s.scenario.clone();
+                let (wd, we) = (d1 - d0, e1 - e0);
+                next.chart.delta = [b.delta - wd / 2.0, b.delta + wd / 2.0];
+                next.chart.epsilon = [b.epsilon - we / 2.0, b.epsilon + we / 2.0];
+                clamp_window(&mut next);
+                apply(s, FieldId::DeltaMin, next, cmds);
+            }
+            move_cursor(s, (b.delta, b.epsilon), cmds);
+            info(s, format!("at mark {name}"));
+        }
+    }
+}
+
+fn request_quit(s: &mut State, cmds: &mut Vec<Command>) {
+    if s.modified() {
+        s.overlay = Overlay::ConfirmQuit;
+    } else {
+        quit(s, cmds);
+    }
+}
+
+/// The built-in presets (known without I/O), for the picker to open at once.
+pub fn builtin_entries() -> Vec<PresetEntry> {
+    static LIST: std::sync::OnceLock<Vec<PresetEntry>> = std::sync::OnceLock::new();
+    LIST.get_or_init(|| {
+        crate::app::preset::builtin()
+            .into_iter()
+            .map(|p| PresetEntry {
+                name: p.name,
+                description: p.description,
+            })
+            .collect()
+    })
+    .clone()
+}
+
+fn main_action(s: &mut State, action: Action, cmds: &mut Vec<Command>) {
+    match action {
+        Action::Help => s.overlay = Overlay::Help { first: 0 },
+        Action::Quit => request_quit(s, cmds),
+        Action::QuitNow => quit(s, cmds),
+        Action::Focus => {
             s.focus = match s.focus {
                 Focus::Chart => Focus::Params,
                 Focus::Params => Focus::Chart,
-            };
-            return;
+            }
         }
-        KeyCode::Char('p') => {
-            cmds.push(Command::ListPresets);
-            return;
+        Action::Move(dx, dy) | Action::Fine(dx, dy) => {
+            let fine = matches!(action, Action::Fine(..));
+            match s.focus {
+                Focus::Chart => chart_step(s, dx, dy, fine, cmds),
+                Focus::Params => params_step(s, dx, dy, fine, cmds),
+            }
         }
-        KeyCode::Char('s') => {
-            s.overlay = Overlay::SavePrompt {
-                text: format!("{}-copy.toml", s.preset_name.replace(['/', '\\'], "_")),
-            };
-            return;
+        Action::Edit if s.focus == Focus::Params => {
+            s.edit = Some(fields::display(&s.scenario, s.selected_field()));
         }
-        KeyCode::Char('+') | KeyCode::Char('=') => {
-            zoom(s, 0.5, cmds);
-            return;
+        Action::Zoom(zoom_in) => {
+            let c = s.cursor;
+            zoom(s, if zoom_in { 0.5 } else { 2.0 }, c, cmds)
         }
-        KeyCode::Char('-') | KeyCode::Char('_') => {
-            zoom(s, 2.0, cmds);
-            return;
-        }
-        KeyCode::Char('0') => {
+        Action::Pan(dx, dy) => pan(s, 0.25 * dx as f64, 0.25 * dy as f64, cmds),
+        Action::Reset => {
             let mut next = s.scenario.clone();
             next.chart.delta = s.base_window.0;
             next.chart.epsilon = s.base_window.1;
             if next != s.scenario {
                 apply(s, FieldId::DeltaMin, next, cmds);
             }
-            return;
         }
-        KeyCode::Char('[') => return pan(s, -0.25, 0.0, cmds),
-        KeyCode::Char(']') => return pan(s, 0.25, 0.0, cmds),
-        KeyCode::Char('{') => return pan(s, 0.0, -0.25, cmds),
-        KeyCode::Char('}') => return pan(s, 0.0, 0.25, cmds),
-        KeyCode::Char('v') => {
-            s.traj_view = match s.traj_view {
-                TrajView::Time => TrajView::Phase,
-                _ => TrajView::Time,
-            };
-            return;
-        }
-        KeyCode::Char('8') => {
-            if s.scenario.mode == Mode::Sleigh {
-                s.traj_view = match s.traj_view {
-                    TrajView::Figure8 => TrajView::Time,
-                    _ => TrajView::Figure8,
-                };
-            } else {
-                error(s, "the (u, thetadot) figure-8 needs sleigh mode");
-            }
-            return;
-        }
-        KeyCode::Char(c @ ('1' | '2' | '3')) => {
-            let m = match c {
-                '1' => TrajectoryModel::Homogeneous,
-                '2' => TrajectoryModel::Forced,
+        Action::Toggle(n) => {
+            let m = match n {
+                1 => TrajectoryModel::Homogeneous,
+                2 => TrajectoryModel::Forced,
                 _ => TrajectoryModel::Nonlinear,
             };
             let models = &mut s.scenario.trajectory.models;
@@ -540,77 +741,158 @@ fn key(s: &mut State, k: KeyEvent, cmds: &mut Vec<Command>) {
             } else {
                 models.push(m);
             }
-            return;
         }
-        _ => {}
-    }
-    // Ctrl+arrows pan in either focus.
-    if ctrl {
-        match k.code {
-            KeyCode::Left => return pan(s, -0.25, 0.0, cmds),
-            KeyCode::Right => return pan(s, 0.25, 0.0, cmds),
-            KeyCode::Down => return pan(s, 0.0, -0.25, cmds),
-            KeyCode::Up => return pan(s, 0.0, 0.25, cmds),
-            _ => {}
-        }
-    }
-    match s.focus {
-        Focus::Params => params_key(s, k, shift, cmds),
-        Focus::Chart => chart_key(s, k, shift, cmds),
-    }
-}
-
-fn params_key(s: &mut State, k: KeyEvent, shift: bool, cmds: &mut Vec<Command>) {
-    let n = s.fields().len();
-    match k.code {
-        KeyCode::Up | KeyCode::Char('k') => s.selected = s.selected.saturating_sub(1),
-        KeyCode::Down | KeyCode::Char('j') => s.selected = (s.selected + 1).min(n - 1),
-        KeyCode::Left | KeyCode::Right | KeyCode::Char('h') | KeyCode::Char('l') => {
-            let dir = if matches!(k.code, KeyCode::Left | KeyCode::Char('h')) {
-                -1
-            } else {
-                1
+        Action::PhaseView => {
+            s.traj_view = match s.traj_view {
+                TrajView::Time => TrajView::Phase,
+                _ => TrajView::Time,
             };
-            let id = s.selected_field();
-            let next = fields::nudge(&s.scenario, id, dir, shift);
-            apply(s, id, next, cmds);
+            s.scenario.trajectory.view = s.traj_view;
         }
-        KeyCode::Char('H') | KeyCode::Char('L') => {
-            let dir = if k.code == KeyCode::Char('H') { -1 } else { 1 };
-            let id = s.selected_field();
-            let next = fields::nudge(&s.scenario, id, dir, true);
-            apply(s, id, next, cmds);
+        Action::Figure8 => {
+            if s.scenario.mode == Mode::Sleigh {
+                s.traj_view = match s.traj_view {
+                    TrajView::Figure8 => TrajView::Time,
+                    _ => TrajView::Figure8,
+                };
+                s.scenario.trajectory.view = s.traj_view;
+            } else {
+                error(s, "the (u, thetadot) figure-8 needs sleigh mode");
+            }
         }
-        KeyCode::Enter => {
-            s.edit = Some(fields::display(&s.scenario, s.selected_field()));
-            s.message = None;
+        Action::Picker => {
+            let mut p = Picker {
+                entries: builtin_entries(),
+                ..Picker::default()
+            };
+            p.select_name(&s.preset_source);
+            s.overlay = Overlay::Picker(p);
+            cmds.push(Command::ListPresets);
         }
+        Action::Save => {
+            s.overlay = Overlay::SavePrompt {
+                text: format!("{}-copy.toml", file_stem(&s.preset_name)),
+            };
+        }
+        Action::Export => export(s, false, cmds),
+        Action::Undo => undo(s, cmds),
+        Action::Redo => redo(s, cmds),
+        Action::Mark => {
+            s.pending = Some(Pending::Mark);
+            info(s, "mark: press a letter");
+        }
+        Action::Jump => {
+            s.pending = Some(Pending::Jump);
+            let have: Vec<&str> = s
+                .scenario
+                .bookmarks
+                .iter()
+                .map(|b| b.name.as_str())
+                .collect();
+            let msg = if have.is_empty() {
+                "jump to mark: press a letter (none set yet: m + letter)".to_string()
+            } else {
+                format!("jump to mark: press a letter ({})", have.join(" "))
+            };
+            info(s, msg);
+        }
+        Action::Suspend => cmds.push(Command::Suspend),
+        Action::Dismiss => s.message = None,
         _ => {}
     }
 }
 
-fn chart_key(s: &mut State, k: KeyEvent, shift: bool, cmds: &mut Vec<Command>) {
-    let (dd, de) = match k.code {
-        KeyCode::Left | KeyCode::Char('h') => (-1.0, 0.0),
-        KeyCode::Right | KeyCode::Char('l') => (1.0, 0.0),
-        KeyCode::Down | KeyCode::Char('j') => (0.0, -1.0),
-        KeyCode::Up | KeyCode::Char('k') => (0.0, 1.0),
-        KeyCode::Char('H') => (-0.1, 0.0),
-        KeyCode::Char('L') => (0.1, 0.0),
-        KeyCode::Char('J') => (0.0, -0.1),
-        KeyCode::Char('K') => (0.0, 0.1),
-        _ => return,
+/// A preset name as a file name stem.
+fn file_stem(name: &str) -> String {
+    name.replace(['/', '\\'], "_")
+}
+
+fn export(s: &mut State, force: bool, cmds: &mut Vec<Command>) {
+    let (Some(chart), Some(trajectory)) = (s.chart.ok(), s.trajectory.ok()) else {
+        return error(s, "export: nothing computed here yet");
     };
-    let fine = if shift { 0.1 } else { 1.0 };
+    if s.chart.pending || s.trajectory.pending {
+        return error(s, "export: wait until the chart and trajectory are done");
+    }
+    cmds.push(Command::Export(Box::new(ExportRequest {
+        stem: file_stem(&s.preset_name),
+        scenario: s.scenario.clone(),
+        chart: chart.clone(),
+        trajectory: trajectory.clone(),
+        force,
+    })));
+}
+
+/// The scenario `prev` with the display state of `cur` (cursor, roll view, models, marks):
+/// undo and redo restore parameters only.
+fn with_display_of(mut prev: Scenario, cur: &Scenario) -> Scenario {
+    prev.cursor = cur.cursor;
+    prev.trajectory.view = cur.trajectory.view;
+    prev.trajectory.models = cur.trajectory.models.clone();
+    prev.bookmarks = cur.bookmarks.clone();
+    prev
+}
+
+fn undo(s: &mut State, cmds: &mut Vec<Command>) {
+    let Some(prev) = s.history.undo.pop() else {
+        return info(s, "nothing to undo");
+    };
+    let cur = s.scenario.clone();
+    s.history.redo.push(cur.clone());
+    keep(s, FieldId::DeltaMin, with_display_of(prev, &cur), cmds);
+    info(s, format!("undone ({} more)", s.history.undo.len()));
+}
+
+fn redo(s: &mut State, cmds: &mut Vec<Command>) {
+    let Some(next) = s.history.redo.pop() else {
+        return info(s, "nothing to redo");
+    };
+    let cur = s.scenario.clone();
+    s.history.undo.push(cur.clone());
+    keep(s, FieldId::DeltaMin, with_display_of(next, &cur), cmds);
+    info(s, format!("redone ({} more)", s.history.redo.len()));
+}
+
+fn params_step(s: &mut State, dx: i8, dy: i8, coarse: bool, cmds: &mut Vec<Command>) {
+    let n = s.fields().len();
+    if dy > 0 {
+        s.selected = s.selected.saturating_sub(1);
+    } else if dy < 0 {
+        s.selected = (s.selected + 1).min(n - 1);
+    } else {
+        let id = s.selected_field();
+        let next = fields::nudge(&s.scenario, id, dx as i32, coarse);
+        if next == s.scenario {
+            return info(s, format!("{} is at its limit", fields::spec(id).label));
+        }
+        apply(s, id, next, cmds);
+    }
+}
+
+/// One cursor step: 1/50 of the window in delta, 1/25 in epsilon; a tenth when `fine`.
+fn chart_step(s: &mut State, dx: i8, dy: i8, fine: bool, cmds: &mut Vec<Command>) {
+    let f = if fine { 0.1 } else { 1.0 };
     let [d0, d1] = s.scenario.chart.delta;
     let [e0, e1] = s.scenario.chart.epsilon;
-    let step_d = (d1 - d0) / 50.0 * fine;
-    let step_e = (e1 - e0) / 25.0 * fine;
+    let step_d = (d1 - d0) / 50.0 * f;
+    let step_e = (e1 - e0) / 25.0 * f;
     move_cursor(
         s,
-        (s.cursor.0 + dd * step_d, s.cursor.1 + de * step_e),
+        (
+            tidy(s.cursor.0 + dx as f64 * step_d),
+            tidy(s.cursor.1 + dy as f64 * step_e),
+        ),
         cmds,
     );
+}
+
+/// Rounds away floating-point noise (12 significant digits) so positions read as typed.
+fn tidy(v: f64) -> f64 {
+    if v == 0.0 || !v.is_finite() {
+        return v;
+    }
+    let digits = (11 - v.abs().log10().floor() as i32).clamp(0, 300) as usize;
+    format!("{v:.digits$}").parse().unwrap_or(v)
 }
 
 fn move_cursor(s: &mut State, to: (f64, f64), cmds: &mut Vec<Command>) {
@@ -622,16 +904,39 @@ fn move_cursor(s: &mut State, to: (f64, f64), cmds: &mut Vec<Command>) {
     }
 }
 
+/// The largest 1, 2 or 5 times a power of ten not above `cell` (a click's rounding step).
+pub fn nice_step(cell: f64) -> f64 {
+    if !(cell.is_finite() && cell > 0.0) {
+        return 0.0;
+    }
+    let p = 10f64.powf(cell.log10().floor());
+    [5.0, 2.0, 1.0]
+        .into_iter()
+        .map(|m| m * p)
+        .find(|s| *s <= cell * (1.0 + 1e-12))
+        .unwrap_or(p)
+}
+
+/// `v` rounded to a multiple of `step`, printed digits only (no 0.30000000000000004).
+fn snap(v: f64, step: f64) -> f64 {
+    if step <= 0.0 {
+        return v;
+    }
+    let digits = (-step.log10().floor()).max(0.0) as usize;
+    let r = (v / step).round() * step;
+    format!("{r:.digits$}").parse().unwrap_or(r)
+}
+
 fn mouse(s: &mut State, m: MouseEvent, cmds: &mut Vec<Command>) {
     if s.overlay != Overlay::None || s.edit.is_some() {
         return;
     }
-    if !matches!(
-        m.kind,
-        MouseEventKind::Down(MouseButton::Left) | MouseEventKind::Drag(MouseButton::Left)
-    ) {
-        return;
-    }
+    let wheel = match m.kind {
+        MouseEventKind::ScrollUp => Some(0.8),
+        MouseEventKind::ScrollDown => Some(1.25),
+        MouseEventKind::Down(MouseButton::Left) | MouseEventKind::Drag(MouseButton::Left) => None,
+        _ => return,
+    };
     let params_focused = s.focus == Focus::Params;
     // A click on a Parameters row selects that field (and gives the pane the focus).
     if let Some(p) = layout::panes(s.size.0, s.size.1, params_focused)
@@ -658,13 +963,20 @@ fn mouse(s: &mut State, m: MouseEvent, cmds: &mut Vec<Command>) {
     let fy = (m.row - r.y) as f64 + 0.5;
     let d = d0 + fx / r.width as f64 * (d1 - d0);
     let e = e1 - fy / r.height as f64 * (e1 - e0);
+    if let Some(factor) = wheel {
+        return zoom(s, factor, (d, e), cmds);
+    }
+    // Snap to a round step no larger than a cell, so the point stays in the clicked cell.
+    let d = snap(d, nice_step((d1 - d0) / r.width as f64));
+    let e = snap(e, nice_step((e1 - e0) / r.height as f64));
     s.focus = Focus::Chart;
     move_cursor(s, (d, e), cmds);
 }
 
-fn zoom(s: &mut State, factor: f64, cmds: &mut Vec<Command>) {
+/// Zoom by `factor` about `about` (which keeps its place on screen).
+fn zoom(s: &mut State, factor: f64, about: (f64, f64), cmds: &mut Vec<Command>) {
     let mut next = s.scenario.clone();
-    let (cd, ce) = s.cursor;
+    let (cd, ce) = about;
     let [d0, d1] = next.chart.delta;
     let [e0, e1] = next.chart.epsilon;
     let (wd, we) = ((d1 - d0) * factor, (e1 - e0) * factor);
@@ -672,14 +984,18 @@ fn zoom(s: &mut State, factor: f64, cmds: &mut Vec<Command>) {
         error(s, "zoom limit reached");
         return;
     }
-    // Keep the cursor at the same relative position.
+    // Keep the point at the same relative position.
     let td = if d1 > d0 { (cd - d0) / (d1 - d0) } else { 0.5 };
     let te = if e1 > e0 { (ce - e0) / (e1 - e0) } else { 0.5 };
-    let nd0 = cd - td * wd;
-    let ne0 = ce - te * we;
-    next.chart.delta = [nd0, nd0 + wd];
-    next.chart.epsilon = [ne0, ne0 + we];
+    let nd0 = tidy(cd - td * wd);
+    let ne0 = tidy(ce - te * we);
+    next.chart.delta = [nd0, tidy(nd0 + wd)];
+    next.chart.epsilon = [ne0, tidy(ne0 + we)];
+    let note = clamp_window(&mut next);
     apply(s, FieldId::DeltaMin, next, cmds);
+    if let Some(n) = note {
+        info(s, n);
+    }
 }
 
 fn pan(s: &mut State, fd: f64, fe: f64, cmds: &mut Vec<Command>) {
@@ -687,22 +1003,67 @@ fn pan(s: &mut State, fd: f64, fe: f64, cmds: &mut Vec<Command>) {
     let [d0, d1] = next.chart.delta;
     let [e0, e1] = next.chart.epsilon;
     let (sd, se) = ((d1 - d0) * fd, (e1 - e0) * fe);
-    next.chart.delta = [d0 + sd, d1 + sd];
-    next.chart.epsilon = [e0 + se, e1 + se];
+    next.chart.delta = [tidy(d0 + sd), tidy(d1 + sd)];
+    next.chart.epsilon = [tidy(e0 + se), tidy(e1 + se)];
+    let note = clamp_window(&mut next);
+    if next == s.scenario {
+        return info(s, note.unwrap_or_else(|| "window unchanged".into()));
+    }
     apply(s, FieldId::DeltaMin, next, cmds);
+    if let Some(n) = note {
+        info(s, n);
+    }
+}
+
+/// Keep a moved window within epsilon >= 0 (epsilon is an amplitude), shifting it up with
+/// its height kept; returns a short note when it had to.
+fn clamp_window(next: &mut Scenario) -> Option<String> {
+    let [e0, e1] = next.chart.epsilon;
+    if e0 >= 0.0 {
+        return None;
+    }
+    next.chart.epsilon = [0.0, tidy(e1 - e0)];
+    Some("epsilon window kept at epsilon >= 0".into())
 }
 
 /// Keep `next` if it validates, recomputing what depends on the changed field; otherwise
-/// refuse it with an inline message naming the limit.
-fn apply(s: &mut State, id: FieldId, next: Scenario, cmds: &mut Vec<Command>) -> bool {
+/// refuse it with an inline message naming the limit. A kept change can be undone.
+fn apply(s: &mut State, id: FieldId, mut next: Scenario, cmds: &mut Vec<Command>) -> bool {
     if next == s.scenario {
         return true;
+    }
+    // A typed or nudged epsilon.min below 0 is clamped to the limit.
+    let mut note = None;
+    if id == FieldId::EpsMin && next.chart.epsilon[0] < 0.0 {
+        next.chart.epsilon[0] = 0.0;
+        note = Some("epsilon.min clamped to 0 (epsilon >= 0)".to_string());
+        if next == s.scenario {
+            info(s, "epsilon.min is at its limit 0");
+            return true;
+        }
     }
     if let Err(e) = fields::check(&next) {
         error(s, format!("refused: {e}"));
         return false;
     }
+    s.history.undo.push(s.scenario.clone());
+    if s.history.undo.len() > MAX_UNDO {
+        s.history.undo.remove(0);
+    }
+    s.history.redo.clear();
+    keep(s, id, next, cmds);
+    if let Some(n) = note {
+        info(s, n);
+    }
+    true
+}
+
+/// Make a valid `next` the scenario and recompute what depends on field `id`.
+fn keep(s: &mut State, id: FieldId, next: Scenario, cmds: &mut Vec<Command>) {
     let mode_changed = next.mode != s.scenario.mode;
+    let only_trajectory = fields::trajectory_only(id)
+        && next.chart == s.scenario.chart
+        && next.mode == s.scenario.mode;
     s.scenario = next;
     s.message = None;
     if mode_changed {
@@ -716,11 +1077,8 @@ fn apply(s: &mut State, id: FieldId, next: Scenario, cmds: &mut Vec<Command>) ->
         }
     }
     s.clamp_cursor();
-    if fields::trajectory_only(id) {
-        recompute_point(s, cmds);
-        return true;
+    if !only_trajectory {
+        recompute_chart(s, cmds);
     }
-    recompute_chart(s, cmds);
     recompute_point(s, cmds);
-    true
 }

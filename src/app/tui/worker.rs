@@ -171,13 +171,15 @@ pub fn execute(engine: &dyn Engine, cmd: Command, cancel: &AtomicBool, emit: Emi
             });
         }
         Command::ListPresets => emit(Event::PresetList(io::list_presets())),
+        Command::Export(req) => emit(io::export(&req)),
         Command::LoadPreset(name) => emit(Event::PresetLoaded(io::load_preset(&name))),
         Command::Save {
             scenario,
             path,
             force,
         } => emit(io::save(&scenario, &path, force)),
-        Command::Quit => {}
+        // Timers and the terminal belong to the runtime (`Runtime::dispatch`, the event loop).
+        Command::Quit | Command::Suspend | Command::ExpireMessage(_) => {}
     }
 }
 
@@ -187,7 +189,11 @@ pub fn run_sync(engine: &dyn Engine, mut state: State, cmds: Vec<Command>) -> St
     let mut queue: VecDeque<Command> = cmds.into();
     let never = AtomicBool::new(false);
     while let Some(cmd) = queue.pop_front() {
-        if matches!(cmd, Command::Quit) {
+        // No timers and no terminal here: messages stay (deterministic frames).
+        if matches!(
+            cmd,
+            Command::Quit | Command::Suspend | Command::ExpireMessage(_)
+        ) {
             continue;
         }
         let events = Mutex::new(Vec::new());
@@ -447,7 +453,16 @@ impl Runtime {
             Command::Curves { .. } => 1,
             Command::Readout { .. } => 2,
             Command::Trajectory { .. } => 3,
-            Command::Quit => return,
+            Command::Quit | Command::Suspend => return,
+            Command::ExpireMessage(id) => {
+                let tx = self.tx.clone();
+                let id = *id;
+                std::thread::spawn(move || {
+                    std::thread::sleep(Duration::from_secs(super::state::MESSAGE_SECONDS));
+                    let _ = tx.send(Event::MessageExpired(id));
+                });
+                return;
+            }
             _ => {
                 let tx = Mutex::new(self.tx.clone());
                 let never = AtomicBool::new(false);
@@ -478,30 +493,110 @@ impl Drop for Runtime {
 pub mod io {
     use super::*;
 
-    /// Built-in presets, then `*.toml` files in the current directory (user scenarios).
+    /// Built-in presets, then `*.toml` files in the current directory (user scenarios) with
+    /// their `description` field (read without validating, so a broken file still lists).
     pub fn list_presets() -> Vec<PresetEntry> {
-        let mut out: Vec<PresetEntry> = crate::app::preset::builtin()
-            .into_iter()
-            .map(|p| PresetEntry {
-                name: p.name,
-                description: p.description,
-            })
-            .collect();
+        let mut out = crate::app::tui::update::builtin_entries();
         if let Ok(rd) = std::fs::read_dir(".") {
-            let mut files: Vec<String> = rd
+            let mut files: Vec<std::path::PathBuf> = rd
                 .filter_map(|e| e.ok())
                 .map(|e| e.path())
                 .filter(|p| p.extension().is_some_and(|x| x == "toml") && p.is_file())
                 .filter(|p| p.file_name().is_some_and(|n| n != "Cargo.toml"))
-                .map(|p| p.display().to_string())
                 .collect();
             files.sort();
             out.extend(files.into_iter().map(|f| PresetEntry {
-                name: f,
-                description: "user file".into(),
+                description: user_description(&f),
+                name: f.display().to_string(),
             }));
         }
         out
+    }
+
+    /// A user file's `description`, or why it has none.
+    fn user_description(path: &std::path::Path) -> String {
+        let Ok(text) = std::fs::read_to_string(path) else {
+            return "(user file, unreadable)".into();
+        };
+        match toml::from_str::<toml::Table>(&text) {
+            Ok(t) => match t.get("description").and_then(|d| d.as_str()) {
+                Some(d) if !d.trim().is_empty() => d.trim().to_string(),
+                _ => "(user file, no description)".into(),
+            },
+            Err(_) => "(user file, not valid TOML)".into(),
+        }
+    }
+
+    /// The export targets of a request with their contents: the chart CSV (`sleigh-roll
+    /// chart` columns, with the shown layer) and one CSV per shown trajectory model
+    /// (`sleigh-roll simulate` columns).
+    pub fn export_files(
+        req: &crate::app::tui::update::ExportRequest,
+    ) -> Result<Vec<(String, Vec<u8>)>, String> {
+        use crate::app::csv;
+        use crate::app::scenario::TrajectoryModel as M;
+        let e = |e: std::io::Error| e.to_string();
+        let mut files = Vec::new();
+        let mut chart = Vec::new();
+        csv::write_chart(
+            &mut chart,
+            &req.chart.points,
+            &[req.scenario.chart.layer],
+            true,
+        )
+        .map_err(e)?;
+        files.push((format!("{}-chart.csv", req.stem), chart));
+        let t = &req.trajectory;
+        for m in &req.scenario.trajectory.models {
+            let mut buf = Vec::new();
+            let name = match m {
+                M::Homogeneous | M::Forced => {
+                    let (tr, name) = if *m == M::Homogeneous {
+                        (&t.homogeneous, "homogeneous")
+                    } else {
+                        (&t.forced, "forced")
+                    };
+                    let Some(tr) = tr else { continue };
+                    csv::write_roll(&mut buf, tr).map_err(e)?;
+                    name
+                }
+                M::Nonlinear => {
+                    let Some(Ok(n)) = &t.nonlinear else { continue };
+                    csv::write_nonlinear(&mut buf, &n.roll, &n.t, &n.u, &n.theta_dot).map_err(e)?;
+                    "nonlinear"
+                }
+            };
+            files.push((format!("{}-{name}.csv", req.stem), buf));
+        }
+        Ok(files)
+    }
+
+    /// Write the export atomically; never overwrite unless `force` (then ask first).
+    pub fn export(req: &crate::app::tui::update::ExportRequest) -> Event {
+        let files = match export_files(req) {
+            Ok(f) => f,
+            Err(e) => return Event::Exported(Err(e)),
+        };
+        if !req.force {
+            let existing: Vec<String> = files
+                .iter()
+                .filter(|(p, _)| std::path::Path::new(p).exists())
+                .map(|(p, _)| p.clone())
+                .collect();
+            if !existing.is_empty() {
+                return Event::ExportExists(existing);
+            }
+        }
+        let mut written = Vec::new();
+        for (path, bytes) in &files {
+            if let Err(e) =
+                crate::app::preset::write_atomic(std::path::Path::new(path), bytes, req.force)
+            {
+                return Event::Exported(Err(e.to_string()));
+            }
+            written.push(path.clone());
+        }
+        Event::Exported(Ok(written))
     }
 
     /// Load a preset by name or path (the message names file, line, column and field).

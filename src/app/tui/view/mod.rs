@@ -168,44 +168,56 @@ pub fn chart_status(state: &State) -> String {
     }
 }
 
-fn status(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
-    let mode = match state.scenario.mode {
-        crate::app::scenario::Mode::Sleigh => "sleigh",
-        crate::app::scenario::Mode::Hill => "hill",
-    };
+/// `text` cut to `width` characters, ending in an ellipsis when cut (`...` in ascii mode).
+pub fn ellipsize(text: &str, width: usize, ascii: bool) -> String {
+    if text.chars().count() <= width {
+        return text.to_string();
+    }
+    let dots = if ascii { "..." } else { "\u{2026}" };
+    let keep = width.saturating_sub(dots.chars().count());
+    let mut out: String = text.chars().take(keep).collect();
+    out.push_str(dots);
+    out
+}
+
+/// The key hints, or while typing a value the keys of the entry and the field's valid range.
+fn hints(state: &State) -> Vec<String> {
+    if state.edit.is_some() {
+        let id = state.selected_field();
+        let f = super::fields::spec(id);
+        let range = super::fields::valid_range(id);
+        return vec![
+            format!(
+                "| Enter accept  Esc cancel  Ctrl-U clear | {}: {range} ",
+                f.label
+            ),
+            format!("| Enter accept  Esc cancel | {range} "),
+            "| Enter accept  Esc cancel ".into(),
+        ];
+    }
     // Tab moves the focus to the other pane (and shows the parameters at narrow widths).
     let other = match state.focus {
         super::state::Focus::Chart => "params",
         super::state::Focus::Params => "chart",
     };
-    let head = format!(" {} ", state.preset_name);
+    vec![
+        format!("| ? help  q quit  Tab {other}  p presets  s save  u undo  e export "),
+        format!("| ? help  q quit  Tab {other}  p presets  s save "),
+        format!("| ? help  q quit  Tab {other}  p/s preset "),
+        format!("| ? help  q quit  Tab {other} "),
+        "| ? help ".to_string(),
+    ]
+}
+
+fn status(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
+    let mode = match state.scenario.mode {
+        crate::app::scenario::Mode::Sleigh => "sleigh",
+        crate::app::scenario::Mode::Hill => "hill",
+    };
+    let modified = if state.modified() { " [+]" } else { "" };
+    let head = format!(" {}{modified} ", state.preset_name);
     let mid = format!("| {mode} | {} ", chart_status(state));
-    let room = (area.width as usize).saturating_sub(head.chars().count() + mid.chars().count());
-    let mut spans = vec![Span::styled(head, th.bold()), Span::raw(mid)];
-    match &state.message {
-        Some(m) => spans.push(Span::styled(
-            format!("| {} ", m.text),
-            th.style(if m.error { Color::Red } else { Color::Green }),
-        )),
-        None => {
-            // The longest key hint that fits.
-            let hints = [
-                format!("| ? help  q quit  Tab {other}  p presets  s save "),
-                format!("| ? help  q quit  Tab {other}  p/s preset "),
-                format!("| ? help  q quit  Tab {other} "),
-                "| ? help ".to_string(),
-            ];
-            let n = hints.len();
-            let h = hints
-                .into_iter()
-                .enumerate()
-                .find(|(i, h)| h.len() <= room || *i + 1 == n)
-                .map(|(_, h)| h)
-                .unwrap_or_default();
-            spans.push(Span::styled(h, th.dim()))
-        }
-    }
-    if state.interactive {
+    let timing = if state.interactive {
         // Last compute times: interactive only, never in a rendered frame.
         let t = &state.timings;
         let ms = |v: Option<f64>| v.map(|x| format!("{x:.0}")).unwrap_or("-".into());
@@ -213,10 +225,38 @@ fn status(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
             (Some(a), Some(b)) => Some(a + b),
             (a, b) => a.or(b),
         };
-        spans.push(Span::styled(
-            format!("| chart {} ms, point {} ms", ms(t.chart_ms), ms(point)),
-            th.dim(),
-        ));
+        format!("| chart {} ms, point {} ms", ms(t.chart_ms), ms(point))
+    } else {
+        String::new()
+    };
+    let width = area.width as usize;
+    let room = width.saturating_sub(head.chars().count() + mid.chars().count());
+    let mut spans = vec![Span::styled(head, th.bold()), Span::raw(mid)];
+    let ascii = th.marker == super::Marker::Ascii;
+    match &state.message {
+        Some(m) => spans.push(Span::styled(
+            ellipsize(&format!("| {} ", m.text), room, ascii),
+            th.style(if m.error { Color::Red } else { Color::Green }),
+        )),
+        None => {
+            // The longest key hint that fits (the timings go first when room is short).
+            let hs = hints(state);
+            let n = hs.len();
+            let room_t = room.saturating_sub(timing.chars().count());
+            let h = hs
+                .into_iter()
+                .enumerate()
+                .find(|(i, h)| h.chars().count() <= room_t || *i + 1 == n)
+                .map(|(_, h)| h)
+                .unwrap_or_default();
+            let room_left = room.saturating_sub(h.chars().count());
+            spans.push(Span::styled(h, th.dim()));
+            if room_left >= timing.chars().count() {
+                spans.push(Span::styled(timing, th.dim()));
+            }
+            Paragraph::new(Line::from(spans)).render(area, buf);
+            return;
+        }
     }
     Paragraph::new(Line::from(spans)).render(area, buf);
 }

@@ -2,39 +2,29 @@
 //! overwrite confirmation.
 
 use super::Theme;
+use crate::app::tui::keymap::{BINDINGS, MU_NOTE, SECTIONS};
 use crate::app::tui::layout::inner;
-use crate::app::tui::state::{Overlay, State};
+use crate::app::tui::state::{Overlay, Picker, State};
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::style::{Color, Modifier, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Clear, Paragraph, Widget, Wrap};
 
-/// Every key of the TUI: (keys, what they do). The help overlay and the README show this.
-pub const KEYS: &[(&str, &str)] = &[
-    ("?", "toggle this help"),
-    ("q / Ctrl-C", "quit"),
-    ("Tab", "focus chart <-> params (shown below 100 cols)"),
-    (
-        "arrows / h j k l",
-        "chart: move cursor; params: select, nudge",
-    ),
-    (
-        "Shift+arrows / H J K L",
-        "chart: fine cursor step; params: coarse nudge",
-    ),
-    ("Enter", "params: type a value (Enter accept, Esc cancel)"),
-    ("mouse click", "place the chart cursor; select a parameter"),
-    ("+ / -", "zoom in / out around the cursor"),
-    ("Ctrl+arrows, [ ] { }", "pan the chart window"),
-    ("0", "reset the window to the preset's"),
-    ("1 / 2 / 3", "toggle homogeneous / forced / nonlinear"),
-    ("v", "trajectory: psi(tau) <-> phase portrait"),
-    ("8", "sleigh mode: (u, thetadot) figure-8"),
-    ("p", "preset picker (built-ins and user files)"),
-    ("s", "save the scenario to a TOML file"),
-    ("Esc", "clear the status message"),
-];
+/// The help's lines: per section a heading, then "keys  what they do" from the key map
+/// ([`BINDINGS`]), and the definition of mu.
+pub fn help_lines() -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    for sec in SECTIONS {
+        out.push((format!("{}:", sec.title()), String::new()));
+        for b in BINDINGS.iter().filter(|b| b.section == *sec) {
+            out.push((format!("  {}", b.label), b.help.to_string()));
+        }
+    }
+    out.push((String::new(), String::new()));
+    out.push((MU_NOTE.to_string(), String::new()));
+    out
+}
 
 fn centered(area: Rect, w: u16, h: u16) -> Rect {
     let w = w.min(area.width);
@@ -51,62 +41,8 @@ fn centered(area: Rect, w: u16, h: u16) -> Rect {
 pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
     match &state.overlay {
         Overlay::None => {}
-        Overlay::Help => {
-            let kw = KEYS.iter().map(|k| k.0.len()).max().unwrap_or(0);
-            let lines: Vec<Line> = KEYS
-                .iter()
-                .map(|(k, d)| {
-                    Line::from(vec![
-                        Span::styled(format!("{k:<kw$}  "), th.style(Color::Yellow)),
-                        Span::raw(*d),
-                    ])
-                })
-                .collect();
-            let w = (kw + 52) as u16;
-            let r = centered(area, w, KEYS.len() as u16 + 2);
-            Clear.render(r, buf);
-            th.block(" Keys (any key closes) ", true).render(r, buf);
-            Paragraph::new(lines).render(inner(r), buf);
-        }
-        Overlay::Picker { entries, selected } => {
-            let h = (entries.len() as u16 + 2)
-                .min(area.height.saturating_sub(2))
-                .max(3);
-            let r = centered(area, area.width.saturating_sub(4).min(110), h);
-            let nw = entries
-                .iter()
-                .map(|e| e.name.len())
-                .max()
-                .unwrap_or(0)
-                .min(40);
-            Clear.render(r, buf);
-            th.block(" Presets (Enter load, Esc close) ", true)
-                .render(r, buf);
-            let ir = inner(r);
-            let visible = ir.height as usize;
-            let first = if *selected >= visible {
-                selected + 1 - visible
-            } else {
-                0
-            };
-            let lines: Vec<Line> = entries
-                .iter()
-                .enumerate()
-                .skip(first)
-                .take(visible)
-                .map(|(i, e)| {
-                    let mark = if i == *selected { '>' } else { ' ' };
-                    let text = format!("{mark}{:<nw$}  {}", e.name, e.description);
-                    let style = if i == *selected && th.color {
-                        Style::default().add_modifier(Modifier::REVERSED)
-                    } else {
-                        Style::default()
-                    };
-                    Line::from(Span::styled(text, style))
-                })
-                .collect();
-            Paragraph::new(lines).render(ir, buf);
-        }
+        Overlay::Help { first } => help(*first, area, buf, th),
+        Overlay::Picker(p) => picker(p, area, buf, th),
         Overlay::SavePrompt { text } => {
             let r = centered(area, 64, 4);
             Clear.render(r, buf);
@@ -123,5 +59,153 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
                 .wrap(Wrap { trim: true })
                 .render(inner(r), buf);
         }
+        Overlay::ConfirmQuit => {
+            let r = centered(area, 64, 4);
+            Clear.render(r, buf);
+            th.block(" Unsaved edits ", true).render(r, buf);
+            Paragraph::new(
+                "The scenario has unsaved edits [+]. Quit anyway? (y/N; q again quits, s saves)",
+            )
+            .wrap(Wrap { trim: true })
+            .render(inner(r), buf);
+        }
+        Overlay::ConfirmExport { paths } => {
+            let r = centered(area, 72, paths.len() as u16 + 4);
+            Clear.render(r, buf);
+            th.block(" Export: files exist ", true).render(r, buf);
+            let mut lines: Vec<Line> = paths.iter().map(|p| Line::from(p.as_str())).collect();
+            lines.push(Line::from("exist. Overwrite? (y/N)"));
+            Paragraph::new(lines)
+                .wrap(Wrap { trim: true })
+                .render(inner(r), buf);
+        }
+    }
+}
+
+fn help(first: usize, area: Rect, buf: &mut Buffer, th: &Theme) {
+    let rows = help_lines();
+    let kw = rows
+        .iter()
+        .filter(|(_, d)| !d.is_empty())
+        .map(|k| k.0.chars().count())
+        .max()
+        .unwrap_or(0);
+    let dw = rows.iter().map(|k| k.1.chars().count()).max().unwrap_or(0);
+    let w = ((kw + 2 + dw + 2) as u16).max(MU_NOTE.len() as u16 + 2);
+    let r = centered(area, w, rows.len() as u16 + 2);
+    let visible = r.height.saturating_sub(2) as usize;
+    let first = first.min(rows.len().saturating_sub(visible));
+    let lines: Vec<Line> = rows
+        .iter()
+        .skip(first)
+        .take(visible)
+        .map(|(k, d)| {
+            if d.is_empty() {
+                Line::from(Span::styled(k.clone(), th.bold()))
+            } else {
+                Line::from(vec![
+                    Span::styled(format!("{k:<kw$}  "), th.style(Color::Yellow)),
+                    Span::raw(d.clone()),
+                ])
+            }
+        })
+        .collect();
+    let title = if visible < rows.len() {
+        format!(
+            " Keys {}-{} of {} (j/k scroll, other keys close) ",
+            first + 1,
+            (first + visible).min(rows.len()),
+            rows.len()
+        )
+    } else {
+        " Keys (any key closes) ".to_string()
+    };
+    Clear.render(r, buf);
+    th.block(title, true).render(r, buf);
+    Paragraph::new(lines).render(inner(r), buf);
+}
+
+fn picker(p: &Picker, area: Rect, buf: &mut Buffer, th: &Theme) {
+    let matches = p.matches();
+    // The list, a filter line and the selected entry's full description (wrapped) below.
+    let r = centered(
+        area,
+        area.width.saturating_sub(4).min(110),
+        (matches.len().max(1) as u16 + 7)
+            .min(area.height.saturating_sub(2))
+            .max(8),
+    );
+    Clear.render(r, buf);
+    let mode = if p.list_keys {
+        "j k g G move, / types"
+    } else {
+        "type to filter, Tab list keys"
+    };
+    th.block(format!(" Presets (Enter load, Esc close; {mode}) "), true)
+        .render(r, buf);
+    let ir = inner(r);
+    if ir.height < 4 {
+        return;
+    }
+    let desc_h = 3u16;
+    let list_h = ir.height - 1 - desc_h - 1;
+    let cursor = if p.list_keys { "" } else { "_" };
+    Paragraph::new(Line::from(vec![
+        Span::styled("filter: ", th.bold()),
+        Span::raw(format!("{}{cursor}", p.filter)),
+        Span::styled(
+            format!("  ({} of {})", matches.len(), p.entries.len()),
+            th.dim(),
+        ),
+    ]))
+    .render(Rect::new(ir.x, ir.y, ir.width, 1), buf);
+    let nw = matches
+        .iter()
+        .map(|&i| p.entries[i].name.chars().count())
+        .max()
+        .unwrap_or(0)
+        .min(40);
+    let visible = list_h as usize;
+    let selected = p.selected.min(matches.len().saturating_sub(1));
+    let first = if selected >= visible {
+        selected + 1 - visible
+    } else {
+        0
+    };
+    let lines: Vec<Line> = matches
+        .iter()
+        .enumerate()
+        .skip(first)
+        .take(visible)
+        .map(|(k, &i)| {
+            let e = &p.entries[i];
+            let mark = if k == selected { '>' } else { ' ' };
+            let text = format!("{mark}{:<nw$}  {}", e.name, e.description);
+            let style = if k == selected && th.color {
+                Style::default().add_modifier(Modifier::REVERSED)
+            } else {
+                Style::default()
+            };
+            Line::from(Span::styled(text, style))
+        })
+        .collect();
+    if lines.is_empty() {
+        Paragraph::new(Span::styled("no preset matches the filter", th.dim()))
+            .render(Rect::new(ir.x, ir.y + 1, ir.width, 1), buf);
+    }
+    Paragraph::new(lines).render(Rect::new(ir.x, ir.y + 1, ir.width, list_h), buf);
+    let sep_y = ir.y + 1 + list_h;
+    let rule = if th.marker == crate::app::tui::Marker::Ascii {
+        "-"
+    } else {
+        "\u{2500}"
+    };
+    Paragraph::new(rule.repeat(ir.width as usize))
+        .style(th.dim())
+        .render(Rect::new(ir.x, sep_y, ir.width, 1), buf);
+    if let Some(e) = p.selected_entry() {
+        Paragraph::new(format!("{}: {}", e.name, e.description))
+            .wrap(Wrap { trim: true })
+            .render(Rect::new(ir.x, sep_y + 1, ir.width, desc_h), buf);
     }
 }

@@ -14,119 +14,178 @@ use ratatui::style::Color;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Widget};
 
-/// The class in words.
-pub fn class_words(c: Class) -> &'static str {
+/// The symbols of the readout: Greek letters in Unicode mode, ASCII names otherwise.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Glyphs {
+    /// lambda (multiplier).
+    pub lambda: &'static str,
+    /// mu (Floquet exponent).
+    pub mu: &'static str,
+    /// pi.
+    pub pi: &'static str,
+    /// xi.
+    pub xi: &'static str,
+}
+
+impl Glyphs {
+    /// `λ μ π ξ`.
+    pub const UNICODE: Glyphs = Glyphs {
+        lambda: "\u{3bb}",
+        mu: "\u{3bc}",
+        pi: "\u{3c0}",
+        xi: "\u{3be}",
+    };
+    /// `l mu pi xi`.
+    pub const ASCII: Glyphs = Glyphs {
+        lambda: "l",
+        mu: "mu",
+        pi: " pi",
+        xi: " xi",
+    };
+
+    /// The glyphs for a theme (ASCII with `--marker ascii`).
+    pub fn of(th: &Theme) -> Glyphs {
+        if th.marker == crate::app::tui::Marker::Ascii {
+            Glyphs::ASCII
+        } else {
+            Glyphs::UNICODE
+        }
+    }
+
+    /// Abel's determinant, `exp(-2π ξ0)` / `exp(-2 pi xi0)`.
+    fn abel(&self) -> String {
+        format!("exp(-2{} {}0)", self.pi, self.xi.trim_start())
+    }
+}
+
+/// The class in words, with the multipliers named as in the lines below it.
+pub fn class_words(c: Class, g: &Glyphs) -> String {
+    let l = g.lambda;
     match c {
-        Class::Stable => "stable: both |lambda| < 1",
-        Class::Bounded => "bounded: |lambda| = 1, undamped",
-        Class::UnstableT => "unstable-T: real lambda > 1",
-        Class::UnstableTwoT => "unstable-2T: real lambda < -1",
-        Class::UnstableComplex => "unstable: complex pair |lambda| > 1",
-        Class::Unreachable => "unreachable: no physical (A, Omega)",
+        Class::Stable => format!("stable: |{l}1|, |{l}2| < 1"),
+        Class::Bounded => format!("bounded: |{l}1| = |{l}2| = 1"),
+        Class::UnstableT => format!("unstable-T: real {l}1 > 1"),
+        Class::UnstableTwoT => format!("unstable-2T: real {l}1 < -1"),
+        Class::UnstableComplex => format!("unstable: complex pair |{l}1| > 1"),
+        Class::Unreachable => "unreachable: no physical (A, Omega)".to_string(),
     }
 }
 
-fn cnum(z: Complex<f64>) -> String {
-    if let Some(w) = non_finite(z.re).or(non_finite(z.im)) {
-        return w.to_string();
-    }
-    let sign = if z.im < 0.0 { '-' } else { '+' };
-    format!("{:.5} {sign} {:.5}i", z.re, z.im.abs())
-}
-
-fn fixed(v: f64) -> String {
+/// `v` to `digits` significant digits, trailing zeros trimmed, never "-0"; plain from 1e-3 to
+/// below 1e4, else e-notation ("0.07248", "2.662e-5", "1.235e4").
+pub fn sig(v: f64, digits: usize) -> String {
     if let Some(w) = non_finite(v) {
         return w.to_string();
     }
-    if v.abs() >= 1e4 || (v != 0.0 && v.abs() < 1e-4) {
-        format!("{v:.4e}")
-    } else {
-        format!("{v:.6}")
-    }
-}
-
-/// `v` to 4 significant digits, trailing zeros trimmed ("0.07248", "1.929e-6", "12.5").
-pub fn sig4(v: f64) -> String {
-    if let Some(w) = non_finite(v) {
-        return w.to_string();
-    }
+    let digits = digits.max(1);
+    // Zero, and what rounds to zero, print as "0" (never "-0").
     if v == 0.0 {
         return "0".into();
     }
     let a = v.abs();
     let trim = |s: String| {
-        if s.contains('.') {
+        let s = if s.contains('.') {
             s.trim_end_matches('0').trim_end_matches('.').to_string()
         } else {
             s
-        }
+        };
+        if s == "-0" { "0".to_string() } else { s }
     };
-    let plain = |digits: usize| trim(format!("{v:.digits$}"));
-    // Plain below 9999.5 (which would round to 5 digits), else e-notation.
-    if (1e-3..9999.5).contains(&a) {
-        let digits = (3 - a.log10().floor() as i32).clamp(0, 6) as usize;
-        return plain(digits);
+    let top = 10f64.powi(4) - 0.5 * 10f64.powi(4 - digits as i32);
+    if (1e-3..top).contains(&a) {
+        let d = (digits as i32 - 1 - a.log10().floor() as i32).clamp(0, 12) as usize;
+        return trim(format!("{v:.d$}"));
     }
-    let e = format!("{v:.3e}");
+    let e = format!("{v:.*e}", digits - 1);
     match e.split_once('e') {
         Some((m, x)) => format!("{}e{x}", trim(m.to_string())),
         None => e,
     }
 }
 
-/// A complex number, 4 significant digits, no spaces ("0.4828+0.8758i", "-0.4177+0i"); a
+/// `v` to 4 significant digits ("0.07248", "1.929e-6", "12.5").
+pub fn sig4(v: f64) -> String {
+    sig(v, 4)
+}
+
+/// A complex number in significant digits, no spaces ("0.4828+0.8758i", "-0.4177+0i"); a
 /// component below 1e-12 of the modulus is rounding residue and shows as 0 (the real part of
 /// the exponents of an undamped pair on the unit circle, ~1e-17).
-fn csig(z: Complex<f64>) -> String {
+fn csig(z: Complex<f64>, digits: usize) -> String {
     if let Some(w) = non_finite(z.re).or(non_finite(z.im)) {
         return w.to_string();
     }
     let tiny = 1e-12 * z.norm();
     let snap = |v: f64| if v.abs() < tiny { 0.0 } else { v };
     let (re, im) = (snap(z.re), snap(z.im));
-    let sign = if im < 0.0 { '-' } else { '+' };
-    format!("{}{sign}{}i", sig4(re), sig4(im.abs()))
+    let ims = sig(im.abs(), digits);
+    let sign = if im < 0.0 && ims != "0" { '-' } else { '+' };
+    format!("{}{sign}{ims}i", sig(re, digits))
 }
 
-/// The text lines of a readout (the full form, for panes of 40 columns and more).
-pub fn lines(r: &Readout) -> Vec<String> {
+/// det M from the entries, Abel's exp(-2 pi xi0), and their relative difference.
+fn det_check(r: &Readout) -> (f64, f64, f64) {
+    let entries = r.floquet.det_from_entries();
+    let abel = abel(r);
+    let rel = if abel != 0.0 && abel.is_finite() {
+        ((entries - abel) / abel).abs()
+    } else {
+        f64::NAN
+    };
+    (entries, abel, rel)
+}
+
+/// The text lines of a readout (the full form, for panes wide enough: see [`full_width`]).
+pub fn lines(r: &Readout, g: &Glyphs) -> Vec<String> {
     let f = &r.floquet;
-    let mut out = vec![
-        class_words(f.class).to_string(),
-        format!("l1 = {}", cnum(f.multipliers[0])),
-        format!("     |l1| = {}", fixed(f.multipliers[0].norm())),
-        format!("l2 = {}", cnum(f.multipliers[1])),
-        format!("     |l2| = {}", fixed(f.multipliers[1].norm())),
-        format!("mu1 = {}", cnum(f.exponents[0])),
-        format!("mu2 = {}", cnum(f.exponents[1])),
-        format!("tr M  = {}", fixed(f.trace)),
-        format!("det M = {}", fixed(f.det)),
-        format!("exp(-2 pi xi0) = {}", fixed(abel(r))),
-    ];
+    let (l, m) = (g.lambda, g.mu);
+    let (de, ab, rel) = det_check(r);
+    let mut out = vec![class_words(f.class, g)];
+    for (i, z) in f.multipliers.iter().enumerate() {
+        out.push(format!("{l}{} = {}", i + 1, csig(*z, 5)));
+        out.push(format!("     |{l}{}| = {}", i + 1, sig(z.norm(), 5)));
+    }
+    out.extend([
+        format!("{m}1 = {}", csig(f.exponents[0], 5)),
+        format!("{m}2 = {}", csig(f.exponents[1], 5)),
+        format!("tr M = {}", sig(f.trace, 5)),
+        format!("det M = {} (entries)", sig(de, 5)),
+        format!("{} = {}", g.abel(), sig(ab, 5)),
+        format!("rel. difference = {}", rel_text(rel)),
+    ]);
     if let Some(p) = &r.physical {
         out.push(format!(
             "A = {} N m  Omega = {} rad/s",
-            num(p.amplitude),
-            num(p.omega)
+            sig4(p.amplitude),
+            sig4(p.omega)
         ));
-        out.push(format!("u_c = {} m/s", num(p.u_c)));
+        out.push(format!("u_c = {} m/s", sig4(p.u_c)));
         out.push(format!(
             "alpha s,c = {}, {} m/s",
-            num(p.alpha.0),
-            num(p.alpha.1)
+            sig4(p.alpha.0),
+            sig4(p.alpha.1)
         ));
         out.push(format!(
             "beta s,c = {}, {} rad/s",
-            num(p.beta.0),
-            num(p.beta.1)
+            sig4(p.beta.0),
+            sig4(p.beta.1)
         ));
         out.push(format!(
             "C_psi = {} kg m2/s  xi_bar = {}",
-            num(p.c_psi),
-            num(p.xi_bar)
+            sig4(p.c_psi),
+            sig4(p.xi_bar)
         ));
     }
     out
+}
+
+/// The relative difference of the two determinants ("n/a" when Abel's is 0 or overflows).
+fn rel_text(rel: f64) -> String {
+    if rel.is_finite() {
+        sig(rel, 2)
+    } else {
+        "n/a".into()
+    }
 }
 
 /// Abel's det M = exp(-2 pi xi0) over one period 2 pi.
@@ -138,8 +197,8 @@ fn abel(r: &Readout) -> f64 {
 /// packed greedily into lines of `width` columns without ever splitting an item (a number is
 /// never cut). Floquet items keep their order; the physical point's items fill the first line
 /// with room.
-pub fn compact_lines(r: &Readout, width: usize) -> Vec<String> {
-    compact_lines_within(r, width, |_| width, 0)
+pub fn compact_lines(r: &Readout, width: usize, g: &Glyphs) -> Vec<String> {
+    compact_lines_within(r, width, |_| width, 0, g)
 }
 
 /// [`compact_lines`] with the physical point's lines starting at row k packed to
@@ -149,29 +208,39 @@ fn compact_lines_within(
     width: usize,
     phys_width: impl Fn(usize) -> usize,
     height: usize,
+    g: &Glyphs,
 ) -> Vec<String> {
     let f = &r.floquet;
     let [l1, l2] = f.multipliers;
     let [m1, m2] = f.exponents;
+    let (l, m) = (g.lambda, g.mu);
+    let (de, ab, rel) = det_check(r);
     let rows: Vec<Vec<String>> = vec![
-        vec![class_words(f.class).to_string()],
-        vec![format!("l1 {}", csig(l1)), format!("l2 {}", csig(l2))],
+        vec![class_words(f.class, g)],
         vec![
-            format!("|l1| {}", sig4(l1.norm())),
-            format!("|l2| {}", sig4(l2.norm())),
+            format!("{l}1 {}", csig(l1, 4)),
+            format!("{l}2 {}", csig(l2, 4)),
+        ],
+        vec![
+            format!("|{l}1| {}", sig4(l1.norm())),
+            format!("|{l}2| {}", sig4(l2.norm())),
             format!("tr M {}", sig4(f.trace)),
         ],
-        vec![format!("mu1 {}", csig(m1)), format!("mu2 {}", csig(m2))],
         vec![
-            format!("det M {}", sig4(f.det)),
-            format!("exp(-2 pi xi0) {}", sig4(abel(r))),
+            format!("{m}1 {}", csig(m1, 4)),
+            format!("{m}2 {}", csig(m2, 4)),
+        ],
+        vec![
+            format!("det M {}", sig4(de)),
+            format!("Abel {}", sig4(ab)),
+            format!("rel {}", rel_text(rel)),
         ],
     ];
     let mut out = Vec::new();
     for row in rows {
         let mut cur = String::new();
         for item in row {
-            if !cur.is_empty() && cur.len() + 2 + item.len() > width {
+            if !cur.is_empty() && w(&cur) + 2 + w(&item) > width {
                 out.push(std::mem::take(&mut cur));
             }
             if !cur.is_empty() {
@@ -195,7 +264,7 @@ fn compact_lines_within(
         let pack = |first_fit: bool| {
             let mut phys: Vec<String> = Vec::new();
             for item in items.iter() {
-                let fits = |l: &&mut String| l.len() + 2 + item.len() <= width;
+                let fits = |l: &&mut String| w(l) + 2 + w(item) <= width;
                 let slot = if first_fit {
                     phys.iter_mut().find(fits)
                 } else {
@@ -219,6 +288,56 @@ fn compact_lines_within(
         }
     }
     out
+}
+
+/// Display width in characters.
+fn w(s: &str) -> usize {
+    s.chars().count()
+}
+
+/// The widest line of the full form for any values (every number at its widest), in sleigh
+/// mode (`physical`) or hill mode: the full form is used only when the pane has this room,
+/// so which form shows depends on the size alone, never on the values.
+pub fn full_width(physical: bool, g: &Glyphs) -> usize {
+    use crate::analysis::floquet::FloquetResult;
+    use crate::app::tui::engine::PhysicalInfo;
+    let x = -1.2345e-100;
+    let z = Complex::new(x, x);
+    let mut widest = 0;
+    for class in [
+        Class::Stable,
+        Class::Bounded,
+        Class::UnstableT,
+        Class::UnstableTwoT,
+        Class::UnstableComplex,
+    ] {
+        let r = Readout {
+            equation: crate::analysis::hill::HillEquation {
+                xi0: 36.6,
+                ..crate::analysis::hill::HillEquation::mathieu(0.0, 0.0)
+            },
+            floquet: FloquetResult {
+                monodromy: [[x, 0.0], [0.0, 1.0]],
+                multipliers: [z, z],
+                exponents: [z, z],
+                max_abs: x,
+                trace: x,
+                det: x,
+                class,
+            },
+            physical: physical.then_some(PhysicalInfo {
+                amplitude: x,
+                omega: x,
+                u_c: x,
+                alpha: (x, x),
+                beta: (x, x),
+                c_psi: x,
+                xi_bar: x,
+            }),
+        };
+        widest = widest.max(lines(&r, g).iter().map(|l| w(l)).max().unwrap_or(0));
+    }
+    widest
 }
 
 /// Draw the pane.
@@ -249,7 +368,8 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
             return;
         }
     };
-    let full = lines(rd);
+    let g = Glyphs::of(th);
+    let full = lines(rd, &g);
     let inset_w = 14u16;
     let inset_h = 7u16;
     let inset_fits = r.width >= 38 && r.height >= inset_h;
@@ -266,14 +386,12 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
             r.width
         }
     };
-    let compact = full.len() > r.height as usize
-        || full
-            .iter()
-            .enumerate()
-            .any(|(i, l)| l.chars().count() > row_w(i) as usize);
-    // Compact: packed beside the inset when that still fits the height, else full width.
+    // The form depends on the size (and the mode) only: the full form where its widest line
+    // fits for any values, else the compact one; beside the inset when the pane is tall
+    // enough for the mode's lines.
     let h = r.height as usize;
-    // Physical lines that start below the inset may use the full width.
+    let need = full_width(rd.physical.is_some(), &g);
+    let full_fits = full.len() <= h;
     let below = |row: usize| {
         if row >= inset_h as usize {
             r.width as usize
@@ -281,14 +399,19 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
             text_w as usize
         }
     };
-    let beside = compact_lines_within(rd, text_w as usize, below, h);
-    let (text, with_inset) = if !compact {
-        (full, inset_fits)
-    } else if inset_fits && beside.len() <= h {
-        (beside, true)
+    let compact_inset = inset_fits && h >= if rd.physical.is_some() { 16 } else { 10 };
+    let (text, with_inset) = if full_fits && inset_fits && text_w as usize >= need {
+        (full, true)
+    } else if full_fits && r.width as usize >= need {
+        (full, false)
+    } else if compact_inset {
+        (
+            compact_lines_within(rd, text_w as usize, below, h, &g),
+            true,
+        )
     } else {
-        let w = r.width as usize;
-        (compact_lines_within(rd, w, |_| w, h), false)
+        let wd = r.width as usize;
+        (compact_lines_within(rd, wd, |_| wd, h, &g), false)
     };
     let class_style = if rd.floquet.class.is_unstable() {
         th.style(Color::Red)

@@ -1,0 +1,131 @@
+//! The Floquet readout's text: symbols per mode, significant digits, no negative zero, one
+//! form per pane size, and det M from the monodromy's entries checked against Abel's identity.
+
+use sleigh_roll::analysis::floquet::floquet;
+use sleigh_roll::analysis::hill::HillEquation;
+use sleigh_roll::app::scenario::{Mode, Scenario};
+use sleigh_roll::app::tui::engine::{AnalysisEngine, Engine};
+use sleigh_roll::app::tui::view::readout::{Glyphs, compact_lines, full_width, lines, sig};
+use sleigh_roll::app::tui::worker::{frame_text, settled_state};
+use sleigh_roll::app::tui::{Marker, TuiOptions};
+
+fn opts(marker: Marker) -> TuiOptions {
+    TuiOptions {
+        marker,
+        color: false,
+        mouse: false,
+    }
+}
+
+#[test]
+fn significant_digits_and_no_negative_zero() {
+    assert_eq!(sig(2.662e-5, 4), "2.662e-5");
+    assert_eq!(sig(0.072480, 4), "0.07248");
+    assert_eq!(sig(-0.0, 4), "0");
+    assert_eq!(sig(-1e-20, 4), "-1e-20", "small is not zero");
+    assert_eq!(sig(-0.00000004, 2), "-4e-8");
+    assert_eq!(sig(1.0, 5), "1");
+    assert_eq!(sig(-1.23456e-100, 5), "-1.2346e-100");
+    assert_eq!(sig(123456.0, 5), "1.2346e5");
+    assert_eq!(sig(9999.96, 5), "1e4");
+}
+
+#[test]
+fn det_from_entries_matches_abel_to_integration_accuracy() {
+    // Independent reference: Abel's identity det M = exp(-2 pi xi0) for eq:hom_lin.
+    for (d, e, xi0) in [
+        (0.7, 0.3, 0.05),
+        (0.25, 0.1, 0.0),
+        (1.3, 0.8, 0.2),
+        (2.1, 0.4, -0.03),
+    ] {
+        let eq = HillEquation {
+            xi0,
+            ..HillEquation::mathieu(d, e)
+        };
+        let f = floquet(&eq);
+        let abel = (-std::f64::consts::TAU * xi0).exp();
+        let rel = ((f.det_from_entries() - abel) / abel).abs();
+        assert!(rel < 1e-9, "({d}, {e}, {xi0}): rel {rel:e}");
+        // `det` itself is set from Abel (unchanged numerics).
+        assert!(((f.det - abel) / abel).abs() < 1e-14);
+    }
+}
+
+#[test]
+fn unicode_mode_writes_lambda_and_mu_ascii_mode_l_and_mu() {
+    let mut s = Scenario {
+        mode: Mode::Hill,
+        ..Scenario::default()
+    };
+    s.hill.xi0 = 0.05;
+    let r = AnalysisEngine.readout(&s, 0.7, 0.02).unwrap();
+    let u = compact_lines(&r, 44, &Glyphs::UNICODE).join("\n");
+    assert!(u.contains("\u{3bb}1 ") && u.contains("|\u{3bb}2| "), "{u}");
+    assert!(u.contains("\u{3bc}1 ") && u.contains("Abel "), "{u}");
+    let full = lines(&r, &Glyphs::UNICODE).join("\n");
+    assert!(full.contains("exp(-2\u{3c0} \u{3be}0) = "), "{full}");
+    assert!(
+        u.contains("|\u{3bb}1|, |\u{3bb}2| < 1"),
+        "class names the same symbols: {u}"
+    );
+    let a = lines(&r, &Glyphs::ASCII).join("\n");
+    assert!(
+        a.contains("l1 = ") && a.contains("mu2 = ") && a.contains("exp(-2 pi xi0) = "),
+        "{a}"
+    );
+    assert!(a.is_ascii() && !a.contains("lambda"), "{a}");
+    // Small values keep their digits (not 0.00003 + 0.00000i); no negative zero anywhere.
+    let r = AnalysisEngine
+        .readout(&Scenario::default(), 0.7, 0.02)
+        .unwrap();
+    let t = compact_lines(&r, 44, &Glyphs::ASCII).join("\n");
+    let l2 = r.floquet.multipliers[1];
+    assert!(t.contains(&format!("l2 {}+0i", sig(l2.re, 4))), "{t}");
+    assert!(
+        !t.contains("-0 ") && !t.contains("-0+") && !t.contains("-0i"),
+        "{t}"
+    );
+}
+
+#[test]
+fn one_form_per_size_whatever_the_values() {
+    // Across points of every kind the readout pane of a given size uses one form: the full
+    // form's "=" lines, or the compact "name value" items.
+    for (mode, size) in [
+        (Mode::Hill, (120, 40)),
+        (Mode::Hill, (80, 24)),
+        (Mode::Sleigh, (120, 40)),
+        (Mode::Sleigh, (80, 24)),
+        (Mode::Hill, (200, 60)),
+    ] {
+        let mut sc = Scenario {
+            mode,
+            ..Scenario::default()
+        };
+        sc.chart.grid = [8, 6];
+        sc.chart.overlays.clear();
+        sc.trajectory.periods = 2;
+        let mut forms = std::collections::BTreeSet::new();
+        for cursor in [
+            (0.7, 0.02),
+            (0.25, 0.1),
+            (1.0, 0.9),
+            (-0.2, 0.5),
+            (2.4, 0.05),
+        ] {
+            let s = settled_state(&AnalysisEngine, &sc, "t", size.0, size.1, Some(cursor)).unwrap();
+            let Some(Ok(_)) = &s.readout.value else {
+                continue;
+            };
+            let t = frame_text(&s, size.0, size.1, &opts(Marker::Ascii));
+            forms.insert(t.contains("tr M = "));
+        }
+        assert_eq!(forms.len(), 1, "{mode:?} {size:?}: both forms seen");
+    }
+    // The full form needs its widest possible line.
+    assert!(
+        full_width(false, &Glyphs::ASCII) <= 34,
+        "hill full form fits a 34-column pane"
+    );
+}
