@@ -86,7 +86,7 @@ fn lookup_finds_each_chord_of_the_table() {
 fn the_help_overlay_lists_every_row_of_the_table() {
     let opts = TuiOptions {
         marker: Marker::Ascii,
-        color: false,
+        color: sleigh_roll::app::tui::ColorDepth::None,
         mouse: false,
     };
     let mut s = settled();

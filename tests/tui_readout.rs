@@ -12,7 +12,7 @@ use sleigh_roll::app::tui::{Marker, TuiOptions};
 fn opts(marker: Marker) -> TuiOptions {
     TuiOptions {
         marker,
-        color: false,
+        color: sleigh_roll::app::tui::ColorDepth::None,
         mouse: false,
     }
 }

@@ -6,19 +6,20 @@ use crate::analysis::response::Trajectory;
 use crate::app::scenario::LayerName;
 use std::io::{self, Write};
 
-/// The column name of an optional chart layer (`None` for the stability layer, which the
-/// fixed columns already hold).
+/// The column name of an optional chart layer (`None` for the stability and max |lambda|
+/// layers, which the fixed columns already hold).
 pub fn layer_column(l: LayerName) -> Option<&'static str> {
     match l {
-        LayerName::Stability => None,
+        LayerName::Stability | LayerName::MaxAbs => None,
         LayerName::XiBar => Some("xi_bar"),
         LayerName::Forcing => Some("forcing"),
         LayerName::Amplitude => Some("amplitude"),
     }
 }
 
-/// `delta,epsilon,max_abs,class[,LAYER...]`, one row per point in the given order; a missing
-/// value is an empty field.
+/// `delta,epsilon,max_abs,class[,LAYER...]`, one row per point in the given order; the
+/// amplitude layer adds `amplitude_attracting` after `amplitude`; a missing value is an empty
+/// field.
 pub fn write_chart<W: Write>(
     out: &mut W,
     points: &[ChartPoint],
@@ -34,6 +35,9 @@ pub fn write_chart<W: Write>(
         write!(out, "delta,epsilon,max_abs,class")?;
         for l in &layers {
             write!(out, ",{}", layer_column(*l).unwrap_or_default())?;
+            if *l == LayerName::Amplitude {
+                write!(out, ",amplitude_attracting")?;
+            }
         }
         writeln!(out)?;
     }
@@ -52,9 +56,13 @@ pub fn write_chart<W: Write>(
                 LayerName::XiBar => p.xi_bar,
                 LayerName::Forcing => p.forcing,
                 LayerName::Amplitude => p.amplitude,
-                LayerName::Stability => None,
+                LayerName::Stability | LayerName::MaxAbs => None,
             };
             write!(out, ",{}", opt(v))?;
+            if *l == LayerName::Amplitude {
+                let a = p.amplitude_attracting.map(|b| b.to_string());
+                write!(out, ",{}", a.unwrap_or_default())?;
+            }
         }
         writeln!(out)?;
     }

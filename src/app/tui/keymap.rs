@@ -58,6 +58,8 @@ pub enum Action {
     Pan(i8, i8),
     /// Reset the window to the preset's.
     Reset,
+    /// Next (1) / previous (-1) chart layer.
+    CycleLayer(i8),
     /// Toggle trajectory model 1, 2, 3.
     Toggle(u8),
     /// psi(tau) <-> phase portrait.
@@ -313,6 +315,12 @@ pub const BINDINGS: &[Binding] = &[
         "0",
         "reset the window to the preset's",
         &[(c('0'), A::Reset)],
+    ),
+    b(
+        S::Main,
+        "c / C",
+        "chart layer: next / previous (heat maps)",
+        &[(c('c'), A::CycleLayer(1)), (c('C'), A::CycleLayer(-1))],
     ),
     b(
         S::Main,

@@ -84,6 +84,11 @@ pub enum Event {
     ExportExists(Vec<String>),
     /// The terminal came back from a suspend (Ctrl-Z, then `fg`): redraw everything.
     Resumed,
+    /// This terminal cannot suspend (a remote session).
+    SuspendRefused,
+    /// The terminal went away or the session is being closed (SSH disconnect, idle timeout,
+    /// server shutdown): quit.
+    Hangup,
     /// A preset was loaded (name, scenario) or failed (message naming file, line, field).
     PresetLoaded(Result<(String, Scenario), String>),
     /// Save finished: Ok(path) or an error.
@@ -397,6 +402,11 @@ fn transition(mut s: State, ev: Event) -> (State, Vec<Command>) {
         }
         Event::ExportExists(paths) => s.overlay = Overlay::ConfirmExport { paths },
         Event::Resumed => info(&mut s, "resumed"),
+        Event::SuspendRefused => error(&mut s, "Ctrl-Z: this terminal cannot suspend"),
+        Event::Hangup => {
+            s.quit = true;
+            cmds.push(Command::Quit);
+        }
     }
     (s, cmds)
 }
@@ -728,6 +738,12 @@ fn main_action(s: &mut State, action: Action, cmds: &mut Vec<Command>) {
             if next != s.scenario {
                 apply(s, FieldId::DeltaMin, next, cmds);
             }
+        }
+        Action::CycleLayer(dir) => {
+            // Cycle the chart layer without going through Parameters.
+            let mut next = s.scenario.clone();
+            next.chart.layer = fields::cycle_layer(next.chart.layer, dir as i32);
+            apply(s, FieldId::Layer, next, cmds);
         }
         Action::Toggle(n) => {
             let m = match n {
