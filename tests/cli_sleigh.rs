@@ -258,18 +258,20 @@ fn chart_csv_is_row_major_with_layer_columns_and_matches_floquet() {
     let (header, rows) = csv(&String::from_utf8(o.stdout).unwrap());
     assert_eq!(
         header,
-        "delta,epsilon,max_abs,class,xi_bar,forcing,amplitude"
+        "delta,epsilon,max_abs,class,xi_bar,forcing,amplitude,amplitude_attracting"
     );
     assert_eq!(rows.len(), 32);
     for r in &rows {
-        assert_eq!(r.len(), 7, "{r:?}");
+        assert_eq!(r.len(), 8, "{r:?}");
         if r[3] == "unreachable" {
-            assert!(r[2].is_empty() && r[4].is_empty(), "{r:?}");
+            assert!(r[2].is_empty() && r[4].is_empty() && r[6].is_empty(), "{r:?}");
         } else {
             assert!(f(&r[2]).is_finite() && f(&r[4]).is_finite(), "{r:?}");
         }
-        if r[3] != "stable" {
-            assert!(r[6].is_empty(), "amplitude only where stable: {r:?}");
+        // The periodic response wherever it exists; it attracts exactly at stable points.
+        match r[6].is_empty() {
+            true => assert!(r[7].is_empty(), "{r:?}"),
+            false => assert_eq!(r[7] == "true", r[3] == "stable", "{r:?}"),
         }
     }
     let err = String::from_utf8(o.stderr).unwrap();
