@@ -264,7 +264,10 @@ fn chart_csv_is_row_major_with_layer_columns_and_matches_floquet() {
     for r in &rows {
         assert_eq!(r.len(), 8, "{r:?}");
         if r[3] == "unreachable" {
-            assert!(r[2].is_empty() && r[4].is_empty() && r[6].is_empty(), "{r:?}");
+            assert!(
+                r[2].is_empty() && r[4].is_empty() && r[6].is_empty(),
+                "{r:?}"
+            );
         } else {
             assert!(f(&r[2]).is_finite() && f(&r[4]).is_finite(), "{r:?}");
         }
