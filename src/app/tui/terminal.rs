@@ -16,15 +16,18 @@ use super::update::{Command, Event, start, update};
 use super::view::view;
 use super::worker::Runtime;
 use crate::app::scenario::Scenario;
-use crossterm::event::{self as ct, DisableMouseCapture, EnableMouseCapture};
+use crossterm::event::{self as ct};
 use crossterm::queue;
-use crossterm::terminal::{EnterAlternateScreen, LeaveAlternateScreen};
+use crossterm::terminal::{
+    BeginSynchronizedUpdate, EndSynchronizedUpdate, EnterAlternateScreen, LeaveAlternateScreen,
+};
 use ratatui::backend::CrosstermBackend;
 use ratatui::layout::Rect;
 use ratatui::{Terminal, TerminalOptions, Viewport};
 use std::io::{self, Write};
 use std::sync::Arc;
 use std::sync::mpsc::{self, Receiver, Sender};
+use std::time::{Duration, Instant};
 
 /// A terminal the explorer runs in. Its input is a channel of [`Event`]s (see [`run_session`]),
 /// fed by [`Frontend::start_input`] or by whoever holds another sender (an SSH channel handler).
@@ -53,12 +56,19 @@ pub trait Frontend {
     }
 }
 
+/// Mouse reporting of presses, releases and drags only (1000 + 1002, SGR encoding 1006): no
+/// reports while the pointer merely moves (crossterm's `EnableMouseCapture` also enables 1003,
+/// all-motion tracking, which makes every hover a report and a redraw).
+pub const MOUSE_ON: &str = "\x1b[?1000h\x1b[?1002h\x1b[?1006h";
+/// Undoes [`MOUSE_ON`].
+pub const MOUSE_OFF: &str = "\x1b[?1006l\x1b[?1002l\x1b[?1000l";
+
 /// The escape sequences that switch a terminal to the explorer: the alternate screen, and
-/// mouse reporting when `opts.mouse`.
+/// mouse reporting ([`MOUSE_ON`]) when `opts.mouse`.
 pub fn enter(w: &mut impl Write, opts: &TuiOptions) -> io::Result<()> {
     queue!(w, EnterAlternateScreen)?;
     if opts.mouse {
-        queue!(w, EnableMouseCapture)?;
+        w.write_all(MOUSE_ON.as_bytes())?;
     }
     w.flush()
 }
@@ -66,20 +76,39 @@ pub fn enter(w: &mut impl Write, opts: &TuiOptions) -> io::Result<()> {
 /// The escape sequences that undo [`enter`] (and show the cursor).
 pub fn leave(w: &mut impl Write, opts: &TuiOptions) -> io::Result<()> {
     if opts.mouse {
-        queue!(w, DisableMouseCapture)?;
+        w.write_all(MOUSE_OFF.as_bytes())?;
     }
     queue!(w, LeaveAlternateScreen, crossterm::cursor::Show)?;
     w.flush()
 }
 
-/// Draw one frame of `state`.
+/// Draw one frame of `state`, wrapped in synchronized-update markers (CSI ? 2026 h / l) so the
+/// terminal shows it at once, never half drawn.
 pub fn draw<W: Write>(
     terminal: &mut Terminal<CrosstermBackend<W>>,
     state: &State,
     opts: &TuiOptions,
 ) -> io::Result<()> {
+    queue!(terminal.backend_mut(), BeginSynchronizedUpdate)?;
     terminal.draw(|f| view(state, f, opts))?;
-    Ok(())
+    queue!(terminal.backend_mut(), EndSynchronizedUpdate)?;
+    terminal.backend_mut().flush()
+}
+
+/// How long a batch of input waits for the results it asked for (the readout and trajectory at
+/// a new cursor take a few ms) before the frame is drawn anyway: one frame per input, without an
+/// intermediate frame of stale panes.
+pub const COALESCE: Duration = Duration::from_millis(120);
+
+/// While the readout and trajectory at a new cursor are pending after an input, the next event
+/// that arrives within `deadline` (None once it has passed): their results join the input's
+/// batch, so a cursor move draws one frame, not a stale one and then the final one.
+fn coalesce(events: &Receiver<Event>, state: &State, deadline: Instant) -> Option<Event> {
+    let now = Instant::now();
+    if !(state.readout.pending || state.trajectory.pending) || now >= deadline {
+        return None;
+    }
+    events.recv_timeout(deadline - now).ok()
 }
 
 /// What a session explores: the engine, the starting scenario and the display options.
@@ -153,19 +182,32 @@ pub fn run_session<F: Frontend>(
     loop {
         draw(&mut terminal, &state, &opts)?;
         let Ok(first) = events.recv() else { break };
-        let batch: Vec<Event> = std::iter::once(first).chain(events.try_iter()).collect();
-        for ev in batch {
-            if fixed && let Event::Resize(w, h) = ev {
-                terminal.resize(Rect::new(0, 0, w, h))?;
-            }
-            let (s, cmds) = update(state, ev);
-            state = s;
-            for c in cmds {
-                if matches!(c, Command::Quit) {
-                    runtime.shutdown();
-                    return Ok(());
+        let input = matches!(first, Event::Key(_) | Event::Mouse(_));
+        let deadline = Instant::now() + COALESCE;
+        let mut batch: Vec<Event> = std::iter::once(first).chain(events.try_iter()).collect();
+        loop {
+            for ev in batch.drain(..) {
+                if fixed && let Event::Resize(w, h) = ev {
+                    terminal.resize(Rect::new(0, 0, w, h))?;
                 }
-                runtime.dispatch(c);
+                let (s, cmds) = update(state, ev);
+                state = s;
+                for c in cmds {
+                    if matches!(c, Command::Quit) {
+                        runtime.shutdown();
+                        return Ok(());
+                    }
+                    runtime.dispatch(c);
+                }
+            }
+            let next = if input && !state.quit {
+                coalesce(&events, &state, deadline)
+            } else {
+                None
+            };
+            match next {
+                Some(ev) => batch.push(ev),
+                None => break,
             }
         }
         if state.quit {

@@ -212,6 +212,7 @@ struct FillShape<'a> {
     res: (usize, usize),
     x: (f64, f64),
     y: (f64, f64),
+    th: &'a Theme,
 }
 
 impl Shape for FillShape<'_> {
@@ -224,7 +225,7 @@ impl Shape for FillShape<'_> {
             for px in 0..rw {
                 let x = self.x.0 + px as f64 * sx;
                 if let Some(c) = self.fill.sub(x, y, px, py) {
-                    painter.paint(px, py, c);
+                    painter.paint(px, py, self.th.fg(c));
                 }
             }
         }
@@ -261,6 +262,7 @@ fn draw_canvas(buf: &mut Buffer, r: Rect, plot: &Plot, th: &Theme, m: Marker) {
                         res,
                         x: plot.x,
                         y: plot.y,
+                        th,
                     }),
                     Item::Line { pts, color, .. } => {
                         let c = th.fg(*color);

@@ -1,0 +1,142 @@
+//! The bytes the interactive loop writes (issue 8): `--no-color`, `--color never` and
+//! `NO_COLOR=1` draw byte-identical frames with no colour codes; each frame is wrapped in
+//! synchronized-update markers; mouse tracking is 1002 (buttons and drags), never 1003.
+//! Frames go through the real crossterm backend into a recorder; the loop runs on a scripted
+//! frontend.
+
+use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+use sleigh_roll::app::scenario::Scenario;
+use sleigh_roll::app::tui::detect::{ColorChoice, Env};
+use sleigh_roll::app::tui::engine::SyntheticEngine;
+use sleigh_roll::app::tui::terminal::{Explorer, Frontend, draw, run_session};
+use sleigh_roll::app::tui::update::Event;
+use sleigh_roll::app::tui::worker::settled_state;
+use sleigh_roll::app::tui::{ColorDepth, Marker, TuiOptions};
+use std::io::{self, Write};
+use std::sync::{Arc, Mutex, mpsc};
+
+#[derive(Clone, Default)]
+struct Recorder(Arc<Mutex<Vec<u8>>>);
+
+impl Write for Recorder {
+    fn write(&mut self, b: &[u8]) -> io::Result<usize> {
+        self.0.lock().unwrap().extend_from_slice(b);
+        Ok(b.len())
+    }
+    fn flush(&mut self) -> io::Result<()> {
+        Ok(())
+    }
+}
+
+struct Scripted(Recorder);
+
+impl Frontend for Scripted {
+    type Writer = Recorder;
+    fn writer(&mut self) -> io::Result<Recorder> {
+        Ok(self.0.clone())
+    }
+    fn size(&self) -> io::Result<(u16, u16)> {
+        Ok((100, 30))
+    }
+}
+
+/// Everything a session writes: the first frames, a cursor move, then quit.
+fn session(opts: TuiOptions) -> Vec<u8> {
+    let rec = Recorder::default();
+    let (tx, rx) = mpsc::channel();
+    let key = |c| Event::Key(KeyEvent::new(c, KeyModifiers::NONE));
+    // The synthetic engine answers within the coalescing window; the keys are queued first.
+    let input = tx.clone();
+    let feeder = std::thread::spawn(move || {
+        std::thread::sleep(std::time::Duration::from_millis(300));
+        let _ = input.send(key(KeyCode::Right));
+        std::thread::sleep(std::time::Duration::from_millis(300));
+        let _ = input.send(key(KeyCode::Char('q')));
+    });
+    let explorer = Explorer {
+        engine: Arc::new(SyntheticEngine),
+        scenario: Scenario::default(),
+        preset_name: "default".into(),
+        opts,
+    };
+    run_session(&mut Scripted(rec.clone()), tx, rx, explorer).unwrap();
+    feeder.join().unwrap();
+    let out = rec.0.lock().unwrap().clone();
+    out
+}
+
+fn env(vars: &[(&str, &str)]) -> Env {
+    Env {
+        vars: vars
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect(),
+        detected: Some(ColorDepth::TrueColor),
+        tty: true,
+    }
+}
+
+fn opts(color: ColorDepth) -> TuiOptions {
+    TuiOptions {
+        marker: Marker::Braille,
+        color,
+        mouse: true,
+    }
+}
+
+/// The bytes of one frame of the settled default scenario through the real backend
+/// (crossterm escape codes, synchronized-update markers), as the loop's `draw` writes them.
+fn frame_bytes(opts: TuiOptions) -> Vec<u8> {
+    let state = settled_state(
+        &SyntheticEngine,
+        &Scenario::default(),
+        "default",
+        100,
+        30,
+        None,
+    )
+    .unwrap();
+    let rec = Recorder::default();
+    let backend = ratatui::backend::CrosstermBackend::new(rec.clone());
+    let viewport = ratatui::Viewport::Fixed(ratatui::layout::Rect::new(0, 0, 100, 30));
+    let mut t =
+        ratatui::Terminal::with_options(backend, ratatui::TerminalOptions { viewport }).unwrap();
+    draw(&mut t, &state, &opts).unwrap();
+    let out = rec.0.lock().unwrap().clone();
+    out
+}
+
+#[test]
+fn no_color_flag_and_env_write_the_same_bytes_without_colour() {
+    // `--no-color` / `--color never` resolve to Never; NO_COLOR=1 under auto, in a terminal
+    // that supports 24-bit colour.
+    let flag = env(&[("COLORTERM", "truecolor")]).color_depth(ColorChoice::Never);
+    let no_color =
+        env(&[("NO_COLOR", "1"), ("COLORTERM", "truecolor")]).color_depth(ColorChoice::Auto);
+    let a = frame_bytes(opts(flag));
+    let b = frame_bytes(opts(no_color));
+    assert!(a == b, "--no-color and NO_COLOR frames differ");
+    let text = String::from_utf8_lossy(&a);
+    for sgr in ["[31m", "[32m", "[38;", "[48;", "[90m"] {
+        assert!(!text.contains(sgr), "colour code {sgr:?} without colour");
+    }
+    // And colour on does write colour codes (so the checks above can fail).
+    let c = frame_bytes(opts(ColorDepth::TrueColor));
+    assert!(String::from_utf8_lossy(&c).contains("[38;"));
+}
+
+#[test]
+fn frames_are_synchronized_and_mouse_reports_buttons_and_drags_only() {
+    let out = session(opts(ColorDepth::Ansi256));
+    let text = String::from_utf8_lossy(&out);
+    let begins = text.matches("\x1b[?2026h").count();
+    let ends = text.matches("\x1b[?2026l").count();
+    assert!(
+        begins >= 2 && begins == ends,
+        "{begins} begins, {ends} ends"
+    );
+    // Every frame's content lies between its markers: nothing drawn outside them after enter.
+    assert!(text.contains("\x1b[?1002h") && text.contains("\x1b[?1006h"));
+    assert!(!text.contains("\x1b[?1003h"), "all-motion tracking enabled");
+    assert!(text.contains("\x1b[?1002l"), "mouse mode not restored");
+}
