@@ -61,8 +61,7 @@ fn session(opts: TuiOptions) -> Vec<u8> {
     };
     run_session(&mut Scripted(rec.clone()), tx, rx, explorer).unwrap();
     feeder.join().unwrap();
-    let out = rec.0.lock().unwrap().clone();
-    out
+    rec.0.lock().unwrap().clone()
 }
 
 fn env(vars: &[(&str, &str)]) -> Env {
@@ -102,8 +101,7 @@ fn frame_bytes(opts: TuiOptions) -> Vec<u8> {
     let mut t =
         ratatui::Terminal::with_options(backend, ratatui::TerminalOptions { viewport }).unwrap();
     draw(&mut t, &state, &opts).unwrap();
-    let out = rec.0.lock().unwrap().clone();
-    out
+    rec.0.lock().unwrap().clone()
 }
 
 #[test]
