@@ -3,6 +3,7 @@
 
 pub mod cli;
 pub mod colormap;
+pub mod csv;
 pub mod preset;
 pub mod scenario;
 pub mod tui;

@@ -13,6 +13,7 @@
 pub mod detect;
 pub mod engine;
 pub mod fields;
+pub mod keymap;
 pub mod layout;
 pub mod state;
 pub mod terminal;
