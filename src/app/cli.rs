@@ -5,6 +5,7 @@
 
 mod args;
 mod commands;
+mod full;
 
 pub use args::{Grid, Point, Size, Window};
 
@@ -152,6 +153,16 @@ pub enum ModelArg {
     Nonlinear,
 }
 
+/// Which model `floquet` analyses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, ValueEnum)]
+pub enum FloquetModel {
+    /// The reduced 1-DOF Hill equation (`eq:hom_lin`).
+    #[default]
+    Reduced,
+    /// The full nonlinear sleigh (`eq:full`): periodic orbit and 4x4 monodromy.
+    Full,
+}
+
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
@@ -210,6 +221,11 @@ pub enum Command {
     },
     /// Floquet analysis of one point, as JSON.
     Floquet {
+        /// `reduced`: the Hill equation (`eq:hom_lin`); `full`: the periodic orbit of
+        /// `eq:full` with its 4 multipliers, the settled motion and the reduced verdict (sleigh
+        /// mode).
+        #[arg(long, value_enum, default_value_t = FloquetModel::Reduced)]
+        model: FloquetModel,
         /// delta of the point (default: the preset's cursor).
         #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
         delta: Option<f64>,

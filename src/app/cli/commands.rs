@@ -45,6 +45,7 @@ pub fn dispatch(cli: Cli) -> Result<()> {
             print_json(&PhysicalJson::new(gait, body.params.c_psi, &lc, &roll))
         }
         Some(Command::Floquet {
+            model,
             delta,
             epsilon,
             equation,
@@ -56,6 +57,9 @@ pub fn dispatch(cli: Cli) -> Result<()> {
                 epsilon.unwrap_or(s.cursor.epsilon),
             );
             let p = s.source()?.at(d, e).map_err(|u| anyhow::anyhow!("{u}"))?;
+            if model == super::FloquetModel::Full {
+                return super::full::floquet(&s, &p);
+            }
             let eq = p.equation;
             let gait = p.physical.map(|ph| (ph.gait, ph.c_psi, ph.limit_cycle.u_c));
             let fl = floquet(&eq);
@@ -349,7 +353,7 @@ fn mode_str(m: Mode) -> &'static str {
 }
 
 /// One JSON object, pretty-printed, on stdout.
-fn print_json<T: Serialize>(v: &T) -> Result<()> {
+pub(super) fn print_json<T: Serialize>(v: &T) -> Result<()> {
     let mut out = std::io::stdout().lock();
     serde_json::to_writer_pretty(&mut out, v)?;
     writeln!(out).context("writing to stdout")?;
@@ -427,7 +431,7 @@ impl CoefficientsJson {
 
 /// A complex number as `{"re": .., "im": ..}`.
 #[derive(Serialize)]
-struct ComplexJson {
+pub(super) struct ComplexJson {
     re: f64,
     im: f64,
 }
