@@ -994,3 +994,43 @@ fn export_writes_chart_and_trajectory_csv_and_asks_before_overwriting() {
     assert!(matches!(&cmds[..], [Command::Export(r)] if r.force));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn user_files_in_the_picker_show_their_description() {
+    use sleigh_roll::app::tui::worker::io;
+    let dir = std::env::temp_dir().join(format!("sleigh-w9-list-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("mine.toml"),
+        "version = 1\ndescription = \"my own sleigh\"\n",
+    )
+    .unwrap();
+    std::fs::write(dir.join("bare.toml"), "version = 1\n").unwrap();
+    std::fs::write(dir.join("broken.toml"), "version = = 1\n").unwrap();
+    std::fs::write(dir.join("notes.txt"), "x").unwrap();
+    let list = io::list_presets_in(&dir);
+    let n = sleigh_roll::app::preset::builtin_names().len();
+    let user: Vec<(String, String)> = list[n..]
+        .iter()
+        .map(|e| {
+            let f = std::path::Path::new(&e.name).file_name().unwrap();
+            (f.to_string_lossy().into_owned(), e.description.clone())
+        })
+        .collect();
+    assert_eq!(
+        user,
+        [
+            (
+                "bare.toml".to_string(),
+                "(user file, no description)".to_string()
+            ),
+            (
+                "broken.toml".to_string(),
+                "(user file, not valid TOML)".to_string()
+            ),
+            ("mine.toml".to_string(), "my own sleigh".to_string()),
+        ]
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

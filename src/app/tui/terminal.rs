@@ -118,7 +118,7 @@ fn coalesce(events: &Receiver<Event>, state: &State, deadline: Instant) -> Optio
 
 /// Ctrl-Z: give the terminal back ([`leave`]), let the frontend stop the process, then take
 /// the terminal again ([`enter`]) and clear it so the next draw repaints everything. False when
-/// the frontend cannot suspend.
+/// the frontend cannot suspend (then nothing is stopped, and the screen is repainted anyway).
 fn suspend<F: Frontend, W: Write>(
     frontend: &mut F,
     terminal: &mut Terminal<CrosstermBackend<W>>,
@@ -127,7 +127,14 @@ fn suspend<F: Frontend, W: Write>(
     leave(&mut frontend.writer()?, opts)?;
     let stopped = frontend.suspend()?;
     enter(&mut frontend.writer()?, opts)?;
-    terminal.clear()?;
+    // Clear the screen, then draw an empty frame so ratatui's previous buffer matches it and the
+    // next draw repaints every cell (`Terminal::clear` would query the cursor position, whose
+    // reply the input thread would take).
+    queue!(
+        terminal.backend_mut(),
+        crossterm::terminal::Clear(crossterm::terminal::ClearType::All)
+    )?;
+    terminal.draw(|_| {})?;
     Ok(stopped)
 }
 

@@ -580,8 +580,13 @@ pub mod io {
     /// Built-in presets, then `*.toml` files in the current directory (user scenarios) with
     /// their `description` field (read without validating, so a broken file still lists).
     pub fn list_presets() -> Vec<PresetEntry> {
+        list_presets_in(std::path::Path::new("."))
+    }
+
+    /// [`list_presets`] with the user files of `dir`.
+    pub fn list_presets_in(dir: &std::path::Path) -> Vec<PresetEntry> {
         let mut out = crate::app::tui::update::builtin_entries();
-        if let Ok(rd) = std::fs::read_dir(".") {
+        if let Ok(rd) = std::fs::read_dir(dir) {
             let mut files: Vec<std::path::PathBuf> = rd
                 .filter_map(|e| e.ok())
                 .map(|e| e.path())
