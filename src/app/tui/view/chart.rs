@@ -270,6 +270,9 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
             }
         }
     }
+    if width(&spans) > w {
+        spans.retain(|sp| !sp.content.starts_with('['));
+    }
     Paragraph::new(Line::from(spans)).render(legend_r, buf);
 }
 
@@ -323,8 +326,11 @@ fn legend(state: &State, chart: Option<&ChartData>, th: &Theme) -> Vec<Span<'sta
                 .and_then(|c| c.nearest(cd, ce))
                 .and_then(|p| sp.value(p));
             // The cursor's value first: it is what the user looks for.
-            let text = heatmap::legend(&sp, map.as_ref().map(|m| &m.0), at);
-            out.push(Span::raw(format!("{text}  ")));
+            let (text, units) = heatmap::legend(&sp, map.as_ref().map(|m| &m.0), at);
+            out.push(Span::raw(format!("{text} ")));
+            if !units.is_empty() {
+                out.push(Span::raw(format!("{units}  ")));
+            }
             let outline = if th.marker == Marker::Ascii {
                 "#"
             } else {

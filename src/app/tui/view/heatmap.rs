@@ -305,19 +305,26 @@ pub fn draw_bar(buf: &mut Buffer, r: Rect, map: &ColorMap, sat: Saturation, th: 
     }
 }
 
-/// The legend of a heat-map layer: name, units, scale, saturation marks and the layer's value
-/// at the cursor (the nearest grid point).
-pub fn legend(spec: &LayerSpec, map: Option<&ColorMap>, at_cursor: Option<f64>) -> String {
+/// The legend of a heat-map layer: the layer's value at the cursor (the nearest grid point)
+/// and, separately (dropped first when the line is too narrow), units and scale in brackets.
+pub fn legend(
+    spec: &LayerSpec,
+    map: Option<&ColorMap>,
+    at_cursor: Option<f64>,
+) -> (String, String) {
     let scale = match spec.scale {
         Scale::Log10 => "log",
         Scale::Linear => "lin",
     };
     let name = layer_name(spec.layer);
-    let Some(_) = map else {
-        return format!("{name}: no values here");
-    };
+    if map.is_none() {
+        return (format!("{name}: no values here"), String::new());
+    }
     let v = at_cursor
         .map(crate::app::tui::fields::num)
         .unwrap_or_else(|| "undefined".into());
-    format!("{name} {} ({scale}) = {v}", spec.units)
+    (
+        format!("{name} = {v}"),
+        format!("[{}, {scale}]", spec.units),
+    )
 }
