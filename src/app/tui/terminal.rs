@@ -54,6 +54,11 @@ pub trait Frontend {
     fn start_input(&mut self, tx: Sender<Event>) {
         let _ = tx;
     }
+    /// Ctrl-Z: stop the process until the shell resumes it (`fg`), with the device state of
+    /// [`Frontend::setup`] undone meanwhile; false when this frontend cannot (a remote one).
+    fn suspend(&mut self) -> io::Result<bool> {
+        Ok(false)
+    }
 }
 
 /// Mouse reporting of presses, releases and drags only (1000 + 1002, SGR encoding 1006): no
@@ -109,6 +114,21 @@ fn coalesce(events: &Receiver<Event>, state: &State, deadline: Instant) -> Optio
         return None;
     }
     events.recv_timeout(deadline - now).ok()
+}
+
+/// Ctrl-Z: give the terminal back ([`leave`]), let the frontend stop the process, then take
+/// the terminal again ([`enter`]) and clear it so the next draw repaints everything. False when
+/// the frontend cannot suspend.
+fn suspend<F: Frontend, W: Write>(
+    frontend: &mut F,
+    terminal: &mut Terminal<CrosstermBackend<W>>,
+    opts: &TuiOptions,
+) -> io::Result<bool> {
+    leave(&mut frontend.writer()?, opts)?;
+    let stopped = frontend.suspend()?;
+    enter(&mut frontend.writer()?, opts)?;
+    terminal.clear()?;
+    Ok(stopped)
 }
 
 /// What a session explores: the engine, the starting scenario and the display options.
@@ -170,6 +190,7 @@ pub fn run_session<F: Frontend>(
     let mut terminal =
         Terminal::with_options(CrosstermBackend::new(w), TerminalOptions { viewport })?;
     guard.frontend.start_input(tx.clone());
+    let resume_tx = tx.clone();
     let runtime = Runtime::new(engine, tx);
     let mut state = State::new(scenario, &preset_name, (width, height));
     state.interactive = true;
@@ -193,11 +214,21 @@ pub fn run_session<F: Frontend>(
                 let (s, cmds) = update(state, ev);
                 state = s;
                 for c in cmds {
-                    if matches!(c, Command::Quit) {
-                        runtime.shutdown();
-                        return Ok(());
+                    match c {
+                        Command::Quit => {
+                            runtime.shutdown();
+                            return Ok(());
+                        }
+                        Command::Suspend => {
+                            let resumed = suspend(guard.frontend, &mut terminal, &opts)?;
+                            let _ = resume_tx.send(if resumed {
+                                Event::Resumed
+                            } else {
+                                Event::SuspendRefused
+                            });
+                        }
+                        c => runtime.dispatch(c),
                     }
-                    runtime.dispatch(c);
                 }
             }
             let next = if input && !state.quit {
@@ -239,6 +270,15 @@ impl Frontend for LocalTerminal {
         let _ = crossterm::terminal::disable_raw_mode();
         // Back to the default panic hook (installed by `install_panic_hook`).
         let _ = std::panic::take_hook();
+    }
+    /// Raw mode off, SIGTSTP (the shell's job control stops us), raw mode on after `fg`.
+    fn suspend(&mut self) -> io::Result<bool> {
+        crossterm::terminal::disable_raw_mode()?;
+        #[cfg(unix)]
+        signal_hook::low_level::raise(signal_hook::consts::SIGTSTP)?;
+        // Execution continues here after SIGCONT.
+        crossterm::terminal::enable_raw_mode()?;
+        Ok(cfg!(unix))
     }
     /// crossterm's events from stdin, on a background thread until `tx` closes.
     fn start_input(&mut self, tx: Sender<Event>) {
