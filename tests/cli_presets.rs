@@ -101,29 +101,34 @@ fn bad_presets_and_overrides_fail_with_one_line_on_stderr() {
     let bad = dir.join("bad.toml");
     std::fs::write(&bad, "version = 1\n[body]\ndensity = -3.0\n").unwrap();
     let bad = bad.to_str().unwrap().to_string();
-    let cases: Vec<(Vec<&str>, String)> = vec![
+    // (args, message, exit code): 2 for what was typed wrong on the command line (an unknown
+    // preset name, a bad --set), 1 for a bad file.
+    let cases: Vec<(Vec<&str>, String, i32)> = vec![
         (
             vec!["save", "--preset", "nope", "--out", "x.toml"],
             "unknown preset `nope`".into(),
+            2,
         ),
-        (vec!["presets", "--preset", &bad], String::new()),
+        (vec!["presets", "--preset", &bad], String::new(), 0),
         (
             vec!["save", "--preset", &bad, "--out", "x.toml"],
             format!("{bad}:3:1: body.density must be > 0 (got -3)"),
+            1,
         ),
         (
             vec!["save", "--set", "body.densty=1", "--out", "x.toml"],
             "--set body.densty=1: body.densty: unknown field `densty`".into(),
+            2,
         ),
     ];
-    for (args, want) in cases {
+    for (args, want, code) in cases {
         let o = run(&args);
         if want.is_empty() {
             // `presets` does not read the scenario.
             assert!(o.status.success());
             continue;
         }
-        assert_eq!(o.status.code(), Some(1), "{args:?}");
+        assert_eq!(o.status.code(), Some(code), "{args:?}");
         let err = stderr(&o);
         assert!(err.contains(&want), "{args:?}: {err:?} lacks {want:?}");
         assert_eq!(err.trim_end().lines().count(), 1, "{err:?}");

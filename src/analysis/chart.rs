@@ -16,8 +16,8 @@ pub struct ChartPoint {
     pub delta: f64,
     /// epsilon of this point.
     pub epsilon: f64,
-    /// max |lambda| of the monodromy (None if unreachable; +inf beyond the f64 range, which
-    /// takes mean damping below about -225).
+    /// max |lambda| of the monodromy (None if unreachable, and None with class `Overflow` beyond
+    /// the f64 range, which takes mean damping below about -225). Never NaN or infinite.
     pub max_abs: Option<f64>,
     /// Stability class (`Unreachable` outside the reachable region in sleigh mode).
     pub class: Class,
@@ -173,19 +173,20 @@ pub fn evaluate(source: &EquationSource, delta: f64, epsilon: f64, layers: Layer
     if max_abs.is_nan() {
         return unreachable;
     }
+    let finite = |v: Option<f64>| v.filter(|x| x.is_finite());
     ChartPoint {
         delta,
         epsilon,
-        max_abs: Some(max_abs),
+        max_abs: finite(Some(max_abs)),
         class,
-        xi_bar: layers.xi_bar.then_some(eq.xi_bar()),
+        xi_bar: finite(layers.xi_bar.then_some(eq.xi_bar())),
         forcing: if layers.forcing {
-            response::forcing_coefficient(eq)
+            finite(response::forcing_coefficient(eq))
         } else {
             None
         },
         amplitude: if layers.amplitude && class == Class::Stable {
-            response::steady_amplitude(eq)
+            finite(response::steady_amplitude(eq))
         } else {
             None
         },

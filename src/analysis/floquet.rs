@@ -21,6 +21,9 @@ pub enum Class {
     UnstableComplex,
     /// Sleigh mode only: no physical (A, Omega) maps to this (delta, epsilon).
     Unreachable,
+    /// max |lambda| is beyond the f64 range (about 1.8e308; strong negative mean damping):
+    /// unstable, but the multipliers cannot be printed as numbers (the exponents still can).
+    Overflow,
 }
 
 impl Class {
@@ -33,14 +36,15 @@ impl Class {
             Class::UnstableTwoT => "unstable-2T",
             Class::UnstableComplex => "unstable-complex",
             Class::Unreachable => "unreachable",
+            Class::Overflow => "overflow",
         }
     }
 
-    /// True for the three unstable classes.
+    /// True for the three unstable classes and `Overflow`.
     pub fn is_unstable(self) -> bool {
         matches!(
             self,
-            Class::UnstableT | Class::UnstableTwoT | Class::UnstableComplex
+            Class::UnstableT | Class::UnstableTwoT | Class::UnstableComplex | Class::Overflow
         )
     }
 }
@@ -80,7 +84,8 @@ pub const BOUNDED_TOLERANCE: f64 = 1e-9;
 /// delta in [-0.5, 6.5], epsilon in [0, 2], |xi0|, |xi_cos|, |xi_sin| <= 1.
 ///
 /// Overflow-safe: with very strong negative damping (|lambda| beyond 1.8e308) `max_abs`,
-/// `trace`, `det` and the monodromy saturate at +-inf, while `exponents` and `class` stay exact.
+/// `trace`, `det` and the monodromy saturate at +-inf, while `exponents` stay exact and the
+/// class is [`Class::Overflow`].
 /// Coefficients must be finite (see [`HillEquation::validate`]); otherwise the result holds NaN.
 pub fn floquet(eq: &HillEquation) -> FloquetResult {
     from_scaled_abel(
@@ -275,6 +280,9 @@ fn classify_parts(lambda: &[Complex<f64>; 2], log_max: f64, zero_mean_damping: b
     if log_max < 0.0 {
         return Class::Stable;
     }
+    if log_max >= f64::MAX.ln() {
+        return Class::Overflow;
+    }
     if lambda[0].im != 0.0 {
         Class::UnstableComplex
     } else if lambda[0].re > 0.0 {
@@ -292,7 +300,7 @@ pub fn classify(trace: f64, det: f64, zero_mean_damping: bool) -> Class {
 
 /// max |lambda| and class only (the chart's hot path): the phase gamma is dropped when there is
 /// no periodic damping, since it only shifts time. max |lambda| saturates at +inf beyond the f64
-/// range (never NaN for finite coefficients).
+/// range, with class [`Class::Overflow`] (never NaN for finite coefficients).
 pub fn stability(eq: &HillEquation) -> (f64, Class) {
     let m = integrate::spectrum(&Coefficients::of(eq));
     let p = m.p;

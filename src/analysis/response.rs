@@ -8,6 +8,7 @@ use crate::model::ModelError;
 use crate::model::body::Body;
 use crate::model::inverse::PhysicalPoint;
 use crate::model::sleigh::{self, SleighState};
+use crate::numerics::ode::Dopri5Options;
 use std::f64::consts::{PI, TAU};
 
 /// A sampled roll trajectory. All three vectors have the same length.
@@ -371,7 +372,15 @@ pub fn nonlinear(
     let t_end = n as f64 * dt;
     let initial =
         SleighState::on_limit_cycle(&point.limit_cycle, omega, psi0, 2.0 * omega * psidot0);
-    let states = sleigh::simulate(&body, point.gait, initial, t_end, &samples)?;
+    // The step limit scales with the run: the default budget per 100 periods (an accepted
+    // `periods` never fails for want of steps).
+    let opts = Dopri5Options {
+        max_steps: sleigh::default_options()
+            .max_steps
+            .saturating_mul((periods as usize).div_ceil(100).max(1)),
+        ..sleigh::default_options()
+    };
+    let states = sleigh::simulate_with(&body, point.gait, initial, t_end, &samples, &opts)?;
     let mut out = NonlinearTrajectory::default();
     for (t, s) in samples.iter().zip(&states) {
         out.roll.tau.push(2.0 * omega * t);

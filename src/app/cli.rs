@@ -1,18 +1,54 @@
 //! The command line: `sleigh-roll [--preset NAME|PATH] [--set FIELD=VALUE ...] [SUBCOMMAND]`.
 //! No subcommand opens the explorer (TUI). Subcommands are thin: parse, build the scenario or
 //! Hill equation, call the library, format JSON (serde_json) or CSV on stdout. Errors go to
-//! stderr as one friendly line, with a non-zero exit code.
+//! stderr as one friendly line, with a non-zero exit code: 2 for a usage error (anything typed
+//! wrong on the command line: unparsable, out of range, a reversed window, a bad `--set`, an
+//! unknown preset name), 1 for a valid request that fails (an unreachable point, an I/O error,
+//! a bad preset file).
 
 mod args;
 mod commands;
 
-pub use args::{Grid, Point, Size, Window};
+pub use args::{
+    Grid, MAX_HEIGHT, MAX_N_MAX, MAX_SAMPLES, MAX_SAMPLES_PER_PERIOD, MAX_SIMULATE_ROWS, MAX_WIDTH,
+    Point, Size, Window,
+};
 
 use crate::app::preset;
 use crate::app::scenario::{DampingTarget, Mode, Scenario};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::ffi::OsString;
 use std::process::ExitCode;
+
+/// Exit code of a usage error (anything typed wrong on the command line).
+pub const EXIT_USAGE: u8 = 2;
+/// Exit code of a valid request that fails.
+pub const EXIT_FAILURE: u8 = 1;
+
+/// A mistake on the command line found after parsing (a flag value out of range for this
+/// scenario, flags that contradict each other): exit code [`EXIT_USAGE`].
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct UsageError(pub String);
+
+/// Wrap any displayable error as a [`UsageError`].
+pub fn usage(e: impl std::fmt::Display) -> anyhow::Error {
+    UsageError(e.to_string()).into()
+}
+
+/// The exit code for an error of [`commands::dispatch`]: [`EXIT_USAGE`] when the command line
+/// is at fault (a [`UsageError`], a bad `--set`, a preset name that is neither built in nor a
+/// file), [`EXIT_FAILURE`] otherwise.
+pub fn exit_code(e: &anyhow::Error) -> u8 {
+    let usage = e.chain().any(|c| {
+        c.is::<UsageError>()
+            || matches!(
+                c.downcast_ref::<preset::PresetError>(),
+                Some(preset::PresetError::Set { .. } | preset::PresetError::NotFound { .. })
+            )
+    });
+    if usage { EXIT_USAGE } else { EXIT_FAILURE }
+}
 
 /// Explore the parametric roll stability of a hydrodynamic Chaplygin sleigh.
 #[derive(Debug, Parser)]
@@ -179,8 +215,9 @@ pub enum Command {
         /// Sleigh mode: torque frequency Omega, rad/s.
         #[arg(long, allow_negative_numbers = true, value_parser = args::finite, requires = "amplitude")]
         omega: Option<f64>,
-        /// Number of periods (2 pi in tau) (default: the preset's).
-        #[arg(long)]
+        /// Number of periods (2 pi in tau), 1..=10000 (default: the preset's); periods x
+        /// samples-per-period is at most 1000000.
+        #[arg(long, value_parser = args::periods)]
         periods: Option<u32>,
         /// Initial roll angle psi(0), rad (default: the preset's).
         #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
@@ -188,8 +225,8 @@ pub enum Command {
         /// Initial roll rate dpsi/dtau(0) (default: the preset's).
         #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
         psidot0: Option<f64>,
-        /// Output samples per period.
-        #[arg(long, default_value_t = 64)]
+        /// Output samples per period, 1..=10000.
+        #[arg(long, default_value_t = 64, value_parser = args::samples_per_period)]
         samples_per_period: usize,
         #[command(flatten)]
         equation: EquationFlags,
@@ -213,7 +250,7 @@ pub enum Command {
         /// epsilon window MIN:MAX (default: the preset's).
         #[arg(long, allow_hyphen_values = true)]
         epsilon: Option<Window>,
-        /// Grid NDxNE, endpoints included (default: the preset's).
+        /// Grid NDxNE, endpoints included, each in 2..=2000 (default: the preset's).
         #[arg(long)]
         grid: Option<Grid>,
         /// Extra layer columns (repeatable or comma separated).
@@ -227,14 +264,14 @@ pub enum Command {
     },
     /// Transition curves as CSV `n,side,epsilon,delta`.
     Curves {
-        /// Largest epsilon (default: the top of the preset's window).
-        #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+        /// Largest epsilon, 0..=1000 (default: the top of the preset's window).
+        #[arg(long, allow_negative_numbers = true, value_parser = args::non_negative)]
         epsilon_max: Option<f64>,
-        /// Number of epsilon values from 0 to epsilon-max inclusive.
-        #[arg(long, default_value_t = 11)]
+        /// Number of epsilon values from 0 to epsilon-max inclusive, 1..=10000.
+        #[arg(long, default_value_t = 11, value_parser = args::samples)]
         samples: usize,
-        /// Highest tongue n (tongues 0..=n-max).
-        #[arg(long, default_value_t = 4)]
+        /// Highest tongue n (tongues 0..=n-max), 0..=50.
+        #[arg(long, default_value_t = 4, value_parser = args::n_max)]
         n_max: u32,
         #[command(flatten)]
         equation: EquationFlags,
@@ -252,7 +289,7 @@ pub enum Command {
     },
     /// Print one explorer frame as plain text, after all background work.
     Render {
-        /// Terminal size WxH.
+        /// Terminal size WxH, at most 1000x500.
         #[arg(long, default_value = "120x40")]
         size: Size,
         /// Cursor DELTA,EPSILON (default: the preset's).
@@ -287,7 +324,7 @@ where
         Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("sleigh-roll: error: {e:#}");
-            ExitCode::FAILURE
+            ExitCode::from(exit_code(&e))
         }
     }
 }
@@ -366,23 +403,23 @@ impl EquationFlags {
         if s.mode == Mode::Sleigh && !given.is_empty() {
             // The Hill-equation flags imply hill mode unless sleigh mode was asked for.
             if self.mode == Some(ModeArg::Sleigh) {
-                anyhow::bail!(
+                return Err(usage(format!(
                     "{} set(s) the nondimensional Hill equation, but --mode sleigh takes its \
                      coefficients from the physical model; use --mode hill",
                     given.join(", ")
-                );
+                )));
             }
             s.mode = Mode::Hill;
         }
         if let Some(x) = self.xi_bar {
             if s.mode == Mode::Hill {
-                anyhow::bail!(
-                    "--xi-bar applies to sleigh mode; in hill mode set the mean damping with --xi0"
-                );
+                return Err(usage(
+                    "--xi-bar applies to sleigh mode; in hill mode set the mean damping with --xi0",
+                ));
             }
             s.damping = Some(DampingTarget { xi_bar: x });
         }
-        s.validate()?;
+        s.validate().map_err(usage)?;
         Ok(())
     }
 }

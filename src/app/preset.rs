@@ -182,13 +182,41 @@ pub fn load(name_or_path: &str) -> Result<Scenario, PresetError> {
     if let Some(text) = builtin_text(name_or_path) {
         return parse(text, name_or_path);
     }
-    match std::fs::read_to_string(name_or_path) {
+    let bytes = match std::fs::read(name_or_path) {
+        Ok(b) => b,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            return Err(PresetError::NotFound {
+                name: name_or_path.to_string(),
+                reason: format!("cannot read it as a file ({e})"),
+                available: builtin_names().join(", "),
+            });
+        }
+        Err(error) => {
+            return Err(PresetError::Io {
+                path: PathBuf::from(name_or_path),
+                error,
+            });
+        }
+    };
+    match String::from_utf8(bytes) {
         Ok(text) => parse(&text, name_or_path),
-        Err(e) => Err(PresetError::NotFound {
-            name: name_or_path.to_string(),
-            reason: format!("cannot read it as a file ({e})"),
-            available: builtin_names().join(", "),
-        }),
+        Err(e) => Err(not_utf8(name_or_path, e.as_bytes(), e.utf8_error())),
+    }
+}
+
+/// A preset file that is not UTF-8: where (line and column of the valid prefix, and the byte
+/// offset) the first invalid byte is.
+fn not_utf8(origin: &str, bytes: &[u8], e: std::str::Utf8Error) -> PresetError {
+    let offset = e.valid_up_to();
+    let valid = std::str::from_utf8(&bytes[..offset]).unwrap_or_default();
+    PresetError::Format {
+        origin: origin.to_string(),
+        location: Some(Location::of_offset(valid, offset)),
+        field: None,
+        message: format!(
+            "the file is not valid UTF-8 (invalid byte 0x{:02x} at byte offset {offset})",
+            bytes[offset]
+        ),
     }
 }
 
@@ -224,6 +252,7 @@ fn format_error(
     let span = e.span();
     let field = match (tree, &span) {
         (Some(t), Some(s)) => key_path_at(t, s.start).filter(|p| !p.is_empty()),
+        (None, Some(s)) if e.message().contains("duplicate key") => duplicate_key_path(text, s),
         _ => None,
     };
     PresetError::Format {
@@ -232,6 +261,31 @@ fn format_error(
         field,
         message: e.message().trim().replace('\n', " "),
     }
+}
+
+/// The key path of a duplicate key at `span` (toml reports the span of the repeated key, but
+/// no name): the key as written, prefixed by the last `[table]` header above it.
+fn duplicate_key_path(text: &str, span: &Range<usize>) -> Option<String> {
+    let key = text.get(span.clone())?.trim();
+    if key.is_empty() {
+        return None;
+    }
+    let before = text.get(..span.start)?;
+    let header = before
+        .lines()
+        .rev()
+        .map(str::trim)
+        .find(|l| l.starts_with('['))
+        .map(|l| l.trim_matches(|c| c == '[' || c == ']').trim().to_string());
+    // A repeated `[table]` header: the span is the header's name itself.
+    let on_header = before
+        .rsplit('\n')
+        .next()
+        .is_some_and(|l| l.trim_start().starts_with('['));
+    Some(match header {
+        Some(h) if !on_header && !h.is_empty() => format!("{h}.{key}"),
+        _ => key.to_string(),
+    })
 }
 
 /// The dotted key path of the deepest key whose key or (scalar) value span contains `offset`.
@@ -392,8 +446,11 @@ pub fn to_toml(scenario: &Scenario) -> String {
     )
 }
 
-/// Write `scenario` to `path` atomically (temp file in the same directory, fsync, then
-/// link/rename into place). Refuses to overwrite an existing file unless `force`.
+/// Write `scenario` to `path` atomically: a temp file with a random name in the same directory
+/// (`tempfile`: created with O_EXCL, so a planted file or symlink is never followed), fsync, then
+/// renamed into place (`persist`; without `force`, `persist_noclobber` refuses an existing
+/// target). The temp file is removed on every error path. A replaced file keeps its
+/// permissions; a new one gets 0666 minus the umask.
 pub fn save(scenario: &Scenario, path: &Path, force: bool) -> Result<(), PresetError> {
     let io = |error: std::io::Error| PresetError::Io {
         path: path.to_path_buf(),
@@ -413,43 +470,47 @@ pub fn save(scenario: &Scenario, path: &Path, force: bool) -> Result<(), PresetE
         .ok_or_else(|| io(std::io::Error::other("not a file name")))?
         .to_string_lossy()
         .into_owned();
-    let tmp = dir.join(format!(".{file_name}.{}.tmp", std::process::id()));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(to_toml(scenario).as_bytes())?;
-        f.sync_all()?;
-        drop(f);
-        if force {
-            std::fs::rename(&tmp, path)
-        } else {
-            // A hard link fails if the target exists: no window in which another writer's
-            // file could be clobbered.
-            std::fs::hard_link(&tmp, path).or_else(|e| {
-                if e.kind() == std::io::ErrorKind::AlreadyExists {
-                    Err(e)
-                } else {
-                    // File systems without hard links: fall back to a checked rename.
-                    if path.exists() {
-                        Err(std::io::Error::from(std::io::ErrorKind::AlreadyExists))
-                    } else {
-                        std::fs::rename(&tmp, path)
-                    }
-                }
-            })
-        }
-    })();
-    let _ = std::fs::remove_file(&tmp);
-    match result {
-        Ok(()) => {
+    // A replaced file keeps its permissions (even read-only: the rename needs only the
+    // directory to be writable).
+    let keep = if force {
+        std::fs::metadata(path).ok().map(|m| m.permissions())
+    } else {
+        None
+    };
+    let prefix = format!(".{file_name}.");
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(&prefix).suffix(".tmp");
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        // tempfile's default is 0600; a saved preset is created like `File::create` (0666
+        // minus the umask).
+        builder.permissions(std::fs::Permissions::from_mode(0o666));
+    }
+    let mut tmp = builder.tempfile_in(&dir).map_err(io)?;
+    // On any error below, dropping `tmp` removes the temp file.
+    tmp.write_all(to_toml(scenario).as_bytes()).map_err(io)?;
+    if let Some(p) = keep {
+        tmp.as_file().set_permissions(p).map_err(io)?;
+    }
+    tmp.as_file().sync_all().map_err(io)?;
+    let persisted = if force {
+        tmp.persist(path)
+    } else {
+        tmp.persist_noclobber(path)
+    };
+    match persisted {
+        Ok(_) => {
             if let Ok(d) = std::fs::File::open(&dir) {
                 let _ = d.sync_all();
             }
             Ok(())
         }
-        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => Err(PresetError::Exists {
+        // The error owns the temp file; dropping it removes the file.
+        Err(e) if e.error.kind() == std::io::ErrorKind::AlreadyExists => Err(PresetError::Exists {
             path: path.to_path_buf(),
         }),
-        Err(e) => Err(io(e)),
+        Err(e) => Err(io(e.error)),
     }
 }
 

@@ -16,6 +16,33 @@ pub const VERSION: u32 = 1;
 /// Largest grid size accepted per chart axis.
 pub const MAX_GRID: usize = 2000;
 
+/// Largest |delta| accepted in a chart window, the cursor or a point given on the command line
+/// (the Hill equation's integrator is built for |delta| of order 1; beyond this its step count
+/// and accuracy degrade).
+pub const MAX_DELTA: f64 = 1000.0;
+
+/// Largest epsilon accepted in a chart window, the cursor or a point (see [`MAX_DELTA`]).
+pub const MAX_EPSILON: f64 = 1000.0;
+
+/// A point (delta, epsilon) within |delta| <= [`MAX_DELTA`], |epsilon| <= [`MAX_EPSILON`].
+pub fn check_point(delta: f64, epsilon: f64) -> Result<(), ScenarioError> {
+    bounded("delta", delta, MAX_DELTA)?;
+    bounded("epsilon", epsilon, MAX_EPSILON)
+}
+
+/// `value` finite with |value| <= max.
+fn bounded(field: &str, value: f64, max: f64) -> Result<(), ScenarioError> {
+    if value.is_finite() && value.abs() <= max {
+        Ok(())
+    } else {
+        Err(ScenarioError::range(
+            field,
+            &format!("in [-{max}, {max}]"),
+            value,
+        ))
+    }
+}
+
 /// Largest number of trajectory periods accepted.
 pub const MAX_PERIODS: u32 = 10_000;
 
@@ -63,6 +90,7 @@ impl ScenarioError {
             ScenarioError::Body(BodyError::NotPositive { field, .. })
             | ScenarioError::Body(BodyError::Negative { field, .. })
             | ScenarioError::Body(BodyError::NotFinite { field, .. }) => format!("body.{field}"),
+            ScenarioError::Body(BodyError::Derived(d)) => format!("body.{}", d.field),
             ScenarioError::Body(BodyError::NotProlate { .. }) => "body.semi_major".into(),
         }
     }
@@ -295,7 +323,8 @@ impl Scenario {
         if self.version != VERSION {
             return Err(ScenarioError::Version(self.version));
         }
-        self.body.validate()?;
+        // Body::new also checks the derived quantities (volume, mass, sigma_1 ...).
+        Body::new(self.body)?;
         if let Some(d) = &self.damping {
             finite("damping.xi_bar", d.xi_bar)?;
         }
@@ -312,6 +341,18 @@ impl Scenario {
         let c = &self.chart;
         window("chart.delta", c.delta)?;
         window("chart.epsilon", c.epsilon)?;
+        for (field, w, max) in [
+            ("chart.delta", c.delta, MAX_DELTA),
+            ("chart.epsilon", c.epsilon, MAX_EPSILON),
+        ] {
+            if w[0].abs().max(w[1].abs()) > max {
+                return Err(ScenarioError::range(
+                    field,
+                    &format!("a window within [-{max}, {max}]"),
+                    format!("[{:e}, {:e}]", w[0], w[1]),
+                ));
+            }
+        }
         if c.epsilon[0] < 0.0 {
             return Err(ScenarioError::range(
                 "chart.epsilon",
@@ -328,8 +369,8 @@ impl Scenario {
                 ));
             }
         }
-        finite("cursor.delta", self.cursor.delta)?;
-        finite("cursor.epsilon", self.cursor.epsilon)?;
+        bounded("cursor.delta", self.cursor.delta, MAX_DELTA)?;
+        bounded("cursor.epsilon", self.cursor.epsilon, MAX_EPSILON)?;
         let t = &self.trajectory;
         if !(1..=MAX_PERIODS).contains(&t.periods) {
             return Err(ScenarioError::range(

@@ -155,6 +155,10 @@ pub enum BodyError {
         /// The offending value.
         value: f64,
     },
+    /// Every field is in range, but together they are so extreme that a derived quantity
+    /// (volume, mass, inertia, sigma_1 ...) over- or underflows f64.
+    #[error("{0}")]
+    Derived(Box<DerivedFailure>),
     /// The semi-major axis is shorter than the semi-minor axis (not a prolate spheroid).
     #[error(
         "body.semi_major must be >= body.semi_minor (a prolate spheroid; got semi_major = {semi_major}, semi_minor = {semi_minor})"
@@ -165,6 +169,28 @@ pub enum BodyError {
         /// c, m.
         semi_minor: f64,
     },
+}
+
+/// A derived quantity of the body that is not a (positive) finite number: [`BodyError::Derived`].
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error(
+    "body.{field} = {field_value:e} is too extreme: the derived {quantity} = {value:e} is not {wanted} (it depends on {})",
+    depends_on.iter().map(|f| format!("body.{f}")).collect::<Vec<_>>().join(", ")
+)]
+pub struct DerivedFailure {
+    /// The `[body]` field most likely at fault: of those the quantity depends on, the one
+    /// furthest (in orders of magnitude) from its default.
+    pub field: &'static str,
+    /// Its value.
+    pub field_value: f64,
+    /// The derived quantity, e.g. `volume`, `sigma1`.
+    pub quantity: &'static str,
+    /// Its value.
+    pub value: f64,
+    /// "a positive finite number" or "a finite number".
+    pub wanted: &'static str,
+    /// The `[body]` fields it is computed from.
+    pub depends_on: &'static [&'static str],
 }
 
 impl BodyParams {
@@ -221,6 +247,37 @@ impl BodyParams {
             });
         }
         Ok(())
+    }
+}
+
+impl BodyParams {
+    /// The value of a positive `[body]` field by name (density, water_density, semi_major,
+    /// semi_minor, b, h).
+    fn positive_field(&self, name: &str) -> f64 {
+        match name {
+            "density" => self.density,
+            "water_density" => self.water_density,
+            "semi_major" => self.semi_major,
+            "semi_minor" => self.semi_minor,
+            "b" => self.b,
+            _ => self.h,
+        }
+    }
+
+    /// Of the positive fields `names`, the one furthest from its default in orders of magnitude.
+    fn most_extreme(&self, names: &'static [&'static str]) -> (&'static str, f64) {
+        let defaults = BodyParams::default();
+        let distance = |n: &str| {
+            (self.positive_field(n) / defaults.positive_field(n))
+                .log10()
+                .abs()
+        };
+        let field = names
+            .iter()
+            .copied()
+            .max_by(|a, b| distance(a).total_cmp(&distance(b)))
+            .unwrap_or("density");
+        (field, self.positive_field(field))
     }
 }
 
@@ -318,8 +375,8 @@ pub struct Body {
 impl Body {
     /// Validate `params` and derive everything. Inputs that pass [`BodyParams::validate`] but
     /// are so extreme that a derived quantity over- or underflows (e.g. density 1e308, or
-    /// semi_minor 1e-300) are rejected with the derived quantity's name (`body.sigma1 must be a
-    /// finite number`, `body.mass must be > 0`).
+    /// semi_minor 1e-300) are rejected with [`BodyError::Derived`], naming the `[body]` field at
+    /// fault and the derived quantity.
     pub fn new(params: BodyParams) -> Result<Body, BodyError> {
         params.validate()?;
         let (a, c) = (params.semi_major, params.semi_minor);
@@ -353,27 +410,48 @@ impl Body {
         let xi1 = sigma4 / (2.0 * sigma1);
         let xi2 = mm2 * (m11 - m22) * b * h * h / (2.0 * sigma1);
         // Extreme (but finite, positive) inputs can over- or underflow the derived quantities:
-        // report the first one that is not a positive (or, for the signed ones, finite) number.
-        for (field, value, positive) in [
-            ("volume", volume, true),
-            ("mass", mass, true),
-            ("i_x", i_x, true),
-            ("i_z", i_z, true),
-            ("sigma1", sigma1, true),
-            ("sigma4", sigma4, true),
-            ("xi1", xi1, true),
-            ("m11", m11, false),
-            ("m22", m22, false),
-            ("m55", m55, false),
-            ("sigma2", sigma2, false),
-            ("sigma3", sigma3, false),
-            ("xi2", xi2, false),
+        // report the first one that is not a positive (or, for the signed ones, finite) number,
+        // naming the `[body]` field most likely at fault.
+        const AXES: &[&str] = &["semi_major", "semi_minor"];
+        const MASS: &[&str] = &["density", "semi_major", "semi_minor"];
+        const FLUID: &[&str] = &["water_density", "semi_major", "semi_minor"];
+        const ALL: &[&str] = &[
+            "density",
+            "water_density",
+            "semi_major",
+            "semi_minor",
+            "b",
+            "h",
+        ];
+        for (quantity, value, positive, depends_on) in [
+            ("volume", volume, true, AXES),
+            ("mass", mass, true, MASS),
+            ("i_x", i_x, true, MASS),
+            ("i_z", i_z, true, MASS),
+            ("sigma1", sigma1, true, ALL),
+            ("sigma4", sigma4, true, ALL),
+            ("xi1", xi1, true, ALL),
+            ("m11", m11, false, FLUID),
+            ("m22", m22, false, FLUID),
+            ("m55", m55, false, FLUID),
+            ("sigma2", sigma2, false, ALL),
+            ("sigma3", sigma3, false, ALL),
+            ("xi2", xi2, false, ALL),
         ] {
-            if !value.is_finite() {
-                return Err(BodyError::NotFinite { field, value });
-            }
-            if positive && value <= 0.0 {
-                return Err(BodyError::NotPositive { field, value });
+            if !value.is_finite() || (positive && value <= 0.0) {
+                let (field, field_value) = params.most_extreme(depends_on);
+                return Err(BodyError::Derived(Box::new(DerivedFailure {
+                    field,
+                    field_value,
+                    quantity,
+                    value,
+                    wanted: if positive {
+                        "a positive finite number"
+                    } else {
+                        "a finite number"
+                    },
+                    depends_on,
+                })));
             }
         }
         Ok(Body {

@@ -32,9 +32,16 @@ pub enum ModelError {
     /// The harmonic balance has no finite solution for this body (e.g. C_u = 0).
     #[error("no planar limit cycle: {0}")]
     NoLimitCycle(&'static str),
-    /// The ODE integrator failed.
+    /// The ODE integrator failed. (Not a `#[source]`: the message already includes it, and a
+    /// chained report would repeat it.)
     #[error("integration failed: {0}")]
-    Ode(#[from] OdeError),
+    Ode(OdeError),
+}
+
+impl From<OdeError> for ModelError {
+    fn from(e: OdeError) -> Self {
+        ModelError::Ode(e)
+    }
 }
 
 /// Check a finite value against a predicate, naming the field.

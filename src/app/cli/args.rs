@@ -2,7 +2,67 @@
 //! `WxH` and points `DELTA,EPSILON`. Negative numbers are accepted everywhere
 //! (`--delta -0.25:2.5`, `--delta=-0.25:2.5`).
 
+use crate::app::scenario::{MAX_GRID, MAX_PERIODS};
 use std::str::FromStr;
+
+/// Largest `render --size` width, columns.
+pub const MAX_WIDTH: u16 = 1000;
+/// Largest `render --size` height, rows.
+pub const MAX_HEIGHT: u16 = 500;
+/// Largest `curves --samples`.
+pub const MAX_SAMPLES: usize = 10_000;
+/// Largest `curves --n-max`.
+pub const MAX_N_MAX: u32 = 50;
+/// Largest `simulate --samples-per-period`.
+pub const MAX_SAMPLES_PER_PERIOD: usize = 10_000;
+/// Largest `simulate` output: periods x samples-per-period rows.
+pub const MAX_SIMULATE_ROWS: u64 = 1_000_000;
+
+/// An integer in lo..=hi.
+fn int_in<T>(s: &str, lo: T, hi: T) -> Result<T, String>
+where
+    T: FromStr + PartialOrd + std::fmt::Display + Copy,
+{
+    let v: T = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}` is not a whole number in {lo}..={hi}"))?;
+    if lo <= v && v <= hi {
+        Ok(v)
+    } else {
+        Err(format!("must be in {lo}..={hi} (got {s})"))
+    }
+}
+
+/// `curves --samples`: 1..=[`MAX_SAMPLES`].
+pub fn samples(s: &str) -> Result<usize, String> {
+    int_in(s, 1, MAX_SAMPLES)
+}
+
+/// `curves --n-max`: 0..=[`MAX_N_MAX`].
+pub fn n_max(s: &str) -> Result<u32, String> {
+    int_in(s, 0, MAX_N_MAX)
+}
+
+/// `simulate --periods`: 1..=[`MAX_PERIODS`].
+pub fn periods(s: &str) -> Result<u32, String> {
+    int_in(s, 1, MAX_PERIODS)
+}
+
+/// `simulate --samples-per-period`: 1..=[`MAX_SAMPLES_PER_PERIOD`].
+pub fn samples_per_period(s: &str) -> Result<usize, String> {
+    int_in(s, 1, MAX_SAMPLES_PER_PERIOD)
+}
+
+/// A finite f64 >= 0.
+pub fn non_negative(s: &str) -> Result<f64, String> {
+    let v = number(s, "value")?;
+    if v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("must be >= 0 (got {s})"))
+    }
+}
 
 fn number(s: &str, what: &str) -> Result<f64, String> {
     let v: f64 = s
@@ -27,10 +87,12 @@ impl FromStr for Window {
             .split_once(':')
             .ok_or_else(|| format!("expected MIN:MAX, e.g. -0.25:2.5 (got `{s}`)"))?;
         let (lo, hi) = (number(lo, "MIN")?, number(hi, "MAX")?);
-        if lo < hi {
-            Ok(Window(lo, hi))
-        } else {
+        if lo >= hi {
             Err(format!("MIN must be < MAX (got {lo}:{hi})"))
+        } else if !(hi - lo).is_finite() {
+            Err(format!("MAX - MIN must be finite (got {lo:e}:{hi:e})"))
+        } else {
+            Ok(Window(lo, hi))
         }
     }
 }
@@ -58,6 +120,13 @@ impl FromStr for Grid {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
         let (a, b) = pair(s, &['x', 'X'], "NDxNE, e.g. 200x100")?;
+        for n in [a, b] {
+            if !(2..=MAX_GRID).contains(&n) {
+                return Err(format!(
+                    "each grid size must be in 2..={MAX_GRID} (got `{s}`)"
+                ));
+            }
+        }
         Ok(Grid(a, b))
     }
 }
@@ -69,7 +138,12 @@ pub struct Size(pub u16, pub u16);
 impl FromStr for Size {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
-        let (w, h) = pair(s, &['x', 'X'], "WxH, e.g. 120x40")?;
+        let (w, h): (u16, u16) = pair(s, &['x', 'X'], "WxH, e.g. 120x40")?;
+        if !(1..=MAX_WIDTH).contains(&w) || !(1..=MAX_HEIGHT).contains(&h) {
+            return Err(format!(
+                "the size must be at most {MAX_WIDTH}x{MAX_HEIGHT} (and at least 1x1; got `{s}`)"
+            ));
+        }
         Ok(Size(w, h))
     }
 }
@@ -107,6 +181,12 @@ mod tests {
         assert_eq!("200x100".parse(), Ok(Grid(200, 100)));
         assert!("200".parse::<Grid>().is_err());
         assert!("-2x3".parse::<Grid>().is_err());
+        assert!("0x0".parse::<Grid>().is_err());
+        assert!("2001x2".parse::<Grid>().is_err());
+        assert!("65535x65535".parse::<Size>().is_err());
+        assert!("-1e308:1e308".parse::<Window>().is_err());
+        assert_eq!(samples("0").unwrap_err(), "must be in 1..=10000 (got 0)");
+        assert!(n_max("1000").is_err());
         assert_eq!("120x40".parse(), Ok(Size(120, 40)));
         assert_eq!("0.7,-0.02".parse(), Ok(Point(0.7, -0.02)));
         assert!(finite("inf").is_err());

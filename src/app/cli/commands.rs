@@ -1,14 +1,15 @@
 //! The subcommands' bodies: build the scenario or equation, call the library, format.
 
 use super::{Cli, Command, Display, Global, LayerArg, MarkerArg, ModelArg};
+use super::{MAX_SIMULATE_ROWS, usage};
 use crate::analysis::chart::Layers;
 use crate::analysis::curves;
-use crate::analysis::floquet::{Complex, FloquetResult, floquet};
+use crate::analysis::floquet::{Class, Complex, FloquetResult, floquet};
 use crate::analysis::hill::HillEquation;
 use crate::analysis::response::{self, ResponseModel};
 use crate::analysis::source::PointEquation;
 use crate::app::preset;
-use crate::app::scenario::{MAX_PERIODS, Mode, Scenario};
+use crate::app::scenario::{self, MAX_EPSILON, Mode, Scenario};
 use crate::app::tui::{self, Marker, TuiOptions};
 use crate::model::body::Body;
 use crate::model::inverse;
@@ -54,11 +55,13 @@ pub fn dispatch(cli: Cli) -> Result<()> {
                 delta.unwrap_or(s.cursor.delta),
                 epsilon.unwrap_or(s.cursor.epsilon),
             );
+            scenario::check_point(d, e).map_err(usage)?;
             let p = s.source()?.at(d, e).map_err(|u| anyhow::anyhow!("{u}"))?;
             let eq = p.equation;
             let gait = p.physical.map(|ph| (ph.gait, ph.c_psi, ph.limit_cycle.u_c));
             let fl = floquet(&eq);
-            if !(fl.max_abs.is_finite() && fl.trace.is_finite() && fl.det.is_finite()) {
+            let finite = fl.max_abs.is_finite() && fl.trace.is_finite() && fl.det.is_finite();
+            if fl.class != Class::Overflow && !finite {
                 anyhow::bail!(
                     "the Floquet analysis at (delta = {}, epsilon = {}) gave a non-finite monodromy \
                      (mean damping xi_bar = {}); not reporting it as a number",
@@ -75,6 +78,7 @@ pub fn dispatch(cli: Cli) -> Result<()> {
             xi_bar,
         }) => {
             let (s, _) = super::scenario(&global)?;
+            scenario::check_point(delta, epsilon).map_err(usage)?;
             let body = s.body()?;
             let target = xi_bar.or(s.damping.map(|d| d.xi_bar));
             let p = match target {
@@ -101,6 +105,7 @@ pub fn dispatch(cli: Cli) -> Result<()> {
             if let Some(g) = grid {
                 s.chart.grid = [g.0, g.1];
             }
+            // The window flags are checked like the preset's window (span, bounds).
             equation.apply(&mut s)?;
             chart(&s, &layer, stats)
         }
@@ -113,14 +118,10 @@ pub fn dispatch(cli: Cli) -> Result<()> {
             let (mut s, _) = super::scenario(&global)?;
             equation.apply(&mut s)?;
             let e_max = epsilon_max.unwrap_or(s.chart.epsilon[1]);
-            if !e_max.is_finite() || e_max < 0.0 {
-                anyhow::bail!("--epsilon-max must be a finite number >= 0 (got {e_max})");
-            }
-            if !(1..=100_000).contains(&samples) {
-                anyhow::bail!("--samples must be in 1..=100000 (got {samples})");
-            }
-            if n_max > 50 {
-                anyhow::bail!("--n-max must be in 0..=50 (got {n_max})");
+            if e_max > MAX_EPSILON {
+                return Err(usage(format!(
+                    "--epsilon-max must be in 0..={MAX_EPSILON} (got {e_max})"
+                )));
             }
             let source = s.source()?;
             let rows = curves::transition_curves(&source, e_max, samples, n_max);
@@ -147,13 +148,12 @@ pub fn dispatch(cli: Cli) -> Result<()> {
             let (mut s, _) = super::scenario(&global)?;
             equation.apply(&mut s)?;
             let periods = periods.unwrap_or(s.trajectory.periods);
-            if !(1..=MAX_PERIODS).contains(&periods) {
-                anyhow::bail!("--periods must be in 1..={MAX_PERIODS} (got {periods})");
-            }
-            if !(1..=10_000).contains(&samples_per_period) {
-                anyhow::bail!(
-                    "--samples-per-period must be in 1..=10000 (got {samples_per_period})"
-                );
+            let rows = u64::from(periods) * samples_per_period as u64;
+            if rows > MAX_SIMULATE_ROWS {
+                return Err(usage(format!(
+                    "--periods x --samples-per-period must be at most {MAX_SIMULATE_ROWS} \
+                     (got {periods} x {samples_per_period} = {rows})"
+                )));
             }
             let psi0 = psi0.unwrap_or(s.trajectory.psi0);
             let psidot0 = psidot0.unwrap_or(s.trajectory.psidot0);
@@ -182,13 +182,14 @@ pub fn dispatch(cli: Cli) -> Result<()> {
                         physical: Some(p),
                     }
                 }
-                _ => s
-                    .source()?
-                    .at(
+                _ => {
+                    let (d, e) = (
                         delta.unwrap_or(s.cursor.delta),
                         epsilon.unwrap_or(s.cursor.epsilon),
-                    )
-                    .map_err(|u| anyhow::anyhow!("{u}"))?,
+                    );
+                    scenario::check_point(d, e).map_err(usage)?;
+                    s.source()?.at(d, e).map_err(|u| anyhow::anyhow!("{u}"))?
+                }
             };
             let mut out = std::io::BufWriter::new(std::io::stdout().lock());
             match model {
@@ -258,12 +259,20 @@ pub fn dispatch(cli: Cli) -> Result<()> {
         }) => {
             let (s, name) = super::scenario(&global)?;
             let opts = tui_options(&display);
-            let frame =
-                tui::render_frame(&s, &name, size.0, size.1, cursor.map(|p| (p.0, p.1)), &opts)?;
+            if let Some(p) = cursor {
+                scenario::check_point(p.0, p.1).map_err(usage)?;
+            }
+            let (frame, errors) =
+                tui::render_report(&s, &name, size.0, size.1, cursor.map(|p| (p.0, p.1)), &opts)?;
             let mut out = std::io::stdout().lock();
             out.write_all(frame.as_bytes())?;
             if !frame.ends_with('\n') {
                 out.write_all(b"\n")?;
+            }
+            out.flush()?;
+            // The frame is printed either way; an analysis error in it fails the command.
+            if !errors.is_empty() {
+                anyhow::bail!("the frame shows an analysis error: {}", errors.join("; "));
             }
             Ok(())
         }
@@ -441,16 +450,18 @@ impl From<Complex<f64>> for ComplexJson {
 /// `floquet` output: the point, the Floquet keys of the analysis issue, the equation's
 /// coefficients and, in sleigh mode, the physical point.
 #[derive(Serialize)]
+/// With class `overflow` the values beyond the f64 range (monodromy, multipliers, max_abs,
+/// trace, det) are `null`; the exponents stay exact.
 struct FloquetJson {
     mode: &'static str,
     delta: f64,
     epsilon: f64,
-    monodromy: [[f64; 2]; 2],
-    multipliers: [ComplexJson; 2],
+    monodromy: Option<[[f64; 2]; 2]>,
+    multipliers: Option<[ComplexJson; 2]>,
     exponents: [ComplexJson; 2],
-    max_abs: f64,
-    trace: f64,
-    det: f64,
+    max_abs: Option<f64>,
+    trace: Option<f64>,
+    det: Option<f64>,
     class: &'static str,
     #[serde(flatten)]
     coefficients: CoefficientsJson,
@@ -475,12 +486,21 @@ impl FloquetJson {
             mode: mode_str(mode),
             delta: eq.delta,
             epsilon: eq.epsilon,
-            monodromy: f.monodromy,
-            multipliers: f.multipliers.map(ComplexJson::from),
+            monodromy: f
+                .monodromy
+                .iter()
+                .flatten()
+                .all(|x| x.is_finite())
+                .then_some(f.monodromy),
+            multipliers: f
+                .multipliers
+                .iter()
+                .all(|z| z.re.is_finite() && z.im.is_finite())
+                .then(|| f.multipliers.map(ComplexJson::from)),
             exponents: f.exponents.map(ComplexJson::from),
-            max_abs: f.max_abs,
-            trace: f.trace,
-            det: f.det,
+            max_abs: finite(f.max_abs),
+            trace: finite(f.trace),
+            det: finite(f.det),
             class: f.class.as_str(),
             coefficients: CoefficientsJson::new(eq),
             amplitude: gait.map(|g| g.0.amplitude),
@@ -489,6 +509,11 @@ impl FloquetJson {
             u_c: gait.map(|g| g.2),
         }
     }
+}
+
+/// Some(v) for a finite v.
+fn finite(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
 }
 
 /// `sleigh-roll presets`: one line per built-in preset, name and description.

@@ -109,6 +109,42 @@ pub fn render_frame(
     cursor: Option<(f64, f64)>,
     opts: &TuiOptions,
 ) -> anyhow::Result<String> {
+    render_report(scenario, preset_name, width, height, cursor, opts).map(|r| r.0)
+}
+
+/// [`render_frame`], and the analysis errors the frame shows (a failed chart, curves, readout or
+/// trajectory job, as `"chart: message"`; empty when every job succeeded).
+pub fn render_report(
+    scenario: &Scenario,
+    preset_name: &str,
+    width: u16,
+    height: u16,
+    cursor: Option<(f64, f64)>,
+    opts: &TuiOptions,
+) -> anyhow::Result<(String, Vec<String>)> {
     let engine = engine::AnalysisEngine;
-    worker::render_with(&engine, scenario, preset_name, width, height, cursor, opts)
+    let s = worker::settled_state(&engine, scenario, preset_name, width, height, cursor)?;
+    let mut errors = Vec::new();
+    let mut note = |what: &str, e: Option<&String>| {
+        if let Some(e) = e {
+            errors.push(format!("{what}: {e}"));
+        }
+    };
+    note(
+        "chart",
+        s.chart.value.as_ref().and_then(|r| r.as_ref().err()),
+    );
+    note(
+        "curves",
+        s.curves.value.as_ref().and_then(|r| r.as_ref().err()),
+    );
+    note(
+        "readout",
+        s.readout.value.as_ref().and_then(|r| r.as_ref().err()),
+    );
+    note(
+        "trajectory",
+        s.trajectory.value.as_ref().and_then(|r| r.as_ref().err()),
+    );
+    Ok((worker::frame_text(&s, width, height, opts), errors))
 }

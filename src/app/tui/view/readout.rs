@@ -23,6 +23,7 @@ pub fn class_words(c: Class) -> &'static str {
         Class::UnstableTwoT => "unstable-2T: real lambda < -1",
         Class::UnstableComplex => "unstable: complex pair |lambda| > 1",
         Class::Unreachable => "unreachable: no physical (A, Omega)",
+        Class::Overflow => "overflow: |lambda| beyond 1.8e308, unstable",
     }
 }
 

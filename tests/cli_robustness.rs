@@ -1,0 +1,280 @@
+//! The reproducers of issue 10 through the binary: exit codes (2 usage, 1 failure), no
+//! non-finite number in any output (class `overflow`), bounded inputs refused with the cap,
+//! located errors.
+
+use std::process::{Command, Output};
+
+fn run(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_sleigh-roll"))
+        .args(args)
+        .output()
+        .expect("run sleigh-roll")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// Exit code of `args`, with its stderr for the failure message.
+fn code(args: &[&str]) -> (i32, String) {
+    let o = run(args);
+    (o.status.code().expect("exit code"), stderr(&o))
+}
+
+/// True when `text` holds inf or NaN as a number (a field of CSV or a JSON value).
+fn has_non_finite(text: &str) -> bool {
+    text.split(|c: char| c == ',' || c == '\n' || c.is_whitespace() || c == ':')
+        .map(|f| f.trim_matches(|c| c == '"' || c == '[' || c == ']'))
+        .any(|f| {
+            let l = f.to_ascii_lowercase();
+            matches!(
+                l.as_str(),
+                "inf" | "-inf" | "+inf" | "nan" | "-nan" | "infinity" | "-infinity"
+            )
+        })
+}
+
+#[test]
+fn usage_errors_exit_2() {
+    let cases: &[&[&str]] = &[
+        // Out of range (exited 1 before).
+        &["chart", "--grid", "0x0"],
+        &["chart", "--grid", "2001x10"],
+        &["curves", "--samples", "0"],
+        &["curves", "--samples", "100000"],
+        &["curves", "--n-max", "1000"],
+        &["curves", "--epsilon-max", "10000"],
+        &["curves", "--epsilon-max=-1"],
+        &["simulate", "--periods", "0"],
+        &["simulate", "--periods", "10001"],
+        &["simulate", "--samples-per-period", "0"],
+        &[
+            "simulate",
+            "--periods",
+            "10000",
+            "--samples-per-period",
+            "10000",
+        ],
+        &["render", "--size", "65535x65535"],
+        &["render", "--size", "6000x6000"],
+        &["render", "--size", "0x10"],
+        &["floquet", "--delta", "1e300", "--epsilon", "0.1"],
+        &["render", "--cursor", "1e300,0.1"],
+        // Unparsable or reversed (exited 2 before too).
+        &["chart", "--grid", "10x-1"],
+        &["chart", "--delta=1:0"],
+        // Windows whose span is not finite or that leave the accepted range.
+        &[
+            "chart",
+            "--mode",
+            "hill",
+            "--grid",
+            "3x2",
+            "--delta=-1e308:1e308",
+        ],
+        &["chart", "--delta=-0.25:1e308"],
+        &["chart", "--epsilon", "0:1e9"],
+        // --set and preset names typed wrong.
+        &["floquet", "--set", "body.density=-3"],
+        &["chart", "--set", "chart.delta=[-0.25,1e308]"],
+        &["chart", "--set", "chart.grid=[0,0]"],
+        &["floquet", "--set", "nonsense"],
+        &["floquet", "--preset", "no-such-preset-or-file"],
+        // Contradicting flags.
+        &["floquet", "--mode", "sleigh", "--xi0", "0.1"],
+        &["floquet", "--mode", "hill", "--xi-bar", "0.1"],
+    ];
+    let mut bad = Vec::new();
+    for args in cases {
+        let (c, err) = code(args);
+        if c != 2 {
+            bad.push(format!("{args:?} exited {c}: {err}"));
+        }
+        if err.trim().is_empty() {
+            bad.push(format!("{args:?} printed no message"));
+        }
+    }
+    assert!(bad.is_empty(), "\n{}", bad.join("\n"));
+}
+
+#[test]
+fn caps_are_named_in_the_message() {
+    let (_, e) = code(&["curves", "--samples", "100000"]);
+    assert!(e.contains("1..=10000"), "{e}");
+    let (_, e) = code(&["render", "--size", "6000x6000"]);
+    assert!(e.contains("1000x500"), "{e}");
+    let (_, e) = code(&[
+        "simulate",
+        "--periods",
+        "10000",
+        "--samples-per-period",
+        "10000",
+    ]);
+    assert!(e.contains("1000000"), "{e}");
+    let (_, e) = code(&["chart", "--set", "chart.delta=[-0.25,1e308]"]);
+    assert!(
+        e.contains("--set chart.delta=[-0.25,1e308]") && e.contains("1000"),
+        "{e}"
+    );
+    let o = run(&["curves", "--help"]);
+    let h = stdout(&o);
+    assert!(h.contains("1..=10000") && h.contains("0..=50"), "{h}");
+}
+
+#[test]
+fn valid_requests_that_fail_exit_1() {
+    // An unreachable point (sleigh mode).
+    let (c, e) = code(&["floquet", "--delta", "-3", "--epsilon", "0.1"]);
+    assert_eq!(c, 1, "{e}");
+    assert!(e.contains("unreachable"), "{e}");
+    // A bad preset file.
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(&bad, "version = 1\n[chart]\ngrid = [0, 50]\n").unwrap();
+    let (c, e) = code(&["chart", "--preset", bad.to_str().unwrap()]);
+    assert_eq!(c, 1, "{e}");
+    assert!(e.contains("bad.toml:3:1"), "{e}");
+    // An I/O error: the target directory does not exist.
+    let out = dir.path().join("missing").join("x.toml");
+    let (c, e) = code(&["save", "--out", out.to_str().unwrap()]);
+    assert_eq!(c, 1, "{e}");
+}
+
+/// The chart rows' (max_abs, class) pairs.
+fn chart_rows(args: &[&str]) -> Vec<(String, String)> {
+    let o = run(args);
+    assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+    let text = stdout(&o);
+    assert!(!has_non_finite(&text), "{args:?} printed inf/NaN:\n{text}");
+    text.lines()
+        .skip(1)
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            (f[2].to_string(), f[3].to_string())
+        })
+        .collect()
+}
+
+#[test]
+fn overflowing_multipliers_are_class_overflow_with_empty_max_abs() {
+    let cases: &[&[&str]] = &[
+        &[
+            "chart",
+            "--set",
+            "body.water_density=10000",
+            "--grid",
+            "20x10",
+        ],
+        &["chart", "--set", "body.density=100", "--grid", "20x10"],
+        &["chart", "--set", "body.gravity=10001", "--grid", "20x10"],
+        &[
+            "chart",
+            "--set",
+            "body.added_mass={m11=1,m22=10,m44=0,m55=0}",
+            "--grid",
+            "20x10",
+        ],
+        &[
+            "chart",
+            "--delta=-0.2046023011505753:-0.2",
+            "--epsilon",
+            "0.060530265132566284:0.07",
+            "--grid",
+            "2x2",
+        ],
+        &["chart", "--mode", "hill", "--grid", "3x2", "--xi0=-1000"],
+    ];
+    for args in cases {
+        let rows = chart_rows(args);
+        let overflow: Vec<_> = rows.iter().filter(|r| r.1 == "overflow").collect();
+        assert!(!overflow.is_empty(), "{args:?}: no overflow row");
+        assert!(overflow.iter().all(|r| r.0.is_empty()), "{args:?}");
+        // Every other reachable row has a finite max_abs.
+        for (m, c) in &rows {
+            if c != "overflow" && c != "unreachable" {
+                assert!(m.parse::<f64>().unwrap().is_finite(), "{args:?}: {m} {c}");
+            }
+        }
+    }
+    // Hill mode with xi0 = -1000: det M = exp(2000 pi) is beyond f64 everywhere.
+    let rows = chart_rows(&["chart", "--mode", "hill", "--grid", "3x2", "--xi0=-1000"]);
+    assert!(rows.iter().all(|r| r.1 == "overflow"), "{rows:?}");
+}
+
+#[test]
+fn floquet_reports_the_same_overflow_class_as_the_chart() {
+    let (d, e) = ("-0.2046023011505753", "0.060530265132566284");
+    let rows = chart_rows(&[
+        "chart",
+        &format!("--delta={d}:-0.2"),
+        "--epsilon",
+        &format!("{e}:0.07"),
+        "--grid",
+        "2x2",
+    ]);
+    let o = run(&["floquet", &format!("--delta={d}"), "--epsilon", e]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["class"], rows[0].1.as_str());
+    assert_eq!(v["class"], "overflow");
+    assert!(v["max_abs"].is_null() && v["trace"].is_null() && v["det"].is_null());
+    // The exponents stay exact: Re mu_1 + Re mu_2 = -xi_bar (Abel).
+    let re = |k: usize| v["exponents"][k]["re"].as_f64().unwrap();
+    let xi_bar = v["xi_bar"].as_f64().unwrap();
+    assert!((re(0) + re(1) + xi_bar).abs() < 1e-9 * xi_bar.abs(), "{v}");
+    assert!(re(0) > 700.0 / std::f64::consts::TAU, "{v}");
+}
+
+#[test]
+fn derived_quantity_failures_name_the_schema_field_and_location() {
+    let dir = tempfile::tempdir().unwrap();
+    for (field, value) in [
+        ("semi_minor", "1e-320"),
+        ("semi_major", "1e9"),
+        ("density", "1e-320"),
+    ] {
+        let p = dir.path().join(format!("{field}.toml"));
+        std::fs::write(&p, format!("version = 1\n\n[body]\n{field} = {value}\n")).unwrap();
+        let (c, e) = code(&["chart", "--preset", p.to_str().unwrap()]);
+        assert_eq!(c, 1, "{e}");
+        let at = format!("{}:4:1: body.{field} = ", p.display());
+        assert!(e.contains(&at), "{field}: {e}");
+        assert!(!e.contains("body.volume"), "{field}: {e}");
+        let set = format!("body.{field}={value}");
+        let (c, e) = code(&["chart", "--set", &set]);
+        assert_eq!(c, 2, "{e}");
+        assert!(e.contains(&format!("--set {set}:")), "{e}");
+        assert!(e.contains(&format!("body.{field} = ")), "{e}");
+    }
+}
+
+#[test]
+fn non_utf8_and_duplicate_keys_are_located() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("n.toml");
+    std::fs::write(&p, b"version = 1\n[body]\ndensity = 9\xff0\n").unwrap();
+    let (c, e) = code(&["floquet", "--preset", p.to_str().unwrap()]);
+    assert_eq!(c, 1, "{e}");
+    assert!(e.contains(&format!("{}:3:12", p.display())), "{e}");
+    assert!(e.contains("UTF-8") && e.contains("byte offset 30"), "{e}");
+    let p = dir.path().join("dup.toml");
+    std::fs::write(&p, "version = 1\n[body]\ndensity = 990.0\ndensity = 1.0\n").unwrap();
+    let (c, e) = code(&["floquet", "--preset", p.to_str().unwrap()]);
+    assert_eq!(c, 1, "{e}");
+    assert!(e.contains(&format!("{}:4:1", p.display())), "{e}");
+    assert!(e.contains("duplicate key") && e.contains("density"), "{e}");
+}
+
+#[test]
+fn absurd_windows_are_refused_quickly() {
+    // The window used to take minutes (and print 1e308-sized deltas); now a usage error.
+    let start = std::time::Instant::now();
+    let (c, e) = code(&["chart", "--set", "chart.delta=[-0.25,1e308]"]);
+    assert_eq!(c, 2, "{e}");
+    assert!(e.contains("chart.delta"), "{e}");
+    assert!(start.elapsed() < std::time::Duration::from_secs(20));
+}
