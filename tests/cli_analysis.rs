@@ -62,9 +62,9 @@ fn limit_cycle_prints_every_contract_key_and_matches_the_library() {
     ]);
     let xi1_over_omega = body.xi1 / 0.77;
     assert!((num(&v2, "xi_bar") - num(&v, "xi_bar") - 0.01 * xi1_over_omega).abs() < 1e-12);
-    // Invalid gait: non-zero exit, the field named.
+    // Invalid gait: a usage error, the field named.
     let o = run(&["limit-cycle", "--amplitude", "0.1", "--omega", "-1"]);
-    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("gait.omega"));
 }
 
@@ -202,7 +202,8 @@ fn hill_flags_imply_hill_mode_and_explicit_sleigh_refuses_them() {
         "--xi0",
         "0.1",
     ]);
-    assert_eq!(o.status.code(), Some(1));
+    // Contradicting flags: a usage error.
+    assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
         err.contains("--xi0") && err.contains("--mode hill"),

@@ -170,6 +170,13 @@ pub fn evaluate(source: &EquationSource, delta: f64, epsilon: f64, layers: Layer
     };
     let eq = &point.equation;
     let (max_abs, class) = floquet::stability(eq);
+    if class == Class::Unresolved {
+        return ChartPoint {
+            class,
+            xi_bar: layers.xi_bar.then_some(eq.xi_bar()),
+            ..unreachable
+        };
+    }
     if max_abs.is_nan() {
         return unreachable;
     }

@@ -24,6 +24,10 @@ pub enum Class {
     /// max |lambda| is beyond the f64 range (about 1.8e308; strong negative mean damping):
     /// unstable, but the multipliers cannot be printed as numbers (the exponents still can).
     Overflow,
+    /// Charts only: the point needs more integration steps than a chart point's work budget
+    /// ([`integrate::CHART_MAX_STEPS`]; mean damping beyond about 650, or |delta| + epsilon
+    /// beyond about 1e5): not classified (`floquet` at the point still is).
+    Unresolved,
 }
 
 impl Class {
@@ -37,6 +41,7 @@ impl Class {
             Class::UnstableComplex => "unstable-complex",
             Class::Unreachable => "unreachable",
             Class::Overflow => "overflow",
+            Class::Unresolved => "unresolved",
         }
     }
 
@@ -301,8 +306,18 @@ pub fn classify(trace: f64, det: f64, zero_mean_damping: bool) -> Class {
 /// max |lambda| and class only (the chart's hot path): the phase gamma is dropped when there is
 /// no periodic damping, since it only shifts time. max |lambda| saturates at +inf beyond the f64
 /// range, with class [`Class::Overflow`] (never NaN for finite coefficients).
+///
+/// Bounded work: at most [`integrate::CHART_MAX_STEPS`] steps per pass. Where max |lambda| >=
+/// sqrt(det M) = exp(-pi xi0) already overflows, the class is `Overflow` without integrating;
+/// a point beyond the budget is `(NaN, Unresolved)`.
 pub fn stability(eq: &HillEquation) -> (f64, Class) {
-    let m = integrate::spectrum(&Coefficients::of(eq));
+    if -std::f64::consts::PI * eq.xi0 >= f64::MAX.ln() {
+        return (f64::INFINITY, Class::Overflow);
+    }
+    let Some(m) = integrate::spectrum_within(&Coefficients::of(eq), integrate::CHART_MAX_STEPS)
+    else {
+        return (f64::NAN, Class::Unresolved);
+    };
     let p = m.p;
     // det p from Abel (det M = exp(-2 pi xi0)), not from the entries (see `from_scaled_abel`).
     let det_p = (-std::f64::consts::TAU * eq.xi0 - 2.0 * m.log_scale).exp();

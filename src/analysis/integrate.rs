@@ -460,7 +460,8 @@ pub fn monodromy_of(c: &Coefficients) -> Mat2 {
 
 /// [`monodromy_of`] in overflow-safe form.
 pub fn monodromy_scaled(c: &Coefficients) -> ScaledMonodromy {
-    monodromy_density(c, best_method(c), PRECISE_DENSITY)
+    monodromy_density(c, best_method(c), PRECISE_DENSITY, MAX_STEPS)
+        .expect("MAX_STEPS is the cap of steps_for")
 }
 
 fn best_method(c: &Coefficients) -> Method {
@@ -474,12 +475,20 @@ fn best_method(c: &Coefficients) -> Method {
 /// The monodromy matrix by a chosen method (HalfPeriod requires xc = xs = es = 0; it falls back
 /// to FullPeriod otherwise).
 pub fn monodromy_with(c: &Coefficients, method: Method) -> Mat2 {
-    monodromy_density(c, method, PRECISE_DENSITY).matrix()
+    monodromy_density(c, method, PRECISE_DENSITY, MAX_STEPS)
+        .expect("MAX_STEPS is the cap of steps_for")
+        .matrix()
 }
 
 /// M with a first pass of `density` steps per unit tau per unit sqrt(w + 1), refined where
-/// max |lambda| is ill conditioned.
-fn monodromy_density(c: &Coefficients, method: Method, density: f64) -> ScaledMonodromy {
+/// max |lambda| is ill conditioned; None when the first pass needs more than `max_steps` steps
+/// (a refinement is capped at `max_steps`).
+fn monodromy_density(
+    c: &Coefficients,
+    method: Method,
+    density: f64,
+    max_steps: usize,
+) -> Option<ScaledMonodromy> {
     let half_ok = c.xc == 0.0 && c.xs == 0.0 && c.es == 0.0;
     let log_scale = -PI * c.x0;
     if method == Method::HalfPeriod && half_ok {
@@ -491,13 +500,16 @@ fn monodromy_density(c: &Coefficients, method: Method, density: f64) -> ScaledMo
         };
         let w = mathieu.frequency_scale();
         let steps = steps_for(w, PI, density);
+        if steps > max_steps {
+            return None;
+        }
         let run = |t: &TauTable| {
             let (p, log) = propagate_mathieu_log(mathieu.delta, mathieu.ec, t);
             unfold_half_scaled(&p, log)
         };
         let (mut mphi, mut log_phi) = with_table(steps, true, run);
         if let Some(n) = refined_steps(&mphi, w, PI, steps) {
-            (mphi, log_phi) = with_table(n, true, run);
+            (mphi, log_phi) = with_table(n.min(max_steps), true, run);
         }
         // M_psi = exp(-pi x0) S M_phi S^{-1}, S = [[1, 0], [-x0/2, 1]].
         let s = -0.5 * c.x0;
@@ -509,22 +521,25 @@ fn monodromy_density(c: &Coefficients, method: Method, density: f64) -> ScaledMo
             mphi[3] + s * mphi[1],
         ];
         let p = [sm[0] - s * sm[1], sm[1], sm[2] - s * sm[3], sm[3]];
-        ScaledMonodromy {
+        Some(ScaledMonodromy {
             p,
             log_scale: log_scale + log_phi,
-        }
+        })
     } else {
         let w = c.frequency_scale();
         let steps = steps_for(w, TAU, density);
+        if steps > max_steps {
+            return None;
+        }
         let (mut p, mut log_p) = with_table(steps, false, |t| propagate_log(c, t));
         // The refinement criterion is invariant under scaling, so p stands in for M.
         if let Some(n) = refined_steps(&p, w, TAU, steps) {
-            (p, log_p) = with_table(n, false, |t| propagate_log(c, t));
+            (p, log_p) = with_table(n.min(max_steps), false, |t| propagate_log(c, t));
         }
-        ScaledMonodromy {
+        Some(ScaledMonodromy {
             p,
             log_scale: log_scale + log_p,
-        }
+        })
     }
 }
 
@@ -532,6 +547,18 @@ fn monodromy_density(c: &Coefficients, method: Method, density: f64) -> ScaledMo
 /// necessarily for every entry. Without periodic damping the phase gamma only shifts time (M is
 /// similar to the gamma = 0 one), so the half-period trick applies for every gamma.
 pub fn spectrum(c: &Coefficients) -> ScaledMonodromy {
+    spectrum_within(c, MAX_STEPS).expect("MAX_STEPS is the cap of steps_for")
+}
+
+/// The work budget of one chart point: at most this many Magnus steps per pass (a first pass and
+/// at most one refinement). It resolves frequency scales w up to about 1e5 (mean damping up to
+/// about 650, or |delta| + epsilon up to 1e5) at h sqrt(w + 1) <= 0.5, where the first pass is
+/// accurate to about 1e-6 relative.
+pub const CHART_MAX_STEPS: usize = 4096;
+
+/// [`spectrum`] within a budget of `max_steps` steps per pass; None when the first pass alone
+/// would need more (the point is beyond what the budget resolves).
+pub fn spectrum_within(c: &Coefficients, max_steps: usize) -> Option<ScaledMonodromy> {
     let c = if c.xc == 0.0 && c.xs == 0.0 {
         Coefficients {
             ec: c.ec.hypot(c.es),
@@ -541,7 +568,7 @@ pub fn spectrum(c: &Coefficients) -> ScaledMonodromy {
     } else {
         *c
     };
-    monodromy_density(&c, best_method(&c), BASE_DENSITY)
+    monodromy_density(&c, best_method(&c), BASE_DENSITY, max_steps)
 }
 
 /// Right-hand side of the forced equation `eq:non_hom_lin`: (psi, psi') -> (psi', psi'').

@@ -11,6 +11,7 @@ use crate::analysis::source::PointEquation;
 use crate::app::preset;
 use crate::app::scenario::{self, MAX_EPSILON, Mode, Scenario};
 use crate::app::tui::{self, Marker, TuiOptions};
+use crate::model::ModelError;
 use crate::model::body::Body;
 use crate::model::inverse;
 use crate::model::limit_cycle::{Gait, LimitCycle};
@@ -40,7 +41,7 @@ pub fn dispatch(cli: Cli) -> Result<()> {
             let (s, _) = super::scenario(&global)?;
             let body = Body::new(s.body)?;
             let gait = Gait { amplitude, omega };
-            let lc = LimitCycle::solve(&body, gait)?;
+            let lc = LimitCycle::solve(&body, gait).map_err(gait_error)?;
             let roll = RollCoefficients::compute(&body, gait, &lc);
             print_json(&PhysicalJson::new(gait, body.params.c_psi, &lc, &roll))
         }
@@ -171,7 +172,8 @@ pub fn dispatch(cli: Cli) -> Result<()> {
                             amplitude: a,
                             omega: w,
                         },
-                    )?;
+                    )
+                    .map_err(gait_error)?;
                     if let Some(d) = s.damping {
                         // Hold the mean damping as the inverse map does (`eq:avg_damping`).
                         p.c_psi = (d.xi_bar * w - body.xi2 * p.limit_cycle.u_c) / body.xi1;
@@ -508,6 +510,15 @@ impl FloquetJson {
             c_psi: gait.map(|g| g.1),
             u_c: gait.map(|g| g.2),
         }
+    }
+}
+
+/// A gait given on the command line (--amplitude, --omega) out of its range is a usage error;
+/// any other model failure is not.
+fn gait_error(e: ModelError) -> anyhow::Error {
+    match e {
+        ModelError::Input { .. } => usage(e),
+        other => other.into(),
     }
 }
 

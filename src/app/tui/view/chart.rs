@@ -74,7 +74,7 @@ impl ChartFill<'_> {
             return None;
         }
         let p = c.nearest(x, y)?;
-        if p.class == Class::Unreachable {
+        if matches!(p.class, Class::Unreachable | Class::Unresolved) {
             return Some(Look::Unreachable);
         }
         if self.layer == LayerName::Stability {

@@ -24,6 +24,7 @@ pub fn class_words(c: Class) -> &'static str {
         Class::UnstableComplex => "unstable: complex pair |lambda| > 1",
         Class::Unreachable => "unreachable: no physical (A, Omega)",
         Class::Overflow => "overflow: |lambda| beyond 1.8e308, unstable",
+        Class::Unresolved => "unresolved: beyond a chart point's work budget",
     }
 }
 
