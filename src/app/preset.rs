@@ -446,12 +446,18 @@ pub fn to_toml(scenario: &Scenario) -> String {
     )
 }
 
-/// Write `scenario` to `path` atomically: a temp file with a random name in the same directory
-/// (`tempfile`: created with O_EXCL, so a planted file or symlink is never followed), fsync, then
-/// renamed into place (`persist`; without `force`, `persist_noclobber` refuses an existing
-/// target). The temp file is removed on every error path. A replaced file keeps its
-/// permissions; a new one gets 0666 minus the umask.
+/// Write `scenario` to `path` atomically ([`write_atomic`]). Refuses to overwrite an existing
+/// file unless `force`.
 pub fn save(scenario: &Scenario, path: &Path, force: bool) -> Result<(), PresetError> {
+    write_atomic(path, to_toml(scenario).as_bytes(), force)
+}
+
+/// Write `bytes` to `path` atomically (for [`save`] and the explorer's CSV export): a temp file
+/// with a random name in the same directory (`tempfile`: created with O_EXCL, so a planted file
+/// or symlink is never followed), fsync, then renamed into place (`persist`; without `force`,
+/// `persist_noclobber` refuses an existing target). The temp file is removed on every error
+/// path. A replaced file keeps its permissions; a new one gets 0666 minus the umask.
+pub fn write_atomic(path: &Path, bytes: &[u8], force: bool) -> Result<(), PresetError> {
     let io = |error: std::io::Error| PresetError::Io {
         path: path.to_path_buf(),
         error,
@@ -489,7 +495,7 @@ pub fn save(scenario: &Scenario, path: &Path, force: bool) -> Result<(), PresetE
     }
     let mut tmp = builder.tempfile_in(&dir).map_err(io)?;
     // On any error below, dropping `tmp` removes the temp file.
-    tmp.write_all(to_toml(scenario).as_bytes()).map_err(io)?;
+    tmp.write_all(bytes).map_err(io)?;
     if let Some(p) = keep {
         tmp.as_file().set_permissions(p).map_err(io)?;
     }
