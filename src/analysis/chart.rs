@@ -16,8 +16,8 @@ pub struct ChartPoint {
     pub delta: f64,
     /// epsilon of this point.
     pub epsilon: f64,
-    /// max |lambda| of the monodromy (None if unreachable; +inf beyond the f64 range, which
-    /// takes mean damping below about -225).
+    /// max |lambda| of the monodromy (None if unreachable, and None with class `Overflow` beyond
+    /// the f64 range, which takes mean damping below about -225). Never NaN or infinite.
     pub max_abs: Option<f64>,
     /// Stability class (`Unreachable` outside the reachable region in sleigh mode).
     pub class: Class,
@@ -175,9 +175,17 @@ pub fn evaluate(source: &EquationSource, delta: f64, epsilon: f64, layers: Layer
     };
     let eq = &point.equation;
     let (max_abs, class) = floquet::stability(eq);
+    if class == Class::Unresolved {
+        return ChartPoint {
+            class,
+            xi_bar: layers.xi_bar.then_some(eq.xi_bar()),
+            ..unreachable
+        };
+    }
     if max_abs.is_nan() {
         return unreachable;
     }
+    let finite = |v: Option<f64>| v.filter(|x| x.is_finite());
     let response = if layers.amplitude {
         response::forced_response(eq)
     } else {
@@ -186,15 +194,15 @@ pub fn evaluate(source: &EquationSource, delta: f64, epsilon: f64, layers: Layer
     ChartPoint {
         delta,
         epsilon,
-        max_abs: Some(max_abs),
+        max_abs: finite(Some(max_abs)),
         class,
-        xi_bar: layers.xi_bar.then_some(eq.xi_bar()),
+        xi_bar: finite(layers.xi_bar.then_some(eq.xi_bar())),
         forcing: if layers.forcing {
-            response::forcing_coefficient(eq)
+            finite(response::forcing_coefficient(eq))
         } else {
             None
         },
-        amplitude: response.map(|r| r.amplitude),
+        amplitude: finite(response.map(|r| r.amplitude)),
         amplitude_attracting: response.map(|r| r.attracting),
     }
 }

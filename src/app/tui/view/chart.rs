@@ -45,13 +45,15 @@ impl ChartFill<'_> {
             return None;
         }
         let p = c.nearest(x, y)?;
-        Some(if p.class == Class::Unreachable {
-            Look::Unreachable
-        } else if p.class.is_unstable() {
-            Look::Unstable
-        } else {
-            Look::Stable
-        })
+        Some(
+            if matches!(p.class, Class::Unreachable | Class::Unresolved) {
+                Look::Unreachable
+            } else if p.class.is_unstable() {
+                Look::Unstable
+            } else {
+                Look::Stable
+            },
+        )
     }
 
     fn color(&self, look: &Look) -> Color {
