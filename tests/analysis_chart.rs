@@ -186,3 +186,26 @@ fn coarse_then_fine() {
     assert_eq!(seen, 26 * 11);
     assert_eq!(fine.points.len(), 101 * 41);
 }
+
+#[test]
+fn shards_tile_the_grid_and_match_the_full_sweep() {
+    use sleigh_roll::analysis::chart::{shard, sweep_range};
+    for total in [0, 1, 5, 45, 100] {
+        for n in [1, 2, 3, 7, 200] {
+            let mut next = 0;
+            for k in 0..n {
+                let r = shard(total, k, n).unwrap();
+                assert_eq!(r.start, next, "total {total}, {k}/{n}");
+                assert!(r.len() == total / n || r.len() == total / n + 1);
+                next = r.end;
+            }
+            assert_eq!(next, total);
+            assert_eq!(shard(total, n, n), None);
+        }
+    }
+    let s = spec(9, 5);
+    let source = EquationSource::Hill(HillEquation::default());
+    let full = sweep(&s, &source, &AtomicBool::new(false), None).unwrap();
+    let part = sweep_range(&s, &source, 10..23, &AtomicBool::new(false), None).unwrap();
+    assert_eq!(part[..], full.points[10..23]);
+}

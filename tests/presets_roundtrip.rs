@@ -232,6 +232,7 @@ prop_compose! {
                 grid,
                 layer: [LayerName::Stability, LayerName::XiBar, LayerName::Forcing, LayerName::Amplitude][layer as usize],
                 overlays: overlays.into_iter().map(|c| if c { Overlay::Curves } else { Overlay::XiBarZero }).collect(),
+                ..ChartParams::default()
             },
             cursor: CursorParams { delta: cursor[0], epsilon: cursor[1] },
             trajectory: TrajectoryParams {
@@ -256,4 +257,39 @@ proptest! {
         let back = preset::load(path.to_str().unwrap()).unwrap();
         prop_assert_eq!(back, s);
     }
+}
+
+#[test]
+fn chart_axes_round_trip_and_stay_optional() {
+    use sleigh_roll::app::axes::Axis;
+    // The default scenario writes no axis keys (old files and new ones read the same).
+    let text = preset::to_toml(&Scenario::default());
+    assert!(
+        !text.contains("x_range") && !text.contains("\nx ="),
+        "{text}"
+    );
+    let s = set(
+        &Scenario::default(),
+        &[
+            "chart.x=body.c_psi",
+            "chart.x_range=[0.0, 0.05]",
+            "chart.y=epsilon",
+        ],
+    )
+    .unwrap();
+    assert_eq!(
+        s.axes(),
+        ("body.c_psi".parse::<Axis>().unwrap(), Axis::Epsilon)
+    );
+    assert_eq!(s.axis_window(0), [0.0, 0.05]);
+    assert_eq!(s.axis_window(1), s.chart.epsilon);
+    let text = preset::to_toml(&s);
+    assert!(text.contains("x = \"body.c_psi\""), "{text}");
+    assert_eq!(preset::parse(&text, "t").unwrap(), s);
+    let g = preset::load("gait-plane").unwrap();
+    assert_eq!(g.axes(), (Axis::Amplitude, Axis::Omega));
+    assert_eq!(
+        (g.axis_window(0), g.axis_window(1)),
+        ([0.02, 1.0], [0.3, 2.0])
+    );
 }

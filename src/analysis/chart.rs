@@ -1,10 +1,16 @@
 //! Stability charts: a sweep over a (delta, epsilon) grid (Figs. 3, 4, 5, 7, 9), in parallel with
 //! rayon, cancellable, with progress and progressive refinement (coarse grid first).
+//!
+//! The grid is over two axes x and y: (delta, epsilon) by default, anything else through a
+//! [`GridSource`] (the gait plane (A, Omega), a body parameter against epsilon, ...). The
+//! field names `delta` / `epsilon` of [`ChartSpec`] and [`ChartPoint`] are the x / y grid
+//! coordinates; they are delta and epsilon on the default axes.
 
 use super::floquet::{self, Class};
 use super::response;
-use super::source::EquationSource;
+use super::source::GridSource;
 use rayon::prelude::*;
+use std::ops::Range;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
@@ -12,9 +18,9 @@ use std::time::{Duration, Instant};
 /// (e.g. an unreachable point in sleigh mode); never NaN.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ChartPoint {
-    /// delta of this point.
+    /// delta of this point (the x coordinate on other axes).
     pub delta: f64,
-    /// epsilon of this point.
+    /// epsilon of this point (the y coordinate on other axes).
     pub epsilon: f64,
     /// max |lambda| of the monodromy (None if unreachable; +inf beyond the f64 range, which
     /// takes mean damping below about -225).
@@ -43,13 +49,13 @@ pub struct Layers {
 /// The grid: `n_delta` x `n_epsilon` points, endpoints included.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ChartSpec {
-    /// (min, max) of delta.
+    /// (min, max) of delta (of x on other axes).
     pub delta: (f64, f64),
-    /// (min, max) of epsilon.
+    /// (min, max) of epsilon (of y on other axes).
     pub epsilon: (f64, f64),
-    /// Points along delta (>= 1).
+    /// Points along delta (x) (>= 1).
     pub n_delta: usize,
-    /// Points along epsilon (>= 1).
+    /// Points along epsilon (y) (>= 1).
     pub n_epsilon: usize,
     /// Optional layers.
     pub layers: Layers,
@@ -154,8 +160,8 @@ pub fn threads() -> usize {
     rayon::current_num_threads()
 }
 
-/// Evaluate one point of a chart.
-pub fn evaluate(source: &EquationSource, delta: f64, epsilon: f64, layers: Layers) -> ChartPoint {
+/// Evaluate one point of a chart: the grid point (delta, epsilon) = (x, y) of `source`.
+pub fn evaluate(source: &dyn GridSource, delta: f64, epsilon: f64, layers: Layers) -> ChartPoint {
     let unreachable = ChartPoint {
         delta,
         epsilon,
@@ -165,7 +171,7 @@ pub fn evaluate(source: &EquationSource, delta: f64, epsilon: f64, layers: Layer
         forcing: None,
         amplitude: None,
     };
-    let Ok(point) = source.at(delta, epsilon) else {
+    let Some(point) = source.point_at(delta, epsilon) else {
         return unreachable;
     };
     let eq = &point.equation;
@@ -197,17 +203,39 @@ pub fn evaluate(source: &EquationSource, delta: f64, epsilon: f64, layers: Layer
 /// worker threads after each chunk.
 pub fn sweep(
     spec: &ChartSpec,
-    source: &EquationSource,
+    source: &dyn GridSource,
     cancel: &AtomicBool,
     progress: Option<&(dyn Fn(usize, usize) + Sync)>,
 ) -> Result<Chart, Cancelled> {
     let start = Instant::now();
-    let total = spec.len();
+    let points = sweep_range(spec, source, 0..spec.len(), cancel, progress)?;
+    Ok(Chart {
+        spec: *spec,
+        points,
+        elapsed: start.elapsed(),
+        threads: threads(),
+    })
+}
+
+/// The points of `spec` with row-major indices in `range` (index = j * n_delta + i, clamped
+/// to the grid), in index order, computed in parallel like [`sweep`]; `progress(done, total)`
+/// counts within the range. Each point depends only on its own (delta, epsilon), so a range
+/// gives exactly the same points as the same slice of a full sweep.
+pub fn sweep_range(
+    spec: &ChartSpec,
+    source: &dyn GridSource,
+    range: Range<usize>,
+    cancel: &AtomicBool,
+    progress: Option<&(dyn Fn(usize, usize) + Sync)>,
+) -> Result<Vec<ChartPoint>, Cancelled> {
+    let end = range.end.min(spec.len());
+    let first = range.start.min(end);
+    let total = end - first;
     let done = AtomicUsize::new(0);
     let chunks: Vec<Vec<ChartPoint>> = (0..total.div_ceil(CHUNK))
         .into_par_iter()
         .map(|c| {
-            let range = c * CHUNK..((c + 1) * CHUNK).min(total);
+            let range = first + c * CHUNK..(first + (c + 1) * CHUNK).min(end);
             let mut out = Vec::with_capacity(range.len());
             for idx in range {
                 if cancel.load(Ordering::Relaxed) {
@@ -228,20 +256,25 @@ pub fn sweep(
             Ok(out)
         })
         .collect::<Result<_, Cancelled>>()?;
-    let points: Vec<ChartPoint> = chunks.into_iter().flatten().collect();
-    Ok(Chart {
-        spec: *spec,
-        points,
-        elapsed: start.elapsed(),
-        threads: threads(),
-    })
+    Ok(chunks.into_iter().flatten().collect())
+}
+
+/// Shard `k` of `n` (k from 0) of `total` points: the contiguous index range
+/// [floor(k total / n), floor((k + 1) total / n)). The shards 0..n in order tile 0..total
+/// exactly, each of size floor(total / n) or one more. None unless k < n.
+pub fn shard(total: usize, k: usize, n: usize) -> Option<Range<usize>> {
+    if k >= n {
+        return None;
+    }
+    let at = |k: usize| ((k as u128 * total as u128) / n as u128) as usize;
+    Some(at(k)..at(k + 1))
 }
 
 /// Progressive refinement: a sweep of `spec.coarsened(factor)` handed to `on_coarse`, then the
 /// full sweep (both cancellable through the same flag).
 pub fn sweep_coarse_then_fine(
     spec: &ChartSpec,
-    source: &EquationSource,
+    source: &dyn GridSource,
     factor: usize,
     cancel: &AtomicBool,
     on_coarse: &mut dyn FnMut(&Chart),

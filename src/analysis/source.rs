@@ -1,10 +1,29 @@
-//! Where a point (delta, epsilon) of a chart gets its Hill equation from: directly
+//! Where a point of a chart gets its Hill equation from: a point (delta, epsilon) directly
 //! (nondimensional "hill" mode) or through the physical sleigh and the inverse map
-//! ("sleigh" mode).
+//! ("sleigh" mode), or a gait (A, Omega) through the forward map. [`GridSource`] is what a
+//! chart sweep asks: the equation at a grid point (x, y), whatever the axes mean.
 
 use super::hill::HillEquation;
+use crate::model::ModelError;
 use crate::model::body::Body;
-use crate::model::inverse::{InverseError, PhysicalPoint, inverse, inverse_with_xi_bar};
+use crate::model::inverse::{InverseError, PhysicalPoint, forward, inverse, inverse_with_xi_bar};
+use crate::model::limit_cycle::Gait;
+
+/// A chart's map from a grid point (x, y) to its Hill equation (None where the point has
+/// none: unreachable, or not finite). The default axes are (delta, epsilon)
+/// ([`EquationSource`]); the app layer's axes (the gait plane, any scenario field) implement it
+/// too.
+pub trait GridSource: Sync {
+    /// The equation at the grid point (x, y).
+    fn point_at(&self, x: f64, y: f64) -> Option<PointEquation>;
+}
+
+impl GridSource for EquationSource {
+    /// x = delta, y = epsilon.
+    fn point_at(&self, x: f64, y: f64) -> Option<PointEquation> {
+        self.at(x, y).ok()
+    }
+}
 
 /// The Hill equation at one chart point, and (sleigh mode) the physical point behind it.
 #[derive(Debug, Clone, PartialEq)]
@@ -42,6 +61,27 @@ pub struct SleighSource {
     /// None: use body.params.c_psi. Some(target): hold the mean damping xi_bar
     /// (`eq:avg_damping`), C_psi solved per point (it may come out negative).
     pub xi_bar: Option<f64>,
+}
+
+impl SleighSource {
+    /// The forward map at a gait (A, Omega) (`eq:lc`, `eq:delta`, `eq:epsilon`): the limit
+    /// cycle and roll coefficients with C_psi, or, when the mean damping is held, C_psi =
+    /// (xi_bar Omega - xi_2 u_c) / xi_1 solved from `eq:avg_damping` as the inverse map does.
+    pub fn at_gait(&self, gait: Gait) -> Result<PointEquation, ModelError> {
+        let mut p = forward(&self.body, gait)?;
+        if let Some(x) = self.xi_bar {
+            p.c_psi = (x * gait.omega - self.body.xi2 * p.limit_cycle.u_c) / self.body.xi1;
+            p.roll.xi0 = x;
+        }
+        let equation = HillEquation::from_roll(&p.roll);
+        equation.validate().map_err(|_| {
+            ModelError::NoLimitCycle("the roll equation is not finite at this gait")
+        })?;
+        Ok(PointEquation {
+            equation,
+            physical: Some(p),
+        })
+    }
 }
 
 /// No physical gait maps to (delta, epsilon) (sleigh mode), or the point is not a finite number.

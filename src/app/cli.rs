@@ -6,7 +6,7 @@
 mod args;
 mod commands;
 
-pub use args::{Grid, Point, Size, Window};
+pub use args::{AxisWindow, Grid, Point, PxSize, Shard, Size, Window};
 
 use crate::app::preset;
 use crate::app::scenario::{DampingTarget, Mode, Scenario};
@@ -115,10 +115,60 @@ pub struct EquationFlags {
     pub xi_bar: Option<f64>,
 }
 
+/// Chart axes other than (delta, epsilon), shared by `chart`, `figure` and `render`.
+#[derive(Debug, Clone, Copy, Default, Args)]
+pub struct AxesFlags {
+    /// The x axis and its window FIELD:MIN:MAX: delta, epsilon, amplitude, omega (sleigh
+    /// mode, the forward map) or a scenario field by TOML path (body.c_psi, damping.xi_bar,
+    /// hill.xi0, ...). Default: the preset's `[chart] x` (delta).
+    #[arg(long, value_name = "FIELD:MIN:MAX", allow_hyphen_values = true)]
+    pub x: Option<AxisWindow>,
+    /// The y axis and its window FIELD:MIN:MAX (default: the preset's, epsilon).
+    #[arg(long, value_name = "FIELD:MIN:MAX", allow_hyphen_values = true)]
+    pub y: Option<AxisWindow>,
+}
+
+impl AxesFlags {
+    /// Set the scenario's axes and windows (validated later with the rest).
+    pub fn apply(&self, s: &mut Scenario) {
+        for (which, a) in [(0, self.x), (1, self.y)] {
+            if let Some(AxisWindow(axis, w)) = a {
+                s.set_axis(which, axis, [w.0, w.1]);
+            }
+        }
+    }
+}
+
 /// A chart layer column.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 #[value(rename_all = "snake_case")]
 pub enum LayerArg {
+    /// Mean damping xi_bar.
+    XiBar,
+    /// Forcing coefficient |C1 / (4 delta - 1)|.
+    Forcing,
+    /// Steady forced-response amplitude of psi, rad.
+    Amplitude,
+}
+
+/// What a figure shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, ValueEnum)]
+pub enum FigureKindArg {
+    /// The stability chart (or --layer) over the scenario's axes.
+    #[default]
+    Chart,
+    /// psi(tau) of the scenario's trajectory models at the cursor.
+    Trajectory,
+    /// The (u, thetadot) limit cycle, planar and rolling (sleigh mode).
+    Figure8,
+}
+
+/// The layer a chart figure shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+#[value(rename_all = "snake_case")]
+pub enum FigureLayerArg {
+    /// Stability classes from max |lambda|.
+    Stability,
     /// Mean damping xi_bar.
     XiBar,
     /// Forcing coefficient |C1 / (4 delta - 1)|.
@@ -202,10 +252,17 @@ pub enum Command {
         /// epsilon of the point (default: the preset's cursor).
         #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
         epsilon: Option<f64>,
+        /// Sleigh mode: torque amplitude A, N m (with --omega, instead of --delta/--epsilon;
+        /// the forward map).
+        #[arg(long, allow_negative_numbers = true, value_parser = args::finite, requires = "omega", conflicts_with_all = ["delta", "epsilon"])]
+        amplitude: Option<f64>,
+        /// Sleigh mode: torque frequency Omega, rad/s.
+        #[arg(long, allow_negative_numbers = true, value_parser = args::finite, requires = "amplitude")]
+        omega: Option<f64>,
         #[command(flatten)]
         equation: EquationFlags,
     },
-    /// A stability chart as CSV `delta,epsilon,max_abs,class[,LAYER...]`.
+    /// A stability chart as CSV `X,Y,max_abs,class[,LAYER...]` (X,Y = delta,epsilon by default).
     Chart {
         /// delta window MIN:MAX (default: the preset's).
         #[arg(long, allow_hyphen_values = true)]
@@ -222,6 +279,16 @@ pub enum Command {
         /// Print `computed N points in X ms on T threads` to stderr.
         #[arg(long)]
         stats: bool,
+        /// Compute only shard K of N (K from 0): a contiguous block of about 1/N of the rows.
+        /// Shard 0 (with its header) and shards 1..N-1 (with --no-header), concatenated in
+        /// order, are byte for byte the unsharded CSV.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<Shard>,
+        /// Omit the CSV header line.
+        #[arg(long)]
+        no_header: bool,
+        #[command(flatten)]
+        axes: AxesFlags,
         #[command(flatten)]
         equation: EquationFlags,
     },
@@ -249,6 +316,29 @@ pub enum Command {
         /// Overwrite an existing file.
         #[arg(long)]
         force: bool,
+    },
+    /// Write a figure (SVG or PNG, by the extension of --out) of the scenario.
+    Figure {
+        /// What the figure shows.
+        #[arg(long, value_enum, default_value_t = FigureKindArg::Chart)]
+        kind: FigureKindArg,
+        /// The chart layer (default: the preset's `chart.layer`).
+        #[arg(long, value_enum)]
+        layer: Option<FigureLayerArg>,
+        /// Figure size WxH in px (the SVG's nominal size).
+        #[arg(long, default_value = "1200x800")]
+        px: PxSize,
+        /// Grid NXxNY of the chart, endpoints included (default: the preset's).
+        #[arg(long)]
+        grid: Option<Grid>,
+        /// Title (default: the preset's name).
+        #[arg(long)]
+        title: Option<String>,
+        #[command(flatten)]
+        axes: AxesFlags,
+        /// Output file, ending in .svg or .png (written atomically).
+        #[arg(long, value_name = "FILE", value_parser = args::figure_path)]
+        out: std::path::PathBuf,
     },
     /// Print one explorer frame as plain text, after all background work.
     Render {

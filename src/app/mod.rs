@@ -1,7 +1,9 @@
 //! The application layer: scenarios and presets (TOML), the headless CLI and the TUI.
 //! The only layer that does I/O or knows about terminals.
 
+pub mod axes;
 pub mod cli;
+pub mod figure;
 pub mod preset;
 pub mod scenario;
 pub mod tui;

@@ -52,6 +52,8 @@ builtin_presets!(
     "fig8-nonlinear-cpsi-0.05",
     "fig9-response-amplitude",
     "fig9-response-amplitude-xi-bar-0.2",
+    "gait-plane",
+    "damping-vs-epsilon",
 );
 
 /// A 1-based line and column (in characters) of a preset file.

@@ -6,6 +6,7 @@ use crate::analysis::chart::{self, Cancelled, Chart, ChartSpec, Layers};
 use crate::analysis::hill::Forcing;
 use crate::analysis::hill::HillEquation;
 use crate::analysis::source::{EquationSource, SleighSource};
+use crate::app::axes::{self, Axis};
 use crate::model::body::{Body, BodyError, BodyParams};
 use serde::{Deserialize, Serialize};
 use std::sync::atomic::AtomicBool;
@@ -186,6 +187,19 @@ pub struct ChartParams {
     pub layer: LayerName,
     /// Overlays drawn on top.
     pub overlays: Vec<Overlay>,
+    /// The x axis (default delta; see `app::axes`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub x: Option<Axis>,
+    /// The y axis (default epsilon).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub y: Option<Axis>,
+    /// [min, max] of an x axis other than delta and epsilon (whose windows are `delta` and
+    /// `epsilon`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub x_range: Option<[f64; 2]>,
+    /// [min, max] of a y axis other than delta and epsilon.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub y_range: Option<[f64; 2]>,
 }
 
 impl Default for ChartParams {
@@ -196,6 +210,10 @@ impl Default for ChartParams {
             grid: [200, 100],
             layer: LayerName::Stability,
             overlays: vec![Overlay::Curves, Overlay::XiBarZero],
+            x: None,
+            y: None,
+            x_range: None,
+            y_range: None,
         }
     }
 }
@@ -328,6 +346,25 @@ impl Scenario {
                 ));
             }
         }
+        let (x, y) = self.axes();
+        axes::check_axes(self, x, y)?;
+        for (i, (name, range)) in [("chart.x_range", c.x_range), ("chart.y_range", c.y_range)]
+            .into_iter()
+            .enumerate()
+        {
+            let axis = if i == 0 { x } else { y };
+            match (axis.is_chart(), range) {
+                (_, Some(w)) => window(name, w)?,
+                (false, None) => {
+                    return Err(ScenarioError::range(
+                        name,
+                        &format!("a window [min, max] of the {axis} axis"),
+                        "none",
+                    ));
+                }
+                (true, None) => {}
+            }
+        }
         finite("cursor.delta", self.cursor.delta)?;
         finite("cursor.epsilon", self.cursor.epsilon)?;
         let t = &self.trajectory;
@@ -365,9 +402,10 @@ impl Scenario {
     /// `xi_bar_zero` overlay is drawn in sleigh mode.
     pub fn chart_spec(&self) -> ChartSpec {
         let c = &self.chart;
+        let (x, y) = (self.axis_window(0), self.axis_window(1));
         ChartSpec {
-            delta: (c.delta[0], c.delta[1]),
-            epsilon: (c.epsilon[0], c.epsilon[1]),
+            delta: (x[0], x[1]),
+            epsilon: (y[0], y[1]),
             n_delta: c.grid[0],
             n_epsilon: c.grid[1],
             layers: Layers {
@@ -376,6 +414,53 @@ impl Scenario {
                 forcing: c.layer == LayerName::Forcing,
                 amplitude: c.layer == LayerName::Amplitude,
             },
+        }
+    }
+
+    /// The chart axes (x, y): `chart.x` / `chart.y`, default (delta, epsilon).
+    pub fn axes(&self) -> (Axis, Axis) {
+        (
+            self.chart.x.unwrap_or(Axis::Delta),
+            self.chart.y.unwrap_or(Axis::Epsilon),
+        )
+    }
+
+    /// The window of axis 0 (x) or 1 (y): `chart.delta` for delta, `chart.epsilon` for
+    /// epsilon, else `chart.x_range` / `chart.y_range` (a unit window if missing, which
+    /// `validate` refuses).
+    pub fn axis_window(&self, which: usize) -> [f64; 2] {
+        let c = &self.chart;
+        let (axis, range) = if which == 0 {
+            (self.axes().0, c.x_range)
+        } else {
+            (self.axes().1, c.y_range)
+        };
+        match axis {
+            Axis::Delta => c.delta,
+            Axis::Epsilon => c.epsilon,
+            _ => range.unwrap_or([0.0, 1.0]),
+        }
+    }
+
+    /// Set axis 0 (x) or 1 (y) and its window (stored where [`Scenario::axis_window`] reads
+    /// it). The other axis's window is left as it is.
+    pub fn set_axis(&mut self, which: usize, axis: Axis, window: [f64; 2]) {
+        let c = &mut self.chart;
+        let (slot, range) = if which == 0 {
+            (&mut c.x, &mut c.x_range)
+        } else {
+            (&mut c.y, &mut c.y_range)
+        };
+        let default = if which == 0 {
+            Axis::Delta
+        } else {
+            Axis::Epsilon
+        };
+        *slot = (axis != default).then_some(axis);
+        match axis {
+            Axis::Delta => c.delta = window,
+            Axis::Epsilon => c.epsilon = window,
+            _ => *range = Some(window),
         }
     }
 

@@ -1,7 +1,8 @@
 //! Value parsers for the CLI's compound arguments: windows `MIN:MAX`, grids `NDxNE`, sizes
-//! `WxH` and points `DELTA,EPSILON`. Negative numbers are accepted everywhere
+//! `WxH`, points `DELTA,EPSILON`, shards `K/N` and axes `FIELD:MIN:MAX`. Negative numbers are accepted everywhere
 //! (`--delta -0.25:2.5`, `--delta=-0.25:2.5`).
 
+use crate::app::axes::Axis;
 use std::str::FromStr;
 
 fn number(s: &str, what: &str) -> Result<f64, String> {
@@ -74,6 +75,26 @@ impl FromStr for Size {
     }
 }
 
+/// A figure size `WxH` in pixels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PxSize(pub u32, pub u32);
+
+impl FromStr for PxSize {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let (w, h): (u32, u32) = pair(s, &['x', 'X'], "WxH in px, e.g. 1200x800")?;
+        let range = crate::app::figure::SIZE_RANGE;
+        if !range.contains(&w) || !range.contains(&h) {
+            return Err(format!(
+                "each side must be in {}..={} px (got `{s}`)",
+                range.start(),
+                range.end()
+            ));
+        }
+        Ok(PxSize(w, h))
+    }
+}
+
 /// A chart point `DELTA,EPSILON`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Point(pub f64, pub f64);
@@ -85,6 +106,47 @@ impl FromStr for Point {
             .split_once(',')
             .ok_or_else(|| format!("expected DELTA,EPSILON, e.g. 0.7,0.02 (got `{s}`)"))?;
         Ok(Point(number(d, "DELTA")?, number(e, "EPSILON")?))
+    }
+}
+
+/// A chart axis with its window, `FIELD:MIN:MAX` (e.g. `amplitude:0.05:1`,
+/// `body.c_psi:0:0.05`, `delta:-0.25:2.5`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AxisWindow(pub Axis, pub Window);
+
+impl FromStr for AxisWindow {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let (field, window) = s
+            .split_once(':')
+            .ok_or_else(|| format!("expected FIELD:MIN:MAX, e.g. amplitude:0.05:1 (got `{s}`)"))?;
+        Ok(AxisWindow(field.parse()?, window.parse()?))
+    }
+}
+
+/// A shard `K/N` of a chart: K from 0, K < N.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard(pub usize, pub usize);
+
+impl FromStr for Shard {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let (k, n): (usize, usize) = pair(s, &['/'], "K/N with 0 <= K < N, e.g. 0/4")?;
+        if n == 0 || k >= n {
+            return Err(format!("expected K/N with 0 <= K < N (got `{s}`)"));
+        }
+        Ok(Shard(k, n))
+    }
+}
+
+/// A figure file path ending in `.svg` or `.png`.
+pub fn figure_path(s: &str) -> Result<std::path::PathBuf, String> {
+    let p = std::path::PathBuf::from(s);
+    match crate::app::figure::Format::of_path(&p) {
+        Some(_) => Ok(p),
+        None => Err(format!(
+            "the figure file must end in .svg or .png (got `{s}`)"
+        )),
     }
 }
 
@@ -109,6 +171,28 @@ mod tests {
         assert!("-2x3".parse::<Grid>().is_err());
         assert_eq!("120x40".parse(), Ok(Size(120, 40)));
         assert_eq!("0.7,-0.02".parse(), Ok(Point(0.7, -0.02)));
+        assert_eq!(
+            "amplitude:0.05:1".parse(),
+            Ok(AxisWindow(Axis::Amplitude, Window(0.05, 1.0)))
+        );
+        assert_eq!(
+            "delta:-0.25:2.5".parse(),
+            Ok(AxisWindow(Axis::Delta, Window(-0.25, 2.5)))
+        );
+        let c: AxisWindow = "body.c_psi:0:0.05".parse().unwrap();
+        assert_eq!((c.0.name(), c.1), ("body.c_psi", Window(0.0, 0.05)));
+        assert!("body.nope:0:1".parse::<AxisWindow>().is_err());
+        assert!("omega:1".parse::<AxisWindow>().is_err());
+        assert!("omega".parse::<AxisWindow>().is_err());
+        assert_eq!("1200x800".parse(), Ok(PxSize(1200, 800)));
+        assert!("10x10".parse::<PxSize>().is_err());
+        assert!("1200".parse::<PxSize>().is_err());
+        assert_eq!("0/1".parse(), Ok(Shard(0, 1)));
+        assert_eq!("6/7".parse(), Ok(Shard(6, 7)));
+        assert!("7/7".parse::<Shard>().is_err());
+        assert!("0/0".parse::<Shard>().is_err());
+        assert!("-1/3".parse::<Shard>().is_err());
+        assert!("1".parse::<Shard>().is_err());
         assert!(finite("inf").is_err());
         assert_eq!(finite("-0.25"), Ok(-0.25));
     }

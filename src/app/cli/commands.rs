@@ -1,16 +1,20 @@
 //! The subcommands' bodies: build the scenario or equation, call the library, format.
 
-use super::{Cli, Command, Display, Global, LayerArg, MarkerArg, ModelArg};
-use crate::analysis::chart::Layers;
+use super::{
+    Cli, Command, Display, FigureKindArg, FigureLayerArg, Global, LayerArg, MarkerArg, ModelArg,
+    Shard,
+};
+use crate::analysis::chart::{self, Layers};
 use crate::analysis::curves;
 use crate::analysis::floquet::{Complex, FloquetResult, floquet};
 use crate::analysis::hill::HillEquation;
 use crate::analysis::response::{self, ResponseModel};
-use crate::analysis::source::PointEquation;
+use crate::analysis::source::{EquationSource, PointEquation, SleighSource};
+use crate::app::axes::Plane;
+use crate::app::figure::{self, FigureOptions, Kind};
 use crate::app::preset;
-use crate::app::scenario::{MAX_PERIODS, Mode, Scenario};
+use crate::app::scenario::{LayerName, MAX_PERIODS, Mode, Scenario};
 use crate::app::tui::{self, Marker, TuiOptions};
-use crate::model::body::Body;
 use crate::model::inverse;
 use crate::model::limit_cycle::{Gait, LimitCycle};
 use crate::model::roll::RollCoefficients;
@@ -37,24 +41,40 @@ pub fn dispatch(cli: Cli) -> Result<()> {
         }
         Some(Command::LimitCycle { amplitude, omega }) => {
             let (s, _) = super::scenario(&global)?;
-            let body = Body::new(s.body)?;
-            let gait = Gait { amplitude, omega };
-            let lc = LimitCycle::solve(&body, gait)?;
-            let roll = RollCoefficients::compute(&body, gait, &lc);
-            print_json(&PhysicalJson::new(gait, body.params.c_psi, &lc, &roll))
+            // The preset's body in any mode, with its C_psi or held mean damping.
+            let sleigh = SleighSource {
+                body: s.body()?,
+                xi_bar: s.damping.map(|d| d.xi_bar),
+            };
+            let Some(ph) = sleigh.at_gait(Gait { amplitude, omega })?.physical else {
+                anyhow::bail!("the forward map gave no physical point");
+            };
+            print_json(&PhysicalJson::new(
+                ph.gait,
+                ph.c_psi,
+                &ph.limit_cycle,
+                &ph.roll,
+            ))
         }
         Some(Command::Floquet {
             delta,
             epsilon,
+            amplitude,
+            omega,
             equation,
         }) => {
             let (mut s, _) = super::scenario(&global)?;
             equation.apply(&mut s)?;
-            let (d, e) = (
-                delta.unwrap_or(s.cursor.delta),
-                epsilon.unwrap_or(s.cursor.epsilon),
-            );
-            let p = s.source()?.at(d, e).map_err(|u| anyhow::anyhow!("{u}"))?;
+            let p = match (amplitude, omega) {
+                (Some(a), Some(w)) => gait_point(&s, a, w)?,
+                _ => {
+                    let (d, e) = (
+                        delta.unwrap_or(s.cursor.delta),
+                        epsilon.unwrap_or(s.cursor.epsilon),
+                    );
+                    s.source()?.at(d, e).map_err(|u| anyhow::anyhow!("{u}"))?
+                }
+            };
             let eq = p.equation;
             let gait = p.physical.map(|ph| (ph.gait, ph.c_psi, ph.limit_cycle.u_c));
             let fl = floquet(&eq);
@@ -89,6 +109,9 @@ pub fn dispatch(cli: Cli) -> Result<()> {
             grid,
             layer,
             stats,
+            shard,
+            no_header,
+            axes,
             equation,
         }) => {
             let (mut s, _) = super::scenario(&global)?;
@@ -101,8 +124,9 @@ pub fn dispatch(cli: Cli) -> Result<()> {
             if let Some(g) = grid {
                 s.chart.grid = [g.0, g.1];
             }
+            axes.apply(&mut s);
             equation.apply(&mut s)?;
-            chart(&s, &layer, stats)
+            chart(&s, &layer, stats, shard, !no_header)
         }
         Some(Command::Curves {
             epsilon_max,
@@ -158,30 +182,7 @@ pub fn dispatch(cli: Cli) -> Result<()> {
             let psi0 = psi0.unwrap_or(s.trajectory.psi0);
             let psidot0 = psidot0.unwrap_or(s.trajectory.psidot0);
             let point = match (amplitude, omega) {
-                (Some(a), Some(w)) => {
-                    if s.mode == Mode::Hill {
-                        anyhow::bail!(
-                            "--amplitude/--omega give a physical gait: sleigh mode only (drop --mode hill)"
-                        );
-                    }
-                    let body = s.body()?;
-                    let mut p = inverse::forward(
-                        &body,
-                        Gait {
-                            amplitude: a,
-                            omega: w,
-                        },
-                    )?;
-                    if let Some(d) = s.damping {
-                        // Hold the mean damping as the inverse map does (`eq:avg_damping`).
-                        p.c_psi = (d.xi_bar * w - body.xi2 * p.limit_cycle.u_c) / body.xi1;
-                        p.roll.xi0 = d.xi_bar;
-                    }
-                    PointEquation {
-                        equation: HillEquation::from_roll(&p.roll),
-                        physical: Some(p),
-                    }
-                }
+                (Some(a), Some(w)) => gait_point(&s, a, w)?,
                 _ => s
                     .source()?
                     .at(
@@ -251,6 +252,43 @@ pub fn dispatch(cli: Cli) -> Result<()> {
             out.flush()?;
             Ok(())
         }
+        Some(Command::Figure {
+            kind,
+            layer,
+            px,
+            grid,
+            title,
+            axes,
+            out,
+        }) => {
+            let (mut s, name) = super::scenario(&global)?;
+            axes.apply(&mut s);
+            if let Some(g) = grid {
+                s.chart.grid = [g.0, g.1];
+            }
+            if let Some(l) = layer {
+                s.chart.layer = match l {
+                    FigureLayerArg::Stability => LayerName::Stability,
+                    FigureLayerArg::XiBar => LayerName::XiBar,
+                    FigureLayerArg::Forcing => LayerName::Forcing,
+                    FigureLayerArg::Amplitude => LayerName::Amplitude,
+                };
+            }
+            s.validate()?;
+            let opts = FigureOptions {
+                kind: match kind {
+                    FigureKindArg::Chart => Kind::Chart,
+                    FigureKindArg::Trajectory => Kind::Trajectory,
+                    FigureKindArg::Figure8 => Kind::Figure8,
+                },
+                size: (px.0, px.1),
+                title: title.unwrap_or(name),
+                subtitle: s.description.clone(),
+            };
+            figure::write(&s, &opts, &out)?;
+            eprintln!("wrote {}", out.display());
+            Ok(())
+        }
         Some(Command::Render {
             size,
             cursor,
@@ -270,8 +308,16 @@ pub fn dispatch(cli: Cli) -> Result<()> {
     }
 }
 
-/// `chart`: CSV `delta,epsilon,max_abs,class[,LAYER...]`, row-major (epsilon outer).
-fn chart(s: &Scenario, layers: &[LayerArg], stats: bool) -> Result<()> {
+/// `chart`: CSV `X,Y,max_abs,class[,LAYER...]` over the scenario's axes (X,Y = delta,epsilon
+/// by default), row-major (Y outer); with a shard K/N only the rows of `chart::shard`, with
+/// `header` false no header line.
+fn chart(
+    s: &Scenario,
+    layers: &[LayerArg],
+    stats: bool,
+    shard: Option<Shard>,
+    header: bool,
+) -> Result<()> {
     let mut spec = s.chart_spec();
     spec.layers = Layers {
         xi_bar: layers.contains(&LayerArg::XiBar),
@@ -279,23 +325,30 @@ fn chart(s: &Scenario, layers: &[LayerArg], stats: bool) -> Result<()> {
         amplitude: layers.contains(&LayerArg::Amplitude),
     };
     let cancel = AtomicBool::new(false);
-    let chart = crate::analysis::chart::sweep(&spec, &s.source()?, &cancel, None)?;
+    let Shard(k, n) = shard.unwrap_or(Shard(0, 1));
+    let rows = chart::shard(spec.len(), k, n)
+        .ok_or_else(|| anyhow::anyhow!("--shard {k}/{n}: K must be < N"))?;
+    let start = std::time::Instant::now();
+    let plane = Plane::new(s)?;
+    let points = chart::sweep_range(&spec, &plane, rows, &cancel, None)?;
     if stats {
         eprintln!(
             "computed {} points in {:.1} ms on {} threads",
-            chart.points.len(),
-            chart.elapsed.as_secs_f64() * 1e3,
-            chart.threads
+            points.len(),
+            start.elapsed().as_secs_f64() * 1e3,
+            chart::threads()
         );
     }
     let mut out = std::io::BufWriter::new(std::io::stdout().lock());
-    write!(out, "delta,epsilon,max_abs,class")?;
-    for l in layers {
-        write!(out, ",{}", layer_name(*l))?;
+    if header {
+        write!(out, "{},{},max_abs,class", plane.x, plane.y)?;
+        for l in layers {
+            write!(out, ",{}", layer_name(*l))?;
+        }
+        writeln!(out)?;
     }
-    writeln!(out)?;
     let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
-    for p in &chart.points {
+    for p in &points {
         write!(
             out,
             "{},{},{},{}",
@@ -323,6 +376,17 @@ fn layer_name(l: LayerArg) -> &'static str {
         LayerArg::XiBar => "xi_bar",
         LayerArg::Forcing => "forcing",
         LayerArg::Amplitude => "amplitude",
+    }
+}
+
+/// The point of a gait (A, Omega) through the forward map (sleigh mode), with the scenario's
+/// C_psi or held mean damping.
+fn gait_point(s: &Scenario, amplitude: f64, omega: f64) -> Result<PointEquation> {
+    match s.source()? {
+        EquationSource::Sleigh(sleigh) => Ok(sleigh.at_gait(Gait { amplitude, omega })?),
+        EquationSource::Hill(_) => anyhow::bail!(
+            "--amplitude/--omega give a physical gait: sleigh mode only (drop --mode hill)"
+        ),
     }
 }
 

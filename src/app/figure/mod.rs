@@ -1,0 +1,429 @@
+//! `sleigh-roll figure`: publication figures (SVG or PNG, drawn with plotters) of a scenario:
+//! the stability chart (classes or a layer as a heat map, colour bar, transition curves, the
+//! xi_bar = 0 locus, the cursor), the roll trajectory psi(tau) of each model, or the figure-8
+//! limit cycle (u, thetadot), planar and rolling.
+//!
+//! This module computes what a figure shows ([`FigureData`]); `draw` turns it into pixels or
+//! SVG with the embedded DejaVu Sans font (`font`), so a PNG looks the same on every machine.
+
+mod contour;
+mod draw;
+mod font;
+mod palette;
+
+use crate::analysis::chart::{self, Cancelled, Chart};
+use crate::analysis::curves::{self, Side};
+use crate::analysis::response::{self, ResponseModel};
+use crate::app::axes::Plane;
+use crate::app::scenario::{LayerName, Mode, Overlay, Scenario, ScenarioError, TrajectoryModel};
+use std::path::Path;
+use std::sync::atomic::AtomicBool;
+
+/// What a figure shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Kind {
+    /// The stability chart (or a layer) over the scenario's axes.
+    #[default]
+    Chart,
+    /// psi(tau) of the scenario's trajectory models at the cursor.
+    Trajectory,
+    /// The (u, thetadot) limit cycle, planar and rolling (sleigh mode).
+    Figure8,
+}
+
+/// The file format, from the output file's extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// Scalable vector graphics.
+    Svg,
+    /// A PNG bitmap.
+    Png,
+}
+
+impl Format {
+    /// `.svg` or `.png` (any case); None otherwise.
+    pub fn of_path(path: &Path) -> Option<Format> {
+        let ext = path.extension()?.to_str()?.to_ascii_lowercase();
+        match ext.as_str() {
+            "svg" => Some(Format::Svg),
+            "png" => Some(Format::Png),
+            _ => None,
+        }
+    }
+}
+
+/// Default figure size, px.
+pub const DEFAULT_SIZE: (u32, u32) = (1200, 800);
+
+/// Smallest and largest accepted width / height, px.
+pub const SIZE_RANGE: std::ops::RangeInclusive<u32> = 200..=8000;
+
+/// Samples per period of the trajectory figures.
+const SAMPLES_PER_PERIOD: usize = 48;
+
+/// A figure request.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FigureOptions {
+    /// What is drawn.
+    pub kind: Kind,
+    /// Width and height, px (the SVG's nominal size).
+    pub size: (u32, u32),
+    /// Title (the preset's name, by default).
+    pub title: String,
+    /// A smaller line under the title (the preset's description), may be empty.
+    pub subtitle: String,
+}
+
+/// Why a figure could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum FigureError {
+    /// The scenario is invalid.
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    /// The figure needs something the scenario does not have (e.g. figure8 in hill mode).
+    #[error("{0}")]
+    Unsupported(String),
+    /// The requested size is outside [`SIZE_RANGE`].
+    #[error("figure size {0}x{1} px: each side must be in {min}..={max}", min = SIZE_RANGE.start(), max = SIZE_RANGE.end())]
+    Size(u32, u32),
+    /// Drawing failed (plotters).
+    #[error("drawing the figure failed: {0}")]
+    Draw(String),
+    /// The chart sweep was cancelled.
+    #[error(transparent)]
+    Cancelled(#[from] Cancelled),
+    /// Writing the file failed.
+    #[error("{path}: {error}")]
+    Io {
+        /// The output file.
+        path: String,
+        /// The I/O error.
+        error: std::io::Error,
+    },
+}
+
+/// A polyline in plot coordinates, with its legend label.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    /// Legend text.
+    pub label: String,
+    /// Points (finite).
+    pub points: Vec<(f64, f64)>,
+}
+
+/// Everything a chart figure shows.
+#[derive(Debug, Clone)]
+pub struct ChartFigure {
+    /// The computed chart over the scenario's axes.
+    pub chart: Chart,
+    /// The layer shown.
+    pub layer: LayerName,
+    /// x and y axis labels with units.
+    pub labels: (String, String),
+    /// Transition curves, one polyline per tongue side (empty when not drawn).
+    pub curves: Vec<Series>,
+    /// Segments of the xi_bar = 0 locus.
+    pub locus: Vec<[(f64, f64); 2]>,
+    /// The cursor on the plane.
+    pub cursor: Option<(f64, f64)>,
+    /// Notes for overlays that cannot be drawn on these axes.
+    pub notes: Vec<String>,
+}
+
+/// Everything a line figure (trajectory or figure-8) shows.
+#[derive(Debug, Clone)]
+pub struct LineFigure {
+    /// x and y axis labels with units.
+    pub labels: (String, String),
+    /// The curves, with their legend labels.
+    pub series: Vec<Series>,
+    /// Notes (e.g. a model that cannot be drawn).
+    pub notes: Vec<String>,
+}
+
+/// What a figure shows, ready to draw.
+#[derive(Debug, Clone)]
+pub enum FigureData {
+    /// A chart.
+    Chart(ChartFigure),
+    /// Lines: psi(tau) or (u, thetadot).
+    Lines(LineFigure),
+}
+
+/// Compute the figure of `scenario` (the chart sweep runs in parallel).
+pub fn compute(scenario: &Scenario, kind: Kind) -> Result<FigureData, FigureError> {
+    scenario.validate()?;
+    Ok(match kind {
+        Kind::Chart => FigureData::Chart(chart_figure(scenario)?),
+        Kind::Trajectory => FigureData::Lines(trajectory_figure(scenario)?),
+        Kind::Figure8 => FigureData::Lines(figure8(scenario)?),
+    })
+}
+
+/// Draw `data` as `format` bytes.
+pub fn render(
+    data: &FigureData,
+    opts: &FigureOptions,
+    format: Format,
+) -> Result<Vec<u8>, FigureError> {
+    let (w, h) = opts.size;
+    if !SIZE_RANGE.contains(&w) || !SIZE_RANGE.contains(&h) {
+        return Err(FigureError::Size(w, h));
+    }
+    font::register();
+    match format {
+        Format::Svg => draw::svg(data, opts).map(String::into_bytes),
+        Format::Png => draw::png(data, opts),
+    }
+}
+
+/// Compute, draw and write the figure to `path` atomically (a temporary file in the same
+/// directory, renamed into place): the format from the extension.
+pub fn write(scenario: &Scenario, opts: &FigureOptions, path: &Path) -> Result<(), FigureError> {
+    let format = Format::of_path(path).ok_or_else(|| {
+        FigureError::Unsupported(format!(
+            "{}: the figure file must end in .svg or .png",
+            path.display()
+        ))
+    })?;
+    let data = compute(scenario, opts.kind)?;
+    let bytes = render(&data, opts, format)?;
+    write_atomic(path, &bytes)
+}
+
+fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), FigureError> {
+    use std::io::Write;
+    let io = |error: std::io::Error| FigureError::Io {
+        path: path.display().to_string(),
+        error,
+    };
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(io)?;
+    #[cfg(unix)]
+    {
+        // tempfile creates 0600; a figure is an ordinary, readable file.
+        use std::os::unix::fs::PermissionsExt;
+        tmp.as_file()
+            .set_permissions(std::fs::Permissions::from_mode(0o644))
+            .map_err(io)?;
+    }
+    tmp.write_all(bytes).map_err(io)?;
+    tmp.as_file().sync_all().map_err(io)?;
+    tmp.persist(path).map_err(|e| io(e.error))?;
+    Ok(())
+}
+
+/// The highest tongue index whose transition curves can enter a (delta, epsilon) window.
+fn curves_n_max(delta_max: f64, epsilon_max: f64) -> u32 {
+    let top = delta_max + epsilon_max;
+    ((2.0 * top.max(0.0).sqrt()).ceil() as u32 + 1).min(10)
+}
+
+fn chart_figure(s: &Scenario) -> Result<ChartFigure, FigureError> {
+    let plane = Plane::new(s)?;
+    let spec = s.chart_spec();
+    let layer = s.chart.layer;
+    let chart = chart::sweep(&spec, &plane, &AtomicBool::new(false), None)?;
+    let mut notes = Vec::new();
+    let mut curves_out = Vec::new();
+    if s.chart.overlays.contains(&Overlay::Curves) {
+        if plane.has_curves() {
+            let eps_max = s.chart.epsilon[1];
+            let rows = curves::transition_curves(
+                plane.source(),
+                eps_max,
+                48,
+                curves_n_max(s.chart.delta[1], eps_max),
+            );
+            let mut current: Option<(u32, Side)> = None;
+            for r in rows {
+                if current != Some((r.n, r.side)) {
+                    current = Some((r.n, r.side));
+                    curves_out.push(Series {
+                        label: format!("n = {} {}", r.n, r.side),
+                        points: Vec::new(),
+                    });
+                }
+                if let (Some(xy), Some(last)) = (
+                    plane.from_chart_point(r.delta, r.epsilon),
+                    curves_out.last_mut(),
+                ) && xy.0.is_finite()
+                    && xy.1.is_finite()
+                {
+                    last.points.push(xy);
+                }
+            }
+            curves_out.retain(|c| c.points.len() >= 2);
+        } else {
+            notes.push(format!(
+                "transition curves are not drawn on ({}, {}): they are defined on the \
+                 (delta, epsilon) and (amplitude, omega) axes",
+                plane.x, plane.y
+            ));
+        }
+    }
+    let mut locus = Vec::new();
+    if s.chart.overlays.contains(&Overlay::XiBarZero) {
+        if s.mode == Mode::Sleigh {
+            locus = contour::zero_segments(&chart, |p| p.xi_bar);
+        } else {
+            notes.push("the xi_bar = 0 locus is drawn in sleigh mode".into());
+        }
+    }
+    let labels = (plane.x.label(), plane.y.label());
+    Ok(ChartFigure {
+        chart,
+        layer,
+        labels,
+        curves: curves_out,
+        locus,
+        cursor: plane.cursor(),
+        notes,
+    })
+}
+
+fn model_name(m: TrajectoryModel) -> &'static str {
+    match m {
+        TrajectoryModel::Homogeneous => "homogeneous (eq:hom_lin)",
+        TrajectoryModel::Forced => "forced (eq:non_hom_lin)",
+        TrajectoryModel::Nonlinear => "nonlinear sleigh (eq:full)",
+    }
+}
+
+fn finite_pairs(x: &[f64], y: &[f64]) -> Vec<(f64, f64)> {
+    x.iter()
+        .zip(y)
+        .map(|(&a, &b)| (a, b))
+        .filter(|(a, b)| a.is_finite() && b.is_finite())
+        .collect()
+}
+
+fn trajectory_figure(s: &Scenario) -> Result<LineFigure, FigureError> {
+    let (d, e) = (s.cursor.delta, s.cursor.epsilon);
+    let point = s
+        .source()?
+        .at(d, e)
+        .map_err(|u| FigureError::Unsupported(format!("the cursor: {u}")))?;
+    let t = &s.trajectory;
+    let mut series = Vec::new();
+    let mut notes = Vec::new();
+    for &m in &t.models {
+        let tr = match m {
+            TrajectoryModel::Homogeneous | TrajectoryModel::Forced => {
+                let model = if m == TrajectoryModel::Forced {
+                    ResponseModel::Forced
+                } else {
+                    ResponseModel::Homogeneous
+                };
+                response::simulate(
+                    &point.equation,
+                    model,
+                    t.psi0,
+                    t.psidot0,
+                    t.periods,
+                    SAMPLES_PER_PERIOD,
+                )
+            }
+            TrajectoryModel::Nonlinear => {
+                let Some(ph) = &point.physical else {
+                    notes.push("the nonlinear sleigh is drawn in sleigh mode".into());
+                    continue;
+                };
+                match response::nonlinear(
+                    &s.body()?,
+                    ph,
+                    t.psi0,
+                    t.psidot0,
+                    t.periods,
+                    SAMPLES_PER_PERIOD,
+                ) {
+                    Ok(n) => n.roll,
+                    Err(err) => {
+                        notes.push(format!("nonlinear sleigh: {err}"));
+                        continue;
+                    }
+                }
+            }
+        };
+        series.push(Series {
+            label: model_name(m).into(),
+            points: finite_pairs(&tr.tau, &tr.psi),
+        });
+    }
+    Ok(LineFigure {
+        labels: ("τ = 2Ωt".into(), "ψ (rad)".into()),
+        series,
+        notes,
+    })
+}
+
+fn figure8(s: &Scenario) -> Result<LineFigure, FigureError> {
+    if s.mode != Mode::Sleigh {
+        return Err(FigureError::Unsupported(
+            "--kind figure8 draws the physical sleigh's limit cycle: sleigh mode only".into(),
+        ));
+    }
+    let (d, e) = (s.cursor.delta, s.cursor.epsilon);
+    let point = s
+        .source()?
+        .at(d, e)
+        .map_err(|u| FigureError::Unsupported(format!("the cursor: {u}")))?;
+    let Some(ph) = point.physical else {
+        return Err(FigureError::Unsupported(
+            "no physical point at the cursor".into(),
+        ));
+    };
+    let omega = ph.gait.omega;
+    let period = std::f64::consts::TAU / omega;
+    let n = 400;
+    let planar: Vec<(f64, f64)> = (0..=n)
+        .map(|k| {
+            let t = period * k as f64 / n as f64;
+            (
+                ph.limit_cycle.u(omega, t),
+                ph.limit_cycle.theta_dot(omega, t),
+            )
+        })
+        .collect();
+    let t = &s.trajectory;
+    let mut series = vec![Series {
+        label: "planar limit cycle (eq:lc)".into(),
+        points: finite_pairs(
+            &planar.iter().map(|p| p.0).collect::<Vec<_>>(),
+            &planar.iter().map(|p| p.1).collect::<Vec<_>>(),
+        ),
+    }];
+    let mut notes = Vec::new();
+    match response::nonlinear(
+        &s.body()?,
+        &ph,
+        t.psi0,
+        t.psidot0,
+        t.periods,
+        SAMPLES_PER_PERIOD,
+    ) {
+        Ok(nl) => series.push(Series {
+            label: format!("rolling sleigh (eq:full, ψ₀ = {} rad)", t.psi0),
+            points: finite_pairs(&nl.u, &nl.theta_dot),
+        }),
+        Err(err) => notes.push(format!("rolling sleigh: {err}")),
+    }
+    Ok(LineFigure {
+        labels: ("u (m/s)".into(), "θ̇ (rad/s)".into()),
+        series,
+        notes,
+    })
+}
+
+/// The axis label of a layer's colour bar, with units.
+pub fn layer_label(layer: LayerName) -> &'static str {
+    match layer {
+        LayerName::Stability => "stability class",
+        LayerName::XiBar => "mean damping ξ_bar (nondimensional)",
+        LayerName::Forcing => "log₁₀ |C₁/(4δ − 1)| (nondimensional)",
+        LayerName::Amplitude => "log₁₀ steady amplitude of ψ (rad)",
+    }
+}

@@ -1,0 +1,216 @@
+//! `sleigh-roll figure`: for every built-in preset an SVG that parses as XML with the axis labels
+//! and a colour bar, and a PNG that decodes at the requested size; trajectory and figure-8
+//! figures; the SVG structure of a small chart (snapshot); bad requests.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn run(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_sleigh-roll"))
+        .args(args)
+        .output()
+        .expect("run sleigh-roll")
+}
+
+fn tmp_dir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("sleigh-roll-figure-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn figure(args: &[&str], out: &Path) {
+    let mut a = vec!["figure"];
+    a.extend_from_slice(args);
+    a.extend(["--out", out.to_str().unwrap()]);
+    let o = run(&a);
+    assert!(
+        o.status.success(),
+        "{a:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+/// All text content of the SVG's <text> elements.
+fn texts(doc: &roxmltree::Document) -> Vec<String> {
+    doc.descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .map(|n| {
+            n.children()
+                .filter_map(|t| t.text())
+                .collect::<String>()
+                .trim()
+                .to_string()
+        })
+        .collect()
+}
+
+fn png_size(path: &Path) -> (u32, u32) {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    (info.width, info.height)
+}
+
+#[test]
+fn every_builtin_preset_gives_a_valid_svg_and_png() {
+    let dir = tmp_dir("all");
+    for name in sleigh_roll::app::preset::builtin_names() {
+        let s = sleigh_roll::app::preset::load(name).unwrap();
+        let (x, y) = s.axes();
+        // A reduced grid keeps the debug-build test fast; the figure is the same drawing.
+        let svg = dir.join(format!("{name}.svg"));
+        figure(&["--preset", name, "--grid", "24x16"], &svg);
+        let text = std::fs::read_to_string(&svg).unwrap();
+        let doc = roxmltree::Document::parse(&text).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(doc.root_element().tag_name().name(), "svg");
+        let t = texts(&doc);
+        for want in [x.label(), y.label()] {
+            assert!(
+                t.contains(&want),
+                "{name}: axis label {want:?} missing in {t:?}"
+            );
+        }
+        let bar = sleigh_roll::app::figure::layer_label(s.chart.layer);
+        assert!(
+            t.iter().any(|s| s == bar),
+            "{name}: colour bar {bar:?} missing in {t:?}"
+        );
+        assert!(t.contains(&name.to_string()), "{name}: title missing");
+        let png = dir.join(format!("{name}.png"));
+        // The PNG takes the same drawing path; the overlays (the curves traced in sleigh mode
+        // cost most of a debug-build figure) are covered by the SVG above.
+        figure(
+            &[
+                "--preset",
+                name,
+                "--grid",
+                "12x8",
+                "--px",
+                "300x200",
+                "--set",
+                "chart.overlays=[]",
+            ],
+            &png,
+        );
+        assert_eq!(png_size(&png), (300, 200), "{name}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn trajectory_and_figure8_figures_have_their_legends() {
+    let dir = tmp_dir("lines");
+    let svg = dir.join("traj.svg");
+    figure(
+        &["--kind", "trajectory", "--set", "trajectory.periods=4"],
+        &svg,
+    );
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let t = texts(&roxmltree::Document::parse(&text).unwrap());
+    for want in [
+        "homogeneous (eq:hom_lin)",
+        "forced (eq:non_hom_lin)",
+        "nonlinear sleigh (eq:full)",
+        "ψ (rad)",
+    ] {
+        assert!(t.iter().any(|s| s == want), "{want} missing in {t:?}");
+    }
+    let svg = dir.join("fig8.svg");
+    figure(
+        &[
+            "--preset",
+            "fig2-limit-cycle",
+            "--kind",
+            "figure8",
+            "--set",
+            "trajectory.periods=4",
+        ],
+        &svg,
+    );
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let t = texts(&roxmltree::Document::parse(&text).unwrap());
+    assert!(
+        t.iter().any(|s| s == "u (m/s)") && t.iter().any(|s| s == "θ̇ (rad/s)"),
+        "{t:?}"
+    );
+    assert!(t.iter().any(|s| s == "planar limit cycle (eq:lc)"), "{t:?}");
+    assert!(t.iter().any(|s| s.starts_with("rolling sleigh")), "{t:?}");
+    let png = dir.join("fig8.png");
+    figure(
+        &[
+            "--kind",
+            "figure8",
+            "--px",
+            "240x200",
+            "--set",
+            "trajectory.periods=2",
+        ],
+        &png,
+    );
+    assert_eq!(png_size(&png), (240, 200));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn bad_figure_requests_fail_cleanly() {
+    let dir = tmp_dir("bad");
+    let jpg = dir.join("x.jpg");
+    let o = run(&["figure", "--out", jpg.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains(".svg or .png"));
+    let svg = dir.join("x.svg");
+    let o = run(&["figure", "--px", "10x10", "--out", svg.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    // figure8 is the physical sleigh's: hill mode fails with a reason, no file written.
+    let o = run(&[
+        "figure",
+        "--preset",
+        "hill",
+        "--kind",
+        "figure8",
+        "--out",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("sleigh mode"));
+    assert!(!svg.exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The element structure of a small chart SVG: tags in document order (runs of the same tag
+/// counted) and every text.
+#[test]
+fn small_chart_svg_structure_snapshot() {
+    let dir = tmp_dir("snap");
+    let svg = dir.join("small.svg");
+    figure(
+        &[
+            "--preset",
+            "fig3a-mathieu",
+            "--grid",
+            "12x8",
+            "--px",
+            "600x400",
+            "--title",
+            "small chart",
+        ],
+        &svg,
+    );
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let mut runs: Vec<(String, usize)> = Vec::new();
+    for n in doc.descendants().filter(|n| n.is_element()) {
+        let tag = n.tag_name().name().to_string();
+        match runs.last_mut() {
+            Some((t, k)) if *t == tag => *k += 1,
+            _ => runs.push((tag, 1)),
+        }
+    }
+    let structure: Vec<String> = runs.iter().map(|(t, k)| format!("{t} x{k}")).collect();
+    insta::assert_snapshot!(
+        "small_chart_svg",
+        format!("{}\n---\n{}", structure.join("\n"), texts(&doc).join("\n"))
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
