@@ -3,6 +3,7 @@
 
 pub mod axes;
 pub mod cli;
+pub mod colormap;
 pub mod figure;
 pub mod preset;
 pub mod scenario;

@@ -74,6 +74,7 @@ mod tests {
                     xi_bar: Some(x - 0.3),
                     forcing: None,
                     amplitude: None,
+                    amplitude_attracting: None,
                 });
             }
         }

@@ -4,6 +4,10 @@
 use super::font::FAMILY;
 use super::palette::{self, Rgb};
 use super::{ChartFigure, FigureData, FigureError, FigureOptions, LineFigure, layer_label};
+use crate::app::colormap::ColorMap;
+
+/// Cells where a layer is undefined.
+const UNDEFINED: Rgb = (225, 225, 225);
 use crate::analysis::chart::ChartPoint;
 use crate::analysis::floquet::Class;
 use crate::app::scenario::LayerName;
@@ -90,18 +94,6 @@ fn bounds(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
     Some((lo, hi))
 }
 
-/// The value a layer heat map shows at a point (log10 for forcing and amplitude, as in the
-/// explorer).
-fn layer_value(p: &ChartPoint, layer: LayerName) -> Option<f64> {
-    let v = match layer {
-        LayerName::Stability => p.max_abs,
-        LayerName::XiBar => p.xi_bar,
-        LayerName::Forcing => p.forcing.map(|f| f.max(1e-12).log10()),
-        LayerName::Amplitude => p.amplitude.map(|a| a.max(1e-12).log10()),
-    };
-    v.filter(|x| x.is_finite())
-}
-
 /// Cell edges of a grid axis: the window ends and the midpoints between nodes.
 fn edges(lo: f64, hi: f64, n: usize, at: impl Fn(usize) -> f64) -> Vec<f64> {
     let mut e = Vec::with_capacity(n + 1);
@@ -133,19 +125,14 @@ fn draw_chart<DB: DrawingBackend>(
     let spec = &c.chart.spec;
     let (x0, x1) = spec.delta;
     let (y0, y1) = spec.epsilon;
-    let range = bounds(
-        c.chart
-            .points
-            .iter()
-            .filter_map(|p| layer_value(p, c.layer)),
-    );
+    let map = palette::layer_map(&c.chart.points, c.layer);
     let colour = |p: &ChartPoint| -> RGBColor {
         if c.layer == LayerName::Stability || p.class == Class::Unreachable {
             return rgb(palette::class_rgb(p.class));
         }
-        match (layer_value(p, c.layer), range) {
-            (Some(v), Some((lo, hi))) => rgb(palette::layer_rgb((v - lo) / (hi - lo))),
-            _ => rgb(palette::class_rgb(Class::Unreachable)),
+        match (palette::layer_value(p, c.layer), &map) {
+            (Some(v), Some(m)) => rgb(palette::map_rgb(m, v).unwrap_or(UNDEFINED)),
+            _ => rgb(UNDEFINED),
         }
     };
     let notes_h = fs * 3 / 2 * c.notes.len() as u32;
@@ -243,10 +230,22 @@ fn draw_chart<DB: DrawingBackend>(
                 .color(&RGBColor(90, 90, 90)),
         ))?;
     }
-    if c.layer == LayerName::Stability {
-        class_bar(&bar, c, fs)
-    } else {
-        layer_bar(&bar, c.layer, range, fs)
+    match map {
+        Some(m) if c.layer != LayerName::Stability => layer_bar(&bar, c.layer, &m, fs),
+        _ if c.layer != LayerName::Stability => {
+            bar.draw(&Text::new(
+                layer_label(c.layer),
+                (fs as i32 / 2, fs as i32 * 2),
+                (FAMILY, fs as f64),
+            ))?;
+            bar.draw(&Text::new(
+                "no finite values",
+                (fs as i32 / 2, fs as i32 * 4),
+                (FAMILY, fs as f64),
+            ))?;
+            Ok(())
+        }
+        _ => class_bar(&bar, c, fs),
     }
 }
 
@@ -349,46 +348,50 @@ fn class_bar<DB: DrawingBackend>(
     Ok(())
 }
 
-/// A continuous layer's colour bar with its ticks and unit.
+/// A continuous layer's colour bar: the gradient, the map's ticks (whole decades on a log
+/// scale) and the layer's name with its unit.
 fn layer_bar<DB: DrawingBackend>(
     bar: &DrawingArea<DB, Shift>,
     layer: LayerName,
-    range: Option<(f64, f64)>,
+    map: &ColorMap,
     fs: u32,
 ) -> DrawResult<DB> {
-    let (lo, hi) = range.unwrap_or((0.0, 1.0));
-    let (_, h) = bar.dim_in_pixel();
-    let mut cb = ChartBuilder::on(bar)
-        .margin_top(fs * 2)
-        .margin_bottom(fs * 4)
-        .margin_left(fs)
-        .margin_right(fs * 5)
-        .set_label_area_size(LabelAreaPosition::Right, fs * 4)
-        .build_cartesian_2d(0.0..1.0, lo..hi)?;
-    cb.configure_mesh()
-        .disable_mesh()
-        .disable_x_axis()
-        .y_labels((h / (fs * 4)).max(3) as usize)
-        .y_desc(layer_label(layer))
-        .label_style((FAMILY, fs as f64))
-        .axis_desc_style((FAMILY, fs as f64))
-        .draw()?;
+    let (w, h) = bar.dim_in_pixel();
+    let fs_i = fs as i32;
+    let (top, bottom) = (fs_i * 3, h as i32 - fs_i * 4);
+    let (left, right) = (fs_i, fs_i * 5 / 2);
+    bar.draw(&Text::new(
+        layer_label(layer),
+        (fs_i / 2, fs_i),
+        (FAMILY, fs as f64 * 0.9).into_font(),
+    ))?;
     let n = 128;
-    cb.draw_series((0..n).map(|k| {
+    let y_of = |t: f64| bottom - ((bottom - top) as f64 * t).round() as i32;
+    for k in 0..n {
         let (a, b) = (k as f64 / n as f64, (k + 1) as f64 / n as f64);
-        let col = rgb(palette::layer_rgb((a + b) / 2.0));
-        Rectangle::new(
-            [(0.0, lo + a * (hi - lo)), (1.0, lo + b * (hi - lo))],
-            col.filled(),
-        )
-    }))?;
-    if range.is_none() {
-        bar.draw(&Text::new(
-            "no finite values",
-            (fs as i32, fs as i32),
-            (FAMILY, fs as f64),
+        bar.draw(&Rectangle::new(
+            [(left, y_of(b)), (right, y_of(a))],
+            rgb(palette::bar_rgb(map, (a + b) / 2.0)).filled(),
         ))?;
     }
+    bar.draw(&Rectangle::new(
+        [(left, top), (right, bottom)],
+        BLACK.stroke_width(1),
+    ))?;
+    let max_ticks = ((bottom - top) / (fs_i * 2)).max(2) as usize;
+    for tick in map.ticks(max_ticks) {
+        let y = y_of(tick.t);
+        bar.draw(&PathElement::new(
+            vec![(right, y), (right + fs_i / 2, y)],
+            BLACK,
+        ))?;
+        bar.draw(&Text::new(
+            tick.label,
+            (right + fs_i * 3 / 4, y - fs_i / 2),
+            (FAMILY, fs as f64).into_font(),
+        ))?;
+    }
+    let _ = w;
     Ok(())
 }
 

@@ -422,8 +422,9 @@ fn figure8(s: &Scenario) -> Result<LineFigure, FigureError> {
 pub fn layer_label(layer: LayerName) -> &'static str {
     match layer {
         LayerName::Stability => "stability class",
+        LayerName::MaxAbs => "max |λ| (log scale)",
         LayerName::XiBar => "mean damping ξ_bar (nondimensional)",
-        LayerName::Forcing => "log₁₀ |C₁/(4δ − 1)| (nondimensional)",
-        LayerName::Amplitude => "log₁₀ steady amplitude of ψ (rad)",
+        LayerName::Forcing => "|C₁/(4δ − 1)| (log scale)",
+        LayerName::Amplitude => "amplitude of ψ, rad (log scale)",
     }
 }
