@@ -288,8 +288,17 @@ fn clip_polyline(
             current.clear();
             continue;
         }
-        let start = (a.0 + t0 * dx, a.1 + t0 * dy);
-        let end = (a.0 + t1 * dx, a.1 + t1 * dy);
+        // Unclipped ends stay exact (so consecutive segments join).
+        let start = if t0 == 0.0 {
+            a
+        } else {
+            (a.0 + t0 * dx, a.1 + t0 * dy)
+        };
+        let end = if t1 == 1.0 {
+            b
+        } else {
+            (a.0 + t1 * dx, a.1 + t1 * dy)
+        };
         if current.last() != Some(&start) {
             if current.len() >= 2 {
                 out.push(std::mem::take(&mut current));
