@@ -4,6 +4,7 @@
 pub mod axes;
 pub mod cli;
 pub mod colormap;
+pub mod csv;
 pub mod figure;
 pub mod preset;
 pub mod scenario;
