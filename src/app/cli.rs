@@ -250,6 +250,40 @@ pub enum Command {
         #[arg(long)]
         force: bool,
     },
+    /// Serve the explorer over SSH: one explorer per connection, nothing else (README:
+    /// "Serving the explorer over SSH").
+    Serve {
+        /// Address to listen on.
+        #[arg(long, value_name = "ADDR:PORT", default_value = "127.0.0.1:2222")]
+        listen: std::net::SocketAddr,
+        /// OpenSSH authorized_keys file of the users [default: ~/.ssh/authorized_keys].
+        #[arg(long, value_name = "FILE", conflicts_with = "open")]
+        authorized_keys: Option<std::path::PathBuf>,
+        /// Accept any public key (a public demo; prints a warning).
+        #[arg(long)]
+        open: bool,
+        /// Host key, generated on first start (mode 0600) [default:
+        /// $XDG_STATE_HOME/sleigh-roll/ssh_host_ed25519_key, else
+        /// ~/.local/state/sleigh-roll/ssh_host_ed25519_key].
+        #[arg(long, value_name = "FILE")]
+        host_key: Option<std::path::PathBuf>,
+        /// At most this many sessions at once; further connections are refused with a message.
+        #[arg(long, value_name = "N", default_value_t = 16, value_parser = clap::value_parser!(u32).range(1..=4096))]
+        max_sessions: u32,
+        /// Close a session after this many seconds without input.
+        #[arg(long, value_name = "SECONDS", default_value_t = 1800, value_parser = clap::value_parser!(u64).range(1..=31_536_000))]
+        idle_timeout: u64,
+        /// Directory whose *.toml presets the picker offers, read-only [default: the working
+        /// directory].
+        #[arg(long, value_name = "DIR")]
+        preset_dir: Option<std::path::PathBuf>,
+        /// Let sessions save scenarios (`s`) into DIR, by plain file name; without it saving
+        /// is disabled.
+        #[arg(long, value_name = "DIR")]
+        allow_save: Option<std::path::PathBuf>,
+        #[command(flatten)]
+        display: Display,
+    },
     /// Print one explorer frame as plain text, after all background work.
     Render {
         /// Terminal size WxH.

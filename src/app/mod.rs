@@ -4,4 +4,5 @@
 pub mod cli;
 pub mod preset;
 pub mod scenario;
+pub mod serve;
 pub mod tui;

@@ -251,6 +251,40 @@ pub fn dispatch(cli: Cli) -> Result<()> {
             out.flush()?;
             Ok(())
         }
+        Some(Command::Serve {
+            listen,
+            authorized_keys,
+            open,
+            host_key,
+            max_sessions,
+            idle_timeout,
+            preset_dir,
+            allow_save,
+            display,
+        }) => {
+            let (s, name) = super::scenario(&global)?;
+            let dir = |flag: &str, p: std::path::PathBuf| -> Result<std::path::PathBuf> {
+                anyhow::ensure!(p.is_dir(), "{flag} {}: not a directory", p.display());
+                Ok(p)
+            };
+            let presets = dir("--preset-dir", preset_dir.unwrap_or_else(|| ".".into()))?;
+            let save = allow_save.map(|p| dir("--allow-save", p)).transpose()?;
+            crate::app::serve::run(crate::app::serve::ServeOptions {
+                listen,
+                authorized_keys,
+                open,
+                host_key,
+                max_sessions: max_sessions as usize,
+                idle_timeout: std::time::Duration::from_secs(idle_timeout),
+                explorer: tui::terminal::Explorer {
+                    engine: std::sync::Arc::new(tui::engine::AnalysisEngine),
+                    scenario: s,
+                    preset_name: name,
+                    opts: tui_options(&display),
+                    storage: tui::storage::Storage::Served { presets, save },
+                },
+            })
+        }
         Some(Command::Render {
             size,
             cursor,

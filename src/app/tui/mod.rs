@@ -7,12 +7,15 @@
 //!   synthetic one; [`engine::AnalysisEngine`] calls the analysis layer.
 //! - [`worker`]: background jobs with generations and coalescing (newest wins), and the
 //!   synchronous runner used by [`render_frame`].
-//! - [`terminal`]: the interactive event loop; restores the terminal on every exit path.
+//! - [`terminal`]: the interactive event loop, generic over a [`terminal::Frontend`] (the local
+//!   terminal, or an SSH channel for `serve`); restores the terminal on every exit path.
+//! - [`storage`]: where presets are listed and loaded from and saves go (local or served).
 
 pub mod engine;
 pub mod fields;
 pub mod layout;
 pub mod state;
+pub mod storage;
 pub mod terminal;
 pub mod update;
 pub mod view;

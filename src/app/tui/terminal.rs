@@ -12,6 +12,7 @@
 use super::TuiOptions;
 use super::engine::{AnalysisEngine, Engine};
 use super::state::State;
+use super::storage::Storage;
 use super::update::{Command, Event, start, update};
 use super::view::view;
 use super::worker::Runtime;
@@ -93,6 +94,8 @@ pub struct Explorer {
     pub preset_name: String,
     /// Display options.
     pub opts: TuiOptions,
+    /// Where presets come from and saves go.
+    pub storage: Storage,
 }
 
 /// Writes [`leave`] and tears the frontend down when dropped (every exit path of a session).
@@ -124,6 +127,7 @@ pub fn run_session<F: Frontend>(
         scenario,
         preset_name,
         opts,
+        storage,
     } = explorer;
     super::fields::check(&scenario).map_err(|e| anyhow::anyhow!(e))?;
     frontend.setup()?;
@@ -141,7 +145,7 @@ pub fn run_session<F: Frontend>(
     let mut terminal =
         Terminal::with_options(CrosstermBackend::new(w), TerminalOptions { viewport })?;
     guard.frontend.start_input(tx.clone());
-    let runtime = Runtime::new(engine, tx);
+    let runtime = Runtime::with_storage(engine, tx, storage);
     let mut state = State::new(scenario, &preset_name, (width, height));
     state.interactive = true;
     state.progressive = true;
@@ -251,6 +255,7 @@ pub fn run_with(
         scenario,
         preset_name,
         opts,
+        storage: Storage::Local,
     };
     run_session(&mut LocalTerminal, tx, rx, explorer)
 }

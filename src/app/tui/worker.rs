@@ -4,6 +4,7 @@
 
 use super::engine::{ChartRequest, Engine, JobError};
 use super::state::{PresetEntry, State};
+use super::storage::Storage;
 use super::update::{Command, Event, start, update};
 use super::{TuiOptions, view};
 use crate::app::scenario::Scenario;
@@ -401,11 +402,17 @@ impl JobSlot {
 pub struct Runtime {
     slots: [Arc<JobSlot>; 4],
     tx: Sender<Event>,
+    storage: Storage,
 }
 
 impl Runtime {
-    /// Start the worker threads; results go to `tx`.
+    /// Start the worker threads; results go to `tx`; presets and saves are local.
     pub fn new(engine: Arc<dyn Engine>, tx: Sender<Event>) -> Self {
+        Self::with_storage(engine, tx, Storage::Local)
+    }
+
+    /// Start the worker threads with a file policy for the preset and save commands.
+    pub fn with_storage(engine: Arc<dyn Engine>, tx: Sender<Event>, storage: Storage) -> Self {
         let slots: [Arc<JobSlot>; 4] = std::array::from_fn(|k| {
             Arc::new(JobSlot::new(if k == 1 {
                 CURVES_QUIET
@@ -437,7 +444,7 @@ impl Runtime {
                 }
             });
         }
-        Self { slots, tx }
+        Self { slots, tx, storage }
     }
 
     /// Hand a command to its worker (I/O commands run right here; they are small).
@@ -448,16 +455,21 @@ impl Runtime {
             Command::Readout { .. } => 2,
             Command::Trajectory { .. } => 3,
             Command::Quit => return,
-            _ => {
-                let tx = Mutex::new(self.tx.clone());
-                let never = AtomicBool::new(false);
-                execute(&super::engine::AnalysisEngine, cmd, &never, &|e| {
-                    let _ = tx.lock().expect("sender").send(e);
-                });
-                return;
+            Command::ListPresets => return self.send(Event::PresetList(self.storage.list())),
+            Command::LoadPreset(name) => {
+                return self.send(Event::PresetLoaded(self.storage.load(&name)));
             }
+            Command::Save {
+                scenario,
+                path,
+                force,
+            } => return self.send(self.storage.save(&scenario, &path, force)),
         };
         self.slots[k].submit(cmd);
+    }
+
+    fn send(&self, ev: Event) {
+        let _ = self.tx.send(ev);
     }
 
     /// Cancel running work and stop the workers.
@@ -480,28 +492,7 @@ pub mod io {
 
     /// Built-in presets, then `*.toml` files in the current directory (user scenarios).
     pub fn list_presets() -> Vec<PresetEntry> {
-        let mut out: Vec<PresetEntry> = crate::app::preset::builtin()
-            .into_iter()
-            .map(|p| PresetEntry {
-                name: p.name,
-                description: p.description,
-            })
-            .collect();
-        if let Ok(rd) = std::fs::read_dir(".") {
-            let mut files: Vec<String> = rd
-                .filter_map(|e| e.ok())
-                .map(|e| e.path())
-                .filter(|p| p.extension().is_some_and(|x| x == "toml") && p.is_file())
-                .filter(|p| p.file_name().is_some_and(|n| n != "Cargo.toml"))
-                .map(|p| p.display().to_string())
-                .collect();
-            files.sort();
-            out.extend(files.into_iter().map(|f| PresetEntry {
-                name: f,
-                description: "user file".into(),
-            }));
-        }
-        out
+        crate::app::tui::storage::Storage::Local.list()
     }
 
     /// Load a preset by name or path (the message names file, line, column and field).

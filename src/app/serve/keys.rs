@@ -1,0 +1,178 @@
+//! The server's host key (generated on first start, kept mode 0600) and the clients' keys
+//! (an OpenSSH `authorized_keys` file).
+
+use anyhow::{Context, Result, bail};
+use russh::keys::ssh_key::{LineEnding, authorized_keys::Entry};
+use russh::keys::{Algorithm, HashAlg, PrivateKey, PublicKey};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// The default host key path: `$XDG_STATE_HOME/sleigh-roll/ssh_host_ed25519_key`, else
+/// `~/.local/state/sleigh-roll/ssh_host_ed25519_key`.
+pub fn default_host_key_path() -> Result<PathBuf> {
+    let state = match std::env::var_os("XDG_STATE_HOME").filter(|v| !v.is_empty()) {
+        Some(d) => PathBuf::from(d),
+        None => home()?.join(".local").join("state"),
+    };
+    Ok(state.join("sleigh-roll").join("ssh_host_ed25519_key"))
+}
+
+/// The default authorized keys file: `~/.ssh/authorized_keys`.
+pub fn default_authorized_keys_path() -> Result<PathBuf> {
+    Ok(home()?.join(".ssh").join("authorized_keys"))
+}
+
+fn home() -> Result<PathBuf> {
+    std::env::var_os("HOME")
+        .filter(|v| !v.is_empty())
+        .map(PathBuf::from)
+        .context("HOME is not set: give the path explicitly")
+}
+
+/// The host key at `path`; when the file does not exist, a new Ed25519 key is generated and
+/// written there (mode 0600, parent directories created mode 0700). True when generated.
+pub fn load_or_create_host_key(path: &Path) -> Result<(PrivateKey, bool)> {
+    match std::fs::read_to_string(path) {
+        Ok(text) => {
+            let key = PrivateKey::from_openssh(&text)
+                .with_context(|| format!("{}: not an OpenSSH private key", path.display()))?;
+            if key.is_encrypted() {
+                bail!("{}: the host key is passphrase-protected", path.display());
+            }
+            Ok((key, false))
+        }
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            let key = PrivateKey::random(&mut rand::rng(), Algorithm::Ed25519)
+                .context("generating the host key")?;
+            write_private(path, &key)?;
+            Ok((key, true))
+        }
+        Err(e) => Err(e).with_context(|| format!("reading the host key {}", path.display())),
+    }
+}
+
+/// Write a private key to a new file, readable by its owner only.
+fn write_private(path: &Path, key: &PrivateKey) -> Result<()> {
+    use std::os::unix::fs::{DirBuilderExt, OpenOptionsExt};
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::DirBuilder::new()
+            .recursive(true)
+            .mode(0o700)
+            .create(dir)
+            .with_context(|| format!("creating {}", dir.display()))?;
+    }
+    let text = key
+        .to_openssh(LineEnding::LF)
+        .context("encoding the host key")?;
+    let mut f = std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .mode(0o600)
+        .open(path)
+        .with_context(|| format!("creating the host key {}", path.display()))?;
+    f.write_all(text.as_bytes())
+        .and_then(|()| f.sync_all())
+        .with_context(|| format!("writing the host key {}", path.display()))
+}
+
+/// `SHA256:...`, as `ssh-keygen -l` prints it.
+pub fn fingerprint(key: &PublicKey) -> String {
+    key.fingerprint(HashAlg::Sha256).to_string()
+}
+
+/// Who may log in.
+#[derive(Debug, Clone)]
+pub enum Access {
+    /// `--open`: any key.
+    Open,
+    /// The keys of an authorized_keys file.
+    Keys(Vec<PublicKey>),
+}
+
+impl Access {
+    /// True when `key` may log in (compared by key material, not comment).
+    pub fn allows(&self, key: &PublicKey) -> bool {
+        match self {
+            Access::Open => true,
+            Access::Keys(keys) => keys.iter().any(|k| k.key_data() == key.key_data()),
+        }
+    }
+}
+
+/// The public keys of an OpenSSH `authorized_keys` file (options such as `from=` are not
+/// supported: a line with options is an error naming the line, never silently widened).
+pub fn read_authorized_keys(path: &Path) -> Result<Vec<PublicKey>> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("reading the authorized keys {}", path.display()))?;
+    parse_authorized_keys(&text)
+        .map_err(|(line, e)| anyhow::anyhow!("{}:{line}: {e}", path.display()))
+}
+
+fn parse_authorized_keys(text: &str) -> Result<Vec<PublicKey>, (usize, String)> {
+    let mut keys = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let line = line.trim();
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let entry: Entry = line
+            .parse()
+            .map_err(|e| (i + 1, format!("not an OpenSSH public key line ({e})")))?;
+        if !entry.config_opts().is_empty() {
+            return Err((
+                i + 1,
+                format!(
+                    "key options ({}) are not supported by sleigh-roll serve",
+                    entry.config_opts().as_str()
+                ),
+            ));
+        }
+        keys.push(entry.public_key().clone());
+    }
+    Ok(keys)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const ED: &str = "ssh-ed25519 AAAAC3NzaC1lZDI1NTE5AAAAIOu4s4hn0m7oLDrSV3VNoyBiG+Ywcd2p5gMgfGGTAqHr alice@lab";
+
+    #[test]
+    fn authorized_keys_lines_comments_and_errors() {
+        let text = format!("# users\n\n{ED}\n");
+        let keys = parse_authorized_keys(&text).unwrap();
+        assert_eq!(keys.len(), 1);
+        assert_eq!(keys[0].comment().as_str_lossy(), "alice@lab");
+        let access = Access::Keys(keys.clone());
+        // Same key, other comment: allowed.
+        let other_comment = PublicKey::from_openssh(&ED.replace("alice@lab", "x")).unwrap();
+        assert!(access.allows(&other_comment));
+        let stranger = PrivateKey::random(&mut rand::rng(), Algorithm::Ed25519).unwrap();
+        assert!(!access.allows(stranger.public_key()));
+        assert!(Access::Open.allows(stranger.public_key()));
+        let (line, e) = parse_authorized_keys(&format!("{ED}\nssh-ed25519 garbage\n")).unwrap_err();
+        assert_eq!(line, 2, "{e}");
+        let (line, e) = parse_authorized_keys(&format!("from=\"10.0.0.1\" {ED}\n")).unwrap_err();
+        assert!(line == 1 && e.contains("options"), "{e}");
+    }
+
+    #[test]
+    fn host_key_is_generated_once_mode_0600_and_kept() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = std::env::temp_dir().join(format!("sleigh-roll-hostkey-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let path = dir.join("sub").join("host_key");
+        let (k1, created) = load_or_create_host_key(&path).unwrap();
+        assert!(created);
+        let mode = std::fs::metadata(&path).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode, 0o600);
+        let (k2, created) = load_or_create_host_key(&path).unwrap();
+        assert!(!created);
+        assert_eq!(fingerprint(k1.public_key()), fingerprint(k2.public_key()));
+        assert!(fingerprint(k1.public_key()).starts_with("SHA256:"));
+        std::fs::write(&path, "not a key").unwrap();
+        assert!(load_or_create_host_key(&path).is_err());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

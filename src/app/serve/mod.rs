@@ -1,0 +1,201 @@
+//! `sleigh-roll serve`: the explorer as an SSH service (russh). Each connection that
+//! authenticates with a public key from `authorized_keys` and asks for a terminal gets its own
+//! explorer (state, cursor, edits), sized to the client's pty and redrawn on its window
+//! changes; shells, commands, subsystems and forwarding are refused. The sessions share the
+//! process's compute pool (rayon) and each keeps the explorer's one-job-per-kind workers.
+//!
+//! - [`keys`]: host key (generated once, mode 0600) and authorized keys.
+//! - [`session`]: one connection's handler and its explorer thread.
+//! - [`input`]: the client's bytes as explorer events (terminput).
+//! - [`output`]: the bounded per-session output queue.
+
+pub mod input;
+pub mod keys;
+pub mod output;
+pub mod session;
+
+use crate::app::tui::terminal::Explorer;
+use anyhow::{Context, Result};
+use russh::MethodKind;
+use session::{Conn, Shared, log};
+use std::net::SocketAddr;
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::Duration;
+use tokio::net::{TcpListener, TcpStream};
+use tokio::task::JoinSet;
+
+/// Unsent output allowed per session before it is dropped (a client that stopped reading).
+pub const QUEUE_LIMIT: usize = 4 << 20;
+
+/// How long shutdown waits for the sessions to close before exiting anyway.
+const SHUTDOWN_GRACE: Duration = Duration::from_secs(3);
+
+/// What `serve` was asked for.
+#[derive(Clone)]
+pub struct ServeOptions {
+    /// Address to listen on.
+    pub listen: SocketAddr,
+    /// The authorized_keys file (None: `~/.ssh/authorized_keys`); ignored with `open`.
+    pub authorized_keys: Option<PathBuf>,
+    /// Accept any key.
+    pub open: bool,
+    /// Host key file (None: [`keys::default_host_key_path`]).
+    pub host_key: Option<PathBuf>,
+    /// At most this many explorers at once.
+    pub max_sessions: usize,
+    /// Close a session after this long without input.
+    pub idle_timeout: Duration,
+    /// What each session explores (its storage: the read-only preset directory and saves).
+    pub explorer: Explorer,
+}
+
+/// Run the server until SIGTERM or SIGINT; then close every session and return.
+pub fn run(opts: ServeOptions) -> Result<()> {
+    let host_key_path = match &opts.host_key {
+        Some(p) => p.clone(),
+        None => keys::default_host_key_path()?,
+    };
+    let (host_key, created) = keys::load_or_create_host_key(&host_key_path)?;
+    if created {
+        log(format_args!(
+            "generated a new host key {}",
+            host_key_path.display()
+        ));
+    }
+    let access = if opts.open {
+        log(
+            "WARNING: --open accepts ANY public key: anyone who can reach this address gets an explorer",
+        );
+        keys::Access::Open
+    } else {
+        let path = match &opts.authorized_keys {
+            Some(p) => p.clone(),
+            None => keys::default_authorized_keys_path()?,
+        };
+        let keys = keys::read_authorized_keys(&path)?;
+        log(format_args!(
+            "{} authorized key(s) from {}",
+            keys.len(),
+            path.display()
+        ));
+        keys::Access::Keys(keys)
+    };
+    let fingerprint = keys::fingerprint(host_key.public_key());
+    let config = Arc::new(russh::server::Config {
+        methods: russh::MethodSet::from(&[MethodKind::PublicKey][..]),
+        keys: vec![host_key],
+        auth_rejection_time: Duration::from_millis(300),
+        auth_rejection_time_initial: Some(Duration::ZERO),
+        // The explorer's own idle timeout closes sessions politely; this one only catches
+        // connections that never start one.
+        inactivity_timeout: Some(opts.idle_timeout + Duration::from_secs(60)),
+        nodelay: true,
+        ..Default::default()
+    });
+    let shared = Arc::new(Shared::new(
+        access,
+        opts.explorer.clone(),
+        opts.max_sessions,
+        opts.idle_timeout,
+        QUEUE_LIMIT,
+    ));
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(2)
+        .enable_all()
+        .build()
+        .context("starting the async runtime")?;
+    rt.block_on(async move {
+        let listener = TcpListener::bind(opts.listen)
+            .await
+            .with_context(|| format!("listening on {}", opts.listen))?;
+        let addr = listener.local_addr()?;
+        log(format_args!(
+            "listening on {addr}, host key {fingerprint} ({}); connect with: ssh -p {} {}",
+            host_key_path.display(),
+            addr.port(),
+            addr.ip()
+        ));
+        accept_loop(listener, config, shared).await
+    })?;
+    rt.shutdown_timeout(Duration::from_millis(200));
+    Ok(())
+}
+
+async fn accept_loop(
+    listener: TcpListener,
+    config: Arc<russh::server::Config>,
+    shared: Arc<Shared>,
+) -> Result<()> {
+    use tokio::signal::unix::{SignalKind, signal};
+    let mut term = signal(SignalKind::terminate())?;
+    let mut int = signal(SignalKind::interrupt())?;
+    let mut conns = JoinSet::new();
+    let mut next_id = 0u64;
+    let why = loop {
+        tokio::select! {
+            accepted = listener.accept() => match accepted {
+                Ok((socket, peer)) => {
+                    next_id += 1;
+                    conns.spawn(connection(next_id, socket, peer, config.clone(), shared.clone()));
+                }
+                Err(e) => {
+                    // Out of file descriptors and the like: wait a little, keep serving.
+                    log(format_args!("accept failed: {e}"));
+                    tokio::time::sleep(Duration::from_millis(100)).await;
+                }
+            },
+            Some(_) = conns.join_next(), if !conns.is_empty() => {}
+            _ = term.recv() => break "SIGTERM",
+            _ = int.recv() => break "SIGINT",
+        }
+    };
+    drop(listener);
+    let n = shared.hangup_all("the server is shutting down");
+    log(format_args!("{why}: closing {n} session(s)"));
+    let all_closed = tokio::time::timeout(SHUTDOWN_GRACE, async {
+        while conns.join_next().await.is_some() {}
+    })
+    .await;
+    if all_closed.is_err() {
+        log(format_args!(
+            "{} connection(s) still open after {} s: closing them",
+            conns.len(),
+            SHUTDOWN_GRACE.as_secs()
+        ));
+        conns.abort_all();
+    }
+    Ok(())
+}
+
+/// One connection, from accept to disconnect (logged).
+async fn connection(
+    id: u64,
+    socket: TcpStream,
+    peer: SocketAddr,
+    config: Arc<russh::server::Config>,
+    shared: Arc<Shared>,
+) {
+    log(format_args!("#{id} connection from {peer}"));
+    let _ = socket.set_nodelay(true);
+    let handler = Conn::new(id, shared);
+    let kill = handler.kill.clone();
+    let run = async move {
+        let (_handle, session) = tokio::time::timeout(
+            Duration::from_secs(30),
+            russh::server::start_stream(config, socket, handler),
+        )
+        .await
+        .map_err(|_| anyhow::anyhow!("no SSH handshake within 30 s"))??;
+        session.await?;
+        Ok::<(), anyhow::Error>(())
+    };
+    let outcome = tokio::select! {
+        r = run => match r {
+            Ok(()) => "closed".to_string(),
+            Err(e) => format!("closed: {e}"),
+        },
+        () = kill.notified() => "dropped".to_string(),
+    };
+    log(format_args!("#{id} disconnected ({outcome})"));
+}

@@ -1,0 +1,652 @@
+//! One SSH connection ([`Conn`], a russh handler): public-key authentication, one session
+//! channel with a pty, and its explorer: [`run_session`] on its own thread with a
+//! [`Remote`] frontend. Everything else a client may ask for is refused.
+
+use super::input::InputParser;
+use super::keys::{Access, fingerprint};
+use super::output::{ChannelWriter, Out, OutQueue};
+use crate::app::tui::terminal::{Explorer, Frontend, run_session};
+use crate::app::tui::update::Event;
+use crate::app::tui::{Marker, TuiOptions};
+use russh::server::{
+    Auth, ChannelOpenHandle, Handle, Msg, PublicKeyOffer, Session, VerifiedPublicKey,
+};
+use russh::{Channel, ChannelId, ChannelOpenFailure, Pty};
+use std::collections::HashMap;
+use std::io;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::mpsc::{self, Sender};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+use tokio::sync::Notify;
+use tokio::sync::mpsc::UnboundedReceiver;
+
+/// One log line on stderr.
+pub fn log(line: impl std::fmt::Display) {
+    eprintln!("sleigh-roll serve: {line}");
+}
+
+/// What all connections share.
+pub struct Shared {
+    /// Who may log in.
+    pub access: Access,
+    /// What each session explores (cloned per session).
+    pub explorer: Explorer,
+    /// At most this many explorers at once.
+    pub max_sessions: usize,
+    /// Close a session after this long without input.
+    pub idle_timeout: Duration,
+    /// Unsent output bytes allowed per session before it is dropped.
+    pub queue_limit: usize,
+    /// The running explorers, by connection id.
+    live: Mutex<HashMap<u64, Live>>,
+}
+
+/// A running explorer, as the server sees it.
+struct Live {
+    tx: Sender<Event>,
+    note: Arc<Mutex<Option<String>>>,
+}
+
+impl Shared {
+    /// The shared state of a server.
+    pub fn new(
+        access: Access,
+        explorer: Explorer,
+        max_sessions: usize,
+        idle_timeout: Duration,
+        queue_limit: usize,
+    ) -> Self {
+        Self {
+            access,
+            explorer,
+            max_sessions,
+            idle_timeout,
+            queue_limit,
+            live: Mutex::new(HashMap::new()),
+        }
+    }
+
+    /// Close every explorer (their terminals are restored, then the channels closed).
+    pub fn hangup_all(&self, note: &str) -> usize {
+        let live = self.live.lock().expect("live sessions");
+        for l in live.values() {
+            *l.note.lock().expect("note") = Some(note.to_string());
+            let _ = l.tx.send(Event::Hangup);
+        }
+        live.len()
+    }
+
+    /// The number of running explorers.
+    pub fn running(&self) -> usize {
+        self.live.lock().expect("live sessions").len()
+    }
+
+    /// Register an explorer unless `max_sessions` are running.
+    fn claim(&self, id: u64, live: Live) -> bool {
+        let mut map = self.live.lock().expect("live sessions");
+        if map.len() >= self.max_sessions {
+            return false;
+        }
+        map.insert(id, live);
+        true
+    }
+
+    fn release(&self, id: u64) {
+        self.live.lock().expect("live sessions").remove(&id);
+    }
+}
+
+/// The pty a client asked for.
+#[derive(Debug, Clone)]
+struct PtyInfo {
+    term: String,
+    size: (u16, u16),
+}
+
+/// The explorer of this connection, from the handler's side.
+struct Running {
+    tx: Sender<Event>,
+    parser: InputParser,
+    /// The clock of `last_input` (ms since `epoch`), shared with the idle watchdog.
+    epoch: Instant,
+    last_input: Arc<AtomicU64>,
+}
+
+/// One connection (a russh handler).
+pub struct Conn {
+    id: u64,
+    shared: Arc<Shared>,
+    /// Notified to drop the connection at once (a client that stopped reading).
+    pub kill: Arc<Notify>,
+    channel: Option<ChannelId>,
+    pty: Option<PtyInfo>,
+    lang: Option<String>,
+    running: Option<Running>,
+}
+
+impl Conn {
+    /// The handler of connection `id`.
+    pub fn new(id: u64, shared: Arc<Shared>) -> Self {
+        Self {
+            id,
+            shared,
+            kill: Arc::new(Notify::new()),
+            channel: None,
+            pty: None,
+            lang: None,
+            running: None,
+        }
+    }
+
+    fn ours(&self, channel: ChannelId) -> bool {
+        self.channel == Some(channel)
+    }
+
+    /// Refuse a channel request with a one-line message on the client's stderr.
+    fn refuse(
+        &self,
+        channel: ChannelId,
+        what: &str,
+        session: &mut Session,
+    ) -> Result<(), russh::Error> {
+        log(format_args!("#{} refused: {what}", self.id));
+        let line =
+            format!("sleigh-roll serve: {what} refused (this server only runs the explorer)\r\n");
+        session.extended_data(channel, 1, line.into_bytes())?;
+        session.channel_failure(channel)
+    }
+
+    /// End the channel at once with a message (no explorer was started).
+    fn end_with(
+        &self,
+        channel: ChannelId,
+        line: &str,
+        session: &mut Session,
+    ) -> Result<(), russh::Error> {
+        session.extended_data(
+            channel,
+            1,
+            format!("sleigh-roll serve: {line}\r\n").into_bytes(),
+        )?;
+        session.exit_status_request(channel, 1)?;
+        session.eof(channel)?;
+        session.close(channel)
+    }
+
+    /// Start the explorer on `channel` with the pty's size and TERM.
+    fn start(&mut self, channel: ChannelId, pty: PtyInfo, handle: Handle) -> bool {
+        let (tx, rx) = mpsc::channel::<Event>();
+        let note = Arc::new(Mutex::new(None));
+        let live = Live {
+            tx: tx.clone(),
+            note: note.clone(),
+        };
+        if !self.shared.claim(self.id, live) {
+            return false;
+        }
+        let (queue, out_rx) = OutQueue::new(self.shared.queue_limit);
+        tokio::spawn(send_output(handle, channel, out_rx, queue.clone()));
+        let last_input = Arc::new(AtomicU64::new(0));
+        let epoch = Instant::now();
+        tokio::spawn(idle_watchdog(
+            tx.clone(),
+            epoch,
+            last_input.clone(),
+            self.shared.idle_timeout,
+            note.clone(),
+        ));
+        let mut explorer = self.shared.explorer.clone();
+        explorer.opts = remote_options(&pty.term, self.lang.as_deref(), explorer.opts);
+        let mut remote = Remote {
+            out: ChannelWriter::new(queue.clone()),
+            size: pty.size,
+        };
+        let (id, shared, kill) = (self.id, self.shared.clone(), self.kill.clone());
+        let input = tx.clone();
+        let spawned = std::thread::Builder::new()
+            .name(format!("serve-session-{id}"))
+            .spawn(move || {
+                let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                    run_session(&mut remote, input, rx, explorer)
+                }));
+                shared.release(id);
+                if queue.overflowed() {
+                    log(format_args!(
+                        "#{id} dropped: the client stopped reading (more than {} bytes queued)",
+                        shared.queue_limit
+                    ));
+                    kill.notify_one();
+                    return;
+                }
+                let (code, error) = match result {
+                    Ok(Ok(())) => (0, None),
+                    Ok(Err(e)) => (1, Some(format!("{e:#}"))),
+                    Err(_) => (1, Some("internal error (see the server's log)".to_string())),
+                };
+                let mut w = remote.out.clone();
+                let note = note.lock().expect("note").take().or(error);
+                if let Some(n) = note {
+                    use std::io::Write;
+                    let _ = write!(w, "sleigh-roll serve: {n}\r\n").and_then(|()| w.flush());
+                }
+                queue.exit(code);
+            });
+        if spawned.is_err() {
+            self.shared.release(self.id);
+            return false;
+        }
+        self.running = Some(Running {
+            tx,
+            parser: InputParser::default(),
+            epoch,
+            last_input,
+        });
+        true
+    }
+}
+
+impl Drop for Conn {
+    fn drop(&mut self) {
+        if let Some(r) = &self.running {
+            let _ = r.tx.send(Event::Hangup);
+        }
+    }
+}
+
+/// The explorer's display options for a client's TERM (and LANG, when it sent one): ASCII
+/// plots on terminals without Unicode line drawing, no colour on `dumb`.
+pub fn remote_options(term: &str, lang: Option<&str>, base: TuiOptions) -> TuiOptions {
+    let term = term.to_ascii_lowercase();
+    let ascii_term = matches!(
+        term.as_str(),
+        "" | "dumb" | "vt52" | "vt100" | "vt102" | "vt220" | "ansi" | "linux" | "cons25"
+    );
+    let non_utf8 = lang.is_some_and(|l| {
+        let l = l.to_ascii_lowercase();
+        !(l.contains("utf-8") || l.contains("utf8"))
+    });
+    let mut opts = base;
+    if ascii_term || non_utf8 {
+        opts.marker = Marker::Ascii;
+    }
+    if term == "dumb" {
+        opts.color = false;
+    }
+    opts
+}
+
+/// The frontend of a served session: frames go to the channel, the size is the pty's.
+struct Remote {
+    out: ChannelWriter,
+    size: (u16, u16),
+}
+
+impl Frontend for Remote {
+    type Writer = ChannelWriter;
+    fn writer(&mut self) -> io::Result<ChannelWriter> {
+        Ok(self.out.clone())
+    }
+    fn size(&self) -> io::Result<(u16, u16)> {
+        Ok(self.size)
+    }
+}
+
+/// Hand a session's queued output to its channel, in order, waiting for the client's window;
+/// then the exit status, EOF and close.
+async fn send_output(
+    handle: Handle,
+    channel: ChannelId,
+    mut rx: UnboundedReceiver<Out>,
+    queue: Arc<OutQueue>,
+) {
+    while let Some(out) = rx.recv().await {
+        match out {
+            Out::Data(bytes) => {
+                let n = bytes.len();
+                let sent = handle.data(channel, bytes).await;
+                queue.sent(n);
+                if sent.is_err() {
+                    return;
+                }
+            }
+            Out::Exit(code) => {
+                let _ = handle.exit_status_request(channel, code).await;
+                let _ = handle.eof(channel).await;
+                let _ = handle.close(channel).await;
+                return;
+            }
+        }
+    }
+}
+
+/// Close the session after `idle` without input (`last_input`: ms since `epoch`).
+async fn idle_watchdog(
+    tx: Sender<Event>,
+    epoch: Instant,
+    last_input: Arc<AtomicU64>,
+    idle: Duration,
+    note: Arc<Mutex<Option<String>>>,
+) {
+    loop {
+        let last = epoch + Duration::from_millis(last_input.load(Ordering::Relaxed));
+        let deadline = last + idle;
+        if Instant::now() >= deadline {
+            *note.lock().expect("note") = Some(format!(
+                "session closed after {} s without input",
+                idle.as_secs()
+            ));
+            let _ = tx.send(Event::Hangup);
+            return;
+        }
+        tokio::time::sleep_until(deadline.into()).await;
+    }
+}
+
+fn clamp_size(cols: u32, rows: u32) -> (u16, u16) {
+    let c = |v: u32| v.clamp(1, u16::MAX as u32) as u16;
+    (c(cols), c(rows))
+}
+
+impl russh::server::Handler for Conn {
+    type Error = russh::Error;
+
+    async fn auth_publickey_offered(
+        &mut self,
+        user: &str,
+        offer: PublicKeyOffer<'_>,
+    ) -> Result<Auth, Self::Error> {
+        if self.shared.access.allows(offer.public_key) {
+            Ok(Auth::Accept)
+        } else {
+            log(format_args!(
+                "#{} auth refused: user {user:?}, key {} is not authorized",
+                self.id,
+                fingerprint(offer.public_key)
+            ));
+            Ok(Auth::reject())
+        }
+    }
+
+    async fn auth_publickey(
+        &mut self,
+        user: &str,
+        key: VerifiedPublicKey<'_>,
+    ) -> Result<Auth, Self::Error> {
+        let fp = fingerprint(key.public_key);
+        if self.shared.access.allows(key.public_key) {
+            log(format_args!(
+                "#{} auth ok: user {user:?}, key {fp}",
+                self.id
+            ));
+            Ok(Auth::Accept)
+        } else {
+            log(format_args!(
+                "#{} auth refused: user {user:?}, key {fp}",
+                self.id
+            ));
+            Ok(Auth::reject())
+        }
+    }
+
+    async fn channel_open_session(
+        &mut self,
+        channel: Channel<Msg>,
+        reply: ChannelOpenHandle,
+        _session: &mut Session,
+    ) -> Result<(), Self::Error> {
+        if self.channel.is_some() {
+            log(format_args!(
+                "#{} refused: a second session channel",
+                self.id
+            ));
+            reply
+                .reject(ChannelOpenFailure::AdministrativelyProhibited)
+                .await;
+        } else {
+            self.channel = Some(channel.id());
+            reply.accept().await;
+        }
+        Ok(())
+    }
+
+    async fn channel_open_direct_tcpip(
+        &mut self,
+        _channel: Channel<Msg>,
+        host: &str,
+        port: u32,
+        _originator_address: &str,
+        _originator_port: u32,
+        reply: ChannelOpenHandle,
+        _session: &mut Session,
+    ) -> Result<(), Self::Error> {
+        log(format_args!(
+            "#{} refused: port forwarding to {host}:{port}",
+            self.id
+        ));
+        reply
+            .reject(ChannelOpenFailure::AdministrativelyProhibited)
+            .await;
+        Ok(())
+    }
+
+    async fn pty_request(
+        &mut self,
+        channel: ChannelId,
+        term: &str,
+        col_width: u32,
+        row_height: u32,
+        _pix_width: u32,
+        _pix_height: u32,
+        _modes: &[(Pty, u32)],
+        session: &mut Session,
+    ) -> Result<(), Self::Error> {
+        if !self.ours(channel) || self.running.is_some() {
+            return session.channel_failure(channel);
+        }
+        self.pty = Some(PtyInfo {
+            term: term.to_string(),
+            size: clamp_size(col_width, row_height),
+        });
+        session.channel_success(channel)
+    }
+
+    async fn env_request(
+        &mut self,
+        channel: ChannelId,
+        name: &str,
+        value: &str,
+        session: &mut Session,
+    ) -> Result<(), Self::Error> {
+        // Only the locale is used (to choose ASCII plots); nothing reaches an environment.
+        if self.ours(channel) && matches!(name, "LANG" | "LC_ALL" | "LC_CTYPE") {
+            if name != "LANG" || self.lang.is_none() {
+                self.lang = Some(value.to_string());
+            }
+            return session.channel_success(channel);
+        }
+        session.channel_failure(channel)
+    }
+
+    async fn shell_request(
+        &mut self,
+        channel: ChannelId,
+        session: &mut Session,
+    ) -> Result<(), Self::Error> {
+        if !self.ours(channel) || self.running.is_some() {
+            return session.channel_failure(channel);
+        }
+        session.channel_success(channel)?;
+        let Some(pty) = self.pty.clone() else {
+            log(format_args!(
+                "#{} refused: no terminal (pty) requested",
+                self.id
+            ));
+            return self.end_with(
+                channel,
+                "the explorer needs a terminal: connect with ssh -t",
+                session,
+            );
+        };
+        if !self.start(channel, pty.clone(), session.handle()) {
+            log(format_args!(
+                "#{} refused: {} sessions running (--max-sessions)",
+                self.id, self.shared.max_sessions
+            ));
+            return self.end_with(
+                channel,
+                &format!(
+                    "the server is full ({} sessions); try again later",
+                    self.shared.max_sessions
+                ),
+                session,
+            );
+        }
+        log(format_args!(
+            "#{} explorer started: {}x{}, TERM={}",
+            self.id, pty.size.0, pty.size.1, pty.term
+        ));
+        Ok(())
+    }
+
+    async fn exec_request(
+        &mut self,
+        channel: ChannelId,
+        _data: &[u8],
+        session: &mut Session,
+    ) -> Result<(), Self::Error> {
+        self.refuse(channel, "running a command", session)
+    }
+
+    async fn subsystem_request(
+        &mut self,
+        channel: ChannelId,
+        name: &str,
+        session: &mut Session,
+    ) -> Result<(), Self::Error> {
+        self.refuse(channel, &format!("subsystem {name:?}"), session)
+    }
+
+    async fn x11_request(
+        &mut self,
+        channel: ChannelId,
+        _single_connection: bool,
+        _x11_auth_protocol: &str,
+        _x11_auth_cookie: &str,
+        _x11_screen_number: u32,
+        session: &mut Session,
+    ) -> Result<(), Self::Error> {
+        log(format_args!("#{} refused: X11 forwarding", self.id));
+        session.channel_failure(channel)
+    }
+
+    async fn agent_request(
+        &mut self,
+        _channel: ChannelId,
+        _session: &mut Session,
+    ) -> Result<bool, Self::Error> {
+        log(format_args!("#{} refused: agent forwarding", self.id));
+        Ok(false)
+    }
+
+    async fn tcpip_forward(
+        &mut self,
+        address: &str,
+        port: &mut u32,
+        _session: &mut Session,
+    ) -> Result<bool, Self::Error> {
+        log(format_args!(
+            "#{} refused: remote port forwarding of {address}:{port}",
+            self.id
+        ));
+        Ok(false)
+    }
+
+    async fn streamlocal_forward(
+        &mut self,
+        path: &str,
+        _session: &mut Session,
+    ) -> Result<bool, Self::Error> {
+        log(format_args!(
+            "#{} refused: socket forwarding of {path}",
+            self.id
+        ));
+        Ok(false)
+    }
+
+    async fn data(
+        &mut self,
+        channel: ChannelId,
+        data: &[u8],
+        _session: &mut Session,
+    ) -> Result<(), Self::Error> {
+        if !self.ours(channel) {
+            return Ok(());
+        }
+        if let Some(r) = &mut self.running {
+            let now = r.epoch.elapsed().as_millis() as u64;
+            r.last_input.store(now, Ordering::Relaxed);
+            for ev in r.parser.feed(data) {
+                let _ = r.tx.send(ev);
+            }
+        }
+        Ok(())
+    }
+
+    async fn window_change_request(
+        &mut self,
+        channel: ChannelId,
+        col_width: u32,
+        row_height: u32,
+        _pix_width: u32,
+        _pix_height: u32,
+        _session: &mut Session,
+    ) -> Result<(), Self::Error> {
+        if self.ours(channel)
+            && let Some(r) = &self.running
+        {
+            let (w, h) = clamp_size(col_width, row_height);
+            let _ = r.tx.send(Event::Resize(w, h));
+        }
+        Ok(())
+    }
+
+    async fn channel_eof(
+        &mut self,
+        channel: ChannelId,
+        _session: &mut Session,
+    ) -> Result<(), Self::Error> {
+        if self.ours(channel)
+            && let Some(r) = &self.running
+        {
+            let _ = r.tx.send(Event::Hangup);
+        }
+        Ok(())
+    }
+
+    async fn channel_close(
+        &mut self,
+        channel: ChannelId,
+        _session: &mut Session,
+    ) -> Result<(), Self::Error> {
+        self.channel_eof(channel, _session).await
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn term_and_locale_choose_the_marker_and_colour() {
+        let base = TuiOptions::default();
+        let o = remote_options("xterm-256color", Some("en_US.UTF-8"), base);
+        assert_eq!((o.marker, o.color), (Marker::Braille, true));
+        let o = remote_options("vt100", None, base);
+        assert_eq!((o.marker, o.color), (Marker::Ascii, true));
+        let o = remote_options("dumb", None, base);
+        assert_eq!((o.marker, o.color), (Marker::Ascii, false));
+        let o = remote_options("xterm", Some("C"), base);
+        assert_eq!(o.marker, Marker::Ascii);
+    }
+}

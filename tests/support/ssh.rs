@@ -1,0 +1,404 @@
+//! Test and bench support for `sleigh-roll serve`: a server process on an ephemeral loopback
+//! port with generated keys, and system OpenSSH clients (`/usr/bin/ssh`) in ptys whose output
+//! is read continuously into a terminal emulator (vt100).
+#![allow(dead_code)]
+
+use std::io::{BufRead, BufReader, Read, Write};
+use std::os::fd::{AsRawFd, FromRawFd, OwnedFd};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, ExitStatus, Stdio};
+use std::sync::{Arc, Condvar, Mutex};
+use std::time::{Duration, Instant};
+
+/// A fresh directory under the system temp dir, removed on drop.
+pub struct TempDir(pub PathBuf);
+
+impl TempDir {
+    pub fn new(tag: &str) -> Self {
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        static N: AtomicUsize = AtomicUsize::new(0);
+        let p = std::env::temp_dir().join(format!(
+            "sleigh-roll-{tag}-{}-{}",
+            std::process::id(),
+            N.fetch_add(1, Ordering::Relaxed)
+        ));
+        let _ = std::fs::remove_dir_all(&p);
+        std::fs::create_dir_all(&p).unwrap();
+        Self(p)
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// Generate an Ed25519 key pair with ssh-keygen; the private key path.
+pub fn keygen(dir: &Path, name: &str) -> PathBuf {
+    let key = dir.join(name);
+    let st = Command::new("ssh-keygen")
+        .args(["-q", "-t", "ed25519", "-N", "", "-C", name, "-f"])
+        .arg(&key)
+        .stdin(Stdio::null())
+        .status()
+        .expect("ssh-keygen");
+    assert!(st.success(), "ssh-keygen failed");
+    key
+}
+
+/// A running `sleigh-roll serve`; killed on drop.
+pub struct Server {
+    pub child: Child,
+    pub port: u16,
+    pub dir: TempDir,
+    /// The client key in authorized_keys.
+    pub key: PathBuf,
+    /// Everything the server printed on stderr so far.
+    pub log: Arc<Mutex<String>>,
+}
+
+impl Server {
+    /// Start a server with a generated host key and one authorized client key, plus `extra`
+    /// arguments; waits for its `listening on` line.
+    pub fn start(extra: &[&str]) -> Self {
+        let dir = TempDir::new("serve");
+        let key = keygen(&dir.0, "client");
+        std::fs::copy(key.with_extension("pub"), dir.0.join("authorized_keys")).unwrap();
+        let mut child = Command::new(env!("CARGO_BIN_EXE_sleigh-roll"))
+            .arg("serve")
+            .arg("--listen")
+            .arg("127.0.0.1:0")
+            .arg("--host-key")
+            .arg(dir.0.join("host_key"))
+            .arg("--authorized-keys")
+            .arg(dir.0.join("authorized_keys"))
+            .args(extra)
+            .current_dir(&dir.0)
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("start sleigh-roll serve");
+        let stderr = child.stderr.take().unwrap();
+        let log = Arc::new(Mutex::new(String::new()));
+        let (tx, rx) = std::sync::mpsc::channel();
+        let log2 = log.clone();
+        std::thread::spawn(move || {
+            for line in BufReader::new(stderr).lines() {
+                let Ok(line) = line else { break };
+                if let Some(rest) = line.split("listening on 127.0.0.1:").nth(1) {
+                    let port: String = rest.chars().take_while(|c| c.is_ascii_digit()).collect();
+                    let _ = tx.send(port.parse::<u16>().unwrap());
+                }
+                let mut l = log2.lock().unwrap();
+                l.push_str(&line);
+                l.push('\n');
+            }
+        });
+        let port = rx
+            .recv_timeout(Duration::from_secs(60))
+            .unwrap_or_else(|_| panic!("no listening line; log:\n{}", log.lock().unwrap()));
+        Self {
+            child,
+            port,
+            dir,
+            key,
+            log,
+        }
+    }
+
+    /// The ssh command line (without the pty) for this server: `ssh -tt -i KEY -p PORT ...`.
+    pub fn ssh_args(&self, key: &Path) -> Vec<String> {
+        vec![
+            "-tt".into(),
+            "-i".into(),
+            key.display().to_string(),
+            "-p".into(),
+            self.port.to_string(),
+            "-F".into(),
+            "/dev/null".into(),
+            "-o".into(),
+            "StrictHostKeyChecking=no".into(),
+            "-o".into(),
+            "UserKnownHostsFile=/dev/null".into(),
+            "-o".into(),
+            "IdentitiesOnly=yes".into(),
+            "-o".into(),
+            "BatchMode=yes".into(),
+            "-o".into(),
+            "LogLevel=ERROR".into(),
+            "127.0.0.1".into(),
+        ]
+    }
+
+    /// Wait until the log contains `needle` (true) or `timeout` passes (false).
+    pub fn wait_log(&self, needle: &str, timeout: Duration) -> bool {
+        let t0 = Instant::now();
+        while t0.elapsed() < timeout {
+            if self.log.lock().unwrap().contains(needle) {
+                return true;
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        false
+    }
+
+    pub fn log_text(&self) -> String {
+        self.log.lock().unwrap().clone()
+    }
+
+    /// Send a signal to the server process.
+    pub fn signal(&self, sig: i32) {
+        unsafe {
+            libc::kill(self.child.id() as i32, sig);
+        }
+    }
+
+    /// Wait for the server to exit, at most `timeout`.
+    pub fn wait_exit(&mut self, timeout: Duration) -> Option<ExitStatus> {
+        wait_child(&mut self.child, timeout)
+    }
+}
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+fn wait_child(child: &mut Child, timeout: Duration) -> Option<ExitStatus> {
+    let t0 = Instant::now();
+    loop {
+        if let Ok(Some(st)) = child.try_wait() {
+            return Some(st);
+        }
+        if t0.elapsed() > timeout {
+            return None;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+/// What a client's pty has shown: a terminal emulator plus the arrival time of every chunk.
+pub struct Screen {
+    pub parser: vt100::Parser,
+    /// Total bytes received.
+    pub bytes: usize,
+    /// (arrival time, total bytes after it) of every chunk.
+    pub arrivals: Vec<(Instant, usize)>,
+    pub closed: bool,
+}
+
+/// An OpenSSH client in a pty of `cols` x `rows`; its output is read on a thread.
+pub struct Client {
+    pub child: Child,
+    master: std::fs::File,
+    pub screen: Arc<(Mutex<Screen>, Condvar)>,
+    /// While true, the reader thread stops reading (a client that stalls).
+    pub stalled: Arc<std::sync::atomic::AtomicBool>,
+}
+
+impl Client {
+    /// Start `ssh ARGS` in a new pty.
+    pub fn spawn(args: &[String], cols: u16, rows: u16) -> Self {
+        let (master, slave) = openpty(cols, rows);
+        let slave_fd = slave.as_raw_fd();
+        let mut cmd = Command::new("/usr/bin/ssh");
+        cmd.args(args)
+            .env("TERM", "xterm-256color")
+            .env("LANG", "C.UTF-8")
+            .stdin(Stdio::from(slave.try_clone().unwrap()))
+            .stdout(Stdio::from(slave.try_clone().unwrap()))
+            .stderr(Stdio::from(slave));
+        unsafe {
+            use std::os::unix::process::CommandExt;
+            cmd.pre_exec(move || {
+                if libc::setsid() < 0 {
+                    return Err(std::io::Error::last_os_error());
+                }
+                if libc::ioctl(slave_fd, libc::TIOCSCTTY as _, 0) < 0 {
+                    return Err(std::io::Error::last_os_error());
+                }
+                Ok(())
+            });
+        }
+        let child = cmd.spawn().expect("start ssh");
+        let master = std::fs::File::from(master);
+        let screen = Arc::new((
+            Mutex::new(Screen {
+                parser: vt100::Parser::new(rows, cols, 0),
+                bytes: 0,
+                arrivals: Vec::new(),
+                closed: false,
+            }),
+            Condvar::new(),
+        ));
+        let stalled = Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let mut reader = master.try_clone().unwrap();
+        let (screen2, stalled2) = (screen.clone(), stalled.clone());
+        std::thread::spawn(move || {
+            let mut buf = [0u8; 65536];
+            loop {
+                while stalled2.load(std::sync::atomic::Ordering::Relaxed) {
+                    std::thread::sleep(Duration::from_millis(10));
+                }
+                match reader.read(&mut buf) {
+                    Ok(0) | Err(_) => break,
+                    Ok(n) => {
+                        let (m, cv) = &*screen2;
+                        let mut s = m.lock().unwrap();
+                        s.parser.process(&buf[..n]);
+                        s.bytes += n;
+                        let total = s.bytes;
+                        s.arrivals.push((Instant::now(), total));
+                        cv.notify_all();
+                    }
+                }
+            }
+            let (m, cv) = &*screen2;
+            m.lock().unwrap().closed = true;
+            cv.notify_all();
+        });
+        Self {
+            child,
+            master,
+            screen,
+            stalled,
+        }
+    }
+
+    /// The pty master's descriptor (to resize the client's terminal).
+    pub fn master_fd(&self) -> i32 {
+        self.master.as_raw_fd()
+    }
+
+    /// Type bytes.
+    pub fn send(&mut self, bytes: &[u8]) {
+        self.master.write_all(bytes).unwrap();
+        self.master.flush().unwrap();
+    }
+
+    /// The screen's text.
+    pub fn contents(&self) -> String {
+        self.screen.0.lock().unwrap().parser.screen().contents()
+    }
+
+    /// Total bytes received so far.
+    pub fn bytes(&self) -> usize {
+        self.screen.0.lock().unwrap().bytes
+    }
+
+    /// Wait until `pred(screen text)` holds; the text, or None after `timeout`.
+    pub fn wait_for(&self, timeout: Duration, pred: impl Fn(&str) -> bool) -> Option<String> {
+        let t0 = Instant::now();
+        let (m, cv) = &*self.screen;
+        let mut s = m.lock().unwrap();
+        loop {
+            let text = s.parser.screen().contents();
+            if pred(&text) {
+                return Some(text);
+            }
+            let left = timeout.checked_sub(t0.elapsed())?;
+            if s.closed {
+                return None;
+            }
+            s = cv
+                .wait_timeout(s, left.min(Duration::from_millis(100)))
+                .unwrap()
+                .0;
+        }
+    }
+
+    /// Wait until more than `n` bytes have arrived; the arrival time of the chunk that did it.
+    pub fn wait_bytes_beyond(&self, n: usize, timeout: Duration) -> Option<Instant> {
+        let t0 = Instant::now();
+        let (m, cv) = &*self.screen;
+        let mut s = m.lock().unwrap();
+        loop {
+            if s.bytes > n {
+                let i = s.arrivals.partition_point(|&(_, total)| total <= n);
+                return s.arrivals.get(i).map(|a| a.0);
+            }
+            let left = timeout.checked_sub(t0.elapsed())?;
+            if s.closed {
+                return None;
+            }
+            s = cv.wait_timeout(s, left).unwrap().0;
+        }
+    }
+
+    /// Wait for ssh to exit, at most `timeout`.
+    pub fn wait_exit(&mut self, timeout: Duration) -> Option<ExitStatus> {
+        wait_child(&mut self.child, timeout)
+    }
+}
+
+impl Drop for Client {
+    fn drop(&mut self) {
+        self.stalled
+            .store(false, std::sync::atomic::Ordering::Relaxed);
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// Resize a pty (the client gets SIGWINCH and sends a window change).
+pub fn set_size(master_fd: i32, cols: u16, rows: u16) {
+    let ws = libc::winsize {
+        ws_row: rows,
+        ws_col: cols,
+        ws_xpixel: 0,
+        ws_ypixel: 0,
+    };
+    unsafe {
+        libc::ioctl(master_fd, libc::TIOCSWINSZ, &ws);
+    }
+}
+
+/// A pty pair (master, slave) of the given size.
+fn openpty(cols: u16, rows: u16) -> (OwnedFd, OwnedFd) {
+    let mut master = -1;
+    let mut slave = -1;
+    let ws = libc::winsize {
+        ws_row: rows,
+        ws_col: cols,
+        ws_xpixel: 0,
+        ws_ypixel: 0,
+    };
+    let rc = unsafe {
+        libc::openpty(
+            &mut master,
+            &mut slave,
+            std::ptr::null_mut(),
+            std::ptr::null(),
+            &ws,
+        )
+    };
+    assert_eq!(rc, 0, "openpty: {}", std::io::Error::last_os_error());
+    unsafe { (OwnedFd::from_raw_fd(master), OwnedFd::from_raw_fd(slave)) }
+}
+
+/// Run ssh without a pty to completion (stdin null); (exit code, stderr).
+pub fn ssh_output(args: &[String], timeout: Duration) -> (Option<i32>, String) {
+    let mut child = Command::new("/usr/bin/ssh")
+        .args(args)
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("start ssh");
+    let mut stderr = child.stderr.take().unwrap();
+    let reader = std::thread::spawn(move || {
+        let mut s = String::new();
+        let _ = stderr.read_to_string(&mut s);
+        s
+    });
+    let status = wait_child(&mut child, timeout);
+    if status.is_none() {
+        let _ = child.kill();
+        let _ = child.wait();
+    }
+    (status.and_then(|s| s.code()), reader.join().unwrap())
+}
