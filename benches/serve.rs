@@ -22,7 +22,9 @@ fn main() {
         .unwrap_or(6);
     let server = Server::start(&["--max-sessions", "16"]);
     let args = server.ssh_args(&server.key);
-    let clients: Vec<Client> = (0..SESSIONS).map(|_| Client::spawn(&args, 120, 40)).collect();
+    let clients: Vec<Client> = (0..SESSIONS)
+        .map(|_| Client::spawn(&args, 120, 40))
+        .collect();
     for c in &clients {
         c.wait_for(Duration::from_secs(120), |t| t.contains("chart done"))
             .unwrap_or_else(|| panic!("no settled chart: {}\n{}", c.contents(), server.log_text()));
@@ -56,7 +58,10 @@ fn main() {
             })
         })
         .collect();
-    let mut all: Vec<Duration> = handles.into_iter().flat_map(|h| h.join().unwrap()).collect();
+    let mut all: Vec<Duration> = handles
+        .into_iter()
+        .flat_map(|h| h.join().unwrap())
+        .collect();
     all.sort();
     let q = |p: f64| all[((all.len() - 1) as f64 * p).round() as usize];
     println!(

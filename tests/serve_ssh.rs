@@ -208,7 +208,7 @@ fn median(v: &[Duration]) -> Duration {
 fn a_client_that_stops_reading_does_not_delay_another_session() {
     let server = Server::start(CHEAP);
     let args = server.ssh_args(&server.key);
-    let mut stalled = Client::spawn(&args, 250, 80);
+    let stalled = Client::spawn(&args, 250, 80);
     let mut b = Client::spawn(&args, 100, 30);
     assert!(
         stalled.wait_for(LONG, shows_chart).is_some(),

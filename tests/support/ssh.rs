@@ -228,7 +228,7 @@ impl Client {
         let master = std::fs::File::from(master);
         let screen = Arc::new((
             Mutex::new(Screen {
-                parser: vt100::Parser::new(rows, cols, 0),
+                parser: vt100::Parser::new(nz(rows), nz(cols), 0),
                 bytes: 0,
                 arrivals: Vec::new(),
                 closed: false,
@@ -401,4 +401,8 @@ pub fn ssh_output(args: &[String], timeout: Duration) -> (Option<i32>, String) {
         let _ = child.wait();
     }
     (status.and_then(|s| s.code()), reader.join().unwrap())
+}
+
+fn nz(v: u16) -> std::num::NonZeroU16 {
+    std::num::NonZeroU16::new(v.max(1)).unwrap()
 }

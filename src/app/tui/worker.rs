@@ -457,13 +457,13 @@ impl Runtime {
             Command::Quit => return,
             Command::ListPresets => return self.send(Event::PresetList(self.storage.list())),
             Command::LoadPreset(name) => {
-                return self.send(Event::PresetLoaded(self.storage.load(&name)));
+                return self.send(Event::PresetLoaded(self.storage.load(name)));
             }
             Command::Save {
                 scenario,
                 path,
                 force,
-            } => return self.send(self.storage.save(&scenario, &path, force)),
+            } => return self.send(self.storage.save(scenario, path, *force)),
         };
         self.slots[k].submit(cmd);
     }
