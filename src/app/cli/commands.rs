@@ -1,6 +1,6 @@
 //! The subcommands' bodies: build the scenario or equation, call the library, format.
 
-use super::{Cli, Command, Display, Global, LayerArg, MarkerArg, ModelArg};
+use super::{Cli, ColorArg, Command, Display, Global, LayerArg, MarkerArg, ModelArg};
 use crate::analysis::chart::Layers;
 use crate::analysis::curves;
 use crate::analysis::floquet::{Complex, FloquetResult, floquet};
@@ -8,8 +8,9 @@ use crate::analysis::hill::HillEquation;
 use crate::analysis::response::{self, ResponseModel};
 use crate::analysis::source::PointEquation;
 use crate::app::preset;
-use crate::app::scenario::{MAX_PERIODS, Mode, Scenario};
-use crate::app::tui::{self, Marker, TuiOptions};
+use crate::app::scenario::{LayerName, MAX_PERIODS, Mode, Scenario};
+use crate::app::tui::detect::{ColorChoice, Env};
+use crate::app::tui::{self, ColorDepth, Marker, TuiOptions};
 use crate::model::body::Body;
 use crate::model::inverse;
 use crate::model::limit_cycle::{Gait, LimitCycle};
@@ -206,10 +207,7 @@ pub fn dispatch(cli: Cli) -> Result<()> {
                         periods,
                         samples_per_period,
                     );
-                    writeln!(out, "tau,psi,psi_dot")?;
-                    for k in 0..tr.tau.len() {
-                        writeln!(out, "{},{},{}", tr.tau[k], tr.psi[k], tr.psi_dot[k])?;
-                    }
+                    crate::app::csv::write_roll(&mut out, &tr)?;
                     if tr.tau.len() < periods as usize * samples_per_period + 1 {
                         out.flush()?;
                         anyhow::bail!(
@@ -233,19 +231,13 @@ pub fn dispatch(cli: Cli) -> Result<()> {
                         periods,
                         samples_per_period,
                     )?;
-                    writeln!(out, "tau,psi,psi_dot,t,u,theta_dot")?;
-                    for k in 0..tr.t.len() {
-                        writeln!(
-                            out,
-                            "{},{},{},{},{},{}",
-                            tr.roll.tau[k],
-                            tr.roll.psi[k],
-                            tr.roll.psi_dot[k],
-                            tr.t[k],
-                            tr.u[k],
-                            tr.theta_dot[k]
-                        )?;
-                    }
+                    crate::app::csv::write_nonlinear(
+                        &mut out,
+                        &tr.roll,
+                        &tr.t,
+                        &tr.u,
+                        &tr.theta_dot,
+                    )?;
                 }
             }
             out.flush()?;
@@ -263,6 +255,8 @@ pub fn dispatch(cli: Cli) -> Result<()> {
             display,
         }) => {
             let (s, name) = super::scenario(&global)?;
+            tui::fields::check(&s).map_err(|e| anyhow::anyhow!(e))?;
+            let (marker, color) = display_choice(&display, ColorChoice::Auto);
             let dir = |flag: &str, p: std::path::PathBuf| -> Result<std::path::PathBuf> {
                 anyhow::ensure!(p.is_dir(), "{flag} {}: not a directory", p.display());
                 Ok(p)
@@ -276,11 +270,16 @@ pub fn dispatch(cli: Cli) -> Result<()> {
                 host_key,
                 max_sessions: max_sessions as usize,
                 idle_timeout: std::time::Duration::from_secs(idle_timeout),
+                display: crate::app::serve::session::RemoteDisplay {
+                    marker,
+                    color,
+                    mouse: !display.no_mouse,
+                },
                 explorer: tui::terminal::Explorer {
                     engine: std::sync::Arc::new(tui::engine::AnalysisEngine),
                     scenario: s,
                     preset_name: name,
-                    opts: tui_options(&display),
+                    opts: TuiOptions::default(),
                     storage: tui::storage::Storage::Served { presets, save },
                 },
             })
@@ -291,7 +290,21 @@ pub fn dispatch(cli: Cli) -> Result<()> {
             display,
         }) => {
             let (s, name) = super::scenario(&global)?;
-            let opts = tui_options(&display);
+            // Deterministic output: braille unless --marker is given (whatever the locale), no
+            // colour unless asked for, and then 24-bit (`auto`: when stdout supports colour).
+            let env = Env::from_process();
+            let env = Env {
+                detected: env.detected.map(|_| ColorDepth::TrueColor),
+                ..env
+            };
+            let mut opts = tui_options(&display, &env, ColorChoice::Never);
+            if display.marker.is_none() {
+                opts.marker = Marker::Braille;
+            }
+            if display.color == Some(ColorArg::Always) && !display.no_color {
+                opts.color = ColorDepth::TrueColor;
+            }
+            opts.mouse = false;
             let frame =
                 tui::render_frame(&s, &name, size.0, size.1, cursor.map(|p| (p.0, p.1)), &opts)?;
             let mut out = std::io::stdout().lock();
@@ -323,56 +336,57 @@ fn chart(s: &Scenario, layers: &[LayerArg], stats: bool) -> Result<()> {
         );
     }
     let mut out = std::io::BufWriter::new(std::io::stdout().lock());
-    write!(out, "delta,epsilon,max_abs,class")?;
-    for l in layers {
-        write!(out, ",{}", layer_name(*l))?;
-    }
-    writeln!(out)?;
-    let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
-    for p in &chart.points {
-        write!(
-            out,
-            "{},{},{},{}",
-            p.delta,
-            p.epsilon,
-            opt(p.max_abs),
-            p.class.as_str()
-        )?;
-        for l in layers {
-            let v = match l {
-                LayerArg::XiBar => p.xi_bar,
-                LayerArg::Forcing => p.forcing,
-                LayerArg::Amplitude => p.amplitude,
-            };
-            write!(out, ",{}", opt(v))?;
-        }
-        writeln!(out)?;
-    }
+    let names: Vec<LayerName> = layers.iter().map(|l| layer_name(*l)).collect();
+    crate::app::csv::write_chart(&mut out, &chart.points, &names, true)?;
     out.flush()?;
     Ok(())
 }
 
-fn layer_name(l: LayerArg) -> &'static str {
+fn layer_name(l: LayerArg) -> LayerName {
     match l {
-        LayerArg::XiBar => "xi_bar",
-        LayerArg::Forcing => "forcing",
-        LayerArg::Amplitude => "amplitude",
+        LayerArg::XiBar => LayerName::XiBar,
+        LayerArg::Forcing => LayerName::Forcing,
+        LayerArg::Amplitude => LayerName::Amplitude,
     }
 }
 
-/// No subcommand: the interactive explorer.
+/// No subcommand: the interactive explorer; refused (one line, nothing on stdout) where it
+/// cannot run: TERM=dumb or no terminal.
 fn explorer(global: &Global, display: &Display) -> Result<()> {
+    let env = Env::from_process();
+    if let Some(why) = env.refusal() {
+        anyhow::bail!(why);
+    }
     let (s, name) = super::scenario(global)?;
-    tui::run(s, name, tui_options(display))
+    tui::run(s, name, tui_options(display, &env, ColorChoice::Auto))
 }
 
-fn tui_options(d: &Display) -> TuiOptions {
-    let marker = match d.marker {
+/// The display flags as choices: the marker given (if any) and the `--color` choice
+/// (`default` when none is given).
+fn display_choice(d: &Display, default: ColorChoice) -> (Option<Marker>, ColorChoice) {
+    let marker = d.marker.map(|m| match m {
         MarkerArg::Braille => Marker::Braille,
         MarkerArg::Halfblock => Marker::HalfBlock,
         MarkerArg::Ascii => Marker::Ascii,
+    });
+    let choice = match (d.no_color, d.color) {
+        (true, _) => ColorChoice::Never,
+        (false, Some(ColorArg::Auto)) => ColorChoice::Auto,
+        (false, Some(ColorArg::Always)) => ColorChoice::Always,
+        (false, Some(ColorArg::Never)) => ColorChoice::Never,
+        (false, None) => default,
     };
-    TuiOptions::from_flags(marker, d.no_color, !d.no_mouse)
+    (marker, choice)
+}
+
+/// Options from the flags and the environment; `default` is the `--color` of the command.
+fn tui_options(d: &Display, env: &Env, default: ColorChoice) -> TuiOptions {
+    let (marker, choice) = display_choice(d, default);
+    TuiOptions {
+        marker: env.marker(marker),
+        color: env.color_depth(choice),
+        mouse: !d.no_mouse,
+    }
 }
 
 fn mode_str(m: Mode) -> &'static str {

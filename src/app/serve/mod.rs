@@ -46,6 +46,8 @@ pub struct ServeOptions {
     pub max_sessions: usize,
     /// Close a session after this long without input.
     pub idle_timeout: Duration,
+    /// The display flags; each session completes them from its client's TERM and locale.
+    pub display: session::RemoteDisplay,
     /// What each session explores (its storage: the read-only preset directory and saves).
     pub explorer: Explorer,
 }
@@ -96,6 +98,7 @@ pub fn run(opts: ServeOptions) -> Result<()> {
     let shared = Arc::new(Shared::new(
         access,
         opts.explorer.clone(),
+        opts.display,
         opts.max_sessions,
         opts.idle_timeout,
         QUEUE_LIMIT,

@@ -5,9 +5,10 @@
 use super::input::InputParser;
 use super::keys::{Access, fingerprint};
 use super::output::{ChannelWriter, Out, OutQueue};
+use crate::app::tui::detect::{ColorChoice, Env};
 use crate::app::tui::terminal::{Explorer, Frontend, run_session};
 use crate::app::tui::update::Event;
-use crate::app::tui::{Marker, TuiOptions};
+use crate::app::tui::{ColorDepth, Marker, TuiOptions};
 use russh::server::{
     Auth, ChannelOpenHandle, Handle, Msg, PublicKeyOffer, Session, VerifiedPublicKey,
 };
@@ -32,6 +33,8 @@ pub struct Shared {
     pub access: Access,
     /// What each session explores (cloned per session).
     pub explorer: Explorer,
+    /// The display flags of the server.
+    pub display: RemoteDisplay,
     /// At most this many explorers at once.
     pub max_sessions: usize,
     /// Close a session after this long without input.
@@ -53,6 +56,7 @@ impl Shared {
     pub fn new(
         access: Access,
         explorer: Explorer,
+        display: RemoteDisplay,
         max_sessions: usize,
         idle_timeout: Duration,
         queue_limit: usize,
@@ -60,6 +64,7 @@ impl Shared {
         Self {
             access,
             explorer,
+            display,
             max_sessions,
             idle_timeout,
             queue_limit,
@@ -197,7 +202,10 @@ impl Conn {
             note.clone(),
         ));
         let mut explorer = self.shared.explorer.clone();
-        explorer.opts = remote_options(&pty.term, self.lang.as_deref(), explorer.opts);
+        explorer.opts = remote_options(
+            &remote_env(&pty.term, self.lang.as_deref()),
+            &self.shared.display,
+        );
         let mut remote = Remote {
             out: ChannelWriter::new(queue.clone()),
             size: pty.size,
@@ -254,26 +262,61 @@ impl Drop for Conn {
     }
 }
 
-/// The explorer's display options for a client's TERM (and LANG, when it sent one): ASCII
-/// plots on terminals without Unicode line drawing, no colour on `dumb`.
-pub fn remote_options(term: &str, lang: Option<&str>, base: TuiOptions) -> TuiOptions {
-    let term = term.to_ascii_lowercase();
+/// The server's display flags (`--marker`, `--color` / `--no-color`, `--no-mouse`).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct RemoteDisplay {
+    /// The marker given, else chosen per session.
+    pub marker: Option<Marker>,
+    /// The colour choice.
+    pub color: ColorChoice,
+    /// Capture the mouse.
+    pub mouse: bool,
+}
+
+/// The environment of a client's terminal, as far as SSH tells it: TERM from the pty request,
+/// the locale if the client sent one (OpenSSH's `SendEnv LANG LC_*`; none sent is taken as
+/// UTF-8, what nearly every terminal is), a colour depth from TERM.
+pub fn remote_env(term: &str, lang: Option<&str>) -> Env {
+    let t = term.to_ascii_lowercase();
+    let detected = if matches!(
+        t.as_str(),
+        "" | "dumb" | "vt52" | "vt100" | "vt102" | "vt220"
+    ) {
+        None
+    } else if t.contains("direct") || t.contains("truecolor") || t.contains("24bit") {
+        Some(ColorDepth::TrueColor)
+    } else if t.contains("256") {
+        Some(ColorDepth::Ansi256)
+    } else {
+        Some(ColorDepth::Ansi16)
+    };
+    Env {
+        vars: vec![
+            ("TERM".into(), term.to_string()),
+            ("LANG".into(), lang.unwrap_or("C.UTF-8").to_string()),
+        ],
+        detected,
+        tty: true,
+    }
+}
+
+/// The explorer's display options for a client: the server's flags first, else from the
+/// client's [`remote_env`]; ASCII on terminals without Unicode line drawing (`vt100`, `linux`).
+pub fn remote_options(env: &Env, d: &RemoteDisplay) -> TuiOptions {
+    let term = env.var("TERM").unwrap_or("").to_ascii_lowercase();
     let ascii_term = matches!(
         term.as_str(),
-        "" | "dumb" | "vt52" | "vt100" | "vt102" | "vt220" | "ansi" | "linux" | "cons25"
+        "vt52" | "vt100" | "vt102" | "vt220" | "ansi" | "linux" | "cons25"
     );
-    let non_utf8 = lang.is_some_and(|l| {
-        let l = l.to_ascii_lowercase();
-        !(l.contains("utf-8") || l.contains("utf8"))
-    });
-    let mut opts = base;
-    if ascii_term || non_utf8 {
-        opts.marker = Marker::Ascii;
+    TuiOptions {
+        marker: d.marker.unwrap_or(if ascii_term {
+            Marker::Ascii
+        } else {
+            env.marker(None)
+        }),
+        color: env.color_depth(d.color),
+        mouse: d.mouse,
     }
-    if term == "dumb" {
-        opts.color = false;
-    }
-    opts
 }
 
 /// The frontend of a served session: frames go to the channel, the size is the pty's.
@@ -488,6 +531,10 @@ impl russh::server::Handler for Conn {
                 session,
             );
         };
+        if let Some(why) = remote_env(&pty.term, None).refusal() {
+            log(format_args!("#{} refused: TERM={:?}", self.id, pty.term));
+            return self.end_with(channel, &why, session);
+        }
         if !self.start(channel, pty.clone(), session.handle()) {
             log(format_args!(
                 "#{} refused: {} sessions running (--max-sessions)",
@@ -639,14 +686,29 @@ mod tests {
 
     #[test]
     fn term_and_locale_choose_the_marker_and_colour() {
-        let base = TuiOptions::default();
-        let o = remote_options("xterm-256color", Some("en_US.UTF-8"), base);
-        assert_eq!((o.marker, o.color), (Marker::Braille, true));
-        let o = remote_options("vt100", None, base);
-        assert_eq!((o.marker, o.color), (Marker::Ascii, true));
-        let o = remote_options("dumb", None, base);
-        assert_eq!((o.marker, o.color), (Marker::Ascii, false));
-        let o = remote_options("xterm", Some("C"), base);
-        assert_eq!(o.marker, Marker::Ascii);
+        let d = RemoteDisplay {
+            mouse: true,
+            ..Default::default()
+        };
+        let o = remote_options(&remote_env("xterm-256color", Some("en_US.UTF-8")), &d);
+        assert_eq!((o.marker, o.color), (Marker::Braille, ColorDepth::Ansi256));
+        let o = remote_options(&remote_env("xterm", None), &d);
+        assert_eq!((o.marker, o.color), (Marker::Braille, ColorDepth::Ansi16));
+        let o = remote_options(&remote_env("vt100", None), &d);
+        assert_eq!((o.marker, o.color), (Marker::Ascii, ColorDepth::None));
+        let o = remote_options(&remote_env("xterm-direct", Some("C")), &d);
+        assert_eq!((o.marker, o.color), (Marker::Ascii, ColorDepth::TrueColor));
+        let never = RemoteDisplay {
+            marker: Some(Marker::HalfBlock),
+            color: ColorChoice::Never,
+            mouse: false,
+        };
+        let o = remote_options(&remote_env("xterm-256color", None), &never);
+        assert_eq!(
+            (o.marker, o.color, o.mouse),
+            (Marker::HalfBlock, ColorDepth::None, false)
+        );
+        assert!(remote_env("dumb", None).refusal().is_some());
+        assert!(remote_env("xterm", None).refusal().is_none());
     }
 }

@@ -3,7 +3,7 @@
 //! one directory's `*.toml` files, loads nothing else, and saves only into `--allow-save DIR`.
 
 use super::state::PresetEntry;
-use super::update::Event;
+use super::update::{Event, ExportRequest};
 use crate::app::scenario::Scenario;
 use std::path::{Path, PathBuf};
 
@@ -26,16 +26,10 @@ pub enum Storage {
 impl Storage {
     /// The picker's entries: built-ins, then the user files.
     pub fn list(&self) -> Vec<PresetEntry> {
-        let (dir, description) = match self {
-            Storage::Local => (Path::new("."), "user file"),
-            Storage::Served { presets, .. } => (presets.as_path(), "server file"),
-        };
-        let mut out = builtins();
-        out.extend(toml_files(dir).into_iter().map(|p| PresetEntry {
-            name: p.display().to_string(),
-            description: description.into(),
-        }));
-        out
+        match self {
+            Storage::Local => super::worker::io::list_presets(),
+            Storage::Served { presets, .. } => super::worker::io::list_presets_in(presets),
+        }
     }
 
     /// Load a preset by name or path; a served session loads only what [`Storage::list`] offers.
@@ -68,31 +62,23 @@ impl Storage {
             },
         }
     }
-}
 
-fn builtins() -> Vec<PresetEntry> {
-    crate::app::preset::builtin()
-        .into_iter()
-        .map(|p| PresetEntry {
-            name: p.name,
-            description: p.description,
-        })
-        .collect()
-}
-
-/// `dir/*.toml` (regular files, not `Cargo.toml`), sorted.
-fn toml_files(dir: &Path) -> Vec<PathBuf> {
-    let Ok(rd) = std::fs::read_dir(dir) else {
-        return Vec::new();
-    };
-    let mut files: Vec<PathBuf> = rd
-        .filter_map(|e| e.ok())
-        .map(|e| e.path())
-        .filter(|p| p.extension().is_some_and(|x| x == "toml") && p.is_file())
-        .filter(|p| p.file_name().is_some_and(|n| n != "Cargo.toml"))
-        .collect();
-    files.sort();
-    files
+    /// Export the chart and trajectories (`e`); a served session writes into `save` only.
+    pub fn export(&self, req: &ExportRequest) -> Event {
+        match self {
+            Storage::Local => super::worker::io::export(req),
+            Storage::Served { save: None, .. } => Event::Exported(Err(
+                "export is disabled on this server (it was started without --allow-save)".into(),
+            )),
+            Storage::Served {
+                save: Some(dir), ..
+            } => {
+                let mut req = req.clone();
+                req.stem = dir.join(&req.stem).display().to_string();
+                super::worker::io::export(&req)
+            }
+        }
+    }
 }
 
 /// `path` when it is a single normal file-name component (no directory, no `..`).

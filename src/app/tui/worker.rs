@@ -172,13 +172,15 @@ pub fn execute(engine: &dyn Engine, cmd: Command, cancel: &AtomicBool, emit: Emi
             });
         }
         Command::ListPresets => emit(Event::PresetList(io::list_presets())),
+        Command::Export(req) => emit(io::export(&req)),
         Command::LoadPreset(name) => emit(Event::PresetLoaded(io::load_preset(&name))),
         Command::Save {
             scenario,
             path,
             force,
         } => emit(io::save(&scenario, &path, force)),
-        Command::Quit => {}
+        // Timers and the terminal belong to the runtime (`Runtime::dispatch`, the event loop).
+        Command::Quit | Command::Suspend | Command::ExpireMessage(_) => {}
     }
 }
 
@@ -188,7 +190,11 @@ pub fn run_sync(engine: &dyn Engine, mut state: State, cmds: Vec<Command>) -> St
     let mut queue: VecDeque<Command> = cmds.into();
     let never = AtomicBool::new(false);
     while let Some(cmd) = queue.pop_front() {
-        if matches!(cmd, Command::Quit) {
+        // No timers and no terminal here: messages stay (deterministic frames).
+        if matches!(
+            cmd,
+            Command::Quit | Command::Suspend | Command::ExpireMessage(_)
+        ) {
             continue;
         }
         let events = Mutex::new(Vec::new());
@@ -252,6 +258,71 @@ pub fn buffer_text(buf: &ratatui::buffer::Buffer) -> String {
     out
 }
 
+/// The buffer as ANSI-coloured text (SGR codes; lines `\n`-separated, each ending with a
+/// reset): what `render --color always` prints, for colour snapshots.
+pub fn buffer_ansi(buf: &ratatui::buffer::Buffer) -> String {
+    use ratatui::style::{Color, Modifier};
+    fn code(c: Color, fg: bool) -> String {
+        let base = if fg { 30 } else { 40 };
+        match c {
+            Color::Reset => format!("{}", base + 9),
+            Color::Rgb(r, g, b) => format!("{};2;{r};{g};{b}", base + 8),
+            Color::Indexed(i) => format!("{};5;{i}", base + 8),
+            named => {
+                let i = match named {
+                    Color::Black => 0,
+                    Color::Red => 1,
+                    Color::Green => 2,
+                    Color::Yellow => 3,
+                    Color::Blue => 4,
+                    Color::Magenta => 5,
+                    Color::Cyan => 6,
+                    Color::Gray => 7,
+                    Color::DarkGray => 8,
+                    Color::LightRed => 9,
+                    Color::LightGreen => 10,
+                    Color::LightYellow => 11,
+                    Color::LightBlue => 12,
+                    Color::LightMagenta => 13,
+                    Color::LightCyan => 14,
+                    _ => 15,
+                };
+                if i < 8 {
+                    format!("{}", base + i)
+                } else {
+                    format!("{}", base + 60 + i - 8)
+                }
+            }
+        }
+    }
+    let a = buf.area;
+    let mut out = String::new();
+    for y in a.y..a.y + a.height {
+        if y > a.y {
+            out.push('\n');
+        }
+        let mut cur = None;
+        for x in a.x..a.x + a.width {
+            let cell = &buf[(x, y)];
+            let bold = cell.modifier.contains(Modifier::BOLD);
+            let style = (cell.fg, cell.bg, bold);
+            if cur != Some(style) {
+                let b = if bold { "1;" } else { "" };
+                out.push_str(&format!(
+                    "\x1b[0;{b}{};{}m",
+                    code(cell.fg, true),
+                    code(cell.bg, false)
+                ));
+                cur = Some(style);
+            }
+            let s = cell.symbol();
+            out.push_str(if s.is_empty() { " " } else { s });
+        }
+        out.push_str("\x1b[0m");
+    }
+    out
+}
+
 /// The settled state for a scenario: all background work run to completion.
 pub fn settled_state(
     engine: &dyn Engine,
@@ -271,12 +342,27 @@ pub fn settled_state(
     Ok(run_sync(engine, s, cmds))
 }
 
-/// Draw a state into a `width` x `height` text frame.
-pub fn frame_text(state: &State, width: u16, height: u16, opts: &TuiOptions) -> String {
+/// Draw a state into a `width` x `height` buffer.
+pub fn frame_buffer(
+    state: &State,
+    width: u16,
+    height: u16,
+    opts: &TuiOptions,
+) -> ratatui::buffer::Buffer {
     let area = ratatui::layout::Rect::new(0, 0, width, height);
     let mut buf = ratatui::buffer::Buffer::empty(area);
     view::draw(state, area, &mut buf, opts);
-    buffer_text(&buf)
+    buf
+}
+
+/// Draw a state into a `width` x `height` plain-text frame (colours dropped).
+pub fn frame_text(state: &State, width: u16, height: u16, opts: &TuiOptions) -> String {
+    buffer_text(&frame_buffer(state, width, height, opts))
+}
+
+/// Draw a state into a `width` x `height` ANSI-coloured frame ([`buffer_ansi`]).
+pub fn frame_ansi(state: &State, width: u16, height: u16, opts: &TuiOptions) -> String {
+    buffer_ansi(&frame_buffer(state, width, height, opts))
 }
 
 /// `render_frame` with an explicit engine.
@@ -290,7 +376,11 @@ pub fn render_with(
     opts: &TuiOptions,
 ) -> anyhow::Result<String> {
     let s = settled_state(engine, scenario, preset_name, width, height, cursor)?;
-    Ok(frame_text(&s, width, height, opts))
+    Ok(if opts.color.on() {
+        frame_ansi(&s, width, height, opts)
+    } else {
+        frame_text(&s, width, height, opts)
+    })
 }
 
 /// The event reporting that `cmd` failed with an internal error.
@@ -454,7 +544,17 @@ impl Runtime {
             Command::Curves { .. } => 1,
             Command::Readout { .. } => 2,
             Command::Trajectory { .. } => 3,
-            Command::Quit => return,
+            Command::Quit | Command::Suspend => return,
+            Command::ExpireMessage(id) => {
+                let tx = self.tx.clone();
+                let id = *id;
+                std::thread::spawn(move || {
+                    std::thread::sleep(Duration::from_secs(super::state::MESSAGE_SECONDS));
+                    let _ = tx.send(Event::MessageExpired(id));
+                });
+                return;
+            }
+            // File commands go through the session's storage policy.
             Command::ListPresets => return self.send(Event::PresetList(self.storage.list())),
             Command::LoadPreset(name) => {
                 return self.send(Event::PresetLoaded(self.storage.load(name)));
@@ -464,6 +564,7 @@ impl Runtime {
                 path,
                 force,
             } => return self.send(self.storage.save(scenario, path, *force)),
+            Command::Export(req) => return self.send(self.storage.export(req)),
         };
         self.slots[k].submit(cmd);
     }
@@ -490,9 +591,115 @@ impl Drop for Runtime {
 pub mod io {
     use super::*;
 
-    /// Built-in presets, then `*.toml` files in the current directory (user scenarios).
+    /// Built-in presets, then `*.toml` files in the current directory (user scenarios) with
+    /// their `description` field (read without validating, so a broken file still lists).
     pub fn list_presets() -> Vec<PresetEntry> {
-        crate::app::tui::storage::Storage::Local.list()
+        list_presets_in(std::path::Path::new("."))
+    }
+
+    /// Built-in presets, then the `*.toml` files of `dir`, as [`list_presets`].
+    pub fn list_presets_in(dir: &std::path::Path) -> Vec<PresetEntry> {
+        let mut out = crate::app::tui::update::builtin_entries();
+        if let Ok(rd) = std::fs::read_dir(dir) {
+            let mut files: Vec<std::path::PathBuf> = rd
+                .filter_map(|e| e.ok())
+                .map(|e| e.path())
+                .filter(|p| p.extension().is_some_and(|x| x == "toml") && p.is_file())
+                .filter(|p| p.file_name().is_some_and(|n| n != "Cargo.toml"))
+                .collect();
+            files.sort();
+            out.extend(files.into_iter().map(|f| PresetEntry {
+                description: user_description(&f),
+                name: f.display().to_string(),
+            }));
+        }
+        out
+    }
+
+    /// A user file's `description`, or why it has none.
+    fn user_description(path: &std::path::Path) -> String {
+        let Ok(text) = std::fs::read_to_string(path) else {
+            return "(user file, unreadable)".into();
+        };
+        match toml::from_str::<toml::Table>(&text) {
+            Ok(t) => match t.get("description").and_then(|d| d.as_str()) {
+                Some(d) if !d.trim().is_empty() => d.trim().to_string(),
+                _ => "(user file, no description)".into(),
+            },
+            Err(_) => "(user file, not valid TOML)".into(),
+        }
+    }
+
+    /// The export targets of a request with their contents: the chart CSV (`sleigh-roll
+    /// chart` columns, with the shown layer) and one CSV per shown trajectory model
+    /// (`sleigh-roll simulate` columns).
+    pub fn export_files(
+        req: &crate::app::tui::update::ExportRequest,
+    ) -> Result<Vec<(String, Vec<u8>)>, String> {
+        use crate::app::csv;
+        use crate::app::scenario::TrajectoryModel as M;
+        let e = |e: std::io::Error| e.to_string();
+        let mut files = Vec::new();
+        let mut chart = Vec::new();
+        csv::write_chart(
+            &mut chart,
+            &req.chart.points,
+            &[req.scenario.chart.layer],
+            true,
+        )
+        .map_err(e)?;
+        files.push((format!("{}-chart.csv", req.stem), chart));
+        let t = &req.trajectory;
+        for m in &req.scenario.trajectory.models {
+            let mut buf = Vec::new();
+            let name = match m {
+                M::Homogeneous | M::Forced => {
+                    let (tr, name) = if *m == M::Homogeneous {
+                        (&t.homogeneous, "homogeneous")
+                    } else {
+                        (&t.forced, "forced")
+                    };
+                    let Some(tr) = tr else { continue };
+                    csv::write_roll(&mut buf, tr).map_err(e)?;
+                    name
+                }
+                M::Nonlinear => {
+                    let Some(Ok(n)) = &t.nonlinear else { continue };
+                    csv::write_nonlinear(&mut buf, &n.roll, &n.t, &n.u, &n.theta_dot).map_err(e)?;
+                    "nonlinear"
+                }
+            };
+            files.push((format!("{}-{name}.csv", req.stem), buf));
+        }
+        Ok(files)
+    }
+
+    /// Write the export atomically; never overwrite unless `force` (then ask first).
+    pub fn export(req: &crate::app::tui::update::ExportRequest) -> Event {
+        let files = match export_files(req) {
+            Ok(f) => f,
+            Err(e) => return Event::Exported(Err(e)),
+        };
+        if !req.force {
+            let existing: Vec<String> = files
+                .iter()
+                .filter(|(p, _)| std::path::Path::new(p).exists())
+                .map(|(p, _)| p.clone())
+                .collect();
+            if !existing.is_empty() {
+                return Event::ExportExists(existing);
+            }
+        }
+        let mut written = Vec::new();
+        for (path, bytes) in &files {
+            if let Err(e) =
+                crate::app::preset::write_atomic(std::path::Path::new(path), bytes, req.force)
+            {
+                return Event::Exported(Err(e.to_string()));
+            }
+            written.push(path.clone());
+        }
+        Event::Exported(Ok(written))
     }
 
     /// Load a preset by name or path (the message names file, line, column and field).
