@@ -168,9 +168,9 @@ fn sixteen_sessions_work_the_seventeenth_is_refused_and_a_kill_frees_a_slot() {
             c.contents()
         );
     }
-    // Its slot is free again.
+    // Its slot is free again once its explorer has ended (the refused 17th started none).
     assert!(
-        server.wait_log("#4 disconnected", LONG),
+        wait_until(LONG, || server.log_text().contains("explorer ended")),
         "{}",
         server.log_text()
     );
@@ -180,6 +180,17 @@ fn sixteen_sessions_work_the_seventeenth_is_refused_and_a_kill_frees_a_slot() {
         "{}",
         again.contents()
     );
+}
+
+fn wait_until(timeout: Duration, f: impl Fn() -> bool) -> bool {
+    let t0 = Instant::now();
+    while t0.elapsed() < timeout {
+        if f() {
+            return true;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    false
 }
 
 /// Key press -> first frame bytes on `c`, for `n` presses of `key` `gap` apart.

@@ -219,6 +219,7 @@ impl Conn {
                     run_session(&mut remote, input, rx, explorer)
                 }));
                 shared.release(id);
+                log(format_args!("#{id} explorer ended"));
                 if queue.overflowed() {
                     log(format_args!(
                         "#{id} dropped: the client stopped reading (more than {} bytes queued)",
