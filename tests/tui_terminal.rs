@@ -58,6 +58,7 @@ fn session(opts: TuiOptions) -> Vec<u8> {
         scenario: Scenario::default(),
         preset_name: "default".into(),
         opts,
+        storage: Default::default(),
     };
     run_session(&mut Scripted(rec.clone()), tx, rx, explorer).unwrap();
     feeder.join().unwrap();

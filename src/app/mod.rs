@@ -8,4 +8,5 @@ pub mod csv;
 pub mod figure;
 pub mod preset;
 pub mod scenario;
+pub mod serve;
 pub mod tui;

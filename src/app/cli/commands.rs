@@ -288,6 +288,47 @@ pub fn dispatch(cli: Cli) -> Result<()> {
             eprintln!("wrote {}", out.display());
             Ok(())
         }
+        Some(Command::Serve {
+            listen,
+            authorized_keys,
+            open,
+            host_key,
+            max_sessions,
+            idle_timeout,
+            preset_dir,
+            allow_save,
+            display,
+        }) => {
+            let (s, name) = super::scenario(&global)?;
+            tui::fields::check(&s).map_err(|e| anyhow::anyhow!(e))?;
+            let (marker, color) = display_choice(&display, ColorChoice::Auto);
+            let dir = |flag: &str, p: std::path::PathBuf| -> Result<std::path::PathBuf> {
+                anyhow::ensure!(p.is_dir(), "{flag} {}: not a directory", p.display());
+                Ok(p)
+            };
+            let presets = dir("--preset-dir", preset_dir.unwrap_or_else(|| ".".into()))?;
+            let save = allow_save.map(|p| dir("--allow-save", p)).transpose()?;
+            crate::app::serve::run(crate::app::serve::ServeOptions {
+                listen,
+                authorized_keys,
+                open,
+                host_key,
+                max_sessions: max_sessions as usize,
+                idle_timeout: std::time::Duration::from_secs(idle_timeout),
+                display: crate::app::serve::session::RemoteDisplay {
+                    marker,
+                    color,
+                    mouse: !display.no_mouse,
+                },
+                explorer: tui::terminal::Explorer {
+                    engine: std::sync::Arc::new(tui::engine::AnalysisEngine),
+                    scenario: s,
+                    preset_name: name,
+                    opts: TuiOptions::default(),
+                    storage: tui::storage::Storage::Served { presets, save },
+                },
+            })
+        }
         Some(Command::Render {
             size,
             cursor,
@@ -400,8 +441,9 @@ fn explorer(global: &Global, display: &Display) -> Result<()> {
     tui::run(s, name, tui_options(display, &env, ColorChoice::Auto))
 }
 
-/// Options from the flags and the environment; `default` is the `--color` of the command.
-fn tui_options(d: &Display, env: &Env, default: ColorChoice) -> TuiOptions {
+/// The display flags as choices: the marker given (if any) and the `--color` choice
+/// (`default` when none is given).
+fn display_choice(d: &Display, default: ColorChoice) -> (Option<Marker>, ColorChoice) {
     let marker = d.marker.map(|m| match m {
         MarkerArg::Braille => Marker::Braille,
         MarkerArg::Halfblock => Marker::HalfBlock,
@@ -414,6 +456,12 @@ fn tui_options(d: &Display, env: &Env, default: ColorChoice) -> TuiOptions {
         (false, Some(ColorArg::Never)) => ColorChoice::Never,
         (false, None) => default,
     };
+    (marker, choice)
+}
+
+/// Options from the flags and the environment; `default` is the `--color` of the command.
+fn tui_options(d: &Display, env: &Env, default: ColorChoice) -> TuiOptions {
+    let (marker, choice) = display_choice(d, default);
     TuiOptions {
         marker: env.marker(marker),
         color: env.color_depth(choice),
