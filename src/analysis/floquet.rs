@@ -21,6 +21,13 @@ pub enum Class {
     UnstableComplex,
     /// Sleigh mode only: no physical (A, Omega) maps to this (delta, epsilon).
     Unreachable,
+    /// max |lambda| is beyond the f64 range (about 1.8e308; strong negative mean damping):
+    /// unstable, but the multipliers cannot be printed as numbers (the exponents still can).
+    Overflow,
+    /// Charts only: the point needs more integration steps than a chart point's work budget
+    /// ([`integrate::CHART_MAX_STEPS`]; mean damping beyond about 650, or |delta| + epsilon
+    /// beyond about 1e5): not classified (`floquet` at the point still is).
+    Unresolved,
 }
 
 impl Class {
@@ -33,14 +40,16 @@ impl Class {
             Class::UnstableTwoT => "unstable-2T",
             Class::UnstableComplex => "unstable-complex",
             Class::Unreachable => "unreachable",
+            Class::Overflow => "overflow",
+            Class::Unresolved => "unresolved",
         }
     }
 
-    /// True for the three unstable classes.
+    /// True for the three unstable classes and `Overflow`.
     pub fn is_unstable(self) -> bool {
         matches!(
             self,
-            Class::UnstableT | Class::UnstableTwoT | Class::UnstableComplex
+            Class::UnstableT | Class::UnstableTwoT | Class::UnstableComplex | Class::Overflow
         )
     }
 }
@@ -95,7 +104,8 @@ pub const BOUNDED_TOLERANCE: f64 = 1e-9;
 /// delta in [-0.5, 6.5], epsilon in [0, 2], |xi0|, |xi_cos|, |xi_sin| <= 1.
 ///
 /// Overflow-safe: with very strong negative damping (|lambda| beyond 1.8e308) `max_abs`,
-/// `trace`, `det` and the monodromy saturate at +-inf, while `exponents` and `class` stay exact.
+/// `trace`, `det` and the monodromy saturate at +-inf, while `exponents` stay exact and the
+/// class is [`Class::Overflow`].
 /// Coefficients must be finite (see [`HillEquation::validate`]); otherwise the result holds NaN.
 pub fn floquet(eq: &HillEquation) -> FloquetResult {
     from_scaled_abel(
@@ -290,6 +300,9 @@ fn classify_parts(lambda: &[Complex<f64>; 2], log_max: f64, zero_mean_damping: b
     if log_max < 0.0 {
         return Class::Stable;
     }
+    if log_max >= f64::MAX.ln() {
+        return Class::Overflow;
+    }
     if lambda[0].im != 0.0 {
         Class::UnstableComplex
     } else if lambda[0].re > 0.0 {
@@ -307,9 +320,19 @@ pub fn classify(trace: f64, det: f64, zero_mean_damping: bool) -> Class {
 
 /// max |lambda| and class only (the chart's hot path): the phase gamma is dropped when there is
 /// no periodic damping, since it only shifts time. max |lambda| saturates at +inf beyond the f64
-/// range (never NaN for finite coefficients).
+/// range, with class [`Class::Overflow`] (never NaN for finite coefficients).
+///
+/// Bounded work: at most [`integrate::CHART_MAX_STEPS`] steps per pass. Where max |lambda| >=
+/// sqrt(det M) = exp(-pi xi0) already overflows, the class is `Overflow` without integrating;
+/// a point beyond the budget is `(NaN, Unresolved)`.
 pub fn stability(eq: &HillEquation) -> (f64, Class) {
-    let m = integrate::spectrum(&Coefficients::of(eq));
+    if -std::f64::consts::PI * eq.xi0 >= f64::MAX.ln() {
+        return (f64::INFINITY, Class::Overflow);
+    }
+    let Some(m) = integrate::spectrum_within(&Coefficients::of(eq), integrate::CHART_MAX_STEPS)
+    else {
+        return (f64::NAN, Class::Unresolved);
+    };
     let p = m.p;
     // det p from Abel (det M = exp(-2 pi xi0)), not from the entries (see `from_scaled_abel`).
     let det_p = (-std::f64::consts::TAU * eq.xi0 - 2.0 * m.log_scale).exp();

@@ -1,19 +1,55 @@
 //! The command line: `sleigh-roll [--preset NAME|PATH] [--set FIELD=VALUE ...] [SUBCOMMAND]`.
 //! No subcommand opens the explorer (TUI). Subcommands are thin: parse, build the scenario or
 //! Hill equation, call the library, format JSON (serde_json) or CSV on stdout. Errors go to
-//! stderr as one friendly line, with a non-zero exit code.
+//! stderr as one friendly line, with a non-zero exit code: 2 for a usage error (anything typed
+//! wrong on the command line: unparsable, out of range, a reversed window, a bad `--set`, an
+//! unknown preset name), 1 for a valid request that fails (an unreachable point, an I/O error,
+//! a bad preset file).
 
 mod args;
 mod commands;
 mod full;
 
-pub use args::{Grid, Point, Size, Window};
+pub use args::{
+    AxisWindow, Grid, MAX_HEIGHT, MAX_N_MAX, MAX_SAMPLES, MAX_SAMPLES_PER_PERIOD,
+    MAX_SIMULATE_ROWS, MAX_WIDTH, Point, PxSize, Shard, Size, Window,
+};
 
 use crate::app::preset;
 use crate::app::scenario::{DampingTarget, Mode, Scenario};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::ffi::OsString;
 use std::process::ExitCode;
+
+/// Exit code of a usage error (anything typed wrong on the command line).
+pub const EXIT_USAGE: u8 = 2;
+/// Exit code of a valid request that fails.
+pub const EXIT_FAILURE: u8 = 1;
+
+/// A mistake on the command line found after parsing (a flag value out of range for this
+/// scenario, flags that contradict each other): exit code [`EXIT_USAGE`].
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct UsageError(pub String);
+
+/// Wrap any displayable error as a [`UsageError`].
+pub fn usage(e: impl std::fmt::Display) -> anyhow::Error {
+    UsageError(e.to_string()).into()
+}
+
+/// The exit code for an error of [`commands::dispatch`]: [`EXIT_USAGE`] when the command line
+/// is at fault (a [`UsageError`], a bad `--set`, a preset name that is neither built in nor a
+/// file), [`EXIT_FAILURE`] otherwise.
+pub fn exit_code(e: &anyhow::Error) -> u8 {
+    let usage = e.chain().any(|c| {
+        c.is::<UsageError>()
+            || matches!(
+                c.downcast_ref::<preset::PresetError>(),
+                Some(preset::PresetError::Set { .. } | preset::PresetError::NotFound { .. })
+            )
+    });
+    if usage { EXIT_USAGE } else { EXIT_FAILURE }
+}
 
 /// Explore the parametric roll stability of a hydrodynamic Chaplygin sleigh.
 #[derive(Debug, Parser)]
@@ -130,10 +166,62 @@ pub struct EquationFlags {
     pub xi_bar: Option<f64>,
 }
 
+/// Chart axes other than (delta, epsilon), shared by `chart`, `figure` and `render`.
+#[derive(Debug, Clone, Copy, Default, Args)]
+pub struct AxesFlags {
+    /// The x axis and its window FIELD:MIN:MAX: delta, epsilon, amplitude, omega (sleigh
+    /// mode, the forward map) or a scenario field by TOML path (body.c_psi, damping.xi_bar,
+    /// hill.xi0, ...). Default: the preset's `[chart] x` (delta).
+    #[arg(long, value_name = "FIELD:MIN:MAX", allow_hyphen_values = true)]
+    pub x: Option<AxisWindow>,
+    /// The y axis and its window FIELD:MIN:MAX (default: the preset's, epsilon).
+    #[arg(long, value_name = "FIELD:MIN:MAX", allow_hyphen_values = true)]
+    pub y: Option<AxisWindow>,
+}
+
+impl AxesFlags {
+    /// Set the scenario's axes and windows (validated later with the rest).
+    pub fn apply(&self, s: &mut Scenario) {
+        for (which, a) in [(0, self.x), (1, self.y)] {
+            if let Some(AxisWindow(axis, w)) = a {
+                s.set_axis(which, axis, [w.0, w.1]);
+            }
+        }
+    }
+}
+
 /// A chart layer column.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 #[value(rename_all = "snake_case")]
 pub enum LayerArg {
+    /// Mean damping xi_bar.
+    XiBar,
+    /// Forcing coefficient |C1 / (4 delta - 1)|.
+    Forcing,
+    /// Steady forced-response amplitude of psi, rad.
+    Amplitude,
+}
+
+/// What a figure shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, ValueEnum)]
+pub enum FigureKindArg {
+    /// The stability chart (or --layer) over the scenario's axes.
+    #[default]
+    Chart,
+    /// psi(tau) of the scenario's trajectory models at the cursor.
+    Trajectory,
+    /// The (u, thetadot) limit cycle, planar and rolling (sleigh mode).
+    Figure8,
+}
+
+/// The layer a chart figure shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+#[value(rename_all = "snake_case")]
+pub enum FigureLayerArg {
+    /// Stability classes from max |lambda|.
+    Stability,
+    /// max |lambda| as a heat map (log scale).
+    MaxAbs,
     /// Mean damping xi_bar.
     XiBar,
     /// Forcing coefficient |C1 / (4 delta - 1)|.
@@ -204,8 +292,9 @@ pub enum Command {
         /// Sleigh mode: torque frequency Omega, rad/s.
         #[arg(long, allow_negative_numbers = true, value_parser = args::finite, requires = "amplitude")]
         omega: Option<f64>,
-        /// Number of periods (2 pi in tau) (default: the preset's).
-        #[arg(long)]
+        /// Number of periods (2 pi in tau), 1..=10000 (default: the preset's); periods x
+        /// samples-per-period is at most 1000000.
+        #[arg(long, value_parser = args::periods)]
         periods: Option<u32>,
         /// Initial roll angle psi(0), rad (default: the preset's).
         #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
@@ -213,8 +302,8 @@ pub enum Command {
         /// Initial roll rate dpsi/dtau(0) (default: the preset's).
         #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
         psidot0: Option<f64>,
-        /// Output samples per period.
-        #[arg(long, default_value_t = 64)]
+        /// Output samples per period, 1..=10000.
+        #[arg(long, default_value_t = 64, value_parser = args::samples_per_period)]
         samples_per_period: usize,
         #[command(flatten)]
         equation: EquationFlags,
@@ -232,10 +321,17 @@ pub enum Command {
         /// epsilon of the point (default: the preset's cursor).
         #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
         epsilon: Option<f64>,
+        /// Sleigh mode: torque amplitude A, N m (with --omega, instead of --delta/--epsilon;
+        /// the forward map).
+        #[arg(long, allow_negative_numbers = true, value_parser = args::finite, requires = "omega", conflicts_with_all = ["delta", "epsilon"])]
+        amplitude: Option<f64>,
+        /// Sleigh mode: torque frequency Omega, rad/s.
+        #[arg(long, allow_negative_numbers = true, value_parser = args::finite, requires = "amplitude")]
+        omega: Option<f64>,
         #[command(flatten)]
         equation: EquationFlags,
     },
-    /// A stability chart as CSV `delta,epsilon,max_abs,class[,LAYER...]`.
+    /// A stability chart as CSV `X,Y,max_abs,class[,LAYER...]` (X,Y = delta,epsilon by default).
     Chart {
         /// delta window MIN:MAX (default: the preset's).
         #[arg(long, allow_hyphen_values = true)]
@@ -243,7 +339,7 @@ pub enum Command {
         /// epsilon window MIN:MAX (default: the preset's).
         #[arg(long, allow_hyphen_values = true)]
         epsilon: Option<Window>,
-        /// Grid NDxNE, endpoints included (default: the preset's).
+        /// Grid NDxNE, endpoints included, each in 2..=2000 (default: the preset's).
         #[arg(long)]
         grid: Option<Grid>,
         /// Extra layer columns (repeatable or comma separated).
@@ -252,19 +348,29 @@ pub enum Command {
         /// Print `computed N points in X ms on T threads` to stderr.
         #[arg(long)]
         stats: bool,
+        /// Compute only shard K of N (K from 0): a contiguous block of about 1/N of the rows.
+        /// Shard 0 (with its header) and shards 1..N-1 (with --no-header), concatenated in
+        /// order, are byte for byte the unsharded CSV.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<Shard>,
+        /// Omit the CSV header line.
+        #[arg(long)]
+        no_header: bool,
+        #[command(flatten)]
+        axes: AxesFlags,
         #[command(flatten)]
         equation: EquationFlags,
     },
     /// Transition curves as CSV `n,side,epsilon,delta`.
     Curves {
-        /// Largest epsilon (default: the top of the preset's window).
-        #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+        /// Largest epsilon, 0..=1000 (default: the top of the preset's window).
+        #[arg(long, allow_negative_numbers = true, value_parser = args::non_negative)]
         epsilon_max: Option<f64>,
-        /// Number of epsilon values from 0 to epsilon-max inclusive.
-        #[arg(long, default_value_t = 11)]
+        /// Number of epsilon values from 0 to epsilon-max inclusive, 1..=10000.
+        #[arg(long, default_value_t = 11, value_parser = args::samples)]
         samples: usize,
-        /// Highest tongue n (tongues 0..=n-max).
-        #[arg(long, default_value_t = 4)]
+        /// Highest tongue n (tongues 0..=n-max), 0..=50.
+        #[arg(long, default_value_t = 4, value_parser = args::n_max)]
         n_max: u32,
         #[command(flatten)]
         equation: EquationFlags,
@@ -280,9 +386,66 @@ pub enum Command {
         #[arg(long)]
         force: bool,
     },
+    /// Write a figure (SVG or PNG, by the extension of --out) of the scenario.
+    Figure {
+        /// What the figure shows.
+        #[arg(long, value_enum, default_value_t = FigureKindArg::Chart)]
+        kind: FigureKindArg,
+        /// The chart layer (default: the preset's `chart.layer`).
+        #[arg(long, value_enum)]
+        layer: Option<FigureLayerArg>,
+        /// Figure size WxH in px (the SVG's nominal size).
+        #[arg(long, default_value = "1200x800")]
+        px: PxSize,
+        /// Grid NXxNY of the chart, endpoints included (default: the preset's).
+        #[arg(long)]
+        grid: Option<Grid>,
+        /// Title (default: the preset's name).
+        #[arg(long)]
+        title: Option<String>,
+        #[command(flatten)]
+        axes: AxesFlags,
+        /// Output file, ending in .svg or .png (written atomically).
+        #[arg(long, value_name = "FILE", value_parser = args::figure_path)]
+        out: std::path::PathBuf,
+    },
+    /// Serve the explorer over SSH: one explorer per connection, nothing else (README:
+    /// "Serving the explorer over SSH").
+    Serve {
+        /// Address to listen on.
+        #[arg(long, value_name = "ADDR:PORT", default_value = "127.0.0.1:2222")]
+        listen: std::net::SocketAddr,
+        /// OpenSSH authorized_keys file of the users [default: ~/.ssh/authorized_keys].
+        #[arg(long, value_name = "FILE", conflicts_with = "open")]
+        authorized_keys: Option<std::path::PathBuf>,
+        /// Accept any public key (a public demo; prints a warning).
+        #[arg(long)]
+        open: bool,
+        /// Host key, generated on first start (mode 0600) [default:
+        /// $XDG_STATE_HOME/sleigh-roll/ssh_host_ed25519_key, else
+        /// ~/.local/state/sleigh-roll/ssh_host_ed25519_key].
+        #[arg(long, value_name = "FILE")]
+        host_key: Option<std::path::PathBuf>,
+        /// At most this many sessions at once; further connections are refused with a message.
+        #[arg(long, value_name = "N", default_value_t = 16, value_parser = clap::value_parser!(u32).range(1..=4096))]
+        max_sessions: u32,
+        /// Close a session after this many seconds without input.
+        #[arg(long, value_name = "SECONDS", default_value_t = 1800, value_parser = clap::value_parser!(u64).range(1..=31_536_000))]
+        idle_timeout: u64,
+        /// Directory whose *.toml presets the picker offers, read-only [default: the working
+        /// directory].
+        #[arg(long, value_name = "DIR")]
+        preset_dir: Option<std::path::PathBuf>,
+        /// Let sessions save scenarios (`s`) into DIR, by plain file name; without it saving
+        /// is disabled.
+        #[arg(long, value_name = "DIR")]
+        allow_save: Option<std::path::PathBuf>,
+        #[command(flatten)]
+        display: Display,
+    },
     /// Print one explorer frame as plain text, after all background work.
     Render {
-        /// Terminal size WxH.
+        /// Terminal size WxH, at most 1000x500.
         #[arg(long, default_value = "120x40")]
         size: Size,
         /// Cursor DELTA,EPSILON (default: the preset's).
@@ -317,7 +480,7 @@ where
         Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("sleigh-roll: error: {e:#}");
-            ExitCode::FAILURE
+            ExitCode::from(exit_code(&e))
         }
     }
 }
@@ -396,23 +559,23 @@ impl EquationFlags {
         if s.mode == Mode::Sleigh && !given.is_empty() {
             // The Hill-equation flags imply hill mode unless sleigh mode was asked for.
             if self.mode == Some(ModeArg::Sleigh) {
-                anyhow::bail!(
+                return Err(usage(format!(
                     "{} set(s) the nondimensional Hill equation, but --mode sleigh takes its \
                      coefficients from the physical model; use --mode hill",
                     given.join(", ")
-                );
+                )));
             }
             s.mode = Mode::Hill;
         }
         if let Some(x) = self.xi_bar {
             if s.mode == Mode::Hill {
-                anyhow::bail!(
-                    "--xi-bar applies to sleigh mode; in hill mode set the mean damping with --xi0"
-                );
+                return Err(usage(
+                    "--xi-bar applies to sleigh mode; in hill mode set the mean damping with --xi0",
+                ));
             }
             s.damping = Some(DampingTarget { xi_bar: x });
         }
-        s.validate()?;
+        s.validate().map_err(usage)?;
         Ok(())
     }
 }

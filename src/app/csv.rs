@@ -26,13 +26,25 @@ pub fn write_chart<W: Write>(
     layers: &[LayerName],
     header: bool,
 ) -> io::Result<()> {
+    write_chart_axes(out, ("delta", "epsilon"), points, layers, header)
+}
+
+/// [`write_chart`] over other chart axes: the header starts with the two axis names
+/// (`amplitude,omega,max_abs,class`, ...), the rows with each point's x and y.
+pub fn write_chart_axes<W: Write>(
+    out: &mut W,
+    (x, y): (&str, &str),
+    points: &[ChartPoint],
+    layers: &[LayerName],
+    header: bool,
+) -> io::Result<()> {
     let layers: Vec<LayerName> = layers
         .iter()
         .copied()
         .filter(|l| layer_column(*l).is_some())
         .collect();
     if header {
-        write!(out, "delta,epsilon,max_abs,class")?;
+        write!(out, "{x},{y},max_abs,class")?;
         for l in &layers {
             write!(out, ",{}", layer_column(*l).unwrap_or_default())?;
             if *l == LayerName::Amplitude {

@@ -1,9 +1,12 @@
 //! The application layer: scenarios and presets (TOML), the headless CLI and the TUI.
 //! The only layer that does I/O or knows about terminals.
 
+pub mod axes;
 pub mod cli;
 pub mod colormap;
 pub mod csv;
+pub mod figure;
 pub mod preset;
 pub mod scenario;
+pub mod serve;
 pub mod tui;

@@ -1,17 +1,23 @@
 //! The subcommands' bodies: build the scenario or equation, call the library, format.
 
-use super::{Cli, ColorArg, Command, Display, Global, LayerArg, MarkerArg, ModelArg};
-use crate::analysis::chart::Layers;
+use super::{
+    Cli, ColorArg, Command, Display, FigureKindArg, FigureLayerArg, Global, LayerArg, MarkerArg,
+    ModelArg, Shard,
+};
+use super::{MAX_SIMULATE_ROWS, usage};
+use crate::analysis::chart::{self, Layers};
 use crate::analysis::curves;
-use crate::analysis::floquet::{Complex, FloquetResult, floquet};
+use crate::analysis::floquet::{Class, Complex, FloquetResult, floquet};
 use crate::analysis::hill::HillEquation;
 use crate::analysis::response::{self, ResponseModel};
-use crate::analysis::source::PointEquation;
+use crate::analysis::source::{EquationSource, PointEquation, SleighSource};
+use crate::app::axes::Plane;
+use crate::app::figure::{self, FigureOptions, Kind};
 use crate::app::preset;
-use crate::app::scenario::{LayerName, MAX_PERIODS, Mode, Scenario};
+use crate::app::scenario::{self, LayerName, MAX_EPSILON, Mode, Scenario};
 use crate::app::tui::detect::{ColorChoice, Env};
 use crate::app::tui::{self, ColorDepth, Marker, TuiOptions};
-use crate::model::body::Body;
+use crate::model::ModelError;
 use crate::model::inverse;
 use crate::model::limit_cycle::{Gait, LimitCycle};
 use crate::model::roll::RollCoefficients;
@@ -38,32 +44,54 @@ pub fn dispatch(cli: Cli) -> Result<()> {
         }
         Some(Command::LimitCycle { amplitude, omega }) => {
             let (s, _) = super::scenario(&global)?;
-            let body = Body::new(s.body)?;
-            let gait = Gait { amplitude, omega };
-            let lc = LimitCycle::solve(&body, gait)?;
-            let roll = RollCoefficients::compute(&body, gait, &lc);
-            print_json(&PhysicalJson::new(gait, body.params.c_psi, &lc, &roll))
+            // The preset's body in any mode, with its C_psi or held mean damping.
+            let sleigh = SleighSource {
+                body: s.body()?,
+                xi_bar: s.damping.map(|d| d.xi_bar),
+            };
+            let Some(ph) = sleigh
+                .at_gait(Gait { amplitude, omega })
+                .map_err(gait_error)?
+                .physical
+            else {
+                anyhow::bail!("the forward map gave no physical point");
+            };
+            print_json(&PhysicalJson::new(
+                ph.gait,
+                ph.c_psi,
+                &ph.limit_cycle,
+                &ph.roll,
+            ))
         }
         Some(Command::Floquet {
             model,
             delta,
             epsilon,
+            amplitude,
+            omega,
             equation,
         }) => {
             let (mut s, _) = super::scenario(&global)?;
             equation.apply(&mut s)?;
-            let (d, e) = (
-                delta.unwrap_or(s.cursor.delta),
-                epsilon.unwrap_or(s.cursor.epsilon),
-            );
-            let p = s.source()?.at(d, e).map_err(|u| anyhow::anyhow!("{u}"))?;
+            let p = match (amplitude, omega) {
+                (Some(a), Some(w)) => gait_point(&s, a, w)?,
+                _ => {
+                    let (d, e) = (
+                        delta.unwrap_or(s.cursor.delta),
+                        epsilon.unwrap_or(s.cursor.epsilon),
+                    );
+                    scenario::check_point(d, e).map_err(usage)?;
+                    s.source()?.at(d, e).map_err(|u| anyhow::anyhow!("{u}"))?
+                }
+            };
             if model == super::FloquetModel::Full {
                 return super::full::floquet(&s, &p);
             }
             let eq = p.equation;
             let gait = p.physical.map(|ph| (ph.gait, ph.c_psi, ph.limit_cycle.u_c));
             let fl = floquet(&eq);
-            if !(fl.max_abs.is_finite() && fl.trace.is_finite() && fl.det.is_finite()) {
+            let finite = fl.max_abs.is_finite() && fl.trace.is_finite() && fl.det.is_finite();
+            if fl.class != Class::Overflow && !finite {
                 anyhow::bail!(
                     "the Floquet analysis at (delta = {}, epsilon = {}) gave a non-finite monodromy \
                      (mean damping xi_bar = {}); not reporting it as a number",
@@ -80,6 +108,7 @@ pub fn dispatch(cli: Cli) -> Result<()> {
             xi_bar,
         }) => {
             let (s, _) = super::scenario(&global)?;
+            scenario::check_point(delta, epsilon).map_err(usage)?;
             let body = s.body()?;
             let target = xi_bar.or(s.damping.map(|d| d.xi_bar));
             let p = match target {
@@ -94,6 +123,9 @@ pub fn dispatch(cli: Cli) -> Result<()> {
             grid,
             layer,
             stats,
+            shard,
+            no_header,
+            axes,
             equation,
         }) => {
             let (mut s, _) = super::scenario(&global)?;
@@ -106,8 +138,10 @@ pub fn dispatch(cli: Cli) -> Result<()> {
             if let Some(g) = grid {
                 s.chart.grid = [g.0, g.1];
             }
+            // The window flags are checked like the preset's window (span, bounds).
+            axes.apply(&mut s);
             equation.apply(&mut s)?;
-            chart(&s, &layer, stats)
+            chart(&s, &layer, stats, shard, !no_header)
         }
         Some(Command::Curves {
             epsilon_max,
@@ -118,14 +152,10 @@ pub fn dispatch(cli: Cli) -> Result<()> {
             let (mut s, _) = super::scenario(&global)?;
             equation.apply(&mut s)?;
             let e_max = epsilon_max.unwrap_or(s.chart.epsilon[1]);
-            if !e_max.is_finite() || e_max < 0.0 {
-                anyhow::bail!("--epsilon-max must be a finite number >= 0 (got {e_max})");
-            }
-            if !(1..=100_000).contains(&samples) {
-                anyhow::bail!("--samples must be in 1..=100000 (got {samples})");
-            }
-            if n_max > 50 {
-                anyhow::bail!("--n-max must be in 0..=50 (got {n_max})");
+            if e_max > MAX_EPSILON {
+                return Err(usage(format!(
+                    "--epsilon-max must be in 0..={MAX_EPSILON} (got {e_max})"
+                )));
             }
             let source = s.source()?;
             let rows = curves::transition_curves(&source, e_max, samples, n_max);
@@ -152,48 +182,25 @@ pub fn dispatch(cli: Cli) -> Result<()> {
             let (mut s, _) = super::scenario(&global)?;
             equation.apply(&mut s)?;
             let periods = periods.unwrap_or(s.trajectory.periods);
-            if !(1..=MAX_PERIODS).contains(&periods) {
-                anyhow::bail!("--periods must be in 1..={MAX_PERIODS} (got {periods})");
-            }
-            if !(1..=10_000).contains(&samples_per_period) {
-                anyhow::bail!(
-                    "--samples-per-period must be in 1..=10000 (got {samples_per_period})"
-                );
+            let rows = u64::from(periods) * samples_per_period as u64;
+            if rows > MAX_SIMULATE_ROWS {
+                return Err(usage(format!(
+                    "--periods x --samples-per-period must be at most {MAX_SIMULATE_ROWS} \
+                     (got {periods} x {samples_per_period} = {rows})"
+                )));
             }
             let psi0 = psi0.unwrap_or(s.trajectory.psi0);
             let psidot0 = psidot0.unwrap_or(s.trajectory.psidot0);
             let point = match (amplitude, omega) {
-                (Some(a), Some(w)) => {
-                    if s.mode == Mode::Hill {
-                        anyhow::bail!(
-                            "--amplitude/--omega give a physical gait: sleigh mode only (drop --mode hill)"
-                        );
-                    }
-                    let body = s.body()?;
-                    let mut p = inverse::forward(
-                        &body,
-                        Gait {
-                            amplitude: a,
-                            omega: w,
-                        },
-                    )?;
-                    if let Some(d) = s.damping {
-                        // Hold the mean damping as the inverse map does (`eq:avg_damping`).
-                        p.c_psi = (d.xi_bar * w - body.xi2 * p.limit_cycle.u_c) / body.xi1;
-                        p.roll.xi0 = d.xi_bar;
-                    }
-                    PointEquation {
-                        equation: HillEquation::from_roll(&p.roll),
-                        physical: Some(p),
-                    }
-                }
-                _ => s
-                    .source()?
-                    .at(
+                (Some(a), Some(w)) => gait_point(&s, a, w)?,
+                _ => {
+                    let (d, e) = (
                         delta.unwrap_or(s.cursor.delta),
                         epsilon.unwrap_or(s.cursor.epsilon),
-                    )
-                    .map_err(|u| anyhow::anyhow!("{u}"))?,
+                    );
+                    scenario::check_point(d, e).map_err(usage)?;
+                    s.source()?.at(d, e).map_err(|u| anyhow::anyhow!("{u}"))?
+                }
             };
             let mut out = std::io::BufWriter::new(std::io::stdout().lock());
             match model {
@@ -247,6 +254,85 @@ pub fn dispatch(cli: Cli) -> Result<()> {
             out.flush()?;
             Ok(())
         }
+        Some(Command::Figure {
+            kind,
+            layer,
+            px,
+            grid,
+            title,
+            axes,
+            out,
+        }) => {
+            let (mut s, name) = super::scenario(&global)?;
+            axes.apply(&mut s);
+            if let Some(g) = grid {
+                s.chart.grid = [g.0, g.1];
+            }
+            if let Some(l) = layer {
+                s.chart.layer = match l {
+                    FigureLayerArg::Stability => LayerName::Stability,
+                    FigureLayerArg::MaxAbs => LayerName::MaxAbs,
+                    FigureLayerArg::XiBar => LayerName::XiBar,
+                    FigureLayerArg::Forcing => LayerName::Forcing,
+                    FigureLayerArg::Amplitude => LayerName::Amplitude,
+                };
+            }
+            s.validate()?;
+            let opts = FigureOptions {
+                kind: match kind {
+                    FigureKindArg::Chart => Kind::Chart,
+                    FigureKindArg::Trajectory => Kind::Trajectory,
+                    FigureKindArg::Figure8 => Kind::Figure8,
+                },
+                size: (px.0, px.1),
+                title: title.unwrap_or(name),
+                subtitle: s.description.clone(),
+            };
+            figure::write(&s, &opts, &out)?;
+            eprintln!("wrote {}", out.display());
+            Ok(())
+        }
+        Some(Command::Serve {
+            listen,
+            authorized_keys,
+            open,
+            host_key,
+            max_sessions,
+            idle_timeout,
+            preset_dir,
+            allow_save,
+            display,
+        }) => {
+            let (s, name) = super::scenario(&global)?;
+            tui::fields::check(&s).map_err(|e| anyhow::anyhow!(e))?;
+            let (marker, color) = display_choice(&display, ColorChoice::Auto);
+            let dir = |flag: &str, p: std::path::PathBuf| -> Result<std::path::PathBuf> {
+                anyhow::ensure!(p.is_dir(), "{flag} {}: not a directory", p.display());
+                Ok(p)
+            };
+            let presets = dir("--preset-dir", preset_dir.unwrap_or_else(|| ".".into()))?;
+            let save = allow_save.map(|p| dir("--allow-save", p)).transpose()?;
+            crate::app::serve::run(crate::app::serve::ServeOptions {
+                listen,
+                authorized_keys,
+                open,
+                host_key,
+                max_sessions: max_sessions as usize,
+                idle_timeout: std::time::Duration::from_secs(idle_timeout),
+                display: crate::app::serve::session::RemoteDisplay {
+                    marker,
+                    color,
+                    mouse: !display.no_mouse,
+                },
+                explorer: tui::terminal::Explorer {
+                    engine: std::sync::Arc::new(tui::engine::AnalysisEngine),
+                    scenario: s,
+                    preset_name: name,
+                    opts: TuiOptions::default(),
+                    storage: tui::storage::Storage::Served { presets, save },
+                },
+            })
+        }
         Some(Command::Render {
             size,
             cursor,
@@ -268,20 +354,36 @@ pub fn dispatch(cli: Cli) -> Result<()> {
                 opts.color = ColorDepth::TrueColor;
             }
             opts.mouse = false;
-            let frame =
-                tui::render_frame(&s, &name, size.0, size.1, cursor.map(|p| (p.0, p.1)), &opts)?;
+            if let Some(p) = cursor {
+                scenario::check_point(p.0, p.1).map_err(usage)?;
+            }
+            let (frame, errors) =
+                tui::render_report(&s, &name, size.0, size.1, cursor.map(|p| (p.0, p.1)), &opts)?;
             let mut out = std::io::stdout().lock();
             out.write_all(frame.as_bytes())?;
             if !frame.ends_with('\n') {
                 out.write_all(b"\n")?;
+            }
+            out.flush()?;
+            // The frame is printed either way; an analysis error in it fails the command.
+            if !errors.is_empty() {
+                anyhow::bail!("the frame shows an analysis error: {}", errors.join("; "));
             }
             Ok(())
         }
     }
 }
 
-/// `chart`: CSV `delta,epsilon,max_abs,class[,LAYER...]`, row-major (epsilon outer).
-fn chart(s: &Scenario, layers: &[LayerArg], stats: bool) -> Result<()> {
+/// `chart`: CSV `X,Y,max_abs,class[,LAYER...]` over the scenario's axes (X,Y = delta,epsilon
+/// by default), row-major (Y outer); with a shard K/N only the rows of `chart::shard`, with
+/// `header` false no header line.
+fn chart(
+    s: &Scenario,
+    layers: &[LayerArg],
+    stats: bool,
+    shard: Option<Shard>,
+    header: bool,
+) -> Result<()> {
     let mut spec = s.chart_spec();
     spec.layers = Layers {
         xi_bar: layers.contains(&LayerArg::XiBar),
@@ -289,18 +391,24 @@ fn chart(s: &Scenario, layers: &[LayerArg], stats: bool) -> Result<()> {
         amplitude: layers.contains(&LayerArg::Amplitude),
     };
     let cancel = AtomicBool::new(false);
-    let chart = crate::analysis::chart::sweep(&spec, &s.source()?, &cancel, None)?;
+    let Shard(k, n) = shard.unwrap_or(Shard(0, 1));
+    let rows = chart::shard(spec.len(), k, n)
+        .ok_or_else(|| anyhow::anyhow!("--shard {k}/{n}: K must be < N"))?;
+    let start = std::time::Instant::now();
+    let plane = Plane::new(s)?;
+    let points = chart::sweep_range(&spec, &plane, rows, &cancel, None)?;
     if stats {
         eprintln!(
             "computed {} points in {:.1} ms on {} threads",
-            chart.points.len(),
-            chart.elapsed.as_secs_f64() * 1e3,
-            chart.threads
+            points.len(),
+            start.elapsed().as_secs_f64() * 1e3,
+            chart::threads()
         );
     }
     let mut out = std::io::BufWriter::new(std::io::stdout().lock());
     let names: Vec<LayerName> = layers.iter().map(|l| layer_name(*l)).collect();
-    crate::app::csv::write_chart(&mut out, &chart.points, &names, true)?;
+    let axes = (plane.x.name(), plane.y.name());
+    crate::app::csv::write_chart_axes(&mut out, axes, &points, &names, header)?;
     out.flush()?;
     Ok(())
 }
@@ -310,6 +418,19 @@ fn layer_name(l: LayerArg) -> LayerName {
         LayerArg::XiBar => LayerName::XiBar,
         LayerArg::Forcing => LayerName::Forcing,
         LayerArg::Amplitude => LayerName::Amplitude,
+    }
+}
+
+/// The point of a gait (A, Omega) through the forward map (sleigh mode), with the scenario's
+/// C_psi or held mean damping.
+fn gait_point(s: &Scenario, amplitude: f64, omega: f64) -> Result<PointEquation> {
+    match s.source()? {
+        EquationSource::Sleigh(sleigh) => Ok(sleigh
+            .at_gait(Gait { amplitude, omega })
+            .map_err(gait_error)?),
+        EquationSource::Hill(_) => anyhow::bail!(
+            "--amplitude/--omega give a physical gait: sleigh mode only (drop --mode hill)"
+        ),
     }
 }
 
@@ -324,8 +445,9 @@ fn explorer(global: &Global, display: &Display) -> Result<()> {
     tui::run(s, name, tui_options(display, &env, ColorChoice::Auto))
 }
 
-/// Options from the flags and the environment; `default` is the `--color` of the command.
-fn tui_options(d: &Display, env: &Env, default: ColorChoice) -> TuiOptions {
+/// The display flags as choices: the marker given (if any) and the `--color` choice
+/// (`default` when none is given).
+fn display_choice(d: &Display, default: ColorChoice) -> (Option<Marker>, ColorChoice) {
     let marker = d.marker.map(|m| match m {
         MarkerArg::Braille => Marker::Braille,
         MarkerArg::Halfblock => Marker::HalfBlock,
@@ -338,6 +460,12 @@ fn tui_options(d: &Display, env: &Env, default: ColorChoice) -> TuiOptions {
         (false, Some(ColorArg::Never)) => ColorChoice::Never,
         (false, None) => default,
     };
+    (marker, choice)
+}
+
+/// Options from the flags and the environment; `default` is the `--color` of the command.
+fn tui_options(d: &Display, env: &Env, default: ColorChoice) -> TuiOptions {
+    let (marker, choice) = display_choice(d, default);
     TuiOptions {
         marker: env.marker(marker),
         color: env.color_depth(choice),
@@ -445,16 +573,18 @@ impl From<Complex<f64>> for ComplexJson {
 /// `floquet` output: the point, the Floquet keys of the analysis issue, the equation's
 /// coefficients and, in sleigh mode, the physical point.
 #[derive(Serialize)]
+/// With class `overflow` the values beyond the f64 range (monodromy, multipliers, max_abs,
+/// trace, det) are `null`; the exponents stay exact.
 struct FloquetJson {
     mode: &'static str,
     delta: f64,
     epsilon: f64,
-    monodromy: [[f64; 2]; 2],
-    multipliers: [ComplexJson; 2],
+    monodromy: Option<[[f64; 2]; 2]>,
+    multipliers: Option<[ComplexJson; 2]>,
     exponents: [ComplexJson; 2],
-    max_abs: f64,
-    trace: f64,
-    det: f64,
+    max_abs: Option<f64>,
+    trace: Option<f64>,
+    det: Option<f64>,
     class: &'static str,
     #[serde(flatten)]
     coefficients: CoefficientsJson,
@@ -479,12 +609,21 @@ impl FloquetJson {
             mode: mode_str(mode),
             delta: eq.delta,
             epsilon: eq.epsilon,
-            monodromy: f.monodromy,
-            multipliers: f.multipliers.map(ComplexJson::from),
+            monodromy: f
+                .monodromy
+                .iter()
+                .flatten()
+                .all(|x| x.is_finite())
+                .then_some(f.monodromy),
+            multipliers: f
+                .multipliers
+                .iter()
+                .all(|z| z.re.is_finite() && z.im.is_finite())
+                .then(|| f.multipliers.map(ComplexJson::from)),
             exponents: f.exponents.map(ComplexJson::from),
-            max_abs: f.max_abs,
-            trace: f.trace,
-            det: f.det,
+            max_abs: finite(f.max_abs),
+            trace: finite(f.trace),
+            det: finite(f.det),
             class: f.class.as_str(),
             coefficients: CoefficientsJson::new(eq),
             amplitude: gait.map(|g| g.0.amplitude),
@@ -493,6 +632,20 @@ impl FloquetJson {
             u_c: gait.map(|g| g.2),
         }
     }
+}
+
+/// A gait given on the command line (--amplitude, --omega) out of its range is a usage error;
+/// any other model failure is not.
+fn gait_error(e: ModelError) -> anyhow::Error {
+    match e {
+        ModelError::Input { .. } => usage(e),
+        other => other.into(),
+    }
+}
+
+/// Some(v) for a finite v.
+fn finite(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
 }
 
 /// `sleigh-roll presets`: one line per built-in preset, name and description.

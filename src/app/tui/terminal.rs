@@ -12,6 +12,7 @@
 use super::TuiOptions;
 use super::engine::{AnalysisEngine, Engine};
 use super::state::State;
+use super::storage::Storage;
 use super::update::{Command, Event, start, update};
 use super::view::view;
 use super::worker::Runtime;
@@ -118,7 +119,7 @@ fn coalesce(events: &Receiver<Event>, state: &State, deadline: Instant) -> Optio
 
 /// Ctrl-Z: give the terminal back ([`leave`]), let the frontend stop the process, then take
 /// the terminal again ([`enter`]) and clear it so the next draw repaints everything. False when
-/// the frontend cannot suspend.
+/// the frontend cannot suspend (then nothing is stopped, and the screen is repainted anyway).
 fn suspend<F: Frontend, W: Write>(
     frontend: &mut F,
     terminal: &mut Terminal<CrosstermBackend<W>>,
@@ -127,7 +128,14 @@ fn suspend<F: Frontend, W: Write>(
     leave(&mut frontend.writer()?, opts)?;
     let stopped = frontend.suspend()?;
     enter(&mut frontend.writer()?, opts)?;
-    terminal.clear()?;
+    // Clear the screen, then draw an empty frame so ratatui's previous buffer matches it and the
+    // next draw repaints every cell (`Terminal::clear` would query the cursor position, whose
+    // reply the input thread would take).
+    queue!(
+        terminal.backend_mut(),
+        crossterm::terminal::Clear(crossterm::terminal::ClearType::All)
+    )?;
+    terminal.draw(|_| {})?;
     Ok(stopped)
 }
 
@@ -142,6 +150,8 @@ pub struct Explorer {
     pub preset_name: String,
     /// Display options.
     pub opts: TuiOptions,
+    /// Where presets come from and saves go.
+    pub storage: Storage,
 }
 
 /// Writes [`leave`] and tears the frontend down when dropped (every exit path of a session).
@@ -173,6 +183,7 @@ pub fn run_session<F: Frontend>(
         scenario,
         preset_name,
         opts,
+        storage,
     } = explorer;
     super::fields::check(&scenario).map_err(|e| anyhow::anyhow!(e))?;
     frontend.setup()?;
@@ -191,7 +202,7 @@ pub fn run_session<F: Frontend>(
         Terminal::with_options(CrosstermBackend::new(w), TerminalOptions { viewport })?;
     guard.frontend.start_input(tx.clone());
     let resume_tx = tx.clone();
-    let runtime = Runtime::new(engine, tx);
+    let runtime = Runtime::with_storage(engine, tx, storage);
     let mut state = State::new(scenario, &preset_name, (width, height));
     state.interactive = true;
     state.progressive = true;
@@ -333,6 +344,7 @@ pub fn run_with(
         scenario,
         preset_name,
         opts,
+        storage: Storage::Local,
     };
     run_session(&mut LocalTerminal, tx, rx, explorer)
 }

@@ -4,6 +4,7 @@
 
 use super::engine::{ChartRequest, Engine, JobError};
 use super::state::{PresetEntry, State};
+use super::storage::Storage;
 use super::update::{Command, Event, start, update};
 use super::{TuiOptions, view};
 use crate::app::scenario::Scenario;
@@ -491,11 +492,17 @@ impl JobSlot {
 pub struct Runtime {
     slots: [Arc<JobSlot>; 4],
     tx: Sender<Event>,
+    storage: Storage,
 }
 
 impl Runtime {
-    /// Start the worker threads; results go to `tx`.
+    /// Start the worker threads; results go to `tx`; presets and saves are local.
     pub fn new(engine: Arc<dyn Engine>, tx: Sender<Event>) -> Self {
+        Self::with_storage(engine, tx, Storage::Local)
+    }
+
+    /// Start the worker threads with a file policy for the preset and save commands.
+    pub fn with_storage(engine: Arc<dyn Engine>, tx: Sender<Event>, storage: Storage) -> Self {
         let slots: [Arc<JobSlot>; 4] = std::array::from_fn(|k| {
             Arc::new(JobSlot::new(if k == 1 {
                 CURVES_QUIET
@@ -527,7 +534,7 @@ impl Runtime {
                 }
             });
         }
-        Self { slots, tx }
+        Self { slots, tx, storage }
     }
 
     /// Hand a command to its worker (I/O commands run right here; they are small).
@@ -547,16 +554,23 @@ impl Runtime {
                 });
                 return;
             }
-            _ => {
-                let tx = Mutex::new(self.tx.clone());
-                let never = AtomicBool::new(false);
-                execute(&super::engine::AnalysisEngine, cmd, &never, &|e| {
-                    let _ = tx.lock().expect("sender").send(e);
-                });
-                return;
+            // File commands go through the session's storage policy.
+            Command::ListPresets => return self.send(Event::PresetList(self.storage.list())),
+            Command::LoadPreset(name) => {
+                return self.send(Event::PresetLoaded(self.storage.load(name)));
             }
+            Command::Save {
+                scenario,
+                path,
+                force,
+            } => return self.send(self.storage.save(scenario, path, *force)),
+            Command::Export(req) => return self.send(self.storage.export(req)),
         };
         self.slots[k].submit(cmd);
+    }
+
+    fn send(&self, ev: Event) {
+        let _ = self.tx.send(ev);
     }
 
     /// Cancel running work and stop the workers.
@@ -580,8 +594,13 @@ pub mod io {
     /// Built-in presets, then `*.toml` files in the current directory (user scenarios) with
     /// their `description` field (read without validating, so a broken file still lists).
     pub fn list_presets() -> Vec<PresetEntry> {
+        list_presets_in(std::path::Path::new("."))
+    }
+
+    /// Built-in presets, then the `*.toml` files of `dir`, as [`list_presets`].
+    pub fn list_presets_in(dir: &std::path::Path) -> Vec<PresetEntry> {
         let mut out = crate::app::tui::update::builtin_entries();
-        if let Ok(rd) = std::fs::read_dir(".") {
+        if let Ok(rd) = std::fs::read_dir(dir) {
             let mut files: Vec<std::path::PathBuf> = rd
                 .filter_map(|e| e.ok())
                 .map(|e| e.path())

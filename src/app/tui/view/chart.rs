@@ -45,13 +45,15 @@ impl ChartFill<'_> {
             return None;
         }
         let p = c.nearest(x, y)?;
-        Some(if p.class == Class::Unreachable {
-            Look::Unreachable
-        } else if p.class.is_unstable() {
-            Look::Unstable
-        } else {
-            Look::Stable
-        })
+        Some(
+            if matches!(p.class, Class::Unreachable | Class::Unresolved) {
+                Look::Unreachable
+            } else if p.class.is_unstable() {
+                Look::Unstable
+            } else {
+                Look::Stable
+            },
+        )
     }
 
     fn color(&self, look: &Look) -> Color {
@@ -270,6 +272,9 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
             }
         }
     }
+    if width(&spans) > w {
+        spans.retain(|sp| !sp.content.starts_with('['));
+    }
     Paragraph::new(Line::from(spans)).render(legend_r, buf);
 }
 
@@ -323,8 +328,11 @@ fn legend(state: &State, chart: Option<&ChartData>, th: &Theme) -> Vec<Span<'sta
                 .and_then(|c| c.nearest(cd, ce))
                 .and_then(|p| sp.value(p));
             // The cursor's value first: it is what the user looks for.
-            let text = heatmap::legend(&sp, map.as_ref().map(|m| &m.0), at);
-            out.push(Span::raw(format!("{text}  ")));
+            let (text, units) = heatmap::legend(&sp, map.as_ref().map(|m| &m.0), at);
+            out.push(Span::raw(format!("{text} ")));
+            if !units.is_empty() {
+                out.push(Span::raw(format!("{units}  ")));
+            }
             let outline = if th.marker == Marker::Ascii {
                 "#"
             } else {

@@ -68,6 +68,8 @@ pub fn class_words(c: Class, g: &Glyphs) -> String {
         Class::UnstableTwoT => format!("unstable-2T: real {l}1 < -1"),
         Class::UnstableComplex => format!("unstable: complex pair |{l}1| > 1"),
         Class::Unreachable => "unreachable: no physical (A, Omega)".to_string(),
+        Class::Overflow => format!("overflow: |{l}1| beyond 1.8e308, unstable"),
+        Class::Unresolved => "unresolved: beyond a chart point's work budget".to_string(),
     }
 }
 
