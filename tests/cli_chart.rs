@@ -202,8 +202,8 @@ fn bad_axes_are_refused_with_the_field() {
             2,
             "MIN must be < MAX",
         ),
-        (vec!["chart", "--x", "amplitude:0:1"], 1, "chart.y"),
-        (vec!["chart", "--x", "epsilon:0:1"], 1, "chart.y"),
+        (vec!["chart", "--x", "amplitude:0:1"], 2, "chart.y"),
+        (vec!["chart", "--x", "epsilon:0:1"], 2, "chart.y"),
         (
             vec![
                 "chart",
@@ -214,16 +214,17 @@ fn bad_axes_are_refused_with_the_field() {
                 "--y",
                 "omega:0.3:2",
             ],
-            1,
+            2,
             "chart.x",
         ),
         (
             vec!["chart", "--set", "chart.x=body.c_psi"],
-            1,
+            2,
             "chart.x_range",
         ),
-        (vec!["chart", "--set", "chart.x=omega"], 1, "chart.y"),
+        (vec!["chart", "--set", "chart.x=omega"], 2, "chart.y"),
     ] {
+        // Every one is typed on the command line: a usage error (exit 2).
         let o = run(&args);
         assert_eq!(o.status.code(), Some(code), "{args:?}");
         let err = String::from_utf8_lossy(&o.stderr);

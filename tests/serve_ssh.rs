@@ -88,7 +88,11 @@ fn wrong_key_exec_sftp_and_forwarding_are_refused() {
     exec.push("ls".into());
     let (code, err) = ssh_output(&exec, LONG);
     assert_ne!(code, Some(0), "{err}");
-    assert!(err.contains("refused"), "{err}");
+    // OpenSSH reports the refused channel request as "exec request failed".
+    assert!(
+        err.contains("refused") || err.contains("exec request failed"),
+        "{err}"
+    );
 
     // The sftp subsystem: refused.
     let mut sftp = args.clone();

@@ -194,8 +194,13 @@ pub fn check_axes(s: &Scenario, x: Axis, y: Axis) -> Result<(), ScenarioError> {
         return Err(bad(
             "chart.y",
             format!(
-                "not a gait axis when chart.x is {x} (a point is either (delta, epsilon) or a \
-                 gait (amplitude, omega))"
+                "{} when chart.x is {x} (a point is either (delta, epsilon) or a gait \
+                 (amplitude, omega))",
+                if x.is_gait() {
+                    "the other gait axis or a scenario field"
+                } else {
+                    "delta, epsilon or a scenario field"
+                }
             ),
             y,
         ));

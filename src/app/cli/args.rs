@@ -2,8 +2,8 @@
 //! `WxH`, points `DELTA,EPSILON`, shards `K/N` and axes `FIELD:MIN:MAX`. Negative numbers are accepted everywhere
 //! (`--delta -0.25:2.5`, `--delta=-0.25:2.5`).
 
-use crate::app::scenario::{MAX_GRID, MAX_PERIODS};
 use crate::app::axes::Axis;
+use crate::app::scenario::{MAX_GRID, MAX_PERIODS};
 use std::str::FromStr;
 
 /// Largest `render --size` width, columns.

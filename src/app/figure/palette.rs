@@ -12,14 +12,16 @@ pub type Rgb = (u8, u8, u8);
 
 /// The colour of a stability class.
 pub fn class_rgb(class: Class) -> Rgb {
-    // The explorer's hues: red unstable (shades by kind), green stable, grey unreachable.
+    // The explorer's hues: red unstable (shades by kind; overflow darkest), green stable, grey
+    // unreachable or unresolved (no verdict).
     match class {
         Class::Stable => (44, 160, 44),
         Class::Bounded => (152, 223, 138),
         Class::UnstableT => (214, 39, 40),
         Class::UnstableTwoT => (240, 110, 80),
         Class::UnstableComplex => (150, 20, 60),
-        Class::Unreachable => (170, 170, 170),
+        Class::Overflow => (100, 10, 10),
+        Class::Unreachable | Class::Unresolved => (170, 170, 170),
     }
 }
 
