@@ -90,7 +90,8 @@ pub enum OrbitError {
     },
     /// Newton shooting (with continuation in A) did not converge.
     #[error(
-        "no periodic orbit of eq:full found at A = {amplitude}, Omega = {omega} (continuation reached A = {reached}, residual {residual:e})"
+        "no periodic orbit of eq:full found at A = {amplitude}, Omega = {omega} (continuation reached A = {reached}, {})",
+        describe_residual(*residual)
     )]
     NoConvergence {
         /// Torque amplitude A, N m.
@@ -102,6 +103,15 @@ pub enum OrbitError {
         /// Best residual at the target A.
         residual: f64,
     },
+}
+
+/// The best residual in words (never `inf` or `NaN` in a message).
+fn describe_residual(r: f64) -> String {
+    if r.is_finite() {
+        format!("best residual {r:e}")
+    } else {
+        "the Newton iterates diverged or rolled over".to_string()
+    }
 }
 
 /// The forced periodic orbit and its Floquet analysis.
