@@ -214,3 +214,84 @@ fn small_chart_svg_structure_snapshot() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+fn png_pixels(path: &Path) -> ((u32, u32), Vec<u8>) {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    buf.truncate(info.buffer_size());
+    ((info.width, info.height), buf)
+}
+
+/// Without --px the figure is publication size, 1200x800.
+#[test]
+fn the_default_png_is_1200_by_800() {
+    let dir = tmp_dir("default");
+    let png = dir.join("default.png");
+    figure(&["--grid", "12x8", "--set", "chart.overlays=[]"], &png);
+    assert_eq!(png_size(&png), (1200, 800));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// PNG text comes from the embedded font: with no fontconfig, an empty HOME and empty XDG
+/// directories the bytes are the same as in the ordinary environment, and the title's glyphs
+/// are really drawn (another title changes pixels in the title band, and only there).
+#[test]
+fn png_text_uses_the_embedded_font_only() {
+    let dir = tmp_dir("font");
+    let empty = dir.join("empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    let args = |title: &str, out: &Path| -> Vec<String> {
+        [
+            "figure",
+            "--grid",
+            "12x8",
+            "--px",
+            "400x300",
+            "--title",
+            title,
+            "--out",
+            out.to_str().unwrap(),
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect()
+    };
+    let (a, b, c) = (dir.join("a.png"), dir.join("b.png"), dir.join("c.png"));
+    figure(
+        &["--grid", "12x8", "--px", "400x300", "--title", "Title A"],
+        &a,
+    );
+    let e = empty.to_str().unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_sleigh-roll"))
+        .args(args("Title A", &b))
+        .env_clear()
+        .env("HOME", e)
+        .env("XDG_DATA_HOME", e)
+        .env("XDG_CONFIG_HOME", e)
+        .env("XDG_CACHE_HOME", e)
+        .env("XDG_DATA_DIRS", e)
+        .env("FONTCONFIG_FILE", "/dev/null")
+        .env("FONTCONFIG_PATH", e)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+    figure(
+        &["--grid", "12x8", "--px", "400x300", "--title", "Other"],
+        &c,
+    );
+    let ((w, h), pa) = png_pixels(&a);
+    let (_, pc) = png_pixels(&c);
+    assert_eq!((w, h), (400, 300));
+    let row_differs = |y: usize| {
+        let r = y * w as usize * 3..(y + 1) * w as usize * 3;
+        pa[r.clone()] != pc[r]
+    };
+    let differing: Vec<usize> = (0..h as usize).filter(|&y| row_differs(y)).collect();
+    assert!(!differing.is_empty(), "the title is not drawn");
+    // The title is 1.3 x 9 px high at this size: its rows are in the top tenth.
+    assert!(differing.iter().all(|&y| y < 30), "{differing:?}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
