@@ -57,6 +57,7 @@ fn bench_sleigh_chart(c: &mut Criterion) {
             xi_bar: true,
             forcing: true,
             amplitude: false,
+            full: false,
         },
     };
     let cancel = AtomicBool::new(false);

@@ -83,6 +83,7 @@ fn layers_are_filled_when_asked_and_never_nan() {
             xi_bar: true,
             forcing: true,
             amplitude: true,
+            full: false,
         },
         ..spec(12, 6)
     };

@@ -112,6 +112,7 @@ fn degenerate_chart_windows_never_give_nan() {
         xi_bar: true,
         forcing: true,
         amplitude: true,
+        full: false,
     };
     let windows = [
         ((f64::NAN, 1.0), (0.0, 1.0)),

@@ -44,6 +44,7 @@ fn unreachable_points_are_reported_not_nan() {
             xi_bar: true,
             forcing: true,
             amplitude: false,
+            full: false,
         },
     };
     let c = sweep(&spec, &src, &AtomicBool::new(false), None).unwrap();

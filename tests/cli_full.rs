@@ -265,3 +265,120 @@ fn floquet_model_full_failures_are_readable() {
     let o = run(&["floquet", "--model", "full", "--amplitude", "0.1"]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+const FULL_HEADER: &str =
+    "delta,epsilon,max_abs,class,full_class,full_max_abs,roll_max_abs_psi,settled_class,agreement";
+
+fn chart_rows(extra: &[&str]) -> Vec<Vec<String>> {
+    let mut args = vec![
+        "chart",
+        "--delta",
+        "-0.25:1.5",
+        "--epsilon",
+        "0:0.6",
+        "--grid",
+        "6x4",
+        "--layer",
+        "full,roll,agreement",
+    ];
+    args.extend_from_slice(extra);
+    let o = run(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    String::from_utf8(o.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect()
+}
+
+#[test]
+fn chart_full_layers_match_floquet_model_full() {
+    let rows = chart_rows(&[]);
+    assert_eq!(rows[0].join(","), FULL_HEADER);
+    assert_eq!(rows.len(), 1 + 24);
+    let mut reachable = 0;
+    let mut compared = 0;
+    for (k, r) in rows[1..].iter().enumerate() {
+        assert_eq!(r.len(), 9, "{r:?}");
+        if r[3] == "unreachable" {
+            assert!(r[4..].iter().all(|f| f.is_empty()), "{r:?}");
+            continue;
+        }
+        reachable += 1;
+        // The agreement column is the two class columns compared.
+        let ru = r[3].starts_with("unstable");
+        let want = match (r[4].as_str(), ru) {
+            ("no-orbit", _) => "",
+            (f, false) if !f.starts_with("unstable") => "both-stable",
+            (_, false) => "full-only-unstable",
+            (f, true) if f.starts_with("unstable") => "both-unstable",
+            (_, true) => "reduced-only-unstable",
+        };
+        assert_eq!(r[8], want, "{r:?}");
+        assert!(["periodic", "capsized", "not-settled"].contains(&r[7].as_str()));
+        let psi: f64 = r[6].parse().unwrap();
+        assert!(psi.is_finite() && psi >= 0.0);
+        // The first point of each row has no neighbour to start from: exactly the point of
+        // `floquet --model full`.
+        if k % 6 == 0 || r[4] != "no-orbit" && k % 6 == 1 {
+            let f = json(&[
+                "floquet",
+                "--model",
+                "full",
+                "--delta",
+                &r[0],
+                "--epsilon",
+                &r[1],
+            ]);
+            if k % 6 == 0 {
+                compared += 1;
+                assert_eq!(r[4], f["class"].as_str().unwrap(), "{r:?}");
+                // serde_json's float parsing may be 1 ulp off the shortest round-trip text.
+                let same = |a: &str, b: &serde_json::Value| {
+                    let (a, b) = (a.parse::<f64>().unwrap(), num(b));
+                    (a - b).abs() <= 4.0 * f64::EPSILON * a.abs()
+                };
+                assert!(same(&r[5], &f["max_abs"]), "{r:?} {f}");
+                assert_eq!(r[7], f["settled"]["class"].as_str().unwrap());
+                assert!(same(&r[6], &f["settled"]["max_abs_psi"]), "{r:?} {f}");
+                assert_eq!(r[8], f["agreement"].as_str().unwrap());
+            } else {
+                // Seeded by its neighbour: the same orbit wherever that is the one found.
+                let m: f64 = r[5].parse().unwrap();
+                assert!(
+                    r[4] != f["class"].as_str().unwrap()
+                        || (m - num(&f["max_abs"])).abs() < 1e-6 * (1.0 + m),
+                    "{r:?} vs {f}"
+                );
+            }
+        }
+    }
+    assert!(reachable >= 12 && compared >= 3, "{reachable} {compared}");
+    // Both verdicts occur in this window, and they disagree somewhere.
+    let col = |c: usize, v: &str| rows[1..].iter().filter(|r| r[c] == v).count();
+    assert!(col(8, "both-stable") > 0, "{rows:?}");
+    assert!(col(8, "reduced-only-unstable") + col(8, "full-only-unstable") > 0);
+}
+
+#[test]
+fn chart_full_layers_shards_tile_the_full_sweep_and_hill_mode_is_refused() {
+    let all = chart_rows(&[]);
+    let mut tiled = chart_rows(&["--shard", "0/3"]);
+    for k in 1..3 {
+        let shard = format!("{k}/3");
+        tiled.extend(chart_rows(&["--shard", &shard, "--no-header"]));
+    }
+    assert_eq!(tiled, all);
+    let o = run(&[
+        "chart",
+        "--mode",
+        "hill",
+        "--grid",
+        "3x3",
+        "--layer",
+        "agreement",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("sleigh mode"));
+    assert!(o.stdout.is_empty());
+}

@@ -7,7 +7,9 @@
 //! coordinates; they are delta and epsilon on the default axes.
 
 use super::floquet::{self, Class};
+use super::full_floquet::{self, Agreement, FullOptions};
 use super::response;
+use super::settle::SettledClass;
 use super::source::GridSource;
 use rayon::prelude::*;
 use std::ops::Range;
@@ -37,6 +39,33 @@ pub struct ChartPoint {
     /// Whether that response attracts (asymptotically stable homogeneous equation); None where
     /// `amplitude` is None.
     pub amplitude_attracting: Option<bool>,
+    /// The full model `eq:full` at this point ([`Layers::full`], sleigh mode, reachable points).
+    pub full: Option<FullPoint>,
+}
+
+/// The full model at one chart point (beyond the paper, [`full_floquet::analyse`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FullPoint {
+    /// Class of the periodic orbit of `eq:full` over T (None: no orbit found).
+    pub class: Option<Class>,
+    /// max |multiplier| of that orbit over T (None: no orbit found).
+    pub max_abs: Option<f64>,
+    /// How the motion from the upright gait settled.
+    pub settled: SettledClass,
+    /// max |psi| of the settled motion over its last periods, rad (capsized: the |psi| at which
+    /// it passed pi/2).
+    pub roll_max_abs_psi: Option<f64>,
+    /// The reduced and the full verdicts compared (None without an orbit).
+    pub agreement: Option<Agreement>,
+    /// y(0) of the orbit (a Newton start for a neighbour).
+    pub y0: Option<crate::model::full::State>,
+}
+
+impl FullPoint {
+    /// The CSV / readout spelling of [`FullPoint::class`] (`no-orbit` where none was found).
+    pub fn class_str(&self) -> &'static str {
+        self.class.map(Class::as_str).unwrap_or("no-orbit")
+    }
 }
 
 /// Which optional values each point carries (max |lambda| and the class always).
@@ -48,6 +77,9 @@ pub struct Layers {
     pub forcing: bool,
     /// Forced-response amplitude (costs a harmonic balance per point).
     pub amplitude: bool,
+    /// The full model: periodic orbit of `eq:full`, settled motion, agreement (costs a Newton
+    /// shooting and up to [`super::settle::MAX_PERIODS`] periods per point; sleigh mode).
+    pub full: bool,
 }
 
 /// The grid: `n_delta` x `n_epsilon` points, endpoints included.
@@ -166,6 +198,18 @@ pub fn threads() -> usize {
 
 /// Evaluate one point of a chart: the grid point (delta, epsilon) = (x, y) of `source`.
 pub fn evaluate(source: &dyn GridSource, delta: f64, epsilon: f64, layers: Layers) -> ChartPoint {
+    evaluate_seeded(source, delta, epsilon, layers, None)
+}
+
+/// [`evaluate`] with a Newton start for the full model's orbit (a neighbour's orbit y0; see
+/// [`full_floquet::analyse`]).
+pub fn evaluate_seeded(
+    source: &dyn GridSource,
+    delta: f64,
+    epsilon: f64,
+    layers: Layers,
+    seed: Option<crate::model::full::State>,
+) -> ChartPoint {
     let unreachable = ChartPoint {
         delta,
         epsilon,
@@ -175,6 +219,7 @@ pub fn evaluate(source: &dyn GridSource, delta: f64, epsilon: f64, layers: Layer
         forcing: None,
         amplitude: None,
         amplitude_attracting: None,
+        full: None,
     };
     let Some(point) = source.point_at(delta, epsilon) else {
         return unreachable;
@@ -210,7 +255,41 @@ pub fn evaluate(source: &dyn GridSource, delta: f64, epsilon: f64, layers: Layer
         },
         amplitude: finite(response.map(|r| r.amplitude)),
         amplitude_attracting: response.map(|r| r.attracting),
+        full: if layers.full {
+            full_point(source, delta, epsilon, &point, seed)
+        } else {
+            None
+        },
     }
+}
+
+/// The full model at one point of `source` (None outside sleigh mode, or where a value is
+/// not finite). `seed`: a Newton start (a neighbour's orbit y0).
+pub fn full_point(
+    source: &dyn GridSource,
+    x: f64,
+    y: f64,
+    point: &super::source::PointEquation,
+    seed: Option<crate::model::full::State>,
+) -> Option<FullPoint> {
+    let setup = source.full_setup(x, y)?;
+    let opts = FullOptions {
+        psi0: setup.psi0,
+        psidot0: setup.psidot0,
+        ..FullOptions::default()
+    };
+    let a = full_floquet::analyse(&setup.body, point, seed, &opts)?;
+    let settled = a.settled?;
+    let orbit = a.orbit.ok().filter(|o| o.max_abs.is_finite());
+    let finite = |v: f64| Some(v).filter(|v| v.is_finite());
+    Some(FullPoint {
+        class: orbit.as_ref().map(|o| o.class),
+        max_abs: orbit.as_ref().map(|o| o.max_abs),
+        settled: settled.class,
+        roll_max_abs_psi: finite(settled.max_abs_psi),
+        agreement: orbit.as_ref().and(a.agreement),
+        y0: orbit.map(|o| o.y0),
+    })
 }
 
 /// Sweep the grid of `spec` in parallel. The flag `cancel` is read before every point; once it
@@ -234,7 +313,8 @@ pub fn sweep(
 
 /// The points of `spec` with row-major indices in `range` (index = j * n_delta + i, clamped
 /// to the grid), in index order, computed in parallel like [`sweep`]; `progress(done, total)`
-/// counts within the range. Each point depends only on its own (delta, epsilon), so a range
+/// counts within the range. Each point depends only on its own (delta, epsilon) (with the
+/// full model, also on the points to its left in its row: see [`sweep_rows`]), so a range
 /// gives exactly the same points as the same slice of a full sweep.
 pub fn sweep_range(
     spec: &ChartSpec,
@@ -245,6 +325,9 @@ pub fn sweep_range(
 ) -> Result<Vec<ChartPoint>, Cancelled> {
     let end = range.end.min(spec.len());
     let first = range.start.min(end);
+    if spec.layers.full {
+        return sweep_rows(spec, source, first..end, cancel, progress);
+    }
     let total = end - first;
     let done = AtomicUsize::new(0);
     let chunks: Vec<Vec<ChartPoint>> = (0..total.div_ceil(CHUNK))
@@ -272,6 +355,60 @@ pub fn sweep_range(
         })
         .collect::<Result<_, Cancelled>>()?;
     Ok(chunks.into_iter().flatten().collect())
+}
+
+/// The full-model sweep: rows in parallel, each row from its first column in order, so that
+/// each point's orbit search starts (after the harmonic-balance start) from its left
+/// neighbour's orbit ([`evaluate_seeded`]). A range starting inside a row computes that row
+/// from its start (the points left of the range only as seeds), so the points do not depend
+/// on the range. Cancellable before every point.
+fn sweep_rows(
+    spec: &ChartSpec,
+    source: &dyn GridSource,
+    range: Range<usize>,
+    cancel: &AtomicBool,
+    progress: Option<&(dyn Fn(usize, usize) + Sync)>,
+) -> Result<Vec<ChartPoint>, Cancelled> {
+    let n = spec.n_delta.max(1);
+    let total = range.len();
+    if total == 0 {
+        return Ok(Vec::new());
+    }
+    let rows = range.start / n..(range.end - 1) / n + 1;
+    let done = AtomicUsize::new(0);
+    let per_row: Vec<Vec<ChartPoint>> = rows
+        .into_par_iter()
+        .map(|j| {
+            let mut out = Vec::with_capacity(n);
+            let mut seed = None;
+            for i in 0..n {
+                let idx = j * n + i;
+                if idx >= range.end {
+                    break;
+                }
+                if cancel.load(Ordering::Relaxed) {
+                    return Err(Cancelled);
+                }
+                let p = evaluate_seeded(
+                    source,
+                    spec.delta_at(i),
+                    spec.epsilon_at(j),
+                    spec.layers,
+                    seed,
+                );
+                seed = p.full.and_then(|f| f.y0).or(seed);
+                if idx >= range.start {
+                    out.push(p);
+                }
+            }
+            let d = done.fetch_add(out.len(), Ordering::Relaxed) + out.len();
+            if let Some(f) = progress {
+                f(d, total);
+            }
+            Ok(out)
+        })
+        .collect::<Result<_, Cancelled>>()?;
+    Ok(per_row.into_iter().flatten().collect())
 }
 
 /// Shard `k` of `n` (k from 0) of `total` points: the contiguous index range

@@ -105,8 +105,14 @@ impl Default for FullOptions {
     }
 }
 
+/// Newton iterations per start when a seed is given (see [`analyse`]).
+pub const SEEDED_NEWTON: usize = 8;
+
 /// Analyse a physical point (its `physical` part must be set: sleigh mode). `seed`: a Newton
-/// start (a neighbour's orbit) tried before the harmonic-balance start.
+/// start (a neighbour's orbit) tried after the harmonic-balance start (each capped at
+/// [`SEEDED_NEWTON`] iterations) and before the continuation in A. The integration steps are
+/// chosen from rho(J) at the starts and refined along the orbit found
+/// ([`orbit::steps_along`]).
 pub fn analyse(
     body: &Body,
     point: &PointEquation,
@@ -119,22 +125,34 @@ pub fn analyse(
     let (max_abs, class) = floquet::stability(&point.equation);
     let reduced = Reduced { max_abs, class };
     let hb = orbit::harmonic_start(gait, &ph.limit_cycle, &point.equation);
-    let steps = orbit::steps_for(&body, gait, &hb, opts.orbit.steps_per_period);
-    let orbit_opts = OrbitOptions {
-        steps_per_period: steps,
-        ..opts.orbit
+    let refs: Vec<State> = [Some(hb), seed].into_iter().flatten().collect();
+    let mut steps = orbit::steps_for(&body, gait, &refs, opts.orbit.steps_per_period);
+    // Newton from the harmonic-balance start (capped at SEEDED_NEWTON iterations when there
+    // is a second start: where it converges within the cap the orbit is exactly the one found
+    // without a seed), then from the seed, then continuation in A.
+    let search = |steps: usize, first: State, seed: Option<State>| {
+        let orbit_opts = OrbitOptions {
+            steps_per_period: steps,
+            ..opts.orbit
+        };
+        let starts: Vec<(State, usize)> = match seed {
+            Some(s) => vec![(first, SEEDED_NEWTON), (s, SEEDED_NEWTON)],
+            None => vec![(first, orbit_opts.max_newton)],
+        };
+        orbit::find_from(&body, gait, &starts, &orbit_opts)
     };
-    let found = match seed {
-        Some(s) => {
-            let quick = OrbitOptions {
-                max_newton: 8,
-                ..orbit_opts
-            };
-            orbit::find_newton_only(&body, gait, s, &quick)
-                .or_else(|_| orbit::find(&body, gait, hb, &orbit_opts))
+    let mut found = search(steps, hb, seed);
+    // The step count was chosen at the start states; the orbit itself may be stiffer (large
+    // roll rates): refine from the orbit found until the step count suffices along it.
+    for _ in 0..2 {
+        let Ok(o) = &found else { break };
+        let need = orbit::steps_along(&body, gait, &o.y0, steps);
+        if need <= steps {
+            break;
         }
-        None => orbit::find(&body, gait, hb, &orbit_opts),
-    };
+        steps = need;
+        found = search(steps, o.y0, Some(hb));
+    }
     let settled = opts.settle.then(|| {
         let start = [hb[0], hb[1], 2.0 * gait.omega * opts.psidot0, opts.psi0];
         settle::settle(&body, gait, start, found.as_ref().ok(), steps)

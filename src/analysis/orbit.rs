@@ -43,25 +43,63 @@ impl Default for OrbitOptions {
     }
 }
 
-/// Steps per period for `gait`: at least `min_steps`, and enough that h ||J||_inf <= 2 at the
-/// reference state `y_ref` and at rest (||J||_inf bounds the spectral radius; RK4 is stable for
-/// |h lambda| < 2.78 on the negative real axis, and the yaw mode of the default body decays at
-/// about 26 /s). A multiple of 8, at most 16384.
-pub fn steps_for(body: &Body, gait: Gait, y_ref: &State, min_steps: usize) -> usize {
-    let norm = |y: &State| {
-        let (_, j) = full::field_and_jacobian(body, gait, 0.0, y);
-        j.iter()
-            .map(|r| r.iter().map(|v| v.abs()).sum::<f64>())
-            .fold(0.0, f64::max)
-    };
-    let rho = norm(y_ref).max(norm(&[0.0; 4]));
-    let need = (TAU / gait.omega * rho / 2.0).ceil();
+/// The spectral radius of the Jacobian of `eq:full` at (t, y).
+pub fn jacobian_radius(body: &Body, gait: Gait, t: f64, y: &State) -> f64 {
+    let (_, j) = full::field_and_jacobian(body, gait, t, y);
+    if !j.iter().flatten().all(|v| v.is_finite()) {
+        return f64::INFINITY;
+    }
+    let m = Matrix4::from_fn(|i, k| j[i][k]);
+    let r = m
+        .complex_eigenvalues()
+        .iter()
+        .map(|z| z.norm())
+        .fold(0.0, f64::max);
+    if r.is_finite() { r } else { f64::INFINITY }
+}
+
+/// h rho(J) allowed per RK4 step: RK4 is stable for |h lambda| up to about 2.6 in the left
+/// half-plane (2.78 on the negative real axis, 2.83 on the imaginary one); the margin covers
+/// the variation of J along a step.
+const STEP_RADIUS: f64 = 1.5;
+
+/// Steps per period for `gait`: at least `min_steps`, and enough that h rho(J) <= 1.5 at the
+/// reference states `refs` and at rest (rho(J) the spectral radius of the Jacobian; the yaw
+/// mode of the default body decays at about 26 /s). A multiple of 8, at most 16384.
+pub fn steps_for(body: &Body, gait: Gait, refs: &[State], min_steps: usize) -> usize {
+    let rho = refs
+        .iter()
+        .chain([&[0.0; 4]])
+        .map(|y| jacobian_radius(body, gait, 0.0, y))
+        .fold(0.0, f64::max);
+    steps_for_radius(gait, rho, min_steps)
+}
+
+fn steps_for_radius(gait: Gait, rho: f64, min_steps: usize) -> usize {
+    let need = (TAU / gait.omega * rho / STEP_RADIUS).ceil();
     let n = if need.is_finite() {
         need.min(16384.0) as usize
     } else {
         16384
     };
     n.max(min_steps).max(8).div_ceil(8) * 8
+}
+
+/// The steps per period that the orbit through `y0` needs (as [`steps_for`], with rho(J) at
+/// 16 points along one period integrated with `steps` steps), at least `steps`.
+pub fn steps_along(body: &Body, gait: Gait, y0: &State, steps: usize) -> usize {
+    let dt = TAU / gait.omega / steps as f64;
+    let per = steps.div_ceil(16).max(1);
+    let mut y = *y0;
+    let mut rho = jacobian_radius(body, gait, 0.0, &y);
+    let mut k = 0;
+    while k < steps {
+        let n = per.min(steps - k);
+        y = advance(body, gait, k as f64 * dt, &y, n, steps);
+        k += n;
+        rho = rho.max(jacobian_radius(body, gait, k as f64 * dt, &y));
+    }
+    steps_for_radius(gait, rho, steps)
 }
 
 /// The residual below which an orbit counts as found (the 1e-10).
@@ -271,7 +309,8 @@ fn finite(y: &State) -> bool {
 /// The start of Newton: the harmonic-balance state at t = 0 (u = u_c + alpha_c,
 /// thetadot = beta_c) with the linear forced roll of `eq:non_hom_lin` at tau = 0 (its 4 pi-periodic
 /// solution by harmonic balance; psidot = 2 Omega dpsi/dtau). The roll is 0 where that
-/// balance is singular.
+/// balance is singular, and scaled down to max(|psi|, 2 |dpsi/dtau|) = 1 rad where it is
+/// larger (near a resonance the linear response is far beyond any physical roll).
 pub fn harmonic_start(gait: Gait, lc: &LimitCycle, hill: &HillEquation) -> State {
     let (psi, dpsi) = response::steady_harmonics(hill)
         .map(|a| {
@@ -281,6 +320,10 @@ pub fn harmonic_start(gait: Gait, lc: &LimitCycle, hill: &HillEquation) -> State
             })
         })
         .filter(|(p, d): &(f64, f64)| p.is_finite() && d.is_finite())
+        .map(|(p, d)| {
+            let s = (1.0 / p.abs().max(2.0 * d.abs())).min(1.0);
+            (s * p, s * d)
+        })
         .unwrap_or((0.0, 0.0));
     [
         lc.u(gait.omega, 0.0),
@@ -308,10 +351,10 @@ fn newton(
             return (y, v, it, false);
         }
         if r < opts.tolerance {
-            return (y, v, it, true);
+            return (y, v, it, monodromy_finite(&v));
         }
         if *budget == 0 {
-            return (y, v, it, r < ACCEPT_RESIDUAL);
+            return (y, v, it, r < ACCEPT_RESIDUAL && monodromy_finite(&v));
         }
         let j = Matrix4::from_fn(|i, k| v.monodromy[i][k] - if i == k { 1.0 } else { 0.0 });
         let rhs = Vector4::from_fn(|i, _| y[i] - v.end[i]);
@@ -338,10 +381,19 @@ fn newton(
             lambda *= 0.5;
         }
         if !accepted {
-            return (y, v, it + 1, r < ACCEPT_RESIDUAL);
+            return (y, v, it + 1, r < ACCEPT_RESIDUAL && monodromy_finite(&v));
         }
     }
-    (y, v, opts.max_newton, r < ACCEPT_RESIDUAL)
+    (
+        y,
+        v,
+        opts.max_newton,
+        r < ACCEPT_RESIDUAL && monodromy_finite(&v),
+    )
+}
+
+fn monodromy_finite(v: &Variational) -> bool {
+    v.monodromy.iter().flatten().all(|x| x.is_finite())
 }
 
 fn check(field: &'static str, value: f64, range: &'static str, ok: bool) -> Result<(), OrbitError> {
@@ -365,6 +417,18 @@ pub fn find(
     start: State,
     opts: &OrbitOptions,
 ) -> Result<PeriodicOrbit, OrbitError> {
+    find_from(body, gait, &[(start, opts.max_newton)], opts)
+}
+
+/// As [`find`], with several Newton starts tried in order, each with its own iteration cap
+/// (e.g. the harmonic-balance start, then a neighbour's orbit), before the continuation in A.
+/// A start that converges within its cap gives exactly the orbit [`find`] gives from it.
+pub fn find_from(
+    body: &Body,
+    gait: Gait,
+    starts: &[(State, usize)],
+    opts: &OrbitOptions,
+) -> Result<PeriodicOrbit, OrbitError> {
     check(
         "gait.amplitude",
         gait.amplitude,
@@ -375,33 +439,17 @@ pub fn find(
     let steps = opts.steps_per_period as f64;
     check("steps_per_period", steps, ">= 8", steps >= 8.0)?;
     let mut budget = MAX_PERIODS_INTEGRATED;
-    let (y, v, it, ok) = newton(body, gait, start, opts, &mut budget);
-    if ok {
-        return Ok(finish(body, gait, y, v, it, false, opts.steps_per_period));
+    for &(start, max_newton) in starts {
+        let capped = OrbitOptions {
+            max_newton,
+            ..*opts
+        };
+        let (y, v, it, ok) = newton(body, gait, start, &capped, &mut budget);
+        if ok {
+            return Ok(finish(body, gait, y, v, it, false, opts.steps_per_period));
+        }
     }
     continuation(body, gait, opts, &mut budget)
-}
-
-/// Newton shooting from `start` only (no continuation): for a neighbour's orbit as the start.
-pub fn find_newton_only(
-    body: &Body,
-    gait: Gait,
-    start: State,
-    opts: &OrbitOptions,
-) -> Result<PeriodicOrbit, OrbitError> {
-    check("gait.omega", gait.omega, "> 0 and finite", gait.omega > 0.0)?;
-    let mut budget = opts.max_newton * 2 + 1;
-    let (y, v, it, ok) = newton(body, gait, start, opts, &mut budget);
-    if ok {
-        Ok(finish(body, gait, y, v, it, false, opts.steps_per_period))
-    } else {
-        Err(OrbitError::NoConvergence {
-            amplitude: gait.amplitude,
-            omega: gait.omega,
-            reached: 0.0,
-            residual: residual(&v.end, &y),
-        })
-    }
 }
 
 /// Continuation in A from y = 0 at A = 0 (the upright sleigh at rest), secant predictor.
@@ -458,8 +506,12 @@ fn continuation(
     })
 }
 
-/// Multipliers (eigenvalues of Phi(T)), larger modulus first.
+/// Multipliers (eigenvalues of Phi(T)), larger modulus first; all NaN when an entry of Phi(T)
+/// is not finite (the eigenvalue iteration would not terminate on it).
 pub fn multipliers(m: &[[f64; 4]; 4]) -> [Complex<f64>; 4] {
+    if !m.iter().flatten().all(|v| v.is_finite()) {
+        return [Complex::new(f64::NAN, f64::NAN); 4];
+    }
     let mat = Matrix4::from_fn(|i, j| m[i][j]);
     let ev = mat.complex_eigenvalues();
     let mut l: [Complex<f64>; 4] = std::array::from_fn(|i| ev[i]);

@@ -25,7 +25,7 @@ pub const MAX_PERIODS: usize = 300;
 pub const CONVERGED: f64 = 1e-9;
 /// Scaled distance below which the motion is on the orbit of [`super::orbit::find`].
 pub const SAME_ORBIT: f64 = 1e-6;
-/// Periods whose max |psi| is reported.
+/// Periods whose max |psi| is reported when the motion did not settle.
 pub const LAST_PERIODS: usize = 4;
 
 /// How the motion ended.
@@ -61,8 +61,10 @@ impl std::fmt::Display for SettledClass {
 pub struct Settled {
     /// How the motion ended.
     pub class: SettledClass,
-    /// max |psi| over the last [`LAST_PERIODS`] periods integrated (capsized: the |psi| at
-    /// which it passed pi/2, at the step where it did), rad.
+    /// max |psi|, rad: periodic, over one more period from the converged state (the periodic
+    /// motion itself, without the transient); not settled, over the last [`LAST_PERIODS`]
+    /// periods integrated; capsized, the |psi| at which it passed pi/2 (at the step where it
+    /// did).
     pub max_abs_psi: f64,
     /// Periodic and within [`SAME_ORBIT`] of the orbit of [`super::orbit::find`].
     pub same_orbit: bool,
@@ -122,21 +124,19 @@ pub fn settle(
         maxima[(k - 1) % LAST_PERIODS] = peak;
         let on_orbit =
             |y: &State, o: &PeriodicOrbit| distance(y, &o.y0, gait.omega, b) < SAME_ORBIT;
-        if let Some(o) = stable_orbit
-            && on_orbit(&y, o)
-        {
+        let same = stable_orbit.is_some_and(|o| on_orbit(&y, o));
+        if same || distance(&y, &prev, gait.omega, b) < CONVERGED {
+            // One more period from the converged state: the periodic motion's own max |psi|.
+            let mut z = y;
+            let mut peak = z[PSI].abs();
+            for n in 0..steps {
+                z = rk4_step(&mut f, n as f64 * dt, &z, dt);
+                peak = peak.max(z[PSI].abs());
+            }
             return Settled {
                 class: SettledClass::Periodic,
-                max_abs_psi: recent(&maxima, k),
-                same_orbit: true,
-                periods: k,
-            };
-        }
-        if distance(&y, &prev, gait.omega, b) < CONVERGED {
-            return Settled {
-                class: SettledClass::Periodic,
-                max_abs_psi: recent(&maxima, k),
-                same_orbit: orbit.is_some_and(|o| on_orbit(&y, o)),
+                max_abs_psi: peak,
+                same_orbit: same || orbit.is_some_and(|o| on_orbit(&y, o)),
                 periods: k,
             };
         }

@@ -16,12 +16,45 @@ use crate::model::limit_cycle::Gait;
 pub trait GridSource: Sync {
     /// The equation at the grid point (x, y).
     fn point_at(&self, x: f64, y: f64) -> Option<PointEquation>;
+
+    /// What the full model `eq:full` needs at (x, y) besides the point: the body (an axis may
+    /// vary it) and the settling run's initial roll. None outside sleigh mode.
+    fn full_setup(&self, _x: f64, _y: f64) -> Option<FullSetup> {
+        None
+    }
+}
+
+/// The body and initial roll of a full-model analysis at one grid point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FullSetup {
+    /// The validated body.
+    pub body: Body,
+    /// psi(0) of the settling run, rad.
+    pub psi0: f64,
+    /// dpsi/dtau(0) of the settling run.
+    pub psidot0: f64,
 }
 
 impl GridSource for EquationSource {
     /// x = delta, y = epsilon.
     fn point_at(&self, x: f64, y: f64) -> Option<PointEquation> {
         self.at(x, y).ok()
+    }
+
+    /// Sleigh mode: the source's body, the default initial roll of
+    /// [`super::full_floquet::FullOptions`].
+    fn full_setup(&self, _x: f64, _y: f64) -> Option<FullSetup> {
+        match self {
+            EquationSource::Sleigh(s) => {
+                let d = super::full_floquet::FullOptions::default();
+                Some(FullSetup {
+                    body: s.body,
+                    psi0: d.psi0,
+                    psidot0: d.psidot0,
+                })
+            }
+            EquationSource::Hill(_) => None,
+        }
     }
 }
 

@@ -8,7 +8,7 @@
 //! Coordinates that are not axes come from the scenario: the cursor's (delta, epsilon), or
 //! the cursor's gait (its inverse map) when an axis is A or Omega.
 
-use crate::analysis::source::{EquationSource, GridSource, PointEquation};
+use crate::analysis::source::{EquationSource, FullSetup, GridSource, PointEquation};
 use crate::app::scenario::{DampingTarget, Mode, Scenario, ScenarioError};
 use crate::model::ModelError;
 use crate::model::limit_cycle::Gait;
@@ -399,8 +399,44 @@ impl Plane {
     }
 }
 
+impl Plane {
+    /// The scenario at the grid point (x, y) as far as the full model needs it: the scenario
+    /// itself, or a copy with the field axes (and a held xi_bar) set.
+    fn scenario_at(&self, x: f64, y: f64) -> std::borrow::Cow<'_, Scenario> {
+        let mut changed: Option<Scenario> = None;
+        for (axis, v) in [(self.x, x), (self.y, y)] {
+            match axis {
+                Axis::XiBarTarget => {
+                    changed.get_or_insert_with(|| self.scenario.clone()).damping =
+                        Some(DampingTarget { xi_bar: v });
+                }
+                Axis::Field(f) => (f.set)(changed.get_or_insert_with(|| self.scenario.clone()), v),
+                _ => {}
+            }
+        }
+        match changed {
+            Some(s) => std::borrow::Cow::Owned(s),
+            None => std::borrow::Cow::Borrowed(&self.scenario),
+        }
+    }
+}
+
 impl GridSource for Plane {
     fn point_at(&self, x: f64, y: f64) -> Option<PointEquation> {
         self.equation_at(x, y).ok()
+    }
+
+    /// Sleigh mode: the body at (x, y) (a body field axis changes it) and the scenario's
+    /// `[trajectory]` psi0, psidot0 (the settling run starts there, as `floquet --model full`).
+    fn full_setup(&self, x: f64, y: f64) -> Option<FullSetup> {
+        if self.scenario.mode != Mode::Sleigh {
+            return None;
+        }
+        let s = self.scenario_at(x, y);
+        Some(FullSetup {
+            body: s.body().ok()?,
+            psi0: s.trajectory.psi0,
+            psidot0: s.trajectory.psidot0,
+        })
     }
 }

@@ -200,6 +200,14 @@ pub enum LayerArg {
     Forcing,
     /// Steady forced-response amplitude of psi, rad.
     Amplitude,
+    /// Beyond the paper (sleigh mode): `full_class,full_max_abs` of the periodic orbit of
+    /// `eq:full` (`no-orbit` where Newton shooting found none).
+    Full,
+    /// Beyond the paper (sleigh mode): `roll_max_abs_psi,settled_class`, max |psi| (rad) of the
+    /// motion of `eq:full` from the upright gait and how it settled.
+    Roll,
+    /// Beyond the paper (sleigh mode): `agreement` of the reduced and the full verdicts.
+    Agreement,
 }
 
 /// What a figure shows.

@@ -6,20 +6,55 @@ use crate::analysis::response::Trajectory;
 use crate::app::scenario::LayerName;
 use std::io::{self, Write};
 
-/// The column name of an optional chart layer (`None` for the stability and max |lambda|
+/// The column names of an optional chart layer (none for the stability and max |lambda|
 /// layers, which the fixed columns already hold).
-pub fn layer_column(l: LayerName) -> Option<&'static str> {
+pub fn layer_columns(l: LayerName) -> &'static [&'static str] {
     match l {
-        LayerName::Stability | LayerName::MaxAbs => None,
-        LayerName::XiBar => Some("xi_bar"),
-        LayerName::Forcing => Some("forcing"),
-        LayerName::Amplitude => Some("amplitude"),
+        LayerName::Stability | LayerName::MaxAbs => &[],
+        LayerName::XiBar => &["xi_bar"],
+        LayerName::Forcing => &["forcing"],
+        LayerName::Amplitude => &["amplitude", "amplitude_attracting"],
+        LayerName::Full => &["full_class", "full_max_abs"],
+        LayerName::Roll => &["roll_max_abs_psi", "settled_class"],
+        LayerName::Agreement => &["agreement"],
+    }
+}
+
+/// The fields of [`layer_columns`] at one point (empty where undefined).
+fn layer_fields(p: &ChartPoint, l: LayerName) -> Vec<String> {
+    let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
+    let full = p.full.as_ref();
+    match l {
+        LayerName::Stability | LayerName::MaxAbs => vec![],
+        LayerName::XiBar => vec![opt(p.xi_bar)],
+        LayerName::Forcing => vec![opt(p.forcing)],
+        LayerName::Amplitude => vec![
+            opt(p.amplitude),
+            p.amplitude_attracting
+                .map(|b| b.to_string())
+                .unwrap_or_default(),
+        ],
+        LayerName::Full => vec![
+            full.map(|f| f.class_str().to_string()).unwrap_or_default(),
+            opt(full.and_then(|f| f.max_abs)),
+        ],
+        LayerName::Roll => vec![
+            opt(full.and_then(|f| f.roll_max_abs_psi)),
+            full.map(|f| f.settled.as_str().to_string())
+                .unwrap_or_default(),
+        ],
+        LayerName::Agreement => vec![
+            full.and_then(|f| f.agreement)
+                .map(|a| a.as_str().to_string())
+                .unwrap_or_default(),
+        ],
     }
 }
 
 /// `delta,epsilon,max_abs,class[,LAYER...]`, one row per point in the given order; the
-/// amplitude layer adds `amplitude_attracting` after `amplitude`; a missing value is an empty
-/// field.
+/// amplitude layer adds `amplitude_attracting` after `amplitude`, the full-model layers
+/// `full_class,full_max_abs` (full), `roll_max_abs_psi,settled_class` (roll) and `agreement`;
+/// a missing value is an empty field.
 pub fn write_chart<W: Write>(
     out: &mut W,
     points: &[ChartPoint],
@@ -38,17 +73,11 @@ pub fn write_chart_axes<W: Write>(
     layers: &[LayerName],
     header: bool,
 ) -> io::Result<()> {
-    let layers: Vec<LayerName> = layers
-        .iter()
-        .copied()
-        .filter(|l| layer_column(*l).is_some())
-        .collect();
     if header {
         write!(out, "{x},{y},max_abs,class")?;
-        for l in &layers {
-            write!(out, ",{}", layer_column(*l).unwrap_or_default())?;
-            if *l == LayerName::Amplitude {
-                write!(out, ",amplitude_attracting")?;
+        for l in layers {
+            for c in layer_columns(*l) {
+                write!(out, ",{c}")?;
             }
         }
         writeln!(out)?;
@@ -63,17 +92,9 @@ pub fn write_chart_axes<W: Write>(
             opt(p.max_abs),
             p.class.as_str()
         )?;
-        for l in &layers {
-            let v = match l {
-                LayerName::XiBar => p.xi_bar,
-                LayerName::Forcing => p.forcing,
-                LayerName::Amplitude => p.amplitude,
-                LayerName::Stability | LayerName::MaxAbs => None,
-            };
-            write!(out, ",{}", opt(v))?;
-            if *l == LayerName::Amplitude {
-                let a = p.amplitude_attracting.map(|b| b.to_string());
-                write!(out, ",{}", a.unwrap_or_default())?;
+        for l in layers {
+            for f in layer_fields(p, *l) {
+                write!(out, ",{f}")?;
             }
         }
         writeln!(out)?;

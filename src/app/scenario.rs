@@ -155,6 +155,23 @@ pub enum LayerName {
     Forcing,
     /// Steady forced-response amplitude.
     Amplitude,
+    /// Beyond the paper: the class of the periodic orbit of the full model `eq:full`.
+    Full,
+    /// Beyond the paper: max |psi| of the motion of `eq:full` from the upright gait once it
+    /// settled (capsized marked).
+    Roll,
+    /// Beyond the paper: the reduced and the full verdicts compared.
+    Agreement,
+}
+
+impl LayerName {
+    /// True for the layers computed from the full model `eq:full` (sleigh mode).
+    pub fn is_full(self) -> bool {
+        matches!(
+            self,
+            LayerName::Full | LayerName::Roll | LayerName::Agreement
+        )
+    }
 }
 
 /// Drawn on top of the chart.
@@ -507,6 +524,7 @@ impl Scenario {
                     || (self.mode == Mode::Sleigh && c.overlays.contains(&Overlay::XiBarZero)),
                 forcing: c.layer == LayerName::Forcing,
                 amplitude: c.layer == LayerName::Amplitude,
+                full: c.layer.is_full(),
             },
         }
     }

@@ -384,11 +384,20 @@ fn chart(
     shard: Option<Shard>,
     header: bool,
 ) -> Result<()> {
+    let full = layers
+        .iter()
+        .any(|l| matches!(l, LayerArg::Full | LayerArg::Roll | LayerArg::Agreement));
+    if full && s.mode != Mode::Sleigh {
+        anyhow::bail!(
+            "--layer full, roll and agreement analyse the physical sleigh: sleigh mode only (drop --mode hill)"
+        );
+    }
     let mut spec = s.chart_spec();
     spec.layers = Layers {
         xi_bar: layers.contains(&LayerArg::XiBar),
         forcing: layers.contains(&LayerArg::Forcing),
         amplitude: layers.contains(&LayerArg::Amplitude),
+        full,
     };
     let cancel = AtomicBool::new(false);
     let Shard(k, n) = shard.unwrap_or(Shard(0, 1));
@@ -418,6 +427,9 @@ fn layer_name(l: LayerArg) -> LayerName {
         LayerArg::XiBar => LayerName::XiBar,
         LayerArg::Forcing => LayerName::Forcing,
         LayerArg::Amplitude => LayerName::Amplitude,
+        LayerArg::Full => LayerName::Full,
+        LayerArg::Roll => LayerName::Roll,
+        LayerArg::Agreement => LayerName::Agreement,
     }
 }
 

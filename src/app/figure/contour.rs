@@ -75,6 +75,7 @@ mod tests {
                     forcing: None,
                     amplitude: None,
                     amplitude_attracting: None,
+                    full: None,
                 });
             }
         }

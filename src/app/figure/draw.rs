@@ -105,15 +105,6 @@ fn edges(lo: f64, hi: f64, n: usize, at: impl Fn(usize) -> f64) -> Vec<f64> {
     e
 }
 
-const CLASSES: [Class; 6] = [
-    Class::Stable,
-    Class::Bounded,
-    Class::UnstableT,
-    Class::UnstableTwoT,
-    Class::UnstableComplex,
-    Class::Unreachable,
-];
-
 fn draw_chart<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     c: &ChartFigure,
@@ -127,7 +118,10 @@ fn draw_chart<DB: DrawingBackend>(
     let (y0, y1) = spec.epsilon;
     let map = palette::layer_map(&c.chart.points, c.layer);
     let colour = |p: &ChartPoint| -> RGBColor {
-        if c.layer == LayerName::Stability || p.class == Class::Unreachable {
+        if let Some((_, k)) = palette::category(p, c.layer) {
+            return rgb(k);
+        }
+        if p.class == Class::Unreachable {
             return rgb(palette::class_rgb(p.class));
         }
         match (palette::layer_value(p, c.layer), &map) {
@@ -230,9 +224,10 @@ fn draw_chart<DB: DrawingBackend>(
                 .color(&RGBColor(90, 90, 90)),
         ))?;
     }
+    let continuous = palette::layer_scale(c.layer).is_some();
     match map {
-        Some(m) if c.layer != LayerName::Stability => layer_bar(&bar, c.layer, &m, fs),
-        _ if c.layer != LayerName::Stability => {
+        Some(m) if continuous => layer_bar(&bar, c.layer, &m, fs),
+        _ if continuous => {
             bar.draw(&Text::new(
                 layer_label(c.layer),
                 (fs as i32 / 2, fs as i32 * 2),
@@ -325,31 +320,41 @@ fn class_bar<DB: DrawingBackend>(
     let fs_i = fs as i32;
     let title = (FAMILY, fs as f64 * 1.1).into_font();
     bar.draw(&Text::new(
-        layer_label(LayerName::Stability),
+        layer_label(c.layer),
         (fs_i / 2, fs_i * 2),
         title,
     ))?;
+    let sub = match c.layer {
+        LayerName::Full => "(4x4 monodromy of eq:full)",
+        LayerName::Agreement => "(Hill eq. vs eq:full)",
+        _ => "(Floquet multipliers)",
+    };
     bar.draw(&Text::new(
-        "(Floquet multipliers)",
+        sub,
         (fs_i / 2, fs_i * 7 / 2),
         (FAMILY, fs as f64 * 0.8).into_font(),
     ))?;
-    let present: Vec<Class> = CLASSES
+    let present: Vec<(&str, palette::Rgb)> = palette::categories(c.layer)
         .into_iter()
-        .filter(|k| c.chart.points.iter().any(|p| p.class == *k))
+        .filter(|(label, _)| {
+            c.chart
+                .points
+                .iter()
+                .any(|p| palette::category(p, c.layer).is_some_and(|(l, _)| l == *label))
+        })
         .collect();
-    for (k, class) in present.iter().enumerate() {
+    for (k, (label, colour)) in present.iter().enumerate() {
         let y = fs_i * 5 + k as i32 * fs_i * 2;
         bar.draw(&Rectangle::new(
             [(fs_i / 2, y), (fs_i * 2, y + fs_i * 3 / 2)],
-            rgb(palette::class_rgb(*class)).filled(),
+            rgb(*colour).filled(),
         ))?;
         bar.draw(&Rectangle::new(
             [(fs_i / 2, y), (fs_i * 2, y + fs_i * 3 / 2)],
             BLACK.stroke_width(1),
         ))?;
         bar.draw(&Text::new(
-            class.as_str(),
+            *label,
             (fs_i * 5 / 2, y + fs_i / 4),
             (FAMILY, fs as f64).into_font(),
         ))?;

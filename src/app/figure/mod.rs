@@ -426,5 +426,8 @@ pub fn layer_label(layer: LayerName) -> &'static str {
         LayerName::XiBar => "mean damping ξ_bar (nondimensional)",
         LayerName::Forcing => "|C₁/(4δ − 1)| (log scale)",
         LayerName::Amplitude => "amplitude of ψ, rad (log scale)",
+        LayerName::Full => "full model: orbit class",
+        LayerName::Roll => "settled max |ψ|, degrees",
+        LayerName::Agreement => "reduced vs full verdict",
     }
 }

@@ -333,6 +333,7 @@ impl SyntheticEngine {
             forcing: Some((1.0 / (4.0 * delta - 1.0)).abs().min(1e6)),
             amplitude: Some(epsilon + 0.01),
             amplitude_attracting: Some(!unstable),
+            full: None,
         }
     }
 }

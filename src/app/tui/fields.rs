@@ -227,6 +227,9 @@ pub fn layer_name(l: LayerName) -> &'static str {
         LayerName::XiBar => "xi_bar",
         LayerName::Forcing => "forcing",
         LayerName::Amplitude => "amplitude",
+        LayerName::Full => "full",
+        LayerName::Roll => "roll",
+        LayerName::Agreement => "agreement",
     }
 }
 
@@ -441,9 +444,12 @@ pub fn set_text(s: &Scenario, id: FieldId, text: &str) -> Result<Scenario, Strin
                 "xi_bar" => LayerName::XiBar,
                 "forcing" => LayerName::Forcing,
                 "amplitude" => LayerName::Amplitude,
+                "full" => LayerName::Full,
+                "roll" => LayerName::Roll,
+                "agreement" => LayerName::Agreement,
                 _ => {
                     return Err(format!(
-                        "layer must be stability, max_abs, xi_bar, forcing or amplitude (got {t:?})"
+                        "layer must be stability, max_abs, xi_bar, forcing, amplitude, full, roll or agreement (got {t:?})"
                     ));
                 }
             }

@@ -12,6 +12,7 @@ use super::Theme;
 use super::plot::{Background, Fill};
 use crate::analysis::chart::ChartPoint;
 use crate::analysis::floquet::Class;
+use crate::analysis::settle::SettledClass;
 use crate::app::colormap::{self, ColorMap, Palette, Position, Saturation, Scale};
 use crate::app::scenario::LayerName;
 use crate::app::tui::Marker;
@@ -36,7 +37,8 @@ impl LayerSpec {
     /// The continuous layers; None for the stability classes.
     pub fn of(layer: LayerName) -> Option<Self> {
         let (scale, units) = match layer {
-            LayerName::Stability => return None,
+            LayerName::Stability | LayerName::Full | LayerName::Agreement => return None,
+            LayerName::Roll => (Scale::Linear, "settled max |psi| deg"),
             LayerName::MaxAbs => (Scale::Log10, "max |lambda|"),
             LayerName::XiBar => (Scale::Linear, "mean damping"),
             LayerName::Forcing => (Scale::Log10, "|C1/(4 delta-1)|"),
@@ -56,6 +58,13 @@ impl LayerSpec {
             LayerName::XiBar => p.xi_bar,
             LayerName::Forcing => p.forcing,
             LayerName::Amplitude => p.amplitude,
+            LayerName::Full => p.full.and_then(|f| f.max_abs),
+            LayerName::Roll => p
+                .full
+                .filter(|f| f.settled != SettledClass::Capsized)
+                .and_then(|f| f.roll_max_abs_psi)
+                .map(f64::to_degrees),
+            LayerName::Agreement => None,
         };
         v.filter(|x| !x.is_nan())
     }
