@@ -1,0 +1,43 @@
+//! Figure benchmark: `cargo bench --bench figure`.
+//! Target (issue 12): a 1200x800 PNG of the default preset (its 200 x 100 sleigh-mode chart, the
+//! transition curves, the xi_bar = 0 locus, the cursor) in under 1 s, chart included.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use sleigh_roll::app::figure::{self, Format, FigureOptions, Kind};
+use sleigh_roll::app::preset;
+use std::hint::black_box;
+
+/// As `sleigh-roll figure` makes them: the preset's name and description.
+fn options(name: &str, description: &str) -> FigureOptions {
+    FigureOptions {
+        kind: Kind::Chart,
+        size: figure::DEFAULT_SIZE,
+        title: name.into(),
+        subtitle: description.into(),
+    }
+}
+
+fn bench_default_png(c: &mut Criterion) {
+    let scenario = preset::load("default").unwrap();
+    let opts = options("default", &scenario.description);
+    let mut g = c.benchmark_group("figure");
+    g.sample_size(10);
+    // Everything `sleigh-roll figure --out default.png` does but the file write.
+    g.bench_function("default_png_1200x800_with_chart", |b| {
+        b.iter(|| {
+            let data = figure::compute(black_box(&scenario), Kind::Chart).unwrap();
+            figure::render(&data, &opts, Format::Png).unwrap()
+        })
+    });
+    let data = figure::compute(&scenario, Kind::Chart).unwrap();
+    g.bench_function("default_png_1200x800_drawing_only", |b| {
+        b.iter(|| figure::render(black_box(&data), &opts, Format::Png).unwrap())
+    });
+    g.bench_function("default_svg_1200x800_drawing_only", |b| {
+        b.iter(|| figure::render(black_box(&data), &opts, Format::Svg).unwrap())
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench_default_png);
+criterion_main!(benches);
