@@ -104,7 +104,7 @@ fn phase_portrait_and_figure8_sleigh_120x40() {
 fn params_focus_with_refused_value_hill_120x40() {
     let mut s = key(state(Mode::Hill, 120, 40), KeyCode::Tab);
     assert_eq!(s.focus, Focus::Params);
-    for _ in 0..14 {
+    for _ in 0..16 {
         s = key(s, KeyCode::Down); // to grid.delta
     }
     s = key(s, KeyCode::Enter);

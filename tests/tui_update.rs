@@ -271,7 +271,7 @@ fn preset_switch_through_the_picker() {
     assert_eq!(s.preset_name, "fig3a-mathieu");
     assert_eq!(s.scenario.mode, Mode::Sleigh);
     assert_eq!(s.cursor, (0.25, 0.1));
-    assert_eq!(s.base_window, ([0.0, 1.0], [0.0, 1.0]));
+    assert_eq!(s.base_window.windows, ([0.0, 1.0], [0.0, 1.0]));
     assert_eq!(kinds(&cmds), ["chart", "curves", "readout", "trajectory"]);
     assert!(
         s.chart_gen > gens.0 && s.point_gen > gens.1,

@@ -404,3 +404,137 @@ impl GridSource for Plane {
         self.equation_at(x, y).ok()
     }
 }
+
+/// The axes a scenario of `mode` can chart, in the order the explorer cycles through them:
+/// delta, epsilon, then (sleigh) the gait A, Omega, the held xi_bar and the body fields, or
+/// (hill) the `[hill]` coefficients.
+pub fn choices(mode: Mode) -> Vec<Axis> {
+    let mut out = vec![Axis::Delta, Axis::Epsilon];
+    if mode == Mode::Sleigh {
+        out.extend([Axis::Amplitude, Axis::Omega, Axis::XiBarTarget]);
+    }
+    out.extend(FIELDS.iter().filter(|f| f.mode == mode).map(Axis::Field));
+    out
+}
+
+/// The window an axis gets when it is chosen interactively: the scenario's own for delta and
+/// epsilon, the `gait-plane` preset's for A and Omega, and around the scenario's value for a
+/// field (half to one and a half times it; [0, 1] when it is 0).
+pub fn default_window(s: &Scenario, axis: Axis) -> [f64; 2] {
+    let around = |v: f64| {
+        if v == 0.0 || !v.is_finite() {
+            [0.0, 1.0]
+        } else {
+            let (a, b) = (0.5 * v, 1.5 * v);
+            [a.min(b), a.max(b)]
+        }
+    };
+    match axis {
+        Axis::Delta => s.chart.delta,
+        Axis::Epsilon => s.chart.epsilon,
+        Axis::Amplitude => [0.02, 1.0],
+        Axis::Omega => [0.3, 2.0],
+        Axis::XiBarTarget => match s.damping {
+            Some(d) if d.xi_bar != 0.0 => around(d.xi_bar),
+            _ => [-0.5, 0.5],
+        },
+        Axis::Field(f) => around((f.get)(s)),
+    }
+}
+
+/// The partner of `axis` when the other axis has to change with it: the other chart
+/// coordinate, the other gait coordinate, or epsilon for a field.
+fn partner(axis: Axis) -> Axis {
+    match axis {
+        Axis::Delta => Axis::Epsilon,
+        Axis::Epsilon => Axis::Delta,
+        Axis::Amplitude => Axis::Omega,
+        Axis::Omega => Axis::Amplitude,
+        _ => Axis::Epsilon,
+    }
+}
+
+/// `s` with axis `which` (0 = x, 1 = y) set to `axis` and its [`default_window`]. The other
+/// axis follows when the pair would be invalid: a gait axis pairs with the other gait axis
+/// (or a field), delta and epsilon with each other (or a field), and an axis never with
+/// itself. Not validated (a field axis may still be refused, e.g. c_psi with [damping]).
+pub fn with_axis(s: &Scenario, which: usize, axis: Axis) -> Scenario {
+    let mut out = s.clone();
+    let (x, y) = s.axes();
+    let (cur, other) = if which == 0 { (x, y) } else { (y, x) };
+    if cur == axis {
+        return out;
+    }
+    out.set_axis(which, axis, default_window(s, axis));
+    let clash = other == axis
+        || (axis.is_gait() && other.is_chart())
+        || (axis.is_chart() && other.is_gait())
+        || (axis == Axis::XiBarTarget && matches!(other, Axis::Field(f) if f.path == "body.c_psi"))
+        || (other == Axis::XiBarTarget && matches!(axis, Axis::Field(f) if f.path == "body.c_psi"));
+    if clash {
+        // The partner of the new axis, unless that is the new axis's old place.
+        let mut p = partner(axis);
+        if p == axis {
+            p = Axis::Delta;
+        }
+        out.set_axis(1 - which, p, default_window(s, p));
+    }
+    out
+}
+
+/// True when the transition curves (traced in (delta, epsilon)) can be drawn on these axes.
+pub fn curves_defined(x: Axis, y: Axis) -> bool {
+    (x.is_chart() && y.is_chart()) || (x.is_gait() && y.is_gait())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sleigh() -> Scenario {
+        crate::app::preset::load("default").unwrap()
+    }
+
+    #[test]
+    fn choosing_a_gait_axis_brings_the_other_gait_axis() {
+        let s = with_axis(&sleigh(), 0, Axis::Amplitude);
+        assert_eq!(s.axes(), (Axis::Amplitude, Axis::Omega));
+        assert_eq!(s.axis_window(0), [0.02, 1.0]);
+        assert_eq!(s.axis_window(1), [0.3, 2.0]);
+        assert!(s.validate().is_ok());
+        // Back to delta: y becomes epsilon again, with the scenario's windows.
+        let b = with_axis(&s, 0, Axis::Delta);
+        assert_eq!(b.axes(), (Axis::Delta, Axis::Epsilon));
+        assert_eq!(b.axis_window(0), sleigh().chart.delta);
+        assert!(b.validate().is_ok());
+    }
+
+    #[test]
+    fn a_field_axis_gets_a_window_around_its_value_and_keeps_the_other_axis() {
+        let c_psi: Axis = "body.c_psi".parse().unwrap();
+        let s = with_axis(&sleigh(), 1, c_psi);
+        assert_eq!(s.axes(), (Axis::Delta, c_psi));
+        let w = s.axis_window(1);
+        assert!((w[0] - 0.005).abs() < 1e-15 && (w[1] - 0.015).abs() < 1e-15, "{w:?}");
+        assert!(s.validate().is_ok());
+        // The same axis on both sides is never produced.
+        let t = with_axis(&s, 0, c_psi);
+        assert_eq!(t.axes(), (c_psi, Axis::Epsilon));
+        assert!(t.validate().is_ok());
+    }
+
+    #[test]
+    fn every_choice_of_a_mode_gives_a_valid_pair_from_the_default_axes() {
+        for name in ["default", "hill"] {
+            let s = crate::app::preset::load(name).unwrap();
+            for a in choices(s.mode) {
+                for which in [0, 1] {
+                    let t = with_axis(&s, which, a);
+                    assert!(t.validate().is_ok(), "{name} {which} {a}: {:?}", t.validate());
+                    let (x, y) = t.axes();
+                    assert_eq!(if which == 0 { x } else { y }, a);
+                }
+            }
+        }
+    }
+}

@@ -432,9 +432,11 @@ pub enum Command {
         /// Terminal size WxH, at most 1000x500.
         #[arg(long, default_value = "120x40")]
         size: Size,
-        /// Cursor DELTA,EPSILON (default: the preset's).
+        /// Cursor X,Y on the chart's axes, DELTA,EPSILON by default (default: the preset's).
         #[arg(long, allow_hyphen_values = true)]
         cursor: Option<Point>,
+        #[command(flatten)]
+        axes: AxesFlags,
         #[command(flatten)]
         display: Display,
     },

@@ -558,6 +558,12 @@ impl Scenario {
         }
     }
 
+    /// Set the window of axis 0 (x) or 1 (y), whichever axis it is.
+    pub fn set_window(&mut self, which: usize, window: [f64; 2]) {
+        let (x, y) = self.axes();
+        self.set_axis(which, if which == 0 { x } else { y }, window);
+    }
+
     /// The validated body of `[body]` (sleigh mode).
     pub fn body(&self) -> Result<Body, ScenarioError> {
         Ok(Body::new(self.body)?)

@@ -273,7 +273,8 @@ pub fn dispatch(cli: Cli) -> Result<()> {
                     FigureLayerArg::Amplitude => LayerName::Amplitude,
                 };
             }
-            s.validate()?;
+            // Everything here comes from the command line: an invalid scenario is a usage error.
+            s.validate().map_err(usage)?;
             let opts = FigureOptions {
                 kind: match kind {
                     FigureKindArg::Chart => Kind::Chart,
@@ -332,9 +333,13 @@ pub fn dispatch(cli: Cli) -> Result<()> {
         Some(Command::Render {
             size,
             cursor,
+            axes,
             display,
         }) => {
-            let (s, name) = super::scenario(&global)?;
+            let (mut s, name) = super::scenario(&global)?;
+            // Axes typed on the command line: a bad pair is a usage error.
+            axes.apply(&mut s);
+            s.validate().map_err(usage)?;
             // Deterministic output: braille unless --marker is given (whatever the locale), no
             // colour unless asked for, and then 24-bit (`auto`: when stdout supports colour).
             let env = Env::from_process();

@@ -6,20 +6,23 @@ use crate::analysis::chart::ChartPoint;
 use crate::analysis::floquet::FloquetResult;
 use crate::analysis::hill::HillEquation;
 use crate::analysis::response::Trajectory;
+use crate::app::axes::Plane;
 use crate::app::scenario::{LayerName, Scenario};
 use std::sync::atomic::AtomicBool;
 
 /// A computed chart over the scenario's window (row-major, index = j_epsilon * n_delta + i_delta,
-/// endpoints included).
+/// endpoints included). On other chart axes than (delta, epsilon) (`[chart] x`, `y`) the
+/// `delta` fields are the x axis and the `epsilon` fields the y axis, as in
+/// `analysis::chart::ChartSpec`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ChartData {
-    /// (min, max) of delta.
+    /// (min, max) of delta (the x axis).
     pub delta: (f64, f64),
-    /// (min, max) of epsilon.
+    /// (min, max) of epsilon (the y axis).
     pub epsilon: (f64, f64),
-    /// Grid points along delta.
+    /// Grid points along delta (x).
     pub n_delta: usize,
-    /// Grid points along epsilon.
+    /// Grid points along epsilon (y).
     pub n_epsilon: usize,
     /// The points.
     pub points: Vec<ChartPoint>,
@@ -64,6 +67,9 @@ pub struct CurveSample {
     pub epsilon: f64,
     /// delta of the sample.
     pub delta: f64,
+    /// Where the sample lies on the chart's axes: (delta, epsilon) itself by default, its gait
+    /// (A, Omega) on the gait plane.
+    pub at: (f64, f64),
 }
 
 /// The physical point behind a sleigh-mode chart point (inverse map).
@@ -154,9 +160,9 @@ pub trait Engine: Send + Sync {
     ) -> Result<ChartData, JobError>;
     /// Transition curves of the tongues n = 0 ..= `n_max` (see [`curves_n_max`]).
     fn curves(&self, scenario: &Scenario, n_max: u32) -> Result<Vec<CurveSample>, String>;
-    /// Floquet readout at (delta, epsilon).
+    /// Floquet readout at the chart point (x, y) (delta and epsilon on the default axes).
     fn readout(&self, scenario: &Scenario, delta: f64, epsilon: f64) -> Result<Readout, String>;
-    /// Roll trajectories at (delta, epsilon).
+    /// Roll trajectories at the chart point (x, y).
     fn trajectory(
         &self,
         scenario: &Scenario,
@@ -182,10 +188,22 @@ pub struct AnalysisEngine;
 /// Samples per period of 2 pi in the trajectory pane.
 pub const SAMPLES_PER_PERIOD: usize = 48;
 
-/// Where the scenario's Hill equations come from: `Scenario::source`, the same source the CLI
-/// uses (hill template, or the sleigh body through the inverse map with C_psi or held xi_bar).
-fn source_of(scenario: &Scenario) -> Result<crate::analysis::source::EquationSource, String> {
-    scenario.source().map_err(|e| e.to_string())
+/// The scenario over its chart axes (`app::axes::Plane`, the map the CLI's chart uses: hill
+/// template, or the sleigh body through the inverse map with C_psi or held xi_bar, or a gait
+/// through the forward map).
+fn plane_of(scenario: &Scenario) -> Result<Plane, String> {
+    Plane::new(scenario).map_err(|e| e.to_string())
+}
+
+/// The equation at the chart point (x, y) of the scenario's axes.
+fn point_of(
+    scenario: &Scenario,
+    x: f64,
+    y: f64,
+) -> Result<crate::analysis::source::PointEquation, String> {
+    plane_of(scenario)?
+        .equation_at(x, y)
+        .map_err(|e| e.to_string())
 }
 
 fn physical_info(p: &crate::model::inverse::PhysicalPoint, xi_bar: f64) -> PhysicalInfo {
@@ -214,7 +232,7 @@ impl Engine for AnalysisEngine {
         progress: Option<Progress<'_>>,
     ) -> Result<ChartData, JobError> {
         use crate::analysis::chart::sweep;
-        let source = source_of(&req.scenario).map_err(JobError::Failed)?;
+        let plane = plane_of(&req.scenario).map_err(JobError::Failed)?;
         let mut spec = req.scenario.chart_spec();
         spec.n_delta = req.n_delta;
         spec.n_epsilon = req.n_epsilon;
@@ -222,7 +240,7 @@ impl Engine for AnalysisEngine {
         spec.layers.xi_bar |= xi_bar;
         spec.layers.forcing |= forcing;
         spec.layers.amplitude |= amplitude;
-        let chart = sweep(&spec, &source, cancel, progress).map_err(|_| JobError::Cancelled)?;
+        let chart = sweep(&spec, &plane, cancel, progress).map_err(|_| JobError::Cancelled)?;
         Ok(ChartData {
             delta: spec.delta,
             epsilon: spec.epsilon,
@@ -234,25 +252,30 @@ impl Engine for AnalysisEngine {
 
     fn curves(&self, scenario: &Scenario, n_max: u32) -> Result<Vec<CurveSample>, String> {
         use crate::analysis::curves::{Side, transition_curves};
-        let source = source_of(scenario)?;
+        let plane = plane_of(scenario)?;
         let eps_max = scenario.chart.epsilon[1];
-        if eps_max <= 0.0 {
+        // Traced in (delta, epsilon), drawn where they lie on the chart's axes (none on axes
+        // where they are not defined; the legend says so).
+        if eps_max <= 0.0 || !plane.has_curves() {
             return Ok(Vec::new());
         }
-        Ok(transition_curves(&source, eps_max, 48, n_max)
+        Ok(transition_curves(plane.source(), eps_max, 48, n_max)
             .into_iter()
-            .map(|c| CurveSample {
-                n: c.n,
-                hi: c.side == Side::Hi,
-                epsilon: c.epsilon,
-                delta: c.delta,
+            .filter_map(|c| {
+                let at = plane.from_chart_point(c.delta, c.epsilon)?;
+                (at.0.is_finite() && at.1.is_finite()).then_some(CurveSample {
+                    n: c.n,
+                    hi: c.side == Side::Hi,
+                    epsilon: c.epsilon,
+                    delta: c.delta,
+                    at,
+                })
             })
             .collect())
     }
 
     fn readout(&self, scenario: &Scenario, delta: f64, epsilon: f64) -> Result<Readout, String> {
-        let source = source_of(scenario)?;
-        let pe = source.at(delta, epsilon).map_err(|e| e.to_string())?;
+        let pe = point_of(scenario, delta, epsilon)?;
         let floquet = crate::analysis::floquet::floquet(&pe.equation);
         let physical = pe
             .physical
@@ -272,8 +295,7 @@ impl Engine for AnalysisEngine {
         epsilon: f64,
     ) -> Result<TrajectoryData, String> {
         use crate::analysis::response::{ResponseModel, nonlinear, simulate};
-        let source = source_of(scenario)?;
-        let pe = source.at(delta, epsilon).map_err(|e| e.to_string())?;
+        let pe = point_of(scenario, delta, epsilon)?;
         let t = &scenario.trajectory;
         let run = |m| {
             simulate(
@@ -377,11 +399,13 @@ impl Engine for SyntheticEngine {
                 let c = (n * n) as f64 / 4.0;
                 for hi in [false, true] {
                     let s = if hi { 1.0 } else { -1.0 };
+                    let d = c + s * 0.5 * e / n as f64;
                     out.push(CurveSample {
                         n,
                         hi,
                         epsilon: e,
-                        delta: c + s * 0.5 * e / n as f64,
+                        delta: d,
+                        at: (d, e),
                     });
                 }
             }

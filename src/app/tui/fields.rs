@@ -1,6 +1,7 @@
 //! The editable fields of the Parameters pane: grouping, display, nudging and typed entry.
 //! Every change goes through [`check`] (the app layer's `Scenario::validate`) before it is kept.
 
+use crate::app::axes::{self, Axis};
 use crate::app::scenario::{DampingTarget, LayerName, Mode, Overlay, Scenario};
 use crate::model::body::AddedMass;
 
@@ -49,13 +50,18 @@ pub enum FieldId {
     C3,
     /// hill.forcing.s3.
     S3,
-    /// `chart.delta[0]`.
+    /// `chart.x`: the x axis (delta by default).
+    XAxis,
+    /// `chart.y`: the y axis (epsilon by default).
+    YAxis,
+    /// The x window's min: `chart.delta[0]` on the default axes, else `chart.x_range[0]`
+    /// (or `chart.epsilon[0]` when x is epsilon).
     DeltaMin,
-    /// `chart.delta[1]`.
+    /// The x window's max.
     DeltaMax,
-    /// `chart.epsilon[0]`.
+    /// The y window's min: `chart.epsilon[0]` on the default axes, else `chart.y_range[0]`.
     EpsMin,
-    /// `chart.epsilon[1]`.
+    /// The y window's max.
     EpsMax,
     /// `chart.grid[0]`.
     NDelta,
@@ -131,6 +137,8 @@ pub const ALL: &[FieldSpec] = &[
     f(S1, "hill", "forcing.s1", "", 0.01),
     f(C3, "hill", "forcing.c3", "", 0.01),
     f(S3, "hill", "forcing.s3", "", 0.01),
+    f(XAxis, "chart", "x", "", 1.0),
+    f(YAxis, "chart", "y", "", 1.0),
     f(DeltaMin, "chart", "delta.min", "", 0.05),
     f(DeltaMax, "chart", "delta.max", "", 0.05),
     f(EpsMin, "chart", "epsilon.min", "", 0.02),
@@ -161,6 +169,79 @@ pub fn visible(mode: Mode) -> Vec<FieldId> {
         })
         .map(|s| s.id)
         .collect()
+}
+
+/// The field's label as shown: the window fields name their axis (`delta.min` on the default
+/// axes, `amplitude.min` on the gait plane, `body.c_psi.max`, ...).
+pub fn label(s: &Scenario, id: FieldId) -> String {
+    let (x, y) = s.axes();
+    match id {
+        DeltaMin => format!("{x}.min"),
+        DeltaMax => format!("{x}.max"),
+        EpsMin => format!("{y}.min"),
+        EpsMax => format!("{y}.max"),
+        _ => spec(id).label.to_string(),
+    }
+}
+
+/// The nudge step of a field: a window field steps by 1/50 of its axis's window (the fixed
+/// steps of delta and epsilon on the default axes).
+pub fn step(s: &Scenario, id: FieldId) -> f64 {
+    let which = match id {
+        DeltaMin | DeltaMax => 0,
+        EpsMin | EpsMax => 1,
+        _ => return spec(id).step,
+    };
+    let (x, y) = s.axes();
+    let axis = if which == 0 { x } else { y };
+    match axis {
+        Axis::Delta => spec(DeltaMin).step,
+        Axis::Epsilon => spec(EpsMin).step,
+        _ => {
+            let [a, b] = s.axis_window(which);
+            let w = (b - a).abs();
+            if w > 0.0 && w.is_finite() {
+                let p = 10f64.powf((w / 50.0).log10().floor());
+                p.max(1e-12)
+            } else {
+                0.01
+            }
+        }
+    }
+}
+
+fn window_mut(s: &mut Scenario, which: usize) -> &mut [f64; 2] {
+    let (x, y) = s.axes();
+    let axis = if which == 0 { x } else { y };
+    let c = &mut s.chart;
+    match axis {
+        Axis::Delta => &mut c.delta,
+        Axis::Epsilon => &mut c.epsilon,
+        _ if which == 0 => c.x_range.get_or_insert([0.0, 1.0]),
+        _ => c.y_range.get_or_insert([0.0, 1.0]),
+    }
+}
+
+/// `s` with axis `which` moved `dir` places along [`axes::choices`] of its mode (wrapping).
+fn cycle_axis(s: &Scenario, which: usize, dir: i32) -> Scenario {
+    let list = axes::choices(s.mode);
+    let (x, y) = s.axes();
+    let cur = if which == 0 { x } else { y };
+    let i = list.iter().position(|a| *a == cur).unwrap_or(0) as i32;
+    let next = list[(i + dir).rem_euclid(list.len() as i32) as usize];
+    axes::with_axis(s, which, next)
+}
+
+/// After a mode change: axes of the old mode go back to (delta, epsilon).
+fn axes_for_mode(s: &mut Scenario) {
+    let (x, y) = s.axes();
+    if axes::check_axes(s, x, y).is_err() {
+        let (d, e) = (s.chart.delta, s.chart.epsilon);
+        s.set_axis(0, Axis::Delta, d);
+        s.set_axis(1, Axis::Epsilon, e);
+        s.chart.x_range = None;
+        s.chart.y_range = None;
+    }
 }
 
 /// True when changing this field only affects the trajectory pane.
@@ -204,10 +285,12 @@ pub fn display(s: &Scenario, id: FieldId) -> String {
         S1 => num(h.forcing.s1),
         C3 => num(h.forcing.c3),
         S3 => num(h.forcing.s3),
-        DeltaMin => num(s.chart.delta[0]),
-        DeltaMax => num(s.chart.delta[1]),
-        EpsMin => num(s.chart.epsilon[0]),
-        EpsMax => num(s.chart.epsilon[1]),
+        XAxis => s.axes().0.name().into(),
+        YAxis => s.axes().1.name().into(),
+        DeltaMin => num(s.axis_window(0)[0]),
+        DeltaMax => num(s.axis_window(0)[1]),
+        EpsMin => num(s.axis_window(1)[0]),
+        EpsMax => num(s.axis_window(1)[1]),
         NDelta => s.chart.grid[0].to_string(),
         NEps => s.chart.grid[1].to_string(),
         Layer => layer_name(s.chart.layer).into(),
@@ -289,10 +372,10 @@ fn num_mut(s: &mut Scenario, id: FieldId) -> Option<&mut f64> {
         S1 => &mut s.hill.forcing.s1,
         C3 => &mut s.hill.forcing.c3,
         S3 => &mut s.hill.forcing.s3,
-        DeltaMin => &mut s.chart.delta[0],
-        DeltaMax => &mut s.chart.delta[1],
-        EpsMin => &mut s.chart.epsilon[0],
-        EpsMax => &mut s.chart.epsilon[1],
+        DeltaMin => &mut window_mut(s, 0)[0],
+        DeltaMax => &mut window_mut(s, 0)[1],
+        EpsMin => &mut window_mut(s, 1)[0],
+        EpsMax => &mut window_mut(s, 1)[1],
         Psi0 => &mut s.trajectory.psi0,
         Psidot0 => &mut s.trajectory.psidot0,
         _ => return None,
@@ -337,14 +420,17 @@ fn tidy(v: f64) -> f64 {
 pub fn nudge(s: &Scenario, id: FieldId, dir: i32, coarse: bool) -> Scenario {
     let mut out = s.clone();
     let k = if coarse { 10.0 } else { 1.0 };
-    let step = spec(id).step * k * dir as f64;
+    let step = self::step(s, id) * k * dir as f64;
     match id {
         Mode => {
             out.mode = match s.mode {
                 Mode::Sleigh => Mode::Hill,
                 Mode::Hill => Mode::Sleigh,
-            }
+            };
+            axes_for_mode(&mut out);
         }
+        XAxis => out = cycle_axis(s, 0, dir),
+        YAxis => out = cycle_axis(s, 1, dir),
         AddedMass => {
             out.body.added_mass = match s.body.added_mass {
                 AddedMass::Lamb => AddedMass::None,
@@ -393,7 +479,7 @@ pub fn nudge(s: &Scenario, id: FieldId, dir: i32, coarse: bool) -> Scenario {
 /// The scenario with field `id` set from typed text. Not yet validated.
 pub fn set_text(s: &Scenario, id: FieldId, text: &str) -> Result<Scenario, String> {
     let t = text.trim();
-    let label = spec(id).label;
+    let label = self::label(s, id);
     let mut out = s.clone();
     let parse_f = |t: &str| -> Result<f64, String> {
         t.parse::<f64>()
@@ -407,7 +493,12 @@ pub fn set_text(s: &Scenario, id: FieldId, text: &str) -> Result<Scenario, Strin
                 "sleigh" => Mode::Sleigh,
                 "hill" => Mode::Hill,
                 _ => return Err(format!("mode must be sleigh or hill (got {t:?})")),
-            }
+            };
+            axes_for_mode(&mut out);
+        }
+        XAxis | YAxis => {
+            let axis: Axis = t.parse()?;
+            out = axes::with_axis(s, if id == XAxis { 0 } else { 1 }, axis);
         }
         AddedMass => {
             out.body.added_mass = match t {
@@ -490,10 +581,13 @@ pub fn valid_range(id: FieldId) -> &'static str {
         AddedMass => "lamb or none",
         XiBarTarget => "a number, or off (hold c_psi instead)",
         Gamma | Xi0 | XiCos | XiSin | C1 | S1 | C3 | S3 | Psi0 | Psidot0 => "a finite number",
-        DeltaMin => "< delta.max",
-        DeltaMax => "> delta.min",
-        EpsMin => ">= 0, < epsilon.max (below 0 clamps to 0)",
-        EpsMax => "> epsilon.min",
+        XAxis | YAxis => {
+            "delta, epsilon, amplitude, omega (sleigh), or a field path such as body.c_psi"
+        }
+        DeltaMin => "< the x window's max",
+        DeltaMax => "> the x window's min",
+        EpsMin => "< the y window's max (epsilon: >= 0, below 0 clamps to 0)",
+        EpsMax => "> the y window's min",
         NDelta | NEps => "2..=2000",
         Layer => "stability, max_abs, xi_bar, forcing or amplitude",
         OverlayCurves | OverlayXiZero => "on or off",

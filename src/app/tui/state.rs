@@ -2,7 +2,47 @@
 
 use super::engine::{ChartData, CurveSample, Readout, TrajectoryData};
 use super::fields::{self, FieldId};
+use crate::app::axes::{Axis, Plane};
 use crate::app::scenario::{Scenario, TrajectoryModel};
+
+/// The chart axes and their windows as loaded (what `0` returns to).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BaseWindow {
+    /// The x and y axes.
+    pub axes: (Axis, Axis),
+    /// Their windows.
+    pub windows: ([f64; 2], [f64; 2]),
+}
+
+impl BaseWindow {
+    /// The axes and windows of `s`.
+    pub fn of(s: &Scenario) -> BaseWindow {
+        BaseWindow {
+            axes: s.axes(),
+            windows: (s.axis_window(0), s.axis_window(1)),
+        }
+    }
+
+    /// `s` with these axes and windows.
+    pub fn apply(&self, s: &Scenario) -> Scenario {
+        let mut out = s.clone();
+        out.set_axis(0, self.axes.0, self.windows.0);
+        out.set_axis(1, self.axes.1, self.windows.1);
+        out
+    }
+}
+
+/// The scenario's cursor on its chart axes: (delta, epsilon) itself by default, its gait or
+/// field values otherwise (the window's centre where it has none).
+pub fn plane_cursor(s: &Scenario) -> (f64, f64) {
+    if s.axes() == (Axis::Delta, Axis::Epsilon) {
+        return (s.cursor.delta, s.cursor.epsilon);
+    }
+    Plane::new(s)
+        .ok()
+        .and_then(|p| p.cursor())
+        .unwrap_or((f64::NAN, f64::NAN))
+}
 
 pub use crate::app::scenario::TrajectoryView as TrajView;
 
@@ -224,8 +264,8 @@ pub struct State {
     pub loading: Option<String>,
     /// The scenario being saved, until the save is confirmed.
     pub saving: Option<Scenario>,
-    /// The chart window of the loaded preset (reset with `0`).
-    pub base_window: ([f64; 2], [f64; 2]),
+    /// The chart axes and windows of the loaded preset (reset with `0`).
+    pub base_window: BaseWindow,
     /// Terminal size (columns, rows).
     pub size: (u16, u16),
     /// Pane with the arrow keys.
@@ -239,7 +279,8 @@ pub struct State {
     pub edit: Option<String>,
     /// Status message.
     pub message: Option<Message>,
-    /// Chart cursor (delta, epsilon), always inside the chart window.
+    /// Chart cursor (x, y) on the chart's axes (delta, epsilon by default), always inside the
+    /// chart window. Its delta and epsilon, where they are axes, are the scenario's cursor.
     pub cursor: (f64, f64),
     /// The chart.
     pub chart: Slot<ChartData>,
@@ -272,9 +313,9 @@ pub struct State {
 impl State {
     /// A fresh state for a scenario (nothing computed yet; call [`super::update::start`]).
     pub fn new(scenario: Scenario, preset_name: &str, size: (u16, u16)) -> Self {
-        let base_window = (scenario.chart.delta, scenario.chart.epsilon);
+        let base_window = BaseWindow::of(&scenario);
         let mut s = Self {
-            cursor: (scenario.cursor.delta, scenario.cursor.epsilon),
+            cursor: plane_cursor(&scenario),
             traj_view: scenario.trajectory.view,
             saved: scenario.clone(),
             scenario,
@@ -324,10 +365,11 @@ impl State {
         f[self.selected.min(f.len() - 1)]
     }
 
-    /// Keep the cursor inside the chart window (and finite).
+    /// Keep the cursor inside the chart window (and finite); the axes that are delta or
+    /// epsilon set the scenario's cursor.
     pub fn clamp_cursor(&mut self) {
-        let [d0, d1] = self.scenario.chart.delta;
-        let [e0, e1] = self.scenario.chart.epsilon;
+        let [d0, d1] = self.scenario.axis_window(0);
+        let [e0, e1] = self.scenario.axis_window(1);
         let (mut d, mut e) = self.cursor;
         if !d.is_finite() {
             d = 0.5 * (d0 + d1);
@@ -339,8 +381,19 @@ impl State {
             d.clamp(d0.min(d1), d1.max(d0)),
             e.clamp(e0.min(e1), e1.max(e0)),
         );
-        self.scenario.cursor.delta = self.cursor.0;
-        self.scenario.cursor.epsilon = self.cursor.1;
+        let (x, y) = self.scenario.axes();
+        for (axis, v) in [(x, self.cursor.0), (y, self.cursor.1)] {
+            match axis {
+                Axis::Delta => self.scenario.cursor.delta = v,
+                Axis::Epsilon => self.scenario.cursor.epsilon = v,
+                _ => {}
+            }
+        }
+    }
+
+    /// True on the default chart axes (delta, epsilon).
+    pub fn default_axes(&self) -> bool {
+        self.scenario.axes() == (Axis::Delta, Axis::Epsilon)
     }
 
     /// True when the parameters differ from the loaded or saved scenario (the cursor and the

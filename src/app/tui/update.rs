@@ -10,6 +10,7 @@ use super::layout;
 use super::state::{
     Focus, MAX_UNDO, Message, Overlay, Pending, Picker, PresetEntry, State, TrajView,
 };
+use crate::app::axes::Axis;
 use crate::app::scenario::{Bookmark, Mode, Scenario, TrajectoryModel};
 use crossterm::event::{
     KeyCode, KeyEvent, KeyEventKind, KeyModifiers, MouseButton, MouseEvent, MouseEventKind,
@@ -632,6 +633,12 @@ fn mark_key(s: &mut State, p: Pending, k: &KeyEvent, cmds: &mut Vec<Command>) {
         return info(s, "mark cancelled (marks are letters)");
     }
     let name = c.to_string();
+    if !s.default_axes() {
+        return error(
+            s,
+            "marks are (delta, epsilon) points: use them on the delta and epsilon axes",
+        );
+    }
     match p {
         Pending::Mark => {
             let (delta, epsilon) = s.cursor;
@@ -732,9 +739,7 @@ fn main_action(s: &mut State, action: Action, cmds: &mut Vec<Command>) {
         }
         Action::Pan(dx, dy) => pan(s, 0.25 * dx as f64, 0.25 * dy as f64, cmds),
         Action::Reset => {
-            let mut next = s.scenario.clone();
-            next.chart.delta = s.base_window.0;
-            next.chart.epsilon = s.base_window.1;
+            let next = s.base_window.apply(&s.scenario);
             if next != s.scenario {
                 apply(s, FieldId::DeltaMin, next, cmds);
             }
@@ -879,17 +884,20 @@ fn params_step(s: &mut State, dx: i8, dy: i8, coarse: bool, cmds: &mut Vec<Comma
         let id = s.selected_field();
         let next = fields::nudge(&s.scenario, id, dx as i32, coarse);
         if next == s.scenario {
-            return info(s, format!("{} is at its limit", fields::spec(id).label));
+            return info(
+                s,
+                format!("{} is at its limit", fields::label(&s.scenario, id)),
+            );
         }
         apply(s, id, next, cmds);
     }
 }
 
-/// One cursor step: 1/50 of the window in delta, 1/25 in epsilon; a tenth when `fine`.
+/// One cursor step: 1/50 of the window in x (delta), 1/25 in y (epsilon); a tenth when `fine`.
 fn chart_step(s: &mut State, dx: i8, dy: i8, fine: bool, cmds: &mut Vec<Command>) {
     let f = if fine { 0.1 } else { 1.0 };
-    let [d0, d1] = s.scenario.chart.delta;
-    let [e0, e1] = s.scenario.chart.epsilon;
+    let [d0, d1] = s.scenario.axis_window(0);
+    let [e0, e1] = s.scenario.axis_window(1);
     let step_d = (d1 - d0) / 50.0 * f;
     let step_e = (e1 - e0) / 25.0 * f;
     move_cursor(
@@ -973,8 +981,8 @@ fn mouse(s: &mut State, m: MouseEvent, cmds: &mut Vec<Command>) {
     if m.column < r.x || m.column >= r.x + r.width || m.row < r.y || m.row >= r.y + r.height {
         return;
     }
-    let [d0, d1] = s.scenario.chart.delta;
-    let [e0, e1] = s.scenario.chart.epsilon;
+    let [d0, d1] = s.scenario.axis_window(0);
+    let [e0, e1] = s.scenario.axis_window(1);
     let fx = (m.column - r.x) as f64 + 0.5;
     let fy = (m.row - r.y) as f64 + 0.5;
     let d = d0 + fx / r.width as f64 * (d1 - d0);
@@ -993,8 +1001,8 @@ fn mouse(s: &mut State, m: MouseEvent, cmds: &mut Vec<Command>) {
 fn zoom(s: &mut State, factor: f64, about: (f64, f64), cmds: &mut Vec<Command>) {
     let mut next = s.scenario.clone();
     let (cd, ce) = about;
-    let [d0, d1] = next.chart.delta;
-    let [e0, e1] = next.chart.epsilon;
+    let [d0, d1] = next.axis_window(0);
+    let [e0, e1] = next.axis_window(1);
     let (wd, we) = ((d1 - d0) * factor, (e1 - e0) * factor);
     if wd < 1e-6 || we < 1e-6 || wd > 1e4 || we > 1e4 {
         error(s, "zoom limit reached");
@@ -1005,8 +1013,8 @@ fn zoom(s: &mut State, factor: f64, about: (f64, f64), cmds: &mut Vec<Command>) 
     let te = if e1 > e0 { (ce - e0) / (e1 - e0) } else { 0.5 };
     let nd0 = tidy(cd - td * wd);
     let ne0 = tidy(ce - te * we);
-    next.chart.delta = [nd0, tidy(nd0 + wd)];
-    next.chart.epsilon = [ne0, tidy(ne0 + we)];
+    next.set_window(0, [nd0, tidy(nd0 + wd)]);
+    next.set_window(1, [ne0, tidy(ne0 + we)]);
     let note = clamp_window(&mut next);
     apply(s, FieldId::DeltaMin, next, cmds);
     if let Some(n) = note {
@@ -1016,11 +1024,11 @@ fn zoom(s: &mut State, factor: f64, about: (f64, f64), cmds: &mut Vec<Command>) 
 
 fn pan(s: &mut State, fd: f64, fe: f64, cmds: &mut Vec<Command>) {
     let mut next = s.scenario.clone();
-    let [d0, d1] = next.chart.delta;
-    let [e0, e1] = next.chart.epsilon;
+    let [d0, d1] = next.axis_window(0);
+    let [e0, e1] = next.axis_window(1);
     let (sd, se) = ((d1 - d0) * fd, (e1 - e0) * fe);
-    next.chart.delta = [tidy(d0 + sd), tidy(d1 + sd)];
-    next.chart.epsilon = [tidy(e0 + se), tidy(e1 + se)];
+    next.set_window(0, [tidy(d0 + sd), tidy(d1 + sd)]);
+    next.set_window(1, [tidy(e0 + se), tidy(e1 + se)]);
     let note = clamp_window(&mut next);
     if next == s.scenario {
         return info(s, note.unwrap_or_else(|| "window unchanged".into()));
@@ -1031,15 +1039,29 @@ fn pan(s: &mut State, fd: f64, fe: f64, cmds: &mut Vec<Command>) {
     }
 }
 
-/// Keep a moved window within epsilon >= 0 (epsilon is an amplitude), shifting it up with
-/// its height kept; returns a short note when it had to.
+/// Keep a moved window within epsilon >= 0 (epsilon is an amplitude), and A, Omega > 0 on
+/// gait axes, shifting it with its size kept; returns a short note when it had to.
 fn clamp_window(next: &mut Scenario) -> Option<String> {
-    let [e0, e1] = next.chart.epsilon;
-    if e0 >= 0.0 {
-        return None;
+    let (x, y) = next.axes();
+    let mut note = None;
+    for (which, axis) in [(0, x), (1, y)] {
+        let floor = match axis {
+            Axis::Epsilon => 0.0,
+            // A zero torque or frequency has no limit cycle: keep a sliver above 0.
+            Axis::Amplitude | Axis::Omega => 1e-3 * {
+                let [a, b] = next.axis_window(which);
+                b - a
+            },
+            _ => continue,
+        };
+        let [a, b] = next.axis_window(which);
+        if a >= floor {
+            continue;
+        }
+        next.set_window(which, [floor, tidy(floor + b - a)]);
+        note = Some(format!("{axis} window kept at {axis} >= {}", fields::num(floor)));
     }
-    next.chart.epsilon = [0.0, tidy(e1 - e0)];
-    Some("epsilon window kept at epsilon >= 0".into())
+    note
 }
 
 /// Keep `next` if it validates, recomputing what depends on the changed field; otherwise
@@ -1050,8 +1072,18 @@ fn apply(s: &mut State, id: FieldId, mut next: Scenario, cmds: &mut Vec<Command>
     }
     // A typed or nudged epsilon.min below 0 is clamped to the limit.
     let mut note = None;
-    if id == FieldId::EpsMin && next.chart.epsilon[0] < 0.0 {
-        next.chart.epsilon[0] = 0.0;
+    let min_of = |id| match id {
+        FieldId::DeltaMin => Some(0),
+        FieldId::EpsMin => Some(1),
+        _ => None,
+    };
+    let axes = next.axes();
+    if let Some(which) = min_of(id)
+        && (if which == 0 { axes.0 } else { axes.1 }) == Axis::Epsilon
+        && next.axis_window(which)[0] < 0.0
+    {
+        let [_, hi] = next.axis_window(which);
+        next.set_window(which, [0.0, hi]);
         note = Some("epsilon.min clamped to 0 (epsilon >= 0)".to_string());
         if next == s.scenario {
             info(s, "epsilon.min is at its limit 0");
@@ -1080,7 +1112,11 @@ fn keep(s: &mut State, id: FieldId, next: Scenario, cmds: &mut Vec<Command>) {
     let only_trajectory = fields::trajectory_only(id)
         && next.chart == s.scenario.chart
         && next.mode == s.scenario.mode;
+    let axes_changed = next.axes() != s.scenario.axes();
     s.scenario = next;
+    if axes_changed {
+        s.cursor = super::state::plane_cursor(&s.scenario);
+    }
     s.message = None;
     if mode_changed {
         s.selected = s

@@ -127,7 +127,8 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
     let sc = &state.scenario;
     let layer = sc.chart.layer;
     let stale = state.chart.pending && state.chart.value.is_some();
-    let mut title = format!(" Stability: epsilon vs delta [{}] ", layer_name(layer));
+    let (ax, ay) = sc.axes();
+    let mut title = format!(" Stability: {ay} vs {ax} [{}] ", layer_name(layer));
     if stale {
         title.push_str(&format!("({}) ", super::chart_status(state)));
     }
@@ -150,8 +151,9 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
     };
     let plot_r = Rect::new(r.x, r.y, r.width - bar_w, r.height - 1);
     let legend_r = Rect::new(r.x, r.y + r.height - 1, r.width, 1);
-    let x = (sc.chart.delta[0], sc.chart.delta[1]);
-    let y = (sc.chart.epsilon[0], sc.chart.epsilon[1]);
+    let [x0, x1] = sc.axis_window(0);
+    let [y0, y1] = sc.axis_window(1);
+    let (x, y) = ((x0, x1), (y0, y1));
     let pr = crate::app::tui::layout::plot_area(plot_r);
     let step = |(w, h): (usize, usize)| {
         (
@@ -194,14 +196,15 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
         keys.sort_unstable();
         keys.dedup();
         for (n, hi) in keys {
-            let mut pts: Vec<(f64, f64)> = curves
+            // In the order they were traced (by epsilon), at their place on the axes.
+            let mut pts: Vec<(f64, (f64, f64))> = curves
                 .iter()
                 .filter(|c| c.n == n && c.hi == hi)
-                .map(|c| (c.epsilon, c.delta))
+                .map(|c| (c.epsilon, c.at))
                 .collect();
             pts.sort_by(|a, b| a.0.total_cmp(&b.0));
             items.push(Item::Line {
-                pts: pts.into_iter().map(|(e, d)| (d, e)).collect(),
+                pts: pts.into_iter().map(|(_, at)| at).collect(),
                 color: curve_color,
                 ch: '*',
             });
@@ -242,7 +245,7 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
     let p = Plot {
         x,
         y,
-        x_label: "delta",
+        x_label: ax.name(),
         items,
         axes: true,
     };
@@ -291,9 +294,9 @@ fn legend(state: &State, chart: Option<&ChartData>, th: &Theme) -> Vec<Span<'sta
     let spec = LayerSpec::of(state.scenario.chart.layer);
     // Glyphs as drawn, in their colours: the curves are solid lines, the xi_bar = 0 locus is
     // dotted; without colour half blocks draw the curves as `*`.
-    let curves = overlays
-        .contains(&Overlay::Curves)
-        .then_some(match th.marker {
+    let (ax, ay) = state.scenario.axes();
+    let curves_defined = crate::app::axes::curves_defined(ax, ay);
+    let curves = (overlays.contains(&Overlay::Curves) && curves_defined).then_some(match th.marker {
             Marker::Ascii => "*",
             Marker::HalfBlock if !th.color => "*",
             Marker::Braille => "\u{2847}",
@@ -350,5 +353,9 @@ fn legend(state: &State, chart: Option<&ChartData>, th: &Theme) -> Vec<Span<'sta
         out.push(Span::raw(format!("{text}  ")));
     }
     out.push(Span::styled(cur, th.style(cursor_color)));
+    if overlays.contains(&Overlay::Curves) && !curves_defined {
+        // Traced in (delta, epsilon): drawn on those axes and on the gait plane only.
+        out.push(Span::raw("  (curves undefined here)"));
+    }
     out
 }

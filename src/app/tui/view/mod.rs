@@ -203,13 +203,10 @@ pub fn ellipsize(text: &str, width: usize, ascii: bool) -> String {
 fn hints(state: &State) -> Vec<String> {
     if state.edit.is_some() {
         let id = state.selected_field();
-        let f = super::fields::spec(id);
+        let label = super::fields::label(&state.scenario, id);
         let range = super::fields::valid_range(id);
         return vec![
-            format!(
-                "| Enter accept  Esc cancel  Ctrl-U clear | {}: {range} ",
-                f.label
-            ),
+            format!("| Enter accept  Esc cancel  Ctrl-U clear | {label}: {range} "),
             format!("| Enter accept  Esc cancel | {range} "),
             "| Enter accept  Esc cancel ".into(),
         ];

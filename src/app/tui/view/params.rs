@@ -49,7 +49,7 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
         let label_w = 13.min(w.saturating_sub(4));
         let mut text = format!(
             "{mark}{:<label_w$} {value}{unit}",
-            truncate(spec.label, label_w)
+            truncate(&fields::label(&state.scenario, *id), label_w)
         );
         text = truncate(&text, w);
         let style = if i == sel && focused && th.color {

@@ -346,6 +346,17 @@ pub fn full_width(physical: bool, g: &Glyphs) -> usize {
 pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
     let (d, e) = state.cursor;
     let mut title = format!(" Floquet at ({}, {}) ", num(d), num(e));
+    // On other axes than (delta, epsilon): the point's delta and epsilon instead.
+    if !state.default_axes()
+        && let Some(Ok(rd)) = &state.readout.value
+    {
+        // (The cursor's (x, y) is in the chart's legend.)
+        title = format!(
+            " Floquet at delta {}, epsilon {} ",
+            num(rd.equation.delta),
+            num(rd.equation.epsilon)
+        );
+    }
     if state.readout.pending && state.readout.value.is_some() {
         title.push_str("(updating) ");
     }
