@@ -18,6 +18,8 @@ use crate::app::preset;
 use crate::app::scenario::{DampingTarget, Mode, Scenario};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::ffi::OsString;
+use crate::app::tui::signals::Interrupted;
+use std::io::Write as _;
 use std::process::ExitCode;
 
 /// Exit code of a usage error (anything typed wrong on the command line).
@@ -462,8 +464,14 @@ where
         Ok(()) => ExitCode::SUCCESS,
         // A closed stdout (`sleigh-roll chart | head`) ends the output quietly.
         Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
+        // The explorer ended by a signal, terminal restored: 128 + signal, quietly (after
+        // SIGHUP stderr may be a dead terminal).
+        Err(e) if e.is::<Interrupted>() => {
+            ExitCode::from(e.downcast_ref::<Interrupted>().map_or(1, |i| i.exit_code()))
+        }
         Err(e) => {
-            eprintln!("sleigh-roll: error: {e:#}");
+            // Not eprintln!, which panics when stderr is a hung-up terminal.
+            let _ = writeln!(std::io::stderr(), "sleigh-roll: error: {e:#}");
             ExitCode::from(exit_code(&e))
         }
     }

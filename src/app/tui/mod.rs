@@ -9,6 +9,8 @@
 //!   synchronous runner used by [`render_frame`].
 //! - [`terminal`]: the interactive event loop, generic over a [`terminal::Frontend`] (the local
 //!   terminal, or an SSH channel for `serve`); restores the terminal on every exit path.
+//! - [`signals`]: SIGHUP, SIGINT, SIGQUIT, SIGTERM end the local explorer with the terminal
+//!   restored and exit code 128 + signal.
 //! - [`storage`]: where presets are listed and loaded from and saves go (local or served).
 //! - [`detect`]: colour depth, locale and terminal checks from the flags and the environment.
 
@@ -17,6 +19,7 @@ pub mod engine;
 pub mod fields;
 pub mod keymap;
 pub mod layout;
+pub mod signals;
 pub mod state;
 pub mod storage;
 pub mod terminal;

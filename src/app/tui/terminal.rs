@@ -2,7 +2,8 @@
 //! ([`LocalTerminal`]: crossterm on stdin/stdout) or a remote one (an SSH channel, `serve`).
 //! Redraws on events only (keys, mouse, resize, job results); restores the terminal on every
 //! exit path: normal return, error and panic (a drop guard writes [`leave`]); the local terminal
-//! also restores from a panic hook on the UI thread, before the message is printed. Worker
+//! also restores from a panic hook on the UI thread, before the message is printed, and on the
+//! signals that end it ([`super::signals`]). Worker
 //! panics are caught and shown as failed jobs.
 //!
 //! One place for each terminal concern: [`enter`] / [`leave`] write the mode-switching escape
@@ -13,6 +14,7 @@ use super::TuiOptions;
 use super::engine::{AnalysisEngine, Engine};
 use super::state::State;
 use super::storage::Storage;
+use super::signals::Watcher;
 use super::update::{Command, Event, start, update};
 use super::view::view;
 use super::worker::Runtime;
@@ -79,13 +81,24 @@ pub fn enter(w: &mut impl Write, opts: &TuiOptions) -> io::Result<()> {
     w.flush()
 }
 
-/// The escape sequences that undo [`enter`] (and show the cursor).
+/// The escape sequences that undo [`enter`] (and show the cursor), after ending a synchronized
+/// update a frame may have left open: see [`leave_bytes`].
 pub fn leave(w: &mut impl Write, opts: &TuiOptions) -> io::Result<()> {
-    if opts.mouse {
-        w.write_all(MOUSE_OFF.as_bytes())?;
-    }
-    queue!(w, LeaveAlternateScreen, crossterm::cursor::Show)?;
+    w.write_all(&leave_bytes(opts))?;
     w.flush()
+}
+
+/// The bytes of [`leave`]: end of synchronized update (CSI ? 2026 l), [`MOUSE_OFF`] when
+/// `opts.mouse`, the main screen (CSI ? 1049 l) and the cursor shown (CSI ? 25 h).
+pub fn leave_bytes(opts: &TuiOptions) -> Vec<u8> {
+    let mut b = Vec::new();
+    // Writing into a Vec cannot fail.
+    let _ = queue!(b, EndSynchronizedUpdate);
+    if opts.mouse {
+        b.extend_from_slice(MOUSE_OFF.as_bytes());
+    }
+    let _ = queue!(b, LeaveAlternateScreen, crossterm::cursor::Show);
+    b
 }
 
 /// Draw one frame of `state`, wrapped in synchronized-update markers (CSI ? 2026 h / l) so the
@@ -154,6 +167,63 @@ pub struct Explorer {
     pub storage: Storage,
 }
 
+/// The frames' writer: once a write or flush has failed (a hung-up terminal: EIO), later ones
+/// succeed without writing, so nothing on the way out meets the error again (ratatui's
+/// `Terminal` shows the cursor when dropped and prints to stderr if that fails, which panics
+/// when stderr is the same dead terminal). The first error is returned as usual.
+struct Sticky<W> {
+    inner: W,
+    failed: bool,
+}
+
+impl<W> Sticky<W> {
+    fn new(inner: W) -> Self {
+        Self {
+            inner,
+            failed: false,
+        }
+    }
+
+    fn note<T>(&mut self, r: io::Result<T>) -> io::Result<T> {
+        if let Err(e) = &r
+            && !matches!(
+                e.kind(),
+                io::ErrorKind::Interrupted | io::ErrorKind::WouldBlock
+            )
+        {
+            self.failed = true;
+        }
+        r
+    }
+}
+
+impl<W: Write> Write for Sticky<W> {
+    fn write(&mut self, b: &[u8]) -> io::Result<usize> {
+        if self.failed {
+            return Ok(b.len());
+        }
+        let r = self.inner.write(b);
+        self.note(r)
+    }
+    fn flush(&mut self) -> io::Result<()> {
+        if self.failed {
+            return Ok(());
+        }
+        let r = self.inner.flush();
+        self.note(r)
+    }
+}
+
+/// The session's ratatui terminal. Dropped, it shows the cursor once through [`Sticky`], so
+/// that `Terminal`'s own drop finds it shown, or the writer failed and quiet.
+struct Frames<W: Write>(Terminal<CrosstermBackend<Sticky<W>>>);
+
+impl<W: Write> Drop for Frames<W> {
+    fn drop(&mut self) {
+        let _ = self.0.show_cursor();
+    }
+}
+
 /// Writes [`leave`] and tears the frontend down when dropped (every exit path of a session).
 struct Restore<'a, F: Frontend> {
     frontend: &'a mut F,
@@ -198,8 +268,11 @@ pub fn run_session<F: Frontend>(
         Viewport::Fixed(area)
     };
     let fixed = matches!(viewport, Viewport::Fixed(_));
-    let mut terminal =
-        Terminal::with_options(CrosstermBackend::new(w), TerminalOptions { viewport })?;
+    let mut terminal = Frames(Terminal::with_options(
+        CrosstermBackend::new(Sticky::new(w)),
+        TerminalOptions { viewport },
+    )?);
+    let terminal = &mut terminal.0;
     guard.frontend.start_input(tx.clone());
     let resume_tx = tx.clone();
     let runtime = Runtime::with_storage(engine, tx, storage);
@@ -212,7 +285,7 @@ pub fn run_session<F: Frontend>(
         runtime.dispatch(c);
     }
     loop {
-        draw(&mut terminal, &state, &opts)?;
+        draw(terminal, &state, &opts)?;
         let Ok(first) = events.recv() else { break };
         let input = matches!(first, Event::Key(_) | Event::Mouse(_));
         let deadline = Instant::now() + COALESCE;
@@ -231,7 +304,7 @@ pub fn run_session<F: Frontend>(
                             return Ok(());
                         }
                         Command::Suspend => {
-                            let resumed = suspend(guard.frontend, &mut terminal, &opts)?;
+                            let resumed = suspend(guard.frontend, terminal, &opts)?;
                             let _ = resume_tx.send(if resumed {
                                 Event::Resumed
                             } else {
@@ -329,7 +402,8 @@ pub fn run(scenario: Scenario, preset_name: String, opts: TuiOptions) -> anyhow:
     run_with(Arc::new(AnalysisEngine), scenario, preset_name, opts)
 }
 
-/// Run the explorer in the local terminal with a given engine.
+/// Run the explorer in the local terminal with a given engine. SIGHUP, SIGINT, SIGQUIT and
+/// SIGTERM end it with the terminal restored, as the error [`super::signals::Interrupted`].
 pub fn run_with(
     engine: Arc<dyn Engine>,
     scenario: Scenario,
@@ -346,5 +420,10 @@ pub fn run_with(
         opts,
         storage: Storage::Local,
     };
-    run_session(&mut LocalTerminal, tx, rx, explorer)
+    let watcher = Watcher::start(tx.clone(), opts)?;
+    let result = run_session(&mut LocalTerminal, tx, rx, explorer);
+    match watcher.finish(result.is_err()) {
+        Some(ended) => Err(ended.into()),
+        None => result,
+    }
 }
