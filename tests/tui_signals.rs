@@ -261,7 +261,12 @@ fn a_hung_up_terminal_ends_the_explorer_with_129() {
     let st = tui
         .wait_exit(Duration::from_secs(10))
         .expect("still running 10 s after the hangup");
-    assert_eq!(st.code(), Some(128 + libc::SIGHUP), "{st:?}: {}", tui.stderr());
+    assert_eq!(
+        st.code(),
+        Some(128 + libc::SIGHUP),
+        "{st:?}: {}",
+        tui.stderr()
+    );
 }
 
 /// The state of the process's main thread (/proc/PID/stat field 3) and its wait channel.

@@ -8,7 +8,7 @@ use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 use sleigh_roll::app::scenario::Scenario;
 use sleigh_roll::app::tui::detect::{ColorChoice, Env};
 use sleigh_roll::app::tui::engine::SyntheticEngine;
-use sleigh_roll::app::tui::terminal::{Explorer, Frontend, draw, run_session};
+use sleigh_roll::app::tui::terminal::{Explorer, Frontend, draw, leave_bytes, run_session};
 use sleigh_roll::app::tui::update::Event;
 use sleigh_roll::app::tui::worker::settled_state;
 use sleigh_roll::app::tui::{ColorDepth, Marker, TuiOptions};
@@ -126,8 +126,13 @@ fn no_color_flag_and_env_write_the_same_bytes_without_colour() {
 
 #[test]
 fn frames_are_synchronized_and_mouse_reports_buttons_and_drags_only() {
-    let out = session(opts(ColorDepth::Ansi256));
-    let text = String::from_utf8_lossy(&out);
+    let o = opts(ColorDepth::Ansi256);
+    let out = session(o);
+    // The session ends with the restore sequences (which end any open synchronized update).
+    let out = out
+        .strip_suffix(leave_bytes(&o).as_slice())
+        .expect("the session does not end with the restore sequences");
+    let text = String::from_utf8_lossy(out);
     let begins = text.matches("\x1b[?2026h").count();
     let ends = text.matches("\x1b[?2026l").count();
     assert!(
@@ -137,5 +142,13 @@ fn frames_are_synchronized_and_mouse_reports_buttons_and_drags_only() {
     // Every frame's content lies between its markers: nothing drawn outside them after enter.
     assert!(text.contains("\x1b[?1002h") && text.contains("\x1b[?1006h"));
     assert!(!text.contains("\x1b[?1003h"), "all-motion tracking enabled");
-    assert!(text.contains("\x1b[?1002l"), "mouse mode not restored");
+    let leave = String::from_utf8(leave_bytes(&o)).unwrap();
+    assert!(
+        leave.contains("\x1b[?1002l"),
+        "mouse mode not restored: {leave:?}"
+    );
+    assert!(
+        leave.ends_with("\x1b[?1000l\x1b[?1049l\x1b[?25h"),
+        "{leave:?}"
+    );
 }

@@ -17,9 +17,9 @@ pub use args::{
 
 use crate::app::preset;
 use crate::app::scenario::{DampingTarget, Mode, Scenario};
+use crate::app::tui::signals::Interrupted;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::ffi::OsString;
-use crate::app::tui::signals::Interrupted;
 use std::io::Write as _;
 use std::process::ExitCode;
 

@@ -12,9 +12,9 @@
 
 use super::TuiOptions;
 use super::engine::{AnalysisEngine, Engine};
+use super::signals::Watcher;
 use super::state::State;
 use super::storage::Storage;
-use super::signals::Watcher;
 use super::update::{Command, Event, start, update};
 use super::view::view;
 use super::worker::Runtime;
