@@ -75,31 +75,42 @@ fn wrong_key_exec_sftp_and_forwarding_are_refused() {
     let (code, err) = ssh_output(&args, LONG);
     assert_eq!(code, Some(255), "{err}");
     assert!(err.contains("Permission denied"), "{err}");
+    // Logged with the key's fingerprint, never the key.
+    let fp = keygen_fingerprint(&stranger.with_extension("pub"));
     assert!(
-        server.wait_log("auth refused", LONG),
+        server.wait_log(
+            &format!("auth refused: user {:?}, key {fp}", whoami()),
+            LONG
+        ),
         "{}",
         server.log_text()
     );
+    let pubkey = std::fs::read_to_string(stranger.with_extension("pub")).unwrap();
+    let base64 = pubkey.split_whitespace().nth(1).unwrap();
+    assert!(
+        !server.log_text().contains(base64),
+        "the key itself is logged"
+    );
 
-    // A command (exec): refused, with the reason on stderr.
+    // A command (exec): refused, with the reason on the client's stderr and exit status 1.
     let mut args = server.ssh_args(&server.key);
     args.retain(|a| a != "-tt");
     let mut exec = args.clone();
     exec.push("ls".into());
     let (code, err) = ssh_output(&exec, LONG);
-    assert_ne!(code, Some(0), "{err}");
-    // OpenSSH reports the refused channel request as "exec request failed".
+    assert_eq!(code, Some(1), "{err}");
     assert!(
-        err.contains("refused") || err.contains("exec request failed"),
+        err.contains("sleigh-roll serve: running a command refused"),
         "{err}"
     );
 
-    // The sftp subsystem: refused.
+    // The sftp subsystem: refused the same way.
     let mut sftp = args.clone();
     sftp.insert(0, "-s".into());
     sftp.push("sftp".into());
     let (code, err) = ssh_output(&sftp, LONG);
-    assert_ne!(code, Some(0), "{err}");
+    assert_eq!(code, Some(1), "{err}");
+    assert!(err.contains("subsystem \"sftp\" refused"), "{err}");
 
     // -L forwarding: the forwarded connection is closed without a byte, the server refuses.
     let free = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
@@ -197,14 +208,14 @@ fn wait_until(timeout: Duration, f: impl Fn() -> bool) -> bool {
     false
 }
 
-/// Key press -> first frame bytes on `c`, for `n` presses of `key` `gap` apart.
-fn latencies(c: &mut Client, key: &[u8], n: usize, gap: Duration) -> Vec<Duration> {
+/// Key press -> first frame bytes on `c`, for `n` presses `gap` apart, cycling through `keys`.
+fn latencies(c: &mut Client, keys: &[&[u8]], n: usize, gap: Duration) -> Vec<Duration> {
     let mut out = Vec::new();
-    for _ in 0..n {
+    for i in 0..n {
         std::thread::sleep(gap);
         let before = c.bytes();
         let t0 = Instant::now();
-        c.send(key);
+        c.send(keys[i % keys.len()]);
         let at = c
             .wait_bytes_beyond(before, LONG)
             .expect("no frame after a key press");
@@ -232,7 +243,7 @@ fn a_client_that_stops_reading_does_not_delay_another_session() {
     );
     assert!(b.wait_for(LONG, shows_chart).is_some(), "{}", b.contents());
     // Baseline, alternating right and left so the cursor stays inside the window.
-    let base = latencies(&mut b, b"l", 5, Duration::from_millis(100));
+    let base = latencies(&mut b, &[b"l", b"h"], 6, Duration::from_millis(100));
     // The first client stops reading; its session keeps producing full frames (resizes) until
     // its output queue overflows and the server drops it.
     stalled
@@ -251,15 +262,28 @@ fn a_client_that_stops_reading_does_not_delay_another_session() {
             }
         })
     };
-    let during = latencies(&mut b, b"h", 10, Duration::from_millis(100));
+    let during = latencies(&mut b, &[b"l", b"h"], 20, Duration::from_millis(50));
+    let dropped_within = server.log_text().contains("dropped");
     let dropped = server.wait_log("dropped", LONG);
     stop.store(true, std::sync::atomic::Ordering::Relaxed);
     resizer.join().unwrap();
-    let (mb, md) = (median(&base), median(&during));
-    eprintln!("baseline {base:?}\nwhile stalled {during:?}");
+    let mb = median(&base);
+    let mut sorted = during.clone();
+    sorted.sort();
+    eprintln!(
+        "baseline {base:?}\nwhile stalled {during:?}\nstalled session dropped {}",
+        if dropped_within {
+            "during the presses"
+        } else {
+            "after them"
+        }
+    );
+    // Every frame within 100 ms of the baseline median (one outlier of 20 allowed: a loaded
+    // CI machine runs the other tests at the same time).
+    let bound = mb + Duration::from_millis(100);
     assert!(
-        md < mb + Duration::from_millis(100),
-        "median latency {md:?} while the other client stalls vs {mb:?}"
+        sorted[sorted.len() - 2] < bound,
+        "latencies {during:?} while the other client stalls vs median {mb:?}"
     );
     assert!(
         dropped,
@@ -267,40 +291,263 @@ fn a_client_that_stops_reading_does_not_delay_another_session() {
         server.log_text()
     );
     // B still works after the drop.
-    let after = latencies(&mut b, b"l", 3, Duration::from_millis(100));
-    assert!(
-        median(&after) < mb + Duration::from_millis(100),
-        "{after:?}"
+    let after = latencies(&mut b, &[b"l", b"h"], 4, Duration::from_millis(100));
+    assert!(median(&after) < bound, "{after:?}");
+}
+
+/// The bytes that give a client's terminal back: mouse reporting off, the main screen, the
+/// cursor shown.
+const RESTORE: [&[u8]; 5] = [
+    b"\x1b[?1006l",
+    b"\x1b[?1002l",
+    b"\x1b[?1000l",
+    b"\x1b[?1049l",
+    b"\x1b[?25h",
+];
+
+fn contains(hay: &[u8], needle: &[u8]) -> bool {
+    hay.windows(needle.len()).any(|w| w == needle)
+}
+
+/// The client's terminal is as before the session: the restore bytes arrived after the
+/// session's frames, the emulator is on the main screen with the cursor shown and no mouse
+/// reporting.
+fn assert_restored(c: &Client, since: usize) {
+    let tail = c.raw_since(since);
+    for seq in RESTORE {
+        assert!(
+            contains(&tail, seq),
+            "{:?} missing from the session's last bytes {:?}",
+            String::from_utf8_lossy(seq),
+            String::from_utf8_lossy(&tail[tail.len().saturating_sub(300)..])
+        );
+    }
+    let s = c.screen.0.lock().unwrap();
+    let screen = s.parser.screen();
+    assert!(!screen.alternate_screen(), "still on the alternate screen");
+    assert!(!screen.hide_cursor(), "cursor still hidden");
+    assert_eq!(
+        screen.mouse_protocol_mode(),
+        vt100::MouseProtocolMode::None,
+        "mouse reporting still on"
     );
 }
 
-#[test]
-fn sigterm_restores_every_terminal_and_exits_0() {
+/// Start `n` sessions, send `sig` to the server: every client gets its terminal back and the
+/// reason, ssh exits, the server exits 0.
+fn signal_closes_every_session(sig: i32, n: usize) {
     let mut server = Server::start(CHEAP);
     let args = server.ssh_args(&server.key);
-    let mut clients: Vec<Client> = (0..2).map(|_| Client::spawn(&args, 90, 28)).collect();
+    let mut clients: Vec<Client> = (0..n).map(|_| Client::spawn(&args, 90, 28)).collect();
+    let mut marks = Vec::new();
     for c in &clients {
         assert!(c.wait_for(LONG, shows_chart).is_some(), "{}", c.contents());
+        marks.push(c.bytes());
     }
-    server.signal(libc::SIGTERM);
+    server.signal(sig);
     let st = server
         .wait_exit(LONG)
-        .expect("server did not exit on SIGTERM");
-    assert_eq!(st.code(), Some(0));
-    for c in &mut clients {
+        .expect("server did not exit on the signal");
+    assert_eq!(st.code(), Some(0), "{}", server.log_text());
+    for (c, &mark) in clients.iter_mut().zip(&marks) {
         let text = c
             .wait_for(LONG, |t| t.contains("shutting down"))
             .unwrap_or_else(|| panic!("{}", c.contents()));
         assert!(!text.contains("Stability"), "alternate screen left: {text}");
-        let alt = c
-            .screen
-            .0
-            .lock()
-            .unwrap()
-            .parser
-            .screen()
-            .alternate_screen();
-        assert!(!alt, "still on the alternate screen");
-        assert!(c.wait_exit(LONG).is_some());
+        assert!(c.wait_exit(LONG).is_some(), "ssh still running");
+        assert_restored(c, mark);
     }
+    let log = server.log_text();
+    let name = if sig == libc::SIGTERM {
+        "SIGTERM"
+    } else {
+        "SIGINT"
+    };
+    assert!(
+        log.contains(&format!("{name}: closing {n} session(s)")),
+        "{log}"
+    );
+    assert_eq!(log.matches("disconnected").count(), n, "{log}");
+}
+
+#[test]
+fn sigterm_restores_every_terminal_and_exits_0() {
+    signal_closes_every_session(libc::SIGTERM, 2);
+}
+
+#[test]
+fn sigint_restores_every_terminal_and_exits_0() {
+    signal_closes_every_session(libc::SIGINT, 1);
+}
+
+#[test]
+fn an_idle_session_is_closed_and_its_terminal_restored() {
+    let server = Server::start(&[CHEAP, &["--idle-timeout", "1"]].concat());
+    let mut c = Client::spawn(&server.ssh_args(&server.key), 90, 28);
+    assert!(c.wait_for(LONG, shows_chart).is_some(), "{}", c.contents());
+    let mark = c.bytes();
+    // Input keeps it open: 2.4 s of typing, a key every 300 ms, is longer than the timeout.
+    let t0 = Instant::now();
+    for k in 0..8 {
+        std::thread::sleep(Duration::from_millis(300));
+        c.send(if k % 2 == 0 { b"l" } else { b"h" });
+    }
+    assert!(
+        c.child.try_wait().unwrap().is_none(),
+        "closed while typing; {}",
+        server.log_text()
+    );
+    assert!(!server.log_text().contains("without input"));
+    // Then silence: closed about 1 s after the last key.
+    let text = c
+        .wait_for(LONG, |t| {
+            t.contains("session closed after 1 s without input")
+        })
+        .unwrap_or_else(|| panic!("{}\n{}", c.contents(), server.log_text()));
+    assert!(!text.contains("Stability"), "{text}");
+    assert!(c.wait_exit(LONG).is_some(), "ssh still running");
+    assert!(
+        t0.elapsed() > Duration::from_millis(3000),
+        "{:?}",
+        t0.elapsed()
+    );
+    assert_restored(&c, mark);
+    assert!(
+        server.wait_log("disconnected", LONG),
+        "{}",
+        server.log_text()
+    );
+}
+
+#[test]
+fn agent_forwarding_is_refused_and_the_session_still_works() {
+    let server = Server::start(CHEAP);
+    let sock = server.dir.0.join("agent.sock");
+    let mut agent = std::process::Command::new("ssh-agent")
+        .arg("-D")
+        .arg("-a")
+        .arg(&sock)
+        .stdin(std::process::Stdio::null())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("ssh-agent");
+    assert!(wait_until(LONG, || sock.exists()), "no agent socket");
+    let mut args = server.ssh_args(&server.key);
+    args.insert(0, "-A".into());
+    let mut c = Client::spawn_env(&args, 90, 28, &[("SSH_AUTH_SOCK", sock.as_path())]);
+    let ok = c.wait_for(LONG, shows_chart);
+    let _ = agent.kill();
+    let _ = agent.wait();
+    assert!(ok.is_some(), "{}", c.contents());
+    assert!(
+        server.wait_log("refused: agent forwarding", LONG),
+        "{}",
+        server.log_text()
+    );
+    c.send(b"q");
+    assert_eq!(c.wait_exit(LONG).and_then(|s| s.code()), Some(0));
+}
+
+/// `ssh-keygen -l -f FILE`'s `SHA256:...` fingerprint.
+fn keygen_fingerprint(file: &std::path::Path) -> String {
+    let out = std::process::Command::new("ssh-keygen")
+        .arg("-l")
+        .arg("-f")
+        .arg(file)
+        .output()
+        .expect("ssh-keygen -l");
+    assert!(out.status.success(), "{out:?}");
+    String::from_utf8(out.stdout)
+        .unwrap()
+        .split_whitespace()
+        .nth(1)
+        .unwrap()
+        .to_string()
+}
+
+#[test]
+fn the_host_key_is_kept_0600_across_restarts_and_open_warns() {
+    use std::os::unix::fs::PermissionsExt;
+    let mut first = Server::start(CHEAP);
+    let host_key = first.dir.0.join("host_key");
+    let mode = std::fs::metadata(&host_key).unwrap().permissions().mode();
+    assert_eq!(mode & 0o777, 0o600, "host key mode {mode:o}");
+    // The fingerprint printed at start is the key's, as ssh-keygen computes it.
+    assert_eq!(first.fingerprint, keygen_fingerprint(&host_key));
+    assert!(first.log_text().contains("generated a new host key"));
+    // The client records the host key (under an alias: the port changes across restarts).
+    let known = first.dir.0.join("known_hosts");
+    let ssh_opts = |server: &Server, key: &std::path::Path, strict: &str| {
+        // (ssh takes the first value of an option: replace the ones of ssh_args.)
+        let mut a: Vec<String> = server
+            .ssh_args(key)
+            .into_iter()
+            .filter(|a| a != "-tt")
+            .map(|a| match a.split_once('=') {
+                Some(("StrictHostKeyChecking", _)) => format!("StrictHostKeyChecking={strict}"),
+                Some(("UserKnownHostsFile", _)) => {
+                    format!("UserKnownHostsFile={}", known.display())
+                }
+                _ => a,
+            })
+            .collect();
+        let at = a.len() - 1;
+        a.insert(at, "-o".into());
+        a.insert(at + 1, "HostKeyAlias=sleigh-roll-test".into());
+        a.push("true".into());
+        a
+    };
+    let (code, err) = ssh_output(&ssh_opts(&first, &first.key, "accept-new"), LONG);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(
+        std::fs::read_to_string(&known)
+            .unwrap()
+            .contains("sleigh-roll-test")
+    );
+    first.signal(libc::SIGTERM);
+    assert_eq!(first.wait_exit(LONG).and_then(|s| s.code()), Some(0));
+
+    // Restarted on the same file: the same key, and the client accepts it strictly.
+    let dir = first.dir.clone();
+    let key = first.key.clone();
+    drop(first);
+    let mut second = Server::start_in(dir.clone(), key.clone(), CHEAP);
+    assert_eq!(second.fingerprint, keygen_fingerprint(&host_key));
+    assert!(!second.log_text().contains("generated a new host key"));
+    let (code, err) = ssh_output(&ssh_opts(&second, &key, "yes"), LONG);
+    assert_eq!(code, Some(1), "host key changed? {err}");
+    assert!(err.contains("running a command refused"), "{err}");
+    let mode = std::fs::metadata(&host_key).unwrap().permissions().mode();
+    assert_eq!(mode & 0o777, 0o600);
+    second.signal(libc::SIGTERM);
+    assert_eq!(second.wait_exit(LONG).and_then(|s| s.code()), Some(0));
+    drop(second);
+
+    // --open: a warning at start, and any key gets in (logged with its fingerprint).
+    let stranger = keygen(&dir.0, "stranger");
+    let open = Server::start_in(dir.clone(), key, &[CHEAP, &["--open"]].concat());
+    assert!(
+        open.log_text()
+            .contains("WARNING: --open accepts ANY public key"),
+        "{}",
+        open.log_text()
+    );
+    let (code, err) = ssh_output(&ssh_opts(&open, &stranger, "yes"), LONG);
+    assert_eq!(code, Some(1), "{err}");
+    let fp = keygen_fingerprint(&stranger.with_extension("pub"));
+    assert!(
+        open.wait_log(&format!("auth ok: user {:?}, key {fp}", whoami()), LONG),
+        "{}",
+        open.log_text()
+    );
+}
+
+/// The user name ssh logs in as (the local one).
+fn whoami() -> String {
+    let out = std::process::Command::new("id")
+        .arg("-un")
+        .output()
+        .unwrap();
+    String::from_utf8(out.stdout).unwrap().trim().to_string()
 }

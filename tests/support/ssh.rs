@@ -51,9 +51,12 @@ pub fn keygen(dir: &Path, name: &str) -> PathBuf {
 pub struct Server {
     pub child: Child,
     pub port: u16,
-    pub dir: TempDir,
+    /// The server's directory (host key, authorized_keys, client keys); shared by restarts.
+    pub dir: Arc<TempDir>,
     /// The client key in authorized_keys.
     pub key: PathBuf,
+    /// The host key fingerprint of the `listening on` line (`SHA256:...`).
+    pub fingerprint: String,
     /// Everything the server printed on stderr so far.
     pub log: Arc<Mutex<String>>,
 }
@@ -62,17 +65,26 @@ impl Server {
     /// Start a server with a generated host key and one authorized client key, plus `extra`
     /// arguments; waits for its `listening on` line.
     pub fn start(extra: &[&str]) -> Self {
-        let dir = TempDir::new("serve");
+        let dir = Arc::new(TempDir::new("serve"));
         let key = keygen(&dir.0, "client");
         std::fs::copy(key.with_extension("pub"), dir.0.join("authorized_keys")).unwrap();
-        let mut child = Command::new(env!("CARGO_BIN_EXE_sleigh-roll"))
-            .arg("serve")
+        Self::start_in(dir, key, extra)
+    }
+
+    /// Start a server in `dir` (its `host_key`, and its `authorized_keys` unless `extra` has
+    /// `--open`), `key` being the client key the tests use.
+    pub fn start_in(dir: Arc<TempDir>, key: PathBuf, extra: &[&str]) -> Self {
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_sleigh-roll"));
+        cmd.arg("serve")
             .arg("--listen")
             .arg("127.0.0.1:0")
             .arg("--host-key")
-            .arg(dir.0.join("host_key"))
-            .arg("--authorized-keys")
-            .arg(dir.0.join("authorized_keys"))
+            .arg(dir.0.join("host_key"));
+        if !extra.contains(&"--open") {
+            cmd.arg("--authorized-keys")
+                .arg(dir.0.join("authorized_keys"));
+        }
+        let mut child = cmd
             .args(extra)
             .current_dir(&dir.0)
             .stdin(Stdio::null())
@@ -89,14 +101,21 @@ impl Server {
                 let Ok(line) = line else { break };
                 if let Some(rest) = line.split("listening on 127.0.0.1:").nth(1) {
                     let port: String = rest.chars().take_while(|c| c.is_ascii_digit()).collect();
-                    let _ = tx.send(port.parse::<u16>().unwrap());
+                    let fp: String = rest
+                        .split("host key ")
+                        .nth(1)
+                        .unwrap_or("")
+                        .chars()
+                        .take_while(|c| !c.is_whitespace())
+                        .collect();
+                    let _ = tx.send((port.parse::<u16>().unwrap(), fp));
                 }
                 let mut l = log2.lock().unwrap();
                 l.push_str(&line);
                 l.push('\n');
             }
         });
-        let port = rx
+        let (port, fingerprint) = rx
             .recv_timeout(Duration::from_secs(60))
             .unwrap_or_else(|_| panic!("no listening line; log:\n{}", log.lock().unwrap()));
         Self {
@@ -104,6 +123,7 @@ impl Server {
             port,
             dir,
             key,
+            fingerprint,
             log,
         }
     }
@@ -188,8 +208,13 @@ pub struct Screen {
     pub bytes: usize,
     /// (arrival time, total bytes after it) of every chunk.
     pub arrivals: Vec<(Instant, usize)>,
+    /// Every byte received (up to [`RAW_LIMIT`]).
+    pub raw: Vec<u8>,
     pub closed: bool,
 }
+
+/// At most this many received bytes are kept in [`Screen::raw`].
+pub const RAW_LIMIT: usize = 8 << 20;
 
 /// An OpenSSH client in a pty of `cols` x `rows`; its output is read on a thread.
 pub struct Client {
@@ -203,10 +228,16 @@ pub struct Client {
 impl Client {
     /// Start `ssh ARGS` in a new pty.
     pub fn spawn(args: &[String], cols: u16, rows: u16) -> Self {
+        Self::spawn_env(args, cols, rows, &[])
+    }
+
+    /// Start `ssh ARGS` in a new pty with extra environment variables.
+    pub fn spawn_env(args: &[String], cols: u16, rows: u16, env: &[(&str, &Path)]) -> Self {
         let (master, slave) = openpty(cols, rows);
         let slave_fd = slave.as_raw_fd();
         let mut cmd = Command::new("/usr/bin/ssh");
         cmd.args(args)
+            .envs(env.iter().copied())
             .env("TERM", "xterm-256color")
             .env("LANG", "C.UTF-8")
             .stdin(Stdio::from(slave.try_clone().unwrap()))
@@ -231,6 +262,7 @@ impl Client {
                 parser: vt100::Parser::new(nz(rows), nz(cols), 0),
                 bytes: 0,
                 arrivals: Vec::new(),
+                raw: Vec::new(),
                 closed: false,
             }),
             Condvar::new(),
@@ -251,6 +283,9 @@ impl Client {
                         let mut s = m.lock().unwrap();
                         s.parser.process(&buf[..n]);
                         s.bytes += n;
+                        if s.raw.len() < RAW_LIMIT {
+                            s.raw.extend_from_slice(&buf[..n]);
+                        }
                         let total = s.bytes;
                         s.arrivals.push((Instant::now(), total));
                         cv.notify_all();
@@ -283,6 +318,12 @@ impl Client {
     /// The screen's text.
     pub fn contents(&self) -> String {
         self.screen.0.lock().unwrap().parser.screen().contents()
+    }
+
+    /// The bytes received after the first `from`.
+    pub fn raw_since(&self, from: usize) -> Vec<u8> {
+        let s = self.screen.0.lock().unwrap();
+        s.raw.get(from..).unwrap_or_default().to_vec()
     }
 
     /// Total bytes received so far.

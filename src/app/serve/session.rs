@@ -148,7 +148,10 @@ impl Conn {
         self.channel == Some(channel)
     }
 
-    /// Refuse a channel request with a one-line message on the client's stderr.
+    /// Refuse a command or subsystem with a one-line reason on the client's stderr and exit
+    /// status 1. OpenSSH quits on a failed channel request without showing the channel's
+    /// stderr, so the request is acknowledged, nothing runs, and the channel is ended with
+    /// the reason (as git hosts answer a shell request).
     fn refuse(
         &self,
         channel: ChannelId,
@@ -156,10 +159,15 @@ impl Conn {
         session: &mut Session,
     ) -> Result<(), russh::Error> {
         log(format_args!("#{} refused: {what}", self.id));
-        let line =
-            format!("sleigh-roll serve: {what} refused (this server only runs the explorer)\r\n");
-        session.extended_data(channel, 1, line.into_bytes())?;
-        session.channel_failure(channel)
+        if !self.ours(channel) || self.running.is_some() {
+            return session.channel_failure(channel);
+        }
+        session.channel_success(channel)?;
+        self.end_with(
+            channel,
+            &format!("{what} refused (this server only runs the explorer)"),
+            session,
+        )
     }
 
     /// End the channel at once with a message (no explorer was started).
