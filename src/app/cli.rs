@@ -8,6 +8,7 @@
 
 mod args;
 mod commands;
+mod full;
 
 pub use args::{
     AxisWindow, Grid, MAX_HEIGHT, MAX_N_MAX, MAX_SAMPLES, MAX_SAMPLES_PER_PERIOD,
@@ -16,8 +17,10 @@ pub use args::{
 
 use crate::app::preset;
 use crate::app::scenario::{DampingTarget, Mode, Scenario};
+use crate::app::tui::signals::Interrupted;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::ffi::OsString;
+use std::io::Write as _;
 use std::process::ExitCode;
 
 /// Exit code of a usage error (anything typed wrong on the command line).
@@ -240,6 +243,16 @@ pub enum ModelArg {
     Nonlinear,
 }
 
+/// Which model `floquet` analyses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, ValueEnum)]
+pub enum FloquetModel {
+    /// The reduced 1-DOF Hill equation (`eq:hom_lin`).
+    #[default]
+    Reduced,
+    /// The full nonlinear sleigh (`eq:full`): periodic orbit and 4x4 monodromy.
+    Full,
+}
+
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
@@ -299,6 +312,11 @@ pub enum Command {
     },
     /// Floquet analysis of one point, as JSON.
     Floquet {
+        /// `reduced`: the Hill equation (`eq:hom_lin`); `full`: the periodic orbit of
+        /// `eq:full` with its 4 multipliers, the settled motion and the reduced verdict (sleigh
+        /// mode).
+        #[arg(long, value_enum, default_value_t = FloquetModel::Reduced)]
+        model: FloquetModel,
         /// delta of the point (default: the preset's cursor).
         #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
         delta: Option<f64>,
@@ -464,8 +482,14 @@ where
         Ok(()) => ExitCode::SUCCESS,
         // A closed stdout (`sleigh-roll chart | head`) ends the output quietly.
         Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
+        // The explorer ended by a signal, terminal restored: 128 + signal, quietly (after
+        // SIGHUP stderr may be a dead terminal).
+        Err(e) if e.is::<Interrupted>() => {
+            ExitCode::from(e.downcast_ref::<Interrupted>().map_or(1, |i| i.exit_code()))
+        }
         Err(e) => {
-            eprintln!("sleigh-roll: error: {e:#}");
+            // Not eprintln!, which panics when stderr is a hung-up terminal.
+            let _ = writeln!(std::io::stderr(), "sleigh-roll: error: {e:#}");
             ExitCode::from(exit_code(&e))
         }
     }

@@ -64,6 +64,7 @@ pub fn dispatch(cli: Cli) -> Result<()> {
             ))
         }
         Some(Command::Floquet {
+            model,
             delta,
             epsilon,
             amplitude,
@@ -83,6 +84,9 @@ pub fn dispatch(cli: Cli) -> Result<()> {
                     s.source()?.at(d, e).map_err(|u| anyhow::anyhow!("{u}"))?
                 }
             };
+            if model == super::FloquetModel::Full {
+                return super::full::floquet(&s, &p);
+            }
             let eq = p.equation;
             let gait = p.physical.map(|ph| (ph.gait, ph.c_psi, ph.limit_cycle.u_c));
             let fl = floquet(&eq);
@@ -482,7 +486,7 @@ fn mode_str(m: Mode) -> &'static str {
 }
 
 /// One JSON object, pretty-printed, on stdout.
-fn print_json<T: Serialize>(v: &T) -> Result<()> {
+pub(super) fn print_json<T: Serialize>(v: &T) -> Result<()> {
     let mut out = std::io::stdout().lock();
     serde_json::to_writer_pretty(&mut out, v)?;
     writeln!(out).context("writing to stdout")?;
@@ -560,7 +564,7 @@ impl CoefficientsJson {
 
 /// A complex number as `{"re": .., "im": ..}`.
 #[derive(Serialize)]
-struct ComplexJson {
+pub(super) struct ComplexJson {
     re: f64,
     im: f64,
 }
