@@ -77,10 +77,21 @@ fn the_parameters_pane_cycles_the_x_axis_to_the_gait_plane() {
     // The cursor is the scenario cursor's gait: (0.7, 0.02) is A = 0.168 N m, Omega = 0.987
     // rad/s (inverse map); the readout there is back at (0.7, 0.02) (forward map).
     let (a, w) = s.cursor;
-    assert!((a - 0.1683).abs() < 5e-4 && (w - 0.9872).abs() < 5e-4, "{a} {w}");
+    assert!(
+        (a - 0.1683).abs() < 5e-4 && (w - 0.9872).abs() < 5e-4,
+        "{a} {w}"
+    );
     let rd = s.readout.ok().unwrap();
-    assert!((rd.equation.delta - 0.7).abs() < 1e-6, "{}", rd.equation.delta);
-    assert!((rd.equation.epsilon - 0.02).abs() < 1e-6, "{}", rd.equation.epsilon);
+    assert!(
+        (rd.equation.delta - 0.7).abs() < 1e-6,
+        "{}",
+        rd.equation.delta
+    );
+    assert!(
+        (rd.equation.epsilon - 0.02).abs() < 1e-6,
+        "{}",
+        rd.equation.epsilon
+    );
     let t = frame_text(&s, 120, 40, &opts());
     for want in [
         "Stability: omega vs amplitude",
@@ -117,7 +128,10 @@ fn typed_axes_are_checked_and_undo_restores_the_axes() {
     s = key(s, KeyCode::Enter);
     assert_eq!(s.scenario.axes().1.name(), "body.c_psi");
     let w = s.scenario.axis_window(1);
-    assert!((w[0] - 0.005).abs() < 1e-15 && (w[1] - 0.015).abs() < 1e-15, "{w:?}");
+    assert!(
+        (w[0] - 0.005).abs() < 1e-15 && (w[1] - 0.015).abs() < 1e-15,
+        "{w:?}"
+    );
     // The cursor's c_psi is the body's (0.01); delta stays the scenario cursor's.
     assert_eq!(s.cursor, (0.7, 0.01));
     // No curves on (delta, C_psi): the legend says so.

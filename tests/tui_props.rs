@@ -43,9 +43,10 @@ fn event_strategy() -> impl Strategy<Value = Event> {
     ]
 }
 
+/// Inside the window of the chart's axes (delta, epsilon unless a key changed `chart.x` / `y`).
 fn inside(s: &State) -> bool {
-    let [d0, d1] = s.scenario.chart.delta;
-    let [e0, e1] = s.scenario.chart.epsilon;
+    let [d0, d1] = s.scenario.axis_window(0);
+    let [e0, e1] = s.scenario.axis_window(1);
     let (d, e) = s.cursor;
     d0 <= d && d <= d1 && e0 <= e && e <= e1
 }
@@ -72,7 +73,7 @@ proptest! {
             s = n;
             s.quit = false;
             pending.extend(cmds.into_iter().filter(|c| !matches!(c, sleigh_roll::app::tui::update::Command::Quit)));
-            prop_assert!(inside(&s), "cursor {:?} outside {:?} x {:?}", s.cursor, s.scenario.chart.delta, s.scenario.chart.epsilon);
+            prop_assert!(inside(&s), "cursor {:?} outside {:?} x {:?}", s.cursor, s.scenario.axis_window(0), s.scenario.axis_window(1));
             // Let the background work land now and then (results arrive between keys).
             if k % 7 == 3 {
                 s = run_sync(&SyntheticEngine, s, std::mem::take(&mut pending));

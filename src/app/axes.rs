@@ -515,7 +515,10 @@ mod tests {
         let s = with_axis(&sleigh(), 1, c_psi);
         assert_eq!(s.axes(), (Axis::Delta, c_psi));
         let w = s.axis_window(1);
-        assert!((w[0] - 0.005).abs() < 1e-15 && (w[1] - 0.015).abs() < 1e-15, "{w:?}");
+        assert!(
+            (w[0] - 0.005).abs() < 1e-15 && (w[1] - 0.015).abs() < 1e-15,
+            "{w:?}"
+        );
         assert!(s.validate().is_ok());
         // The same axis on both sides is never produced.
         let t = with_axis(&s, 0, c_psi);
@@ -530,7 +533,11 @@ mod tests {
             for a in choices(s.mode) {
                 for which in [0, 1] {
                     let t = with_axis(&s, which, a);
-                    assert!(t.validate().is_ok(), "{name} {which} {a}: {:?}", t.validate());
+                    assert!(
+                        t.validate().is_ok(),
+                        "{name} {which} {a}: {:?}",
+                        t.validate()
+                    );
                     let (x, y) = t.axes();
                     assert_eq!(if which == 0 { x } else { y }, a);
                 }

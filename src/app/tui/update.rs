@@ -1048,10 +1048,12 @@ fn clamp_window(next: &mut Scenario) -> Option<String> {
         let floor = match axis {
             Axis::Epsilon => 0.0,
             // A zero torque or frequency has no limit cycle: keep a sliver above 0.
-            Axis::Amplitude | Axis::Omega => 1e-3 * {
-                let [a, b] = next.axis_window(which);
-                b - a
-            },
+            Axis::Amplitude | Axis::Omega => {
+                1e-3 * {
+                    let [a, b] = next.axis_window(which);
+                    b - a
+                }
+            }
             _ => continue,
         };
         let [a, b] = next.axis_window(which);
@@ -1059,7 +1061,10 @@ fn clamp_window(next: &mut Scenario) -> Option<String> {
             continue;
         }
         next.set_window(which, [floor, tidy(floor + b - a)]);
-        note = Some(format!("{axis} window kept at {axis} >= {}", fields::num(floor)));
+        note = Some(format!(
+            "{axis} window kept at {axis} >= {}",
+            fields::num(floor)
+        ));
     }
     note
 }

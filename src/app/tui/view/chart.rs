@@ -296,7 +296,8 @@ fn legend(state: &State, chart: Option<&ChartData>, th: &Theme) -> Vec<Span<'sta
     // dotted; without colour half blocks draw the curves as `*`.
     let (ax, ay) = state.scenario.axes();
     let curves_defined = crate::app::axes::curves_defined(ax, ay);
-    let curves = (overlays.contains(&Overlay::Curves) && curves_defined).then_some(match th.marker {
+    let curves =
+        (overlays.contains(&Overlay::Curves) && curves_defined).then_some(match th.marker {
             Marker::Ascii => "*",
             Marker::HalfBlock if !th.color => "*",
             Marker::Braille => "\u{2847}",
