@@ -16,6 +16,7 @@
 use super::floquet::floquet;
 use super::source::EquationSource;
 use crate::numerics::roots::brent;
+use rayon::prelude::*;
 
 /// Which boundary of a tongue.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -305,9 +306,14 @@ pub fn transition_curves(
         grid.push(e);
         is_sample.push(true);
     }
+    // The tongues are traced independently, in parallel (rayon); the rows keep tongue order.
+    let traced: Vec<(u32, Vec<(f64, Option<f64>, f64)>)> = (0..=n_max.min(MAX_TONGUE))
+        .into_par_iter()
+        .map(|n| (n, trace_tongue(source, n, &grid)))
+        .collect();
     let mut out = Vec::new();
-    for n in 0..=n_max.min(MAX_TONGUE) {
-        let rows: Vec<_> = trace_tongue(source, n, &grid)
+    for (n, traced_rows) in traced {
+        let rows: Vec<_> = traced_rows
             .into_iter()
             .filter(|(e, _, _)| {
                 grid.iter()

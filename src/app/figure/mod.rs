@@ -226,18 +226,27 @@ fn chart_figure(s: &Scenario) -> Result<ChartFigure, FigureError> {
     let plane = Plane::new(s)?;
     let spec = s.chart_spec();
     let layer = s.chart.layer;
-    let chart = chart::sweep(&spec, &plane, &AtomicBool::new(false), None)?;
+    let want_curves = s.chart.overlays.contains(&Overlay::Curves);
+    let eps_max = s.chart.epsilon[1];
+    // The sweep and the curves at once (both rayon-parallel inside).
+    let (chart, rows) = rayon::join(
+        || chart::sweep(&spec, &plane, &AtomicBool::new(false), None),
+        || {
+            (want_curves && plane.has_curves()).then(|| {
+                curves::transition_curves(
+                    plane.source(),
+                    eps_max,
+                    48,
+                    curves_n_max(s.chart.delta[1], eps_max),
+                )
+            })
+        },
+    );
+    let chart = chart?;
     let mut notes = Vec::new();
     let mut curves_out = Vec::new();
-    if s.chart.overlays.contains(&Overlay::Curves) {
-        if plane.has_curves() {
-            let eps_max = s.chart.epsilon[1];
-            let rows = curves::transition_curves(
-                plane.source(),
-                eps_max,
-                48,
-                curves_n_max(s.chart.delta[1], eps_max),
-            );
+    if want_curves {
+        if let Some(rows) = rows {
             let mut current: Option<(u32, Side)> = None;
             for r in rows {
                 if current != Some((r.n, r.side)) {
