@@ -129,3 +129,59 @@ fn one_form_per_size_whatever_the_values() {
         "hill full form fits a 34-column pane"
     );
 }
+
+#[test]
+fn the_unreachable_message_reads_as_one_bound() {
+    // Was "delta must exceed -3.380747 epsilon = -0.000000": two numbers, and a negative zero.
+    let e = AnalysisEngine
+        .readout(&Scenario::default(), -0.3, 0.0)
+        .unwrap_err();
+    assert!(e.contains("delta must exceed 0 here"), "{e}");
+    // No negative zero anywhere (the point's own delta = -0.3 is a real negative number).
+    assert!(
+        !e.contains("-0.000000") && !e.contains("-0 ") && !e.contains("-0)"),
+        "{e}"
+    );
+    let e = AnalysisEngine
+        .readout(&Scenario::default(), -0.3, 0.01)
+        .unwrap_err();
+    assert!(e.contains("delta must exceed -0.033807 here"), "{e}");
+}
+
+#[test]
+fn status_messages_end_in_an_ellipsis_and_typing_shows_the_range() {
+    use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+    use sleigh_roll::app::tui::engine::SyntheticEngine;
+    use sleigh_roll::app::tui::update::{Event, update};
+    let sc = Scenario {
+        mode: Mode::Hill,
+        ..Scenario::default()
+    };
+    let mut s = settled_state(&SyntheticEngine, &sc, "t", 80, 24, None).unwrap();
+    s.message = Some(sleigh_roll::app::tui::state::Message {
+        text: "refused: ".to_string() + &"a long reason ".repeat(10),
+        error: true,
+        id: 1,
+    });
+    for (m, dots) in [(Marker::Ascii, "..."), (Marker::Braille, "\u{2026}")] {
+        let t = frame_text(&s, 80, 24, &opts(m));
+        let last = t.lines().last().unwrap();
+        assert!(last.trim_end().ends_with(dots), "{last:?}");
+        assert_eq!(last.chars().count(), 80);
+    }
+    // Typing a value: the hint names Enter / Esc and the field's valid range.
+    let key = |s, c| update(s, Event::Key(KeyEvent::new(c, KeyModifiers::NONE))).0;
+    s.message = None;
+    let mut s = key(s, KeyCode::Tab);
+    while s.selected_field() != sleigh_roll::app::tui::fields::FieldId::NEps {
+        s = key(s, KeyCode::Down);
+    }
+    s.size = (120, 40);
+    let s = key(s, KeyCode::Enter);
+    let t = frame_text(&s, 120, 40, &opts(Marker::Ascii));
+    let last = t.lines().last().unwrap();
+    assert!(
+        last.contains("Enter accept  Esc cancel") && last.contains("2..=2000"),
+        "{last}"
+    );
+}
