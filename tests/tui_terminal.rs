@@ -97,7 +97,7 @@ fn frame_bytes(opts: TuiOptions) -> Vec<u8> {
     )
     .unwrap();
     let rec = Recorder::default();
-    let backend = ratatui::backend::CrosstermBackend::new(rec.clone());
+    let backend = sleigh_roll::app::tui::backend::LeanBackend::new(rec.clone());
     let viewport = ratatui::Viewport::Fixed(ratatui::layout::Rect::new(0, 0, 100, 30));
     let mut t =
         ratatui::Terminal::with_options(backend, ratatui::TerminalOptions { viewport }).unwrap();
@@ -116,12 +116,41 @@ fn no_color_flag_and_env_write_the_same_bytes_without_colour() {
     let b = frame_bytes(opts(no_color));
     assert!(a == b, "--no-color and NO_COLOR frames differ");
     let text = String::from_utf8_lossy(&a);
-    for sgr in ["[31m", "[32m", "[38;", "[48;", "[90m"] {
-        assert!(!text.contains(sgr), "colour code {sgr:?} without colour");
-    }
-    // And colour on does write colour codes (so the checks above can fail).
+    assert_eq!(
+        colour_codes(&text),
+        Vec::<String>::new(),
+        "colour without colour"
+    );
+    // And colour on does write colour codes (so the check above can fail): red and green
+    // regions at least.
     let c = frame_bytes(opts(ColorDepth::TrueColor));
-    assert!(String::from_utf8_lossy(&c).contains("[38;"));
+    let codes = colour_codes(&String::from_utf8_lossy(&c));
+    assert!(
+        codes.contains(&"31".to_string()) && codes.contains(&"32".to_string()),
+        "{codes:?}"
+    );
+}
+
+/// The colour parameters of every SGR sequence (`CSI ... m`) in `text`: 30-37, 40-47, 90-97,
+/// 100-107, and 38 / 48 (extended); not the resets 39 / 49 / 0 or the other attributes.
+fn colour_codes(text: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    for part in text.split("\x1b[").skip(1) {
+        let Some(end) = part.find(|c: char| !(c.is_ascii_digit() || c == ';')) else {
+            continue;
+        };
+        if !part[end..].starts_with('m') {
+            continue;
+        }
+        for p in part[..end].split(';') {
+            if let Ok(n) = p.parse::<u32>()
+                && matches!(n, 30..=38 | 40..=48 | 90..=97 | 100..=107)
+            {
+                out.push(p.to_string());
+            }
+        }
+    }
+    out
 }
 
 #[test]

@@ -10,8 +10,10 @@
 //! - [`terminal`]: the interactive event loop, generic over a [`terminal::Frontend`] (the local
 //!   terminal, or an SSH channel for `serve`); restores the terminal on every exit path.
 //! - [`storage`]: where presets are listed and loaded from and saves go (local or served).
+//! - [`backend`]: the ratatui backend that writes each frame's changed cells in few bytes.
 //! - [`detect`]: colour depth, locale and terminal checks from the flags and the environment.
 
+pub mod backend;
 pub mod detect;
 pub mod engine;
 pub mod fields;

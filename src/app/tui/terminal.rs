@@ -10,6 +10,7 @@
 //! device state that is not bytes (raw mode).
 
 use super::TuiOptions;
+use super::backend::LeanBackend;
 use super::engine::{AnalysisEngine, Engine};
 use super::state::State;
 use super::storage::Storage;
@@ -22,7 +23,6 @@ use crossterm::queue;
 use crossterm::terminal::{
     BeginSynchronizedUpdate, EndSynchronizedUpdate, EnterAlternateScreen, LeaveAlternateScreen,
 };
-use ratatui::backend::CrosstermBackend;
 use ratatui::layout::Rect;
 use ratatui::{Terminal, TerminalOptions, Viewport};
 use std::io::{self, Write};
@@ -91,7 +91,7 @@ pub fn leave(w: &mut impl Write, opts: &TuiOptions) -> io::Result<()> {
 /// Draw one frame of `state`, wrapped in synchronized-update markers (CSI ? 2026 h / l) so the
 /// terminal shows it at once, never half drawn.
 pub fn draw<W: Write>(
-    terminal: &mut Terminal<CrosstermBackend<W>>,
+    terminal: &mut Terminal<LeanBackend<W>>,
     state: &State,
     opts: &TuiOptions,
 ) -> io::Result<()> {
@@ -122,7 +122,7 @@ fn coalesce(events: &Receiver<Event>, state: &State, deadline: Instant) -> Optio
 /// the frontend cannot suspend (then nothing is stopped, and the screen is repainted anyway).
 fn suspend<F: Frontend, W: Write>(
     frontend: &mut F,
-    terminal: &mut Terminal<CrosstermBackend<W>>,
+    terminal: &mut Terminal<LeanBackend<W>>,
     opts: &TuiOptions,
 ) -> io::Result<bool> {
     leave(&mut frontend.writer()?, opts)?;
@@ -198,8 +198,7 @@ pub fn run_session<F: Frontend>(
         Viewport::Fixed(area)
     };
     let fixed = matches!(viewport, Viewport::Fixed(_));
-    let mut terminal =
-        Terminal::with_options(CrosstermBackend::new(w), TerminalOptions { viewport })?;
+    let mut terminal = Terminal::with_options(LeanBackend::new(w), TerminalOptions { viewport })?;
     guard.frontend.start_input(tx.clone());
     let resume_tx = tx.clone();
     let runtime = Runtime::with_storage(engine, tx, storage);
