@@ -11,6 +11,7 @@
 //! device state that is not bytes (raw mode).
 
 use super::TuiOptions;
+use super::backend::LeanBackend;
 use super::engine::{AnalysisEngine, Engine};
 use super::signals::Watcher;
 use super::state::State;
@@ -24,7 +25,6 @@ use crossterm::queue;
 use crossterm::terminal::{
     BeginSynchronizedUpdate, EndSynchronizedUpdate, EnterAlternateScreen, LeaveAlternateScreen,
 };
-use ratatui::backend::CrosstermBackend;
 use ratatui::layout::Rect;
 use ratatui::{Terminal, TerminalOptions, Viewport};
 use std::io::{self, Write};
@@ -104,7 +104,7 @@ pub fn leave_bytes(opts: &TuiOptions) -> Vec<u8> {
 /// Draw one frame of `state`, wrapped in synchronized-update markers (CSI ? 2026 h / l) so the
 /// terminal shows it at once, never half drawn.
 pub fn draw<W: Write>(
-    terminal: &mut Terminal<CrosstermBackend<W>>,
+    terminal: &mut Terminal<LeanBackend<W>>,
     state: &State,
     opts: &TuiOptions,
 ) -> io::Result<()> {
@@ -135,7 +135,7 @@ fn coalesce(events: &Receiver<Event>, state: &State, deadline: Instant) -> Optio
 /// the frontend cannot suspend (then nothing is stopped, and the screen is repainted anyway).
 fn suspend<F: Frontend, W: Write>(
     frontend: &mut F,
-    terminal: &mut Terminal<CrosstermBackend<W>>,
+    terminal: &mut Terminal<LeanBackend<W>>,
     opts: &TuiOptions,
 ) -> io::Result<bool> {
     leave(&mut frontend.writer()?, opts)?;
@@ -216,7 +216,7 @@ impl<W: Write> Write for Sticky<W> {
 
 /// The session's ratatui terminal. Dropped, it shows the cursor once through [`Sticky`], so
 /// that `Terminal`'s own drop finds it shown, or the writer failed and quiet.
-struct Frames<W: Write>(Terminal<CrosstermBackend<Sticky<W>>>);
+struct Frames<W: Write>(Terminal<LeanBackend<Sticky<W>>>);
 
 impl<W: Write> Drop for Frames<W> {
     fn drop(&mut self) {
@@ -269,7 +269,7 @@ pub fn run_session<F: Frontend>(
     };
     let fixed = matches!(viewport, Viewport::Fixed(_));
     let mut terminal = Frames(Terminal::with_options(
-        CrosstermBackend::new(Sticky::new(w)),
+        LeanBackend::new(Sticky::new(w)),
         TerminalOptions { viewport },
     )?);
     let terminal = &mut terminal.0;
