@@ -169,7 +169,10 @@ fn bracket_out(
 
 /// The boundaries of tongue `n` at epsilon values `eps` (ascending, starting anywhere >= 0):
 /// (epsilon, lo, hi), absent where the tongue does not reach.
-fn trace_tongue(source: &EquationSource, n: u32, eps: &[f64]) -> Vec<(f64, Option<f64>, f64)> {
+/// One traced row of a tongue: (epsilon, lo boundary delta if any, hi boundary delta).
+type TongueRow = (f64, Option<f64>, f64);
+
+fn trace_tongue(source: &EquationSource, n: u32, eps: &[f64]) -> Vec<TongueRow> {
     let s = if n.is_multiple_of(2) { 1.0 } else { -1.0 };
     let nn = n as f64;
     let start = nn * nn / 4.0;
@@ -307,7 +310,7 @@ pub fn transition_curves(
         is_sample.push(true);
     }
     // The tongues are traced independently, in parallel (rayon); the rows keep tongue order.
-    let traced: Vec<(u32, Vec<(f64, Option<f64>, f64)>)> = (0..=n_max.min(MAX_TONGUE))
+    let traced: Vec<(u32, Vec<TongueRow>)> = (0..=n_max.min(MAX_TONGUE))
         .into_par_iter()
         .map(|n| (n, trace_tongue(source, n, &grid)))
         .collect();
