@@ -185,3 +185,44 @@ fn status_messages_end_in_an_ellipsis_and_typing_shows_the_range() {
         "{last}"
     );
 }
+
+#[test]
+fn the_typing_hint_keeps_the_range_over_the_timings() {
+    // Interactively the status line also shows compute times; the field's valid range (for
+    // xi_bar: "a number, or off") goes first, the timings only in the room left.
+    use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+    use sleigh_roll::app::tui::engine::SyntheticEngine;
+    use sleigh_roll::app::tui::fields::FieldId;
+    use sleigh_roll::app::tui::update::{Event, update};
+    let key = |s, c| update(s, Event::Key(KeyEvent::new(c, KeyModifiers::NONE))).0;
+    let mut s = settled_state(
+        &SyntheticEngine,
+        &Scenario::default(),
+        "default",
+        120,
+        40,
+        None,
+    )
+    .unwrap();
+    s.interactive = true;
+    s.timings.chart_ms = Some(269.0);
+    s.timings.readout_ms = Some(20.0);
+    s.timings.trajectory_ms = Some(25.0);
+    let mut s = key(s, KeyCode::Tab);
+    while s.selected_field() != FieldId::XiBarTarget {
+        s = key(s, KeyCode::Down);
+    }
+    let idle = frame_text(&s, 120, 40, &opts(Marker::Braille));
+    assert!(
+        idle.lines().last().unwrap().contains("chart 269 ms"),
+        "timings shown when there is room:\n{}",
+        idle.lines().last().unwrap()
+    );
+    let s = key(s, KeyCode::Enter);
+    let t = frame_text(&s, 120, 40, &opts(Marker::Braille));
+    let last = t.lines().last().unwrap();
+    assert!(
+        last.contains("Enter accept  Esc cancel") && last.contains("a number, or off"),
+        "{last}"
+    );
+}

@@ -706,17 +706,27 @@ fn xi_bar_nudges_treat_off_as_below_zero() {
     use sleigh_roll::app::scenario::DampingTarget;
     let s = select(settled(Scenario::default()), FieldId::XiBarTarget);
     assert_eq!(s.scenario.damping, None);
+    let msg = |s: &State| {
+        s.message
+            .as_ref()
+            .map(|m| m.text.clone())
+            .unwrap_or_default()
+    };
     let (s, cmds) = feed(s.clone(), [key(KeyCode::Left)]);
     assert_eq!(s.scenario.damping, None, "left from off stays off");
     assert!(work(&cmds).is_empty());
+    assert!(msg(&s).contains("Right holds xi_bar = 0"), "{}", msg(&s));
     let (s, _) = feed(s, [key(KeyCode::Right)]);
     assert_eq!(s.scenario.damping, Some(DampingTarget { xi_bar: 0.0 }));
+    // Turning the target on says how to turn it off again.
+    assert!(msg(&s).contains("typing off goes back"), "{}", msg(&s));
     let (s, _) = feed(s, [key(KeyCode::Right), key(KeyCode::Right)]);
     assert_eq!(s.scenario.damping, Some(DampingTarget { xi_bar: 0.1 }));
     let (s, _) = feed(s, [key(KeyCode::Left), key(KeyCode::Left)]);
     assert_eq!(s.scenario.damping, Some(DampingTarget { xi_bar: 0.0 }));
     let (s, _) = feed(s, [key(KeyCode::Left)]);
     assert_eq!(s.scenario.damping, None, "left from 0 is off again");
+    assert!(msg(&s).contains("xi_bar off"), "{}", msg(&s));
     // A coarse nudge from 0.2 stops at 0 first.
     let mut s2 = s.clone();
     s2.scenario.damping = Some(DampingTarget { xi_bar: 0.2 });

@@ -879,9 +879,25 @@ fn params_step(s: &mut State, dx: i8, dy: i8, coarse: bool, cmds: &mut Vec<Comma
         let id = s.selected_field();
         let next = fields::nudge(&s.scenario, id, dx as i32, coarse);
         if next == s.scenario {
+            if id == FieldId::XiBarTarget {
+                return info(s, "xi_bar is off (C_psi holds); Right holds xi_bar = 0");
+            }
             return info(s, format!("{} is at its limit", fields::spec(id).label));
         }
-        apply(s, id, next, cmds);
+        // xi_bar between off and a target: say what changed and the way back.
+        let xi_note = match (id, s.scenario.damping.is_some(), next.damping.is_some()) {
+            (FieldId::XiBarTarget, false, true) => {
+                Some("xi_bar held (C_psi solved per point); Left from 0 or typing off goes back")
+            }
+            (FieldId::XiBarTarget, true, false) => Some("xi_bar off: C_psi holds again"),
+            _ => None,
+        };
+        if apply(s, id, next, cmds)
+            && let Some(n) = xi_note
+            && s.message.is_none()
+        {
+            info(s, n);
+        }
     }
 }
 

@@ -258,14 +258,19 @@ fn status(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
             th.style(if m.error { Color::Red } else { Color::Green }),
         )),
         None => {
-            // The longest key hint that fits (the timings go first when room is short).
+            // The longest key hint that fits beside the timings; while typing, the longest
+            // that fits at all (the timings go first, never the field's valid range).
             let hs = hints(state);
             let n = hs.len();
-            let room_t = room.saturating_sub(timing.chars().count());
+            let room_h = if state.edit.is_some() {
+                room
+            } else {
+                room.saturating_sub(timing.chars().count())
+            };
             let h = hs
                 .into_iter()
                 .enumerate()
-                .find(|(i, h)| h.chars().count() <= room_t || *i + 1 == n)
+                .find(|(i, h)| h.chars().count() <= room_h || *i + 1 == n)
                 .map(|(_, h)| h)
                 .unwrap_or_default();
             let room_left = room.saturating_sub(h.chars().count());
