@@ -207,3 +207,48 @@ fn same_screen_as_crossterm_with_fewer_bytes_per_move() {
         }
     }
 }
+
+#[test]
+fn sixteen_colours_use_only_the_basic_codes() {
+    // A 16-colour terminal (TERM=xterm, linux, screen, vt100) may not know `38;5;n`: a heat map
+    // at that depth is written with SGR 30-37 / 90-97 (and 40-47 / 100-107) only.
+    let heat = Scenario {
+        chart: sleigh_roll::app::scenario::ChartParams {
+            layer: LayerName::Forcing,
+            ..Scenario::default().chart
+        },
+        ..Scenario::default()
+    };
+    let s = settled_state(&SyntheticEngine, &heat, "t", W, H, None).unwrap();
+    let rec = Recorder::default();
+    let mut t = ratatui::Terminal::with_options(
+        LeanBackend::new(rec.clone()),
+        ratatui::TerminalOptions {
+            viewport: ratatui::Viewport::Fixed(ratatui::layout::Rect::new(0, 0, W, H)),
+        },
+    )
+    .unwrap();
+    draw(&mut t, &s, &opts(Marker::Braille, ColorDepth::Ansi16)).unwrap();
+    let text = String::from_utf8(rec.take()).unwrap();
+    let mut colours = std::collections::BTreeSet::new();
+    for part in text.split("\x1b[").skip(1) {
+        let Some(end) = part.find(|c: char| !(c.is_ascii_digit() || c == ';')) else {
+            continue;
+        };
+        if part[end..].starts_with('m') {
+            let ps: Vec<&str> = part[..end].split(';').collect();
+            assert!(
+                !ps.contains(&"38") && !ps.contains(&"48"),
+                "extended colour code {:?}",
+                &part[..end]
+            );
+            colours.extend(ps.iter().filter_map(|p| p.parse::<u32>().ok()));
+        }
+    }
+    // The heat map does use several of the 16 (backgrounds) and the classes' foregrounds.
+    let bgs = colours
+        .iter()
+        .filter(|c| matches!(c, 40..=47 | 100..=107))
+        .count();
+    assert!(bgs >= 4, "{colours:?}");
+}
