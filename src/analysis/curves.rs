@@ -16,6 +16,7 @@
 use super::floquet::floquet;
 use super::source::EquationSource;
 use crate::numerics::roots::brent;
+use rayon::prelude::*;
 
 /// Which boundary of a tongue.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -168,7 +169,10 @@ fn bracket_out(
 
 /// The boundaries of tongue `n` at epsilon values `eps` (ascending, starting anywhere >= 0):
 /// (epsilon, lo, hi), absent where the tongue does not reach.
-fn trace_tongue(source: &EquationSource, n: u32, eps: &[f64]) -> Vec<(f64, Option<f64>, f64)> {
+/// One traced row of a tongue: (epsilon, lo boundary delta if any, hi boundary delta).
+type TongueRow = (f64, Option<f64>, f64);
+
+fn trace_tongue(source: &EquationSource, n: u32, eps: &[f64]) -> Vec<TongueRow> {
     let s = if n.is_multiple_of(2) { 1.0 } else { -1.0 };
     let nn = n as f64;
     let start = nn * nn / 4.0;
@@ -305,9 +309,14 @@ pub fn transition_curves(
         grid.push(e);
         is_sample.push(true);
     }
+    // The tongues are traced independently, in parallel (rayon); the rows keep tongue order.
+    let traced: Vec<(u32, Vec<TongueRow>)> = (0..=n_max.min(MAX_TONGUE))
+        .into_par_iter()
+        .map(|n| (n, trace_tongue(source, n, &grid)))
+        .collect();
     let mut out = Vec::new();
-    for n in 0..=n_max.min(MAX_TONGUE) {
-        let rows: Vec<_> = trace_tongue(source, n, &grid)
+    for (n, traced_rows) in traced {
+        let rows: Vec<_> = traced_rows
             .into_iter()
             .filter(|(e, _, _)| {
                 grid.iter()
