@@ -59,11 +59,12 @@ pub fn jacobian_radius(body: &Body, gait: Gait, t: f64, y: &State) -> f64 {
 }
 
 /// h rho(J) allowed per RK4 step: RK4 is stable for |h lambda| up to about 2.6 in the left
-/// half-plane (2.78 on the negative real axis, 2.83 on the imaginary one); the margin covers
-/// the variation of J along a step.
-const STEP_RADIUS: f64 = 1.5;
+/// half-plane (2.78 on the negative real axis, 2.83 on the imaginary one); 1 keeps the orbit
+/// within 5e-6 (nondimensional) of the exact one at the paper's point (176 steps there) and
+/// covers the variation of J along a step.
+const STEP_RADIUS: f64 = 1.0;
 
-/// Steps per period for `gait`: at least `min_steps`, and enough that h rho(J) <= 1.5 at the
+/// Steps per period for `gait`: at least `min_steps`, and enough that h rho(J) <= 1 at the
 /// reference states `refs` and at rest (rho(J) the spectral radius of the Jacobian; the yaw
 /// mode of the default body decays at about 26 /s). A multiple of 8, at most 16384.
 pub fn steps_for(body: &Body, gait: Gait, refs: &[State], min_steps: usize) -> usize {

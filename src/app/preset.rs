@@ -54,6 +54,7 @@ builtin_presets!(
     "fig9-response-amplitude-xi-bar-0.2",
     "gait-plane",
     "damping-vs-epsilon",
+    "full-vs-reduced",
 );
 
 /// A 1-based line and column (in characters) of a preset file.

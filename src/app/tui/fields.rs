@@ -395,12 +395,15 @@ fn toggle_overlay(s: &mut Scenario, o: Overlay) {
 
 /// The next (`dir` = 1) or previous (-1) chart layer, wrapping around.
 pub fn cycle_layer(l: LayerName, dir: i32) -> LayerName {
-    const ORDER: [LayerName; 5] = [
+    const ORDER: [LayerName; 8] = [
         LayerName::Stability,
         LayerName::MaxAbs,
         LayerName::XiBar,
         LayerName::Forcing,
         LayerName::Amplitude,
+        LayerName::Full,
+        LayerName::Roll,
+        LayerName::Agreement,
     ];
     let i = ORDER.iter().position(|x| *x == l).unwrap_or(0) as i32;
     ORDER[(i + dir).rem_euclid(ORDER.len() as i32) as usize]

@@ -8,7 +8,8 @@ use super::Theme;
 use super::heatmap::{self, HeatFill, LayerSpec};
 use super::plot::{self, Fill, Item, Plot};
 use crate::analysis::floquet::Class;
-use crate::app::scenario::{Mode, Overlay};
+use crate::analysis::full_floquet::Agreement;
+use crate::app::scenario::{LayerName, Mode, Overlay};
 use crate::app::tui::Marker;
 use crate::app::tui::engine::ChartData;
 use crate::app::tui::fields::{layer_name, num};
@@ -24,12 +25,19 @@ struct ChartFill<'a> {
     chart: &'a ChartData,
     stale: bool,
     marker: Marker,
+    layer: LayerName,
 }
 
 enum Look {
     Unstable,
     Stable,
     Unreachable,
+    /// Agreement layer: only the reduced model is unstable.
+    ReducedOnly,
+    /// Agreement layer: only the full model is unstable.
+    FullOnly,
+    /// Full-model layers: no periodic orbit found (or no full-model value).
+    NoOrbit,
 }
 
 impl ChartFill<'_> {
@@ -45,15 +53,30 @@ impl ChartFill<'_> {
             return None;
         }
         let p = c.nearest(x, y)?;
-        Some(
-            if matches!(p.class, Class::Unreachable | Class::Unresolved) {
-                Look::Unreachable
-            } else if p.class.is_unstable() {
+        if matches!(p.class, Class::Unreachable | Class::Unresolved) {
+            return Some(Look::Unreachable);
+        }
+        let verdict = |unstable: bool| {
+            if unstable {
                 Look::Unstable
             } else {
                 Look::Stable
+            }
+        };
+        Some(match self.layer {
+            LayerName::Full => match p.full.and_then(|f| f.class) {
+                Some(k) => verdict(k.is_unstable()),
+                None => Look::NoOrbit,
             },
-        )
+            LayerName::Agreement => match p.full.and_then(|f| f.agreement) {
+                Some(Agreement::BothStable) => Look::Stable,
+                Some(Agreement::BothUnstable) => Look::Unstable,
+                Some(Agreement::ReducedOnlyUnstable) => Look::ReducedOnly,
+                Some(Agreement::FullOnlyUnstable) => Look::FullOnly,
+                None => Look::NoOrbit,
+            },
+            _ => verdict(p.class.is_unstable()),
+        })
     }
 
     fn color(&self, look: &Look) -> Color {
@@ -64,6 +87,9 @@ impl ChartFill<'_> {
             Look::Unstable => Color::Red,
             Look::Stable => Color::Green,
             Look::Unreachable => Color::DarkGray,
+            Look::ReducedOnly => Color::LightBlue,
+            Look::FullOnly => Color::LightMagenta,
+            Look::NoOrbit => Color::Gray,
         }
     }
 }
@@ -78,6 +104,10 @@ impl Fill for ChartFill<'_> {
             Look::Stable => px.is_multiple_of(2) && py.is_multiple_of(4),
             Look::Unreachable if self.marker == Marker::HalfBlock => px.is_multiple_of(3),
             Look::Unreachable => (px + py).is_multiple_of(4),
+            // Vertical stripes, horizontal stripes, a sparse grid: distinct without colour.
+            Look::ReducedOnly => px.is_multiple_of(2),
+            Look::FullOnly => py.is_multiple_of(2),
+            Look::NoOrbit => px.is_multiple_of(4) && py.is_multiple_of(2),
         };
         on.then(|| self.color(&look))
     }
@@ -94,6 +124,9 @@ impl Fill for ChartFill<'_> {
                 }
             }
             Look::Unreachable => '/',
+            Look::ReducedOnly => 'r',
+            Look::FullOnly => 'f',
+            Look::NoOrbit => '?',
         };
         Some((ch, self.color(&look)))
     }
@@ -165,6 +198,7 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
         chart: c,
         stale: stale && th.color,
         marker: th.marker,
+        layer,
     });
     let heat_fill = heat.as_ref().map(|(sp, c, (m, _))| HeatFill {
         chart: c,
@@ -319,9 +353,30 @@ fn legend(state: &State, chart: Option<&ChartData>, th: &Theme) -> Vec<Span<'sta
         out.push(Span::raw(format!("{text}  ")));
     };
     match spec {
+        None if state.scenario.chart.layer == LayerName::Agreement => {
+            let (r, f) = match th.marker {
+                Marker::Ascii => ("r", "f"),
+                Marker::Braille => ("\u{2847}", "\u{282d}"),
+                Marker::HalfBlock => ("\u{2588} \u{2588}", "\u{2580}\u{2580}"),
+            };
+            key(unst, Color::Red, " both unstable");
+            key(stab, Color::Green, " both stable");
+            key(r, Color::LightBlue, " reduced-only");
+            key(f, Color::LightMagenta, " full-only");
+            key(unr, Color::DarkGray, " unreachable");
+        }
         None => {
-            key(unst, Color::Red, " unstable");
-            key(stab, Color::Green, " stable");
+            let full = state.scenario.chart.layer == LayerName::Full;
+            key(
+                unst,
+                Color::Red,
+                if full { " full unstable" } else { " unstable" },
+            );
+            key(
+                stab,
+                Color::Green,
+                if full { " full stable" } else { " stable" },
+            );
             if sleigh {
                 key(unr, Color::DarkGray, " unreachable");
             }
