@@ -937,7 +937,7 @@ fn messages_clear_on_the_next_key_and_after_a_while() {
 }
 
 #[test]
-fn export_writes_chart_and_trajectory_csv_and_asks_before_overwriting() {
+fn export_writes_chart_csv_and_svg_and_trajectory_csv_and_asks_before_overwriting() {
     use sleigh_roll::app::tui::worker::io;
     let dir = std::env::temp_dir().join(format!("sleigh-w9-export-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
@@ -957,6 +957,7 @@ fn export_writes_chart_and_trajectory_csv_and_asks_before_overwriting() {
     let Event::Exported(Ok(paths)) = &ev else {
         panic!("{ev:?}")
     };
+    let paths = paths.clone();
     let names: Vec<String> = paths
         .iter()
         .map(|p| {
@@ -971,6 +972,7 @@ fn export_writes_chart_and_trajectory_csv_and_asks_before_overwriting() {
         names,
         [
             "test-chart.csv",
+            "test-chart.svg",
             "test-homogeneous.csv",
             "test-forced.csv",
             "test-nonlinear.csv"
@@ -980,9 +982,36 @@ fn export_writes_chart_and_trajectory_csv_and_asks_before_overwriting() {
     let mut lines = chart.lines();
     assert_eq!(lines.next(), Some("delta,epsilon,max_abs,class,xi_bar"));
     assert_eq!(lines.count(), 5 * 4);
-    let hom = std::fs::read_to_string(&paths[1]).unwrap();
+    // The chart's figure, as `sleigh-roll figure` draws it: axis labels, the layer's colour
+    // bar with its unit, the title (the stem), the cursor in the legend.
+    let svg = std::fs::read_to_string(&paths[1]).unwrap();
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    let texts: Vec<String> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .map(|n| {
+            n.children()
+                .filter_map(|t| t.text())
+                .collect::<String>()
+                .trim()
+                .to_string()
+        })
+        .collect();
+    for want in [
+        "δ",
+        "ε",
+        "test",
+        sleigh_roll::app::figure::layer_label(sleigh_roll::app::scenario::LayerName::XiBar),
+        "cursor",
+    ] {
+        assert!(
+            texts.iter().any(|t| t == want),
+            "{want:?} missing in {texts:?}"
+        );
+    }
+    let hom = std::fs::read_to_string(&paths[2]).unwrap();
     assert!(hom.starts_with("tau,psi,psi_dot\n0,0.01,"), "{hom}");
-    let nl = std::fs::read_to_string(&paths[3]).unwrap();
+    let nl = std::fs::read_to_string(&paths[4]).unwrap();
     assert!(nl.starts_with("tau,psi,psi_dot,t,u,theta_dot\n"), "{nl}");
     let (s, _) = feed(s, [ev]);
     assert!(
@@ -995,7 +1024,17 @@ fn export_writes_chart_and_trajectory_csv_and_asks_before_overwriting() {
     let Event::ExportExists(existing) = &again else {
         panic!("{again:?}")
     };
-    assert_eq!(existing.len(), 4);
+    assert_eq!(existing.len(), 5);
+    // The SVG alone existing is enough to ask.
+    for p in &paths[..] {
+        if !p.ends_with(".svg") {
+            std::fs::remove_file(p).unwrap();
+        }
+    }
+    let Event::ExportExists(only_svg) = io::export(&req) else {
+        panic!("an existing SVG must be asked about")
+    };
+    assert_eq!(only_svg, vec![paths[1].clone()]);
     let (s, _) = feed(s, [again]);
     assert!(matches!(s.overlay, Overlay::ConfirmExport { .. }));
     let (s2, cmds) = feed(s.clone(), [ch('n')]);

@@ -44,6 +44,9 @@ pub fn png(data: &FigureData, opts: &FigureOptions) -> Result<Vec<u8>, FigureErr
     let mut enc = png::Encoder::new(&mut out, w, h);
     enc.set_color(png::ColorType::Rgb);
     enc.set_depth(png::BitDepth::Eight);
+    // Per-row adaptive filtering: flat colour regions and gradients compress several times
+    // smaller than with the default (Sub) filter, at little encoding cost.
+    enc.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
     let mut writer = enc.write_header().map_err(draw_err)?;
     writer.write_image_data(&buf).map_err(draw_err)?;
     writer.finish().map_err(draw_err)?;
@@ -369,10 +372,19 @@ fn layer_bar<DB: DrawingBackend>(
     let fs_i = fs as i32;
     let (top, bottom) = (fs_i * 3, h as i32 - fs_i * 4);
     let (left, right) = (fs_i, fs_i * 5 / 2);
+    // The name with its unit on one line, smaller where the bar is narrow.
+    let label = layer_label(layer);
+    let mut size = fs as f64 * 0.9;
+    while size > 8.0 {
+        match bar.estimate_text_size(label, &TextStyle::from((FAMILY, size).into_font())) {
+            Ok((tw, _)) if tw as i32 > w as i32 - fs_i / 2 => size -= 1.0,
+            _ => break,
+        }
+    }
     bar.draw(&Text::new(
-        layer_label(layer),
-        (fs_i / 2, fs_i),
-        (FAMILY, fs as f64 * 0.9).into_font(),
+        label,
+        (fs_i / 4, fs_i),
+        (FAMILY, size).into_font(),
     ))?;
     let n = 128;
     let y_of = |t: f64| bottom - ((bottom - top) as f64 * t).round() as i32;
@@ -400,7 +412,6 @@ fn layer_bar<DB: DrawingBackend>(
             (FAMILY, fs as f64).into_font(),
         ))?;
     }
-    let _ = w;
     Ok(())
 }
 

@@ -225,7 +225,6 @@ fn curves_n_max(delta_max: f64, epsilon_max: f64) -> u32 {
 fn chart_figure(s: &Scenario) -> Result<ChartFigure, FigureError> {
     let plane = Plane::new(s)?;
     let spec = s.chart_spec();
-    let layer = s.chart.layer;
     let want_curves = s.chart.overlays.contains(&Overlay::Curves);
     let eps_max = s.chart.epsilon[1];
     // The sweep and the curves at once (both rayon-parallel inside).
@@ -243,35 +242,53 @@ fn chart_figure(s: &Scenario) -> Result<ChartFigure, FigureError> {
         },
     );
     let chart = chart?;
+    let curves_out = rows.map(|rows| {
+        let mut out: Vec<Series> = Vec::new();
+        let mut current: Option<(u32, Side)> = None;
+        for r in rows {
+            if current != Some((r.n, r.side)) {
+                current = Some((r.n, r.side));
+                out.push(Series {
+                    label: format!("n = {} {}", r.n, r.side),
+                    points: Vec::new(),
+                });
+            }
+            if let (Some(xy), Some(last)) =
+                (plane.from_chart_point(r.delta, r.epsilon), out.last_mut())
+                && xy.0.is_finite()
+                && xy.1.is_finite()
+            {
+                last.points.push(xy);
+            }
+        }
+        out
+    });
+    Ok(chart_figure_of(s, chart, curves_out, plane.cursor()))
+}
+
+/// The chart figure of results already computed for `s` (the explorer's export draws what it
+/// shows): the chart over the scenario's axes, the transition curves as polylines on those
+/// axes (None when they were not computed), the cursor on the plane. Adds the xi_bar = 0 locus
+/// (sleigh mode) from the chart's xi_bar values, the axis labels and the notes for overlays
+/// that cannot be drawn on these axes.
+pub fn chart_figure_of(
+    s: &Scenario,
+    chart: Chart,
+    curves: Option<Vec<Series>>,
+    cursor: Option<(f64, f64)>,
+) -> ChartFigure {
+    let (x, y) = s.axes();
     let mut notes = Vec::new();
     let mut curves_out = Vec::new();
-    if want_curves {
-        if let Some(rows) = rows {
-            let mut current: Option<(u32, Side)> = None;
-            for r in rows {
-                if current != Some((r.n, r.side)) {
-                    current = Some((r.n, r.side));
-                    curves_out.push(Series {
-                        label: format!("n = {} {}", r.n, r.side),
-                        points: Vec::new(),
-                    });
-                }
-                if let (Some(xy), Some(last)) = (
-                    plane.from_chart_point(r.delta, r.epsilon),
-                    curves_out.last_mut(),
-                ) && xy.0.is_finite()
-                    && xy.1.is_finite()
-                {
-                    last.points.push(xy);
-                }
-            }
-            curves_out.retain(|c| c.points.len() >= 2);
-        } else {
+    if s.chart.overlays.contains(&Overlay::Curves) {
+        if !crate::app::axes::curves_defined(x, y) {
             notes.push(format!(
-                "transition curves are not drawn on ({}, {}): they are defined on the \
-                 (delta, epsilon) and (amplitude, omega) axes",
-                plane.x, plane.y
+                "transition curves are not drawn on ({x}, {y}): they are defined on the \
+                 (delta, epsilon) and (amplitude, omega) axes"
             ));
+        } else if let Some(c) = curves {
+            curves_out = c;
+            curves_out.retain(|c| c.points.len() >= 2);
         }
     }
     let mut locus = Vec::new();
@@ -282,16 +299,15 @@ fn chart_figure(s: &Scenario) -> Result<ChartFigure, FigureError> {
             notes.push("the xi_bar = 0 locus is drawn in sleigh mode".into());
         }
     }
-    let labels = (plane.x.label(), plane.y.label());
-    Ok(ChartFigure {
+    ChartFigure {
         chart,
-        layer,
-        labels,
+        layer: s.chart.layer,
+        labels: (x.label(), y.label()),
         curves: curves_out,
         locus,
-        cursor: plane.cursor(),
+        cursor,
         notes,
-    })
+    }
 }
 
 fn model_name(m: TrajectoryModel) -> &'static str {

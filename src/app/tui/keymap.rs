@@ -359,7 +359,7 @@ pub const BINDINGS: &[Binding] = &[
     b(
         S::Main,
         "e",
-        "export chart + trajectory CSV (./PRESET-*.csv)",
+        "export chart CSV + SVG, trajectory CSV (./PRESET-*)",
         &[(c('e'), A::Export)],
     ),
     b(

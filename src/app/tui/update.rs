@@ -162,8 +162,8 @@ pub enum Command {
     Quit,
 }
 
-/// What `e` exports: the chart on screen and the trajectories at the cursor, to files named
-/// after the preset in the working directory.
+/// What `e` exports: the chart on screen (CSV, and its figure as SVG) and the trajectories at
+/// the cursor, to files named after the preset in the working directory.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ExportRequest {
     /// File name stem (the preset name, path separators replaced).
@@ -174,6 +174,10 @@ pub struct ExportRequest {
     pub chart: ChartData,
     /// The trajectories shown, with their models.
     pub trajectory: TrajectoryData,
+    /// The transition curves shown (None when not drawn or not computed).
+    pub curves: Option<Vec<CurveSample>>,
+    /// The cursor on the chart's axes.
+    pub cursor: (f64, f64),
     /// Overwrite existing files.
     pub force: bool,
 }
@@ -840,6 +844,14 @@ fn export(s: &mut State, force: bool, cmds: &mut Vec<Command>) {
         scenario: s.scenario.clone(),
         chart: chart.clone(),
         trajectory: trajectory.clone(),
+        curves: s
+            .scenario
+            .chart
+            .overlays
+            .contains(&crate::app::scenario::Overlay::Curves)
+            .then(|| s.curves.ok().cloned())
+            .flatten(),
+        cursor: s.cursor,
         force,
     })));
 }

@@ -641,14 +641,17 @@ pub mod io {
         let e = |e: std::io::Error| e.to_string();
         let mut files = Vec::new();
         let mut chart = Vec::new();
-        csv::write_chart(
+        let (x, y) = req.scenario.axes();
+        csv::write_chart_axes(
             &mut chart,
+            (x.name(), y.name()),
             &req.chart.points,
             &[req.scenario.chart.layer],
             true,
         )
         .map_err(e)?;
         files.push((format!("{}-chart.csv", req.stem), chart));
+        files.push((format!("{}-chart.svg", req.stem), chart_svg(req)?));
         let t = &req.trajectory;
         for m in &req.scenario.trajectory.models {
             let mut buf = Vec::new();
@@ -672,6 +675,61 @@ pub mod io {
             files.push((format!("{}-{name}.csv", req.stem), buf));
         }
         Ok(files)
+    }
+
+    /// The SVG figure of the chart on screen (`sleigh-roll figure`'s drawing at its default
+    /// size, from the computed chart and curves: nothing is recomputed).
+    fn chart_svg(req: &crate::app::tui::update::ExportRequest) -> Result<Vec<u8>, String> {
+        use crate::app::figure::{self, FigureData, FigureOptions, Format, Kind, Series};
+        let c = &req.chart;
+        let mut spec = req.scenario.chart_spec();
+        spec.delta = c.delta;
+        spec.epsilon = c.epsilon;
+        spec.n_delta = c.n_delta;
+        spec.n_epsilon = c.n_epsilon;
+        let chart = crate::analysis::chart::Chart {
+            spec,
+            points: c.points.clone(),
+            elapsed: std::time::Duration::ZERO,
+            threads: 1,
+        };
+        // One polyline per tongue side, in the order the curves were traced (by epsilon).
+        let curves = req.curves.as_ref().map(|samples| {
+            let mut keys: Vec<(u32, bool)> = samples.iter().map(|c| (c.n, c.hi)).collect();
+            keys.sort_unstable();
+            keys.dedup();
+            keys.into_iter()
+                .map(|(n, hi)| {
+                    let mut pts: Vec<_> = samples
+                        .iter()
+                        .filter(|c| c.n == n && c.hi == hi)
+                        .map(|c| (c.epsilon, c.at))
+                        .collect();
+                    pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+                    Series {
+                        label: format!("n = {n} {}", if hi { "hi" } else { "lo" }),
+                        points: pts.into_iter().map(|(_, at)| at).collect(),
+                    }
+                })
+                .collect()
+        });
+        let data = FigureData::Chart(figure::chart_figure_of(
+            &req.scenario,
+            chart,
+            curves,
+            Some(req.cursor),
+        ));
+        let title = std::path::Path::new(&req.stem)
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_else(|| req.stem.clone());
+        let opts = FigureOptions {
+            kind: Kind::Chart,
+            size: figure::DEFAULT_SIZE,
+            title,
+            subtitle: req.scenario.description.clone(),
+        };
+        figure::render(&data, &opts, Format::Svg).map_err(|e| e.to_string())
     }
 
     /// Write the export atomically; never overwrite unless `force` (then ask first).
