@@ -167,11 +167,11 @@ fn bracket_out(
     None
 }
 
-/// The boundaries of tongue `n` at epsilon values `eps` (ascending, starting anywhere >= 0):
-/// (epsilon, lo, hi), absent where the tongue does not reach.
 /// One traced row of a tongue: (epsilon, lo boundary delta if any, hi boundary delta).
 type TongueRow = (f64, Option<f64>, f64);
 
+/// The boundaries of tongue `n` at epsilon values `eps` (ascending, starting anywhere >= 0):
+/// (epsilon, lo, hi), absent where the tongue does not reach.
 fn trace_tongue(source: &EquationSource, n: u32, eps: &[f64]) -> Vec<TongueRow> {
     let s = if n.is_multiple_of(2) { 1.0 } else { -1.0 };
     let nn = n as f64;

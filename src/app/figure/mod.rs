@@ -222,6 +222,14 @@ fn curves_n_max(delta_max: f64, epsilon_max: f64) -> u32 {
     ((2.0 * top.max(0.0).sqrt()).ceil() as u32 + 1).min(10)
 }
 
+/// Curve samples from epsilon = 0 to `eps_max`: at least 48, and spaced no wider than the
+/// curve tracer's own continuation step (0.02), so that every traced epsilon is a drawn sample
+/// (a wider spacing would make the tracer subdivide each gap and trace more points than it
+/// returns: at epsilon_max = 1, 48 samples trace 95 epsilon values, 53 trace 53).
+fn curve_samples(eps_max: f64) -> usize {
+    ((eps_max.max(0.0) / 0.0195).ceil() as usize + 1).clamp(48, 400)
+}
+
 fn chart_figure(s: &Scenario) -> Result<ChartFigure, FigureError> {
     let plane = Plane::new(s)?;
     let spec = s.chart_spec();
@@ -235,7 +243,7 @@ fn chart_figure(s: &Scenario) -> Result<ChartFigure, FigureError> {
                 curves::transition_curves(
                     plane.source(),
                     eps_max,
-                    48,
+                    curve_samples(eps_max),
                     curves_n_max(s.chart.delta[1], eps_max),
                 )
             })
