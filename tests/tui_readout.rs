@@ -226,3 +226,39 @@ fn the_typing_hint_keeps_the_range_over_the_timings() {
         "{last}"
     );
 }
+
+#[test]
+fn the_readout_shows_the_heat_map_layer_at_the_cursor() {
+    use sleigh_roll::app::scenario::LayerName;
+    use sleigh_roll::app::tui::view::readout::{layer_line, sig4};
+    let mut sc = Scenario::default();
+    sc.chart.grid = [40, 20];
+    for (layer, name) in [
+        (LayerName::Forcing, "forcing"),
+        (LayerName::XiBar, "xi_bar"),
+        (LayerName::MaxAbs, "max_abs"),
+    ] {
+        sc.chart.layer = layer;
+        let s = settled_state(&AnalysisEngine, &sc, "t", 120, 40, Some((0.7, 0.02))).unwrap();
+        let chart = s.chart.ok().unwrap();
+        let p = chart.nearest(0.7, 0.02).unwrap();
+        let v = match layer {
+            LayerName::Forcing => p.forcing,
+            LayerName::XiBar => p.xi_bar,
+            _ => p.max_abs,
+        }
+        .unwrap();
+        let want = format!("{name} {}", sig4(v));
+        assert_eq!(layer_line(&s).as_deref(), Some(want.as_str()));
+        // In the readout pane: in a free row, or (the physical point's lines fill it here)
+        // at the end of the last one.
+        let t = frame_text(&s, 120, 40, &opts(Marker::Braille));
+        let pane: Vec<&str> = t.lines().filter_map(|l| l.split("││").nth(2)).collect();
+        assert!(pane.iter().any(|l| l.contains(&want)), "{layer:?}:\n{t}");
+    }
+    // The classes layer has no value line.
+    sc.chart.layer = LayerName::Stability;
+    let s = settled_state(&AnalysisEngine, &sc, "t", 120, 40, Some((0.7, 0.02))).unwrap();
+    assert_eq!(layer_line(&s), None);
+    assert!(!frame_text(&s, 120, 40, &opts(Marker::Braille)).contains("nearest chart point"));
+}

@@ -415,6 +415,27 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
         let wd = r.width as usize;
         (compact_lines_within(rd, wd, |_| wd, h, &g), false)
     };
+    // A heat-map layer: its value at the cursor (from the nearest chart point, as the map
+    // draws it) in the first free row, else at the end of the last row when it fits there
+    // (the chart's legend shows it too).
+    let mut text = text;
+    if let Some(l) = layer_line(state) {
+        let room = |row: usize| if with_inset { row_w(row) } else { r.width } as usize;
+        let long = format!("{l} (nearest chart point)");
+        if text.len() < h {
+            let room = room(text.len());
+            if w(&long) <= room {
+                text.push(long);
+            } else if w(&l) <= room {
+                text.push(l);
+            }
+        } else if let Some(last) = text.last_mut()
+            && w(last) + 2 + w(&l) <= room(h - 1)
+        {
+            last.push_str("  ");
+            last.push_str(&l);
+        }
+    }
     let class_style = if rd.floquet.class.is_unstable() {
         th.style(Color::Red)
     } else {
@@ -443,6 +464,25 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
         let ir = Rect::new(r.x + r.width - inset_w, r.y + 1, inset_w, inset_h - 1);
         unit_circle(rd, ir, buf, th);
     }
+}
+
+/// The selected heat-map layer's value at the cursor ("forcing 0.5054", "amplitude 60.52 not
+/// attracting", "xi_bar: none here"); None for the stability classes or before a chart.
+pub fn layer_line(state: &State) -> Option<String> {
+    use crate::app::scenario::LayerName;
+    let layer = state.scenario.chart.layer;
+    let spec = super::heatmap::LayerSpec::of(layer)?;
+    let chart = state.chart.ok()?;
+    let name = crate::app::tui::fields::layer_name(layer);
+    let (d, e) = state.cursor;
+    let p = chart.nearest(d, e)?;
+    Some(match spec.value(p) {
+        Some(v) if layer == LayerName::Amplitude && p.amplitude_attracting == Some(false) => {
+            format!("{name} {} not attracting", sig4(v))
+        }
+        Some(v) => format!("{name} {}", sig4(v)),
+        None => format!("{name}: none here"),
+    })
 }
 
 fn unit_circle(rd: &Readout, r: Rect, buf: &mut Buffer, th: &Theme) {
