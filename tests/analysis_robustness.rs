@@ -158,3 +158,37 @@ fn nonlinear_rejects_non_finite_initial_roll() {
     let t = nonlinear(&body, &p, 0.01, 0.0, 0, 0).unwrap();
     assert_eq!(t.roll.tau.len(), 2);
 }
+
+#[test]
+fn transition_curves_stay_within_their_work_budget() {
+    use sleigh_roll::analysis::curves::{
+        CURVES_MAX_STEPS, transition_curves, transition_curves_within,
+    };
+    let mathieu = EquationSource::Hill(HillEquation::default());
+    // Small curves are complete within the budget, and identical to the unbudgeted call.
+    let small = transition_curves_within(&mathieu, 1.0, 11, 3, CURVES_MAX_STEPS);
+    assert!(small.complete);
+    assert_eq!(small.points, transition_curves(&mathieu, 1.0, 11, 3));
+    // Every tongue 0..=3 is there at epsilon = 1 (hi side; lo for n >= 1).
+    for n in 0..=3 {
+        assert!(
+            small.points.iter().any(|p| p.n == n && p.epsilon == 1.0),
+            "tongue {n} missing"
+        );
+    }
+    // A budget of a tenth of that work: each tongue is traced from epsilon = 0 up to where its
+    // share ran out, the rest is absent, and the result says so.
+    let cut = transition_curves_within(&mathieu, 1.0, 11, 3, 2e4);
+    assert!(!cut.complete);
+    assert!(
+        cut.points.len() < small.points.len(),
+        "{}",
+        cut.points.len()
+    );
+    assert!(cut.points.iter().all(|p| small.points.contains(p)));
+    // What took hours (10000 samples, tongues 0..=50, the reproducer of issue 10) now stops at
+    // the budget; the points it has are on the unbudgeted curves' tongues.
+    let big = transition_curves_within(&mathieu, 1.0, 10_000, 50, 1e6);
+    assert!(!big.complete);
+    assert!(big.points.iter().all(|p| p.n <= 50 && p.delta.is_finite()));
+}

@@ -278,3 +278,33 @@ fn absurd_windows_are_refused_quickly() {
     assert!(e.contains("chart.delta"), "{e}");
     assert!(start.elapsed() < std::time::Duration::from_secs(20));
 }
+
+#[test]
+fn curves_beyond_the_work_budget_fail_instead_of_running_for_hours() {
+    // 10000 samples of tongues 0..=50 took over an hour; each cap alone is accepted.
+    let (c, e) = code(&[
+        "curves",
+        "--mode",
+        "hill",
+        "--samples",
+        "10000",
+        "--n-max",
+        "50",
+        "--epsilon-max",
+        "1",
+    ]);
+    assert_eq!(c, 1, "{e}");
+    assert!(e.contains("work budget") && e.contains("--samples"), "{e}");
+    // Within the budget the same flags give the curves.
+    let o = run(&[
+        "curves",
+        "--mode",
+        "hill",
+        "--samples",
+        "11",
+        "--n-max",
+        "3",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).lines().count() > 40);
+}

@@ -75,13 +75,57 @@ pub const MAX_TONGUE: u32 = 100;
 /// Largest epsilon step of the internal continuation grid.
 const MAX_EPS_STEP: f64 = 0.02;
 
-/// f(delta) = s tr M - (1 + det M) at (delta, epsilon); None where the source has no equation.
-fn indicator(source: &EquationSource, s: f64, delta: f64, epsilon: f64) -> Option<f64> {
+/// Work budget of one [`transition_curves`] call, in Magnus steps: about a second of work.
+/// Each tongue gets an equal share; a tongue whose share runs out is traced only up to the
+/// epsilon reached (its higher rows are absent), and [`Curves::complete`] is false. The
+/// default preset's curves (48 samples, tongues 0..=5) take about 1e7.
+pub const CURVES_MAX_STEPS: f64 = 1e8;
+
+/// The Magnus steps left to a tongue's trace (see [`CURVES_MAX_STEPS`]).
+struct Budget {
+    left: std::cell::Cell<f64>,
+    exhausted: std::cell::Cell<bool>,
+}
+
+impl Budget {
+    fn new(steps: f64) -> Self {
+        Self {
+            left: std::cell::Cell::new(steps),
+            exhausted: std::cell::Cell::new(false),
+        }
+    }
+
+    /// Spend the steps of one `floquet` at frequency scale w (its a-priori count: 10 steps
+    /// per unit tau per unit sqrt(w + 1) over 2 pi); false when they are not left.
+    fn spend(&self, w: f64) -> bool {
+        let steps = (10.0 * (w + 1.0).sqrt() * std::f64::consts::TAU).max(4.0);
+        if self.exhausted.get() || steps > self.left.get() {
+            self.exhausted.set(true);
+            return false;
+        }
+        self.left.set(self.left.get() - steps);
+        true
+    }
+}
+
+/// f(delta) = s tr M - (1 + det M) at (delta, epsilon); None where the source has no equation
+/// or the budget is spent.
+fn indicator(
+    source: &EquationSource,
+    budget: &Budget,
+    s: f64,
+    delta: f64,
+    epsilon: f64,
+) -> Option<f64> {
     let p = source.at(delta, epsilon).ok()?;
     let e = &p.equation;
     let xi = e.xi0.abs() + e.xi_cos.abs() + e.xi_sin.abs();
-    if e.delta.abs() + e.epsilon.abs() + xi * xi > MAX_SCALE {
+    let w = e.delta.abs() + e.epsilon.abs() + xi * xi;
+    if w > MAX_SCALE {
         // Beyond what the fixed-step integrator resolves (h sqrt(w) > 1 at its step cap).
+        return None;
+    }
+    if !budget.spend(w) {
         return None;
     }
     let m = floquet(&p.equation).monodromy;
@@ -168,7 +212,12 @@ fn bracket_out(
 
 /// The boundaries of tongue `n` at epsilon values `eps` (ascending, starting anywhere >= 0):
 /// (epsilon, lo, hi), absent where the tongue does not reach.
-fn trace_tongue(source: &EquationSource, n: u32, eps: &[f64]) -> Vec<(f64, Option<f64>, f64)> {
+fn trace_tongue(
+    source: &EquationSource,
+    budget: &Budget,
+    n: u32,
+    eps: &[f64],
+) -> Vec<(f64, Option<f64>, f64)> {
     let s = if n.is_multiple_of(2) { 1.0 } else { -1.0 };
     let nn = n as f64;
     let start = nn * nn / 4.0;
@@ -183,7 +232,10 @@ fn trace_tongue(source: &EquationSource, n: u32, eps: &[f64]) -> Vec<(f64, Optio
     // Continuation state: previous (epsilon, centre, lo, hi).
     let mut prev: Vec<(f64, f64, f64, f64)> = Vec::new();
     for &e in eps {
-        let mut g = |d: f64| indicator(source, s, d, e);
+        if budget.exhausted.get() {
+            break;
+        }
+        let mut g = |d: f64| indicator(source, budget, s, d, e);
         if n == 0 {
             // Track the hi boundary: unstable-T below it.
             let guess = match prev.as_slice() {
@@ -267,8 +319,33 @@ pub fn transition_curves(
     samples: usize,
     n_max: u32,
 ) -> Vec<CurvePoint> {
+    transition_curves_within(source, epsilon_max, samples, n_max, CURVES_MAX_STEPS).points
+}
+
+/// The result of [`transition_curves_within`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Curves {
+    /// The curve points, as [`transition_curves`] orders them.
+    pub points: Vec<CurvePoint>,
+    /// False when some tongue's share of the budget ran out before its last epsilon (its
+    /// rows above the epsilon reached are absent).
+    pub complete: bool,
+}
+
+/// [`transition_curves`] within a budget of `max_steps` Magnus steps in all (an equal share per
+/// tongue), saying whether every tongue was traced to the end.
+pub fn transition_curves_within(
+    source: &EquationSource,
+    epsilon_max: f64,
+    samples: usize,
+    n_max: u32,
+    max_steps: f64,
+) -> Curves {
     if samples == 0 || !epsilon_max.is_finite() || epsilon_max < 0.0 {
-        return Vec::new();
+        return Curves {
+            points: Vec::new(),
+            complete: true,
+        };
     }
     let sample_eps: Vec<f64> = (0..samples)
         .map(|k| {
@@ -306,8 +383,12 @@ pub fn transition_curves(
         is_sample.push(true);
     }
     let mut out = Vec::new();
-    for n in 0..=n_max.min(MAX_TONGUE) {
-        let rows: Vec<_> = trace_tongue(source, n, &grid)
+    let n_max = n_max.min(MAX_TONGUE);
+    let share = max_steps / f64::from(n_max + 1);
+    let mut complete = true;
+    for n in 0..=n_max {
+        let budget = Budget::new(share);
+        let rows: Vec<_> = trace_tongue(source, &budget, n, &grid)
             .into_iter()
             .filter(|(e, _, _)| {
                 grid.iter()
@@ -335,8 +416,12 @@ pub fn transition_curves(
                 delta: hi,
             });
         }
+        complete &= !budget.exhausted.get();
     }
-    out
+    Curves {
+        points: out,
+        complete,
+    }
 }
 
 /// The lowest epsilon at which tongue `n >= 1` exists, and the delta of its tip, found by
@@ -354,7 +439,8 @@ pub fn tongue_tip(source: &EquationSource, n: u32, epsilon_max: f64) -> Option<(
     let coarse: Vec<f64> = (0..=((epsilon_max / MAX_EPS_STEP).ceil() as usize).max(1))
         .map(|k| (k as f64 * MAX_EPS_STEP).min(epsilon_max))
         .collect();
-    let rows = trace_tongue(source, n, &coarse);
+    let unlimited = Budget::new(f64::INFINITY);
+    let rows = trace_tongue(source, &unlimited, n, &coarse);
     let &(e_top, lo, hi) = rows.first()?;
     let lo = lo?;
     let mut centre = 0.5 * (lo + hi);
@@ -367,7 +453,7 @@ pub fn tongue_tip(source: &EquationSource, n: u32, epsilon_max: f64) -> Option<(
     let mut width = (hi - lo).max(1e-3);
     while above - below > 1e-10 {
         let mid = 0.5 * (below + above);
-        let mut g = |d: f64| indicator(source, s, d, mid);
+        let mut g = |d: f64| indicator(source, &unlimited, s, d, mid);
         let w = width.max(1e-4).min(reach);
         match golden_peak(&mut g, centre - w, centre + w) {
             Some((peak, f)) if f >= 0.0 => {

@@ -27,6 +27,12 @@ use std::io::Write;
 use std::sync::atomic::AtomicBool;
 
 /// Run the parsed command line.
+
+/// Work budget of the `curves` subcommand, in Magnus steps (see
+/// [`curves::CURVES_MAX_STEPS`], the explorer's): a few seconds, which someone who asked for
+/// these curves waits for; beyond it the command fails (exit 1) instead of running for hours.
+const CURVES_COMMAND_STEPS: f64 = 4e8;
+
 pub fn dispatch(cli: Cli) -> Result<()> {
     let Cli {
         global,
@@ -158,7 +164,22 @@ pub fn dispatch(cli: Cli) -> Result<()> {
                 )));
             }
             let source = s.source()?;
-            let rows = curves::transition_curves(&source, e_max, samples, n_max);
+            let found = curves::transition_curves_within(
+                &source,
+                e_max,
+                samples,
+                n_max,
+                CURVES_COMMAND_STEPS,
+            );
+            if !found.complete {
+                anyhow::bail!(
+                    "the curves for --samples {samples} --n-max {n_max} --epsilon-max {e_max} need \
+                     more than the work budget of {CURVES_COMMAND_STEPS:e} Magnus steps (higher \
+                     epsilon and tongues cost more): ask for fewer --samples, a lower --n-max or \
+                     --epsilon-max"
+                );
+            }
+            let rows = found.points;
             let mut out = std::io::BufWriter::new(std::io::stdout().lock());
             writeln!(out, "n,side,epsilon,delta")?;
             for r in rows {
