@@ -26,13 +26,12 @@ use serde::Serialize;
 use std::io::Write;
 use std::sync::atomic::AtomicBool;
 
-/// Run the parsed command line.
-
 /// Work budget of the `curves` subcommand, in Magnus steps (see
 /// [`curves::CURVES_MAX_STEPS`], the explorer's): a few seconds, which someone who asked for
 /// these curves waits for; beyond it the command fails (exit 1) instead of running for hours.
 const CURVES_COMMAND_STEPS: f64 = 4e8;
 
+/// Run the parsed command line.
 pub fn dispatch(cli: Cli) -> Result<()> {
     let Cli {
         global,
