@@ -16,6 +16,7 @@
 use super::floquet::floquet;
 use super::source::EquationSource;
 use crate::numerics::roots::brent;
+use rayon::prelude::*;
 
 /// Which boundary of a tongue.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -212,12 +213,10 @@ fn bracket_out(
 
 /// The boundaries of tongue `n` at epsilon values `eps` (ascending, starting anywhere >= 0):
 /// (epsilon, lo, hi), absent where the tongue does not reach.
-fn trace_tongue(
-    source: &EquationSource,
-    budget: &Budget,
-    n: u32,
-    eps: &[f64],
-) -> Vec<(f64, Option<f64>, f64)> {
+/// One traced row of a tongue: (epsilon, lo boundary delta if any, hi boundary delta).
+type TongueRow = (f64, Option<f64>, f64);
+
+fn trace_tongue(source: &EquationSource, budget: &Budget, n: u32, eps: &[f64]) -> Vec<TongueRow> {
     let s = if n.is_multiple_of(2) { 1.0 } else { -1.0 };
     let nn = n as f64;
     let start = nn * nn / 4.0;
@@ -382,13 +381,23 @@ pub fn transition_curves_within(
         grid.push(e);
         is_sample.push(true);
     }
-    let mut out = Vec::new();
+    // The tongues are traced independently, in parallel (rayon); the rows keep tongue order.
+    // Each tongue has its own equal share of the budget, so the result does not depend on
+    // the order the threads run in.
     let n_max = n_max.min(MAX_TONGUE);
     let share = max_steps / f64::from(n_max + 1);
+    let traced: Vec<(u32, Vec<TongueRow>, bool)> = (0..=n_max)
+        .into_par_iter()
+        .map(|n| {
+            let budget = Budget::new(share);
+            let rows = trace_tongue(source, &budget, n, &grid);
+            (n, rows, budget.exhausted.get())
+        })
+        .collect();
+    let mut out = Vec::new();
     let mut complete = true;
-    for n in 0..=n_max {
-        let budget = Budget::new(share);
-        let rows: Vec<_> = trace_tongue(source, &budget, n, &grid)
+    for (n, traced_rows, exhausted) in traced {
+        let rows: Vec<_> = traced_rows
             .into_iter()
             .filter(|(e, _, _)| {
                 grid.iter()
@@ -416,7 +425,7 @@ pub fn transition_curves_within(
                 delta: hi,
             });
         }
-        complete &= !budget.exhausted.get();
+        complete &= !exhausted;
     }
     Curves {
         points: out,
