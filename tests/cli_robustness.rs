@@ -308,3 +308,68 @@ fn curves_beyond_the_work_budget_fail_instead_of_running_for_hours() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stdout(&o).lines().count() > 40);
 }
+
+#[test]
+fn render_fails_when_its_frame_shows_an_analysis_error() {
+    // The cursor (clamped into the window at delta = -0.25, epsilon = 0.02) is unreachable in
+    // sleigh mode: the readout pane shows the error, and render exits 1 after printing it.
+    let o = run(&["render", "--size", "80x24", "--set", "cursor.delta=-3"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let (out, err) = (stdout(&o), stderr(&o));
+    assert_eq!(out.lines().count(), 24, "{out}");
+    assert!(out.contains("unreachable"), "{out}");
+    assert!(
+        err.contains("the frame shows an analysis error") && err.contains("readout:"),
+        "{err}"
+    );
+    // At a reachable cursor the same frame size renders with status 0.
+    let o = run(&["render", "--size", "80x24"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}
+
+#[test]
+fn nonlinear_simulations_run_for_every_accepted_period_count_and_fail_once() {
+    // The largest accepted run (it always failed on a fixed step limit before).
+    let o = run(&[
+        "simulate",
+        "--model",
+        "nonlinear",
+        "--periods",
+        "10000",
+        "--samples-per-period",
+        "1",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert_eq!(text.lines().count(), 1 + 10_001, "rows");
+    assert!(!has_non_finite(&text));
+    let last: f64 = text
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(
+        (last - 10_000.0 * std::f64::consts::TAU).abs() < 1e-6,
+        "{last}"
+    );
+    // A run that fails says why once, on one line.
+    let (c, e) = code(&[
+        "simulate",
+        "--model",
+        "nonlinear",
+        "--periods",
+        "5",
+        "--psi0",
+        "1e150",
+        "--psidot0",
+        "1e150",
+    ]);
+    assert_eq!(c, 1, "{e}");
+    assert_eq!(e.trim().lines().count(), 1, "{e}");
+    let first = e.split(": ").nth(1).unwrap_or("");
+    assert_eq!(e.matches(first).count(), 1, "repeated message: {e}");
+}
