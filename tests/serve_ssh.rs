@@ -49,6 +49,18 @@ fn a_session_shows_the_chart_moves_the_cursor_and_quits_with_status_0() {
         (d1 - (d0 + 2.75 / 50.0)).abs() < 1e-9 && e1 == e0,
         "({d1}, {e1})"
     );
+    // A window change: the frame is redrawn at the new size (the status line on the last row).
+    c.resize(120, 36);
+    assert!(
+        c.wait_for(LONG, |t| t
+            .lines()
+            .nth(35)
+            .is_some_and(|l| l.contains("q quit"))
+            && t.lines().any(|l| l.chars().count() == 120))
+            .is_some(),
+        "not redrawn at 120x36:\n{}",
+        c.contents()
+    );
     c.send(b"q");
     let st = c.wait_exit(LONG).expect("ssh did not exit after q");
     assert_eq!(st.code(), Some(0), "ssh exit status after q");
@@ -550,4 +562,122 @@ fn whoami() -> String {
         .output()
         .unwrap();
     String::from_utf8(out.stdout).unwrap().trim().to_string()
+}
+
+#[test]
+fn served_presets_are_read_only_and_saves_go_only_to_allow_save() {
+    let dir = std::sync::Arc::new(ssh::TempDir::new("serve-presets"));
+    let key = keygen(&dir.0, "client");
+    std::fs::copy(key.with_extension("pub"), dir.0.join("authorized_keys")).unwrap();
+    let presets = dir.0.join("presets");
+    let saves = dir.0.join("saves");
+    std::fs::create_dir_all(&presets).unwrap();
+    std::fs::create_dir_all(&saves).unwrap();
+    let st = std::process::Command::new(env!("CARGO_BIN_EXE_sleigh-roll"))
+        .args(["--preset", "hill", "save", "--out"])
+        .arg(presets.join("course-demo.toml"))
+        .output()
+        .unwrap();
+    assert!(st.status.success(), "{st:?}");
+    let files = |d: &std::path::Path| {
+        let mut v: Vec<String> = std::fs::read_dir(d)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    };
+    let p = presets.display().to_string();
+
+    // Without --allow-save: the preset directory is offered, saving and export write nothing.
+    let server = Server::start_in(
+        dir.clone(),
+        key.clone(),
+        &[CHEAP, &["--preset-dir", &p]].concat(),
+    );
+    let before = files(&dir.0);
+    let mut c = Client::spawn(&server.ssh_args(&key), 100, 30);
+    assert!(c.wait_for(LONG, shows_chart).is_some(), "{}", c.contents());
+    c.send(b"p");
+    assert!(
+        c.wait_for(LONG, |t| t.contains("course-demo")).is_some(),
+        "the picker does not offer the server's preset: {}",
+        c.contents()
+    );
+    c.send(b"\x1b");
+    assert!(c.wait_for(LONG, |t| !t.contains("course-demo")).is_some());
+    c.send(b"s");
+    assert!(
+        c.wait_for(LONG, |t| t.contains("hill-copy.toml")).is_some(),
+        "{}",
+        c.contents()
+    );
+    c.send(b"\r");
+    assert!(
+        c.wait_for(LONG, |t| t.contains("saving is disabled on this server"))
+            .is_some(),
+        "{}",
+        c.contents()
+    );
+    c.send(b"e");
+    assert!(
+        c.wait_for(LONG, |t| t.contains("export is disabled on this server"))
+            .is_some(),
+        "{}",
+        c.contents()
+    );
+    c.send(b"q");
+    assert_eq!(c.wait_exit(LONG).and_then(|s| s.code()), Some(0));
+    drop(server);
+    assert_eq!(
+        files(&dir.0),
+        before,
+        "a file appeared in the server's directory"
+    );
+    assert_eq!(files(&presets), ["course-demo.toml"]);
+
+    // With --allow-save DIR: `s` writes DIR/NAME, and only a plain file name.
+    let s = saves.display().to_string();
+    let server = Server::start_in(
+        dir.clone(),
+        key.clone(),
+        &[CHEAP, &["--preset-dir", &p, "--allow-save", &s]].concat(),
+    );
+    let mut c = Client::spawn(&server.ssh_args(&key), 100, 30);
+    assert!(c.wait_for(LONG, shows_chart).is_some(), "{}", c.contents());
+    c.send(b"s");
+    assert!(
+        c.wait_for(LONG, |t| t.contains("hill-copy.toml")).is_some(),
+        "{}",
+        c.contents()
+    );
+    c.send(b"\r");
+    let saved = saves.join("hill-copy.toml");
+    assert!(wait_until(LONG, || saved.exists()), "{}", c.contents());
+    // The saved file is a preset the CLI loads, with the session's scenario (the hill grid).
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_sleigh-roll"))
+        .arg("--preset")
+        .arg(&saved)
+        .args(["save", "--out"])
+        .arg(saves.join("reloaded.toml"))
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{out:?}");
+    assert_eq!(
+        std::fs::read_to_string(&saved).unwrap(),
+        std::fs::read_to_string(saves.join("reloaded.toml")).unwrap()
+    );
+    std::fs::remove_file(saves.join("reloaded.toml")).unwrap();
+    c.send(b"s");
+    assert!(c.wait_for(LONG, |t| t.contains("hill-copy.toml")).is_some());
+    c.send(b"\x15../escaped.toml\r");
+    assert!(
+        c.wait_for(LONG, |t| t.contains("give a plain file name"))
+            .is_some(),
+        "{}",
+        c.contents()
+    );
+    assert!(!dir.0.join("escaped.toml").exists());
+    assert_eq!(files(&saves), ["hill-copy.toml"]);
+    assert_eq!(files(&dir.0), before);
 }

@@ -309,6 +309,18 @@ impl Client {
         self.master.as_raw_fd()
     }
 
+    /// Resize the client's terminal (the pty and the emulator): ssh sends a window change.
+    pub fn resize(&self, cols: u16, rows: u16) {
+        self.screen
+            .0
+            .lock()
+            .unwrap()
+            .parser
+            .screen_mut()
+            .set_size(nz(rows), nz(cols));
+        set_size(self.master_fd(), cols, rows);
+    }
+
     /// Type bytes.
     pub fn send(&mut self, bytes: &[u8]) {
         self.master.write_all(bytes).unwrap();
@@ -349,6 +361,30 @@ impl Client {
                 .wait_timeout(s, left.min(Duration::from_millis(100)))
                 .unwrap()
                 .0;
+        }
+    }
+
+    /// Wait until `pred(screen text)` holds; the text and the arrival time of the last chunk
+    /// processed when it first held, or None after `timeout`.
+    pub fn wait_for_at(
+        &self,
+        timeout: Duration,
+        pred: impl Fn(&str) -> bool,
+    ) -> Option<(String, Instant)> {
+        let t0 = Instant::now();
+        let (m, cv) = &*self.screen;
+        let mut s = m.lock().unwrap();
+        loop {
+            let text = s.parser.screen().contents();
+            if pred(&text) {
+                let at = s.arrivals.last().map_or_else(Instant::now, |a| a.0);
+                return Some((text, at));
+            }
+            let left = timeout.checked_sub(t0.elapsed())?;
+            if s.closed {
+                return None;
+            }
+            s = cv.wait_timeout(s, left).unwrap().0;
         }
     }
 

@@ -8,10 +8,12 @@
 //! - [`session`]: one connection's handler and its explorer thread.
 //! - [`input`]: the client's bytes as explorer events (terminput).
 //! - [`output`]: the bounded per-session output queue.
+//! - [`priority`]: computations at a lower CPU priority than input and frames.
 
 pub mod input;
 pub mod keys;
 pub mod output;
+pub mod priority;
 pub mod session;
 
 use crate::app::tui::terminal::Explorer;
@@ -95,9 +97,15 @@ pub fn run(opts: ServeOptions) -> Result<()> {
         nodelay: true,
         ..Default::default()
     });
+    // Chart sweeps (rayon) and point jobs (the explorers' workers) yield to input and frames.
+    let _ = rayon::ThreadPoolBuilder::new()
+        .start_handler(|_| priority::lower_this_thread())
+        .build_global();
+    let mut explorer = opts.explorer.clone();
+    explorer.engine = Arc::new(priority::Background(explorer.engine));
     let shared = Arc::new(Shared::new(
         access,
-        opts.explorer.clone(),
+        explorer,
         opts.display,
         opts.max_sessions,
         opts.idle_timeout,

@@ -60,6 +60,11 @@ pub trait Frontend {
     fn suspend(&mut self) -> io::Result<bool> {
         Ok(false)
     }
+    /// How long the frame after an input waits for the readout and trajectory it asked for
+    /// (one frame per input instead of a stale one and then the final one): [`COALESCE`].
+    fn coalesce(&self) -> Duration {
+        COALESCE
+    }
 }
 
 /// Mouse reporting of presses, releases and drags only (1000 + 1002, SGR encoding 1006): no
@@ -215,7 +220,7 @@ pub fn run_session<F: Frontend>(
         draw(&mut terminal, &state, &opts)?;
         let Ok(first) = events.recv() else { break };
         let input = matches!(first, Event::Key(_) | Event::Mouse(_));
-        let deadline = Instant::now() + COALESCE;
+        let deadline = Instant::now() + guard.frontend.coalesce();
         let mut batch: Vec<Event> = std::iter::once(first).chain(events.try_iter()).collect();
         loop {
             for ev in batch.drain(..) {
