@@ -1,0 +1,153 @@
+//! The work budget of issue 10: `cargo bench --bench budget`.
+//! Target: every built-in preset with any single field set anywhere in its accepted range
+//! finishes a 200 x 100 chart (the stability layer and the preset's layers) in under 1 s on 2
+//! cores. Each field is sampled at the extremes of its accepted range and a few interior
+//! values; every (preset, field, value) that loads is charted once (the scan, printed with
+//! its worst cases), then the three slowest are measured by criterion.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use sleigh_roll::analysis::chart::sweep;
+use sleigh_roll::app::axes::Plane;
+use sleigh_roll::app::preset;
+use sleigh_roll::app::scenario::{Mode, Scenario};
+use std::hint::black_box;
+use std::sync::atomic::AtomicBool;
+use std::time::{Duration, Instant};
+
+/// Positive fields without an upper bound: (0, inf).
+const POSITIVE: &[&str] = &["1e-300", "1e-6", "0.01", "1", "100", "1e6", "1e300"];
+/// Non-negative fields (damping coefficients): [0, inf).
+const NON_NEGATIVE: &[&str] = &["0", "1e-300", "0.01", "1", "2", "100", "1e6", "1e300"];
+/// Any finite number.
+const FINITE: &[&str] = &[
+    "-1e300", "-1e6", "-100", "-1", "-0.01", "0", "0.01", "1", "100", "1e6", "1e300",
+];
+
+/// The fields of a preset's mode with the values sampled for each.
+fn fields(mode: Mode) -> Vec<(&'static str, &'static [&'static str])> {
+    let mut v: Vec<(&str, &[&str])> = vec![
+        (
+            "chart.delta",
+            &[
+                "[-1000, 1000]",
+                "[-1000, -999]",
+                "[999, 1000]",
+                "[-0.25, 100]",
+            ],
+        ),
+        (
+            "chart.epsilon",
+            &["[0, 1000]", "[999, 1000]", "[0, 100]", "[0, 1e-300]"],
+        ),
+    ];
+    match mode {
+        Mode::Sleigh => {
+            for f in [
+                "body.density",
+                "body.water_density",
+                "body.semi_major",
+                "body.semi_minor",
+                "body.b",
+                "body.h",
+                "body.gravity",
+            ] {
+                v.push((f, POSITIVE));
+            }
+            for f in ["body.c_u", "body.c_theta", "body.c_psi"] {
+                v.push((f, NON_NEGATIVE));
+            }
+            v.push(("damping.xi_bar", FINITE));
+        }
+        Mode::Hill => {
+            for f in [
+                "hill.xi0",
+                "hill.xi_cos",
+                "hill.xi_sin",
+                "hill.gamma",
+                "hill.forcing.c1",
+            ] {
+                v.push((f, FINITE));
+            }
+        }
+    }
+    v
+}
+
+/// The 200 x 100 chart of `s` as `chart` computes it (any two axes, the preset's layers).
+fn chart(s: &Scenario) -> Duration {
+    let plane = Plane::new(s).expect("a loaded scenario has a plane");
+    let mut spec = s.chart_spec();
+    spec.n_delta = 200;
+    spec.n_epsilon = 100;
+    let t = Instant::now();
+    black_box(sweep(&spec, &plane, &AtomicBool::new(false), None).unwrap());
+    t.elapsed()
+}
+
+struct Case {
+    preset: &'static str,
+    assignment: String,
+    scenario: Scenario,
+    first: Duration,
+}
+
+/// Every (preset, field, value) that loads, charted once.
+fn scan() -> Vec<Case> {
+    let mut cases = Vec::new();
+    let mut refused = 0usize;
+    let t0 = Instant::now();
+    for name in preset::builtin_names() {
+        let base = preset::load(name).unwrap();
+        for (field, values) in fields(base.mode) {
+            for value in values {
+                let assignment = format!("{field}={value}");
+                let Ok(s) = preset::apply_set(&base, std::slice::from_ref(&assignment)) else {
+                    refused += 1;
+                    continue;
+                };
+                if Plane::new(&s).is_err() {
+                    refused += 1;
+                    continue;
+                }
+                let first = chart(&s);
+                cases.push(Case {
+                    preset: name,
+                    assignment,
+                    scenario: s,
+                    first,
+                });
+            }
+        }
+    }
+    cases.sort_by_key(|c| std::cmp::Reverse(c.first));
+    eprintln!(
+        "budget scan: {} charts of 200x100 ({} assignments refused at load) in {:.1} s",
+        cases.len(),
+        refused,
+        t0.elapsed().as_secs_f64()
+    );
+    for c in cases.iter().take(10) {
+        eprintln!(
+            "  {:>8.1} ms  {} --set {}",
+            c.first.as_secs_f64() * 1e3,
+            c.preset,
+            c.assignment
+        );
+    }
+    cases
+}
+
+fn bench_budget(c: &mut Criterion) {
+    let cases = scan();
+    let mut g = c.benchmark_group("budget");
+    g.sample_size(10);
+    g.warm_up_time(Duration::from_millis(500));
+    for case in cases.iter().take(3) {
+        let id = format!("{} {}", case.preset, case.assignment);
+        g.bench_function(id, |b| b.iter(|| chart(&case.scenario)));
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench_budget);
+criterion_main!(benches);
