@@ -598,7 +598,10 @@ fn served_presets_are_read_only_and_saves_go_only_to_allow_save() {
     let before = files(&dir.0);
     let mut c = Client::spawn(&server.ssh_args(&key), 100, 30);
     assert!(c.wait_for(LONG, shows_chart).is_some(), "{}", c.contents());
+    // The list of 21 built-ins and the server's preset is longer than this 30-row terminal:
+    // filter to it.
     c.send(b"p");
+    c.send(b"course");
     assert!(
         c.wait_for(LONG, |t| t.contains("course-demo")).is_some(),
         "the picker does not offer the server's preset: {}",
