@@ -54,5 +54,10 @@ fn bench_agreement_chart(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench_full_point, bench_agreement_chart);
+criterion_group! {
+    name = benches;
+    // No HTML plots: criterion's plotters backend panics where no system font is found.
+    config = Criterion::default().without_plots();
+    targets = bench_full_point, bench_agreement_chart
+}
 criterion_main!(benches);
