@@ -5,6 +5,7 @@
 use crate::analysis::chart::{self, Cancelled, Chart, ChartSpec, Layers};
 use crate::analysis::hill::Forcing;
 use crate::analysis::hill::HillEquation;
+use crate::analysis::settle::SettledClass;
 use crate::analysis::source::{EquationSource, SleighSource};
 use crate::app::axes::{self, Axis};
 use crate::model::body::{Body, BodyError, BodyParams};
@@ -165,6 +166,26 @@ pub enum LayerName {
 }
 
 impl LayerName {
+    /// The layer's value at a chart point (None where undefined; never NaN, may be infinite).
+    /// The roll layer is in degrees, and None where the motion capsized. One definition for
+    /// the explorer's heat map and the figures.
+    pub fn value_at(self, p: &chart::ChartPoint) -> Option<f64> {
+        let v = match self {
+            Self::Stability | Self::MaxAbs => p.max_abs,
+            Self::XiBar => p.xi_bar,
+            Self::Forcing => p.forcing,
+            Self::Amplitude => p.amplitude,
+            Self::Full => p.full.and_then(|f| f.max_abs),
+            Self::Roll => p
+                .full
+                .filter(|f| f.settled != SettledClass::Capsized)
+                .and_then(|f| f.roll_max_abs_psi)
+                .map(f64::to_degrees),
+            Self::Agreement => None,
+        };
+        v.filter(|x| !x.is_nan())
+    }
+
     /// True for the layers computed from the full model `eq:full` (sleigh mode).
     pub fn is_full(self) -> bool {
         matches!(

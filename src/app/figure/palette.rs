@@ -40,20 +40,7 @@ pub fn layer_scale(layer: LayerName) -> Option<Scale> {
 /// A layer's value at a point (None where undefined or not finite). The roll layer is in
 /// degrees, and None where the motion capsized (drawn as a category, [`category`]).
 pub fn layer_value(p: &ChartPoint, layer: LayerName) -> Option<f64> {
-    let v = match layer {
-        LayerName::Stability | LayerName::MaxAbs => p.max_abs,
-        LayerName::XiBar => p.xi_bar,
-        LayerName::Forcing => p.forcing,
-        LayerName::Amplitude => p.amplitude,
-        LayerName::Full => p.full.and_then(|f| f.max_abs),
-        LayerName::Roll => p
-            .full
-            .filter(|f| f.settled != SettledClass::Capsized)
-            .and_then(|f| f.roll_max_abs_psi)
-            .map(f64::to_degrees),
-        LayerName::Agreement => None,
-    };
-    v.filter(|x| x.is_finite())
+    layer.value_at(p).filter(|x| x.is_finite())
 }
 
 /// No verdict (no full-model value at a reachable point, or no orbit found).

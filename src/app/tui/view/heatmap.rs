@@ -12,7 +12,6 @@ use super::Theme;
 use super::plot::{Background, Fill};
 use crate::analysis::chart::ChartPoint;
 use crate::analysis::floquet::Class;
-use crate::analysis::settle::SettledClass;
 use crate::app::colormap::{self, ColorMap, Palette, Position, Saturation, Scale};
 use crate::app::scenario::LayerName;
 use crate::app::tui::Marker;
@@ -53,20 +52,7 @@ impl LayerSpec {
 
     /// The layer's value at a point (None where undefined; never NaN).
     pub fn value(&self, p: &ChartPoint) -> Option<f64> {
-        let v = match self.layer {
-            LayerName::Stability | LayerName::MaxAbs => p.max_abs,
-            LayerName::XiBar => p.xi_bar,
-            LayerName::Forcing => p.forcing,
-            LayerName::Amplitude => p.amplitude,
-            LayerName::Full => p.full.and_then(|f| f.max_abs),
-            LayerName::Roll => p
-                .full
-                .filter(|f| f.settled != SettledClass::Capsized)
-                .and_then(|f| f.roll_max_abs_psi)
-                .map(f64::to_degrees),
-            LayerName::Agreement => None,
-        };
-        v.filter(|x| !x.is_nan())
+        self.layer.value_at(p)
     }
 
     /// The colour map over a chart: its values between the 1% and 99% quantiles on a log scale
