@@ -110,7 +110,8 @@ pub const SEEDED_NEWTON: usize = 8;
 
 /// Analyse a physical point (its `physical` part must be set: sleigh mode). `seed`: a Newton
 /// start (a neighbour's orbit) tried after the harmonic-balance start (each capped at
-/// [`SEEDED_NEWTON`] iterations) and before the continuation in A. The integration steps are
+/// [`SEEDED_NEWTON`] iterations; then the harmonic-balance run resumed to its full
+/// iteration count, [`orbit::find_from`]) and before the continuation in A. The integration steps are
 /// chosen from rho(J) at the starts and refined along the orbit found
 /// ([`orbit::steps_along`]).
 pub fn analyse(

@@ -106,9 +106,9 @@ pub fn steps_along(body: &Body, gait: Gait, y0: &State, steps: usize) -> usize {
 /// The residual below which an orbit counts as found (the 1e-10).
 pub const ACCEPT_RESIDUAL: f64 = 1e-10;
 
-/// Bound on the periods integrated with the variational equations by one [`find`] (Newton
-/// iterations, step halvings and continuation together), so that a point without an orbit
-/// costs a bounded time.
+/// Bound on the Newton trials of one [`find`] (each one period, with the variational
+/// equations or, for a halved step, the state alone; iterations, step halvings and
+/// continuation together), so that a point without an orbit costs a bounded time.
 pub const MAX_PERIODS_INTEGRATED: usize = 200;
 
 /// |psi| beyond which a Newton iterate is abandoned (the sleigh would have rolled over).
@@ -334,6 +334,26 @@ pub fn harmonic_start(gait: Gait, lc: &LimitCycle, hill: &HillEquation) -> State
     ]
 }
 
+/// A Newton iterate: y(0), its variational period and residual.
+#[derive(Clone, Copy)]
+struct Iterate {
+    y: State,
+    v: Variational,
+    r: f64,
+}
+
+/// How a Newton run ended.
+struct NewtonRun {
+    /// The best iterate.
+    at: Iterate,
+    /// Iterations done.
+    iterations: usize,
+    /// Converged (residual below the tolerance, or below [`ACCEPT_RESIDUAL`] at the end).
+    ok: bool,
+    /// Stopped only by the iteration cap (more iterations from `at` continue the same run).
+    resumable: bool,
+}
+
 /// Newton on y(T) = y(0) from `start`; the best iterate and its variational period.
 fn newton(
     body: &Body,
@@ -341,39 +361,76 @@ fn newton(
     start: State,
     opts: &OrbitOptions,
     budget: &mut usize,
-) -> (State, Variational, usize, bool) {
-    let steps = opts.steps_per_period;
-    let mut y = start;
-    let mut v = variational(body, gait, 0.0, &y, steps);
+) -> NewtonRun {
+    let v = variational(body, gait, 0.0, &start, opts.steps_per_period);
     *budget = budget.saturating_sub(1);
-    let mut r = residual(&v.end, &y);
+    let at = Iterate {
+        y: start,
+        r: residual(&v.end, &start),
+        v,
+    };
+    newton_from(body, gait, at, opts, budget)
+}
+
+/// [`newton`] from an iterate (its variational period already integrated), at most
+/// `opts.max_newton` iterations.
+fn newton_from(
+    body: &Body,
+    gait: Gait,
+    at: Iterate,
+    opts: &OrbitOptions,
+    budget: &mut usize,
+) -> NewtonRun {
+    let steps = opts.steps_per_period;
+    let Iterate {
+        mut y,
+        mut v,
+        mut r,
+    } = at;
+    let run = |y, v, r, iterations, ok, resumable| NewtonRun {
+        at: Iterate { y, v, r },
+        iterations,
+        ok,
+        resumable,
+    };
     for it in 0..opts.max_newton {
         if !(r.is_finite()) {
-            return (y, v, it, false);
+            return run(y, v, r, it, false, false);
         }
         if r < opts.tolerance {
-            return (y, v, it, monodromy_finite(&v));
+            return run(y, v, r, it, monodromy_finite(&v), false);
         }
         if *budget == 0 {
-            return (y, v, it, r < ACCEPT_RESIDUAL && monodromy_finite(&v));
+            let ok = r < ACCEPT_RESIDUAL && monodromy_finite(&v);
+            return run(y, v, r, it, ok, false);
         }
         let j = Matrix4::from_fn(|i, k| v.monodromy[i][k] - if i == k { 1.0 } else { 0.0 });
         let rhs = Vector4::from_fn(|i, _| y[i] - v.end[i]);
         let Some(dy) = j.lu().solve(&rhs) else {
-            return (y, v, it, false);
+            return run(y, v, r, it, false, false);
         };
-        // Damped step: halve until the residual decreases (at most 6 halvings).
+        // Damped step: halve until the residual decreases (at most 6 halvings). The full step
+        // is tried with the variational equations (it is usually accepted); the halved ones
+        // with the state alone, about a third of the cost, and the variational period is
+        // integrated only at the one accepted. The state part of the augmented RK4 is the
+        // same arithmetic as the state alone, so the iterates are the same either way.
         let mut lambda = 1.0;
         let mut accepted = false;
         for _ in 0..7 {
             let trial: State = std::array::from_fn(|i| y[i] + lambda * dy[i]);
             if finite(&trial) && trial[PSI].abs() < PSI_LIMIT {
-                let tv = variational(body, gait, 0.0, &trial, steps);
+                let full_step = lambda == 1.0;
+                let (end, tv) = if full_step {
+                    let tv = variational(body, gait, 0.0, &trial, steps);
+                    (tv.end, Some(tv))
+                } else {
+                    (period_map(body, gait, 0.0, &trial, steps), None)
+                };
                 *budget = budget.saturating_sub(1);
-                let tr = residual(&tv.end, &trial);
+                let tr = residual(&end, &trial);
                 if tr < r || (tr.is_finite() && r > 1e3 * opts.tolerance && lambda < 0.02) {
                     y = trial;
-                    v = tv;
+                    v = tv.unwrap_or_else(|| variational(body, gait, 0.0, &trial, steps));
                     r = tr;
                     accepted = true;
                     break;
@@ -382,15 +439,12 @@ fn newton(
             lambda *= 0.5;
         }
         if !accepted {
-            return (y, v, it + 1, r < ACCEPT_RESIDUAL && monodromy_finite(&v));
+            let ok = r < ACCEPT_RESIDUAL && monodromy_finite(&v);
+            return run(y, v, r, it + 1, ok, false);
         }
     }
-    (
-        y,
-        v,
-        opts.max_newton,
-        r < ACCEPT_RESIDUAL && monodromy_finite(&v),
-    )
+    let ok = r < ACCEPT_RESIDUAL && monodromy_finite(&v);
+    run(y, v, r, opts.max_newton, ok, !ok && r.is_finite())
 }
 
 fn monodromy_finite(v: &Variational) -> bool {
@@ -424,6 +478,10 @@ pub fn find(
 /// As [`find`], with several Newton starts tried in order, each with its own iteration cap
 /// (e.g. the harmonic-balance start, then a neighbour's orbit), before the continuation in A.
 /// A start that converges within its cap gives exactly the orbit [`find`] gives from it.
+/// When all fail and the first was stopped by its cap, its run is resumed up to
+/// `opts.max_newton` iterations in all (the same iterates as one uncapped run), so that where
+/// [`find`] from the first start converges late the result is still its orbit, and the
+/// continuation in A runs only where that fails too.
 pub fn find_from(
     body: &Body,
     gait: Gait,
@@ -440,13 +498,41 @@ pub fn find_from(
     let steps = opts.steps_per_period as f64;
     check("steps_per_period", steps, ">= 8", steps >= 8.0)?;
     let mut budget = MAX_PERIODS_INTEGRATED;
-    for &(start, max_newton) in starts {
+    // The first start's run when its cap stopped it short of opts.max_newton iterations.
+    let mut pending = None;
+    for (k, &(start, max_newton)) in starts.iter().enumerate() {
         let capped = OrbitOptions {
             max_newton,
             ..*opts
         };
-        let (y, v, it, ok) = newton(body, gait, start, &capped, &mut budget);
-        if ok {
+        let run = newton(body, gait, start, &capped, &mut budget);
+        if run.ok {
+            let Iterate { y, v, .. } = run.at;
+            return Ok(finish(
+                body,
+                gait,
+                y,
+                v,
+                run.iterations,
+                false,
+                opts.steps_per_period,
+            ));
+        }
+        if k == 0 && run.resumable && max_newton < opts.max_newton {
+            pending = Some((run.at, max_newton));
+        }
+    }
+    // The other starts failed too: resume the first one up to opts.max_newton iterations (the
+    // same iterates as one uncapped run from it), then continue in A.
+    if let Some((at, done)) = pending.filter(|_| starts.len() > 1) {
+        let rest = OrbitOptions {
+            max_newton: opts.max_newton - done,
+            ..*opts
+        };
+        let run = newton_from(body, gait, at, &rest, &mut budget);
+        if run.ok {
+            let Iterate { y, v, .. } = run.at;
+            let it = done + run.iterations;
             return Ok(finish(body, gait, y, v, it, false, opts.steps_per_period));
         }
     }
@@ -480,7 +566,9 @@ fn continuation(
             amplitude: next,
             omega: gait.omega,
         };
-        let (yn, v, it, ok) = newton(body, g, guess, opts, budget);
+        let run = newton(body, g, guess, opts, budget);
+        let Iterate { y: yn, v, .. } = run.at;
+        let (it, ok) = (run.iterations, run.ok);
         if ok {
             if next >= target {
                 return Ok(finish(body, gait, yn, v, it, true, opts.steps_per_period));

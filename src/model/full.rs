@@ -9,7 +9,7 @@
 
 use super::body::Body;
 use super::limit_cycle::Gait;
-use super::sleigh::{coriolis, mass_matrix};
+use super::sleigh::{coriolis_sc, mass_matrix_sc};
 
 /// Index of u in the reduced state.
 pub const U: usize = 0;
@@ -51,20 +51,29 @@ fn mul3(a: &[[f64; 3]; 3], v: &[f64; 3]) -> [f64; 3] {
 }
 
 /// The pieces shared by the field and its Jacobian at one (t, y).
+/// (sin psi, cos psi and sin(Omega t)) are evaluated once per call: the trigonometric
+/// functions dominated the cost of the variational equations.
 struct Terms {
     m_inv: [[f64; 3]; 3],
     c: [[f64; 3]; 3],
     eta: [f64; 3],
     eta_dot: [f64; 3],
+    /// sin psi, cos psi.
+    s: f64,
+    co: f64,
+    /// sin(Omega t).
+    forcing: f64,
 }
 
+#[inline]
 fn terms(body: &Body, gait: Gait, t: f64, y: &State) -> Terms {
-    let psi = y[PSI];
+    let (s, co) = y[PSI].sin_cos();
+    let forcing = (gait.omega * t).sin();
     let eta = [y[U], y[THETA_DOT], y[PSI_DOT]];
-    let m_inv = inverse3(&mass_matrix(body, psi));
-    let c = coriolis(body, psi, eta[2], eta[1]);
-    let g = body.net_mass() * body.params.gravity * body.params.h * psi.sin();
-    let torque = -gait.amplitude * (gait.omega * t).sin() * psi.cos();
+    let m_inv = inverse3(&mass_matrix_sc(body, s, co));
+    let c = coriolis_sc(body, s, co, eta[2], eta[1]);
+    let g = body.net_mass() * body.params.gravity * body.params.h * s;
+    let torque = -gait.amplitude * forcing * co;
     let ce = mul3(&c, &eta);
     let r = [-ce[0], torque - ce[1], -g - ce[2]];
     Terms {
@@ -72,6 +81,9 @@ fn terms(body: &Body, gait: Gait, t: f64, y: &State) -> Terms {
         m_inv,
         c,
         eta,
+        s,
+        co,
+        forcing,
     }
 }
 
@@ -88,15 +100,16 @@ pub fn field_and_jacobian(body: &Body, gait: Gait, t: f64, y: &State) -> (State,
         c,
         eta,
         eta_dot,
+        s,
+        co,
+        forcing,
     } = terms(body, gait, t, y);
     let p = &body.params;
     let (b, h) = (p.b, p.h);
     let (m, m11, m22) = (body.mass, body.m11, body.m22);
     let (mm1, mm2) = (m + m11, m + m22);
     let x = mm1 * h * h + body.i_y - body.i_z;
-    let psi = y[PSI];
-    let (s, co) = psi.sin_cos();
-    let (s2, c2) = (2.0 * psi).sin_cos();
+    let (s2, c2) = (2.0 * s * co, co * co - s * s);
     let (thd, psd) = (eta[1], eta[2]);
     // dC/dthetadot eta and dC/dpsidot eta (only C_12, C_21, C_22, C_23, C_31, C_32 vary).
     let dc_dthd_eta = [
@@ -122,7 +135,7 @@ pub fn field_and_jacobian(body: &Body, gait: Gait, t: f64, y: &State) -> (State,
         mm1 * h * co * eta_dot[0] - s2 * x * eta_dot[1] + mm2 * b * h * s * eta_dot[2],
         mm2 * b * h * s * eta_dot[1],
     ];
-    let torque_dpsi = gait.amplitude * (gait.omega * t).sin() * s;
+    let torque_dpsi = gait.amplitude * forcing * s;
     let g_dpsi = body.net_mass() * p.gravity * h * co;
     let dr_dpsi = [
         -dc_dpsi_eta[0] - dm_ed[0],

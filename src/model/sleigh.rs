@@ -88,6 +88,13 @@ impl SleighState {
 /// The mass matrix M(psi) of `eq:full` (kg, kg m, kg m^2 by entry).
 pub fn mass_matrix(body: &Body, psi: f64) -> [[f64; 3]; 3] {
     let (s, c) = psi.sin_cos();
+    mass_matrix_sc(body, s, c)
+}
+
+/// [`mass_matrix`] from (sin psi, cos psi), for callers that already have them (the full
+/// model's field evaluates them once per call).
+#[inline]
+pub fn mass_matrix_sc(body: &Body, s: f64, c: f64) -> [[f64; 3]; 3] {
     let (b, h) = (body.params.b, body.params.h);
     let (mm1, mm2) = (body.m_axial(), body.m_transverse());
     let m12 = mm1 * h * s;
@@ -101,7 +108,13 @@ pub fn mass_matrix(body: &Body, psi: f64) -> [[f64; 3]; 3] {
 /// dissipation on its diagonal.
 pub fn coriolis(body: &Body, psi: f64, psi_dot: f64, theta_dot: f64) -> [[f64; 3]; 3] {
     let (s, c) = psi.sin_cos();
-    let s2 = (2.0 * psi).sin();
+    coriolis_sc(body, s, c, psi_dot, theta_dot)
+}
+
+/// [`coriolis`] from (sin psi, cos psi) (sin 2 psi = 2 sin psi cos psi).
+#[inline]
+pub fn coriolis_sc(body: &Body, s: f64, c: f64, psi_dot: f64, theta_dot: f64) -> [[f64; 3]; 3] {
+    let s2 = 2.0 * s * c;
     let (b, h) = (body.params.b, body.params.h);
     let p = &body.params;
     let (m, m11, m22) = (body.mass, body.m11, body.m22);
