@@ -13,27 +13,10 @@ use sleigh_roll::app::tui::terminal::draw;
 use sleigh_roll::app::tui::update::{Event, update};
 use sleigh_roll::app::tui::worker::settled_state;
 use sleigh_roll::app::tui::{ColorDepth, Marker, TuiOptions};
-use std::io::{self, Write};
-use std::sync::{Arc, Mutex};
 
-#[derive(Clone, Default)]
-struct Recorder(Arc<Mutex<Vec<u8>>>);
-
-impl Write for Recorder {
-    fn write(&mut self, b: &[u8]) -> io::Result<usize> {
-        self.0.lock().unwrap().extend_from_slice(b);
-        Ok(b.len())
-    }
-    fn flush(&mut self) -> io::Result<()> {
-        Ok(())
-    }
-}
-
-impl Recorder {
-    fn take(&self) -> Vec<u8> {
-        std::mem::take(&mut *self.0.lock().unwrap())
-    }
-}
+#[path = "support/recorder.rs"]
+mod recorder;
+use recorder::Recorder;
 
 const W: u16 = 120;
 const H: u16 = 40;

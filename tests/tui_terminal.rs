@@ -12,21 +12,12 @@ use sleigh_roll::app::tui::terminal::{Explorer, Frontend, draw, leave_bytes, run
 use sleigh_roll::app::tui::update::Event;
 use sleigh_roll::app::tui::worker::settled_state;
 use sleigh_roll::app::tui::{ColorDepth, Marker, TuiOptions};
-use std::io::{self, Write};
-use std::sync::{Arc, Mutex, mpsc};
+use std::io;
+use std::sync::{Arc, mpsc};
 
-#[derive(Clone, Default)]
-struct Recorder(Arc<Mutex<Vec<u8>>>);
-
-impl Write for Recorder {
-    fn write(&mut self, b: &[u8]) -> io::Result<usize> {
-        self.0.lock().unwrap().extend_from_slice(b);
-        Ok(b.len())
-    }
-    fn flush(&mut self) -> io::Result<()> {
-        Ok(())
-    }
-}
+#[path = "support/recorder.rs"]
+mod recorder;
+use recorder::Recorder;
 
 struct Scripted(Recorder);
 
@@ -62,7 +53,7 @@ fn session(opts: TuiOptions) -> Vec<u8> {
     };
     run_session(&mut Scripted(rec.clone()), tx, rx, explorer).unwrap();
     feeder.join().unwrap();
-    rec.0.lock().unwrap().clone()
+    rec.bytes()
 }
 
 fn env(vars: &[(&str, &str)]) -> Env {
@@ -102,7 +93,7 @@ fn frame_bytes(opts: TuiOptions) -> Vec<u8> {
     let mut t =
         ratatui::Terminal::with_options(backend, ratatui::TerminalOptions { viewport }).unwrap();
     draw(&mut t, &state, &opts).unwrap();
-    rec.0.lock().unwrap().clone()
+    rec.bytes()
 }
 
 #[test]

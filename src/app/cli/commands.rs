@@ -78,17 +78,7 @@ pub fn dispatch(cli: Cli) -> Result<()> {
         }) => {
             let (mut s, _) = super::scenario(&global)?;
             equation.apply(&mut s)?;
-            let p = match (amplitude, omega) {
-                (Some(a), Some(w)) => gait_point(&s, a, w)?,
-                _ => {
-                    let (d, e) = (
-                        delta.unwrap_or(s.cursor.delta),
-                        epsilon.unwrap_or(s.cursor.epsilon),
-                    );
-                    scenario::check_point(d, e).map_err(usage)?;
-                    s.source()?.at(d, e).map_err(|u| anyhow::anyhow!("{u}"))?
-                }
-            };
+            let p = resolve_point(&s, delta, epsilon, amplitude, omega)?;
             if model == super::FloquetModel::Full {
                 return super::full::floquet(&s, &p);
             }
@@ -211,17 +201,7 @@ pub fn dispatch(cli: Cli) -> Result<()> {
             }
             let psi0 = psi0.unwrap_or(s.trajectory.psi0);
             let psidot0 = psidot0.unwrap_or(s.trajectory.psidot0);
-            let point = match (amplitude, omega) {
-                (Some(a), Some(w)) => gait_point(&s, a, w)?,
-                _ => {
-                    let (d, e) = (
-                        delta.unwrap_or(s.cursor.delta),
-                        epsilon.unwrap_or(s.cursor.epsilon),
-                    );
-                    scenario::check_point(d, e).map_err(usage)?;
-                    s.source()?.at(d, e).map_err(|u| anyhow::anyhow!("{u}"))?
-                }
-            };
+            let point = resolve_point(&s, delta, epsilon, amplitude, omega)?;
             let mut out = std::io::BufWriter::new(std::io::stdout().lock());
             match model {
                 ModelArg::Homogeneous | ModelArg::Forced => {
@@ -460,6 +440,27 @@ fn layer_name(l: LayerArg) -> LayerName {
 
 /// The point of a gait (A, Omega) through the forward map (sleigh mode), with the scenario's
 /// C_psi or held mean damping.
+/// The point a single-point subcommand (`floquet`, `simulate`) asks for: the gait
+/// `--amplitude A --omega W` (sleigh mode) when both are given, else (`--delta`, `--epsilon`),
+/// each defaulting to the scenario's cursor (a point outside the chart's domain is a usage error).
+fn resolve_point(
+    s: &Scenario,
+    delta: Option<f64>,
+    epsilon: Option<f64>,
+    amplitude: Option<f64>,
+    omega: Option<f64>,
+) -> Result<PointEquation> {
+    if let (Some(a), Some(w)) = (amplitude, omega) {
+        return gait_point(s, a, w);
+    }
+    let (d, e) = (
+        delta.unwrap_or(s.cursor.delta),
+        epsilon.unwrap_or(s.cursor.epsilon),
+    );
+    scenario::check_point(d, e).map_err(usage)?;
+    s.source()?.at(d, e).map_err(|u| anyhow::anyhow!("{u}"))
+}
+
 fn gait_point(s: &Scenario, amplitude: f64, omega: f64) -> Result<PointEquation> {
     match s.source()? {
         EquationSource::Sleigh(sleigh) => Ok(sleigh

@@ -218,15 +218,7 @@ fn draw_chart<DB: DrawingBackend>(
             .position(SeriesLabelPosition::UpperLeft)
             .draw()?;
     }
-    for (k, note) in c.notes.iter().enumerate() {
-        notes_area.draw(&Text::new(
-            note.clone(),
-            (fs as i32 * 5, (k as u32 * fs * 3 / 2) as i32),
-            (FAMILY, fs as f64 * 0.9)
-                .into_font()
-                .color(&RGBColor(90, 90, 90)),
-        ))?;
-    }
+    draw_notes(&notes_area, &c.notes, fs as i32 * 5, fs)?;
     let continuous = palette::layer_scale(c.layer).is_some();
     match map {
         Some(m) if continuous => layer_bar(&bar, c.layer, &m, fs),
@@ -249,6 +241,25 @@ fn draw_chart<DB: DrawingBackend>(
 
 /// The parts of a polyline inside the window (Liang-Barsky clipping of each segment): plotters
 /// would draw coordinates outside the plot at its border.
+/// The figure's notes, one per line of height 1.5 fs, in grey, `left` pixels from the edge.
+fn draw_notes<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    notes: &[String],
+    left: i32,
+    fs: u32,
+) -> DrawResult<DB> {
+    for (k, note) in notes.iter().enumerate() {
+        area.draw(&Text::new(
+            note.clone(),
+            (left, (k as u32 * fs * 3 / 2) as i32),
+            (FAMILY, fs as f64 * 0.9)
+                .into_font()
+                .color(&RGBColor(90, 90, 90)),
+        ))?;
+    }
+    Ok(())
+}
+
 fn clip_polyline(
     points: &[(f64, f64)],
     ((x0, x1), (y0, y1)): ((f64, f64), (f64, f64)),
@@ -470,15 +481,7 @@ fn draw_lines<DB: DrawingBackend>(
             .position(SeriesLabelPosition::UpperRight)
             .draw()?;
     }
-    for (k, note) in l.notes.iter().enumerate() {
-        notes_area.draw(&Text::new(
-            note.clone(),
-            (fs as i32 * 6, (k as u32 * fs * 3 / 2) as i32),
-            (FAMILY, fs as f64 * 0.9)
-                .into_font()
-                .color(&RGBColor(90, 90, 90)),
-        ))?;
-    }
+    draw_notes(&notes_area, &l.notes, fs as i32 * 6, fs)?;
     Ok(())
 }
 
