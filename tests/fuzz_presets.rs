@@ -251,9 +251,8 @@ proptest! {
         // Each case in its own process, killed after 60 s (a hang fails the case; the slowest
         // cases, windows up to epsilon = 1000, take a few seconds).
         timeout: 60_000,
-        // A fixed seed keeps CI deterministic. A random run once found a case whose frame
-        // shows a non-finite number (preset index 1, one number mutated near the file's end;
-        // open in issue 10): run with PROPTEST_RNG_SEED unset and `rng_seed` removed to explore.
+        // A fixed seed keeps CI deterministic (a random run found the case kept in
+        // `a_huge_initial_roll_draws_finite_axes`); remove `rng_seed` to explore.
         rng_seed: proptest::test_runner::RngSeed::Fixed(20_261_215),
         ..Config::default()
     })]
@@ -295,4 +294,16 @@ fn the_mutations_change_the_file_and_the_detector_sees_non_finite_tokens() {
     assert!(check("default", bad.as_bytes()).is_ok());
     // An unmutated preset passes (chart and frame included).
     check("hill", preset::builtin_text("hill").unwrap().as_bytes()).unwrap();
+}
+
+#[test]
+fn a_huge_initial_roll_draws_finite_axes() {
+    // Found by a random run: `psi0 = 1e308` in the hill preset made the roll pane's y axis
+    // span 2.1e308 (beyond f64), and its tick label read NaN.
+    let text = preset::builtin_text("hill").unwrap();
+    assert!(text.contains("psi0 = 0.01"));
+    for v in ["1e308", "-1e308", "1.7976931348623157e308"] {
+        let mutated = text.replace("psi0 = 0.01", &format!("psi0 = {v}"));
+        check("hill", mutated.as_bytes()).unwrap_or_else(|why| panic!("psi0 = {v}: {why}"));
+    }
 }

@@ -355,13 +355,22 @@ pub fn nice_ticks(lo: f64, hi: f64, max_n: usize) -> Vec<f64> {
     {
         return Vec::new();
     }
-    let raw = (hi - lo) / max_n as f64;
+    let span = hi - lo;
+    let raw = if span.is_finite() {
+        span / max_n as f64
+    } else {
+        // Halves where hi - lo overflows (ends near +-f64::MAX).
+        (hi / 2.0 - lo / 2.0) / max_n as f64 * 2.0
+    };
     let mag = 10f64.powf(raw.log10().floor());
     let step = [1.0, 2.0, 5.0, 10.0]
         .iter()
         .map(|m| m * mag)
         .find(|s| *s >= raw)
         .unwrap_or(10.0 * mag);
+    if !(step.is_finite() && step > 0.0) {
+        return Vec::new();
+    }
     let first = (lo / step).ceil() as i64;
     let last = (hi / step).floor() as i64;
     if last - first > 1000 {
@@ -487,6 +496,22 @@ pub fn ansi16(t: f64) -> u8 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn nice_ticks_near_the_f64_range_are_finite() {
+        // hi - lo overflows here; the ticks are still 1, 2, 5 x 10^k multiples inside.
+        let t = nice_ticks(-1.05e308, 1.05e308, 5);
+        assert!(!t.is_empty() && t.iter().all(|v| v.is_finite()), "{t:?}");
+        assert!(t.contains(&0.0) && t.iter().all(|v| v.abs() <= 1.05e308));
+        assert!(nice_ticks(0.0, f64::INFINITY, 5).is_empty());
+        let unit = nice_ticks(0.0, 1.0, 5);
+        assert_eq!(unit.len(), 6);
+        assert!(
+            unit.iter()
+                .enumerate()
+                .all(|(k, v)| (v - 0.2 * k as f64).abs() < 1e-12)
+        );
+    }
 
     #[test]
     fn viridis_ends_match_matplotlib() {

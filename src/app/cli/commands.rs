@@ -221,9 +221,15 @@ pub fn dispatch(cli: Cli) -> Result<()> {
                     crate::app::csv::write_roll(&mut out, &tr)?;
                     if tr.tau.len() < periods as usize * samples_per_period + 1 {
                         out.flush()?;
+                        let tau = tr.tau.last().copied().unwrap_or(0.0);
+                        if tr.tau.len() <= 1 {
+                            anyhow::bail!(
+                                "the roll left the floating point range in the first step: the \
+                                 initial state (psi0 = {psi0:e}, psidot0 = {psidot0:e}) is too large"
+                            );
+                        }
                         anyhow::bail!(
-                            "the roll grew beyond floating point range at tau = {} (the point is strongly unstable)",
-                            tr.tau.last().copied().unwrap_or(0.0)
+                            "the roll grew beyond floating point range at tau = {tau} (the point is strongly unstable)"
                         );
                     }
                 }

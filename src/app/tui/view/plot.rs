@@ -138,8 +138,8 @@ pub fn draw(buf: &mut Buffer, area: Rect, plot: &Plot, th: &Theme) {
     let (y0, y1) = plot.y;
     if x1.partial_cmp(&x0) != Some(std::cmp::Ordering::Greater)
         || y1.partial_cmp(&y0) != Some(std::cmp::Ordering::Greater)
-        || !x0.is_finite()
-        || !y1.is_finite()
+        || !(x1 - x0).is_finite()
+        || !(y1 - y0).is_finite()
     {
         return;
     }

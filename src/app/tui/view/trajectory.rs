@@ -57,8 +57,12 @@ fn bounds(pts: &[(f64, f64)], axis: usize, symmetric: bool) -> (f64, f64) {
     if lo > hi {
         return (-1.0, 1.0);
     }
+    // Ends and span stay finite (a plot needs both) however large the samples: values beyond
+    // f64::MAX / 4 in size are drawn at the edge.
+    const LIMIT: f64 = f64::MAX / 4.0;
+    let (lo, hi) = (lo.max(-LIMIT), hi.min(LIMIT));
     if symmetric {
-        let m = lo.abs().max(hi.abs()).max(1e-9) * 1.05;
+        let m = (lo.abs().max(hi.abs()).max(1e-9) * 1.05).min(LIMIT);
         return (-m, m);
     }
     let pad = ((hi - lo) * 0.05).max(1e-9);
