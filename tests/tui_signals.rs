@@ -4,8 +4,12 @@
 //! before and after. A hung-up pty (its master closed) and a terminal that stopped reading end
 //! promptly too.
 
+#[path = "support/pty.rs"]
+mod pty;
+
+use pty::{attach, openpty};
 use std::io::Read;
-use std::os::fd::{AsRawFd, FromRawFd, OwnedFd};
+use std::os::fd::{AsRawFd, OwnedFd};
 use std::process::{Child, Command, ExitStatus, Stdio};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
@@ -14,33 +18,6 @@ use std::time::{Duration, Instant};
 /// What the explorer writes when it leaves (mouse was on): end of synchronized update, mouse
 /// reporting off (1006, 1002, 1000), the main screen, the cursor shown.
 const RESTORE: &[u8] = b"\x1b[?2026l\x1b[?1006l\x1b[?1002l\x1b[?1000l\x1b[?1049l\x1b[?25h";
-
-/// A pty pair (master, slave) of 100x30.
-fn openpty() -> (OwnedFd, OwnedFd) {
-    let (mut master, mut slave) = (-1, -1);
-    let ws = libc::winsize {
-        ws_row: 30,
-        ws_col: 100,
-        ws_xpixel: 0,
-        ws_ypixel: 0,
-    };
-    let rc = unsafe {
-        libc::openpty(
-            &mut master,
-            &mut slave,
-            std::ptr::null_mut(),
-            std::ptr::null(),
-            &ws,
-        )
-    };
-    assert_eq!(rc, 0, "openpty: {}", std::io::Error::last_os_error());
-    // The child must not inherit the master, or closing ours would not hang the pty up.
-    unsafe {
-        libc::fcntl(master, libc::F_SETFD, libc::FD_CLOEXEC);
-        libc::fcntl(slave, libc::F_SETFD, libc::FD_CLOEXEC);
-    }
-    unsafe { (OwnedFd::from_raw_fd(master), OwnedFd::from_raw_fd(slave)) }
-}
 
 /// The termios fields that a program changes (flags, control characters, speeds).
 fn termios(fd: i32) -> (u32, u32, u32, u32, Vec<u8>, u32, u32) {
@@ -76,32 +53,20 @@ impl Tui {
     /// Start the explorer; its stderr is the pty too when `stderr_on_pty` (as in a terminal),
     /// else a file ([`Tui::stderr`]).
     fn start(stderr_on_pty: bool) -> Self {
-        let (master, slave) = openpty();
-        let slave_fd = slave.as_raw_fd();
-        let before = termios(slave_fd);
+        // 100 x 30; the child must not inherit the master, or closing ours would not hang the
+        // pty up (`pty::openpty` makes both close-on-exec).
+        let (master, slave) = openpty(100, 30);
+        let before = termios(slave.as_raw_fd());
         let dir = tempfile::tempdir().unwrap();
         let mut cmd = Command::new(env!("CARGO_BIN_EXE_sleigh-roll"));
         cmd.current_dir(dir.path())
             .env_clear()
             .env("PATH", std::env::var_os("PATH").unwrap_or_default())
             .env("TERM", "xterm-256color")
-            .env("LANG", "C.UTF-8")
-            .stdin(Stdio::from(slave.try_clone().unwrap()))
-            .stdout(Stdio::from(slave.try_clone().unwrap()))
-            .stderr(if stderr_on_pty {
-                Stdio::from(slave.try_clone().unwrap())
-            } else {
-                Stdio::from(std::fs::File::create(dir.path().join("stderr")).unwrap())
-            });
-        unsafe {
-            use std::os::unix::process::CommandExt;
-            cmd.pre_exec(move || {
-                if libc::setsid() < 0 || libc::ioctl(slave_fd, libc::TIOCSCTTY as _, 0) < 0 {
-                    return Err(std::io::Error::last_os_error());
-                }
-                Ok(())
-            });
-        }
+            .env("LANG", "C.UTF-8");
+        let stderr = (!stderr_on_pty)
+            .then(|| Stdio::from(std::fs::File::create(dir.path().join("stderr")).unwrap()));
+        attach(&mut cmd, &slave, stderr);
         let child = cmd.spawn().expect("start sleigh-roll");
         let out = Arc::new(Mutex::new(Vec::new()));
         let stop = Arc::new(AtomicBool::new(false));

@@ -59,6 +59,7 @@ fn session(opts: TuiOptions) -> Vec<u8> {
         preset_name: "default".into(),
         opts,
         storage: Default::default(),
+        workers: Default::default(),
     };
     run_session(&mut Scripted(rec.clone()), tx, rx, explorer).unwrap();
     feeder.join().unwrap();

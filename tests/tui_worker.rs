@@ -1,13 +1,17 @@
 //! The background runtime: a burst of cursor moves runs at most a couple of jobs and the newest
-//! wins; a superseded chart sweep is cancelled.
+//! wins; a superseded chart sweep is cancelled; with a trajectory quiet period (served
+//! sessions) a moving cursor's trajectories are coalesced into the resting cursor's.
 
+use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 use sleigh_roll::app::scenario::Scenario;
 use sleigh_roll::app::tui::engine::{
     ChartData, ChartRequest, CurveSample, Engine, JobError, Progress, Readout, SyntheticEngine,
     TrajectoryData,
 };
-use sleigh_roll::app::tui::update::{Command, Event};
-use sleigh_roll::app::tui::worker::Runtime;
+use sleigh_roll::app::tui::state::State;
+use sleigh_roll::app::tui::storage::Storage;
+use sleigh_roll::app::tui::update::{Command, Event, start, update};
+use sleigh_roll::app::tui::worker::{Runtime, WorkerOptions};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
@@ -253,4 +257,141 @@ fn a_superseded_curves_job_stops_after_its_first_stage() {
     assert_eq!(events, vec![(1, true), (2, true), (2, false)]);
     // Generation 1 never computed its full stage.
     assert_eq!(*engine.curves_calls.lock().unwrap(), vec![2, 2, n_full]);
+}
+
+/// The synthetic engine, counting the trajectories it computes.
+#[derive(Default)]
+struct CountingTrajectories(AtomicUsize);
+
+impl Engine for CountingTrajectories {
+    fn chart(
+        &self,
+        req: &ChartRequest,
+        cancel: &AtomicBool,
+        p: Option<Progress<'_>>,
+    ) -> Result<ChartData, JobError> {
+        SyntheticEngine.chart(req, cancel, p)
+    }
+    fn curves(&self, s: &Scenario, n_max: u32) -> Result<Vec<CurveSample>, String> {
+        SyntheticEngine.curves(s, n_max)
+    }
+    fn readout(&self, s: &Scenario, d: f64, e: f64) -> Result<Readout, String> {
+        SyntheticEngine.readout(s, d, e)
+    }
+    fn trajectory(&self, s: &Scenario, d: f64, e: f64) -> Result<TrajectoryData, String> {
+        self.0.fetch_add(1, Ordering::SeqCst);
+        SyntheticEngine.trajectory(s, d, e)
+    }
+}
+
+/// The explorer's loop on a runtime, without a terminal: apply `ev`, dispatch its commands.
+fn step(rt: &Runtime, s: State, ev: Event) -> State {
+    let (s, cmds) = update(s, ev);
+    for c in cmds {
+        rt.dispatch(c);
+    }
+    s
+}
+
+#[test]
+fn a_moving_cursor_computes_the_resting_cursors_trajectory_last() {
+    // A served session's workers: 20 arrow presses 10 ms apart (a burst), then rest.
+    let engine = Arc::new(CountingTrajectories::default());
+    let (tx, rx) = mpsc::channel();
+    let quiet = Duration::from_millis(200);
+    let options = WorkerOptions {
+        trajectory_quiet: quiet,
+        thread_start: None,
+    };
+    let rt = Runtime::with_options(engine.clone(), tx, Storage::Local, options);
+    let scenario = Scenario::default();
+    let (mut s, cmds) = start(State::new(scenario.clone(), "default", (120, 40)));
+    for c in cmds {
+        rt.dispatch(c);
+    }
+    let from = s.cursor;
+    for _ in 0..20 {
+        let right = Event::Key(KeyEvent::new(KeyCode::Right, KeyModifiers::NONE));
+        s = step(&rt, s, right);
+        // Results that arrive meanwhile are applied, as in the explorer's loop.
+        while let Ok(ev) = rx.try_recv() {
+            s = step(&rt, s, ev);
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    let to = s.cursor;
+    assert!(
+        to.0 > from.0 && to.1 == from.1,
+        "moved right: {from:?} -> {to:?}"
+    );
+    let deadline = Instant::now() + Duration::from_secs(10);
+    while (s.readout.pending || s.trajectory.pending) && Instant::now() < deadline {
+        if let Ok(ev) = rx.recv_timeout(Duration::from_millis(500)) {
+            s = step(&rt, s, ev);
+        }
+    }
+    assert!(!s.trajectory.pending && !s.readout.pending, "settled");
+    assert_eq!(s.cursor, to, "the cursor rested where the burst left it");
+    // What is shown is the resting cursor's: its generation's results, equal to a fresh
+    // computation at the final cursor.
+    assert_eq!(
+        s.trajectory.value,
+        Some(SyntheticEngine.trajectory(&scenario, to.0, to.1)),
+    );
+    assert_eq!(
+        s.readout.value,
+        Some(SyntheticEngine.readout(&scenario, to.0, to.1)),
+    );
+    // 21 trajectories asked (the start and 20 moves): the start's at once unless the first
+    // move replaced it first, the burst's coalesced into the last (a little slack for a
+    // stalled test thread; without coalescing all 21 run).
+    let n = engine.0.load(Ordering::SeqCst);
+    assert!(
+        (1..=4).contains(&n),
+        "{n} trajectories computed for 21 asked"
+    );
+}
+
+#[test]
+fn a_move_after_a_rest_does_not_wait_for_the_quiet_period() {
+    // Leading edge: the first trajectory starts at once (well inside the 3 s quiet period);
+    // the two that follow it at once are a burst: the newer replaces the older unstarted.
+    let engine = Arc::new(CountingTrajectories::default());
+    let (tx, rx) = mpsc::channel();
+    let options = WorkerOptions {
+        trajectory_quiet: Duration::from_secs(3),
+        thread_start: None,
+    };
+    let rt = Runtime::with_options(engine.clone(), tx, Storage::Local, options);
+    let s = Scenario::default();
+    let job = |g: u64| Command::Trajectory {
+        generation: g,
+        scenario: s.clone(),
+        delta: 0.5 + g as f64 * 1e-2,
+        epsilon: 0.1,
+    };
+    let done = |timeout: Duration| match rx.recv_timeout(timeout) {
+        Ok(Event::TrajectoryDone { generation, .. }) => Some(generation),
+        Ok(other) => panic!("unexpected {other:?}"),
+        Err(_) => None,
+    };
+    rt.dispatch(job(1));
+    assert_eq!(
+        done(Duration::from_millis(1500)),
+        Some(1),
+        "started at once"
+    );
+    rt.dispatch(job(2));
+    rt.dispatch(job(3));
+    assert_eq!(
+        done(Duration::from_secs(10)),
+        Some(3),
+        "the newest of the burst"
+    );
+    assert_eq!(
+        done(Duration::from_millis(200)),
+        None,
+        "nothing else reports"
+    );
+    assert_eq!(engine.0.load(Ordering::SeqCst), 2, "generation 2 never ran");
 }

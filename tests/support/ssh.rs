@@ -3,8 +3,13 @@
 //! is read continuously into a terminal emulator (vt100).
 #![allow(dead_code)]
 
+#[path = "pty.rs"]
+mod pty;
+
+pub use pty::set_size;
+use pty::{attach, openpty};
 use std::io::{BufRead, BufReader, Read, Write};
-use std::os::fd::{AsRawFd, FromRawFd, OwnedFd};
+use std::os::fd::AsRawFd;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, ExitStatus, Stdio};
 use std::sync::{Arc, Condvar, Mutex};
@@ -234,27 +239,12 @@ impl Client {
     /// Start `ssh ARGS` in a new pty with extra environment variables.
     pub fn spawn_env(args: &[String], cols: u16, rows: u16, env: &[(&str, &Path)]) -> Self {
         let (master, slave) = openpty(cols, rows);
-        let slave_fd = slave.as_raw_fd();
         let mut cmd = Command::new("/usr/bin/ssh");
         cmd.args(args)
             .envs(env.iter().copied())
             .env("TERM", "xterm-256color")
-            .env("LANG", "C.UTF-8")
-            .stdin(Stdio::from(slave.try_clone().unwrap()))
-            .stdout(Stdio::from(slave.try_clone().unwrap()))
-            .stderr(Stdio::from(slave));
-        unsafe {
-            use std::os::unix::process::CommandExt;
-            cmd.pre_exec(move || {
-                if libc::setsid() < 0 {
-                    return Err(std::io::Error::last_os_error());
-                }
-                if libc::ioctl(slave_fd, libc::TIOCSCTTY as _, 0) < 0 {
-                    return Err(std::io::Error::last_os_error());
-                }
-                Ok(())
-            });
-        }
+            .env("LANG", "C.UTF-8");
+        attach(&mut cmd, &slave, None);
         let child = cmd.spawn().expect("start ssh");
         let master = std::fs::File::from(master);
         let screen = Arc::new((
@@ -419,42 +409,6 @@ impl Drop for Client {
         let _ = self.child.kill();
         let _ = self.child.wait();
     }
-}
-
-/// Resize a pty (the client gets SIGWINCH and sends a window change).
-pub fn set_size(master_fd: i32, cols: u16, rows: u16) {
-    let ws = libc::winsize {
-        ws_row: rows,
-        ws_col: cols,
-        ws_xpixel: 0,
-        ws_ypixel: 0,
-    };
-    unsafe {
-        libc::ioctl(master_fd, libc::TIOCSWINSZ, &ws);
-    }
-}
-
-/// A pty pair (master, slave) of the given size.
-fn openpty(cols: u16, rows: u16) -> (OwnedFd, OwnedFd) {
-    let mut master = -1;
-    let mut slave = -1;
-    let ws = libc::winsize {
-        ws_row: rows,
-        ws_col: cols,
-        ws_xpixel: 0,
-        ws_ypixel: 0,
-    };
-    let rc = unsafe {
-        libc::openpty(
-            &mut master,
-            &mut slave,
-            std::ptr::null_mut(),
-            std::ptr::null(),
-            &ws,
-        )
-    };
-    assert_eq!(rc, 0, "openpty: {}", std::io::Error::last_os_error());
-    unsafe { (OwnedFd::from_raw_fd(master), OwnedFd::from_raw_fd(slave)) }
 }
 
 /// Run ssh without a pty to completion (stdin null); (exit code, stderr).

@@ -351,6 +351,8 @@ pub fn dispatch(cli: Cli) -> Result<()> {
                     preset_name: name,
                     opts: TuiOptions::default(),
                     storage: tui::storage::Storage::Served { presets, save },
+                    // `serve::run` sets the served sessions' own.
+                    workers: Default::default(),
                 },
             })
         }

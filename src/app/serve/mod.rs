@@ -17,6 +17,7 @@ pub mod priority;
 pub mod session;
 
 use crate::app::tui::terminal::Explorer;
+use crate::app::tui::worker::WorkerOptions;
 use anyhow::{Context, Result};
 use russh::MethodKind;
 use session::{Conn, Shared, log};
@@ -29,6 +30,20 @@ use tokio::task::JoinSet;
 
 /// Unsent output allowed per session before it is dropped (a client that stopped reading).
 pub const QUEUE_LIMIT: usize = 4 << 20;
+
+/// Coalescing of a served session's trajectory jobs while its cursor moves: a sleigh-mode
+/// trajectory (the full nonlinear sleigh over the scenario's periods) costs ~7 ms of CPU, so
+/// 16 sessions moving 10 times a second would want more than the 2 cores the service is sized
+/// for. Within a burst of moves less than this apart, only the resting cursor's trajectory is
+/// computed; the first move after a rest and the readout (~0.01 ms) are not delayed.
+pub const TRAJECTORY_QUIET: Duration = Duration::from_millis(150);
+
+/// The served sessions' workers: trajectories coalesced ([`TRAJECTORY_QUIET`]), and every
+/// computing thread at background priority ([`priority::lower_this_thread`]).
+pub const SESSION_WORKERS: WorkerOptions = WorkerOptions {
+    trajectory_quiet: TRAJECTORY_QUIET,
+    thread_start: Some(priority::lower_this_thread),
+};
 
 /// How long shutdown waits for the sessions to close before exiting anyway.
 const SHUTDOWN_GRACE: Duration = Duration::from_secs(3);
@@ -102,7 +117,7 @@ pub fn run(opts: ServeOptions) -> Result<()> {
         .start_handler(|_| priority::lower_this_thread())
         .build_global();
     let mut explorer = opts.explorer.clone();
-    explorer.engine = Arc::new(priority::Background(explorer.engine));
+    explorer.workers = SESSION_WORKERS;
     let shared = Arc::new(Shared::new(
         access,
         explorer,

@@ -1,16 +1,10 @@
 //! The served sessions' computations run at a lower CPU priority than their input handling and
-//! drawing. A cursor move asks for ~10 ms of point jobs in sleigh mode, so 16 sessions moving
-//! 10 times a second want more than 2 cores: without this, every session's next frame would
-//! wait in the same run queue as everybody's Floquet computations. With it, frames (and the
-//! SSH I/O) go first and the results follow as the cores allow; each session still keeps at
-//! most one job per kind (newest wins), so the backlog never grows.
-
-use crate::app::scenario::Scenario;
-use crate::app::tui::engine::{
-    ChartData, ChartRequest, CurveSample, Engine, JobError, Progress, Readout, TrajectoryData,
-};
-use std::sync::Arc;
-use std::sync::atomic::AtomicBool;
+//! drawing: the explorers' worker threads (`WorkerOptions::thread_start`, set in
+//! [`super::SESSION_WORKERS`]) and the shared rayon pool of the chart sweeps lower themselves
+//! when they start. Without this, a session's next frame would wait in the same run queue as
+//! everybody's chart sweeps and trajectories; with it, frames (and the SSH I/O) go first and
+//! the results follow as the cores allow. Each session still keeps at most one job per kind
+//! (newest wins), so the backlog never grows.
 
 /// How much nicer the computing threads are than the server's own (session, drawing and SSH)
 /// threads; on Linux's scheduler a thread 10 steps nicer gets about a tenth of the share.
@@ -33,42 +27,6 @@ pub fn lower_this_thread() {
                 libc::setpriority(libc::PRIO_PROCESS, tid, (nice + BACKGROUND_NICE).min(19));
             }
         }
-    }
-}
-
-/// An [`Engine`] whose calls run at background priority (the explorer's worker threads call
-/// it, so those threads are lowered on their first job).
-pub struct Background(pub Arc<dyn Engine>);
-
-impl Engine for Background {
-    fn chart(
-        &self,
-        req: &ChartRequest,
-        cancel: &AtomicBool,
-        progress: Option<Progress<'_>>,
-    ) -> Result<ChartData, JobError> {
-        lower_this_thread();
-        self.0.chart(req, cancel, progress)
-    }
-
-    fn curves(&self, scenario: &Scenario, n_max: u32) -> Result<Vec<CurveSample>, String> {
-        lower_this_thread();
-        self.0.curves(scenario, n_max)
-    }
-
-    fn readout(&self, scenario: &Scenario, delta: f64, epsilon: f64) -> Result<Readout, String> {
-        lower_this_thread();
-        self.0.readout(scenario, delta, epsilon)
-    }
-
-    fn trajectory(
-        &self,
-        scenario: &Scenario,
-        delta: f64,
-        epsilon: f64,
-    ) -> Result<TrajectoryData, String> {
-        lower_this_thread();
-        self.0.trajectory(scenario, delta, epsilon)
     }
 }
 

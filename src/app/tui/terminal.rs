@@ -18,7 +18,7 @@ use super::state::State;
 use super::storage::Storage;
 use super::update::{Command, Event, start, update};
 use super::view::view;
-use super::worker::Runtime;
+use super::worker::{Runtime, WorkerOptions};
 use crate::app::scenario::Scenario;
 use crossterm::event::{self as ct};
 use crossterm::queue;
@@ -170,6 +170,8 @@ pub struct Explorer {
     pub opts: TuiOptions,
     /// Where presets come from and saves go.
     pub storage: Storage,
+    /// How the background workers run (`serve` coalesces a moving cursor's trajectories).
+    pub workers: WorkerOptions,
 }
 
 /// The frames' writer: once a write or flush has failed (a hung-up terminal: EIO), later ones
@@ -259,6 +261,7 @@ pub fn run_session<F: Frontend>(
         preset_name,
         opts,
         storage,
+        workers,
     } = explorer;
     super::fields::check(&scenario).map_err(|e| anyhow::anyhow!(e))?;
     frontend.setup()?;
@@ -280,7 +283,7 @@ pub fn run_session<F: Frontend>(
     let terminal = &mut terminal.0;
     guard.frontend.start_input(tx.clone());
     let resume_tx = tx.clone();
-    let runtime = Runtime::with_storage(engine, tx, storage);
+    let runtime = Runtime::with_options(engine, tx, storage, workers);
     let mut state = State::new(scenario, &preset_name, (width, height));
     state.interactive = true;
     state.progressive = true;
@@ -424,6 +427,7 @@ pub fn run_with(
         preset_name,
         opts,
         storage: Storage::Local,
+        workers: WorkerOptions::default(),
     };
     let watcher = Watcher::start(tx.clone(), opts)?;
     let result = run_session(&mut LocalTerminal, tx, rx, explorer);

@@ -416,20 +416,57 @@ fn failure_event(cmd: &Command) -> Option<Event> {
 /// it unstarted (holding a nudge key never starts the ~0.1-0.5 s curves computation).
 pub const CURVES_QUIET: Duration = Duration::from_millis(100);
 
+/// How a [`Runtime`]'s worker threads run. The default is the local explorer's: every point
+/// job starts as soon as its worker is free.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct WorkerOptions {
+    /// Coalescing of the trajectory jobs of a moving cursor (zero: none). A trajectory job
+    /// that follows the previous one within this period (a burst: a held or quickly repeated
+    /// arrow key) waits until no newer job has arrived for the period, and a newer one
+    /// replaces it unstarted; the first job after a rest starts at once. The readout is not
+    /// delayed. When the cursor rests, its own trajectory is computed last (newest wins), so
+    /// what is finally shown is the resting cursor's.
+    pub trajectory_quiet: Duration,
+    /// Called on each worker thread before its first job (`serve`: a lower CPU priority).
+    pub thread_start: Option<fn()>,
+}
+
+/// When the jobs of a slot wait before they start.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Quiet {
+    /// Start at once.
+    None,
+    /// Always wait until no newer job has arrived for the period (trailing edge).
+    Always(Duration),
+    /// Start at once after a rest; within a burst (the previous job arrived less than the
+    /// period before) wait as [`Quiet::Always`] (leading and trailing edge).
+    InBursts(Duration),
+}
+
+/// A submitted job and when it arrived; `wait` says whether it waits for a quiet period.
+struct Pending {
+    cmd: Command,
+    at: Instant,
+    wait: bool,
+}
+
 /// One job slot: at most one pending job (a new one replaces it), the cancel flag of the
 /// running one, and an optional quiet period (debounce) before a job starts.
 struct JobSlot {
-    pending: Mutex<Option<Command>>,
+    pending: Mutex<Option<Pending>>,
+    /// When the previous job arrived (for [`Quiet::InBursts`]).
+    last_submit: Mutex<Option<Instant>>,
     cv: Condvar,
     running_cancel: Mutex<Arc<AtomicBool>>,
     shutdown: AtomicBool,
-    quiet: Duration,
+    quiet: Quiet,
 }
 
 impl JobSlot {
-    fn new(quiet: Duration) -> Self {
+    fn new(quiet: Quiet) -> Self {
         Self {
             pending: Mutex::new(None),
+            last_submit: Mutex::new(None),
             cv: Condvar::new(),
             running_cancel: Mutex::new(Arc::new(AtomicBool::new(false))),
             shutdown: AtomicBool::new(false),
@@ -438,26 +475,37 @@ impl JobSlot {
     }
 
     fn submit(&self, cmd: Command) {
+        let at = Instant::now();
+        let previous = self.last_submit.lock().expect("slot").replace(at);
+        let wait = match self.quiet {
+            Quiet::None => false,
+            Quiet::Always(_) => true,
+            Quiet::InBursts(q) => previous.is_some_and(|t| at.duration_since(t) < q),
+        };
         self.running_cancel
             .lock()
             .expect("slot")
             .store(true, Ordering::Relaxed);
-        *self.pending.lock().expect("slot") = Some(cmd);
+        *self.pending.lock().expect("slot") = Some(Pending { cmd, at, wait });
         self.cv.notify_one();
     }
 
     fn take(&self) -> Option<(Command, Arc<AtomicBool>)> {
+        let quiet = match self.quiet {
+            Quiet::None => Duration::ZERO,
+            Quiet::Always(q) | Quiet::InBursts(q) => q,
+        };
         let mut p = self.pending.lock().expect("slot");
         loop {
             if self.shutdown.load(Ordering::Relaxed) {
                 return None;
             }
-            if let Some(mut cmd) = p.take() {
+            if let Some(mut job) = p.take() {
                 // Debounce: wait until no newer job arrives for `quiet`; newer ones replace
-                // this one before it starts (skipped, never computed).
-                let mut since = Instant::now();
-                while !self.quiet.is_zero() {
-                    let left = self.quiet.saturating_sub(since.elapsed());
+                // this one before it starts (skipped, never computed). A newer job of a
+                // burst keeps waiting even if this one would not have.
+                while job.wait {
+                    let left = quiet.saturating_sub(job.at.elapsed());
                     if left.is_zero() {
                         break;
                     }
@@ -466,13 +514,15 @@ impl JobSlot {
                         return None;
                     }
                     if let Some(newer) = p.take() {
-                        cmd = newer;
-                        since = Instant::now();
+                        job = Pending {
+                            wait: true,
+                            ..newer
+                        };
                     }
                 }
                 let flag = Arc::new(AtomicBool::new(false));
                 *self.running_cancel.lock().expect("slot") = flag.clone();
-                return Some((cmd, flag));
+                return Some((job.cmd, flag));
             }
             p = self.cv.wait(p).expect("slot");
         }
@@ -503,11 +553,23 @@ impl Runtime {
 
     /// Start the worker threads with a file policy for the preset and save commands.
     pub fn with_storage(engine: Arc<dyn Engine>, tx: Sender<Event>, storage: Storage) -> Self {
+        Self::with_options(engine, tx, storage, WorkerOptions::default())
+    }
+
+    /// Start the worker threads with a file policy and [`WorkerOptions`].
+    pub fn with_options(
+        engine: Arc<dyn Engine>,
+        tx: Sender<Event>,
+        storage: Storage,
+        options: WorkerOptions,
+    ) -> Self {
         let slots: [Arc<JobSlot>; 4] = std::array::from_fn(|k| {
-            Arc::new(JobSlot::new(if k == 1 {
-                CURVES_QUIET
-            } else {
-                Duration::ZERO
+            Arc::new(JobSlot::new(match k {
+                1 => Quiet::Always(CURVES_QUIET),
+                3 if !options.trajectory_quiet.is_zero() => {
+                    Quiet::InBursts(options.trajectory_quiet)
+                }
+                _ => Quiet::None,
             }))
         });
         for slot in &slots {
@@ -515,6 +577,9 @@ impl Runtime {
             let engine = engine.clone();
             let tx = tx.clone();
             std::thread::spawn(move || {
+                if let Some(f) = options.thread_start {
+                    f();
+                }
                 let tx = Mutex::new(tx);
                 while let Some((cmd, cancel)) = slot.take() {
                     let emit = |e: Event| {
