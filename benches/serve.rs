@@ -6,6 +6,10 @@
 //! - first frame bytes: the first output bytes the client receives after the press;
 //! - cursor shown: the frame whose chart legend shows the new cursor `+ (delta, epsilon)`.
 //!
+//! and, once per session, from its last press to the frame without an "(updating)" pane (the
+//! resting cursor's readout and trajectory shown: served sessions coalesce the trajectories of
+//! a moving cursor, `serve::TRAJECTORY_QUIET`, so this includes that quiet period).
+//!
 //! Prints p50 / p99 / max of each (the client terminals, the ssh processes and the server
 //! share the machine's cores, as on a real loopback test).
 //!
@@ -70,6 +74,7 @@ fn main() {
                 let mut shown = Vec::with_capacity(moves);
                 let mut cursor = legend_cursor(&c.contents()).unwrap().to_string();
                 let t0 = Instant::now();
+                let mut last = t0;
                 for i in 0..moves {
                     let due = t0 + PERIOD * i as u32;
                     if let Some(wait) = due.checked_duration_since(Instant::now()) {
@@ -91,18 +96,25 @@ fn main() {
                         .expect("the cursor did not move");
                     shown.push(at.saturating_duration_since(sent));
                     cursor = legend_cursor(&text).unwrap().to_string();
+                    last = sent;
                 }
+                // The cursor rests: its readout and trajectory replace the "(updating)" panes.
+                let (_, at) = c
+                    .wait_for_at(Duration::from_secs(30), |t| !t.contains("(updating)"))
+                    .expect("the panes did not settle after the last move");
+                let settled = at.saturating_duration_since(last);
                 c.send(b"q");
                 let _ = c.wait_exit(Duration::from_secs(10));
-                (first, shown)
+                (first, shown, settled)
             })
         })
         .collect();
-    let (mut first, mut shown) = (Vec::new(), Vec::new());
+    let (mut first, mut shown, mut settled) = (Vec::new(), Vec::new(), Vec::new());
     for h in handles {
-        let (f, s) = h.join().unwrap();
+        let (f, s, r) = h.join().unwrap();
         first.extend(f);
         shown.extend(s);
+        settled.push(r);
     }
     let cpu = cpu_seconds(server.child.id()) - cpu0;
     let wall = wall0.elapsed().as_secs_f64();
@@ -115,6 +127,8 @@ fn main() {
     );
     report("first frame bytes", &mut first);
     report("cursor shown", &mut shown);
+    println!("after the last press of each session (the cursor rests) ->");
+    report("panes settled", &mut settled);
 }
 
 fn report(what: &str, v: &mut [Duration]) {

@@ -1,5 +1,6 @@
 //! TUI latency: keypress -> updated frame (pure update + full redraw into ratatui's TestBackend
-//! at 120x40 and 80x24), and the readout + trajectory jobs for a new cursor point in hill mode.
+//! at 120x40 and 80x24), and the readout + trajectory jobs for a new cursor point in hill and
+//! sleigh mode (in sleigh mode also each job alone).
 //!
 //! Run: `cargo bench --bench tui`
 
@@ -119,12 +120,26 @@ fn readout_and_trajectory_sleigh(c: &mut Criterion) {
     // Sleigh mode: inverse map + Floquet, and the linear plus full nonlinear (adaptive) runs.
     let name = "new_cursor_point/sleigh_readout_plus_trajectory";
     new_cursor_point(c, name, Scenario::default(), 0.6, 50, 0.02);
+    // The split (which job a served session can afford per move: README, serving).
+    let sc = Scenario::default();
+    let engine = AnalysisEngine;
+    let mut k = 0u32;
+    let mut next = move || {
+        k = (k + 1) % 50;
+        0.6 + 0.01 * k as f64
+    };
+    c.bench_function("new_cursor_point/sleigh_readout", |b| {
+        b.iter(|| black_box(engine.readout(&sc, next(), 0.02).is_ok()))
+    });
+    c.bench_function("new_cursor_point/sleigh_trajectory", |b| {
+        b.iter(|| black_box(engine.trajectory(&sc, next(), 0.02).is_ok()))
+    });
 }
 
 criterion_group!(
-    benches,
-    keypress_to_frame,
-    readout_and_trajectory,
-    readout_and_trajectory_sleigh
+    name = benches;
+    // No HTML plots: criterion's plotters backend panics where no system font is found.
+    config = Criterion::default().without_plots();
+    targets = keypress_to_frame, readout_and_trajectory, readout_and_trajectory_sleigh
 );
 criterion_main!(benches);
