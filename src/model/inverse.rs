@@ -265,7 +265,13 @@ impl Map {
                 let (a, m, c) = (hs[i - 1], hs[i], hs[i + 1]);
                 let is_max = m >= a && m >= c && m < 0.0;
                 let is_min = m <= a && m <= c && m > 0.0;
-                if !(is_max || is_min) {
+                // A plateau (H constant to rounding, e.g. ln y beyond ~20 where a0/y^2 and
+                // beta/(1 + y^2) have vanished) is no extremum: an extremum that crosses zero
+                // between samples of one sign lies at least |m| beyond m, so its neighbours
+                // differ from m by about |m|, far more than rounding. Refining every plateau
+                // sample cost 160 evaluations each (0.15 ms per unreachable point).
+                let noise = 1e-9 * m.abs();
+                if !(is_max || is_min) || ((m - a).abs() <= noise && (m - c).abs() <= noise) {
                     continue;
                 }
                 // Golden-section search for the extremum of H on [t_{i-1}, t_{i+1}].
