@@ -1,6 +1,8 @@
 //! Running the commands of [`super::update`]: background worker threads with one slot per job
 //! kind (a new job replaces a pending one and cancels a running chart sweep: newest wins, holding
-//! an arrow never queues work), and a synchronous runner for `render_frame` and tests.
+//! an arrow never queues work; with [`WorkerOptions::trajectory_quiet`], as in served sessions,
+//! a moving cursor's trajectories are coalesced into the resting cursor's), and a synchronous
+//! runner for `render_frame` and tests.
 
 use super::engine::{ChartRequest, Engine, JobError};
 use super::state::{PresetEntry, State};
