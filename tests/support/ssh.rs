@@ -64,6 +64,8 @@ pub struct Server {
     pub fingerprint: String,
     /// Everything the server printed on stderr so far.
     pub log: Arc<Mutex<String>>,
+    /// Set once the server's stderr reached EOF (every line is in `log`).
+    log_done: Arc<std::sync::atomic::AtomicBool>,
 }
 
 impl Server {
@@ -101,6 +103,8 @@ impl Server {
         let log = Arc::new(Mutex::new(String::new()));
         let (tx, rx) = std::sync::mpsc::channel();
         let log2 = log.clone();
+        let log_done = Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let done2 = log_done.clone();
         std::thread::spawn(move || {
             for line in BufReader::new(stderr).lines() {
                 let Ok(line) = line else { break };
@@ -119,6 +123,7 @@ impl Server {
                 l.push_str(&line);
                 l.push('\n');
             }
+            done2.store(true, std::sync::atomic::Ordering::SeqCst);
         });
         let (port, fingerprint) = rx
             .recv_timeout(Duration::from_secs(60))
@@ -130,6 +135,7 @@ impl Server {
             key,
             fingerprint,
             log,
+            log_done,
         }
     }
 
@@ -180,9 +186,17 @@ impl Server {
         }
     }
 
-    /// Wait for the server to exit, at most `timeout`.
+    /// Wait for the server to exit, at most `timeout`; then for the last lines of its log
+    /// (the reader thread may lag behind the exit under load).
     pub fn wait_exit(&mut self, timeout: Duration) -> Option<ExitStatus> {
-        wait_child(&mut self.child, timeout)
+        let st = wait_child(&mut self.child, timeout)?;
+        let t0 = Instant::now();
+        while !self.log_done.load(std::sync::atomic::Ordering::SeqCst)
+            && t0.elapsed() < Duration::from_secs(10)
+        {
+            std::thread::sleep(Duration::from_millis(10));
+        }
+        Some(st)
     }
 }
 
