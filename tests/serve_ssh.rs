@@ -20,6 +20,15 @@ fn readout_point(text: &str) -> Option<(f64, f64)> {
     Some((d.trim().parse().ok()?, e.trim().parse().ok()?))
 }
 
+/// Wait until the client's screen shows `needle` (fails with the screen after `LONG`).
+fn expect_text(c: &Client, needle: &str) {
+    assert!(
+        c.wait_for(LONG, |t| t.contains(needle)).is_some(),
+        "{needle:?} not shown: {}",
+        c.contents()
+    );
+}
+
 fn shows_chart(text: &str) -> bool {
     text.contains("Stability: epsilon vs delta") && text.contains("unstable")
 }
@@ -610,25 +619,11 @@ fn served_presets_are_read_only_and_saves_go_only_to_allow_save() {
     c.send(b"\x1b");
     assert!(c.wait_for(LONG, |t| !t.contains("course-demo")).is_some());
     c.send(b"s");
-    assert!(
-        c.wait_for(LONG, |t| t.contains("hill-copy.toml")).is_some(),
-        "{}",
-        c.contents()
-    );
+    expect_text(&c, "hill-copy.toml");
     c.send(b"\r");
-    assert!(
-        c.wait_for(LONG, |t| t.contains("saving is disabled on this server"))
-            .is_some(),
-        "{}",
-        c.contents()
-    );
+    expect_text(&c, "saving is disabled on this server");
     c.send(b"e");
-    assert!(
-        c.wait_for(LONG, |t| t.contains("export is disabled on this server"))
-            .is_some(),
-        "{}",
-        c.contents()
-    );
+    expect_text(&c, "export is disabled on this server");
     c.send(b"q");
     assert_eq!(c.wait_exit(LONG).and_then(|s| s.code()), Some(0));
     drop(server);
@@ -649,11 +644,7 @@ fn served_presets_are_read_only_and_saves_go_only_to_allow_save() {
     let mut c = Client::spawn(&server.ssh_args(&key), 100, 30);
     assert!(c.wait_for(LONG, shows_chart).is_some(), "{}", c.contents());
     c.send(b"s");
-    assert!(
-        c.wait_for(LONG, |t| t.contains("hill-copy.toml")).is_some(),
-        "{}",
-        c.contents()
-    );
+    expect_text(&c, "hill-copy.toml");
     c.send(b"\r");
     let saved = saves.join("hill-copy.toml");
     assert!(wait_until(LONG, || saved.exists()), "{}", c.contents());
@@ -672,14 +663,9 @@ fn served_presets_are_read_only_and_saves_go_only_to_allow_save() {
     );
     std::fs::remove_file(saves.join("reloaded.toml")).unwrap();
     c.send(b"s");
-    assert!(c.wait_for(LONG, |t| t.contains("hill-copy.toml")).is_some());
+    expect_text(&c, "hill-copy.toml");
     c.send(b"\x15../escaped.toml\r");
-    assert!(
-        c.wait_for(LONG, |t| t.contains("give a plain file name"))
-            .is_some(),
-        "{}",
-        c.contents()
-    );
+    expect_text(&c, "give a plain file name");
     assert!(!dir.0.join("escaped.toml").exists());
     assert_eq!(files(&saves), ["hill-copy.toml"]);
     assert_eq!(files(&dir.0), before);
