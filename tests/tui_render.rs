@@ -120,7 +120,13 @@ fn every_builtin_preset_renders_at_80x24_without_panicking() {
         for r in &rows[top + 8..rows.len() - 2] {
             assert_eq!(r[78], ' ', "{}: readout row cut at the border\n{t}", p.name);
         }
-        if s.mode == Mode::Sleigh && !t.contains("no readout here") {
+        if s.mode == Mode::Sleigh && s.chart.layer.is_full() {
+            // A full-model layer: the two models' verdicts side by side come first (the
+            // physical point's lines below the reduced readout may be cut at this size).
+            for item in ["reduced: ", "full: ", "agreement: ", "Abel ", "rel "] {
+                assert!(t.contains(item), "{}: {item} missing\n{t}", p.name);
+            }
+        } else if s.mode == Mode::Sleigh && !t.contains("no readout here") {
             for item in ["Abel ", "rel ", "beta ", "xi_bar ", "C_psi "] {
                 assert!(t.contains(item), "{}: {item} missing\n{t}", p.name);
             }

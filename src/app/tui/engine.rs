@@ -4,6 +4,7 @@
 
 use crate::analysis::chart::ChartPoint;
 use crate::analysis::floquet::FloquetResult;
+use crate::analysis::full_floquet::FullAnalysis;
 use crate::analysis::hill::HillEquation;
 use crate::analysis::response::Trajectory;
 use crate::app::axes::Plane;
@@ -100,6 +101,10 @@ pub struct Readout {
     pub floquet: FloquetResult,
     /// Sleigh mode: the physical point.
     pub physical: Option<PhysicalInfo>,
+    /// Sleigh mode with a full-model layer shown (full, roll, agreement): the full model
+    /// `eq:full` at the cursor beside the reduced verdict, exactly what
+    /// `floquet --model full` computes there (no neighbour's orbit as a start).
+    pub full: Option<FullAnalysis>,
 }
 
 /// The full nonlinear sleigh at the cursor's physical point (sleigh mode).
@@ -218,6 +223,32 @@ fn physical_info(p: &crate::model::inverse::PhysicalPoint, xi_bar: f64) -> Physi
     }
 }
 
+/// The full model at the cursor when a full-model layer is shown in sleigh mode: the body and
+/// the settling run's start at the point (as the chart and `floquet --model full` take them),
+/// no seed, so the verdicts are those of `floquet --model full` at the same point. About a
+/// millisecond where the orbit is found from the harmonic-balance start, tens of milliseconds
+/// where the continuation in A runs; in the readout's worker, never in the UI thread.
+fn full_readout(
+    scenario: &Scenario,
+    plane: &Plane,
+    pe: &crate::analysis::source::PointEquation,
+    x: f64,
+    y: f64,
+) -> Option<FullAnalysis> {
+    use crate::analysis::full_floquet::{FullOptions, analyse};
+    use crate::analysis::source::GridSource;
+    if !scenario.chart.layer.is_full() {
+        return None;
+    }
+    let setup = plane.full_setup(x, y)?;
+    let opts = FullOptions {
+        psi0: setup.psi0,
+        psidot0: setup.psidot0,
+        ..FullOptions::default()
+    };
+    analyse(&setup.body, pe, None, &opts)
+}
+
 /// Highest tongue index whose transition curves can enter the window.
 pub fn curves_n_max(scenario: &Scenario) -> u32 {
     let top = scenario.chart.delta[1] + scenario.chart.epsilon[1];
@@ -275,16 +306,21 @@ impl Engine for AnalysisEngine {
     }
 
     fn readout(&self, scenario: &Scenario, delta: f64, epsilon: f64) -> Result<Readout, String> {
-        let pe = point_of(scenario, delta, epsilon)?;
+        let plane = plane_of(scenario)?;
+        let pe = plane
+            .equation_at(delta, epsilon)
+            .map_err(|e| e.to_string())?;
         let floquet = crate::analysis::floquet::floquet(&pe.equation);
         let physical = pe
             .physical
             .as_ref()
             .map(|p| physical_info(p, pe.equation.xi_bar()));
+        let full = full_readout(scenario, &plane, &pe, delta, epsilon);
         Ok(Readout {
             equation: pe.equation,
             floquet,
             physical,
+            full,
         })
     }
 
@@ -454,6 +490,7 @@ impl Engine for SyntheticEngine {
                     xi_bar: delta - 1.0,
                 },
             ),
+            full: None,
         })
     }
 

@@ -4,6 +4,8 @@
 use super::Theme;
 use super::plot::{self, Item, Plot};
 use crate::analysis::floquet::{Class, Complex};
+use crate::analysis::full_floquet::FullAnalysis;
+use crate::analysis::settle::SettledClass;
 use crate::app::tui::engine::Readout;
 use crate::app::tui::fields::{non_finite, num};
 use crate::app::tui::layout::inner;
@@ -25,6 +27,12 @@ pub struct Glyphs {
     pub pi: &'static str,
     /// xi.
     pub xi: &'static str,
+    /// psi (roll angle).
+    pub psi: &'static str,
+    /// Squared.
+    pub squared: &'static str,
+    /// Degrees (after a number).
+    pub degrees: &'static str,
 }
 
 impl Glyphs {
@@ -34,6 +42,9 @@ impl Glyphs {
         mu: "\u{3bc}",
         pi: "\u{3c0}",
         xi: "\u{3be}",
+        psi: "\u{3c8}",
+        squared: "\u{b2}",
+        degrees: "\u{b0}",
     };
     /// `l mu pi xi`.
     pub const ASCII: Glyphs = Glyphs {
@@ -41,6 +52,9 @@ impl Glyphs {
         mu: "mu",
         pi: " pi",
         xi: " xi",
+        psi: "psi",
+        squared: "^2",
+        degrees: " deg",
     };
 
     /// The glyphs for a theme (ASCII with `--marker ascii`).
@@ -292,6 +306,47 @@ fn compact_lines_within(
     out
 }
 
+/// The full model beside the reduced verdict ([`Readout::full`]): the reduced Hill class with
+/// |lambda|^2 (its multipliers are over T/2, so the square compares with the full orbit's over
+/// T), the full orbit's class and max |multiplier|, the agreement verdict, and the max |psi|
+/// in degrees of the motion from the upright gait once settled, with its settled class (or
+/// that it capsized); the values and spellings of `floquet --model full`. Items (at most 32
+/// columns) packed greedily into lines of `width` columns, never split.
+pub fn full_lines(fa: &FullAnalysis, width: usize, g: &Glyphs) -> Vec<String> {
+    let deg = |rad: f64| format!("{}{}", sig4(rad.to_degrees()), g.degrees);
+    let mut items = vec![format!(
+        "reduced: {} |{}|{} {}",
+        fa.reduced.class.as_str(),
+        g.lambda,
+        g.squared,
+        sig4(fa.reduced.max_abs * fa.reduced.max_abs)
+    )];
+    items.push(match &fa.orbit {
+        Ok(o) => format!("full: {} max|mult| {}", o.class.as_str(), sig4(o.max_abs)),
+        Err(_) => "full: no orbit found".to_string(),
+    });
+    if let Some(a) = fa.agreement {
+        items.push(format!("agreement: {}", a.as_str()));
+    }
+    if let Some(st) = &fa.settled {
+        items.push(match st.class {
+            SettledClass::Capsized => format!("capsized: |{}| past 90{}", g.psi, g.degrees),
+            c => format!("max|{}| {} ({})", g.psi, deg(st.max_abs_psi), c.as_str()),
+        });
+    }
+    let mut out: Vec<String> = Vec::new();
+    for item in items {
+        match out.last_mut() {
+            Some(l) if w(l) + 3 + w(&item) <= width => {
+                l.push_str("   ");
+                l.push_str(&item);
+            }
+            _ => out.push(item),
+        }
+    }
+    out
+}
+
 /// Display width in characters.
 fn w(s: &str) -> usize {
     s.chars().count()
@@ -336,6 +391,7 @@ pub fn full_width(physical: bool, g: &Glyphs) -> usize {
                 c_psi: x,
                 xi_bar: x,
             }),
+            full: None,
         };
         widest = widest.max(lines(&r, g).iter().map(|l| w(l)).max().unwrap_or(0));
     }
@@ -382,6 +438,25 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
         }
     };
     let g = Glyphs::of(th);
+    // A full-model layer: the two models' verdicts side by side in the top rows, the reduced
+    // readout below them.
+    let mut r = r;
+    if let Some(fa) = &rd.full {
+        let side = full_lines(fa, r.width as usize, &g);
+        let n = side.len().min(r.height as usize);
+        let style = match fa.agreement {
+            Some(a) if !a.agrees() => th.style(Color::Yellow),
+            _ => ratatui::style::Style::default(),
+        };
+        for (i, l) in side.into_iter().take(n).enumerate() {
+            Paragraph::new(Line::from(Span::styled(l, style)))
+                .render(Rect::new(r.x, r.y + i as u16, r.width, 1), buf);
+        }
+        r = Rect::new(r.x, r.y + n as u16, r.width, r.height - n as u16);
+        if r.height == 0 {
+            return;
+        }
+    }
     let full = lines(rd, &g);
     let inset_w = 14u16;
     let inset_h = 7u16;
