@@ -73,29 +73,55 @@ fn fields(mode: Mode) -> Vec<(&'static str, &'static [&'static str])> {
     v
 }
 
-/// The 200 x 100 chart of `s` as `chart` computes it (any two axes, the preset's layers).
-fn chart(s: &Scenario) -> Duration {
+/// CPU time of the whole process (all threads), for the scan's CPU column: on a shared machine
+/// the wall time alone says little.
+fn cpu_time() -> Duration {
+    let mut t = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: clock_gettime writes the timespec it is given.
+    unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut t) };
+    Duration::new(t.tv_sec as u64, t.tv_nsec as u32)
+}
+
+/// The 1-minute load average (/proc/loadavg), for the summary line.
+fn load_average() -> String {
+    std::fs::read_to_string("/proc/loadavg")
+        .ok()
+        .and_then(|s| s.split_whitespace().next().map(str::to_owned))
+        .unwrap_or_else(|| "?".into())
+}
+
+/// The 200 x 100 chart of `s` as `chart` computes it (any two axes, the preset's layers but the
+/// full model's): (wall, CPU) time.
+fn chart(s: &Scenario) -> (Duration, Duration) {
     let plane = Plane::new(s).expect("a loaded scenario has a plane");
     let mut spec = s.chart_spec();
     spec.n_delta = 200;
     spec.n_epsilon = 100;
-    let t = Instant::now();
+    // The full-model layers have their own budget (issue 11, benches/full.rs).
+    spec.layers.full = false;
+    let (t, c) = (Instant::now(), cpu_time());
     black_box(sweep(&spec, &plane, &AtomicBool::new(false), None).unwrap());
-    t.elapsed()
+    (t.elapsed(), cpu_time().saturating_sub(c))
 }
 
 struct Case {
     preset: &'static str,
     assignment: String,
     scenario: Scenario,
-    first: Duration,
+    wall: Duration,
+    cpu: Duration,
 }
 
-/// Every (preset, field, value) that loads, charted once.
+/// Every (preset, field, value) that loads, charted once; the summary and the ten slowest
+/// printed.
 fn scan() -> Vec<Case> {
     let mut cases = Vec::new();
     let mut refused = 0usize;
-    let t0 = Instant::now();
+    let load_before = load_average();
+    let (t0, c0) = (Instant::now(), cpu_time());
     for name in preset::builtin_names() {
         let base = preset::load(name).unwrap();
         for (field, values) in fields(base.mode) {
@@ -109,33 +135,62 @@ fn scan() -> Vec<Case> {
                     refused += 1;
                     continue;
                 }
-                let first = chart(&s);
+                let (wall, cpu) = chart(&s);
+                if wall >= TARGET {
+                    eprintln!(
+                        "  over 1 s: {:.3} s wall, {:.3} s CPU  {name} --set {assignment}",
+                        wall.as_secs_f64(),
+                        cpu.as_secs_f64()
+                    );
+                }
                 cases.push(Case {
                     preset: name,
                     assignment,
                     scenario: s,
-                    first,
+                    wall,
+                    cpu,
                 });
             }
         }
     }
-    cases.sort_by_key(|c| std::cmp::Reverse(c.first));
+    cases.sort_by_key(|c| std::cmp::Reverse(c.wall));
+    let over = cases.iter().filter(|c| c.wall >= TARGET).count();
+    let cpu_over = cases.iter().filter(|c| c.cpu >= 2 * TARGET).count();
     eprintln!(
-        "budget scan: {} charts of 200x100 ({} assignments refused at load) in {:.1} s",
+        "budget scan: {} charts of 200x100 ({} assignments refused at load) in {:.1} s wall, {:.1} s CPU, {} threads, load average {} -> {}",
         cases.len(),
         refused,
-        t0.elapsed().as_secs_f64()
+        t0.elapsed().as_secs_f64(),
+        cpu_time().saturating_sub(c0).as_secs_f64(),
+        rayon::current_num_threads(),
+        load_before,
+        load_average(),
     );
+    eprintln!("the ten slowest (wall, CPU of all threads):");
     for c in cases.iter().take(10) {
         eprintln!(
-            "  {:>8.1} ms  {} --set {}",
-            c.first.as_secs_f64() * 1e3,
+            "  {:>8.1} ms  {:>8.1} ms CPU  {} --set {}",
+            c.wall.as_secs_f64() * 1e3,
+            c.cpu.as_secs_f64() * 1e3,
             c.preset,
             c.assignment
         );
     }
+    eprintln!(
+        "budget summary: {} charts, {} over 1 s wall ({} over 2 s CPU, the 1 s of 2 cores); worst {:.3} s wall, {:.3} s CPU ({} --set {})",
+        cases.len(),
+        over,
+        cpu_over,
+        cases.first().map_or(0.0, |c| c.wall.as_secs_f64()),
+        cases.first().map_or(0.0, |c| c.cpu.as_secs_f64()),
+        cases.first().map_or("-", |c| c.preset),
+        cases.first().map_or("-", |c| c.assignment.as_str()),
+    );
     cases
 }
+
+/// The target: a 200 x 100 chart in under 1 s (on 2 cores).
+const TARGET: Duration = Duration::from_secs(1);
 
 fn bench_budget(c: &mut Criterion) {
     let cases = scan();
@@ -144,7 +199,7 @@ fn bench_budget(c: &mut Criterion) {
     g.warm_up_time(Duration::from_millis(500));
     for case in cases.iter().take(3) {
         let id = format!("{} {}", case.preset, case.assignment);
-        g.bench_function(id, |b| b.iter(|| chart(&case.scenario)));
+        g.bench_function(id, |b| b.iter(|| chart(&case.scenario).0));
     }
     g.finish();
 }

@@ -473,3 +473,107 @@ fn strong_constant_damping_is_exact_on_both_paths() {
         }
     }
 }
+
+/// The chart's fast path beyond its a-priori step budget (strong mean damping, epsilon or
+/// |delta| near the window limit of 1000: the points of the slowest 200x100 charts of
+/// benches/budget.rs) against the Taylor reference: the passes it compares stop at 512 steps
+/// where the a-priori count asked for 2513 plus a refinement to 4096, and still meet the
+/// chart's tolerance, with the class of `floquet`.
+#[test]
+fn fast_path_beyond_the_a_priori_budget_meets_the_chart_tolerance() {
+    use sleigh_roll::analysis::integrate::CHART_TOLERANCE;
+    let cases = [
+        // default --set body.c_psi=1: xi0 = 447 with the sleigh's periodic damping.
+        (
+            1.4635678391959788,
+            0.5656565656565657,
+            2.003,
+            446.98,
+            0.2655,
+            0.84,
+        ),
+        // default, chart.epsilon = [999, 1000].
+        (-0.1, 999.5, 0.1502, -27.21, 110.41, 11.33),
+        // fig4a-periodic-damping --set body.density=100: growth to 1e232.
+        (0.5, 1.0, 3.0897, -85.37, 0.110, 3.549),
+        // default, chart.delta = [-1000, 1000].
+        (336.0, 0.01, 0.371, 49.13, 0.00184, 0.000546),
+        // Half-period path (no periodic damping): strong damping, large epsilon, both signs.
+        (1.0, 0.5, 0.0, 400.0, 0.0, 0.0),
+        (-1000.0, 1000.0, 0.7, 0.0, 0.0, 0.0),
+        (1000.0, 1000.0, 1.0, 30.0, 0.0, 0.0),
+        (2.0, 3.0, 0.0, -60.0, 0.0, 0.0),
+    ];
+    let mut worst: f64 = 0.0;
+    for (delta, epsilon, gamma, xi0, xi_cos, xi_sin) in cases {
+        let eq = HillEquation {
+            delta,
+            epsilon,
+            gamma,
+            xi0,
+            xi_cos,
+            xi_sin,
+            ..HillEquation::default()
+        };
+        // Scaled by the largest entry first: det M of the growing cases overflows f64.
+        let scaled = |m: [[f64; 2]; 2]| {
+            let s = m.iter().flatten().fold(0.0f64, |a, x| a.max(x.abs()));
+            s * max_abs_of(&m.map(|r| r.map(|x| x / s)))
+        };
+        let reference = scaled(taylor_monodromy(&eq, 2048));
+        let check = scaled(taylor_monodromy(&eq, 4096));
+        assert!(
+            ((reference - check) / check).abs() < 1e-11,
+            "{eq:?}: reference not converged: {reference:e} vs {check:e}"
+        );
+        let (fast, class) = stability(&eq);
+        let err = ((fast - reference) / reference).abs();
+        worst = worst.max(err);
+        assert!(
+            err < CHART_TOLERANCE,
+            "{eq:?}: fast {fast:e} vs reference {reference:e} (rel {err:e})"
+        );
+        assert_eq!(class, floquet(&eq).class, "{eq:?}");
+    }
+    println!("worst relative error of the fast path beyond the a-priori budget: {worst:e}");
+}
+
+/// Constant coefficients on both paths far beyond the old per-point budget (mean damping up to
+/// 2000; it was `unresolved` beyond about 650): the fast path is exact there, and a point
+/// beyond what 512-step passes resolve is `unresolved`, never a wrong number.
+#[test]
+fn strong_constant_damping_beyond_the_a_priori_budget_is_exact_or_unresolved() {
+    for &delta in &[0.9, -0.3, 2.0] {
+        for &xi0 in &[300.0, 1000.0, 2000.0, -100.0] {
+            let disc: f64 = xi0 * xi0 / 4.0 - delta;
+            let expected = (TAU * (-xi0 / 2.0 + disc.sqrt())).exp();
+            for xi_cos in [0.0, 1e-300] {
+                let eq = HillEquation {
+                    delta,
+                    xi0,
+                    xi_cos,
+                    ..HillEquation::default()
+                };
+                let (fast, class) = stability(&eq);
+                assert!(
+                    ((fast - expected) / expected).abs() < 1e-9,
+                    "delta {delta} xi0 {xi0} xi_cos {xi_cos}: {fast:e} vs {expected:e}"
+                );
+                let want = if expected > 1.0 {
+                    Class::UnstableT
+                } else {
+                    Class::Stable
+                };
+                assert_eq!(class, want, "delta {delta} xi0 {xi0} xi_cos {xi_cos}");
+            }
+        }
+    }
+    let far = HillEquation {
+        xi0: 2e4,
+        xi_cos: 0.5,
+        ..HillEquation::mathieu(1.0, 0.5)
+    };
+    let (m, class) = stability(&far);
+    assert_eq!(class, Class::Unresolved);
+    assert!(m.is_nan());
+}

@@ -225,7 +225,8 @@ pub fn evaluate_seeded(
         return unreachable;
     };
     let eq = &point.equation;
-    let (max_abs, class) = floquet::stability(eq);
+    let verdict = floquet::chart_stability(eq);
+    let (max_abs, class) = (verdict.max_abs, verdict.class);
     if class == Class::Unresolved {
         return ChartPoint {
             class,
@@ -237,10 +238,9 @@ pub fn evaluate_seeded(
         return unreachable;
     }
     let finite = |v: Option<f64>| v.filter(|x| x.is_finite());
-    let response = if layers.amplitude {
-        response::forced_response(eq)
-    } else {
-        None
+    let response = match verdict.multipliers {
+        Some(lambda) if layers.amplitude => response::forced_response_with(eq, &lambda, class),
+        _ => None,
     };
     ChartPoint {
         delta,

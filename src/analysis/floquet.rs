@@ -25,8 +25,9 @@ pub enum Class {
     /// unstable, but the multipliers cannot be printed as numbers (the exponents still can).
     Overflow,
     /// Charts only: the point needs more integration steps than a chart point's work budget
-    /// ([`integrate::CHART_MAX_STEPS`]; mean damping beyond about 650, or |delta| + epsilon
-    /// beyond about 1e5): not classified (`floquet` at the point still is).
+    /// ([`integrate::CHART_MAX_STEPS`] in all: mean damping beyond about 2400, 4800 without
+    /// periodic damping, or where its passes do not agree to [`integrate::CHART_TOLERANCE`]):
+    /// not classified (`floquet` at the point still is).
     Unresolved,
 }
 
@@ -322,24 +323,51 @@ pub fn classify(trace: f64, det: f64, zero_mean_damping: bool) -> Class {
 /// no periodic damping, since it only shifts time. max |lambda| saturates at +inf beyond the f64
 /// range, with class [`Class::Overflow`] (never NaN for finite coefficients).
 ///
-/// Bounded work: at most [`integrate::CHART_MAX_STEPS`] steps per pass. Where max |lambda| >=
-/// sqrt(det M) = exp(-pi xi0) already overflows, the class is `Overflow` without integrating;
-/// a point beyond the budget is `(NaN, Unresolved)`.
+/// Bounded work: at most [`integrate::CHART_MAX_STEPS`] steps in all (see
+/// [`integrate::spectrum_within`]). Where max |lambda| >= sqrt(det M) = exp(-pi xi0) already
+/// overflows, the class is `Overflow` without integrating; a point beyond the budget is
+/// `(NaN, Unresolved)`.
 pub fn stability(eq: &HillEquation) -> (f64, Class) {
+    let s = chart_stability(eq);
+    (s.max_abs, s.class)
+}
+
+/// The chart's verdict at one point: [`stability`] with the two multipliers.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChartStability {
+    /// max |lambda| (+inf with `Overflow`, NaN with `Unresolved`).
+    pub max_abs: f64,
+    /// The class.
+    pub class: Class,
+    /// The two multipliers, larger modulus first (None with `Overflow` and `Unresolved`;
+    /// entries may be +-inf when the larger one overflows f64).
+    pub multipliers: Option<[Complex<f64>; 2]>,
+}
+
+/// [`stability`] with the multipliers (what the chart's amplitude layer needs to tell a
+/// resonance, lambda^2 = 1, without a second, unbudgeted Floquet analysis).
+pub fn chart_stability(eq: &HillEquation) -> ChartStability {
+    let none = |max_abs: f64, class: Class| ChartStability {
+        max_abs,
+        class,
+        multipliers: None,
+    };
     if -std::f64::consts::PI * eq.xi0 >= f64::MAX.ln() {
-        return (f64::INFINITY, Class::Overflow);
+        return none(f64::INFINITY, Class::Overflow);
     }
     let Some(m) = integrate::spectrum_within(&Coefficients::of(eq), integrate::CHART_MAX_STEPS)
     else {
-        return (f64::NAN, Class::Unresolved);
+        return none(f64::NAN, Class::Unresolved);
     };
     let p = m.p;
     // det p from Abel (det M = exp(-2 pi xi0)), not from the entries (see `from_scaled_abel`).
     let det_p = (-std::f64::consts::TAU * eq.xi0 - 2.0 * m.log_scale).exp();
     let (lp, max_p) = multipliers_of(&p, det_p);
     let log_max = m.log_scale + max_p.ln();
-    (
-        log_max.exp(),
-        classify_parts(&lp, log_max, zero_mean_damping(eq)),
-    )
+    let f = m.log_scale.exp();
+    ChartStability {
+        max_abs: log_max.exp(),
+        class: classify_parts(&lp, log_max, zero_mean_damping(eq)),
+        multipliers: Some(lp.map(|l| scale_complex(l, f))),
+    }
 }

@@ -460,7 +460,7 @@ pub fn monodromy_of(c: &Coefficients) -> Mat2 {
 
 /// [`monodromy_of`] in overflow-safe form.
 pub fn monodromy_scaled(c: &Coefficients) -> ScaledMonodromy {
-    monodromy_density(c, best_method(c), PRECISE_DENSITY, MAX_STEPS)
+    monodromy_density(c, best_method(c), PRECISE_DENSITY, MAX_STEPS, false)
         .expect("MAX_STEPS is the cap of steps_for")
 }
 
@@ -475,20 +475,25 @@ fn best_method(c: &Coefficients) -> Method {
 /// The monodromy matrix by a chosen method (HalfPeriod requires xc = xs = es = 0; it falls back
 /// to FullPeriod otherwise).
 pub fn monodromy_with(c: &Coefficients, method: Method) -> Mat2 {
-    monodromy_density(c, method, PRECISE_DENSITY, MAX_STEPS)
+    monodromy_density(c, method, PRECISE_DENSITY, MAX_STEPS, false)
         .expect("MAX_STEPS is the cap of steps_for")
         .matrix()
 }
 
 /// M with a first pass of `density` steps per unit tau per unit sqrt(w + 1), refined where
-/// max |lambda| is ill conditioned; None when the first pass needs more than `max_steps` steps
-/// (a refinement is capped at `max_steps`).
+/// max |lambda| is ill conditioned; None when the first pass needs more than `max_steps` steps.
+/// A refinement is capped at `max_steps` steps, or at what is left of them after the first
+/// pass when `total` (the chart's per-point budget: both passes together).
 fn monodromy_density(
     c: &Coefficients,
     method: Method,
     density: f64,
     max_steps: usize,
+    total: bool,
 ) -> Option<ScaledMonodromy> {
+    let refine_cap = |steps: usize| {
+        if total { max_steps - steps } else { max_steps }
+    };
     let half_ok = c.xc == 0.0 && c.xs == 0.0 && c.es == 0.0;
     let log_scale = -PI * c.x0;
     if method == Method::HalfPeriod && half_ok {
@@ -508,8 +513,10 @@ fn monodromy_density(
             unfold_half_scaled(&p, log)
         };
         let (mut mphi, mut log_phi) = with_table(steps, true, run);
-        if let Some(n) = refined_steps(&mphi, w, PI, steps) {
-            (mphi, log_phi) = with_table(n.min(max_steps), true, run);
+        if let Some(n) = refined_steps(&mphi, w, PI, steps)
+            && refine_cap(steps) > steps
+        {
+            (mphi, log_phi) = with_table(n.min(refine_cap(steps)), true, run);
         }
         // M_psi = exp(-pi x0) S M_phi S^{-1}, S = [[1, 0], [-x0/2, 1]].
         let s = -0.5 * c.x0;
@@ -533,8 +540,10 @@ fn monodromy_density(
         }
         let (mut p, mut log_p) = with_table(steps, false, |t| propagate_log(c, t));
         // The refinement criterion is invariant under scaling, so p stands in for M.
-        if let Some(n) = refined_steps(&p, w, TAU, steps) {
-            (p, log_p) = with_table(n.min(max_steps), false, |t| propagate_log(c, t));
+        if let Some(n) = refined_steps(&p, w, TAU, steps)
+            && refine_cap(steps) > steps
+        {
+            (p, log_p) = with_table(n.min(refine_cap(steps)), false, |t| propagate_log(c, t));
         }
         Some(ScaledMonodromy {
             p,
@@ -543,21 +552,117 @@ fn monodromy_density(
     }
 }
 
+/// The work budget of one chart point: at most this many Magnus steps in all (every pass
+/// together). Points whose a-priori step count is small get the calibrated first pass and one
+/// refinement within it; larger ones the step-doubling passes of [`spectrum_within`] (64, 128,
+/// 256, 512 steps; the first of them at most 256 for two to fit), which reach a frequency scale
+/// w of about 1.5e6 (mean damping about 2400) on the full period and 6e6 (mean damping about
+/// 4800) on the half period, where the passes agree (benches/budget.rs measures the cost).
+pub const CHART_MAX_STEPS: usize = 1024;
+
+/// Up to this a-priori step count ([`steps_for`] at `BASE_DENSITY`) a chart point gets the
+/// calibrated first pass and refinement (the accuracy box of the tests); beyond it, passes
+/// checked against each other.
+const A_PRIORI_MAX: usize = 256;
+
+/// The first step count of the doubling passes.
+const DOUBLING_START: usize = 64;
+
+/// Largest h sqrt(w + 1) of one doubling pass: a step then grows the propagator by at most
+/// e^30, so the 16 steps between renormalisations stay far inside the f64 range.
+const MAX_STEP_SCALE: f64 = 30.0;
+
+/// Predicted relative error of max |lambda| up to which a chart point is still classified when
+/// its last pass within the budget has not reached `TARGET` (a chart, unlike `floquet`, trades
+/// digits for a bounded cost); beyond it the point is `None` (class `unresolved`).
+pub const CHART_TOLERANCE: f64 = 1e-6;
+
+/// One pass of `steps` Magnus steps: the monodromy as [`monodromy_density`] forms it.
+fn chart_pass(c: &Coefficients, half: bool, steps: usize) -> ScaledMonodromy {
+    let log_scale = -PI * c.x0;
+    if half {
+        let run = |t: &TauTable| {
+            let (p, log) = propagate_mathieu_log(c.delta - 0.25 * c.x0 * c.x0, c.ec, t);
+            unfold_half_scaled(&p, log)
+        };
+        let (mphi, log_phi) = with_table(steps, true, run);
+        let s = -0.5 * c.x0;
+        let sm = [
+            mphi[0],
+            mphi[1],
+            mphi[2] + s * mphi[0],
+            mphi[3] + s * mphi[1],
+        ];
+        ScaledMonodromy {
+            p: [sm[0] - s * sm[1], sm[1], sm[2] - s * sm[3], sm[3]],
+            log_scale: log_scale + log_phi,
+        }
+    } else {
+        let (p, log_p) = with_table(steps, false, |t| propagate_log(c, t));
+        ScaledMonodromy {
+            p,
+            log_scale: log_scale + log_p,
+        }
+    }
+}
+
+/// What a chart point's verdict is made of, as [`crate::analysis::floquet::stability`] forms
+/// it from M = e^log_scale p: ln max |lambda|, the half trace of p, and the modulus scale of p's
+/// multipliers (max of |tr p| / 2, sqrt |disc|, sqrt det p).
+fn verdict_parts(m: &ScaledMonodromy, x0: f64) -> (f64, f64, f64) {
+    let p = &m.p;
+    let half = 0.5 * (p[0] + p[3]);
+    let skew = 0.5 * (p[0] - p[3]);
+    let disc = skew * skew + p[1] * p[2];
+    // sqrt(det p), det p = det M e^(-2 log_scale) = e^(-2 pi x0 - 2 log_scale) (Abel).
+    let root_det = (-PI * x0 - m.log_scale).exp();
+    let log_max = if disc < 0.0 {
+        -PI * x0
+    } else {
+        m.log_scale + (half.abs() + disc.sqrt()).ln()
+    };
+    (
+        log_max,
+        half,
+        half.abs().max(disc.abs().sqrt()).max(root_det),
+    )
+}
+
+/// The predicted error of the verdict of the finer pass `fine` from its difference to the
+/// coarser pass `coarse` with half the steps: the change of ln max |lambda| and of the half
+/// trace (relative to the multipliers' scale; it decides between a complex pair and a real
+/// one), divided by 15 (a sixth-order method gains 64 per doubling; 15 leaves a factor 4).
+/// Infinite when either pass is not finite.
+fn doubling_error(coarse: &ScaledMonodromy, fine: &ScaledMonodromy, x0: f64) -> f64 {
+    let (la, ha, _) = verdict_parts(coarse, x0);
+    let (lb, hb, scale) = verdict_parts(fine, x0);
+    let ha = ha * (coarse.log_scale - fine.log_scale).exp();
+    let e = (lb - la).abs().max((hb - ha).abs() / scale) / 15.0;
+    if e.is_nan() { f64::INFINITY } else { e }
+}
+
 /// The chart's fast path: a monodromy good for the multipliers (max |lambda| to ~1e-10) but not
 /// necessarily for every entry. Without periodic damping the phase gamma only shifts time (M is
 /// similar to the gamma = 0 one), so the half-period trick applies for every gamma.
-pub fn spectrum(c: &Coefficients) -> ScaledMonodromy {
-    spectrum_within(c, MAX_STEPS).expect("MAX_STEPS is the cap of steps_for")
+/// None where its passes do not agree (see [`spectrum_within`]).
+pub fn spectrum(c: &Coefficients) -> Option<ScaledMonodromy> {
+    spectrum_within(c, MAX_STEPS)
 }
 
-/// The work budget of one chart point: at most this many Magnus steps per pass (a first pass and
-/// at most one refinement). It resolves frequency scales w up to about 1e5 (mean damping up to
-/// about 650, or |delta| + epsilon up to 1e5) at h sqrt(w + 1) <= 0.5, where the first pass is
-/// accurate to about 1e-6 relative.
-pub const CHART_MAX_STEPS: usize = 4096;
-
-/// [`spectrum`] within a budget of `max_steps` steps per pass; None when the first pass alone
-/// would need more (the point is beyond what the budget resolves).
+/// [`spectrum`] within a budget of `max_steps` Magnus steps in all; None when the point is beyond
+/// what the budget resolves.
+///
+/// Where the a-priori step count (BASE_DENSITY steps per unit tau per unit sqrt(w + 1)) is at
+/// most `A_PRIORI_MAX`, the calibrated first pass and one refinement, within the budget. Beyond
+/// it the a-priori count overestimates the work by far where the large part of w is constant
+/// (strong mean damping, |delta| >> epsilon): exp(Omega) is exact for constant coefficients,
+/// so the Magnus error comes from the periodic terms only (measured at xi0 = 400: 1e-11 with
+/// 512 steps where the a-priori count is 2513 plus a refinement to 4096). There the passes of
+/// 64, 128, 256, ... steps (at least w + 1 / `MAX_STEP_SCALE`^2 per step) are compared: with
+/// the difference d of the entries of two consecutive passes, d / 15 (a sixth-order method
+/// gains 64 per doubling; 15 leaves a factor 4) bounds the error of the finer one. The first
+/// pass whose max |lambda| is then within `TARGET` is returned; when the budget ends first, the
+/// last pass if within `CHART_TOLERANCE`, else None.
 pub fn spectrum_within(c: &Coefficients, max_steps: usize) -> Option<ScaledMonodromy> {
     let c = if c.xc == 0.0 && c.xs == 0.0 {
         Coefficients {
@@ -568,7 +673,49 @@ pub fn spectrum_within(c: &Coefficients, max_steps: usize) -> Option<ScaledMonod
     } else {
         *c
     };
-    monodromy_density(&c, best_method(&c), BASE_DENSITY, max_steps)
+    let method = best_method(&c);
+    let half = method == Method::HalfPeriod;
+    let (w, length) = if half {
+        let mathieu = Coefficients {
+            delta: c.delta - 0.25 * c.x0 * c.x0,
+            ec: c.ec,
+            ..Coefficients::default()
+        };
+        (mathieu.frequency_scale(), PI)
+    } else {
+        (c.frequency_scale(), TAU)
+    };
+    if steps_for(w, length, BASE_DENSITY) <= A_PRIORI_MAX {
+        return monodromy_density(&c, method, BASE_DENSITY, max_steps, true);
+    }
+    // Doubling passes from the smallest count whose steps stay within MAX_STEP_SCALE.
+    let least = length * (w + 1.0).sqrt() / MAX_STEP_SCALE;
+    if least.is_nan() || least > max_steps as f64 {
+        return None;
+    }
+    let mut n = DOUBLING_START;
+    while (n as f64) < least {
+        n *= 2;
+    }
+    if 3 * n > max_steps {
+        return None;
+    }
+    let mut prev = chart_pass(&c, half, n);
+    let mut spent = n;
+    let mut last = None;
+    while spent + 2 * n <= max_steps {
+        n *= 2;
+        spent += n;
+        let m = chart_pass(&c, half, n);
+        let err = doubling_error(&prev, &m, c.x0);
+        if err <= TARGET {
+            return Some(m);
+        }
+        last = Some((m, err));
+        prev = m;
+    }
+    last.filter(|&(_, err)| err <= CHART_TOLERANCE)
+        .map(|(m, _)| m)
 }
 
 /// Right-hand side of the forced equation `eq:non_hom_lin`: (psi, psi') -> (psi', psi'').

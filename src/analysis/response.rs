@@ -144,8 +144,22 @@ pub fn forced_response(eq: &HillEquation) -> Option<ForcedResponse> {
         return None;
     }
     let f = floquet::floquet(eq);
+    forced_response_with(eq, &f.multipliers, f.class)
+}
+
+/// [`forced_response`] from the multipliers and class of the homogeneous equation already
+/// known (the chart's, [`floquet::chart_stability`]: its per-point work budget then holds for
+/// the amplitude layer too).
+pub fn forced_response_with(
+    eq: &HillEquation,
+    multipliers: &[Complex<f64>; 2],
+    class: Class,
+) -> Option<ForcedResponse> {
+    if eq.validate().is_err() {
+        return None;
+    }
     let one = Complex::new(1.0, 0.0);
-    let resonant = f.multipliers.iter().any(|l| {
+    let resonant = multipliers.iter().any(|l| {
         !(l.re.is_finite() && l.im.is_finite()) || (l * l - one).norm() < RESONANCE_TOLERANCE
     });
     if resonant {
@@ -154,7 +168,7 @@ pub fn forced_response(eq: &HillEquation) -> Option<ForcedResponse> {
     let amplitude = periodic_amplitude(eq)?;
     Some(ForcedResponse {
         amplitude,
-        attracting: f.class == Class::Stable,
+        attracting: class == Class::Stable,
     })
 }
 
