@@ -342,11 +342,18 @@ fn a_stable_orbit_is_where_a_long_direct_simulation_goes() {
     let s = a.settled.unwrap();
     assert_eq!(s.class, SettledClass::Periodic);
     assert!(s.same_orbit);
+    // Its max |psi| is the direct simulation's over its last period (400 samples).
+    let last: Vec<f64> = (0..=400)
+        .map(|k| t_end - o.period + o.period * k as f64 / 400.0)
+        .collect();
+    let direct = sleigh::simulate(&body, ph.gait, init, t_end, &last)
+        .unwrap()
+        .iter()
+        .fold(0.0f64, |m, st| m.max(st.psi.abs()));
     assert!(
-        (s.max_abs_psi - o.max_abs_psi).abs() < 1e-4,
-        "{} vs {}",
-        s.max_abs_psi,
-        o.max_abs_psi
+        (s.max_abs_psi - direct).abs() < 1e-4,
+        "{} vs {direct}",
+        s.max_abs_psi
     );
     assert_eq!(a.agreement, Some(Agreement::BothStable));
 }

@@ -243,10 +243,15 @@ pub fn variational(body: &Body, gait: Gait, t0: f64, y0: &State, steps: usize) -
         let (fy, j) = full::field_and_jacobian(body, gait, t, &y);
         let mut out = [0.0; AUG];
         out[..4].copy_from_slice(&fy);
-        for r in 0..4 {
+        // Phi' = J Phi; the last row of J is e_psidot (psi' = psidot), so the last row of
+        // Phi' is the psidot row of Phi.
+        for r in 0..3 {
             for c in 0..4 {
                 out[4 + 4 * r + c] = (0..4).map(|k| j[r][k] * z[4 + 4 * k + c]).sum();
             }
+        }
+        for c in 0..4 {
+            out[4 + 4 * PSI + c] = z[4 + 4 * PSI_DOT + c];
         }
         out[20] = j[0][0] + j[1][1] + j[2][2] + j[3][3];
         out[21] = y[U];

@@ -61,8 +61,9 @@ impl std::fmt::Display for SettledClass {
 pub struct Settled {
     /// How the motion ended.
     pub class: SettledClass,
-    /// max |psi|, rad: periodic, over one more period from the converged state (the periodic
-    /// motion itself, without the transient); not settled, over the last [`LAST_PERIODS`]
+    /// max |psi|, rad: periodic, the orbit's [`PeriodicOrbit::max_abs_psi`] where the motion
+    /// reached the stable orbit found (`same_orbit`), else over one more period from the
+    /// converged state (the periodic motion itself, without the transient); not settled, over the last [`LAST_PERIODS`]
     /// periods integrated; capsized, the |psi| at which it passed pi/2 (at the step where it
     /// did).
     pub max_abs_psi: f64,
@@ -124,8 +125,18 @@ pub fn settle(
         maxima[(k - 1) % LAST_PERIODS] = peak;
         let on_orbit =
             |y: &State, o: &PeriodicOrbit| distance(y, &o.y0, gait.omega, b) < SAME_ORBIT;
-        let same = stable_orbit.is_some_and(|o| on_orbit(&y, o));
-        if same || distance(&y, &prev, gait.omega, b) < CONVERGED {
+        let same = stable_orbit.filter(|o| on_orbit(&y, o));
+        if let Some(o) = same {
+            // On the stable orbit: the periodic motion is that orbit, whose max |psi| over a
+            // period is known (no further period integrated).
+            return Settled {
+                class: SettledClass::Periodic,
+                max_abs_psi: o.max_abs_psi,
+                same_orbit: true,
+                periods: k,
+            };
+        }
+        if distance(&y, &prev, gait.omega, b) < CONVERGED {
             // One more period from the converged state: the periodic motion's own max |psi|.
             let mut z = y;
             let mut peak = z[PSI].abs();
@@ -136,7 +147,7 @@ pub fn settle(
             return Settled {
                 class: SettledClass::Periodic,
                 max_abs_psi: peak,
-                same_orbit: same || orbit.is_some_and(|o| on_orbit(&y, o)),
+                same_orbit: orbit.is_some_and(|o| on_orbit(&y, o)),
                 periods: k,
             };
         }

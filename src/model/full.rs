@@ -23,22 +23,22 @@ pub const PSI: usize = 3;
 /// The reduced state (u m/s, thetadot rad/s, psidot rad/s, psi rad).
 pub type State = [f64; 4];
 
-/// The inverse of a 3x3 matrix (adjugate over determinant).
+/// The inverse of the mass matrix (adjugate over determinant). M is symmetric with
+/// M_13 = M_31 = 0, so only six cofactors are computed, without their products with those
+/// zeros (the values of the general 3x3 adjugate, whose zero products are exact zeros), and
+/// six divisions instead of nine.
 #[inline]
-fn inverse3(m: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
-    let c = |i: usize, j: usize| {
-        let (i1, i2) = ((i + 1) % 3, (i + 2) % 3);
-        let (j1, j2) = ((j + 1) % 3, (j + 2) % 3);
-        m[i1][j1] * m[i2][j2] - m[i1][j2] * m[i2][j1]
-    };
-    let det = m[0][0] * c(0, 0) + m[0][1] * c(0, 1) + m[0][2] * c(0, 2);
-    let mut inv = [[0.0; 3]; 3];
-    for (i, row) in inv.iter_mut().enumerate() {
-        for (j, v) in row.iter_mut().enumerate() {
-            *v = c(j, i) / det;
-        }
-    }
-    inv
+fn inverse_mass(m: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    let (a, b, c, d, e) = (m[0][0], m[0][1], m[1][1], m[1][2], m[2][2]);
+    let c00 = c * e - d * d;
+    let c01 = -(b * e);
+    let c02 = b * d;
+    let det = a * c00 + b * c01;
+    let (i00, i01, i02) = (c00 / det, c01 / det, c02 / det);
+    let i11 = a * e / det;
+    let i12 = -(a * d) / det;
+    let i22 = (a * c - b * b) / det;
+    [[i00, i01, i02], [i01, i11, i12], [i02, i12, i22]]
 }
 
 #[inline]
@@ -70,7 +70,7 @@ fn terms(body: &Body, gait: Gait, t: f64, y: &State) -> Terms {
     let (s, co) = y[PSI].sin_cos();
     let forcing = (gait.omega * t).sin();
     let eta = [y[U], y[THETA_DOT], y[PSI_DOT]];
-    let m_inv = inverse3(&mass_matrix_sc(body, s, co));
+    let m_inv = inverse_mass(&mass_matrix_sc(body, s, co));
     let c = coriolis_sc(body, s, co, eta[2], eta[1]);
     let g = body.net_mass() * body.params.gravity * body.params.h * s;
     let torque = -gait.amplitude * forcing * co;
