@@ -3,7 +3,7 @@
 //! finishes a 200 x 100 chart (the stability layer and the preset's layers) in under 1 s on 2
 //! cores. Each field is sampled at the extremes of its accepted range and a few interior
 //! values; every (preset, field, value) that loads is charted once (the scan, printed with
-//! its worst cases), then the three slowest are measured by criterion.
+//! its worst cases and a summary line), then the slowest is measured by criterion.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use sleigh_roll::analysis::chart::sweep;
@@ -15,13 +15,13 @@ use std::sync::atomic::AtomicBool;
 use std::time::{Duration, Instant};
 
 /// Positive fields without an upper bound: (0, inf).
-const POSITIVE: &[&str] = &["1e-300", "1e-6", "0.01", "1", "100", "1e6", "1e300"];
-/// Non-negative fields (damping coefficients): [0, inf).
-const NON_NEGATIVE: &[&str] = &["0", "1e-300", "0.01", "1", "2", "100", "1e6", "1e300"];
+/// (The extremes, and interior values where the cost peaked in earlier scans: 0.01, 1, 100;
+/// 1e-6 and 1e6 were dropped to keep the scan at a few minutes, never among the slowest.)
+const POSITIVE: &[&str] = &["1e-300", "0.01", "1", "100", "1e300"];
+/// Non-negative fields (damping coefficients): [0, inf). c_psi = 1 and 2 were the slowest.
+const NON_NEGATIVE: &[&str] = &["0", "1e-300", "1", "2", "100", "1e300"];
 /// Any finite number.
-const FINITE: &[&str] = &[
-    "-1e300", "-1e6", "-100", "-1", "-0.01", "0", "0.01", "1", "100", "1e6", "1e300",
-];
+const FINITE: &[&str] = &["-1e300", "-100", "-1", "0", "1", "100", "1e300"];
 
 /// The fields of a preset's mode with the values sampled for each.
 fn fields(mode: Mode) -> Vec<(&'static str, &'static [&'static str])> {
@@ -197,12 +197,17 @@ fn bench_budget(c: &mut Criterion) {
     let mut g = c.benchmark_group("budget");
     g.sample_size(10);
     g.warm_up_time(Duration::from_millis(500));
-    for case in cases.iter().take(3) {
+    for case in cases.iter().take(1) {
         let id = format!("{} {}", case.preset, case.assignment);
         g.bench_function(id, |b| b.iter(|| chart(&case.scenario).0));
     }
     g.finish();
 }
 
-criterion_group!(benches, bench_budget);
+criterion_group! {
+    name = benches;
+    // No HTML plots: criterion's plotters backend panics without a system font.
+    config = Criterion::default().without_plots();
+    targets = bench_budget
+}
 criterion_main!(benches);

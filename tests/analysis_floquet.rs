@@ -384,7 +384,12 @@ fn strongly_unstable_points_keep_their_accuracy() {
         for eq in [
             HillEquation::mathieu(d, 0.0),
             HillEquation {
-                xi_cos: 1e-300, // forces the full-period path
+                xi_cos: 1e-300, // forces the full-period path (of `floquet`; the chart's
+                // fast path drops coefficients below 1e-200, subnormal in its products)
+                ..HillEquation::mathieu(d, 0.0)
+            },
+            HillEquation {
+                xi_cos: 1e-150, // forces the full-period path of both
                 ..HillEquation::mathieu(d, 0.0)
             },
         ] {
@@ -438,7 +443,7 @@ fn strong_constant_damping_is_exact_on_both_paths() {
             };
             // Half-period path (no periodic damping) and full-period path (a negligible
             // periodic damping term forces it).
-            for xi_cos in [0.0, 1e-300] {
+            for xi_cos in [0.0, 1e-150, 1e-300] {
                 let eq = HillEquation {
                     delta,
                     xi0,
@@ -547,7 +552,7 @@ fn strong_constant_damping_beyond_the_a_priori_budget_is_exact_or_unresolved() {
         for &xi0 in &[300.0, 1000.0, 2000.0, -100.0] {
             let disc: f64 = xi0 * xi0 / 4.0 - delta;
             let expected = (TAU * (-xi0 / 2.0 + disc.sqrt())).exp();
-            for xi_cos in [0.0, 1e-300] {
+            for xi_cos in [0.0, 1e-150, 1e-300] {
                 let eq = HillEquation {
                     delta,
                     xi0,

@@ -234,3 +234,53 @@ fn forced_response_exists_without_stability_and_not_on_transition_curves() {
     eq.epsilon = 0.0;
     assert_eq!(forced_response(&eq), None);
 }
+
+/// The chart's amplitude layer (`forced_response_with` on the chart's multipliers) within its
+/// harmonic budget: equal to `forced_response` (and to the RK4 periodic orbit) where the
+/// response needs few harmonics, empty where it needs more than `CHART_MAX_HARMONIC`.
+#[test]
+fn chart_amplitude_within_its_harmonic_budget() {
+    use sleigh_roll::analysis::floquet::chart_stability;
+    use sleigh_roll::analysis::response::forced_response_with;
+    let forcing = forced_eq().forcing;
+    for (delta, epsilon, xi0) in [
+        (0.7, 0.3, 0.3),
+        (2.0, 1.0, 0.05),
+        (0.3, 0.5, 0.0),
+        (6.0, 2.0, 0.2),
+    ] {
+        let eq = HillEquation {
+            delta,
+            epsilon,
+            xi0,
+            forcing,
+            ..forced_eq()
+        };
+        let v = chart_stability(&eq);
+        let chart = forced_response_with(&eq, &v.multipliers.unwrap(), v.class).unwrap();
+        let full = forced_response(&eq).unwrap();
+        assert!(
+            (chart.amplitude - full.amplitude).abs() < 1e-12 * full.amplitude,
+            "{eq:?}: {} vs {}",
+            chart.amplitude,
+            full.amplitude
+        );
+        assert_eq!(chart.attracting, full.attracting);
+        let rk4 = periodic_amplitude_rk4(&eq).unwrap();
+        assert!((chart.amplitude - rk4).abs() < 1e-4 * rk4, "{eq:?}: {rk4}");
+    }
+    // w = 915 needs about 4 sqrt(915) + 15 = 135 harmonics: beyond the chart's 127.
+    let far = HillEquation {
+        delta: 904.7,
+        epsilon: 10.0,
+        xi0: 0.3,
+        forcing,
+        ..forced_eq()
+    };
+    let v = chart_stability(&far);
+    assert_eq!(
+        forced_response_with(&far, &v.multipliers.unwrap(), v.class),
+        None
+    );
+    assert!(forced_response(&far).is_some());
+}

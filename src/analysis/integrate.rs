@@ -664,6 +664,18 @@ pub fn spectrum(c: &Coefficients) -> Option<ScaledMonodromy> {
 /// pass whose max |lambda| is then within `TARGET` is returned; when the budget ends first, the
 /// last pass if within `CHART_TOLERANCE`, else None.
 pub fn spectrum_within(c: &Coefficients, max_steps: usize) -> Option<ScaledMonodromy> {
+    // Coefficients below 1e-200 change nothing a chart shows, but their products with the step
+    // tables are subnormal numbers, about 100 times slower (a chart with epsilon <= 1e-300 took
+    // 230 us a point): they are dropped.
+    let flush = |x: f64| if x.abs() < 1e-200 { 0.0 } else { x };
+    let c = &Coefficients {
+        delta: flush(c.delta),
+        ec: flush(c.ec),
+        es: flush(c.es),
+        x0: flush(c.x0),
+        xc: flush(c.xc),
+        xs: flush(c.xs),
+    };
     let c = if c.xc == 0.0 && c.xs == 0.0 {
         Coefficients {
             ec: c.ec.hypot(c.es),

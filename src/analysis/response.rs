@@ -144,7 +144,7 @@ pub fn forced_response(eq: &HillEquation) -> Option<ForcedResponse> {
         return None;
     }
     let f = floquet::floquet(eq);
-    forced_response_with(eq, &f.multipliers, f.class)
+    response_from(eq, &f.multipliers, f.class, MAX_HARMONIC)
 }
 
 /// [`forced_response`] from the multipliers and class of the homogeneous equation already
@@ -154,6 +154,15 @@ pub fn forced_response_with(
     eq: &HillEquation,
     multipliers: &[Complex<f64>; 2],
     class: Class,
+) -> Option<ForcedResponse> {
+    response_from(eq, multipliers, class, CHART_MAX_HARMONIC)
+}
+
+fn response_from(
+    eq: &HillEquation,
+    multipliers: &[Complex<f64>; 2],
+    class: Class,
+    max_harmonic: usize,
 ) -> Option<ForcedResponse> {
     if eq.validate().is_err() {
         return None;
@@ -165,12 +174,18 @@ pub fn forced_response_with(
     if resonant {
         return None;
     }
-    let amplitude = periodic_amplitude(eq)?;
+    let amplitude = periodic_amplitude_within(eq, max_harmonic)?;
     Some(ForcedResponse {
         amplitude,
         attracting: class == Class::Stable,
     })
 }
+
+/// Largest harmonic index of the chart's amplitude layer ([`forced_response_with`]): its work
+/// budget (64 unknowns; the maximum is sampled at 8 x 64 points). Harmonics up to about
+/// 2 sqrt(w) matter (w = |delta| + epsilon + |xi0| + |xi periodic|), so the chart's amplitude
+/// is empty beyond about w = 780, or where 127 harmonics leave a tail above 1e-14.
+pub const CHART_MAX_HARMONIC: usize = 127;
 
 /// Max |psi| (rad) of the steady (4 pi-periodic) forced response (Fig. 9); None when the
 /// homogeneous equation is not asymptotically stable (all |lambda| < 1), or the coefficients are
@@ -192,15 +207,34 @@ pub fn steady_amplitude(eq: &HillEquation) -> Option<f64> {
 
 /// Max |psi| of the harmonic-balance periodic solution (no stability check).
 fn periodic_amplitude(eq: &HillEquation) -> Option<f64> {
-    let a = steady_harmonics(eq)?;
-    let m = 8 * a.len().max(8);
+    periodic_amplitude_within(eq, MAX_HARMONIC)
+}
+
+/// [`periodic_amplitude`] with at most `max_harmonic` harmonics (None when the tail of the
+/// balance is not negligible by then).
+fn periodic_amplitude_within(eq: &HillEquation, max_harmonic: usize) -> Option<f64> {
+    let a = steady_harmonics_within(eq, max_harmonic)?;
+    // The chart locates the maximum on the harmonics above 1e-9 of the largest only (the
+    // sampling costs m x len; the tail moves a sample by < 1e-9 len of the amplitude), then
+    // evaluates and polishes it with all of them.
+    let located = if max_harmonic < MAX_HARMONIC {
+        let big = a.iter().fold(0.0f64, |m, z| m.max(z.norm()));
+        let last = a.iter().rposition(|z| z.norm() > 1e-9 * big).unwrap_or(0);
+        &a[..=last]
+    } else {
+        &a[..]
+    };
+    let m = 8 * located.len().max(8);
     let mut best = (0.0f64, 0.0f64);
     for j in 0..m {
         let tau = TAU * j as f64 / m as f64;
-        let v = psi_at(&a, tau).abs();
+        let v = psi_at(located, tau).abs();
         if v > best.0 {
             best = (v, tau);
         }
+    }
+    if located.len() < a.len() {
+        best.0 = psi_at(&a, best.1).abs();
     }
     let mut tau = best.1;
     for _ in 0..4 {
@@ -224,11 +258,20 @@ const MAX_HARMONIC: usize = 1023;
 /// The coefficients a_k (k = 1, 3, 5, ...) of the steady response
 /// psi = 2 Re sum_k a_k e^{i k tau / 2}; None if the balance is singular (resonance).
 pub fn steady_harmonics(eq: &HillEquation) -> Option<Vec<Complex<f64>>> {
+    steady_harmonics_within(eq, MAX_HARMONIC)
+}
+
+/// [`steady_harmonics`] with at most `max_harmonic` (< MAX_HARMONIC: None when the tail is
+/// still above 1e-14 there; MAX_HARMONIC: the last balance, whatever its tail).
+fn steady_harmonics_within(eq: &HillEquation, max_harmonic: usize) -> Option<Vec<Complex<f64>>> {
     let w = eq.delta.abs() + eq.epsilon.abs() + eq.xi0.abs() + eq.xi_cos.hypot(eq.xi_sin);
     // Harmonics up to about 2 sqrt(w) matter; never more than MAX_HARMONIC (the float-to-int
     // cast saturates, so absurd coefficients cannot overflow or allocate without bound).
-    let mut k_max =
-        (2 * ((2.0 * w.sqrt()).min(MAX_HARMONIC as f64) as usize) + 15).min(MAX_HARMONIC);
+    let wanted = 2 * ((2.0 * w.sqrt()).min(MAX_HARMONIC as f64) as usize) + 15;
+    if max_harmonic < MAX_HARMONIC && wanted > max_harmonic {
+        return None;
+    }
+    let mut k_max = wanted.min(MAX_HARMONIC);
     loop {
         let a = solve_balance(eq, k_max)?;
         let big = a.iter().fold(0.0f64, |m, z| m.max(z.norm()));
@@ -236,7 +279,10 @@ pub fn steady_harmonics(eq: &HillEquation) -> Option<Vec<Complex<f64>>> {
         if tail <= 1e-14 * big || k_max >= MAX_HARMONIC {
             return Some(a);
         }
-        k_max = (2 * k_max + 1).min(MAX_HARMONIC);
+        if k_max >= max_harmonic {
+            return None;
+        }
+        k_max = (2 * k_max + 1).min(max_harmonic);
     }
 }
 
