@@ -307,3 +307,35 @@ fn a_huge_initial_roll_draws_finite_axes() {
         check("hill", mutated.as_bytes()).unwrap_or_else(|why| panic!("psi0 = {v}: {why}"));
     }
 }
+
+#[test]
+fn an_axis_window_near_the_f64_range_draws_promptly() {
+    // Found by an exhaustive single-literal scan: `x_range = [0.02, 1e308]` on the gait plane
+    // made the canvas map a curve's end to subpixel ~1.6e10 (the product (x - x0) * resolution
+    // overflowed f64), and its line drawing walked every subpixel up to it: the frame never
+    // finished. Such windows are now drawn in normalised coordinates.
+    let text = preset::builtin_text("gait-plane").unwrap();
+    assert!(text.contains("x_range = [0.02, 1.0]"));
+    for w in ["[0.02, 1e308]", "[-1e308, 1e307]"] {
+        let mutated = text.replace("x_range = [0.02, 1.0]", &format!("x_range = {w}"));
+        let (tx, rx) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            let _ = tx.send(check("gait-plane", mutated.as_bytes()));
+        });
+        let r = rx
+            .recv_timeout(std::time::Duration::from_secs(60))
+            .unwrap_or_else(|_| panic!("x_range = {w}: no frame within 60 s"));
+        r.unwrap_or_else(|why| panic!("x_range = {w}: {why}"));
+    }
+}
+
+#[test]
+fn an_axis_window_wider_than_f64_is_refused_naming_the_field() {
+    let text = preset::builtin_text("gait-plane").unwrap();
+    let mutated = text.replace("x_range = [0.02, 1.0]", "x_range = [-1e308, 1e308]");
+    let e = preset::parse(&mutated, "g.toml").unwrap_err().to_string();
+    assert!(
+        e.starts_with("g.toml:") && e.contains("chart.x_range") && e.contains("width"),
+        "{e}"
+    );
+}

@@ -115,19 +115,26 @@ fn finite(field: &str, value: f64) -> Result<(), ScenarioError> {
     }
 }
 
-/// A window [min, max]: both finite, min < max.
+/// A window [min, max]: both finite, min < max, and a finite width max - min (a chart's grid
+/// steps through it).
 fn window(field: &str, w: [f64; 2]) -> Result<(), ScenarioError> {
     finite(field, w[0])?;
     finite(field, w[1])?;
-    if w[0] < w[1] {
-        Ok(())
-    } else {
-        Err(ScenarioError::EmptyWindow {
+    if !(w[0] < w[1]) {
+        return Err(ScenarioError::EmptyWindow {
             field: field.to_string(),
             min: w[0],
             max: w[1],
-        })
+        });
     }
+    if !(w[1] - w[0]).is_finite() {
+        return Err(ScenarioError::range(
+            field,
+            "a window [min, max] whose width max - min is finite",
+            format!("[{:e}, {:e}]", w[0], w[1]),
+        ));
+    }
+    Ok(())
 }
 
 /// How the point (delta, epsilon) becomes a Hill equation.

@@ -238,10 +238,28 @@ fn draw_canvas(buf: &mut Buffer, r: Rect, plot: &Plot, th: &Theme, m: Marker) {
         _ => symbols::Marker::Braille,
     };
     let res = resolution(m, r);
+    // The canvas maps x to a subpixel as (x - x0) * (res - 1) / (x1 - x0): beyond f64 for
+    // windows near the f64 range, where its line drawing would then walk ~1e10 subpixels.
+    // Such windows are drawn in coordinates normalised to [0, 1] (halves first: no overflow).
+    let fits = |(lo, hi): (f64, f64), n: usize| ((hi - lo) * n as f64).is_finite();
+    let normalise = !(fits(plot.x, res.0) && fits(plot.y, res.1));
+    let unit = |v: f64, (lo, hi): (f64, f64)| (v / 2.0 - lo / 2.0) / (hi / 2.0 - lo / 2.0);
+    let at = |p: (f64, f64)| {
+        if normalise {
+            (unit(p.0, plot.x), unit(p.1, plot.y))
+        } else {
+            p
+        }
+    };
+    let (xb, yb) = if normalise {
+        ([0.0, 1.0], [0.0, 1.0])
+    } else {
+        ([plot.x.0, plot.x.1], [plot.y.0, plot.y.1])
+    };
     let canvas = Canvas::default()
         .marker(marker)
-        .x_bounds([plot.x.0, plot.x.1])
-        .y_bounds([plot.y.0, plot.y.1])
+        .x_bounds(xb)
+        .y_bounds(yb)
         .paint(|ctx| {
             for (k, item) in plot.items.iter().enumerate() {
                 // A new canvas layer replaces the cells it touches. Without colour, lines and
@@ -271,6 +289,7 @@ fn draw_canvas(buf: &mut Buffer, r: Rect, plot: &Plot, th: &Theme, m: Marker) {
                             if [a.0, a.1, b.0, b.1].iter().all(|v| v.is_finite()) {
                                 let (a, b) = clip(a, b, plot.x, plot.y);
                                 if let (Some(a), Some(b)) = (a, b) {
+                                    let (a, b) = (at(a), at(b));
                                     ctx.draw(&CLine::new(a.0, a.1, b.0, b.1, c));
                                 }
                             }
@@ -278,16 +297,20 @@ fn draw_canvas(buf: &mut Buffer, r: Rect, plot: &Plot, th: &Theme, m: Marker) {
                     }
                     // Half blocks cannot dot a line distinctly: stamped after rendering.
                     Item::Dotted { .. } if m == Marker::HalfBlock => {}
-                    Item::Dotted { pts, color, .. } => ctx.draw(&DottedShape {
-                        pts,
-                        color: th.fg(*color),
-                    }),
+                    Item::Dotted { pts, color, .. } => {
+                        let pts: Vec<(f64, f64)> = pts.iter().map(|&p| at(p)).collect();
+                        ctx.draw(&DottedShape {
+                            pts: &pts,
+                            color: th.fg(*color),
+                        })
+                    }
                     Item::Points { pts, color, .. } => {
                         // A NaN coordinate would map to subpixel (0, 0): skip non-finite points.
                         let finite: Vec<(f64, f64)> = pts
                             .iter()
                             .copied()
                             .filter(|p| p.0.is_finite() && p.1.is_finite())
+                            .map(at)
                             .collect();
                         ctx.draw(&Points {
                             coords: &finite,
