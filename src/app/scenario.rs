@@ -120,7 +120,7 @@ fn finite(field: &str, value: f64) -> Result<(), ScenarioError> {
 fn window(field: &str, w: [f64; 2]) -> Result<(), ScenarioError> {
     finite(field, w[0])?;
     finite(field, w[1])?;
-    if !(w[0] < w[1]) {
+    if w[0] >= w[1] {
         return Err(ScenarioError::EmptyWindow {
             field: field.to_string(),
             min: w[0],
