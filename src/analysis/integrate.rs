@@ -518,18 +518,8 @@ fn monodromy_density(
         {
             (mphi, log_phi) = with_table(n.min(refine_cap(steps)), true, run);
         }
-        // M_psi = exp(-pi x0) S M_phi S^{-1}, S = [[1, 0], [-x0/2, 1]].
-        let s = -0.5 * c.x0;
-        // S M: row2 += s row1; then (S M) S^{-1}: col1 -= s col2.
-        let sm = [
-            mphi[0],
-            mphi[1],
-            mphi[2] + s * mphi[0],
-            mphi[3] + s * mphi[1],
-        ];
-        let p = [sm[0] - s * sm[1], sm[1], sm[2] - s * sm[3], sm[3]];
         Some(ScaledMonodromy {
-            p,
+            p: unshear(&mphi, c.x0),
             log_scale: log_scale + log_phi,
         })
     } else {
@@ -577,6 +567,20 @@ const MAX_STEP_SCALE: f64 = 30.0;
 /// digits for a bounded cost); beyond it the point is `None` (class `unresolved`).
 pub const CHART_TOLERANCE: f64 = 1e-6;
 
+/// The monodromy of psi from that of phi = exp(x0 tau / 2) psi (without the factor
+/// exp(-pi x0)): M_psi = S M_phi S^{-1}, S = [[1, 0], [-x0/2, 1]].
+fn unshear(mphi: &Mat2, x0: f64) -> Mat2 {
+    let s = -0.5 * x0;
+    // S M: row2 += s row1; then (S M) S^{-1}: col1 -= s col2.
+    let sm = [
+        mphi[0],
+        mphi[1],
+        mphi[2] + s * mphi[0],
+        mphi[3] + s * mphi[1],
+    ];
+    [sm[0] - s * sm[1], sm[1], sm[2] - s * sm[3], sm[3]]
+}
+
 /// One pass of `steps` Magnus steps: the monodromy as [`monodromy_density`] forms it.
 fn chart_pass(c: &Coefficients, half: bool, steps: usize) -> ScaledMonodromy {
     let log_scale = -PI * c.x0;
@@ -586,15 +590,8 @@ fn chart_pass(c: &Coefficients, half: bool, steps: usize) -> ScaledMonodromy {
             unfold_half_scaled(&p, log)
         };
         let (mphi, log_phi) = with_table(steps, true, run);
-        let s = -0.5 * c.x0;
-        let sm = [
-            mphi[0],
-            mphi[1],
-            mphi[2] + s * mphi[0],
-            mphi[3] + s * mphi[1],
-        ];
         ScaledMonodromy {
-            p: [sm[0] - s * sm[1], sm[1], sm[2] - s * sm[3], sm[3]],
+            p: unshear(&mphi, c.x0),
             log_scale: log_scale + log_phi,
         }
     } else {
