@@ -1,4 +1,4 @@
-//! `sleigh-roll serve` over loopback with the system OpenSSH client in ptys (issue 13).
+//! `sleigh-roll serve` over loopback with the system OpenSSH client in ptys.
 //! Waits are generous (a loaded 2-core CI machine); the only strict bound is the issue's:
 //! a client that stops reading delays another session's frames by at most 100 ms.
 
@@ -379,10 +379,11 @@ fn signal_closes_every_session(sig: i32, n: usize) {
         assert_restored(c, mark);
     }
     let log = server.log_text();
-    let name = if sig == libc::SIGTERM {
-        "SIGTERM"
-    } else {
-        "SIGINT"
+    let name = match sig {
+        libc::SIGTERM => "SIGTERM",
+        libc::SIGHUP => "SIGHUP",
+        libc::SIGQUIT => "SIGQUIT",
+        _ => "SIGINT",
     };
     assert!(
         log.contains(&format!("{name}: closing {n} session(s)")),
@@ -669,4 +670,321 @@ fn served_presets_are_read_only_and_saves_go_only_to_allow_save() {
     assert!(!dir.0.join("escaped.toml").exists());
     assert_eq!(files(&saves), ["hill-copy.toml"]);
     assert_eq!(files(&dir.0), before);
+}
+
+// ---- A server that survives its users: every resource a client controls is capped. ----
+
+/// The server's size cap (`serve::limits::MAX_COLS` x `MAX_ROWS`, the same as `render`).
+const CAP: (u16, u16) = (1000, 500);
+
+/// At most this much peak RSS for the server in the abuse tests (the issue's bound).
+const RSS_BOUND: u64 = 300 << 20;
+
+#[test]
+fn a_terminal_of_65535x65535_draws_at_the_cap_and_the_others_keep_working() {
+    let server = Server::start(CHEAP);
+    let args = server.ssh_args(&server.key);
+    let mut a = Client::spawn(&args, 100, 30);
+    let first = a
+        .wait_for(LONG, |t| shows_chart(t) && readout_point(t).is_some())
+        .unwrap_or_else(|| panic!("{}", a.contents()));
+    let d0 = readout_point(&first).unwrap().0;
+    // B asks for 65535x65535 in its pty request; C starts small and changes to it.
+    let b = Client::spawn_full(&args, (65535, 65535), CAP, &[]);
+    let c = Client::spawn(&args, 100, 30);
+    assert!(c.wait_for(LONG, shows_chart).is_some(), "{}", c.contents());
+    c.resize_full((65535, 65535), CAP);
+    // The status line on row 500, and the note (shown there for a few seconds) among the
+    // bytes received.
+    let at_cap = |t: &str| {
+        t.lines()
+            .nth(CAP.1 as usize - 1)
+            .is_some_and(|l| l.contains("| hill |"))
+    };
+    for (name, cl) in [("pty request", &b), ("window change", &c)] {
+        assert!(
+            cl.wait_for(LONG, at_cap).is_some(),
+            "{name}: not drawn at the cap; log:\n{}",
+            server.log_text()
+        );
+        let note = b"this terminal is 65535x65535: the server draws at most 1000x500";
+        assert!(
+            wait_until(LONG, || contains(&cl.raw_since(0), note)),
+            "{name}: no note"
+        );
+    }
+    // A still gets its frames: its cursor moves.
+    a.send(b"l");
+    assert!(
+        a.wait_for(LONG, |t| readout_point(t).is_some_and(|p| p.0 > d0))
+            .is_some(),
+        "{}",
+        a.contents()
+    );
+    let rss = ssh::peak_rss(server.child.id());
+    eprintln!(
+        "server peak RSS with two 65535x65535 sessions: {} MB",
+        rss >> 20
+    );
+    assert!(rss < RSS_BOUND, "peak RSS {} MB", rss >> 20);
+    let log = server.log_text();
+    assert!(
+        log.contains("1000x500 (asked for 65535x65535: capped)"),
+        "{log}"
+    );
+    a.send(b"q");
+    assert_eq!(a.wait_exit(LONG).and_then(|s| s.code()), Some(0));
+}
+
+#[test]
+fn eight_mib_of_pasted_moves_stay_bounded_and_another_session_answers() {
+    let server = Server::start(CHEAP);
+    let args = server.ssh_args(&server.key);
+    let mut paster = Client::spawn(&args, 100, 30);
+    let mut b = Client::spawn(&args, 100, 30);
+    assert!(
+        paster.wait_for(LONG, shows_chart).is_some(),
+        "{}",
+        paster.contents()
+    );
+    assert!(b.wait_for(LONG, shows_chart).is_some(), "{}", b.contents());
+    let base = latencies(&mut b, &[b"l", b"h"], 6, Duration::from_millis(100));
+    // 8 MiB of `l` into the paster's terminal, from a thread (the pty blocks while ssh and
+    // the server take it).
+    let mut master = paster.master_writer();
+    let writer = std::thread::spawn(move || {
+        use std::io::Write;
+        let chunk = vec![b'l'; 64 << 10];
+        let t0 = Instant::now();
+        for _ in 0..128 {
+            master.write_all(&chunk).unwrap();
+        }
+        master.flush().unwrap();
+        t0.elapsed()
+    });
+    let mut during = Vec::new();
+    while !writer.is_finished() {
+        during.extend(latencies(
+            &mut b,
+            &[b"l", b"h"],
+            1,
+            Duration::from_millis(50),
+        ));
+        assert!(during.len() < 5000, "the paste never ended");
+    }
+    let paste_time = writer.join().unwrap();
+    // The paster's cursor went right as far as the window allows, and it still answers.
+    assert!(
+        paster
+            .wait_for(LONG, |t| readout_point(t).is_some_and(|p| p.0 > 2.4))
+            .is_some(),
+        "{}",
+        paster.contents()
+    );
+    paster.send(b"q");
+    assert_eq!(paster.wait_exit(LONG).and_then(|s| s.code()), Some(0));
+    let rss = ssh::peak_rss(server.child.id());
+    let mut sorted = during.clone();
+    sorted.sort();
+    let p = |q: f64| sorted[((sorted.len() - 1) as f64 * q) as usize];
+    eprintln!(
+        "paste of 8 MiB took {paste_time:?}; other session's key -> frame: baseline median \
+         {:?}, during the paste ({} keys) median {:?} p90 {:?} max {:?}; server peak RSS {} MB",
+        median(&base),
+        sorted.len(),
+        p(0.5),
+        p(0.9),
+        p(1.0),
+        rss >> 20
+    );
+    assert!(rss < RSS_BOUND, "peak RSS {} MB", rss >> 20);
+    // Generous margins (a loaded 2-core CI machine): the issue's 200 ms is measured in the
+    // report, the test only catches a session starved by another's paste.
+    assert!(
+        p(0.5) < median(&base) + Duration::from_millis(200),
+        "{during:?}"
+    );
+    assert!(p(1.0) < Duration::from_secs(5), "{during:?}");
+}
+
+#[test]
+fn eleven_hundred_sockets_that_never_log_in_do_not_lock_out_a_login() {
+    use std::io::Write;
+    raise_own_nofile_limit(4096);
+    let server = Server::start(CHEAP);
+    let mut flood = Vec::new();
+    for _ in 0..1100 {
+        let mut s = std::net::TcpStream::connect(("127.0.0.1", server.port)).unwrap();
+        let _ = s.write_all(b"SSH-2.0-flood\r\n");
+        flood.push(s);
+    }
+    // Every socket has been accepted (or closed) by the server; its descriptors stay few.
+    assert!(
+        wait_until(LONG, || server
+            .log_text()
+            .matches("connection from")
+            .count()
+            >= 1100),
+        "{}",
+        server
+            .log_text()
+            .lines()
+            .rev()
+            .take(5)
+            .collect::<Vec<_>>()
+            .join("\n")
+    );
+    let fds = ssh::open_fds(server.child.id());
+    let mut args = server.ssh_args(&server.key);
+    args.retain(|a| a != "-tt");
+    args.push("true".into());
+    let t0 = Instant::now();
+    let (code, err) = ssh_output(&args, LONG);
+    let login = t0.elapsed();
+    eprintln!("with 1100 pre-auth sockets held: server fds {fds}, ssh login in {login:?}");
+    assert_eq!(code, Some(1), "{err}");
+    assert!(
+        err.contains("running a command refused"),
+        "not logged in: {err}"
+    );
+    assert!(login < Duration::from_secs(15), "{login:?}");
+    assert!(fds < 300, "the server holds {fds} descriptors");
+    let log = server.log_text();
+    assert!(log.contains("too many connections not logged in"), "{log}");
+    assert!(
+        log.matches("too many connections not logged in").count() <= 3,
+        "logged per connection"
+    );
+    drop(flood);
+}
+
+/// Raise this test process's descriptor limit to at least `n` (the flood's sockets).
+fn raise_own_nofile_limit(n: u64) {
+    unsafe {
+        let mut r = libc::rlimit {
+            rlim_cur: 0,
+            rlim_max: 0,
+        };
+        libc::getrlimit(libc::RLIMIT_NOFILE, &mut r);
+        r.rlim_cur = r.rlim_max.min(n.max(r.rlim_cur));
+        libc::setrlimit(libc::RLIMIT_NOFILE, &r);
+    }
+}
+
+#[test]
+fn a_connection_that_never_logs_in_is_closed_after_the_login_grace() {
+    use std::io::Read;
+    let server = Server::start(CHEAP);
+    let mut s = std::net::TcpStream::connect(("127.0.0.1", server.port)).unwrap();
+    s.set_read_timeout(Some(LONG)).unwrap();
+    let t0 = Instant::now();
+    let mut buf = [0u8; 4096];
+    // The server's version line, then nothing from us: closed after LOGIN_GRACE (20 s).
+    while s.read(&mut buf).is_ok_and(|n| n > 0) {}
+    let after = t0.elapsed();
+    assert!(
+        after > Duration::from_secs(15) && after < Duration::from_secs(50),
+        "{after:?}"
+    );
+    assert!(
+        server.wait_log("not logged in within the login grace time", LONG),
+        "{}",
+        server.log_text()
+    );
+}
+
+#[test]
+fn sighup_restores_every_terminal_and_exits_0() {
+    signal_closes_every_session(libc::SIGHUP, 2);
+}
+
+#[test]
+fn sigquit_restores_every_terminal_and_exits_0() {
+    signal_closes_every_session(libc::SIGQUIT, 2);
+}
+
+#[test]
+fn client_strings_are_logged_escaped() {
+    let server = Server::start(CHEAP);
+    let term = std::path::Path::new("xterm\x1b[31m\nFORGED log line");
+    let mut c = Client::spawn_env(&server.ssh_args(&server.key), 90, 28, &[("TERM", term)]);
+    assert!(c.wait_for(LONG, shows_chart).is_some(), "{}", c.contents());
+    assert!(
+        server.wait_log("explorer started", LONG),
+        "{}",
+        server.log_text()
+    );
+    let log = server.log_text();
+    assert!(
+        log.contains(r#"TERM="xterm\u{1b}[31m\nFORGED log line""#),
+        "{log}"
+    );
+    assert!(!log.contains('\x1b'), "an escape sequence reached the log");
+    assert!(!log.lines().any(|l| l.starts_with("FORGED")), "{log}");
+    c.send(b"q");
+    assert_eq!(c.wait_exit(LONG).and_then(|s| s.code()), Some(0));
+}
+
+#[test]
+fn an_ecdsa_key_in_authorized_keys_is_refused_at_start_naming_the_line() {
+    let dir = ssh::TempDir::new("serve-ecdsa");
+    let key = dir.0.join("ec");
+    let st = std::process::Command::new("ssh-keygen")
+        .args(["-q", "-t", "ecdsa", "-N", "", "-f"])
+        .arg(&key)
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let ed = keygen(&dir.0, "ed");
+    let mut text = std::fs::read_to_string(ed.with_extension("pub")).unwrap();
+    text.push_str("# a comment\n");
+    text.push_str(&std::fs::read_to_string(key.with_extension("pub")).unwrap());
+    std::fs::write(dir.0.join("authorized_keys"), text).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_sleigh-roll"))
+        .args(["serve", "--listen", "127.0.0.1:0", "--host-key"])
+        .arg(dir.0.join("host_key"))
+        .arg("--authorized-keys")
+        .arg(dir.0.join("authorized_keys"))
+        .stdin(std::process::Stdio::null())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("authorized_keys:3: ecdsa-sha2-nistp256 keys are not supported"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_served_session_refuses_a_huge_grid_and_a_stiff_trajectory_with_a_message() {
+    let server = Server::start(&[
+        "--set",
+        "chart.grid=[2000,2000]",
+        "--set",
+        "body.c_psi=1000",
+    ]);
+    let mut c = Client::spawn(&server.ssh_args(&server.key), 160, 45);
+    let text = c
+        .wait_for(LONG, |t| {
+            t.contains("over this server's budget: chart.grid 2000x2000")
+                && t.contains("no trajectory: over this server's budget")
+        })
+        .unwrap_or_else(|| panic!("{}\n{}", c.contents(), server.log_text()));
+    assert!(!text.contains("updating"), "{text}");
+    // Refused before any work: the server's CPU time stays small.
+    let cpu = cpu_seconds(server.child.id());
+    eprintln!("server CPU after the refusals: {cpu} s");
+    assert!(cpu < 10.0, "{cpu} s");
+    c.send(b"q");
+    assert_eq!(c.wait_exit(LONG).and_then(|s| s.code()), Some(0));
+}
+
+/// User + system CPU seconds of a process so far.
+fn cpu_seconds(pid: u32) -> f64 {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).unwrap();
+    let after = stat.rsplit(')').next().unwrap();
+    let f: Vec<&str> = after.split_whitespace().collect();
+    let ticks: f64 = f[11].parse::<f64>().unwrap() + f[12].parse::<f64>().unwrap();
+    ticks / 100.0
 }

@@ -250,14 +250,27 @@ impl Client {
         Self::spawn_env(args, cols, rows, &[])
     }
 
-    /// Start `ssh ARGS` in a new pty with extra environment variables.
+    /// Start `ssh ARGS` in a new pty with extra environment variables (TERM and LANG
+    /// default to xterm-256color and C.UTF-8).
     pub fn spawn_env(args: &[String], cols: u16, rows: u16, env: &[(&str, &Path)]) -> Self {
-        let (master, slave) = openpty(cols, rows);
+        Self::spawn_full(args, (cols, rows), (cols, rows), env)
+    }
+
+    /// Start `ssh ARGS` in a pty of `pty` (columns, rows) whose output is read by an emulator
+    /// of `screen` (a pty far larger than any emulator should hold).
+    pub fn spawn_full(
+        args: &[String],
+        pty: (u16, u16),
+        screen: (u16, u16),
+        env: &[(&str, &Path)],
+    ) -> Self {
+        let (cols, rows) = screen;
+        let (master, slave) = openpty(pty.0, pty.1);
         let mut cmd = Command::new("/usr/bin/ssh");
         cmd.args(args)
-            .envs(env.iter().copied())
             .env("TERM", "xterm-256color")
-            .env("LANG", "C.UTF-8");
+            .env("LANG", "C.UTF-8")
+            .envs(env.iter().copied());
         attach(&mut cmd, &slave, None);
         let child = cmd.spawn().expect("start ssh");
         let master = std::fs::File::from(master);
@@ -308,9 +321,27 @@ impl Client {
         }
     }
 
+    /// Another handle on the pty master, to type from another thread.
+    pub fn master_writer(&self) -> std::fs::File {
+        self.master.try_clone().unwrap()
+    }
+
     /// The pty master's descriptor (to resize the client's terminal).
     pub fn master_fd(&self) -> i32 {
         self.master.as_raw_fd()
+    }
+
+    /// Resize the client's pty to `pty` and its emulator to `screen`: ssh sends a window
+    /// change.
+    pub fn resize_full(&self, pty: (u16, u16), screen: (u16, u16)) {
+        self.screen
+            .0
+            .lock()
+            .unwrap()
+            .parser
+            .screen_mut()
+            .set_size(nz(screen.1), nz(screen.0));
+        set_size(self.master_fd(), pty.0, pty.1);
     }
 
     /// Resize the client's terminal (the pty and the emulator): ssh sends a window change.
@@ -423,6 +454,21 @@ impl Drop for Client {
         let _ = self.child.kill();
         let _ = self.child.wait();
     }
+}
+
+/// A process's peak resident memory (VmHWM), bytes.
+pub fn peak_rss(pid: u32) -> u64 {
+    let s = std::fs::read_to_string(format!("/proc/{pid}/status")).unwrap();
+    let line = s.lines().find(|l| l.starts_with("VmHWM:")).unwrap();
+    let kb: u64 = line.split_whitespace().nth(1).unwrap().parse().unwrap();
+    kb * 1024
+}
+
+/// The number of open descriptors of a process.
+pub fn open_fds(pid: u32) -> usize {
+    std::fs::read_dir(format!("/proc/{pid}/fd"))
+        .unwrap()
+        .count()
 }
 
 /// Run ssh without a pty to completion (stdin null); (exit code, stderr).

@@ -100,7 +100,10 @@ impl Access {
 }
 
 /// The public keys of an OpenSSH `authorized_keys` file (options such as `from=` are not
-/// supported: a line with options is an error naming the line, never silently widened).
+/// supported: a line with options is an error naming the line, never silently widened). Only
+/// Ed25519 and RSA keys can log in to this server (its SSH library is built with those); a
+/// line with another kind (ECDSA, DSA, a security key) is an error naming the line and the
+/// kind, rather than a key that would silently never work.
 pub fn read_authorized_keys(path: &Path) -> Result<Vec<PublicKey>> {
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("reading the authorized keys {}", path.display()))?;
@@ -127,6 +130,17 @@ fn parse_authorized_keys(text: &str) -> Result<Vec<PublicKey>, (usize, String)> 
                 ),
             ));
         }
+        let algorithm = entry.public_key().algorithm();
+        if !matches!(algorithm, Algorithm::Ed25519 | Algorithm::Rsa { .. }) {
+            return Err((
+                i + 1,
+                format!(
+                    "{} keys are not supported by sleigh-roll serve: use an Ed25519 key \
+                     (ssh-keygen -t ed25519) or an RSA key",
+                    algorithm.as_str()
+                ),
+            ));
+        }
         keys.push(entry.public_key().clone());
     }
     Ok(keys)
@@ -137,6 +151,10 @@ mod tests {
     use super::*;
 
     const ED: &str = "ssh-ed25519 AAAAC3NzaC1lZDI1NTE5AAAAIOu4s4hn0m7oLDrSV3VNoyBiG+Ywcd2p5gMgfGGTAqHr alice@lab";
+
+    const ECDSA: &str = "ecdsa-sha2-nistp256 AAAAE2VjZHNhLXNoYTItbmlzdHAyNTYAAAAIbmlzdHAyNTYAAABBBHcaFhTfxLkp5/uhhp2zMv7p4SEYbMQZuH7BOM89LSOKodS9g3IajFoD7AdDcg5RgEf7miMF8v8Ysgl/VYq4xAs= bob@lab";
+
+    const RSA: &str = "ssh-rsa AAAAB3NzaC1yc2EAAAADAQABAAABAQCxig5tK+9Vde0lPdlOWJa7JDXHTtTngvrl3Sc0Zk8V1nXRgkznq47yDZ3W4NknhZQ+aDZr7UwAfigHyJ2WUSeIt6LPmadQnQmxCKaIBHGou9WVl7K2Aw8PsF8G933930pEqPmrYQWvRQHsj9ClSbpZ5ZWZKOzTRmWDSYttfqjTKGdQ/OCufm231JNE9pbbz02qGxm252i1Yyz8KEm7AiDao9OxPlMk/XpU7K46emEHE1w40pbpnLjhCpwHFPgspv2+NAJeeIxo6V2n+AxHcC5l9V5ePfO7PW7PFB/weW45Nt4bC6UYykWeC95OSEpzLFRFaj9fb85YtobP3jQGAy0t carol@lab";
 
     #[test]
     fn authorized_keys_lines_comments_and_errors() {
@@ -155,6 +173,10 @@ mod tests {
         assert_eq!(line, 2, "{e}");
         let (line, e) = parse_authorized_keys(&format!("from=\"10.0.0.1\" {ED}\n")).unwrap_err();
         assert!(line == 1 && e.contains("options"), "{e}");
+        // ECDSA (generated with ssh-keygen -t ecdsa): refused, naming the line and the kind.
+        let (line, e) = parse_authorized_keys(&format!("{ED}\n# x\n{ECDSA}\n")).unwrap_err();
+        assert!(line == 3 && e.contains("ecdsa-sha2-nistp256"), "{e}");
+        assert_eq!(parse_authorized_keys(RSA).unwrap().len(), 1);
     }
 
     #[test]

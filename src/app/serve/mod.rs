@@ -4,14 +4,20 @@
 //! changes; shells, commands, subsystems and forwarding are refused. The sessions share the
 //! process's compute pool (rayon) and each keeps the explorer's one-job-per-kind workers.
 //!
+//! - [`limits`]: every cap on what a client controls (sizes, queues, connections, work).
+//! - [`admission`]: connections before their explorer (login grace, counts, eviction).
+//! - [`budget`]: a served session's grid and trajectory budget.
 //! - [`keys`]: host key (generated once, mode 0600) and authorized keys.
 //! - [`session`]: one connection's handler and its explorer thread.
 //! - [`input`]: the client's bytes as explorer events (terminput).
 //! - [`output`]: the bounded per-session output queue.
 //! - [`priority`]: computations at a lower CPU priority than input and frames.
 
+pub mod admission;
+pub mod budget;
 pub mod input;
 pub mod keys;
+pub mod limits;
 pub mod output;
 pub mod priority;
 pub mod session;
@@ -29,7 +35,7 @@ use tokio::net::{TcpListener, TcpStream};
 use tokio::task::JoinSet;
 
 /// Unsent output allowed per session before it is dropped (a client that stopped reading).
-pub const QUEUE_LIMIT: usize = 4 << 20;
+pub const QUEUE_LIMIT: usize = limits::OUTPUT_QUEUE_BYTES;
 
 /// Coalescing of a served session's trajectory jobs while its cursor moves: a sleigh-mode
 /// trajectory (the full nonlinear sleigh over the scenario's periods) costs ~7 ms of CPU, so
@@ -69,8 +75,13 @@ pub struct ServeOptions {
     pub explorer: Explorer,
 }
 
-/// Run the server until SIGTERM or SIGINT; then close every session and return.
+/// Run the server until SIGTERM, SIGINT, SIGHUP or SIGQUIT; then close every session and
+/// return.
 pub fn run(opts: ServeOptions) -> Result<()> {
+    match admission::raise_nofile_limit() {
+        Ok((soft, hard)) => log(format_args!("descriptor limit {soft} (hard limit {hard})")),
+        Err(e) => log(format_args!("descriptor limit unknown: {e}")),
+    }
     let host_key_path = match &opts.host_key {
         Some(p) => p.clone(),
         None => keys::default_host_key_path()?,
@@ -106,9 +117,10 @@ pub fn run(opts: ServeOptions) -> Result<()> {
         keys: vec![host_key],
         auth_rejection_time: Duration::from_millis(300),
         auth_rejection_time_initial: Some(Duration::ZERO),
-        // The explorer's own idle timeout closes sessions politely; this one only catches
-        // connections that never start one.
+        // The explorer's own idle timeout closes sessions politely, and connections without
+        // an explorer have their grace times (`admission`); this one is a backstop.
         inactivity_timeout: Some(opts.idle_timeout + Duration::from_secs(60)),
+        window_size: limits::CHANNEL_WINDOW_BYTES,
         nodelay: true,
         ..Default::default()
     });
@@ -118,6 +130,7 @@ pub fn run(opts: ServeOptions) -> Result<()> {
         .build_global();
     let mut explorer = opts.explorer.clone();
     explorer.workers = SESSION_WORKERS;
+    explorer.engine = Arc::new(budget::Budgeted::new(explorer.engine.clone()));
     let shared = Arc::new(Shared::new(
         access,
         explorer,
@@ -156,8 +169,11 @@ async fn accept_loop(
     use tokio::signal::unix::{SignalKind, signal};
     let mut term = signal(SignalKind::terminate())?;
     let mut int = signal(SignalKind::interrupt())?;
+    let mut hup = signal(SignalKind::hangup())?;
+    let mut quit = signal(SignalKind::quit())?;
     let mut conns = JoinSet::new();
     let mut next_id = 0u64;
+    let accept_errors = admission::RateLog::new(limits::ACCEPT_ERROR_LOG_INTERVAL);
     let why = loop {
         tokio::select! {
             accepted = listener.accept() => match accepted {
@@ -166,14 +182,23 @@ async fn accept_loop(
                     conns.spawn(connection(next_id, socket, peer, config.clone(), shared.clone()));
                 }
                 Err(e) => {
-                    // Out of file descriptors and the like: wait a little, keep serving.
-                    log(format_args!("accept failed: {e}"));
-                    tokio::time::sleep(Duration::from_millis(100)).await;
+                    // Out of file descriptors and the like: wait a little, keep serving; one
+                    // line per interval.
+                    if let Some(n) = accept_errors.hit() {
+                        log(format_args!(
+                            "accept failed: {e} ({n} time(s) since the last such line; at most \
+                             one line per {} s)",
+                            limits::ACCEPT_ERROR_LOG_INTERVAL.as_secs()
+                        ));
+                    }
+                    tokio::time::sleep(limits::ACCEPT_ERROR_BACKOFF).await;
                 }
             },
             Some(_) = conns.join_next(), if !conns.is_empty() => {}
             _ = term.recv() => break "SIGTERM",
             _ = int.recv() => break "SIGINT",
+            _ = hup.recv() => break "SIGHUP",
+            _ = quit.recv() => break "SIGQUIT",
         }
     };
     drop(listener);
@@ -204,15 +229,20 @@ async fn connection(
 ) {
     log(format_args!("#{id} connection from {peer}"));
     let _ = socket.set_nodelay(true);
-    let handler = Conn::new(id, shared);
+    let handler = Conn::new(id, shared.clone());
     let kill = handler.kill.clone();
+    if shared.admission.admit(id, peer.ip(), kill.clone()).evicted
+        && let Some(n) = EVICTIONS.hit()
+    {
+        log(format_args!(
+            "too many connections not logged in (at most {} in all, {} per address): closed \
+             the oldest ({n} time(s) since the last such line)",
+            limits::MAX_UNAUTHENTICATED,
+            limits::MAX_UNAUTHENTICATED_PER_ADDRESS
+        ));
+    }
     let run = async move {
-        let (_handle, session) = tokio::time::timeout(
-            Duration::from_secs(30),
-            russh::server::start_stream(config, socket, handler),
-        )
-        .await
-        .map_err(|_| anyhow::anyhow!("no SSH handshake within 30 s"))??;
+        let (_handle, session) = russh::server::start_stream(config, socket, handler).await?;
         session.await?;
         Ok::<(), anyhow::Error>(())
     };
@@ -222,6 +252,11 @@ async fn connection(
             Err(e) => format!("closed: {e}"),
         },
         () = kill.notified() => "dropped".to_string(),
+        why = shared.admission.overstayed(id) => format!("closed: {why}"),
     };
+    shared.admission.release(id);
     log(format_args!("#{id} disconnected ({outcome})"));
 }
+
+/// Evictions of connections not logged in, logged at most once per interval.
+static EVICTIONS: admission::RateLog = admission::RateLog::new(limits::ACCEPT_ERROR_LOG_INTERVAL);

@@ -1,12 +1,15 @@
 //! A session's output: the ratatui backend writes into a [`ChannelWriter`]; each flush queues
 //! the bytes for the connection's sender task, which hands them to the SSH channel (waiting for
 //! the client's window). The queue is bounded in bytes: a client that stops reading fills it,
-//! the next flush fails and the session is dropped, so nobody else waits for it.
+//! the next flush fails and the session is dropped, so nobody else waits for it. Each flush
+//! (a frame) is also counted ([`OutQueue::frames`]): the input side waits for the next frame
+//! when it has given the explorer its share of events (see `session`).
 
 use std::io;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use tokio::sync::mpsc::{UnboundedReceiver, UnboundedSender, unbounded_channel};
+use tokio::sync::watch;
 
 /// What the sender task does next.
 #[derive(Debug, PartialEq, Eq)]
@@ -24,6 +27,8 @@ pub struct OutQueue {
     queued: AtomicUsize,
     limit: usize,
     overflowed: AtomicBool,
+    frames: watch::Sender<u64>,
+    ended: AtomicBool,
 }
 
 impl OutQueue {
@@ -35,6 +40,8 @@ impl OutQueue {
             queued: AtomicUsize::new(0),
             limit,
             overflowed: AtomicBool::new(false),
+            frames: watch::Sender::new(0),
+            ended: AtomicBool::new(false),
         });
         (q, rx)
     }
@@ -49,13 +56,28 @@ impl OutQueue {
         self.overflowed.load(Ordering::Acquire)
     }
 
-    /// Ask the sender task to end the channel with `code` after the queued bytes.
+    /// Ask the sender task to end the channel with `code` after the queued bytes (the
+    /// explorer has ended: [`OutQueue::ended`], and the frame count changes once more).
     pub fn exit(&self, code: u32) {
+        self.ended.store(true, Ordering::Release);
+        self.frames.send_modify(|f| *f += 1);
         let _ = self.tx.send(Out::Exit(code));
+    }
+
+    /// True once [`OutQueue::exit`] was called.
+    pub fn ended(&self) -> bool {
+        self.ended.load(Ordering::Acquire)
+    }
+
+    /// The number of flushes so far, changing with each (closed when the queue is dropped,
+    /// that is when the session's explorer and sender task have ended).
+    pub fn frames(&self) -> watch::Receiver<u64> {
+        self.frames.subscribe()
     }
 
     fn push(&self, bytes: Vec<u8>) -> io::Result<()> {
         let n = bytes.len();
+        self.frames.send_modify(|f| *f += 1);
         if self.overflowed() {
             return Err(full());
         }
@@ -145,6 +167,8 @@ mod tests {
     fn sent_bytes_free_the_queue() {
         let (q, mut rx) = OutQueue::new(10);
         let mut w = ChannelWriter::new(q.clone());
+        let mut frames = q.frames();
+        assert!(!frames.has_changed().unwrap());
         for _ in 0..5 {
             w.write_all(b"12345678").unwrap();
             w.flush().unwrap();
@@ -153,6 +177,8 @@ mod tests {
             };
             q.sent(d.len());
         }
+        assert!(frames.has_changed().unwrap());
+        assert_eq!(*frames.borrow_and_update(), 5);
         q.exit(0);
         assert_eq!(rx.try_recv().unwrap(), Out::Exit(0));
         assert!(!q.overflowed());

@@ -2,8 +2,10 @@
 //! channel with a pty, and its explorer: [`run_session`] on its own thread with a
 //! [`Remote`] frontend. Everything else a client may ask for is refused.
 
+use super::admission::Admission;
 use super::input::InputParser;
 use super::keys::{Access, fingerprint};
+use super::limits::{INPUT_QUEUE_EVENTS, MAX_CLIENT_STRING, MAX_COLS, MAX_ROWS, terminal_size};
 use super::output::{ChannelWriter, Out, OutQueue};
 use crate::app::tui::detect::{ColorChoice, Env};
 use crate::app::tui::terminal::{Explorer, Frontend, run_session};
@@ -21,10 +23,25 @@ use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 use tokio::sync::Notify;
 use tokio::sync::mpsc::UnboundedReceiver;
+use tokio::sync::watch;
 
 /// One log line on stderr.
 pub fn log(line: impl std::fmt::Display) {
     eprintln!("sleigh-roll serve: {line}");
+}
+
+/// A client's string as the log shows it: quoted, control characters and quotes escaped (no
+/// forged log line, no escape sequence reaches the operator's terminal), at most
+/// [`MAX_CLIENT_STRING`] characters (longer: cut, with `...` after the quote).
+pub fn quoted(s: &str) -> String {
+    let cut: String = s.chars().take(MAX_CLIENT_STRING).collect();
+    let more = if cut.len() < s.len() { "..." } else { "" };
+    format!("{cut:?}{more}")
+}
+
+/// `s` cut to at most [`MAX_CLIENT_STRING`] characters (what is kept of a client's string).
+fn capped(s: &str) -> String {
+    s.chars().take(MAX_CLIENT_STRING).collect()
 }
 
 /// What all connections share.
@@ -41,6 +58,8 @@ pub struct Shared {
     pub idle_timeout: Duration,
     /// Unsent output bytes allowed per session before it is dropped.
     pub queue_limit: usize,
+    /// The connections not yet running an explorer.
+    pub admission: Admission,
     /// The running explorers, by connection id.
     live: Mutex<HashMap<u64, Live>>,
 }
@@ -68,6 +87,7 @@ impl Shared {
             max_sessions,
             idle_timeout,
             queue_limit,
+            admission: Admission::default(),
             live: Mutex::new(HashMap::new()),
         }
     }
@@ -106,7 +126,10 @@ impl Shared {
 #[derive(Debug, Clone)]
 struct PtyInfo {
     term: String,
+    /// The size drawn (at most the cap).
     size: (u16, u16),
+    /// The size asked for, when larger than the cap.
+    asked: Option<(u32, u32)>,
 }
 
 /// The explorer of this connection, from the handler's side.
@@ -116,6 +139,44 @@ struct Running {
     /// The clock of `last_input` (ms since `epoch`), shared with the idle watchdog.
     epoch: Instant,
     last_input: Arc<AtomicU64>,
+    /// The explorer's frame count, and its output queue (which says when it has ended).
+    frames: watch::Receiver<u64>,
+    queue: Arc<OutQueue>,
+    /// Input events handed over since the explorer's last frame.
+    handed: usize,
+    /// The client's terminal is larger than the cap (said once per change).
+    capped: bool,
+}
+
+impl Running {
+    /// Hand `ev` to the explorer; at most [`INPUT_QUEUE_EVENTS`] between two of its frames,
+    /// waiting for the next frame beyond that (and meanwhile russh reads nothing from this
+    /// client). False once the explorer has ended.
+    async fn hand(&mut self, ev: Event) -> bool {
+        if self.frames.has_changed().unwrap_or(false) {
+            self.frames.borrow_and_update();
+            self.handed = 0;
+        }
+        while self.handed >= INPUT_QUEUE_EVENTS {
+            if self.queue.ended() || self.frames.changed().await.is_err() {
+                return false;
+            }
+            self.frames.borrow_and_update();
+            self.handed = 0;
+        }
+        if self.queue.ended() {
+            return false;
+        }
+        self.handed += 1;
+        self.tx.send(ev).is_ok()
+    }
+}
+
+/// The status line's note for a terminal of `cols` x `rows`, larger than the cap.
+fn cap_note(cols: u32, rows: u32) -> String {
+    format!(
+        "this terminal is {cols}x{rows}: the server draws at most {MAX_COLS}x{MAX_ROWS} (the top left)"
+    )
 }
 
 /// One connection (a russh handler).
@@ -198,7 +259,9 @@ impl Conn {
         if !self.shared.claim(self.id, live) {
             return false;
         }
+        self.shared.admission.session(self.id);
         let (queue, out_rx) = OutQueue::new(self.shared.queue_limit);
+        let frames = queue.frames();
         tokio::spawn(send_output(handle, channel, out_rx, queue.clone()));
         let last_input = Arc::new(AtomicU64::new(0));
         let epoch = Instant::now();
@@ -219,7 +282,11 @@ impl Conn {
             size: pty.size,
         };
         let (id, shared, kill) = (self.id, self.shared.clone(), self.kill.clone());
+        if let Some((c, r)) = pty.asked {
+            let _ = tx.send(Event::Notice(cap_note(c, r)));
+        }
         let input = tx.clone();
+        let queue2 = queue.clone();
         let spawned = std::thread::Builder::new()
             .name(format!("serve-session-{id}"))
             .spawn(move || {
@@ -258,6 +325,10 @@ impl Conn {
             parser: InputParser::default(),
             epoch,
             last_input,
+            frames,
+            queue: queue2,
+            handed: 0,
+            capped: pty.asked.is_some(),
         });
         true
     }
@@ -407,11 +478,6 @@ async fn idle_watchdog(
     }
 }
 
-fn clamp_size(cols: u32, rows: u32) -> (u16, u16) {
-    let c = |v: u32| v.clamp(1, u16::MAX as u32) as u16;
-    (c(cols), c(rows))
-}
-
 impl russh::server::Handler for Conn {
     type Error = russh::Error;
 
@@ -424,8 +490,9 @@ impl russh::server::Handler for Conn {
             Ok(Auth::Accept)
         } else {
             log(format_args!(
-                "#{} auth refused: user {user:?}, key {} is not authorized",
+                "#{} auth refused: user {}, key {} is not authorized",
                 self.id,
+                quoted(user),
                 fingerprint(offer.public_key)
             ));
             Ok(Auth::reject())
@@ -438,19 +505,30 @@ impl russh::server::Handler for Conn {
         key: VerifiedPublicKey<'_>,
     ) -> Result<Auth, Self::Error> {
         let fp = fingerprint(key.public_key);
-        if self.shared.access.allows(key.public_key) {
+        if !self.shared.access.allows(key.public_key) {
             log(format_args!(
-                "#{} auth ok: user {user:?}, key {fp}",
-                self.id
+                "#{} auth refused: user {}, key {fp}",
+                self.id,
+                quoted(user)
             ));
-            Ok(Auth::Accept)
-        } else {
-            log(format_args!(
-                "#{} auth refused: user {user:?}, key {fp}",
-                self.id
-            ));
-            Ok(Auth::reject())
+            return Ok(Auth::reject());
         }
+        if !self.shared.admission.authenticated(self.id) {
+            log(format_args!(
+                "#{} auth refused: user {}, key {fp}: {} logged-in connections are already \
+                 waiting without an explorer",
+                self.id,
+                quoted(user),
+                super::limits::MAX_IDLE_AUTHENTICATED
+            ));
+            return Ok(Auth::reject());
+        }
+        log(format_args!(
+            "#{} auth ok: user {}, key {fp}",
+            self.id,
+            quoted(user)
+        ));
+        Ok(Auth::Accept)
     }
 
     async fn channel_open_session(
@@ -485,8 +563,9 @@ impl russh::server::Handler for Conn {
         _session: &mut Session,
     ) -> Result<(), Self::Error> {
         log(format_args!(
-            "#{} refused: port forwarding to {host}:{port}",
-            self.id
+            "#{} refused: port forwarding to {}:{port}",
+            self.id,
+            quoted(host)
         ));
         reply
             .reject(ChannelOpenFailure::AdministrativelyProhibited)
@@ -508,9 +587,11 @@ impl russh::server::Handler for Conn {
         if !self.ours(channel) || self.running.is_some() {
             return session.channel_failure(channel);
         }
+        let (size, over) = terminal_size(col_width, row_height);
         self.pty = Some(PtyInfo {
-            term: term.to_string(),
-            size: clamp_size(col_width, row_height),
+            term: capped(term),
+            size,
+            asked: over.then_some((col_width, row_height)),
         });
         session.channel_success(channel)
     }
@@ -525,7 +606,7 @@ impl russh::server::Handler for Conn {
         // Only the locale is used (to choose ASCII plots); nothing reaches an environment.
         if self.ours(channel) && matches!(name, "LANG" | "LC_ALL" | "LC_CTYPE") {
             if name != "LANG" || self.lang.is_none() {
-                self.lang = Some(value.to_string());
+                self.lang = Some(capped(value));
             }
             return session.channel_success(channel);
         }
@@ -553,7 +634,11 @@ impl russh::server::Handler for Conn {
             );
         };
         if let Some(why) = remote_env(&pty.term, None).refusal() {
-            log(format_args!("#{} refused: TERM={:?}", self.id, pty.term));
+            log(format_args!(
+                "#{} refused: TERM={}",
+                self.id,
+                quoted(&pty.term)
+            ));
             return self.end_with(channel, &why, session);
         }
         if !self.start(channel, pty.clone(), session.handle()) {
@@ -570,9 +655,16 @@ impl russh::server::Handler for Conn {
                 session,
             );
         }
+        let asked = match pty.asked {
+            Some((c, r)) => format!(" (asked for {c}x{r}: capped)"),
+            None => String::new(),
+        };
         log(format_args!(
-            "#{} explorer started: {}x{}, TERM={}",
-            self.id, pty.size.0, pty.size.1, pty.term
+            "#{} explorer started: {}x{}{asked}, TERM={}",
+            self.id,
+            pty.size.0,
+            pty.size.1,
+            quoted(&pty.term)
         ));
         Ok(())
     }
@@ -592,7 +684,7 @@ impl russh::server::Handler for Conn {
         name: &str,
         session: &mut Session,
     ) -> Result<(), Self::Error> {
-        self.refuse(channel, &format!("subsystem {name:?}"), session)
+        self.refuse(channel, &format!("subsystem {}", quoted(name)), session)
     }
 
     async fn x11_request(
@@ -624,8 +716,9 @@ impl russh::server::Handler for Conn {
         _session: &mut Session,
     ) -> Result<bool, Self::Error> {
         log(format_args!(
-            "#{} refused: remote port forwarding of {address}:{port}",
-            self.id
+            "#{} refused: remote port forwarding of {}:{port}",
+            self.id,
+            quoted(address)
         ));
         Ok(false)
     }
@@ -636,8 +729,9 @@ impl russh::server::Handler for Conn {
         _session: &mut Session,
     ) -> Result<bool, Self::Error> {
         log(format_args!(
-            "#{} refused: socket forwarding of {path}",
-            self.id
+            "#{} refused: socket forwarding of {}",
+            self.id,
+            quoted(path)
         ));
         Ok(false)
     }
@@ -655,7 +749,9 @@ impl russh::server::Handler for Conn {
             let now = r.epoch.elapsed().as_millis() as u64;
             r.last_input.store(now, Ordering::Relaxed);
             for ev in r.parser.feed(data) {
-                let _ = r.tx.send(ev);
+                if !r.hand(ev).await {
+                    break;
+                }
             }
         }
         Ok(())
@@ -671,10 +767,13 @@ impl russh::server::Handler for Conn {
         _session: &mut Session,
     ) -> Result<(), Self::Error> {
         if self.ours(channel)
-            && let Some(r) = &self.running
+            && let Some(r) = &mut self.running
         {
-            let (w, h) = clamp_size(col_width, row_height);
-            let _ = r.tx.send(Event::Resize(w, h));
+            let ((w, h), over) = terminal_size(col_width, row_height);
+            if r.hand(Event::Resize(w, h)).await && over && !r.capped {
+                r.hand(Event::Notice(cap_note(col_width, row_height))).await;
+            }
+            r.capped = over;
         }
         Ok(())
     }

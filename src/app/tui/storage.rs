@@ -1,6 +1,9 @@
 //! Where the explorer's presets come from and where its saves go: the local explorer reads and
 //! writes where its user says; a served session (`sleigh-roll serve`) offers the built-ins plus
 //! one directory's `*.toml` files, loads nothing else, and saves only into `--allow-save DIR`.
+//! A served preset is a regular file of the directory itself (no symlink, whatever it points
+//! to), at most `serve::limits::MAX_PRESET_BYTES`, and its errors name the file, line and
+//! field without quoting its contents to the remote user.
 
 use super::state::PresetEntry;
 use super::update::{Event, ExportRequest};
@@ -28,16 +31,26 @@ impl Storage {
     pub fn list(&self) -> Vec<PresetEntry> {
         match self {
             Storage::Local => super::worker::io::list_presets(),
-            Storage::Served { presets, .. } => super::worker::io::list_presets_in(presets),
+            Storage::Served { presets, .. } => {
+                let mut entries = super::worker::io::list_presets_in(presets);
+                entries.retain(|e| {
+                    crate::app::preset::builtin_text(&e.name).is_some()
+                        || served_file(Path::new(&e.name)).is_ok()
+                });
+                entries
+            }
         }
     }
 
     /// Load a preset by name or path; a served session loads only what [`Storage::list`] offers.
     pub fn load(&self, name: &str) -> Result<(String, Scenario), String> {
-        if let Storage::Served { .. } = self
-            && !self.list().iter().any(|e| e.name == name)
-        {
-            return Err(format!("{name}: not one of this server's presets"));
+        if let Storage::Served { .. } = self {
+            if !self.list().iter().any(|e| e.name == name) {
+                return Err(format!("{name}: not one of this server's presets"));
+            }
+            if crate::app::preset::builtin_text(name).is_none() {
+                return load_served(Path::new(name));
+            }
         }
         super::worker::io::load_preset(name)
     }
@@ -81,6 +94,75 @@ impl Storage {
     }
 }
 
+/// The size of a served preset file: a regular file (not a symlink) of at most
+/// `MAX_PRESET_BYTES`, else why not.
+fn served_file(path: &Path) -> Result<u64, String> {
+    use crate::app::serve::limits::MAX_PRESET_BYTES;
+    let name = path.file_name().map_or_else(
+        || path.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    );
+    let meta = std::fs::symlink_metadata(path).map_err(|e| format!("{name}: {e}"))?;
+    if !meta.file_type().is_file() {
+        return Err(format!("{name}: not a regular file"));
+    }
+    if meta.len() > MAX_PRESET_BYTES {
+        return Err(format!(
+            "{name}: {} bytes, more than the {MAX_PRESET_BYTES} a served preset may have",
+            meta.len()
+        ));
+    }
+    Ok(meta.len())
+}
+
+/// Load a served preset file: checked by [`served_file`], read through a handle opened
+/// without following a symlink and at most the cap, parsed; an error names the file, the
+/// line and the field, never quoting the file.
+fn load_served(path: &Path) -> Result<(String, Scenario), String> {
+    use crate::app::preset::PresetError;
+    use crate::app::serve::limits::MAX_PRESET_BYTES;
+    use std::io::Read;
+    use std::os::unix::fs::OpenOptionsExt;
+    served_file(path)?;
+    let shown = path
+        .file_stem()
+        .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
+    let file = format!("{shown}.toml");
+    let mut bytes = Vec::new();
+    std::fs::OpenOptions::new()
+        .read(true)
+        .custom_flags(libc::O_NOFOLLOW | libc::O_NONBLOCK)
+        .open(path)
+        .and_then(|f| f.take(MAX_PRESET_BYTES + 1).read_to_end(&mut bytes))
+        .map_err(|e| format!("{file}: cannot read it ({})", e.kind()))?;
+    if bytes.len() as u64 > MAX_PRESET_BYTES {
+        return Err(format!("{file}: larger than {MAX_PRESET_BYTES} bytes"));
+    }
+    let text = String::from_utf8(bytes).map_err(|_| format!("{file}: not valid UTF-8"))?;
+    let at = |loc: &Option<crate::app::preset::Location>| {
+        loc.as_ref()
+            .map_or_else(String::new, |l| format!(" at line {}", l.line))
+    };
+    match crate::app::preset::parse(&text, &file) {
+        Ok(s) => Ok((shown, s)),
+        Err(PresetError::Format {
+            location, field, ..
+        }) => Err(format!(
+            "{file}: not a valid preset{}{}",
+            at(&location),
+            field.map_or_else(String::new, |f| format!(" (field {f})"))
+        )),
+        Err(PresetError::Invalid {
+            location, error, ..
+        }) => Err(format!(
+            "{file}: {} is out of range{}",
+            error.field(),
+            at(&location)
+        )),
+        Err(_) => Err(format!("{file}: not a valid preset")),
+    }
+}
+
 /// `path` when it is a single normal file-name component (no directory, no `..`).
 fn plain_file_name(path: &str) -> Option<&str> {
     let mut parts = Path::new(path).components();
@@ -93,6 +175,49 @@ fn plain_file_name(path: &str) -> Option<&str> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn served_presets_are_regular_capped_files_and_errors_do_not_quote_them() {
+        use crate::app::serve::limits::MAX_PRESET_BYTES;
+        let dir = std::env::temp_dir().join(format!("sleigh-roll-served-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let good = crate::app::preset::to_toml(&crate::app::preset::load("hill").unwrap());
+        std::fs::write(dir.join("good.toml"), &good).unwrap();
+        std::fs::write(dir.join("secret.txt"), "SECRET-CONTENTS = 1\n").unwrap();
+        std::os::unix::fs::symlink(dir.join("secret.txt"), dir.join("link.toml")).unwrap();
+        std::fs::write(dir.join("bad.toml"), "SECRET-CONTENTS = [\n").unwrap();
+        let big = format!("{good}\n#{}\n", "x".repeat(MAX_PRESET_BYTES as usize));
+        std::fs::write(dir.join("big.toml"), big).unwrap();
+        let st = Storage::Served {
+            presets: dir.clone(),
+            save: None,
+        };
+        let names: Vec<String> = st.list().into_iter().map(|e| e.name).collect();
+        let has = |f: &str| names.iter().any(|n| n.ends_with(f));
+        assert!(has("good.toml") && has("bad.toml"), "{names:?}");
+        assert!(!has("link.toml") && !has("big.toml"), "{names:?}");
+        let path = |f: &str| dir.join(f).display().to_string();
+        assert_eq!(st.load(&path("good.toml")).unwrap().0, "good");
+        let e = st.load(&path("bad.toml")).unwrap_err();
+        assert!(e.contains("bad.toml: not a valid preset at line"), "{e}");
+        assert!(!e.contains("SECRET"), "{e}");
+        for f in ["link.toml", "big.toml", "secret.txt"] {
+            let e = st.load(&path(f)).unwrap_err();
+            assert!(e.contains("not one of this server's presets"), "{e}");
+        }
+        assert!(
+            served_file(&dir.join("link.toml"))
+                .unwrap_err()
+                .contains("regular")
+        );
+        assert!(
+            served_file(&dir.join("big.toml"))
+                .unwrap_err()
+                .contains("bytes")
+        );
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 
     #[test]
     fn plain_names_only() {

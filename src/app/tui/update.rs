@@ -96,6 +96,9 @@ pub enum Event {
     Saved(Result<String, String>),
     /// Save refused: the file exists (ask before overwriting).
     SaveExists(String),
+    /// A note from the frontend for the status line (a served session's terminal is larger
+    /// than the server draws).
+    Notice(String),
 }
 
 /// Work for the runtime.
@@ -408,6 +411,7 @@ fn transition(mut s: State, ev: Event) -> (State, Vec<Command>) {
         Event::ExportExists(paths) => s.overlay = Overlay::ConfirmExport { paths },
         Event::Resumed => info(&mut s, "resumed"),
         Event::SuspendRefused => error(&mut s, "Ctrl-Z: this terminal cannot suspend"),
+        Event::Notice(text) => info(&mut s, text),
         Event::Hangup => {
             s.quit = true;
             cmds.push(Command::Quit);

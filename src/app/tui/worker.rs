@@ -540,11 +540,65 @@ impl JobSlot {
     }
 }
 
-/// Background workers: one thread per job kind (chart, curves, readout, trajectory).
+/// The status message's timer: one thread per runtime, holding the newest message's id and
+/// deadline (only the message on screen can expire; an older id would be ignored), so a
+/// burst of messages costs no thread each.
+struct Expiry {
+    next: Mutex<(Option<(u64, Instant)>, bool)>,
+    cv: Condvar,
+}
+
+impl Expiry {
+    fn start(tx: Sender<Event>) -> Arc<Self> {
+        let e = Arc::new(Self {
+            next: Mutex::new((None, false)),
+            cv: Condvar::new(),
+        });
+        let timer = e.clone();
+        std::thread::spawn(move || {
+            let mut g = timer.next.lock().expect("expiry");
+            loop {
+                if g.1 {
+                    return;
+                }
+                match g.0 {
+                    None => g = timer.cv.wait(g).expect("expiry"),
+                    Some((id, at)) => {
+                        let left = at.saturating_duration_since(Instant::now());
+                        if left.is_zero() {
+                            g.0 = None;
+                            if tx.send(Event::MessageExpired(id)).is_err() {
+                                return;
+                            }
+                        } else {
+                            g = timer.cv.wait_timeout(g, left).expect("expiry").0;
+                        }
+                    }
+                }
+            }
+        });
+        e
+    }
+
+    fn set(&self, id: u64) {
+        let at = Instant::now() + Duration::from_secs(super::state::MESSAGE_SECONDS);
+        self.next.lock().expect("expiry").0 = Some((id, at));
+        self.cv.notify_one();
+    }
+
+    fn stop(&self) {
+        self.next.lock().expect("expiry").1 = true;
+        self.cv.notify_one();
+    }
+}
+
+/// Background workers: one thread per job kind (chart, curves, readout, trajectory), and the
+/// status message's timer.
 pub struct Runtime {
     slots: [Arc<JobSlot>; 4],
     tx: Sender<Event>,
     storage: Storage,
+    expiry: Arc<Expiry>,
 }
 
 impl Runtime {
@@ -601,7 +655,13 @@ impl Runtime {
                 }
             });
         }
-        Self { slots, tx, storage }
+        let expiry = Expiry::start(tx.clone());
+        Self {
+            slots,
+            tx,
+            storage,
+            expiry,
+        }
     }
 
     /// Hand a command to its worker (I/O commands run right here; they are small).
@@ -612,15 +672,7 @@ impl Runtime {
             Command::Readout { .. } => 2,
             Command::Trajectory { .. } => 3,
             Command::Quit | Command::Suspend => return,
-            Command::ExpireMessage(id) => {
-                let tx = self.tx.clone();
-                let id = *id;
-                std::thread::spawn(move || {
-                    std::thread::sleep(Duration::from_secs(super::state::MESSAGE_SECONDS));
-                    let _ = tx.send(Event::MessageExpired(id));
-                });
-                return;
-            }
+            Command::ExpireMessage(id) => return self.expiry.set(*id),
             // File commands go through the session's storage policy.
             Command::ListPresets => return self.send(Event::PresetList(self.storage.list())),
             Command::LoadPreset(name) => {
@@ -645,6 +697,7 @@ impl Runtime {
         for s in &self.slots {
             s.stop();
         }
+        self.expiry.stop();
     }
 }
 
@@ -685,6 +738,11 @@ pub mod io {
 
     /// A user file's `description`, or why it has none.
     fn user_description(path: &std::path::Path) -> String {
+        // (A file larger than any preset is not read to find out.)
+        let max = crate::app::serve::limits::MAX_PRESET_BYTES;
+        if std::fs::metadata(path).is_ok_and(|m| m.len() > max) {
+            return "(user file, too large)".into();
+        }
         let Ok(text) = std::fs::read_to_string(path) else {
             return "(user file, unreadable)".into();
         };
