@@ -972,6 +972,14 @@ fn a_served_session_refuses_a_huge_grid_and_a_stiff_trajectory_with_a_message() 
         })
         .unwrap_or_else(|| panic!("{}\n{}", c.contents(), server.log_text()));
     assert!(!text.contains("updating"), "{text}");
+    assert!(
+        server.log_text().contains(
+            "WARNING: the sessions' starting chart is over this server's budget: chart.grid \
+             2000x2000"
+        ),
+        "{}",
+        server.log_text()
+    );
     // Refused before any work: the server's CPU time stays small.
     let cpu = cpu_seconds(server.child.id());
     eprintln!("server CPU after the refusals: {cpu} s");

@@ -128,6 +128,12 @@ pub fn run(opts: ServeOptions) -> Result<()> {
     let _ = rayon::ThreadPoolBuilder::new()
         .start_handler(|_| priority::lower_this_thread())
         .build_global();
+    let [nd, ne] = opts.explorer.scenario.chart.grid;
+    if let Some(why) = budget::chart_refusal(nd, ne) {
+        log(format_args!(
+            "WARNING: the sessions' starting chart is {why}: it will not be drawn"
+        ));
+    }
     let mut explorer = opts.explorer.clone();
     explorer.workers = SESSION_WORKERS;
     explorer.engine = Arc::new(budget::Budgeted::new(explorer.engine.clone()));
