@@ -132,6 +132,25 @@ fn readout_shows_reduced_and_full_verdicts_of_floquet_model_full_side_by_side() 
             f["settled"]["class"].as_str().unwrap()
         );
         assert!(same(settled.max_abs_psi, num(&f["settled"]["max_abs_psi"])));
+        // The orbits listed at the cursor: the CLI's `orbit` (the one the verdicts judge),
+        // reached where the CLI's settled motion is that orbit.
+        let [orbit] = rd.orbits.as_slice() else {
+            panic!("{name}: one orbit expected: {:?}", rd.orbits)
+        };
+        assert_eq!(
+            orbit.class.map(|c| c.as_str()),
+            f["class"].as_str(),
+            "{name}"
+        );
+        assert!(same(orbit.max_abs.unwrap(), num(&f["max_abs"])), "{name}");
+        let deg = num(&f["orbit"]["max_abs_psi"]).to_degrees();
+        assert!((orbit.max_abs_psi_deg - deg).abs() <= 1e-12 * deg, "{name}");
+        assert!(orbit.branch, "{name}");
+        assert_eq!(
+            orbit.reached,
+            f["settled"]["class"] == "periodic" && f["settled"]["same_orbit"] == true,
+            "{name}"
+        );
         // And the pane shows them, side by side where the width allows.
         let t = frame_text(&st, 100, 30, &OPTS);
         let reduced = format!(
@@ -159,6 +178,12 @@ fn readout_shows_reduced_and_full_verdicts_of_floquet_model_full_side_by_side() 
             t.contains(&settled_text),
             "{name}: {settled_text} not in\n{t}"
         );
+        // An orbit the upright start does not reach is listed with its roll.
+        if !orbit.reached {
+            let line = format!("orbit max|psi| {} deg", sig4(deg));
+            assert!(t.contains(&line), "{name}: {line} not in\n{t}");
+            assert!(t.contains("not reached"), "{name}\n{t}");
+        }
         insta::assert_snapshot!(format!("readout_side_by_side_{name}_100x30_ascii"), t);
     }
     // Without a full-model layer the readout stays the reduced one (no full-model work).

@@ -2,8 +2,8 @@
 //! engine. The real one, [`AnalysisEngine`], calls the analysis layer (one source of truth:
 //! no numerics here).
 
-use crate::analysis::chart::ChartPoint;
-use crate::analysis::floquet::FloquetResult;
+use crate::analysis::chart::{ChartPoint, FullPoint, Layers};
+use crate::analysis::floquet::{Class, FloquetResult};
 use crate::analysis::full_floquet::FullAnalysis;
 use crate::analysis::hill::HillEquation;
 use crate::analysis::response::Trajectory;
@@ -105,6 +105,76 @@ pub struct Readout {
     /// `eq:full` at the cursor beside the reduced verdict, exactly what
     /// `floquet --model full` computes there (no neighbour's orbit as a start).
     pub full: Option<FullAnalysis>,
+    /// The full model's periodic orbits at the cursor (with a full-model layer; from `full`,
+    /// [`orbit_summaries`]).
+    pub orbits: Vec<OrbitSummary>,
+}
+
+/// One T-periodic orbit of the full model `eq:full` at a point, as the readout lists it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OrbitSummary {
+    /// Class over T (None: a motion the settling run reached whose multipliers are not
+    /// computed; it attracts the upright start).
+    pub class: Option<Class>,
+    /// max |multiplier| over T (None where `class` is None).
+    pub max_abs: Option<f64>,
+    /// max |psi| over a period, degrees.
+    pub max_abs_psi_deg: f64,
+    /// The orbit the `full` and `agreement` verdicts judge (`floquet --model full`'s `orbit`).
+    pub branch: bool,
+    /// The motion from the upright start settles on it.
+    pub reached: bool,
+}
+
+impl OrbitSummary {
+    /// True when |psi| stays below 90 degrees on it.
+    pub fn upright(&self) -> bool {
+        self.max_abs_psi_deg < 90.0
+    }
+}
+
+/// The orbits known at a point from its full analysis: the orbit found (`branch`; `reached`
+/// when the settled motion is that orbit), then the settled periodic motion when it is
+/// another orbit (its multipliers are not computed here). A capsizing or unsettled motion
+/// reaches no orbit.
+pub fn orbit_summaries(fa: &FullAnalysis) -> Vec<OrbitSummary> {
+    use crate::analysis::settle::SettledClass;
+    let settled = fa
+        .settled
+        .as_ref()
+        .filter(|st| st.class == SettledClass::Periodic);
+    let mut out = Vec::new();
+    if let Ok(o) = &fa.orbit {
+        out.push(OrbitSummary {
+            class: Some(o.class),
+            max_abs: Some(o.max_abs),
+            max_abs_psi_deg: o.max_abs_psi.to_degrees(),
+            branch: true,
+            reached: settled.is_some_and(|st| st.same_orbit),
+        });
+    }
+    if let Some(st) = settled.filter(|st| !st.same_orbit) {
+        out.push(OrbitSummary {
+            class: None,
+            max_abs: None,
+            max_abs_psi_deg: st.max_abs_psi.to_degrees(),
+            branch: false,
+            reached: true,
+        });
+    }
+    out
+}
+
+/// How many distinct T-periodic orbits a chart point is known to have: the orbit found, and
+/// one more where the upright start settles on a periodic motion although that orbit is
+/// unstable (so it reached another: the motion depends on where it starts). A lower bound
+/// from the point's columns.
+pub fn orbit_count(p: &FullPoint) -> usize {
+    use crate::analysis::settle::SettledClass;
+    let Some(class) = p.class else {
+        return usize::from(p.settled == SettledClass::Periodic);
+    };
+    1 + usize::from(class.is_unstable() && p.settled == SettledClass::Periodic)
 }
 
 /// The full nonlinear sleigh at the cursor's physical point (sleigh mode).
@@ -175,6 +245,106 @@ pub trait Engine: Send + Sync {
         epsilon: f64,
     ) -> Result<TrajectoryData, String>;
 }
+
+/// Every optional column a chart of `scenario` needs: those of [`Scenario::chart_spec`]
+/// (the full model's for any of `full`, `roll`, `agreement`) and [`wanted_layers`].
+pub fn chart_layers(scenario: &Scenario) -> Layers {
+    let mut l = scenario.chart_spec().layers;
+    let (xi_bar, forcing, amplitude) = wanted_layers(scenario);
+    l.xi_bar |= xi_bar;
+    l.forcing |= forcing;
+    l.amplitude |= amplitude;
+    l
+}
+
+/// `a` has every column of `b`.
+pub fn has_all(a: Layers, b: Layers) -> bool {
+    (a.xi_bar || !b.xi_bar)
+        && (a.forcing || !b.forcing)
+        && (a.amplitude || !b.amplitude)
+        && (a.full || !b.full)
+}
+
+/// What one chart sweep depends on: the scenario with what the sweep does not read cleared
+/// (the layer shown, the overlays, the trajectory pane's view, models and length, the
+/// bookmarks, the description, and the cursor where it is not a coordinate of the plane:
+/// on the (delta, epsilon) axes; the settling run's psi0, psidot0 unless the full model is
+/// swept), and the optional columns swept. Two requests with equal keys get the same chart,
+/// so the explorer draws `full`, `roll` and `agreement` (and any layer whose columns a sweep
+/// has) from one sweep, and sweeps again exactly when something in the key changes (body,
+/// damping, window, grid, axes, mode, psi0 with the full model ...).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepKey {
+    /// The scenario as the sweep reads it.
+    pub scenario: Scenario,
+    /// The columns swept.
+    pub layers: Layers,
+}
+
+impl SweepKey {
+    /// The sweep a chart of `s` needs.
+    pub fn of(s: &Scenario) -> SweepKey {
+        SweepKey::with_layers(s, chart_layers(s))
+    }
+
+    /// The sweep of `s` with the columns `layers`.
+    pub fn with_layers(s: &Scenario, layers: Layers) -> SweepKey {
+        let mut k = s.clone();
+        k.description.clear();
+        k.chart.layer = LayerName::Stability;
+        k.chart.overlays.clear();
+        k.bookmarks.clear();
+        let t = &mut k.trajectory;
+        t.models.clear();
+        t.view = Default::default();
+        t.periods = Default::default();
+        if !layers.full {
+            t.psi0 = 0.0;
+            t.psidot0 = 0.0;
+        }
+        if s.axes()
+            == (
+                crate::app::axes::Axis::Delta,
+                crate::app::axes::Axis::Epsilon,
+            )
+        {
+            k.cursor = Default::default();
+        }
+        SweepKey {
+            scenario: k,
+            layers,
+        }
+    }
+
+    /// True when this sweep's chart is the one `s` needs, or has more columns (a sweep with
+    /// the full model draws the stability and max |lambda| layers too).
+    pub fn serves(&self, s: &Scenario) -> bool {
+        has_all(self.layers, chart_layers(s)) && self.still_valid(s)
+    }
+
+    /// True when nothing this sweep depends on differs in `s` (its columns may not be the
+    /// ones `s` shows).
+    pub fn still_valid(&self, s: &Scenario) -> bool {
+        SweepKey::with_layers(s, self.layers).scenario == self.scenario
+    }
+}
+
+/// What the transition curves depend on ([`Engine::curves`]: the plane and the window, not the
+/// grid, the layer or the trajectory pane): the scenario with the rest cleared, as
+/// [`SweepKey`]. Equal keys, equal curves.
+pub fn curves_key(s: &Scenario) -> Scenario {
+    let mut k = SweepKey::with_layers(s, Layers::default()).scenario;
+    k.chart.grid = Default::default();
+    k.trajectory = Default::default();
+    k
+}
+
+/// Wall time per full-model chart point on this 2-core machine, ms, before a sweep has been
+/// timed in the session: `cargo bench --bench full -- --noplot agreement`,
+/// `full/agreement_chart_100x50` 2.51 s for 5000 points (quiet machine, README "Beyond the
+/// paper: the full model"). The explorer's status line estimates a full-model sweep from it
+/// and the grid, then from the coarse pass's own rate.
+pub const FULL_POINT_MS: f64 = 0.5;
 
 /// Which optional layers a chart needs for the scenario's chosen layer and overlays.
 pub fn wanted_layers(scenario: &Scenario) -> (bool, bool, bool) {
@@ -267,10 +437,7 @@ impl Engine for AnalysisEngine {
         let mut spec = req.scenario.chart_spec();
         spec.n_delta = req.n_delta;
         spec.n_epsilon = req.n_epsilon;
-        let (xi_bar, forcing, amplitude) = wanted_layers(&req.scenario);
-        spec.layers.xi_bar |= xi_bar;
-        spec.layers.forcing |= forcing;
-        spec.layers.amplitude |= amplitude;
+        spec.layers = chart_layers(&req.scenario);
         let chart = sweep(&spec, &plane, cancel, progress).map_err(|_| JobError::Cancelled)?;
         Ok(ChartData {
             delta: spec.delta,
@@ -320,6 +487,7 @@ impl Engine for AnalysisEngine {
             equation: pe.equation,
             floquet,
             physical,
+            orbits: full.as_ref().map(orbit_summaries).unwrap_or_default(),
             full,
         })
     }
@@ -370,7 +538,6 @@ pub struct SyntheticEngine;
 
 impl SyntheticEngine {
     fn point(scenario: &Scenario, delta: f64, epsilon: f64) -> ChartPoint {
-        use crate::analysis::floquet::Class;
         use crate::app::scenario::Mode;
         let n = (4.0 * delta.max(0.0)).sqrt().round();
         let centre = n * n / 4.0;
@@ -391,7 +558,67 @@ impl SyntheticEngine {
             forcing: Some((1.0 / (4.0 * delta - 1.0)).abs().min(1e6)),
             amplitude: Some(epsilon + 0.01),
             amplitude_attracting: Some(!unstable),
-            full: None,
+            full: (chart_layers(scenario).full && scenario.mode == Mode::Sleigh && !unreachable)
+                .then(|| Self::full_point(unstable, delta, epsilon)),
+        }
+    }
+
+    /// The orbits at a point with a full-model layer shown (sleigh mode): the branch, and
+    /// where it is unstable but the upright start settles, the stable orbit it reaches.
+    fn orbits(scenario: &Scenario, p: &ChartPoint) -> Vec<OrbitSummary> {
+        if !scenario.chart.layer.is_full() || scenario.mode != crate::app::scenario::Mode::Sleigh {
+            return Vec::new();
+        }
+        let f = Self::full_point(p.class.is_unstable(), p.delta, p.epsilon);
+        let two = orbit_count(&f) == 2;
+        let deg = f.roll_max_abs_psi.unwrap_or(0.0).to_degrees();
+        let mut out = vec![OrbitSummary {
+            class: f.class,
+            max_abs: f.max_abs,
+            max_abs_psi_deg: if two { 3.0 * deg } else { deg },
+            branch: true,
+            reached: !two && f.settled == crate::analysis::settle::SettledClass::Periodic,
+        }];
+        if two {
+            out.push(OrbitSummary {
+                class: Some(Class::Stable),
+                max_abs: Some(0.315),
+                max_abs_psi_deg: deg,
+                branch: false,
+                reached: true,
+            });
+        }
+        out
+    }
+
+    /// The full model at a point: the orbit unstable in the tongues right of delta = 0.3,
+    /// where below epsilon = 0.2 the upright start settles on another, stable orbit (two
+    /// orbits coexist) and above it capsizes; elsewhere the orbit is stable and reached.
+    fn full_point(reduced_unstable: bool, delta: f64, epsilon: f64) -> FullPoint {
+        use crate::analysis::full_floquet::Agreement;
+        use crate::analysis::settle::SettledClass;
+        let unstable = reduced_unstable && delta > 0.3;
+        let class = if unstable {
+            Class::UnstableT
+        } else {
+            Class::Stable
+        };
+        let reduced = if reduced_unstable {
+            Class::UnstableT
+        } else {
+            Class::Bounded
+        };
+        let settled = match (unstable, epsilon < 0.2) {
+            (false, _) | (true, true) => SettledClass::Periodic,
+            (true, false) => SettledClass::Capsized,
+        };
+        FullPoint {
+            class: Some(class),
+            max_abs: Some(if unstable { 1.2 } else { 0.5 }),
+            settled,
+            roll_max_abs_psi: Some(0.1 + epsilon),
+            agreement: Some(Agreement::of(reduced, class)),
+            y0: None,
         }
     }
 }
@@ -451,7 +678,7 @@ impl Engine for SyntheticEngine {
     }
 
     fn readout(&self, scenario: &Scenario, delta: f64, epsilon: f64) -> Result<Readout, String> {
-        use crate::analysis::floquet::{Class, Complex};
+        use crate::analysis::floquet::Complex;
         let p = Self::point(scenario, delta, epsilon);
         if p.class == Class::Unreachable {
             return Err(format!("({delta}, {epsilon}) is unreachable"));
@@ -491,6 +718,7 @@ impl Engine for SyntheticEngine {
                 },
             ),
             full: None,
+            orbits: Self::orbits(scenario, &p),
         })
     }
 

@@ -1,6 +1,6 @@
 //! The TUI state: plain data, everything a frame shows. Changed only by [`super::update::update`].
 
-use super::engine::{ChartData, CurveSample, Readout, TrajectoryData};
+use super::engine::{ChartData, CurveSample, Readout, SweepKey, TrajectoryData};
 use super::fields::{self, FieldId};
 use crate::app::axes::{Axis, Plane};
 use crate::app::scenario::{Scenario, TrajectoryModel};
@@ -196,6 +196,19 @@ pub struct ChartProgress {
     pub coarse: bool,
 }
 
+/// A finished chart sweep kept for redrawing: every layer it has the columns of is drawn from
+/// it without sweeping again, while nothing it depends on changes ([`SweepKey`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CachedSweep {
+    /// What it was computed for.
+    pub key: SweepKey,
+    /// The chart.
+    pub chart: ChartData,
+}
+
+/// Most sweeps kept (a full-model sweep of 200 x 100 points is a few MB).
+pub const MAX_SWEEPS: usize = 3;
+
 /// Last compute times (interactive status bar only; never drawn by `render_frame`).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Timings {
@@ -296,8 +309,19 @@ pub struct State {
     pub traj_view: TrajView,
     /// Modal overlay.
     pub overlay: Overlay,
-    /// Generation of chart and curves jobs (bumped when the scenario changes).
+    /// Generation of chart jobs (bumped when a sweep is started).
     pub chart_gen: u64,
+    /// The sweep of the chart job of `chart_gen` while it runs (None once it has finished).
+    pub chart_job: Option<SweepKey>,
+    /// Finished sweeps still valid for the scenario, most recently used first (at most
+    /// [`MAX_SWEEPS`]).
+    pub sweeps: Vec<CachedSweep>,
+    /// Generation of curves jobs (bumped when what the curves depend on changes).
+    pub curves_gen: u64,
+    /// What the curves of `curves_gen` are computed for ([`super::engine::curves_key`]).
+    pub curves_for: Option<crate::app::scenario::Scenario>,
+    /// Wall time per point of the last full-model pass, ms (interactive; estimates the next).
+    pub full_point_ms: Option<f64>,
     /// Generation of readout and trajectory jobs (bumped when the cursor or scenario changes).
     pub point_gen: u64,
     /// Interactive session (shows timings); false for `render_frame`.
@@ -340,6 +364,11 @@ impl State {
             trajectory: Slot::default(),
             overlay: Overlay::None,
             chart_gen: 0,
+            chart_job: None,
+            sweeps: Vec::new(),
+            curves_gen: 0,
+            curves_for: None,
+            full_point_ms: None,
             point_gen: 0,
             interactive: false,
             progressive: false,
@@ -352,6 +381,28 @@ impl State {
         }
         s.clamp_cursor();
         s
+    }
+
+    /// The full-model sweep the chart on screen waits for: its estimated remaining wall time,
+    /// s (None for other sweeps): the points left (the coarse pass's, then the grid's) at the
+    /// last full-model pass's measured rate, or at [`super::engine::FULL_POINT_MS`] before one.
+    pub fn full_sweep_left(&self) -> Option<f64> {
+        self.chart_job.as_ref().filter(|k| k.layers.full)?;
+        if !self.chart.pending {
+            return None;
+        }
+        let per = self
+            .full_point_ms
+            .filter(|v| v.is_finite() && *v > 0.0)
+            .unwrap_or(super::engine::FULL_POINT_MS);
+        let p = &self.progress;
+        let grid: usize = self.scenario.chart.grid.iter().product();
+        let mut left = p.total.saturating_sub(p.done);
+        // The coarse pass running (its points counted): the grid's follow.
+        if p.coarse && p.total < grid {
+            left += grid;
+        }
+        Some(left as f64 * per / 1e3)
     }
 
     /// The fields shown in the current mode.
@@ -412,5 +463,16 @@ impl State {
     /// True when a trajectory model is shown.
     pub fn shows(&self, m: TrajectoryModel) -> bool {
         self.scenario.trajectory.models.contains(&m)
+    }
+}
+
+/// A duration for the status line: "under 1 s", "about 4 s", "about 2 min".
+pub fn duration_text(seconds: f64) -> String {
+    if !seconds.is_finite() || seconds < 1.0 {
+        "under 1 s".into()
+    } else if seconds < 90.0 {
+        format!("about {seconds:.0} s")
+    } else {
+        format!("about {:.0} min", seconds / 60.0)
     }
 }

@@ -3,7 +3,7 @@
 //! its results come back as events carrying the generation they were made for; a result with a
 //! stale generation is dropped.
 
-use super::engine::{ChartData, CurveSample, Readout, TrajectoryData};
+use super::engine::{ChartData, CurveSample, Readout, SweepKey, TrajectoryData, curves_key};
 use super::fields::{self, FieldId};
 use super::keymap::{Action, Section, lookup};
 use super::layout;
@@ -190,32 +190,84 @@ pub fn start(mut s: State) -> (State, Vec<Command>) {
     (s, cmds)
 }
 
+/// Show the chart the scenario needs: from a finished sweep that has its columns (switching
+/// among `full`, `roll` and `agreement`, or to a layer whose columns a sweep has, computes
+/// nothing), else from the running sweep when it has them, else from a new sweep (a new chart
+/// generation: older results are dropped). The curves likewise, when what they depend on
+/// changed.
 fn recompute_chart(s: &mut State, cmds: &mut Vec<Command>) {
-    s.chart_gen += 1;
-    s.chart.pending = true;
-    s.progress = super::state::ChartProgress {
-        done: 0,
-        total: s.scenario.chart.grid[0] * s.scenario.chart.grid[1],
-        coarse: s.progressive,
-    };
-    cmds.push(Command::Chart {
-        generation: s.chart_gen,
-        scenario: s.scenario.clone(),
-        progressive: s.progressive,
-    });
+    use super::engine::SweepKey;
+    let sc = &s.scenario;
+    s.sweeps.retain(|c| c.key.still_valid(sc));
+    if let Some(i) = s.sweeps.iter().position(|c| c.key.serves(sc)) {
+        let c = s.sweeps.remove(i);
+        let n = c.chart.points.len();
+        s.chart.value = Some(Ok(c.chart.clone()));
+        s.chart.pending = false;
+        s.progress = super::state::ChartProgress {
+            done: n,
+            total: n,
+            coarse: false,
+        };
+        s.sweeps.insert(0, c);
+    } else if s.chart_job.as_ref().is_some_and(|k| k.serves(sc)) {
+        s.chart.pending = true;
+    } else {
+        let key = SweepKey::of(sc);
+        s.chart_gen += 1;
+        s.chart.pending = true;
+        let grid = s.scenario.chart.grid;
+        let coarse = s
+            .progressive
+            .then(|| super::worker::coarse_grid(grid))
+            .flatten();
+        s.progress = super::state::ChartProgress {
+            done: 0,
+            total: coarse.unwrap_or(grid).iter().product(),
+            coarse: coarse.is_some(),
+        };
+        cmds.push(Command::Chart {
+            generation: s.chart_gen,
+            scenario: s.scenario.clone(),
+            progressive: s.progressive,
+        });
+        s.chart_job = Some(key);
+    }
     if s.scenario
         .chart
         .overlays
         .contains(&crate::app::scenario::Overlay::Curves)
     {
-        s.curves.pending = true;
-        cmds.push(Command::Curves {
-            generation: s.chart_gen,
-            scenario: s.scenario.clone(),
-        });
+        let key = super::engine::curves_key(&s.scenario);
+        if s.curves_for.as_ref() != Some(&key) {
+            s.curves_gen += 1;
+            s.curves.pending = true;
+            s.curves_for = Some(key);
+            cmds.push(Command::Curves {
+                generation: s.curves_gen,
+                scenario: s.scenario.clone(),
+            });
+        }
     } else {
         s.curves = Default::default();
+        s.curves_for = None;
     }
+}
+
+/// The status message of a full-model sweep just started: what it computes and about how
+/// long it takes ([`State::full_sweep_left`]).
+fn announce_full_sweep(s: &mut State) {
+    let Some(left) = s.full_sweep_left() else {
+        return;
+    };
+    let [nd, ne] = s.scenario.chart.grid;
+    info(
+        s,
+        format!(
+            "full model: orbit, roll, agreement, {nd}x{ne}, {}",
+            super::state::duration_text(left)
+        ),
+    );
 }
 
 fn recompute_point(s: &mut State, cmds: &mut Vec<Command>) {
@@ -290,14 +342,45 @@ fn transition(mut s: State, ev: Event) -> (State, Vec<Command>) {
             ms,
         } => {
             if generation == s.chart_gen {
-                s.chart.value = Some(result);
-                s.chart.pending = coarse;
-                s.progress.coarse = coarse;
-                if coarse {
-                    s.progress.done = 0;
-                } else {
-                    s.progress.done = s.progress.total;
-                    s.timings.chart_ms = Some(ms);
+                let full = s.chart_job.as_ref().is_some_and(|k| k.layers.full);
+                if let Ok(c) = &result
+                    && full
+                    && ms > 0.0
+                    && !c.points.is_empty()
+                {
+                    s.full_point_ms = Some(ms / c.points.len() as f64);
+                }
+                if !coarse && let Some(key) = s.chart_job.take() {
+                    // A finished sweep is kept while the scenario still matches it.
+                    if let Ok(c) = &result
+                        && key.still_valid(&s.scenario)
+                    {
+                        let layers = key.layers;
+                        s.sweeps
+                            .retain(|e| !super::engine::has_all(layers, e.key.layers));
+                        s.sweeps.insert(
+                            0,
+                            super::state::CachedSweep {
+                                key,
+                                chart: c.clone(),
+                            },
+                        );
+                        s.sweeps.truncate(super::state::MAX_SWEEPS);
+                    }
+                }
+                // Drawn when the chart on screen waits for this sweep.
+                if s.chart.pending {
+                    s.chart.value = Some(result);
+                    s.chart.pending = coarse;
+                    s.progress.coarse = coarse;
+                    if coarse {
+                        s.progress.done = 0;
+                        let [nd, ne] = s.scenario.chart.grid;
+                        s.progress.total = nd * ne;
+                    } else {
+                        s.progress.done = s.progress.total;
+                        s.timings.chart_ms = Some(ms);
+                    }
                 }
             }
         }
@@ -307,7 +390,7 @@ fn transition(mut s: State, ev: Event) -> (State, Vec<Command>) {
             total,
             coarse,
         } => {
-            if generation == s.chart_gen && s.chart.pending {
+            if generation == s.chart_gen && s.chart_job.is_some() {
                 s.progress.done = done;
                 s.progress.total = total;
                 s.progress.coarse = coarse;
@@ -318,7 +401,7 @@ fn transition(mut s: State, ev: Event) -> (State, Vec<Command>) {
             result,
             partial,
         } => {
-            if generation == s.chart_gen {
+            if generation == s.curves_gen {
                 s.curves.value = Some(result);
                 s.curves.pending = partial;
             }
@@ -363,6 +446,8 @@ fn transition(mut s: State, ev: Event) -> (State, Vec<Command>) {
             n.interactive = interactive;
             n.progressive = progressive;
             n.chart_gen = cg;
+            n.curves_gen = s.curves_gen;
+            n.full_point_ms = s.full_point_ms;
             n.point_gen = pg;
             n.timings = timings;
             n.message_seq = seq;
@@ -1140,13 +1225,10 @@ fn apply(s: &mut State, id: FieldId, mut next: Scenario, cmds: &mut Vec<Command>
 }
 
 /// Make a valid `next` the scenario and recompute what depends on field `id`.
-fn keep(s: &mut State, id: FieldId, next: Scenario, cmds: &mut Vec<Command>) {
+fn keep(s: &mut State, _id: FieldId, next: Scenario, cmds: &mut Vec<Command>) {
     let mode_changed = next.mode != s.scenario.mode;
-    let only_trajectory = fields::trajectory_only(id)
-        && next.chart == s.scenario.chart
-        && next.mode == s.scenario.mode;
     let axes_changed = next.axes() != s.scenario.axes();
-    s.scenario = next;
+    let (before, cursor_before) = (std::mem::replace(&mut s.scenario, next), s.cursor);
     if axes_changed {
         s.cursor = super::state::plane_cursor(&s.scenario);
     }
@@ -1162,8 +1244,39 @@ fn keep(s: &mut State, id: FieldId, next: Scenario, cmds: &mut Vec<Command>) {
         }
     }
     s.clamp_cursor();
-    if !only_trajectory {
+    // Sweeps that the edit invalidates are dropped, whether or not this layer needs them.
+    let sc = &s.scenario;
+    s.sweeps.retain(|c| c.key.still_valid(sc));
+    let chart_same = SweepKey::of(&before) == SweepKey::of(&s.scenario)
+        && before.chart == s.scenario.chart
+        && curves_key(&before) == curves_key(&s.scenario);
+    if !chart_same {
+        let gen_before = s.chart_gen;
         recompute_chart(s, cmds);
+        if s.chart_gen != gen_before && s.scenario.chart.layer.is_full() {
+            announce_full_sweep(s);
+        }
     }
-    recompute_point(s, cmds);
+    // The readout and trajectories depend on whether a full-model layer is shown, not on
+    // which layer, nor on the grid or the overlays.
+    if point_key(&before) != point_key(&s.scenario) || cursor_before != s.cursor {
+        recompute_point(s, cmds);
+    }
+}
+
+/// What the readout and trajectory jobs read of a scenario.
+fn point_key(s: &Scenario) -> Scenario {
+    let mut k = s.clone();
+    k.chart.layer = if k.chart.layer.is_full() {
+        crate::app::scenario::LayerName::Full
+    } else {
+        crate::app::scenario::LayerName::Stability
+    };
+    k.chart.grid = Default::default();
+    k.chart.overlays.clear();
+    k.trajectory.models.clear();
+    k.trajectory.view = Default::default();
+    k.bookmarks.clear();
+    k.description.clear();
+    k
 }

@@ -132,6 +132,22 @@ impl Fill for ChartFill<'_> {
     }
 }
 
+/// The colour of the coexisting-orbits marker.
+const COEXIST_COLOR: Color = Color::LightCyan;
+
+/// The chart points with more than one periodic orbit of the full model
+/// ([`crate::app::tui::engine::orbit_count`]).
+pub fn coexisting(c: &ChartData) -> Vec<(f64, f64)> {
+    c.points
+        .iter()
+        .filter(|p| {
+            p.full
+                .is_some_and(|f| crate::app::tui::engine::orbit_count(&f) > 1)
+        })
+        .map(|p| (p.delta, p.epsilon))
+        .collect()
+}
+
 /// Points where xi_bar changes sign between grid neighbours (linear interpolation).
 pub fn xi_bar_zero_locus(c: &ChartData) -> Vec<(f64, f64)> {
     let mut out = Vec::new();
@@ -253,6 +269,18 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
             pts: xi_bar_zero_locus(c),
             color: Color::Magenta,
             ch: 'o',
+        });
+    }
+    // Full-model layers: where several periodic orbits coexist (hysteresis), dotted.
+    let coexist = chart
+        .filter(|_| layer.is_full())
+        .map(coexisting)
+        .unwrap_or_default();
+    if !coexist.is_empty() {
+        items.push(Item::Dotted {
+            pts: coexist,
+            color: COEXIST_COLOR,
+            ch: 'h',
         });
     }
     // Crosshair: short arms around the cursor.
@@ -399,6 +427,15 @@ fn legend(state: &State, chart: Option<&ChartData>, th: &Theme) -> Vec<Span<'sta
             };
             out.push(Span::raw(format!("{outline} unstable edge  ")));
         }
+    }
+    if state.scenario.chart.layer.is_full() && chart.is_some_and(|c| !coexisting(c).is_empty()) {
+        let g = match th.marker {
+            Marker::Ascii => "h",
+            Marker::Braille => "\u{2805}",
+            Marker::HalfBlock => "\u{2591}",
+        };
+        out.push(Span::styled(g.to_string(), th.style(COEXIST_COLOR)));
+        out.push(Span::raw(" 2+ orbits  "));
     }
     if let Some(g) = curves {
         out.push(Span::styled(g.to_string(), th.style(curve_color)));

@@ -178,10 +178,21 @@ pub fn chart_status(state: &State) -> String {
             let pct = (100 * state.progress.done)
                 .checked_div(state.progress.total)
                 .unwrap_or(0);
-            if state.progress.coarse {
-                format!("chart coarse {pct}%")
+            let what = if state.chart_job.as_ref().is_some_and(|k| k.layers.full) {
+                "full model"
             } else {
-                format!("chart {pct}%")
+                "chart"
+            };
+            let pass = if state.progress.coarse {
+                format!("{what} coarse {pct}%")
+            } else {
+                format!("{what} {pct}%")
+            };
+            // A full-model sweep: the time left, estimated from the grid and the per-point
+            // cost (interactive only: a rendered frame shows nothing time-dependent).
+            match state.full_sweep_left().filter(|_| state.interactive) {
+                Some(left) => format!("{pass}, {} left", super::state::duration_text(left)),
+                None => pass,
             }
         }
     }

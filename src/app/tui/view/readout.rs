@@ -6,7 +6,7 @@ use super::plot::{self, Item, Plot};
 use crate::analysis::floquet::{Class, Complex};
 use crate::analysis::full_floquet::FullAnalysis;
 use crate::analysis::settle::SettledClass;
-use crate::app::tui::engine::Readout;
+use crate::app::tui::engine::{OrbitSummary, Readout};
 use crate::app::tui::fields::{non_finite, num};
 use crate::app::tui::layout::inner;
 use crate::app::tui::state::State;
@@ -347,6 +347,81 @@ pub fn full_lines(fa: &FullAnalysis, width: usize, g: &Glyphs) -> Vec<String> {
     out
 }
 
+/// The full model's periodic orbits at the cursor ([`Readout::orbits`]): with several, how
+/// many coexist (the motion depends on where it starts), then one line per orbit: its class
+/// and max |multiplier| over T ("attracting" where only the settled motion is known), max
+/// |psi| in degrees, and which is the branch the verdicts judge and which the upright start
+/// reaches; with one, its max |psi| and whether it is reached (nothing when it is the branch
+/// and reached: the verdicts above say it). Items never split; a line that does not fit
+/// `width` continues on the next, indented.
+pub fn orbit_lines(orbits: &[OrbitSummary], width: usize, g: &Glyphs) -> Vec<String> {
+    let psi = |o: &OrbitSummary| format!("max|{}| {}{}", g.psi, sig4(o.max_abs_psi_deg), g.degrees);
+    match orbits {
+        [] => return Vec::new(),
+        // One orbit, judged by the verdicts above and reached: they say it all.
+        [o] if o.branch && o.reached => return Vec::new(),
+        // One orbit the upright start does not reach (or only the motion it settles on).
+        [o] => {
+            let what = if o.branch {
+                "orbit"
+            } else {
+                "attracting motion"
+            };
+            let reached = if o.reached { "reached" } else { "not reached" };
+            let mut out = vec![format!("{what} {}", psi(o))];
+            if w(&out[0]) + 2 + w(reached) <= width {
+                out[0] = format!("{}  {reached}", out[0]);
+            } else {
+                out.push(format!("  {reached}"));
+            }
+            return out;
+        }
+        _ => {}
+    }
+    let n = orbits.len();
+    let mut out = vec![if n > 1 {
+        format!("{n} orbits coexist (history matters)")
+    } else {
+        "1 orbit".to_string()
+    }];
+    if w(&out[0]) > width && n > 1 {
+        out[0] = format!("{n} orbits coexist");
+    }
+    for (k, o) in orbits.iter().enumerate() {
+        let verdict = match (o.class, o.max_abs) {
+            (Some(c), Some(m)) => format!("{} {} max|mult| {}", k + 1, c.as_str(), sig4(m)),
+            (Some(c), None) => format!("{} {}", k + 1, c.as_str()),
+            _ => format!("{} attracting", k + 1),
+        };
+        let mut items = vec![verdict, psi(o)];
+        let tags: Vec<&str> = [
+            (o.branch, "branch"),
+            (o.reached, "reached"),
+            (!o.upright(), "past 90"),
+        ]
+        .into_iter()
+        .filter_map(|(on, t)| on.then_some(t))
+        .collect();
+        if !tags.is_empty() {
+            items.push(tags.join(", "));
+        }
+        let mut line = String::new();
+        for item in items {
+            if line.is_empty() {
+                line = item;
+            } else if w(&line) + 2 + w(&item) <= width {
+                line.push_str("  ");
+                line.push_str(&item);
+            } else {
+                out.push(std::mem::take(&mut line));
+                line = format!("  {item}");
+            }
+        }
+        out.push(line);
+    }
+    out
+}
+
 /// Display width in characters.
 fn w(s: &str) -> usize {
     s.chars().count()
@@ -392,6 +467,7 @@ pub fn full_width(physical: bool, g: &Glyphs) -> usize {
                 xi_bar: x,
             }),
             full: None,
+            orbits: Vec::new(),
         };
         widest = widest.max(lines(&r, g).iter().map(|l| w(l)).max().unwrap_or(0));
     }
@@ -441,15 +517,34 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
     // A full-model layer: the two models' verdicts side by side in the top rows, the reduced
     // readout below them.
     let mut r = r;
-    if let Some(fa) = &rd.full {
-        let side = full_lines(fa, r.width as usize, &g);
-        let n = side.len().min(r.height as usize);
-        let style = match fa.agreement {
+    if rd.full.is_some() || !rd.orbits.is_empty() {
+        let style = match rd.full.as_ref().and_then(|fa| fa.agreement) {
             Some(a) if !a.agrees() => th.style(Color::Yellow),
             _ => ratatui::style::Style::default(),
         };
-        for (i, l) in side.into_iter().take(n).enumerate() {
-            Paragraph::new(Line::from(Span::styled(l, style)))
+        let wd = r.width as usize;
+        let mut side: Vec<(String, ratatui::style::Style)> = rd
+            .full
+            .as_ref()
+            .map(|fa| full_lines(fa, wd, &g))
+            .unwrap_or_default()
+            .into_iter()
+            .map(|l| (l, style))
+            .collect();
+        // The orbits below the verdicts, in cyan where several coexist.
+        let orbit_style = if rd.orbits.len() > 1 {
+            th.style(Color::Cyan)
+        } else {
+            ratatui::style::Style::default()
+        };
+        side.extend(
+            orbit_lines(&rd.orbits, wd, &g)
+                .into_iter()
+                .map(|l| (l, orbit_style)),
+        );
+        let n = side.len().min(r.height as usize);
+        for (i, (l, st)) in side.into_iter().take(n).enumerate() {
+            Paragraph::new(Line::from(Span::styled(l, st)))
                 .render(Rect::new(r.x, r.y + i as u16, r.width, 1), buf);
         }
         r = Rect::new(r.x, r.y + n as u16, r.width, r.height - n as u16);
