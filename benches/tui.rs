@@ -136,10 +136,43 @@ fn readout_and_trajectory_sleigh(c: &mut Criterion) {
     });
 }
 
+/// A layer switch among `full`, `roll`, `agreement` on the default 200 x 100 grid: update and
+/// the full redraw at 120x40 from the kept sweep (synthetic full-model points, the real
+/// sweep's size: nothing is swept).
+fn full_layer_switch(c: &mut Criterion) {
+    use sleigh_roll::app::scenario::LayerName;
+    use sleigh_roll::app::tui::engine::SyntheticEngine;
+    let mut sc = Scenario::default();
+    sc.chart.layer = LayerName::Agreement;
+    assert_eq!(sc.chart.grid, [200, 100]);
+    let mut state = settled_state(&SyntheticEngine, &sc, "bench", 120, 40, None).expect("valid");
+    let opts = TuiOptions {
+        marker: Marker::Braille,
+        color: ColorDepth::TrueColor,
+        mouse: false,
+    };
+    let mut term = Terminal::new(TestBackend::new(120, 40)).expect("test backend");
+    // agreement -> roll -> full -> roll -> agreement ...
+    let keys = ['C', 'C', 'c', 'c'];
+    let mut k = 0;
+    c.bench_function("layer_switch/full_roll_agreement_200x100_120x40", |b| {
+        b.iter(|| {
+            let ev = Event::Key(KeyEvent::new(KeyCode::Char(keys[k]), KeyModifiers::NONE));
+            k = (k + 1) % keys.len();
+            let (s, cmds) = update(std::mem::replace(&mut state, placeholder()), ev);
+            state = s;
+            assert!(!state.chart.pending, "drawn from the kept sweep");
+            term.draw(|f| view(&state, f, &opts)).expect("draw");
+            black_box(cmds.len())
+        })
+    });
+}
+
 criterion_group!(
     name = benches;
     // No HTML plots: criterion's plotters backend panics where no system font is found.
     config = Criterion::default().without_plots();
-    targets = keypress_to_frame, readout_and_trajectory, readout_and_trajectory_sleigh
+    targets = keypress_to_frame, readout_and_trajectory, readout_and_trajectory_sleigh,
+        full_layer_switch
 );
 criterion_main!(benches);

@@ -334,15 +334,18 @@ mod sweep_cache {
         let (s, _) = update(s, ch('C'));
         let m = s.message.as_ref().expect("a status message").text.clone();
         // 200 x 100 points (and the 50 x 25 coarse pass first) at 0.5 ms a point.
-        assert_eq!(m, "full model: orbit, roll, agreement, 200x100, about 11 s");
+        assert_eq!(m, "full-model sweep at 200x100: orbit, roll and agreement");
         assert_eq!(
             sleigh_roll::app::tui::view::chart_status(&s),
             "full model coarse 0%, about 11 s left"
         );
         let t = frame_text(&s, 120, 40, &PLAIN);
-        assert!(
-            t.contains(&format!("| {m} ")),
-            "the whole message shows at 120x40:\n{t}"
+        let status = t.lines().last().unwrap();
+        let head = " default [+] | sleigh | full model coarse 0%, about 11 s left | ";
+        assert_eq!(
+            status,
+            format!("{head}{m}{}", " ".repeat(120 - head.len() - m.len())),
+            "what and how long, whole at 120x40"
         );
         // The coarse pass's own rate then estimates the rest: 1250 points in 250 ms.
         let coarse = SyntheticEngine

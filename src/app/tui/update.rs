@@ -254,19 +254,16 @@ fn recompute_chart(s: &mut State, cmds: &mut Vec<Command>) {
     }
 }
 
-/// The status message of a full-model sweep just started: what it computes and about how
-/// long it takes ([`State::full_sweep_left`]).
+/// The status message of a full-model sweep just started: what it computes (the chart status
+/// beside it says how long it is expected to take, [`State::full_sweep_left`]).
 fn announce_full_sweep(s: &mut State) {
-    let Some(left) = s.full_sweep_left() else {
+    if s.full_sweep_left().is_none() {
         return;
-    };
+    }
     let [nd, ne] = s.scenario.chart.grid;
     info(
         s,
-        format!(
-            "full model: orbit, roll, agreement, {nd}x{ne}, {}",
-            super::state::duration_text(left)
-        ),
+        format!("full-model sweep at {nd}x{ne}: orbit, roll and agreement"),
     );
 }
 
