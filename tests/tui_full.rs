@@ -195,3 +195,102 @@ fn readout_shows_reduced_and_full_verdicts_of_floquet_model_full_side_by_side() 
     assert!(rd.full.is_none());
     assert!(!frame_text(&st, 100, 30, &OPTS).contains("agreement:"));
 }
+
+/// The orbits of the synthetic engine's coexistence region (delta near 1, epsilon < 0.2: an
+/// unstable branch and a stable orbit the upright start reaches), as the readout lists them
+/// and the chart marks them, at 120x40 and 80x24 (about the drawing: the values are the
+/// synthetic engine's).
+#[test]
+fn coexisting_orbits_are_listed_at_the_cursor_and_marked_on_the_chart() {
+    use sleigh_roll::app::scenario::Scenario;
+    use sleigh_roll::app::tui::engine::SyntheticEngine;
+    let mut sc = Scenario::default();
+    sc.chart.layer = LayerName::Agreement;
+    sc.chart.grid = [60, 30];
+    for (w, h) in [(120u16, 40u16), (80, 24)] {
+        let st = settled_state(&SyntheticEngine, &sc, "default", w, h, Some((1.0, 0.1))).unwrap();
+        let rd = st.readout.value.as_ref().unwrap().as_ref().unwrap();
+        assert_eq!(rd.orbits.len(), 2);
+        let t = frame_text(&st, w, h, &OPTS);
+        for item in [
+            "2 orbits coexist",
+            "1 unstable-T  max|mult| 1.2",
+            "max|psi| 34.38 deg",
+            "2 stable  max|mult| 0.315",
+            "max|psi| 11.46 deg",
+            "reached",
+        ] {
+            assert!(t.contains(item), "{w}x{h}: {item} not in\n{t}");
+        }
+        // The chart marks the coexistence region with `h`, and says so in its legend.
+        assert!(
+            t.lines()
+                .skip(1)
+                .take(h as usize / 2)
+                .any(|l| l.contains('h')),
+            "{t}"
+        );
+        // (At 80 columns the agreement legend is cut before it.)
+        assert!(t.contains("h 2+ orbits") || w == 80, "{w}x{h}\n{t}");
+        insta::assert_snapshot!(format!("coexisting_orbits_{w}x{h}_ascii"), t);
+    }
+    // Away from it: one orbit, reached: nothing listed beyond the verdicts.
+    let st = settled_state(&SyntheticEngine, &sc, "default", 120, 40, Some((0.7, 0.1))).unwrap();
+    let t = frame_text(&st, 120, 40, &OPTS);
+    assert!(
+        !t.contains("orbits coexist") && !t.contains("not reached"),
+        "{t}"
+    );
+}
+
+#[test]
+fn orbit_lines_never_exceed_the_width_nor_split_an_item() {
+    use sleigh_roll::analysis::floquet::Class;
+    use sleigh_roll::app::tui::engine::OrbitSummary;
+    use sleigh_roll::app::tui::view::readout::{Glyphs, orbit_lines};
+    let o = |class, max_abs, deg, branch, reached| OrbitSummary {
+        class,
+        max_abs,
+        max_abs_psi_deg: deg,
+        branch,
+        reached,
+    };
+    let orbits = [
+        o(
+            Some(Class::UnstableComplex),
+            Some(1.2346e4),
+            932.2,
+            true,
+            false,
+        ),
+        o(Some(Class::Stable), Some(0.315), 11.46, false, true),
+        o(None, None, 45.0, false, false),
+    ];
+    for width in 24..80 {
+        let lines = orbit_lines(&orbits, width, &Glyphs::ASCII);
+        assert!(
+            lines.iter().all(|l| l.chars().count() <= width),
+            "{width}: {lines:?}"
+        );
+        let all = lines.join("\n");
+        for item in [
+            "1 unstable-complex",
+            "max|mult| 1.235e4",
+            "max|psi| 932.2 deg",
+            "branch, past 90",
+            "2 stable",
+            "max|mult| 0.315",
+            "3 attracting",
+        ] {
+            assert!(all.contains(item), "{width}: {item} in {lines:?}");
+        }
+    }
+    // One orbit, the branch, reached: the verdicts above say it all; not reached: its roll.
+    assert_eq!(orbit_lines(&orbits[..1], 30, &Glyphs::ASCII).len(), 2);
+    let reached = [o(Some(Class::Stable), Some(0.3), 10.0, true, true)];
+    assert!(orbit_lines(&reached, 40, &Glyphs::ASCII).is_empty());
+    assert_eq!(
+        orbit_lines(&orbits[..1], 40, &Glyphs::UNICODE),
+        ["orbit max|\u{3c8}| 932.2\u{b0}  not reached"]
+    );
+}

@@ -388,12 +388,12 @@ pub fn orbit_lines(orbits: &[OrbitSummary], width: usize, g: &Glyphs) -> Vec<Str
         out[0] = format!("{n} orbits coexist");
     }
     for (k, o) in orbits.iter().enumerate() {
-        let verdict = match (o.class, o.max_abs) {
-            (Some(c), Some(m)) => format!("{} {} max|mult| {}", k + 1, c.as_str(), sig4(m)),
-            (Some(c), None) => format!("{} {}", k + 1, c.as_str()),
-            _ => format!("{} attracting", k + 1),
-        };
-        let mut items = vec![verdict, psi(o)];
+        let mut items = vec![match o.class {
+            Some(c) => format!("{} {}", k + 1, c.as_str()),
+            None => format!("{} attracting", k + 1),
+        }];
+        items.extend(o.max_abs.map(|m| format!("max|mult| {}", sig4(m))));
+        items.push(psi(o));
         let tags: Vec<&str> = [
             (o.branch, "branch"),
             (o.reached, "reached"),
