@@ -1,11 +1,14 @@
 //! `preset::save` is safe: it never writes through a planted temp-file symlink, keeps the
-//! permissions of a file it replaces, and leaves no temp file behind on success or error.
+//! permissions of a file it replaces, replaces nothing but a regular file (`save --out FIFO
+//! --force` and onto a device exit 1 naming the file type), and leaves no temp file behind on
+//! success, on error (EFBIG under a file-size limit) or when SIGTERM/SIGINT/SIGHUP ends it.
 #![cfg(unix)]
 
 use sleigh_roll::app::preset::{self, PresetError};
 use sleigh_roll::app::scenario::Scenario;
 use std::os::unix::fs::{PermissionsExt, symlink};
 use std::path::Path;
+use std::process::{Command, Output};
 
 fn names(dir: &Path) -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(dir)
@@ -96,7 +99,10 @@ fn errors_leave_no_temp_file() {
     std::fs::create_dir(&sub).unwrap();
     std::fs::write(sub.join("keep"), "x").unwrap();
     let e = preset::save(&Scenario::default(), &sub, true).unwrap_err();
-    assert!(matches!(e, PresetError::Io { .. }), "{e}");
+    assert!(
+        matches!(&e, PresetError::NotRegular { kind, .. } if kind == "a directory"),
+        "{e}"
+    );
     assert_eq!(
         names(dir.path()),
         vec!["sub".to_string(), "x.toml".to_string()]
@@ -108,4 +114,236 @@ fn errors_leave_no_temp_file() {
         names(dir.path()),
         vec!["sub".to_string(), "x.toml".to_string()]
     );
+}
+
+fn mkfifo(p: &Path) {
+    use std::os::unix::ffi::OsStrExt;
+    let c = std::ffi::CString::new(p.as_os_str().as_bytes()).unwrap();
+    assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o644) }, 0, "mkfifo");
+}
+
+fn is_fifo(p: &Path) -> bool {
+    use std::os::unix::fs::FileTypeExt;
+    std::fs::symlink_metadata(p).unwrap().file_type().is_fifo()
+}
+
+fn is_char_device(p: &Path) -> bool {
+    use std::os::unix::fs::FileTypeExt;
+    std::fs::symlink_metadata(p)
+        .unwrap()
+        .file_type()
+        .is_char_device()
+}
+
+fn save_cli(out: &Path, force: bool) -> Output {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_sleigh-roll"));
+    c.args(["save", "--out"]).arg(out);
+    if force {
+        c.arg("--force");
+    }
+    c.output().unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn save_onto_a_fifo_exits_1_naming_the_file_type_and_keeps_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let fifo = dir.path().join("pipe.toml");
+    mkfifo(&fifo);
+    for force in [false, true] {
+        let o = save_cli(&fifo, force);
+        assert_eq!(o.status.code(), Some(1), "force {force}: {}", stderr(&o));
+        let e = stderr(&o);
+        assert!(
+            e.contains("pipe.toml is a FIFO (named pipe), not a regular file"),
+            "{e}"
+        );
+        assert!(is_fifo(&fifo));
+        assert_eq!(names(dir.path()), vec!["pipe.toml".to_string()]);
+    }
+    // Through a symbolic link, too; a dangling link is refused as well.
+    let link = dir.path().join("link.toml");
+    symlink(&fifo, &link).unwrap();
+    let o = save_cli(&link, true);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("is a symbolic link to a FIFO (named pipe)"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(std::fs::symlink_metadata(&link).unwrap().is_symlink() && is_fifo(&fifo));
+    let dangling = dir.path().join("dangling.toml");
+    symlink(dir.path().join("nowhere"), &dangling).unwrap();
+    let o = save_cli(&dangling, true);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("a symbolic link to nothing"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!dir.path().join("nowhere").exists());
+    assert_eq!(
+        names(dir.path()),
+        vec![
+            "dangling.toml".to_string(),
+            "link.toml".into(),
+            "pipe.toml".into()
+        ]
+    );
+}
+
+#[test]
+fn save_onto_a_character_device_is_refused() {
+    // /dev/null itself is only checked, through the library and without --force (so that even
+    // a broken check could not replace it: persist_noclobber never replaces).
+    let e = preset::save(&Scenario::default(), Path::new("/dev/null"), false).unwrap_err();
+    assert!(
+        matches!(&e, PresetError::NotRegular { kind, .. } if kind == "a character device"),
+        "{e}"
+    );
+    assert!(is_char_device(Path::new("/dev/null")));
+    // With --force through the binary: a device node of our own (the null device's numbers)
+    // when this user may make one (root), and a symbolic link to /dev/null (whose check runs
+    // before anything is written: the link is refused, not followed to its target).
+    let dir = tempfile::tempdir().unwrap();
+    let node = dir.path().join("null");
+    let c = std::ffi::CString::new(node.to_str().unwrap()).unwrap();
+    let made = unsafe { libc::mknod(c.as_ptr(), libc::S_IFCHR | 0o666, libc::makedev(1, 3)) } == 0;
+    if made {
+        let o = save_cli(&node, true);
+        assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+        assert!(
+            stderr(&o).contains("null is a character device, not a regular file"),
+            "{}",
+            stderr(&o)
+        );
+        assert!(is_char_device(&node));
+    } else {
+        eprintln!("mknod not permitted here: the device node case is checked via /dev/null only");
+    }
+    let o = save_cli(Path::new("/dev/null"), false);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("/dev/null is a character device"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(is_char_device(Path::new("/dev/null")));
+}
+
+#[test]
+fn save_onto_a_socket_or_through_a_link_to_a_regular_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let sock = dir.path().join("s.toml");
+    let _listener = std::os::unix::net::UnixListener::bind(&sock).unwrap();
+    let e = preset::save(&Scenario::default(), &sock, true).unwrap_err();
+    assert!(
+        matches!(&e, PresetError::NotRegular { kind, .. } if kind == "a socket"),
+        "{e}"
+    );
+    // A link to a regular file: the file is replaced, the link kept.
+    let real = dir.path().join("real.toml");
+    std::fs::write(&real, "old\n").unwrap();
+    let link = dir.path().join("link.toml");
+    symlink(&real, &link).unwrap();
+    assert!(matches!(
+        preset::save(&Scenario::default(), &link, false).unwrap_err(),
+        PresetError::Exists { .. }
+    ));
+    preset::save(&Scenario::default(), &link, true).unwrap();
+    assert!(std::fs::symlink_metadata(&link).unwrap().is_symlink());
+    assert_eq!(
+        preset::load(real.to_str().unwrap()).unwrap(),
+        Scenario::default()
+    );
+    assert_eq!(
+        names(dir.path()),
+        vec!["link.toml".to_string(), "real.toml".into(), "s.toml".into()]
+    );
+}
+
+#[test]
+fn a_file_size_limit_fails_the_save_with_efbig_and_leaves_no_temp_file() {
+    use std::os::unix::process::CommandExt;
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x.toml");
+    std::fs::write(&out, "old\n").unwrap();
+    let mut c = Command::new(env!("CARGO_BIN_EXE_sleigh-roll"));
+    c.args(["save", "--force", "--out"]).arg(&out);
+    // SIGXFSZ is left at its default action here: the program ignores it itself, so the write
+    // fails with EFBIG instead of the process being killed.
+    unsafe {
+        c.pre_exec(|| {
+            let lim = libc::rlimit {
+                rlim_cur: 64,
+                rlim_max: 64,
+            };
+            if libc::setrlimit(libc::RLIMIT_FSIZE, &lim) != 0 {
+                return Err(std::io::Error::last_os_error());
+            }
+            Ok(())
+        });
+    }
+    let o = c.output().unwrap();
+    assert_eq!(o.status.code(), Some(1), "{:?} {}", o.status, stderr(&o));
+    assert!(stderr(&o).contains("File too large"), "{}", stderr(&o));
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), "old\n");
+    assert_eq!(names(dir.path()), vec!["x.toml".to_string()]);
+}
+
+/// The child of [`a_signal_during_a_write_removes_the_temporary_file`]: writes into
+/// `$SIGNAL_CHILD_DIR/out.toml` and stalls there until signalled.
+fn signal_child(dir: &Path) {
+    use std::io::Write;
+    sleigh_roll::app::atomic::remove_temporaries_on_signals().unwrap();
+    let _ = sleigh_roll::app::atomic::write_with(&dir.join("out.toml"), false, |f| {
+        f.write_all(b"partial")?;
+        f.sync_all()?;
+        std::fs::write(dir.join("ready"), "")?;
+        std::thread::sleep(std::time::Duration::from_secs(30));
+        Ok(())
+    });
+    std::process::exit(3);
+}
+
+#[test]
+fn a_signal_during_a_write_removes_the_temporary_file() {
+    use std::os::unix::process::ExitStatusExt;
+    if let Some(dir) = std::env::var_os("SIGNAL_CHILD_DIR") {
+        return signal_child(Path::new(&dir));
+    }
+    for sig in [libc::SIGTERM, libc::SIGINT, libc::SIGHUP] {
+        let dir = tempfile::tempdir().unwrap();
+        let mut child = Command::new(std::env::current_exe().unwrap())
+            .args([
+                "a_signal_during_a_write_removes_the_temporary_file",
+                "--exact",
+                "--test-threads=1",
+            ])
+            .env("SIGNAL_CHILD_DIR", dir.path())
+            .stdout(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        let t0 = std::time::Instant::now();
+        while !dir.path().join("ready").exists() {
+            assert!(
+                t0.elapsed().as_secs() < 20,
+                "the child never started writing"
+            );
+            std::thread::sleep(std::time::Duration::from_millis(10));
+        }
+        // The temporary file is there, with the partial content.
+        let temps: Vec<String> = names(dir.path())
+            .into_iter()
+            .filter(|n| n.starts_with(".out.toml.") && n.ends_with(".tmp"))
+            .collect();
+        assert_eq!(temps.len(), 1, "{:?}", names(dir.path()));
+        unsafe { libc::kill(child.id() as i32, sig) };
+        let status = child.wait().unwrap();
+        assert_eq!(status.signal(), Some(sig), "{status:?}");
+        assert_eq!(names(dir.path()), vec!["ready".to_string()], "signal {sig}");
+    }
 }

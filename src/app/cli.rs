@@ -486,6 +486,8 @@ where
             };
         }
     };
+    // A write past a file-size limit fails with EFBIG (the temporary file removed).
+    crate::app::atomic::ignore_file_size_signal();
     match commands::dispatch(cli) {
         Ok(()) => ExitCode::SUCCESS,
         // A closed stdout (`sleigh-roll chart | head`) ends the output quietly.

@@ -1,6 +1,7 @@
 //! The application layer: scenarios and presets (TOML), the headless CLI and the TUI.
 //! The only layer that does I/O or knows about terminals.
 
+pub mod atomic;
 pub mod axes;
 pub mod cli;
 pub mod colormap;

@@ -10,7 +10,6 @@
 
 use crate::app::scenario::{Scenario, ScenarioError};
 use std::fmt;
-use std::io::Write;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 use toml::de::{DeTable, DeValue};
@@ -146,6 +145,15 @@ pub enum PresetError {
     Exists {
         /// The target file.
         path: PathBuf,
+    },
+    /// The target exists and is not a regular file (a device, FIFO, socket, directory, or a
+    /// symbolic link to one): nothing was written.
+    #[error("{} is {kind}, not a regular file: nothing was written", path.display())]
+    NotRegular {
+        /// The target file.
+        path: PathBuf,
+        /// Its type in words, e.g. "a FIFO (named pipe)".
+        kind: String,
     },
     /// Reading or writing failed.
     #[error("{}: {error}", path.display())]
@@ -455,72 +463,24 @@ pub fn save(scenario: &Scenario, path: &Path, force: bool) -> Result<(), PresetE
     write_atomic(path, to_toml(scenario).as_bytes(), force)
 }
 
-/// Write `bytes` to `path` atomically (for [`save`] and the explorer's CSV export): a temp file
-/// with a random name in the same directory (`tempfile`: created with O_EXCL, so a planted file
-/// or symlink is never followed), fsync, then renamed into place (`persist`; without `force`,
-/// `persist_noclobber` refuses an existing target). The temp file is removed on every error
-/// path. A replaced file keeps its permissions; a new one gets 0666 minus the umask.
+/// Write `bytes` to `path` atomically (for [`save`] and the explorer's exports), as
+/// [`crate::app::atomic::write`] does: never over anything but a regular file, never over an
+/// existing file unless `force`, no temporary file left behind.
 pub fn write_atomic(path: &Path, bytes: &[u8], force: bool) -> Result<(), PresetError> {
-    let io = |error: std::io::Error| PresetError::Io {
-        path: path.to_path_buf(),
-        error,
-    };
-    if !force && path.exists() {
-        return Err(PresetError::Exists {
+    use crate::app::atomic::{self, WriteError};
+    atomic::write(path, bytes, force).map_err(|e| match e {
+        WriteError::Exists => PresetError::Exists {
             path: path.to_path_buf(),
-        });
-    }
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let file_name = path
-        .file_name()
-        .ok_or_else(|| io(std::io::Error::other("not a file name")))?
-        .to_string_lossy()
-        .into_owned();
-    // A replaced file keeps its permissions (even read-only: the rename needs only the
-    // directory to be writable).
-    let keep = if force {
-        std::fs::metadata(path).ok().map(|m| m.permissions())
-    } else {
-        None
-    };
-    let prefix = format!(".{file_name}.");
-    let mut builder = tempfile::Builder::new();
-    builder.prefix(&prefix).suffix(".tmp");
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        // tempfile's default is 0600; a saved preset is created like `File::create` (0666
-        // minus the umask).
-        builder.permissions(std::fs::Permissions::from_mode(0o666));
-    }
-    let mut tmp = builder.tempfile_in(&dir).map_err(io)?;
-    // On any error below, dropping `tmp` removes the temp file.
-    tmp.write_all(bytes).map_err(io)?;
-    if let Some(p) = keep {
-        tmp.as_file().set_permissions(p).map_err(io)?;
-    }
-    tmp.as_file().sync_all().map_err(io)?;
-    let persisted = if force {
-        tmp.persist(path)
-    } else {
-        tmp.persist_noclobber(path)
-    };
-    match persisted {
-        Ok(_) => {
-            if let Ok(d) = std::fs::File::open(&dir) {
-                let _ = d.sync_all();
-            }
-            Ok(())
-        }
-        // The error owns the temp file; dropping it removes the file.
-        Err(e) if e.error.kind() == std::io::ErrorKind::AlreadyExists => Err(PresetError::Exists {
+        },
+        WriteError::NotRegular(kind) => PresetError::NotRegular {
             path: path.to_path_buf(),
-        }),
-        Err(e) => Err(io(e.error)),
-    }
+            kind,
+        },
+        WriteError::Io(error) => PresetError::Io {
+            path: path.to_path_buf(),
+            error,
+        },
+    })
 }
 
 #[cfg(test)]

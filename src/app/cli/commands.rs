@@ -42,6 +42,7 @@ pub fn dispatch(cli: Cli) -> Result<()> {
         None => explorer(&global, &display),
         Some(Command::Presets) => presets(),
         Some(Command::Save { out, force }) => {
+            crate::app::atomic::remove_temporaries_on_signals()?;
             let (s, _) = super::scenario(&global)?;
             preset::save(&s, &out, force)?;
             eprintln!("saved {}", out.display());
@@ -269,6 +270,7 @@ pub fn dispatch(cli: Cli) -> Result<()> {
             axes,
             out,
         }) => {
+            crate::app::atomic::remove_temporaries_on_signals()?;
             let (mut s, name) = super::scenario(&global)?;
             axes.apply(&mut s);
             if let Some(g) = grid {

@@ -192,28 +192,14 @@ pub fn write(scenario: &Scenario, opts: &FigureOptions, path: &Path) -> Result<(
 }
 
 fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), FigureError> {
-    use std::io::Write;
-    let io = |error: std::io::Error| FigureError::Io {
+    use crate::app::atomic::{self, WriteError};
+    atomic::write(path, bytes, true).map_err(|e| FigureError::Io {
         path: path.display().to_string(),
-        error,
-    };
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(io)?;
-    #[cfg(unix)]
-    {
-        // tempfile creates 0600; a figure is an ordinary, readable file.
-        use std::os::unix::fs::PermissionsExt;
-        tmp.as_file()
-            .set_permissions(std::fs::Permissions::from_mode(0o644))
-            .map_err(io)?;
-    }
-    tmp.write_all(bytes).map_err(io)?;
-    tmp.as_file().sync_all().map_err(io)?;
-    tmp.persist(path).map_err(|e| io(e.error))?;
-    Ok(())
+        error: match e {
+            WriteError::Io(error) => error,
+            other => std::io::Error::new(std::io::ErrorKind::InvalidInput, other.to_string()),
+        },
+    })
 }
 
 /// The highest tongue index whose transition curves can enter a (delta, epsilon) window.
