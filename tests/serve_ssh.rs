@@ -125,13 +125,17 @@ fn wrong_key_exec_sftp_and_forwarding_are_refused() {
         "{err}"
     );
 
-    // The sftp subsystem: refused the same way.
+    // The sftp subsystem without --allow-save: refused the same way (tests/serve_sftp.rs
+    // has it with --allow-save).
     let mut sftp = args.clone();
     sftp.insert(0, "-s".into());
     sftp.push("sftp".into());
     let (code, err) = ssh_output(&sftp, LONG);
     assert_eq!(code, Some(1), "{err}");
-    assert!(err.contains("subsystem \"sftp\" refused"), "{err}");
+    assert!(
+        err.contains("nothing to fetch: this server was started without --allow-save"),
+        "{err}"
+    );
 
     // -L forwarding: the forwarded connection is closed without a byte, the server refuses.
     let free = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
@@ -170,7 +174,7 @@ fn wrong_key_exec_sftp_and_forwarding_are_refused() {
     let _ = child.wait();
     let log = server.log_text();
     assert!(log.contains("refused: running a command"), "{log}");
-    assert!(log.contains("refused: subsystem \"sftp\""), "{log}");
+    assert!(log.contains("refused: sftp"), "{log}");
 }
 
 #[test]
@@ -619,11 +623,9 @@ fn served_presets_are_read_only_and_saves_go_only_to_allow_save() {
     c.send(b"\x1b");
     assert!(c.wait_for(LONG, |t| !t.contains("course-demo")).is_some());
     c.send(b"s");
-    expect_text(&c, "hill-copy.toml");
-    c.send(b"\r");
-    expect_text(&c, "saving is disabled on this server");
+    expect_text(&c, "saving and export are disabled on this server");
     c.send(b"e");
-    expect_text(&c, "export is disabled on this server");
+    expect_text(&c, "saving and export are disabled on this server");
     c.send(b"q");
     assert_eq!(c.wait_exit(LONG).and_then(|s| s.code()), Some(0));
     drop(server);
@@ -634,7 +636,8 @@ fn served_presets_are_read_only_and_saves_go_only_to_allow_save() {
     );
     assert_eq!(files(&presets), ["course-demo.toml"]);
 
-    // With --allow-save DIR: `s` writes DIR/NAME, and only a plain file name.
+    // With --allow-save DIR: `s` writes DIR/OWNER/NAME (OWNER: the key's own directory),
+    // and only a plain file name.
     let s = saves.display().to_string();
     let server = Server::start_in(
         dir.clone(),
@@ -646,27 +649,38 @@ fn served_presets_are_read_only_and_saves_go_only_to_allow_save() {
     c.send(b"s");
     expect_text(&c, "hill-copy.toml");
     c.send(b"\r");
-    let saved = saves.join("hill-copy.toml");
+    assert!(
+        wait_until(LONG, || files(&saves).len() == 1),
+        "{}",
+        c.contents()
+    );
+    let own = saves.join(&files(&saves)[0]);
+    assert!(
+        files(&saves)[0].starts_with("SHA256-"),
+        "{:?}",
+        files(&saves)
+    );
+    let saved = own.join("hill-copy.toml");
     assert!(wait_until(LONG, || saved.exists()), "{}", c.contents());
     // The saved file is a preset the CLI loads, with the session's scenario (the hill grid).
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_sleigh-roll"))
         .arg("--preset")
         .arg(&saved)
         .args(["save", "--out"])
-        .arg(saves.join("reloaded.toml"))
+        .arg(dir.0.join("reloaded.toml"))
         .output()
         .unwrap();
     assert!(out.status.success(), "{out:?}");
     assert_eq!(
         std::fs::read_to_string(&saved).unwrap(),
-        std::fs::read_to_string(saves.join("reloaded.toml")).unwrap()
+        std::fs::read_to_string(dir.0.join("reloaded.toml")).unwrap()
     );
-    std::fs::remove_file(saves.join("reloaded.toml")).unwrap();
+    std::fs::remove_file(dir.0.join("reloaded.toml")).unwrap();
     c.send(b"s");
     expect_text(&c, "hill-copy.toml");
     c.send(b"\x15../escaped.toml\r");
     expect_text(&c, "give a plain file name");
     assert!(!dir.0.join("escaped.toml").exists());
-    assert_eq!(files(&saves), ["hill-copy.toml"]);
+    assert_eq!(files(&own), ["hill-copy.toml"]);
     assert_eq!(files(&dir.0), before);
 }

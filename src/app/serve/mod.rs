@@ -5,16 +5,20 @@
 //! process's compute pool (rayon) and each keeps the explorer's one-job-per-kind workers.
 //!
 //! - [`keys`]: host key (generated once, mode 0600) and authorized keys.
+//! - [`exports`]: each key's own export directory under `--allow-save DIR`.
+//! - [`sftp`]: the read-only SFTP subsystem serving that directory to its key.
 //! - [`session`]: one connection's handler and its explorer thread.
 //! - [`input`]: the client's bytes as explorer events (terminput).
 //! - [`output`]: the bounded per-session output queue.
 //! - [`priority`]: computations at a lower CPU priority than input and frames.
 
+pub mod exports;
 pub mod input;
 pub mod keys;
 pub mod output;
 pub mod priority;
 pub mod session;
+pub mod sftp;
 
 use crate::app::tui::terminal::Explorer;
 use crate::app::tui::worker::WorkerOptions;

@@ -1,10 +1,12 @@
 //! One SSH connection ([`Conn`], a russh handler): public-key authentication, one session
 //! channel with a pty, and its explorer: [`run_session`] on its own thread with a
-//! [`Remote`] frontend. Everything else a client may ask for is refused.
+//! [`Remote`] frontend; or, with `--allow-save`, the read-only SFTP subsystem of the key's
+//! own export directory ([`super::sftp`]). Everything else a client may ask for is refused.
 
 use super::input::InputParser;
 use super::keys::{Access, fingerprint};
 use super::output::{ChannelWriter, Out, OutQueue};
+use super::{exports, sftp};
 use crate::app::tui::detect::{ColorChoice, Env};
 use crate::app::tui::terminal::{Explorer, Frontend, run_session};
 use crate::app::tui::update::Event;
@@ -12,7 +14,7 @@ use crate::app::tui::{ColorDepth, Marker, TuiOptions};
 use russh::server::{
     Auth, ChannelOpenHandle, Handle, Msg, PublicKeyOffer, Session, VerifiedPublicKey,
 };
-use russh::{Channel, ChannelId, ChannelOpenFailure, Pty};
+use russh::{Channel, ChannelId, ChannelOpenFailure, ChannelWriteHalf, Pty};
 use std::collections::HashMap;
 use std::io;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -128,6 +130,12 @@ pub struct Conn {
     pty: Option<PtyInfo>,
     lang: Option<String>,
     running: Option<Running>,
+    /// The authenticated key's export directory name ([`exports::owner_dir`]).
+    owner: Option<String>,
+    /// The session channel's window-aware writer (for the SFTP subsystem's replies).
+    writer: Option<ChannelWriteHalf<Msg>>,
+    /// The running SFTP subsystem's input.
+    sftp: Option<sftp::Input>,
 }
 
 impl Conn {
@@ -141,7 +149,46 @@ impl Conn {
             pty: None,
             lang: None,
             running: None,
+            owner: None,
+            writer: None,
+            sftp: None,
         }
+    }
+
+    /// Start the read-only SFTP subsystem on `channel`: the key's own export directory.
+    fn start_sftp(
+        &mut self,
+        channel: ChannelId,
+        session: &mut Session,
+    ) -> Result<(), russh::Error> {
+        let dir = self.shared.explorer.storage.save_dir();
+        let (Some(dir), Some(owner), Some(writer)) = (dir, &self.owner, self.writer.take()) else {
+            log(format_args!(
+                "#{} refused: sftp (the server was started without --allow-save)",
+                self.id
+            ));
+            session.channel_success(channel)?;
+            return self.end_with(
+                channel,
+                "nothing to fetch: this server was started without --allow-save",
+                session,
+            );
+        };
+        log(format_args!(
+            "#{} sftp started (read-only): {owner}",
+            self.id
+        ));
+        session.channel_success(channel)?;
+        self.sftp = Some(sftp::start(
+            self.id,
+            dir.join(owner),
+            writer,
+            session.handle(),
+            channel,
+            self.shared.idle_timeout,
+            self.kill.clone(),
+        ));
+        Ok(())
     }
 
     fn ours(&self, channel: ChannelId) -> bool {
@@ -210,6 +257,9 @@ impl Conn {
             note.clone(),
         ));
         let mut explorer = self.shared.explorer.clone();
+        if let Some(owner) = &self.owner {
+            explorer.storage = explorer.storage.owned_by(owner);
+        }
         explorer.opts = remote_options(
             &remote_env(&pty.term, self.lang.as_deref()),
             &self.shared.display,
@@ -443,6 +493,7 @@ impl russh::server::Handler for Conn {
                 "#{} auth ok: user {user:?}, key {fp}",
                 self.id
             ));
+            self.owner = Some(exports::owner_dir(key.public_key));
             Ok(Auth::Accept)
         } else {
             log(format_args!(
@@ -469,6 +520,9 @@ impl russh::server::Handler for Conn {
                 .await;
         } else {
             self.channel = Some(channel.id());
+            // Only the writer is kept: the client's data arrives through `data`, and with
+            // no reader russh never waits for one.
+            self.writer = Some(channel.split().1);
             reply.accept().await;
         }
         Ok(())
@@ -537,7 +591,7 @@ impl russh::server::Handler for Conn {
         channel: ChannelId,
         session: &mut Session,
     ) -> Result<(), Self::Error> {
-        if !self.ours(channel) || self.running.is_some() {
+        if !self.ours(channel) || self.running.is_some() || self.sftp.is_some() {
             return session.channel_failure(channel);
         }
         session.channel_success(channel)?;
@@ -592,6 +646,9 @@ impl russh::server::Handler for Conn {
         name: &str,
         session: &mut Session,
     ) -> Result<(), Self::Error> {
+        if name == "sftp" && self.ours(channel) && self.running.is_none() && self.sftp.is_none() {
+            return self.start_sftp(channel, session);
+        }
         self.refuse(channel, &format!("subsystem {name:?}"), session)
     }
 
@@ -651,6 +708,17 @@ impl russh::server::Handler for Conn {
         if !self.ours(channel) {
             return Ok(());
         }
+        if let Some(s) = &self.sftp {
+            if !s.feed(data) {
+                log(format_args!(
+                    "#{} dropped: more than {} bytes of sftp requests unanswered",
+                    self.id,
+                    sftp::INPUT_LIMIT
+                ));
+                self.kill.notify_one();
+            }
+            return Ok(());
+        }
         if let Some(r) = &mut self.running {
             let now = r.epoch.elapsed().as_millis() as u64;
             r.last_input.store(now, Ordering::Relaxed);
@@ -684,6 +752,10 @@ impl russh::server::Handler for Conn {
         channel: ChannelId,
         _session: &mut Session,
     ) -> Result<(), Self::Error> {
+        if self.ours(channel) {
+            // The subsystem reads to the end of its input, then closes the channel.
+            self.sftp = None;
+        }
         if self.ours(channel)
             && let Some(r) = &self.running
         {

@@ -308,6 +308,9 @@ pub struct State {
     pub timings: Timings,
     /// Set when the user asked to quit.
     pub quit: bool,
+    /// Why this session cannot save or export (`s` and `e` show it and leave the hint bar),
+    /// or None: it can.
+    pub save_refusal: Option<String>,
 }
 
 impl State {
@@ -345,6 +348,7 @@ impl State {
             progressive: false,
             timings: Timings::default(),
             quit: false,
+            save_refusal: None,
         };
         if s.traj_view == TrajView::Figure8 && s.scenario.mode != crate::app::scenario::Mode::Sleigh
         {

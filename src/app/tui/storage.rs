@@ -42,19 +42,63 @@ impl Storage {
         super::worker::io::load_preset(name)
     }
 
-    /// Save atomically; a served session writes only `save/<file name>`, or refuses.
+    /// Why saving and exporting are refused here, or None when they work.
+    pub fn save_refusal(&self) -> Option<String> {
+        match self {
+            Storage::Served { save: None, .. } => Some(
+                "saving and export are disabled on this server (it was started without --allow-save)"
+                    .into(),
+            ),
+            _ => None,
+        }
+    }
+
+    /// The server's save directory (`--allow-save DIR`), when saving is allowed.
+    pub fn save_dir(&self) -> Option<&Path> {
+        match self {
+            Storage::Served { save, .. } => save.as_deref(),
+            Storage::Local => None,
+        }
+    }
+
+    /// The storage of one served session: its saves and exports go to `owner`, a directory
+    /// of its own inside the save directory (created on the first save, mode 0700).
+    pub fn owned_by(&self, owner: &str) -> Storage {
+        match self {
+            Storage::Served {
+                presets,
+                save: Some(dir),
+            } => Storage::Served {
+                presets: presets.clone(),
+                save: Some(dir.join(owner)),
+            },
+            other => other.clone(),
+        }
+    }
+
+    /// Save atomically; a served session writes only `save/<file name>`, or refuses. A served
+    /// session's messages name the file only, never the server's directories.
     pub fn save(&self, scenario: &Scenario, path: &str, force: bool) -> Event {
         match self {
             Storage::Local => super::worker::io::save(scenario, path, force),
-            Storage::Served { save: None, .. } => Event::Saved(Err(
-                "saving is disabled on this server (it was started without --allow-save)".into(),
-            )),
+            Storage::Served { save: None, .. } => {
+                Event::Saved(Err(self.save_refusal().unwrap_or_default()))
+            }
             Storage::Served {
                 save: Some(dir), ..
             } => match plain_file_name(path) {
                 Some(name) => {
+                    if let Err(e) = own_dir(dir) {
+                        return Event::Saved(Err(e));
+                    }
                     let target = dir.join(name);
-                    super::worker::io::save(scenario, &target.display().to_string(), force)
+                    match super::worker::io::save(scenario, &target.display().to_string(), force) {
+                        Event::Saved(Ok(_)) => Event::Saved(Ok(name.to_string())),
+                        // Asked again with the name, which the confirmation sends back.
+                        Event::SaveExists(_) => Event::SaveExists(name.to_string()),
+                        Event::Saved(Err(e)) => Event::Saved(Err(unrooted(&e, dir))),
+                        other => other,
+                    }
                 }
                 None => Event::Saved(Err(format!(
                     "{path}: give a plain file name (saves go to the server's save directory)"
@@ -67,18 +111,72 @@ impl Storage {
     pub fn export(&self, req: &ExportRequest) -> Event {
         match self {
             Storage::Local => super::worker::io::export(req),
-            Storage::Served { save: None, .. } => Event::Exported(Err(
-                "export is disabled on this server (it was started without --allow-save)".into(),
-            )),
+            Storage::Served { save: None, .. } => {
+                Event::Exported(Err(self.save_refusal().unwrap_or_default()))
+            }
             Storage::Served {
                 save: Some(dir), ..
             } => {
+                if let Err(e) = own_dir(dir) {
+                    return Event::Exported(Err(e));
+                }
                 let mut req = req.clone();
                 req.stem = dir.join(&req.stem).display().to_string();
-                super::worker::io::export(&req)
+                let names =
+                    |paths: Vec<String>| paths.iter().map(|p| unrooted(p, dir)).collect::<Vec<_>>();
+                match super::worker::io::export(&req) {
+                    Event::Exported(Ok(paths)) => Event::Exported(Ok(names(paths))),
+                    Event::ExportExists(paths) => Event::ExportExists(names(paths)),
+                    Event::Exported(Err(e)) => Event::Exported(Err(unrooted(&e, dir))),
+                    other => other,
+                }
             }
         }
     }
+}
+
+/// `text` without the prefix `dir/` wherever it occurs (a served session's paths as its user
+/// knows them: file names in its own directory).
+fn unrooted(text: &str, dir: &Path) -> String {
+    text.replace(&format!("{}/", dir.display()), "")
+}
+
+/// Make sure a session's own save directory is there: created mode 0700 (its parent, the
+/// server's save directory, must exist), and refused when something else has the name.
+fn own_dir(dir: &Path) -> Result<(), String> {
+    use std::os::unix::fs::DirBuilderExt;
+    match std::fs::symlink_metadata(dir) {
+        Ok(m) if m.is_dir() => Ok(()),
+        Ok(m) => {
+            server_log(format_args!(
+                "{}: is {}, not a directory: saves refused",
+                dir.display(),
+                crate::app::atomic::file_type(&m)
+            ));
+            Err("this session's save directory is unusable (see the server's log)".into())
+        }
+        Err(_) => std::fs::DirBuilder::new()
+            .mode(0o700)
+            .create(dir)
+            .or_else(|e| {
+                // Another session of the same key created it first.
+                if e.kind() == std::io::ErrorKind::AlreadyExists && dir.is_dir() {
+                    Ok(())
+                } else {
+                    Err(e)
+                }
+            })
+            .map_err(|e| {
+                server_log(format_args!("creating {}: {e}", dir.display()));
+                "cannot create this session's save directory (see the server's log)".to_string()
+            }),
+    }
+}
+
+/// A line in the server's log (stderr), for what a remote user is only told in general.
+fn server_log(line: std::fmt::Arguments) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr(), "sleigh-roll serve: {line}");
 }
 
 /// `path` when it is a single normal file-name component (no directory, no `..`).

@@ -283,10 +283,12 @@ pub fn run_session<F: Frontend>(
     let terminal = &mut terminal.0;
     guard.frontend.start_input(tx.clone());
     let resume_tx = tx.clone();
+    let save_refusal = storage.save_refusal();
     let runtime = Runtime::with_options(engine, tx, storage, workers);
     let mut state = State::new(scenario, &preset_name, (width, height));
     state.interactive = true;
     state.progressive = true;
+    state.save_refusal = save_refusal;
     let (s, cmds) = start(state);
     state = s;
     for c in cmds {

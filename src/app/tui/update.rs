@@ -794,6 +794,10 @@ fn main_action(s: &mut State, action: Action, cmds: &mut Vec<Command>) {
             s.overlay = Overlay::Picker(p);
             cmds.push(Command::ListPresets);
         }
+        Action::Save | Action::Export if s.save_refusal.is_some() => {
+            let why = s.save_refusal.clone().unwrap_or_default();
+            error(s, why);
+        }
         Action::Save => {
             s.overlay = Overlay::SavePrompt {
                 text: format!("{}-copy.toml", file_stem(&s.preset_name)),

@@ -216,6 +216,15 @@ fn hints(state: &State) -> Vec<String> {
         super::state::Focus::Chart => "params",
         super::state::Focus::Params => "chart",
     };
+    if state.save_refusal.is_some() {
+        // No `s` and `e` where they cannot work (a server without --allow-save).
+        return vec![
+            format!("| ? help  q quit  Tab {other}  p presets  u undo "),
+            format!("| ? help  q quit  Tab {other}  p presets "),
+            format!("| ? help  q quit  Tab {other} "),
+            "| ? help ".to_string(),
+        ];
+    }
     vec![
         format!("| ? help  q quit  Tab {other}  p presets  s save  u undo  e export "),
         format!("| ? help  q quit  Tab {other}  p presets  s save "),
