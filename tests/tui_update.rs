@@ -1083,3 +1083,28 @@ fn user_files_in_the_picker_show_their_description() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn without_saving_s_and_e_say_why_and_open_nothing() {
+    let mut s = settled(hill());
+    s.save_refusal = Some("saving and export are disabled on this server".into());
+    for c in ['s', 'e'] {
+        let (n, cmds) = feed(s, [ch(c)]);
+        s = n;
+        assert!(matches!(s.overlay, Overlay::None), "{c}: {:?}", s.overlay);
+        assert!(
+            !kinds(&cmds).iter().any(|k| *k == "save" || *k == "export"),
+            "{c}: {:?}",
+            kinds(&cmds)
+        );
+        let m = s.message.as_ref().expect("a message");
+        assert!(
+            m.text.contains("saving and export are disabled"),
+            "{}",
+            m.text
+        );
+    }
+    // With saving allowed, `s` opens the file-name prompt as before.
+    let (n, _) = feed(settled(hill()), [ch('s')]);
+    assert!(matches!(n.overlay, Overlay::SavePrompt { .. }));
+}

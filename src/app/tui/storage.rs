@@ -193,6 +193,63 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_served_save_goes_to_its_owner_dir_and_names_the_file_only() {
+        use std::os::unix::fs::PermissionsExt;
+        let tmp = tempfile::tempdir().unwrap();
+        let saves = tmp.path().join("saves");
+        std::fs::create_dir(&saves).unwrap();
+        let served = Storage::Served {
+            presets: tmp.path().to_path_buf(),
+            save: Some(saves.clone()),
+        };
+        assert_eq!(served.save_refusal(), None);
+        let mine = served.owned_by("SHA256-abc");
+        let s = Scenario::default();
+        assert_eq!(
+            mine.save(&s, "a.toml", false),
+            Event::Saved(Ok("a.toml".into()))
+        );
+        let own = saves.join("SHA256-abc");
+        assert!(own.join("a.toml").is_file());
+        let mode = std::fs::metadata(&own).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode, 0o700);
+        // The confirmation sends the name back: asked with the name, then it overwrites.
+        assert_eq!(
+            mine.save(&s, "a.toml", false),
+            Event::SaveExists("a.toml".into())
+        );
+        assert_eq!(
+            mine.save(&s, "a.toml", true),
+            Event::Saved(Ok("a.toml".into()))
+        );
+        // Another owner does not see the file.
+        let theirs = served.owned_by("SHA256-def");
+        assert_eq!(
+            theirs.save(&s, "a.toml", false),
+            Event::Saved(Ok("a.toml".into()))
+        );
+        // An error names the file, not the server's directory.
+        std::fs::create_dir(own.join("d.toml")).unwrap();
+        let Event::Saved(Err(e)) = mine.save(&s, "d.toml", true) else {
+            panic!("a directory was replaced")
+        };
+        assert!(e.starts_with("d.toml is a directory"), "{e}");
+        // Something else in the owner's place is refused.
+        std::fs::write(saves.join("SHA256-file"), "x").unwrap();
+        assert!(matches!(
+            served.owned_by("SHA256-file").save(&s, "a.toml", false),
+            Event::Saved(Err(_))
+        ));
+        let off = Storage::Served {
+            presets: tmp.path().to_path_buf(),
+            save: None,
+        };
+        assert!(off.save_refusal().is_some());
+        assert_eq!(off.owned_by("x"), off);
+        assert_eq!(Storage::Local.save_refusal(), None);
+    }
+
+    #[test]
     fn plain_names_only() {
         assert_eq!(plain_file_name("a.toml"), Some("a.toml"));
         for bad in [
