@@ -10,7 +10,8 @@
 //! - without `force` an existing target is refused ([`WriteError::Exists`]);
 //! - the temporary file is removed on every error (EFBIG, ENOSPC, ...) and, once
 //!   [`remove_temporaries_on_signals`] is installed, when SIGTERM, SIGINT or SIGHUP ends the
-//!   process during a write ([`ignore_file_size_signal`] turns a file-size limit into EFBIG).
+//!   process during a write ([`ignore_file_size_signal`] turns a file-size limit into EFBIG);
+//!   [`remove_unfinished`] removes those of writes still running when the program exits.
 //!
 //! A replaced file keeps its permissions; a new one gets 0666 minus the umask. The check and
 //! the rename are separate steps: a file swapped in between by someone who can write the
@@ -206,6 +207,12 @@ impl Drop for Pending {
             }
         }
     }
+}
+
+/// Remove the temporary files of writes still running in other threads when the program is
+/// about to exit (a signal ended the explorer or the server): those writes fail instead.
+pub fn remove_unfinished() {
+    remove_pending();
 }
 
 /// Remove every temporary file being written (async-signal-safe: atomics and unlink(2)).

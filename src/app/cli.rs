@@ -488,7 +488,11 @@ where
     };
     // A write past a file-size limit fails with EFBIG (the temporary file removed).
     crate::app::atomic::ignore_file_size_signal();
-    match commands::dispatch(cli) {
+    let result = commands::dispatch(cli);
+    // A write still running in another thread (the explorer or the server ended by a signal)
+    // leaves no temporary file behind.
+    crate::app::atomic::remove_unfinished();
+    match result {
         Ok(()) => ExitCode::SUCCESS,
         // A closed stdout (`sleigh-roll chart | head`) ends the output quietly.
         Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
