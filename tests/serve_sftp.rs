@@ -17,6 +17,7 @@ const LONG: Duration = Duration::from_secs(60);
 /// The default preset (its exports are `default-*`) on a cheap 60 x 30 chart.
 const CHEAP: &[&str] = &["--set", "chart.grid=[60,30]"];
 
+#[track_caller]
 fn expect_text(c: &Client, needle: &str) {
     assert!(
         c.wait_for(LONG, |t| t.contains(needle)).is_some(),
@@ -167,6 +168,7 @@ fn explorer(server: &Server, key: &Path) -> Client {
     c
 }
 
+#[track_caller]
 fn press_until(c: &mut Client, key: &[u8], needle: &str) {
     // `e` needs the chart and trajectory finished: retry until the export message shows.
     let t0 = Instant::now();
@@ -265,6 +267,8 @@ fn an_export_is_fetched_with_sftp_and_scp_by_its_key_and_no_other() {
         a.contents()
     );
     a.send(b"y");
+    // (The result closes any overlay: wait for it before the next dialog.)
+    expect_text(&a, "exported default-chart.csv");
     let t0 = Instant::now();
     while std::fs::read(&svg).unwrap() == old_svg {
         assert!(t0.elapsed() < LONG, "not overwritten: {}", a.contents());
@@ -414,4 +418,85 @@ fn without_allow_save_s_and_e_say_so_leave_the_hint_bar_and_sftp_is_refused() {
     c.send(b"q");
     assert_eq!(c.wait_exit(LONG).and_then(|s| s.code()), Some(0));
     assert_eq!(names(&dir.0), before, "a file appeared");
+}
+
+/// An SFTP packet: length, type, body.
+fn packet(kind: u8, body: &[u8]) -> Vec<u8> {
+    let mut p = ((body.len() + 1) as u32).to_be_bytes().to_vec();
+    p.push(kind);
+    p.extend_from_slice(body);
+    p
+}
+
+fn string(s: &[u8]) -> Vec<u8> {
+    let mut v = (s.len() as u32).to_be_bytes().to_vec();
+    v.extend_from_slice(s);
+    v
+}
+
+#[test]
+fn a_client_that_floods_requests_without_reading_replies_is_dropped() {
+    use std::io::Write;
+    let Setup {
+        dir: _dir,
+        server,
+        saves,
+        alice,
+        bob,
+    } = setup();
+    let adir = owner_dir(&saves, &alice);
+    std::fs::create_dir(&adir).unwrap();
+    std::fs::write(adir.join("big.csv"), vec![b'x'; 1 << 20]).unwrap();
+    // Raw SFTP through `ssh -s`: init, open big.csv (handle "1": handles are numbered), then
+    // 60,000 reads of 32 KiB (1.9 GB of replies asked, 1.6 MB of requests) while ssh's stdout
+    // is never read, so the replies stop at the client's window and the requests pile up.
+    let mut bytes = packet(1, &3u32.to_be_bytes());
+    let mut open = 1u32.to_be_bytes().to_vec();
+    open.extend(string(b"big.csv"));
+    open.extend(1u32.to_be_bytes());
+    open.extend(0u32.to_be_bytes());
+    bytes.extend(packet(3, &open));
+    for id in 2..60_002u32 {
+        let mut read = id.to_be_bytes().to_vec();
+        read.extend(string(b"1"));
+        read.extend(0u64.to_be_bytes());
+        read.extend(32768u32.to_be_bytes());
+        bytes.extend(packet(5, &read));
+    }
+    let mut args = server.ssh_args(&alice);
+    args.retain(|a| a != "-tt");
+    args.insert(0, "-s".into());
+    args.push("sftp".into());
+    let mut child = Command::new("/usr/bin/ssh")
+        .args(&args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    let _stdout = child.stdout.take().unwrap();
+    let writer = std::thread::spawn(move || {
+        let _ = stdin.write_all(&bytes);
+        // Keep stdin open: the connection must end by the server's decision, not an EOF.
+        std::thread::sleep(LONG);
+    });
+    assert!(
+        server.wait_log(
+            "dropped: more than 1048576 bytes of sftp requests unanswered",
+            LONG
+        ),
+        "{}",
+        server.log_text()
+    );
+    let t0 = Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        assert!(t0.elapsed() < LONG, "ssh still connected");
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    drop(writer);
+    // The server still serves: another key lists its (empty) directory.
+    let local = TempDir::new("sftp-flood");
+    let (code, out, err) = sftp(&server, &bob, &local.0, "ls\n");
+    assert_eq!(code, Some(0), "{out}{err}");
 }
