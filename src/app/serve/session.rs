@@ -161,8 +161,13 @@ impl Conn {
         channel: ChannelId,
         session: &mut Session,
     ) -> Result<(), russh::Error> {
-        let dir = self.shared.explorer.storage.save_dir();
-        let (Some(dir), Some(owner), Some(writer)) = (dir, &self.owner, self.writer.take()) else {
+        let Some(dir) = self
+            .shared
+            .explorer
+            .storage
+            .save_dir()
+            .map(|d| d.to_path_buf())
+        else {
             log(format_args!(
                 "#{} refused: sftp (the server was started without --allow-save)",
                 self.id
@@ -173,6 +178,10 @@ impl Conn {
                 "nothing to fetch: this server was started without --allow-save",
                 session,
             );
+        };
+        // Both are set before a channel request can arrive (authentication, channel open).
+        let (Some(owner), Some(writer)) = (self.owner.clone(), self.writer.take()) else {
+            return session.channel_failure(channel);
         };
         log(format_args!(
             "#{} sftp started (read-only): {owner}",
