@@ -8,6 +8,8 @@
 //! - [`admission`]: connections before their explorer (login grace, counts, eviction).
 //! - [`budget`]: a served session's grid and trajectory budget.
 //! - [`keys`]: host key (generated once, mode 0600) and authorized keys.
+//! - [`exports`]: each key's own export directory under `--allow-save DIR`.
+//! - [`sftp`]: the read-only SFTP subsystem serving that directory to its key.
 //! - [`session`]: one connection's handler and its explorer thread.
 //! - [`input`]: the client's bytes as explorer events (terminput).
 //! - [`output`]: the bounded per-session output queue.
@@ -15,12 +17,14 @@
 
 pub mod admission;
 pub mod budget;
+pub mod exports;
 pub mod input;
 pub mod keys;
 pub mod limits;
 pub mod output;
 pub mod priority;
 pub mod session;
+pub mod sftp;
 
 use crate::app::tui::terminal::Explorer;
 use crate::app::tui::worker::WorkerOptions;

@@ -1,12 +1,14 @@
 //! One SSH connection ([`Conn`], a russh handler): public-key authentication, one session
 //! channel with a pty, and its explorer: [`run_session`] on its own thread with a
-//! [`Remote`] frontend. Everything else a client may ask for is refused.
+//! [`Remote`] frontend; or, with `--allow-save`, the read-only SFTP subsystem of the key's
+//! own export directory ([`super::sftp`]). Everything else a client may ask for is refused.
 
 use super::admission::Admission;
 use super::input::InputParser;
 use super::keys::{Access, fingerprint};
 use super::limits::{INPUT_QUEUE_EVENTS, MAX_CLIENT_STRING, MAX_COLS, MAX_ROWS, terminal_size};
 use super::output::{ChannelWriter, Out, OutQueue};
+use super::{exports, sftp};
 use crate::app::tui::detect::{ColorChoice, Env};
 use crate::app::tui::terminal::{Explorer, Frontend, run_session};
 use crate::app::tui::update::Event;
@@ -14,7 +16,7 @@ use crate::app::tui::{ColorDepth, Marker, TuiOptions};
 use russh::server::{
     Auth, ChannelOpenHandle, Handle, Msg, PublicKeyOffer, Session, VerifiedPublicKey,
 };
-use russh::{Channel, ChannelId, ChannelOpenFailure, Pty};
+use russh::{Channel, ChannelId, ChannelOpenFailure, ChannelWriteHalf, Pty};
 use std::collections::HashMap;
 use std::io;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -189,6 +191,12 @@ pub struct Conn {
     pty: Option<PtyInfo>,
     lang: Option<String>,
     running: Option<Running>,
+    /// The authenticated key's export directory name ([`exports::owner_dir`]).
+    owner: Option<String>,
+    /// The session channel's window-aware writer (for the SFTP subsystem's replies).
+    writer: Option<ChannelWriteHalf<Msg>>,
+    /// The running SFTP subsystem's input.
+    sftp: Option<sftp::Input>,
 }
 
 impl Conn {
@@ -202,7 +210,57 @@ impl Conn {
             pty: None,
             lang: None,
             running: None,
+            owner: None,
+            writer: None,
+            sftp: None,
         }
+    }
+
+    /// Start the read-only SFTP subsystem on `channel`: the key's own export directory.
+    fn start_sftp(
+        &mut self,
+        channel: ChannelId,
+        session: &mut Session,
+    ) -> Result<(), russh::Error> {
+        let Some(dir) = self
+            .shared
+            .explorer
+            .storage
+            .save_dir()
+            .map(|d| d.to_path_buf())
+        else {
+            log(format_args!(
+                "#{} refused: sftp (the server was started without --allow-save)",
+                self.id
+            ));
+            session.channel_success(channel)?;
+            return self.end_with(
+                channel,
+                "nothing to fetch: this server was started without --allow-save",
+                session,
+            );
+        };
+        // Both are set before a channel request can arrive (authentication, channel open).
+        let (Some(owner), Some(writer)) = (self.owner.clone(), self.writer.take()) else {
+            return session.channel_failure(channel);
+        };
+        log(format_args!(
+            "#{} sftp started (read-only): {owner}",
+            self.id
+        ));
+        // An sftp subsystem is this connection's session: no session-start grace applies.
+        self.shared.admission.session(self.id);
+        session.channel_success(channel)?;
+        self.sftp = Some(sftp::start(
+            self.id,
+            dir.join(owner),
+            writer,
+            session.handle(),
+            channel,
+            self.shared.idle_timeout,
+            self.kill.clone(),
+        ));
+        Ok(())
     }
 
     fn ours(&self, channel: ChannelId) -> bool {
@@ -273,6 +331,9 @@ impl Conn {
             note.clone(),
         ));
         let mut explorer = self.shared.explorer.clone();
+        if let Some(owner) = &self.owner {
+            explorer.storage = explorer.storage.owned_by(owner);
+        }
         explorer.opts = remote_options(
             &remote_env(&pty.term, self.lang.as_deref()),
             &self.shared.display,
@@ -528,6 +589,7 @@ impl russh::server::Handler for Conn {
             self.id,
             quoted(user)
         ));
+        self.owner = Some(exports::owner_dir(key.public_key));
         Ok(Auth::Accept)
     }
 
@@ -547,6 +609,9 @@ impl russh::server::Handler for Conn {
                 .await;
         } else {
             self.channel = Some(channel.id());
+            // Only the writer is kept: the client's data arrives through `data`, and with
+            // no reader russh never waits for one.
+            self.writer = Some(channel.split().1);
             reply.accept().await;
         }
         Ok(())
@@ -618,7 +683,7 @@ impl russh::server::Handler for Conn {
         channel: ChannelId,
         session: &mut Session,
     ) -> Result<(), Self::Error> {
-        if !self.ours(channel) || self.running.is_some() {
+        if !self.ours(channel) || self.running.is_some() || self.sftp.is_some() {
             return session.channel_failure(channel);
         }
         session.channel_success(channel)?;
@@ -685,6 +750,13 @@ impl russh::server::Handler for Conn {
         session: &mut Session,
     ) -> Result<(), Self::Error> {
         self.refuse(channel, &format!("subsystem {}", quoted(name)), session)
+        if name == "sftp" \&\& self.ours(channel) \&\& self.running.is_none() \&\& self.sftp.is_none() {
+            return self.start_sftp(channel, session);
+        }
+        if name == "sftp" && self.ours(channel) && self.running.is_none() && self.sftp.is_none() {
+            return self.start_sftp(channel, session);
+        }
+        self.refuse(channel, &format!("subsystem {name:?}"), session)
     }
 
     async fn x11_request(
@@ -745,6 +817,17 @@ impl russh::server::Handler for Conn {
         if !self.ours(channel) {
             return Ok(());
         }
+        if let Some(s) = &self.sftp {
+            if !s.feed(data) {
+                log(format_args!(
+                    "#{} dropped: more than {} bytes of sftp requests unanswered",
+                    self.id,
+                    sftp::INPUT_LIMIT
+                ));
+                self.kill.notify_one();
+            }
+            return Ok(());
+        }
         if let Some(r) = &mut self.running {
             let now = r.epoch.elapsed().as_millis() as u64;
             r.last_input.store(now, Ordering::Relaxed);
@@ -783,6 +866,10 @@ impl russh::server::Handler for Conn {
         channel: ChannelId,
         _session: &mut Session,
     ) -> Result<(), Self::Error> {
+        if self.ours(channel) {
+            // The subsystem reads to the end of its input, then closes the channel.
+            self.sftp = None;
+        }
         if self.ours(channel)
             && let Some(r) = &self.running
         {
