@@ -749,14 +749,10 @@ impl russh::server::Handler for Conn {
         name: &str,
         session: &mut Session,
     ) -> Result<(), Self::Error> {
-        self.refuse(channel, &format!("subsystem {}", quoted(name)), session)
-        if name == "sftp" \&\& self.ours(channel) \&\& self.running.is_none() \&\& self.sftp.is_none() {
-            return self.start_sftp(channel, session);
-        }
         if name == "sftp" && self.ours(channel) && self.running.is_none() && self.sftp.is_none() {
             return self.start_sftp(channel, session);
         }
-        self.refuse(channel, &format!("subsystem {name:?}"), session)
+        self.refuse(channel, &format!("subsystem {}", quoted(name)), session)
     }
 
     async fn x11_request(
