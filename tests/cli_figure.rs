@@ -76,7 +76,11 @@ fn every_builtin_preset_gives_a_valid_svg_and_png() {
             t.iter().any(|s| s == bar),
             "{name}: colour bar {bar:?} missing in {t:?}"
         );
-        assert!(t.contains(&name.to_string()), "{name}: title missing");
+        let title = s.title_or(name);
+        assert!(
+            t.contains(&title),
+            "{name}: title {title:?} missing in {t:?}"
+        );
         let png = dir.join(format!("{name}.png"));
         // The PNG takes the same drawing path; the overlays (the curves traced in sleigh mode
         // cost most of a debug-build figure) are covered by the SVG above.

@@ -221,6 +221,8 @@ prop_compose! {
         Scenario {
             version: 1,
             description,
+            title: String::new(),
+            caption: String::new(),
             mode: if hill_mode { Mode::Hill } else { Mode::Sleigh },
             body,
             damping: xi_bar.map(|xi_bar| DampingTarget { xi_bar }),

@@ -22,6 +22,8 @@ pub struct PresetInfo {
     pub name: String,
     /// The preset's `description` field.
     pub description: String,
+    /// The preset's `title` for print (its name when the file has none).
+    pub title: String,
 }
 
 macro_rules! builtin_presets {
@@ -161,11 +163,17 @@ pub enum PresetError {
 pub fn builtin() -> Vec<PresetInfo> {
     BUILTIN
         .iter()
-        .map(|(name, text)| PresetInfo {
-            name: (*name).to_string(),
-            description: parse(text, name)
-                .map(|s| s.description)
-                .unwrap_or_else(|e| format!("(invalid: {e})")),
+        .map(|(name, text)| match parse(text, name) {
+            Ok(s) => PresetInfo {
+                name: (*name).to_string(),
+                title: s.title_or(name),
+                description: s.description,
+            },
+            Err(e) => PresetInfo {
+                name: (*name).to_string(),
+                title: (*name).to_string(),
+                description: format!("(invalid: {e})"),
+            },
         })
         .collect()
 }
@@ -541,6 +549,30 @@ mod tests {
         for (name, text) in BUILTIN {
             let s = parse(text, name).unwrap_or_else(|e| panic!("{e}"));
             assert!(!s.description.is_empty(), "{name} has no description");
+            assert!(!s.title.is_empty(), "{name} has no title");
+            assert!(
+                !s.title.contains("eq:"),
+                "{name}: a LaTeX label in the title"
+            );
         }
+    }
+
+    #[test]
+    fn a_file_without_a_title_loads_and_falls_back_to_its_name() {
+        let s = parse("version = 1\ndescription = \"old file\"\n", "old.toml").unwrap();
+        assert_eq!(s.title, "");
+        assert_eq!(s.title_or("old"), "old");
+        let t = parse(
+            "version = 1\ntitle = \"Undamped Mathieu equation, C_ψ = 0\"\n",
+            "t",
+        )
+        .unwrap();
+        assert_eq!(t.title_or("t"), "Undamped Mathieu equation, C_ψ = 0");
+        // Written back only when set, and read back the same.
+        assert!(!to_toml(&s).contains("title"));
+        assert_eq!(parse(&to_toml(&t), "t").unwrap(), t);
+        let long = format!("version = 1\ntitle = \"{}\"\n", "x".repeat(161));
+        let e = parse(&long, "long.toml").unwrap_err().to_string();
+        assert!(e.contains("long.toml:2:1: title must be one line"), "{e}");
     }
 }

@@ -45,6 +45,11 @@ fn bounded(field: &str, value: f64, max: f64) -> Result<(), ScenarioError> {
     }
 }
 
+/// Longest `title` accepted, characters (a figure wraps it to at most three lines).
+pub const MAX_TITLE_CHARS: usize = 160;
+/// Longest `caption` accepted, characters.
+pub const MAX_CAPTION_CHARS: usize = 400;
+
 /// Largest number of trajectory periods accepted.
 pub const MAX_PERIODS: u32 = 10_000;
 
@@ -385,6 +390,13 @@ pub struct Scenario {
     pub version: u32,
     /// One line shown by `sleigh-roll presets`.
     pub description: String,
+    /// The title written for print (figures, `presets`, the explorer's title), symbols typeset
+    /// (ψ, δ, ε, ξ̄, C_ψ) with units; empty: the preset's name stands in ([`Scenario::title_or`]).
+    #[serde(skip_serializing_if = "String::is_empty")]
+    pub title: String,
+    /// An optional sentence under a figure's title (what the figure shows), for print.
+    #[serde(skip_serializing_if = "String::is_empty")]
+    pub caption: String,
     /// "sleigh" or "hill".
     pub mode: Mode,
     /// Body, damping and environment (sleigh mode).
@@ -409,6 +421,8 @@ impl Default for Scenario {
         Self {
             version: VERSION,
             description: String::new(),
+            title: String::new(),
+            caption: String::new(),
             mode: Mode::Sleigh,
             body: BodyParams::default(),
             damping: None,
@@ -422,11 +436,33 @@ impl Default for Scenario {
 }
 
 impl Scenario {
+    /// The title for print, or `name` (the preset's slug) when the file has none.
+    pub fn title_or(&self, name: &str) -> String {
+        if self.title.trim().is_empty() {
+            name.to_string()
+        } else {
+            self.title.clone()
+        }
+    }
+
     /// Check every field; the error names the field (TOML key path) and its valid range.
     /// Unknown modes, layers, overlays and models are already rejected when deserialising.
     pub fn validate(&self) -> Result<(), ScenarioError> {
         if self.version != VERSION {
             return Err(ScenarioError::Version(self.version));
+        }
+        for (field, text, max) in [
+            ("title", &self.title, MAX_TITLE_CHARS),
+            ("caption", &self.caption, MAX_CAPTION_CHARS),
+        ] {
+            let n = text.chars().count();
+            if n > max || text.chars().any(char::is_control) {
+                return Err(ScenarioError::range(
+                    field,
+                    &format!("one line of at most {max} characters"),
+                    format!("{n} characters"),
+                ));
+            }
         }
         // Body::new also checks the derived quantities (volume, mass, sigma_1 ...).
         Body::new(self.body)?;

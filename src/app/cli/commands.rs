@@ -292,8 +292,8 @@ pub fn dispatch(cli: Cli) -> Result<()> {
                     FigureKindArg::Figure8 => Kind::Figure8,
                 },
                 size: (px.0, px.1),
-                title: title.unwrap_or(name),
-                subtitle: s.description.clone(),
+                title: title.unwrap_or_else(|| s.title_or(&name)),
+                subtitle: s.caption.clone(),
             };
             figure::write(&s, &opts, &out)?;
             eprintln!("wrote {}", out.display());
@@ -694,13 +694,14 @@ fn finite(v: f64) -> Option<f64> {
     v.is_finite().then_some(v)
 }
 
-/// `sleigh-roll presets`: one line per built-in preset, name and description.
+/// `sleigh-roll presets`: one line per built-in preset: name, title and description.
 fn presets() -> Result<()> {
     let list = preset::builtin();
     let width = list.iter().map(|p| p.name.len()).max().unwrap_or(0);
     let mut out = std::io::stdout().lock();
     for p in list {
-        writeln!(out, "{:width$}  {}", p.name, p.description).context("writing to stdout")?;
+        writeln!(out, "{:width$}  {} — {}", p.name, p.title, p.description)
+            .context("writing to stdout")?;
     }
     Ok(())
 }

@@ -793,8 +793,8 @@ pub mod io {
         let opts = FigureOptions {
             kind: Kind::Chart,
             size: figure::DEFAULT_SIZE,
-            title,
-            subtitle: req.scenario.description.clone(),
+            title: req.scenario.title_or(&title),
+            subtitle: req.scenario.caption.clone(),
         };
         figure::render(&data, &opts, Format::Svg).map_err(|e| e.to_string())
     }
