@@ -9,19 +9,20 @@ use sleigh_roll::app::figure::{self, FigureOptions, Format, Kind};
 use sleigh_roll::app::preset;
 use std::hint::black_box;
 
-/// As `sleigh-roll figure` makes them: the preset's name and description.
+/// As `sleigh-roll figure` makes them: the preset's title and caption.
 fn options(name: &str, description: &str) -> FigureOptions {
     FigureOptions {
         kind: Kind::Chart,
         size: figure::DEFAULT_SIZE,
         title: name.into(),
         subtitle: description.into(),
+        ..FigureOptions::default()
     }
 }
 
 fn bench_default_png(c: &mut Criterion) {
     let scenario = preset::load("default").unwrap();
-    let opts = options("default", &scenario.description);
+    let opts = options(&scenario.title_or("default"), &scenario.caption);
     let mut g = c.benchmark_group("figure");
     g.sample_size(10);
     // Everything `sleigh-roll figure --out default.png` does but the file write.

@@ -71,9 +71,10 @@ fn every_builtin_preset_gives_a_valid_svg_and_png() {
                 "{name}: axis label {want:?} missing in {t:?}"
             );
         }
+        // The colour bar's (or class key's) title, wrapped to the key column.
         let bar = sleigh_roll::app::figure::layer_label(s.chart.layer);
         assert!(
-            t.iter().any(|s| s == bar),
+            t.join(" ").contains(bar),
             "{name}: colour bar {bar:?} missing in {t:?}"
         );
         let title = s.title_or(name);
@@ -113,9 +114,9 @@ fn trajectory_and_figure8_figures_have_their_legends() {
     let text = std::fs::read_to_string(&svg).unwrap();
     let t = texts(&roxmltree::Document::parse(&text).unwrap());
     for want in [
-        "homogeneous (eq:hom_lin)",
-        "forced (eq:non_hom_lin)",
-        "nonlinear sleigh (eq:full)",
+        "homogeneous linear",
+        "linear forced",
+        "full sleigh",
         "ψ (rad)",
     ] {
         assert!(t.iter().any(|s| s == want), "{want} missing in {t:?}");
@@ -138,8 +139,14 @@ fn trajectory_and_figure8_figures_have_their_legends() {
         t.iter().any(|s| s == "u (m/s)") && t.iter().any(|s| s == "θ̇ (rad/s)"),
         "{t:?}"
     );
-    assert!(t.iter().any(|s| s == "planar limit cycle (eq:lc)"), "{t:?}");
-    assert!(t.iter().any(|s| s.starts_with("rolling sleigh")), "{t:?}");
+    assert!(
+        t.iter().any(|s| s.starts_with("planar limit cycle")),
+        "{t:?}"
+    );
+    assert!(
+        t.iter().any(|s| s.starts_with("full sleigh rolling")),
+        "{t:?}"
+    );
     let png = dir.join("fig8.png");
     figure(
         &[

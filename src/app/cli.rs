@@ -396,7 +396,8 @@ pub enum Command {
         #[arg(long)]
         force: bool,
     },
-    /// Write a figure (SVG or PNG, by the extension of --out) of the scenario.
+    /// Write a figure (SVG or PNG, by the extension of --out) of the scenario; with
+    /// `--preset A,B,C` one figure of panels (a), (b), (c), one colour bar for one layer.
     Figure {
         /// What the figure shows.
         #[arg(long, value_enum, default_value_t = FigureKindArg::Chart)]
@@ -410,9 +411,17 @@ pub enum Command {
         /// Grid NXxNY of the chart, endpoints included (default: the preset's).
         #[arg(long)]
         grid: Option<Grid>,
-        /// Title (default: the preset's name).
+        /// Title (default: the preset's `title`, else its name; for several presets, their
+        /// titles are the panel titles and the figure has none unless given).
         #[arg(long)]
         title: Option<String>,
+        /// Trajectories: log |psi| on the y axis (decay and growth are straight lines).
+        #[arg(long)]
+        log_y: bool,
+        /// Panels of a multi-preset figure, ROWSxCOLS (default: side by side up to three,
+        /// else two columns).
+        #[arg(long, value_name = "ROWSxCOLS")]
+        layout: Option<args::PanelLayout>,
         #[command(flatten)]
         axes: AxesFlags,
         /// Output file, ending in .svg or .png (written atomically).

@@ -493,6 +493,46 @@ pub fn ansi16(t: f64) -> u8 {
     ANSI16_RAMP[i.min(n - 1)]
 }
 
+/// The stability-class palette shared by the explorer and the figures: Okabe and Ito's
+/// colour-blind-safe set (no red / green pair), ordered so the classes also differ in
+/// lightness (luminance in brackets); the unstable classes are in addition hatched in figures
+/// and drawn solid in the explorer, so a greyscale print keeps them apart.
+pub mod class_palette {
+    use super::Rgb;
+
+    const fn rgb(r: u8, g: u8, b: u8) -> Rgb {
+        Rgb { r, g, b }
+    }
+    /// Asymptotically stable, |lambda| < 1: Okabe-Ito sky blue (0.64).
+    pub const STABLE: Rgb = rgb(86, 180, 233);
+    /// Bounded, |lambda| = 1 (undamped): Okabe-Ito yellow (0.86).
+    pub const BOUNDED: Rgb = rgb(240, 228, 66);
+    /// Unstable, real multiplier > 1 (period T): Okabe-Ito vermillion (0.44).
+    pub const UNSTABLE_T: Rgb = rgb(213, 94, 0);
+    /// Unstable, real multiplier < -1 (period 2T): Okabe-Ito orange (0.64).
+    pub const UNSTABLE_2T: Rgb = rgb(230, 159, 0);
+    /// Unstable, complex multipliers: Okabe-Ito reddish purple (0.56).
+    pub const UNSTABLE_COMPLEX: Rgb = rgb(204, 121, 167);
+    /// Growth beyond the representable range: near black (0.13).
+    pub const OVERFLOW: Rgb = rgb(40, 30, 30);
+    /// No verdict at a reachable point: mid grey (0.50).
+    pub const UNRESOLVED: Rgb = rgb(128, 128, 128);
+    /// No gait reaches the point: very light grey (0.92).
+    pub const UNREACHABLE: Rgb = rgb(235, 235, 235);
+    /// The full model found no periodic orbit: Okabe-Ito blue (0.37).
+    pub const NO_ORBIT: Rgb = rgb(0, 114, 178);
+    /// Both models stable: as [`STABLE`].
+    pub const BOTH_STABLE: Rgb = STABLE;
+    /// Both models unstable: as [`UNSTABLE_T`].
+    pub const BOTH_UNSTABLE: Rgb = UNSTABLE_T;
+    /// Only the reduced model unstable: Okabe-Ito orange.
+    pub const REDUCED_ONLY: Rgb = UNSTABLE_2T;
+    /// Only the full model unstable: Okabe-Ito bluish green (0.47).
+    pub const FULL_ONLY: Rgb = rgb(0, 158, 115);
+    /// A capsized motion on the roll layer: black.
+    pub const CAPSIZED: Rgb = rgb(0, 0, 0);
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

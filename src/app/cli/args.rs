@@ -169,6 +169,22 @@ impl FromStr for PxSize {
     }
 }
 
+/// A multi-panel figure's layout `ROWSxCOLS` (e.g. `1x3`: three panels side by side).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PanelLayout(pub usize, pub usize);
+
+impl FromStr for PanelLayout {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let (r, c): (usize, usize) = pair(s, &['x', 'X'], "ROWSxCOLS, e.g. 1x3 or 2x2")?;
+        let max = crate::app::figure::MAX_PANELS;
+        if r == 0 || c == 0 || r * c > max {
+            return Err(format!("ROWSxCOLS needs 1 to {max} cells (got `{s}`)"));
+        }
+        Ok(PanelLayout(r, c))
+    }
+}
+
 /// A chart point `DELTA,EPSILON`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Point(pub f64, pub f64);

@@ -8,8 +8,11 @@
 
 mod contour;
 mod draw;
-mod font;
+pub mod font;
 mod palette;
+pub mod scene;
+
+pub use scene::{AMPLITUDE_CAP_RAD, Panel, Scene};
 
 use crate::analysis::chart::{self, Cancelled, Chart};
 use crate::analysis::curves::{self, Side};
@@ -62,7 +65,7 @@ pub const SIZE_RANGE: std::ops::RangeInclusive<u32> = 200..=8000;
 const SAMPLES_PER_PERIOD: usize = 48;
 
 /// A figure request.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct FigureOptions {
     /// What is drawn.
     pub kind: Kind,
@@ -70,8 +73,12 @@ pub struct FigureOptions {
     pub size: (u32, u32),
     /// Title (the preset's name, by default).
     pub title: String,
-    /// A smaller line under the title (the preset's description), may be empty.
+    /// A smaller line under the title (the preset's caption), may be empty.
     pub subtitle: String,
+    /// Trajectories: log10 |psi| on the y axis (decay and growth are straight lines).
+    pub log_y: bool,
+    /// Panels in (rows, columns); None: side by side up to three, else two columns.
+    pub layout: Option<(usize, usize)>,
 }
 
 /// Why a figure could not be made.
@@ -166,15 +173,76 @@ pub fn render(
     opts: &FigureOptions,
     format: Format,
 ) -> Result<Vec<u8>, FigureError> {
+    let panel = Panel {
+        data: data.clone(),
+        title: String::new(),
+    };
+    render_panels(std::slice::from_ref(&panel), opts, format)
+}
+
+/// The most panels one figure draws.
+pub const MAX_PANELS: usize = 9;
+
+/// The laid-out figure of `panels` (what [`render_panels`] paints; tests check it).
+pub fn scene(panels: &[Panel], opts: &FigureOptions) -> Result<Scene, FigureError> {
     let (w, h) = opts.size;
     if !SIZE_RANGE.contains(&w) || !SIZE_RANGE.contains(&h) {
         return Err(FigureError::Size(w, h));
     }
+    if panels.is_empty() || panels.len() > MAX_PANELS {
+        return Err(FigureError::Unsupported(format!(
+            "a figure has 1 to {MAX_PANELS} panels (got {})",
+            panels.len()
+        )));
+    }
+    if let Some((r, c)) = opts.layout
+        && r * c < panels.len()
+    {
+        return Err(FigureError::Unsupported(format!(
+            "layout {r}x{c} has room for {} panels, not {}",
+            r * c,
+            panels.len()
+        )));
+    }
+    Ok(scene::layout(panels, opts))
+}
+
+/// Draw panels (a), (b), ... as `format` bytes: one figure, shared axes where the panels'
+/// axes match, one colour bar for one layer.
+pub fn render_panels(
+    panels: &[Panel],
+    opts: &FigureOptions,
+    format: Format,
+) -> Result<Vec<u8>, FigureError> {
+    let sc = scene(panels, opts)?;
     font::register();
     match format {
-        Format::Svg => draw::svg(data, opts).map(String::into_bytes),
-        Format::Png => draw::png(data, opts),
+        Format::Svg => draw::svg(&sc).map(String::into_bytes),
+        Format::Png => draw::png(&sc),
     }
+}
+
+/// Compute, draw and write a multi-panel figure of `scenarios` (each with its panel title).
+pub fn write_panels(
+    scenarios: &[(Scenario, String)],
+    opts: &FigureOptions,
+    path: &Path,
+) -> Result<(), FigureError> {
+    let format = Format::of_path(path).ok_or_else(|| {
+        FigureError::Unsupported(format!(
+            "{}: the figure file must end in .svg or .png",
+            path.display()
+        ))
+    })?;
+    let mut panels = Vec::new();
+    for (s, title) in scenarios {
+        panels.push(Panel {
+            data: compute(s, opts.kind)?,
+            title: title.clone(),
+        });
+    }
+    let bytes = render_panels(&panels, opts, format)?;
+    write_atomic(path, &bytes)
 }
 
 /// Compute, draw and write the figure to `path` atomically (a temporary file in the same
@@ -290,10 +358,11 @@ pub fn chart_figure_of(
     let mut curves_out = Vec::new();
     if s.chart.overlays.contains(&Overlay::Curves) {
         if !crate::app::axes::curves_defined(x, y) {
-            notes.push(format!(
-                "transition curves are not drawn on ({x}, {y}): they are defined on the \
-                 (delta, epsilon) and (amplitude, omega) axes"
-            ));
+            notes.push(
+                "transition curves are not drawn on these axes: they are defined on \
+                 (δ, ε) and (A, Ω)"
+                    .to_string(),
+            );
         } else if let Some(c) = curves {
             curves_out = c;
             curves_out.retain(|c| c.points.len() >= 2);
@@ -304,7 +373,7 @@ pub fn chart_figure_of(
         if s.mode == Mode::Sleigh {
             locus = contour::zero_segments(&chart, |p| p.xi_bar);
         } else {
-            notes.push("the xi_bar = 0 locus is drawn in sleigh mode".into());
+            notes.push("the ξ̄ = 0 locus is drawn in sleigh mode".into());
         }
     }
     ChartFigure {
@@ -320,9 +389,9 @@ pub fn chart_figure_of(
 
 fn model_name(m: TrajectoryModel) -> &'static str {
     match m {
-        TrajectoryModel::Homogeneous => "homogeneous (eq:hom_lin)",
-        TrajectoryModel::Forced => "forced (eq:non_hom_lin)",
-        TrajectoryModel::Nonlinear => "nonlinear sleigh (eq:full)",
+        TrajectoryModel::Homogeneous => "homogeneous linear",
+        TrajectoryModel::Forced => "linear forced",
+        TrajectoryModel::Nonlinear => "full sleigh",
     }
 }
 
@@ -362,7 +431,7 @@ fn trajectory_figure(s: &Scenario) -> Result<LineFigure, FigureError> {
             }
             TrajectoryModel::Nonlinear => {
                 let Some(ph) = &point.physical else {
-                    notes.push("the nonlinear sleigh is drawn in sleigh mode".into());
+                    notes.push("the full sleigh is drawn in sleigh mode".into());
                     continue;
                 };
                 match response::nonlinear(
@@ -375,7 +444,7 @@ fn trajectory_figure(s: &Scenario) -> Result<LineFigure, FigureError> {
                 ) {
                     Ok(n) => n.roll,
                     Err(err) => {
-                        notes.push(format!("nonlinear sleigh: {err}"));
+                        notes.push(format!("full sleigh: {err}"));
                         continue;
                     }
                 }
@@ -423,7 +492,7 @@ fn figure8(s: &Scenario) -> Result<LineFigure, FigureError> {
         .collect();
     let t = &s.trajectory;
     let mut series = vec![Series {
-        label: "planar limit cycle (eq:lc)".into(),
+        label: "planar limit cycle (harmonic balance)".into(),
         points: finite_pairs(
             &planar.iter().map(|p| p.0).collect::<Vec<_>>(),
             &planar.iter().map(|p| p.1).collect::<Vec<_>>(),
@@ -439,10 +508,10 @@ fn figure8(s: &Scenario) -> Result<LineFigure, FigureError> {
         SAMPLES_PER_PERIOD,
     ) {
         Ok(nl) => series.push(Series {
-            label: format!("rolling sleigh (eq:full, ψ₀ = {} rad)", t.psi0),
+            label: format!("full sleigh rolling, ψ₀ = {} rad", t.psi0),
             points: finite_pairs(&nl.u, &nl.theta_dot),
         }),
-        Err(err) => notes.push(format!("rolling sleigh: {err}")),
+        Err(err) => notes.push(format!("full sleigh rolling: {err}")),
     }
     Ok(LineFigure {
         labels: ("u (m/s)".into(), "θ̇ (rad/s)".into()),
@@ -456,11 +525,11 @@ pub fn layer_label(layer: LayerName) -> &'static str {
     match layer {
         LayerName::Stability => "stability class",
         LayerName::MaxAbs => "max |λ| (log scale)",
-        LayerName::XiBar => "mean damping ξ_bar (nondimensional)",
-        LayerName::Forcing => "|C₁/(4δ − 1)| (log scale)",
-        LayerName::Amplitude => "amplitude of ψ, rad (log scale)",
-        LayerName::Full => "full model: orbit class",
+        LayerName::XiBar => "mean damping ξ̄ (nondimensional)",
+        LayerName::Forcing => "forcing coefficient |C₁/(4δ − 1)| (log scale)",
+        LayerName::Amplitude => "steady amplitude of ψ (rad, log scale)",
+        LayerName::Full => "full sleigh: orbit class",
         LayerName::Roll => "settled max |ψ|, degrees",
-        LayerName::Agreement => "reduced vs full verdict",
+        LayerName::Agreement => "Hill equation vs full sleigh",
     }
 }

@@ -6,25 +6,29 @@ use crate::analysis::chart::ChartPoint;
 use crate::analysis::floquet::Class;
 use crate::analysis::full_floquet::Agreement;
 use crate::analysis::settle::SettledClass;
-use crate::app::colormap::{ColorMap, Palette, Scale};
+use crate::app::colormap::{ColorMap, Palette, Scale, class_palette};
 use crate::app::scenario::LayerName;
 
 /// An sRGB colour.
 pub type Rgb = (u8, u8, u8);
 
-/// The colour of a stability class.
+/// The colour of a stability class ([`class_palette`], shared with the explorer).
 pub fn class_rgb(class: Class) -> Rgb {
-    // The explorer's hues: red unstable (shades by kind; overflow darkest), green stable, grey
-    // unreachable or unresolved (no verdict).
-    match class {
-        Class::Stable => (44, 160, 44),
-        Class::Bounded => (152, 223, 138),
-        Class::UnstableT => (214, 39, 40),
-        Class::UnstableTwoT => (240, 110, 80),
-        Class::UnstableComplex => (150, 20, 60),
-        Class::Overflow => (100, 10, 10),
-        Class::Unreachable | Class::Unresolved => (170, 170, 170),
-    }
+    let c = match class {
+        Class::Stable => class_palette::STABLE,
+        Class::Bounded => class_palette::BOUNDED,
+        Class::UnstableT => class_palette::UNSTABLE_T,
+        Class::UnstableTwoT => class_palette::UNSTABLE_2T,
+        Class::UnstableComplex => class_palette::UNSTABLE_COMPLEX,
+        Class::Overflow => class_palette::OVERFLOW,
+        Class::Unresolved => class_palette::UNRESOLVED,
+        Class::Unreachable => class_palette::UNREACHABLE,
+    };
+    (c.r, c.g, c.b)
+}
+
+fn rgb(c: crate::app::colormap::Rgb) -> Rgb {
+    (c.r, c.g, c.b)
 }
 
 /// The scale of a continuous layer (as in the explorer); None for the categorical layers
@@ -44,24 +48,50 @@ pub fn layer_value(p: &ChartPoint, layer: LayerName) -> Option<f64> {
 }
 
 /// No verdict (no full-model value at a reachable point, or no orbit found).
-const NO_VERDICT: Rgb = (120, 120, 120);
+const NO_VERDICT: Rgb = (0, 114, 178);
 /// A capsized motion on the roll layer.
-const CAPSIZED: Rgb = (20, 20, 20);
+const CAPSIZED: Rgb = (0, 0, 0);
 
-/// The colour of an agreement verdict: green both stable, red both unstable, orange where
-/// only the reduced model is unstable, purple where only the full one is.
+/// The colour of an agreement verdict.
 pub fn agreement_rgb(a: Agreement) -> Rgb {
-    match a {
-        Agreement::BothStable => (44, 160, 44),
-        Agreement::BothUnstable => (214, 39, 40),
-        Agreement::ReducedOnlyUnstable => (255, 127, 14),
-        Agreement::FullOnlyUnstable => (148, 103, 189),
+    rgb(match a {
+        Agreement::BothStable => class_palette::BOTH_STABLE,
+        Agreement::BothUnstable => class_palette::BOTH_UNSTABLE,
+        Agreement::ReducedOnlyUnstable => class_palette::REDUCED_ONLY,
+        Agreement::FullOnlyUnstable => class_palette::FULL_ONLY,
+    })
+}
+
+/// Whether a category is drawn hatched (the unstable ones, so a greyscale print shows them).
+pub fn hatched(label: &str) -> bool {
+    label.starts_with("unstable") || label == "overflow" || label.ends_with("-unstable")
+}
+
+/// The printed name of a category label (the CLI's and CSV's short names stay as they are).
+pub fn category_name(label: &str) -> String {
+    match label {
+        "stable" => "stable, |λ| < 1",
+        "bounded" => "bounded, |λ| = 1",
+        "unstable-T" => "unstable, λ > 1 (period T)",
+        "unstable-2T" => "unstable, λ < −1 (period 2T)",
+        "unstable-complex" => "unstable, complex λ",
+        "overflow" => "unstable, overflow",
+        "unresolved" => "unresolved",
+        "unreachable" => "unreachable (no gait)",
+        "no-orbit" => "no periodic orbit",
+        "both-stable" => "both stable",
+        "both-unstable" => "both unstable",
+        "reduced-only-unstable" => "only the reduced model unstable",
+        "full-only-unstable" => "only the full sleigh unstable",
+        "capsized" => "capsized",
+        other => other,
     }
+    .to_string()
 }
 
 /// The categories a categorical layer can show, in legend order (label, colour). The roll
 /// layer has one: capsized.
-pub fn categories(layer: LayerName) -> Vec<(&'static str, Rgb)> {
+pub fn categories(layer: LayerName) -> Vec<(&'static str, Rgb, bool)> {
     let classes = [
         Class::Stable,
         Class::Bounded,
@@ -73,7 +103,7 @@ pub fn categories(layer: LayerName) -> Vec<(&'static str, Rgb)> {
         Class::Unreachable,
     ];
     let class = |k: Class| (k.as_str(), class_rgb(k));
-    match layer {
+    let list: Vec<(&'static str, Rgb)> = match layer {
         LayerName::Stability => classes.into_iter().map(class).collect(),
         LayerName::Full => classes
             .into_iter()
@@ -94,7 +124,8 @@ pub fn categories(layer: LayerName) -> Vec<(&'static str, Rgb)> {
         LayerName::MaxAbs | LayerName::XiBar | LayerName::Forcing | LayerName::Amplitude => {
             vec![]
         }
-    }
+    };
+    list.into_iter().map(|(l, c)| (l, c, hatched(l))).collect()
 }
 
 /// The category of a point on a categorical layer (and a capsized point on the roll layer):
@@ -125,17 +156,11 @@ pub fn category(p: &ChartPoint, layer: LayerName) -> Option<(&'static str, Rgb)>
     }
 }
 
-/// The colour map of a continuous layer over the chart's points (None for the classes or when
-/// no value is usable).
-pub fn layer_map(points: &[ChartPoint], layer: LayerName) -> Option<ColorMap> {
+/// The colour map of a continuous layer over these values (several panels share one).
+pub fn layer_map_of(values: impl IntoIterator<Item = f64>, layer: LayerName) -> Option<ColorMap> {
     let scale = layer_scale(layer)?;
     let q = if scale == Scale::Log10 { 0.01 } else { 0.0 };
-    ColorMap::from_values(
-        points.iter().filter_map(|p| layer_value(p, layer)),
-        scale,
-        Palette::Viridis,
-        q,
-    )
+    ColorMap::from_values(values, scale, Palette::Viridis, q)
 }
 
 /// The map's colour at a value.

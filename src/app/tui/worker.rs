@@ -795,6 +795,7 @@ pub mod io {
             size: figure::DEFAULT_SIZE,
             title: req.scenario.title_or(&title),
             subtitle: req.scenario.caption.clone(),
+            ..FigureOptions::default()
         };
         figure::render(&data, &opts, Format::Svg).map_err(|e| e.to_string())
     }
