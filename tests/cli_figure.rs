@@ -306,3 +306,321 @@ fn png_text_uses_the_embedded_font_only() {
     assert!(differing.iter().all(|&y| y < 30), "{differing:?}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The box of an SVG <text> from its attributes and the embedded font's metrics (DejaVu Sans,
+/// read here with ab_glyph, independently of the figure code): x, y, dy = 0.76em (top
+/// anchor), text-anchor, font-size (the em), rotate(270, x, y).
+fn svg_text_box(n: &roxmltree::Node) -> (f64, f64, f64, f64) {
+    use ab_glyph::{Font, FontRef};
+    let font = FontRef::try_from_slice(include_bytes!("../assets/fonts/DejaVuSans.ttf")).unwrap();
+    let upem = font.units_per_em().unwrap() as f64;
+    let num = |a: &str| n.attribute(a).unwrap_or("0").parse::<f64>().unwrap();
+    let (x, y, em) = (num("x"), num("y"), num("font-size"));
+    let text: String = n.children().filter_map(|t| t.text()).collect();
+    let mut w = 0.0;
+    let mut prev = None;
+    for c in text.chars() {
+        let g = font.glyph_id(c);
+        if let Some(p) = prev {
+            w += font.kern_unscaled(p, g) as f64;
+        }
+        w += font.h_advance_unscaled(g) as f64;
+        prev = Some(g);
+    }
+    let w = w / upem * em;
+    assert_eq!(n.attribute("dy"), Some("0.76em"), "texts are top-anchored");
+    let base = 0.76 * em;
+    let (top, bottom) = (
+        base - font.ascent_unscaled() as f64 / upem * em,
+        base - font.descent_unscaled() as f64 / upem * em,
+    );
+    let (l, r) = match n.attribute("text-anchor") {
+        Some("middle") => (-w / 2.0, w / 2.0),
+        Some("end") => (-w, 0.0),
+        _ => (0.0, w),
+    };
+    match n.attribute("transform") {
+        // rotate(270): (dx, dy) -> (dy, -dx).
+        Some(t) if t.starts_with("rotate(270") => (x + top, y - r, x + bottom, y - l),
+        _ => (x + l, y + top, x + r, y + bottom),
+    }
+}
+
+fn png_border_is_white(path: &Path) -> bool {
+    let ((w, h), px) = png_pixels(path);
+    let (w, h) = (w as usize, h as usize);
+    let white = |x: usize, y: usize| px[(y * w + x) * 3..(y * w + x) * 3 + 3] == [255, 255, 255];
+    (0..w).all(|x| white(x, 0) && white(x, 1) && white(x, h - 1) && white(x, h - 2))
+        && (0..h).all(|y| white(0, y) && white(1, y) && white(w - 1, y) && white(w - 2, y))
+}
+
+/// Acceptance over every built-in preset, as SVG (1200x800) and PNG (600x400): every text
+/// inside the canvas (extent from the font's metrics), no `eq:` label, the preset's title
+/// drawn, a white border on the PNG (nothing reaches the edge); and in the laid-out scene,
+/// no legend or colour bar intersecting a plot, every text inside the canvas.
+#[test]
+fn no_text_leaves_the_canvas_and_no_key_covers_a_plot() {
+    use sleigh_roll::app::figure::{self, FigureOptions, Kind, Panel};
+    let dir = tmp_dir("layout");
+    for name in sleigh_roll::app::preset::builtin_names() {
+        let s = sleigh_roll::app::preset::load(name).unwrap();
+        for kind in ["chart", "trajectory"] {
+            let svg = dir.join(format!("{name}-{kind}.svg"));
+            // Four periods keep the full sleigh's trajectory quick; the layout is the same.
+            let args = [
+                "--preset",
+                name,
+                "--kind",
+                kind,
+                "--grid",
+                "30x20",
+                "--set",
+                "trajectory.periods=4",
+            ];
+            figure(&args, &svg);
+            let text = std::fs::read_to_string(&svg).unwrap();
+            let doc = roxmltree::Document::parse(&text).unwrap();
+            let mut all = Vec::new();
+            for n in doc.descendants().filter(|n| n.has_tag_name("text")) {
+                let t: String = n.children().filter_map(|t| t.text()).collect();
+                let (x0, y0, x1, y1) = svg_text_box(&n);
+                assert!(
+                    x0 >= 0.0 && y0 >= 0.0 && x1 <= 1200.0 && y1 <= 800.0,
+                    "{name} {kind}: {t:?} at ({x0:.1}, {y0:.1})-({x1:.1}, {y1:.1})"
+                );
+                assert!(!t.contains("eq:"), "{name} {kind}: {t:?}");
+                all.push(t);
+            }
+            let title = s.title_or(name);
+            assert!(
+                all.join(" ").contains(&title),
+                "{name}: {title:?} in {all:?}"
+            );
+            let png = dir.join(format!("{name}-{kind}.png"));
+            figure(&[&args[..], &["--px", "600x400"]].concat(), &png);
+            assert!(
+                png_border_is_white(&png),
+                "{name} {kind}: drawn to the edge"
+            );
+        }
+        let mut small = s.clone();
+        small.chart.grid = [30, 20];
+        small.trajectory.periods = 4;
+        for (kind, size) in [
+            (Kind::Chart, (1200, 800)),
+            (Kind::Chart, (600, 400)),
+            (Kind::Trajectory, (600, 400)),
+        ] {
+            let data = figure::compute(&small, kind).unwrap();
+            let opts = FigureOptions {
+                kind,
+                size,
+                title: s.title_or(name),
+                subtitle: s.caption.clone(),
+                ..FigureOptions::default()
+            };
+            let sc = figure::scene(
+                &[Panel {
+                    data,
+                    title: String::new(),
+                }],
+                &opts,
+            )
+            .unwrap();
+            check_scene(&sc, name);
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+fn check_scene(sc: &sleigh_roll::app::figure::Scene, name: &str) {
+    use sleigh_roll::app::figure::scene::Rect;
+    let canvas = Rect {
+        x0: 0.0,
+        y0: 0.0,
+        x1: sc.size.0 as f64,
+        y1: sc.size.1 as f64,
+    };
+    for t in &sc.texts {
+        assert!(
+            canvas.contains(&t.extent()),
+            "{name}: {t:?} {:?}",
+            t.extent()
+        );
+    }
+    assert!(!sc.plots.is_empty());
+    for p in &sc.plots {
+        for k in sc.legends.iter().chain(&sc.bars) {
+            assert!(!k.intersects(p), "{name}: key {k:?} on plot {p:?}");
+        }
+        // No text inside a plot rectangle (labels and keys are outside).
+        for t in &sc.texts {
+            assert!(
+                !t.extent().intersects(p),
+                "{name}: {:?} on the plot",
+                t.text
+            );
+        }
+    }
+}
+
+/// `figure --preset fig4a,fig4b,fig4c --out fig4.svg`: three panels (a), (b), (c), one class
+/// key (one colour scale), the y axis labelled once (shared).
+#[test]
+fn fig4_is_three_panels_with_one_colour_key() {
+    let dir = tmp_dir("fig4");
+    let svg = dir.join("fig4.svg");
+    figure(
+        &[
+            "--preset",
+            "fig4a-periodic-damping,fig4b-periodic-damping,fig4c-periodic-damping",
+            "--grid",
+            "40x20",
+        ],
+        &svg,
+    );
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let t = texts(&roxmltree::Document::parse(&text).unwrap());
+    for l in ["(a) ", "(b) ", "(c) "] {
+        assert_eq!(
+            t.iter().filter(|s| s.starts_with(l)).count(),
+            1,
+            "{l} in {t:?}"
+        );
+    }
+    assert!(t.iter().any(|s| s.contains("7×10⁻³")), "{t:?}");
+    assert_eq!(
+        t.iter().filter(|s| *s == "stability class").count(),
+        1,
+        "{t:?}"
+    );
+    assert_eq!(t.iter().filter(|s| *s == "ε").count(), 1, "{t:?}");
+    assert_eq!(
+        t.iter().filter(|s| s.starts_with("stable")).count(),
+        1,
+        "{t:?}"
+    );
+    // The same through the library: three plots, one key, none over a plot.
+    use sleigh_roll::app::figure::{self, FigureOptions, Kind, Panel};
+    let panels: Vec<Panel> = [
+        "fig4a-periodic-damping",
+        "fig4b-periodic-damping",
+        "fig4c-periodic-damping",
+    ]
+    .iter()
+    .map(|n| {
+        let mut s = sleigh_roll::app::preset::load(n).unwrap();
+        s.chart.grid = [40, 20];
+        Panel {
+            data: figure::compute(&s, Kind::Chart).unwrap(),
+            title: s.title_or(n),
+        }
+    })
+    .collect();
+    let opts = FigureOptions {
+        size: (1200, 800),
+        ..FigureOptions::default()
+    };
+    let sc = figure::scene(&panels, &opts).unwrap();
+    assert_eq!(sc.plots.len(), 3);
+    assert_eq!(sc.bars.len(), 1);
+    assert_eq!(sc.panel_labels, ["(a)", "(b)", "(c)"]);
+    check_scene(&sc, "fig4");
+    // Side by side, the same height.
+    assert!(
+        sc.plots
+            .windows(2)
+            .all(|p| p[0].x1 < p[1].x0 && p[0].y0 == p[1].y0 && p[0].y1 == p[1].y1)
+    );
+    // Layouts: 3x1 stacks them; 1x2 has no room for three (usage error, exit 2).
+    let o = run(&[
+        "figure",
+        "--preset",
+        "fig4a-periodic-damping,fig4b-periodic-damping,fig4c-periodic-damping",
+        "--layout",
+        "1x2",
+        "--out",
+        dir.join("x.svg").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let stacked = FigureOptions {
+        layout: Some((3, 1)),
+        ..opts
+    };
+    let sc = figure::scene(&panels, &stacked).unwrap();
+    assert!(
+        sc.plots
+            .windows(2)
+            .all(|p| p[0].y1 < p[1].y0 && p[0].x0 == p[1].x0)
+    );
+    check_scene(&sc, "fig4 3x1");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// `figure --preset fig6-linear-response --kind trajectory --log-y`: the homogeneous roll, as
+/// drawn, decays along a straight line (at this point it is overdamped: |psi| decays without
+/// oscillating, and the drawn points fit a line with r^2 > 0.999, going down the page), and
+/// the forced roll does not decay.
+#[test]
+fn fig6_log_y_shows_the_homogeneous_decay_as_a_straight_line() {
+    use sleigh_roll::app::figure::{self, FigureOptions, Kind, Panel};
+    let s = sleigh_roll::app::preset::load("fig6-linear-response").unwrap();
+    let data = figure::compute(&s, Kind::Trajectory).unwrap();
+    let opts = FigureOptions {
+        kind: Kind::Trajectory,
+        size: (1200, 800),
+        title: s.title_or("fig6"),
+        log_y: true,
+        ..FigureOptions::default()
+    };
+    let sc = figure::scene(
+        &[Panel {
+            data,
+            title: String::new(),
+        }],
+        &opts,
+    )
+    .unwrap();
+    check_scene(&sc, "fig6");
+    let fit = |label: &str| {
+        let pts = &sc.series.iter().find(|s| s.label == label).unwrap().points;
+        // Past the first tenth (the initial transient), every drawn point.
+        let x_start = pts[0].0 + 0.1 * (pts[pts.len() - 1].0 - pts[0].0);
+        let peaks: Vec<(f64, f64)> = pts.iter().copied().filter(|p| p.0 >= x_start).collect();
+        assert!(peaks.len() >= 100, "{label}: {} points", peaks.len());
+        let n = peaks.len() as f64;
+        let (mx, my) = (
+            peaks.iter().map(|p| p.0).sum::<f64>() / n,
+            peaks.iter().map(|p| p.1).sum::<f64>() / n,
+        );
+        let sxy: f64 = peaks.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+        let sxx: f64 = peaks.iter().map(|p| (p.0 - mx).powi(2)).sum();
+        let syy: f64 = peaks.iter().map(|p| (p.1 - my).powi(2)).sum();
+        (sxy / sxx, sxy * sxy / (sxx * syy))
+    };
+    let (slope, r2) = fit("homogeneous linear");
+    assert!(slope > 0.5, "the decay goes down the page: slope {slope}");
+    assert!(r2 > 0.999, "r^2 = {r2}");
+    let (forced_slope, _) = fit("linear forced");
+    assert!(
+        forced_slope.abs() < 0.1 * slope,
+        "forced stays bounded: {forced_slope}"
+    );
+    // The CLI takes the flag.
+    let dir = tmp_dir("fig6");
+    let png = dir.join("fig6.png");
+    figure(
+        &[
+            "--preset",
+            "fig6-linear-response",
+            "--kind",
+            "trajectory",
+            "--log-y",
+            "--px",
+            "600x400",
+        ],
+        &png,
+    );
+    assert!(png_border_is_white(&png));
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -572,6 +572,7 @@ pub fn layout(panels: &[Panel], opts: &FigureOptions) -> Scene {
     let share_y = n > 1 && same(&|a| (a.labels.1.clone(), a.y.lo, a.y.hi));
     let cell_w = grid.w() / cols as f64;
     let cell_h = grid.h() / rows as f64;
+    let mut placed = Vec::new();
     for (k, p) in panels.iter().enumerate() {
         let (r, c) = (k / cols, k % cols);
         let cell = Rect {
@@ -601,8 +602,30 @@ pub fn layout(panels: &[Panel], opts: &FigureOptions) -> Scene {
         let x_labels = !share_x || r == rows - 1 || k + cols >= n;
         let y_labels = !share_y || c == 0;
         let a = &axes[k];
-        let plot = plot_rect(&a.y, cell, cell_top, fs, x_labels, y_labels);
-        sc.plots.push(plot);
+        placed.push((r, c, x_labels, y_labels));
+        sc.plots
+            .push(plot_rect(&a.y, cell, cell_top, fs, x_labels, y_labels));
+    }
+    // Align the plots: one left edge per column, one top and bottom per row.
+    let plots = sc.plots.clone();
+    for (k, p) in sc.plots.iter_mut().enumerate() {
+        let (r, c, _, _) = placed[k];
+        let (mut x0, mut y0, mut y1) = (p.x0, p.y0, p.y1);
+        for (j, q) in plots.iter().enumerate() {
+            if placed[j].1 == c {
+                x0 = x0.max(q.x0);
+            }
+            if placed[j].0 == r {
+                y0 = y0.max(q.y0);
+                y1 = y1.min(q.y1);
+            }
+        }
+        (p.x0, p.y0, p.y1) = (x0, y0, y1);
+    }
+    for (k, p) in panels.iter().enumerate() {
+        let (_, _, x_labels, y_labels) = placed[k];
+        let a = &axes[k];
+        let plot = sc.plots[k];
         match &p.data {
             FigureData::Chart(ch) => draw_chart(&mut sc, ch, plot, bar.as_ref(), fs),
             FigureData::Lines(l) => draw_lines(&mut sc, k, l, plot, a, opts.log_y, fs),
