@@ -624,3 +624,66 @@ fn fig6_log_y_shows_the_homogeneous_decay_as_a_straight_line() {
     assert!(png_border_is_white(&png));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The committed gallery is what the code draws: every `$B figure ...` line of
+/// docs/gallery/make.sh, run into a temporary directory, gives the committed PNG's pixels
+/// exactly (regenerate with `sh docs/gallery/make.sh`).
+#[test]
+fn gallery_images_are_what_the_code_draws() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let script = std::fs::read_to_string(root.join("docs/gallery/make.sh")).unwrap();
+    let px = script
+        .lines()
+        .find_map(|l| l.strip_prefix("PX="))
+        .expect("PX= in make.sh");
+    let dir = tmp_dir("gallery");
+    let mut checked = 0;
+    for line in script.lines().filter(|l| l.starts_with("$B figure")) {
+        let words: Vec<String> = line
+            .split_whitespace()
+            .skip(1)
+            .map(|w| w.replace("$PX", px))
+            .collect();
+        let out = words
+            .iter()
+            .position(|w| w == "--out")
+            .map(|i| words[i + 1].clone())
+            .expect("--out");
+        let file = out.strip_prefix("$D/").expect("written to $D");
+        let fresh = dir.join(file);
+        let args: Vec<String> = words
+            .iter()
+            .map(|w| {
+                if *w == out {
+                    fresh.to_str().unwrap().to_string()
+                } else {
+                    w.clone()
+                }
+            })
+            .collect();
+        let o = run(&args.iter().map(String::as_str).collect::<Vec<_>>());
+        assert!(
+            o.status.success(),
+            "{line}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let committed = root.join("docs/gallery").join(file);
+        assert!(
+            png_pixels(&fresh) == png_pixels(&committed),
+            "docs/gallery/{file} differs from what `{line}` draws: run sh docs/gallery/make.sh"
+        );
+        checked += 1;
+    }
+    assert!(checked >= 7, "{checked} gallery images");
+    // Every committed image is made by the script.
+    for e in std::fs::read_dir(root.join("docs/gallery")).unwrap() {
+        let name = e.unwrap().file_name().to_string_lossy().into_owned();
+        if name.ends_with(".png") {
+            assert!(
+                script.contains(&format!("$D/{name}")),
+                "{name} is not in make.sh"
+            );
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
