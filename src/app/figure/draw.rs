@@ -10,6 +10,8 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// U+0304 COMBINING MACRON.
 const MACRON: char = '\u{304}';
+/// The combining marks the figures use: the macron and U+0307 COMBINING DOT ABOVE.
+const COMBINING: [char; 2] = [MACRON, '\u{307}'];
 
 type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
@@ -160,36 +162,53 @@ fn paint<DB: DrawingBackend>(
         if t.vertical {
             style = style.transform(FontTransform::Rotate270);
         }
-        // Combining macrons (ξ̄): neither backend places them, so the text is drawn without
-        // them and each macron is a short line over its letter.
-        // (An SVG viewer composes them itself: the SVG keeps the text as it is.)
+        // Combining marks (ξ̄, θ̇): the bitmap backend does not place them, so the text is
+        // drawn without them and each mark is drawn over its letter (a bar or a dot). An SVG
+        // viewer composes them itself: the SVG keeps the text as it is.
         let plain: String = if svg {
             t.text.clone()
         } else {
-            t.text.chars().filter(|&c| c != MACRON).collect()
+            t.text.chars().filter(|c| !COMBINING.contains(c)).collect()
         };
-        if !svg && !t.vertical && plain.len() != t.text.len() {
+        if !svg && plain.len() != t.text.len() {
             let total = super::font::text_width(&plain, t.size);
             let start = match t.align {
-                Align::Left => t.at.0,
-                Align::Center => t.at.0 - total / 2.0,
-                Align::Right => t.at.0 - total,
+                Align::Left => 0.0,
+                Align::Center => -total / 2.0,
+                Align::Right => -total,
+            };
+            // (along the text, above the anchor) to pixels: upwards for a vertical text.
+            let at = |along: f64, up: f64| {
+                if t.vertical {
+                    (t.at.0 - up, t.at.1 - along)
+                } else {
+                    (t.at.0 + along, t.at.1 - up)
+                }
             };
             // Over a Greek ascender: 0.25 size above the anchor (the baseline is 0.5 size
             // below it on the bitmap backend).
-            let y = t.at.1 - 0.25 * t.size;
+            let up = 0.25 * t.size;
             let mut before = String::new();
             for ch in t.text.chars() {
+                if !COMBINING.contains(&ch) {
+                    before.push(ch);
+                    continue;
+                }
+                let pad = 0.08 * t.size;
+                let b = start + super::font::text_width(&before, t.size) - pad;
+                let last = before.chars().last().map(String::from).unwrap_or_default();
+                let a = b - super::font::text_width(&last, t.size) + pad;
                 if ch == MACRON {
-                    let x1 = start + super::font::text_width(&before, t.size) - 0.08 * t.size;
-                    let last = before.chars().last().map(String::from).unwrap_or_default();
-                    let x0 = x1 - super::font::text_width(&last, t.size) + 0.08 * t.size;
                     root.draw(&PathElement::new(
-                        vec![px((x0 + 0.05 * t.size, y)), px((x1 - 0.05 * t.size, y))],
+                        vec![px(at(a + 0.05 * t.size, up)), px(at(b - 0.05 * t.size, up))],
                         c.stroke_width((t.size / 14.0).round().max(1.0) as u32),
                     ))?;
                 } else {
-                    before.push(ch);
+                    root.draw(&Circle::new(
+                        px(at((a + b) / 2.0, up)),
+                        (t.size / 14.0).round().max(1.0) as i32,
+                        c.filled(),
+                    ))?;
                 }
             }
         }

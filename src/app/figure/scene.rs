@@ -455,8 +455,13 @@ struct Bar {
 }
 
 const OKABE_LINES: [Rgb; 4] = [(0, 114, 178), (213, 94, 0), (0, 158, 115), (204, 121, 167)];
-const DASHES: [Option<(f64, f64)>; 4] =
-    [None, Some((2.2, 1.0)), Some((0.6, 0.8)), Some((3.0, 1.0))];
+/// Dash and gap of each series, in font sizes: solid, dashed, dotted, long dashes.
+const DASHES: [Option<(f64, f64)>; 4] = [
+    None,
+    Some((0.9, 0.45)),
+    Some((0.25, 0.35)),
+    Some((1.6, 0.5)),
+];
 
 /// Lay out the panels in `rows` x `cols`.
 pub fn layout(panels: &[Panel], opts: &FigureOptions) -> Scene {
