@@ -891,7 +891,7 @@ fn key_width(entries: &[KeyEntry], bar: &Option<Bar>, fs: f64) -> f64 {
             .map(|(_, l)| font::text_width(l, fs))
             .fold(0.0, f64::max);
         w = w.max(1.3 * fs + 0.5 * fs + tw + 0.3 * fs);
-        w = w.max(font::text_width(layer_label(b.layer), fs * 0.9).min(12.0 * fs));
+        w = w.max((font::text_width(layer_label(b.layer), fs * 0.9) + 2.0).min(14.0 * fs));
     }
     w
 }
@@ -925,8 +925,8 @@ fn significant(v: f64) -> String {
     if v == 0.0 || !v.is_finite() {
         return "0".into();
     }
-    let mag = v.abs().log10().floor();
-    tick_label(v, 10f64.powf(mag - 1.0))
+    let step = 10f64.powf(v.abs().log10().floor() - 1.0);
+    tick_label((v / step).round() * step, step)
 }
 
 fn clean_label(l: &str) -> String {
@@ -1600,6 +1600,8 @@ mod tests {
         assert_eq!(tick_label(0.002, 0.001), "0.002");
         assert_eq!(tick_label(2e-5, 1e-5), "2e-5");
         assert_eq!(decade_label(-3), "10⁻³");
+        assert_eq!(significant(0.07632668), "0.076");
+        assert_eq!(significant(1234.0), "1200");
         assert_eq!(decade_label(1), "10");
         assert_eq!(decade_label(-1), "0.1");
     }
