@@ -25,7 +25,7 @@ fn bench_full_point(c: &mut Criterion) {
     ] {
         let p = source.at(d, e).unwrap();
         g.bench_function(name, |b| {
-            b.iter(|| analyse(&body, black_box(&p), None, &FullOptions::default()).unwrap())
+            b.iter(|| analyse(&body, black_box(&p), &FullOptions::default()).unwrap())
         });
     }
     g.finish();

@@ -40,7 +40,7 @@ fn orbit_at(body: &Body, p: &PointEquation) -> PeriodicOrbit {
         settle: false,
         ..FullOptions::default()
     };
-    analyse(body, p, None, &opts).unwrap().orbit.unwrap()
+    analyse(body, p, &opts).unwrap().orbit.unwrap()
 }
 
 #[test]
@@ -338,7 +338,7 @@ fn a_stable_orbit_is_where_a_long_direct_simulation_goes() {
     assert!(d < 5e-6, "{d:e}");
     assert!(d_fine < 3e-8, "{d_fine:e}");
     // The settling classification says the same.
-    let a = analyse(&body, &p, None, &FullOptions::default()).unwrap();
+    let a = analyse(&body, &p, &FullOptions::default()).unwrap();
     let s = a.settled.unwrap();
     assert_eq!(s.class, SettledClass::Periodic);
     assert!(s.same_orbit);
@@ -378,4 +378,87 @@ fn continuation_in_a_finds_the_same_orbit_from_a_bad_start() {
             good.y0
         );
     }
+}
+
+#[path = "support/reference.rs"]
+mod reference;
+
+/// The grid points of the default window (delta [-0.25, 2.5], epsilon [0, 1]) on an n x m grid.
+fn grid(n: usize, m: usize) -> Vec<(f64, f64)> {
+    let at = |lo: f64, hi: f64, k: usize, n: usize| {
+        if k + 1 == n {
+            hi
+        } else {
+            lo + (hi - lo) * (k as f64 / (n - 1) as f64)
+        }
+    };
+    (0..m)
+        .flat_map(|j| (0..n).map(move |i| (at(-0.25, 2.5, i, n), at(0.0, 1.0, j, m))))
+        .collect()
+}
+
+#[test]
+fn upright_branch_matches_an_independent_adaptive_reference() {
+    use sleigh_roll::analysis::source::{EquationSource, SleighSource};
+    let body = body();
+    let source = EquationSource::Sleigh(SleighSource { body, xi_bar: None });
+    let opts = FullOptions {
+        settle: false,
+        orbits: false,
+        ..FullOptions::default()
+    };
+    let (mut upright, mut worst_mult, mut worst_y0, mut worst_psi) = (0, 0.0f64, 0.0f64, 0.0f64);
+    let (mut worst_large, mut worst_all) = (0.0f64, 0.0f64);
+    for (d, e) in grid(20, 10) {
+        let Ok(p) = source.at(d, e) else { continue };
+        let a = analyse(&body, &p, &opts).unwrap();
+        let Ok(o) = a.orbit else { continue };
+        let ph = p.physical.as_ref().unwrap();
+        let body_p = body.with_c_psi(ph.c_psi);
+        let r = reference::orbit(&body_p, ph.gait, o.y0);
+        assert!(
+            r.residual < 1e-11,
+            "reference did not close at ({d}, {e}): {:e}",
+            r.residual
+        );
+        let rel_mult = (o.max_abs - r.max_abs).abs() / r.max_abs;
+        // Every multiplier: 1e-7 relative, 1e-9 absolute below 1e-2.
+        let mult_err = (0..4).fold(0.0f64, |m, i| {
+            let (a, b) = (o.multipliers[i].norm(), r.multipliers[i].norm());
+            let err = if b < 1e-2 {
+                (a - b).abs() / 1e-2
+            } else {
+                (a - b).abs() / b
+            };
+            m.max(err)
+        });
+        let scale = [
+            2.0 * ph.gait.omega * body.params.b,
+            2.0 * ph.gait.omega,
+            2.0 * ph.gait.omega,
+            1.0,
+        ];
+        let y0_err = (0..4).fold(0.0f64, |m, i| m.max((o.y0[i] - r.y0[i]).abs() / scale[i]));
+        let psi_err = (o.max_abs_psi - r.max_abs_psi).abs() / r.max_abs_psi.max(1e-3);
+        eprintln!(
+            "({d:.4}, {e:.4}) |psi| {:.4} max|mult| {:.8} ref {:.8}: rel {rel_mult:.1e}, mults {mult_err:.1e}, y0 {y0_err:.1e}, max|psi| {psi_err:.1e} ({} steps, check {:.1e})",
+            o.max_abs_psi, o.max_abs, r.max_abs, o.steps_per_period, o.step_check
+        );
+        if o.max_abs_psi < std::f64::consts::FRAC_PI_2 {
+            upright += 1;
+            worst_mult = worst_mult.max(rel_mult);
+        } else {
+            worst_large = worst_large.max(rel_mult);
+        }
+        worst_y0 = worst_y0.max(y0_err);
+        worst_psi = worst_psi.max(psi_err);
+        worst_all = worst_all.max(mult_err);
+    }
+    eprintln!(
+        "{upright} upright orbits: worst max|mult| rel {worst_mult:e}; all orbits: y0 {worst_y0:e}, max|psi| {worst_psi:e}, large-roll max|mult| {worst_large:e}"
+    );
+    assert!(upright >= 30, "{upright}");
+    assert!(worst_mult < 1e-6, "{worst_mult:e}");
+    // Every orbit, large rolls included: y0, all multipliers and max |psi| within 1e-7.
+    assert!(worst_y0 < 1e-7 && worst_psi < 1e-7 && worst_all < 1e-7 && worst_large < 1e-7);
 }

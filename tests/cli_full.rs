@@ -42,6 +42,7 @@ fn floquet_model_full_prints_the_contract_keys() {
         "settled",
         "reduced",
         "agreement",
+        "orbits",
     ];
     let mut got = keys.clone();
     want.sort();
@@ -65,7 +66,7 @@ fn floquet_model_full_prints_the_contract_keys() {
         equation: HillEquation::from_roll(&ph.roll),
         physical: Some(ph),
     };
-    let a = analyse(&body, &p, None, &FullOptions::default()).unwrap();
+    let a = analyse(&body, &p, &FullOptions::default()).unwrap();
     let orb = a.orbit.unwrap();
     assert_eq!(v["amplitude"].as_f64().unwrap(), ph.gait.amplitude);
     assert_eq!(v["max_abs"].as_f64().unwrap(), orb.max_abs);
@@ -74,6 +75,127 @@ fn floquet_model_full_prints_the_contract_keys() {
     assert_eq!(v["settled"]["class"], "periodic");
     assert_eq!(v["settled"]["same_orbit"], true);
     assert_eq!(v["reduced"]["max_abs"].as_f64().unwrap(), a.reduced.max_abs);
+    assert_eq!(v["agreement"], "both-stable");
+    // One orbit there: the upright branch, reached from the upright start.
+    let orbits = v["orbits"].as_array().unwrap();
+    assert_eq!(orbits.len(), 1, "{v}");
+    let o = &orbits[0];
+    for k in [
+        "y0",
+        "residual",
+        "multipliers",
+        "max_abs",
+        "class",
+        "max_abs_psi",
+        "upright",
+        "branch",
+        "reached",
+    ] {
+        assert!(o.get(k).is_some(), "orbits[0].{k}");
+    }
+    assert_eq!(o["y0"], v["orbit"]["y0"]);
+    assert_eq!(o["max_abs"], v["max_abs"]);
+    assert_eq!(
+        (
+            o["upright"].clone(),
+            o["branch"].clone(),
+            o["reached"].clone()
+        ),
+        (true.into(), true.into(), true.into())
+    );
+}
+
+/// The reproducers: the stable orbits that coexist with an unstable one are listed,
+/// and an orbit past pi/2 gets no stability verdict.
+#[test]
+fn floquet_model_full_lists_coexisting_orbits_and_refuses_a_verdict_past_capsize() {
+    let orbits = |d: &str, e: &str| {
+        let v = json(&["floquet", "--model", "full", "--delta", d, "--epsilon", e]);
+        let list: Vec<serde_json::Value> = v["orbits"].as_array().unwrap().clone();
+        (v, list)
+    };
+    for (d, e, stable) in [
+        ("0.18421052631578946", "0.1111111111111111", 0.315),
+        ("-0.25", "0.5555555555555556", 0.358),
+    ] {
+        let (v, list) = orbits(d, e);
+        let found = list
+            .iter()
+            .filter(|o| o["class"] == "stable")
+            .map(|o| num(&o["max_abs"]))
+            .any(|m| (m - stable).abs() < 1e-3);
+        assert!(
+            found,
+            "no stable orbit with max |multiplier| {stable} at ({d}, {e}): {v}"
+        );
+        // Exactly one branch entry, equal to `orbit`.
+        let branches: Vec<_> = list.iter().filter(|o| o["branch"] == true).collect();
+        assert_eq!(branches.len(), 1, "{v}");
+        assert_eq!(branches[0]["y0"], v["orbit"]["y0"]);
+        // Distinct orbits.
+        for (i, a) in list.iter().enumerate() {
+            for b in &list[i + 1..] {
+                assert_ne!(a["y0"], b["y0"]);
+            }
+        }
+    }
+    // (0.1842, 0.1111): an unstable orbit (max |multiplier| ~1.515) coexists.
+    let (v, list) = orbits("0.18421052631578946", "0.1111111111111111");
+    assert!(
+        list.iter()
+            .any(|o| o["class"] == "unstable-T" && (num(&o["max_abs"]) - 1.5149).abs() < 1e-3),
+        "{v}"
+    );
+    // (-0.25, 0.7778): a tumbling orbit (max |psi| 16.27 rad) is listed, not upright, and the
+    // agreement is `capsizes`.
+    let (v, list) = orbits("-0.25", "0.7777777777777778");
+    assert_eq!(v["agreement"], "capsizes", "{v}");
+    let tumbling = list
+        .iter()
+        .find(|o| (num(&o["max_abs_psi"]) - 16.27).abs() < 0.01)
+        .unwrap_or_else(|| panic!("{v}"));
+    assert_eq!(tumbling["upright"], false);
+    for o in &list {
+        assert_eq!(
+            o["upright"],
+            num(&o["max_abs_psi"]) < std::f64::consts::FRAC_PI_2
+        );
+    }
+}
+
+/// A stable orbit near multiplier 1 with strong roll damping (C_psi = 3): exit 0, and the
+/// reduced verdict from the precise Floquet path.
+#[test]
+fn floquet_model_full_strong_roll_damping_point_is_answered() {
+    let v = json(&[
+        "floquet",
+        "--model",
+        "full",
+        "--set",
+        "body.c_psi=3",
+        "--delta",
+        "1.583",
+        "--epsilon",
+        "1.55",
+    ]);
+    assert_eq!(v["class"], "stable", "{v}");
+    assert!((num(&v["max_abs"]) - 0.98426).abs() < 1e-5, "{v}");
+    assert!(
+        (num(&v["orbit"]["max_abs_psi"]) - 0.0682).abs() < 1e-4,
+        "{v}"
+    );
+    let r = json(&[
+        "floquet",
+        "--set",
+        "body.c_psi=3",
+        "--delta",
+        "1.583",
+        "--epsilon",
+        "1.55",
+    ]);
+    assert_eq!(v["reduced"]["max_abs"], r["max_abs"]);
+    assert_eq!(r["class"], "stable");
+    assert!((num(&r["max_abs"]) - 0.99437).abs() < 1e-5, "{r}");
     assert_eq!(v["agreement"], "both-stable");
 }
 
@@ -231,10 +353,14 @@ fn floquet_model_full_reduced_block_is_the_reduced_floquet_output() {
         assert_eq!(f["reduced"]["class"], r["class"], "{point:?}");
         assert_eq!(f["amplitude"], r["amplitude"], "{point:?}");
         assert_eq!(f["omega"], r["omega"], "{point:?}");
-        // The agreement verdict is the two classes compared.
+        // The agreement verdict is the two classes compared where the branch stays upright.
         let ru = r["class"].as_str().unwrap().starts_with("unstable");
         let fu = f["class"].as_str().unwrap().starts_with("unstable");
+        let upright = f["orbit"]["max_abs_psi"]
+            .as_f64()
+            .is_some_and(|p| p < std::f64::consts::FRAC_PI_2);
         let want = match (ru, fu) {
+            _ if !upright => "capsizes",
             (false, false) => "both-stable",
             (true, true) => "both-unstable",
             (true, false) => "reduced-only-unstable",
@@ -266,8 +392,7 @@ fn floquet_model_full_failures_are_readable() {
     assert_eq!(o.status.code(), Some(2));
 }
 
-const FULL_HEADER: &str =
-    "delta,epsilon,max_abs,class,full_class,full_max_abs,roll_max_abs_psi,settled_class,agreement";
+const FULL_HEADER: &str = "delta,epsilon,max_abs,class,full_class,full_max_abs,orbits,roll_max_abs_psi,settled_class,agreement";
 
 fn chart_rows(extra: &[&str]) -> Vec<Vec<String>> {
     let mut args = vec![
@@ -297,67 +422,46 @@ fn chart_full_layers_match_floquet_model_full() {
     assert_eq!(rows[0].join(","), FULL_HEADER);
     assert_eq!(rows.len(), 1 + 24);
     let mut reachable = 0;
-    let mut compared = 0;
-    for (k, r) in rows[1..].iter().enumerate() {
-        assert_eq!(r.len(), 9, "{r:?}");
+    for r in &rows[1..] {
+        assert_eq!(r.len(), 10, "{r:?}");
         if r[3] == "unreachable" {
             assert!(r[4..].iter().all(|f| f.is_empty()), "{r:?}");
             continue;
         }
         reachable += 1;
-        // The agreement column is the two class columns compared.
-        let ru = r[3].starts_with("unstable");
-        let want = match (r[4].as_str(), ru) {
-            ("no-orbit", _) => "",
-            (f, false) if !f.starts_with("unstable") => "both-stable",
-            (_, false) => "full-only-unstable",
-            (f, true) if f.starts_with("unstable") => "both-unstable",
-            (_, true) => "reduced-only-unstable",
-        };
-        assert_eq!(r[8], want, "{r:?}");
-        assert!(["periodic", "capsized", "not-settled"].contains(&r[7].as_str()));
-        let psi: f64 = r[6].parse().unwrap();
+        assert!(["periodic", "capsized", "not-settled"].contains(&r[8].as_str()));
+        let psi: f64 = r[7].parse().unwrap();
         assert!(psi.is_finite() && psi >= 0.0);
-        // The first point of each row has no neighbour to start from: exactly the point of
-        // `floquet --model full`.
-        if k % 6 == 0 || r[4] != "no-orbit" && k % 6 == 1 {
-            let f = json(&[
-                "floquet",
-                "--model",
-                "full",
-                "--delta",
-                &r[0],
-                "--epsilon",
-                &r[1],
-            ]);
-            if k % 6 == 0 {
-                compared += 1;
-                assert_eq!(r[4], f["class"].as_str().unwrap(), "{r:?}");
-                // serde_json's float parsing may be 1 ulp off the shortest round-trip text.
-                let same = |a: &str, b: &serde_json::Value| {
-                    let (a, b) = (a.parse::<f64>().unwrap(), num(b));
-                    (a - b).abs() <= 4.0 * f64::EPSILON * a.abs()
-                };
-                assert!(same(&r[5], &f["max_abs"]), "{r:?} {f}");
-                assert_eq!(r[7], f["settled"]["class"].as_str().unwrap());
-                assert!(same(&r[6], &f["settled"]["max_abs_psi"]), "{r:?} {f}");
-                assert_eq!(r[8], f["agreement"].as_str().unwrap());
-            } else {
-                // Seeded by its neighbour: the same orbit wherever that is the one found.
-                let m: f64 = r[5].parse().unwrap();
-                assert!(
-                    r[4] != f["class"].as_str().unwrap()
-                        || (m - num(&f["max_abs"])).abs() < 1e-6 * (1.0 + m),
-                    "{r:?} vs {f}"
-                );
-            }
+        // Every point is exactly the point of `floquet --model full` (no neighbour seeding).
+        let f = json(&[
+            "floquet",
+            "--model",
+            "full",
+            "--delta",
+            &r[0],
+            "--epsilon",
+            &r[1],
+        ]);
+        assert_eq!(r[4], f["class"].as_str().unwrap(), "{r:?}");
+        // serde_json's float parsing may be 1 ulp off the shortest round-trip text.
+        let same = |a: &str, b: &serde_json::Value| {
+            let (a, b) = (a.parse::<f64>().unwrap(), num(b));
+            (a - b).abs() <= 4.0 * f64::EPSILON * a.abs()
+        };
+        if r[4] != "no-orbit" {
+            assert!(same(&r[5], &f["max_abs"]), "{r:?} {f}");
         }
+        assert_eq!(r[6], f["orbits"].as_array().unwrap().len().to_string());
+        assert_eq!(r[8], f["settled"]["class"].as_str().unwrap());
+        assert!(same(&r[7], &f["settled"]["max_abs_psi"]), "{r:?} {f}");
+        assert_eq!(r[9], f["agreement"].as_str().unwrap());
     }
+    let compared = reachable;
     assert!(reachable >= 12 && compared >= 3, "{reachable} {compared}");
     // Both verdicts occur in this window, and they disagree somewhere.
     let col = |c: usize, v: &str| rows[1..].iter().filter(|r| r[c] == v).count();
-    assert!(col(8, "both-stable") > 0, "{rows:?}");
-    assert!(col(8, "reduced-only-unstable") + col(8, "full-only-unstable") > 0);
+    assert!(col(9, "both-stable") > 0, "{rows:?}");
+    assert!(col(9, "capsizes") > 0, "{rows:?}");
 }
 
 #[test]

@@ -46,7 +46,7 @@ pub struct ChartPoint {
 /// The full model at one chart point (beyond the paper, [`full_floquet::analyse`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FullPoint {
-    /// Class of the periodic orbit of `eq:full` over T (None: no orbit found).
+    /// Class of the upright branch of `eq:full` over T (None: no branch).
     pub class: Option<Class>,
     /// max |multiplier| of that orbit over T (None: no orbit found).
     pub max_abs: Option<f64>,
@@ -55,10 +55,11 @@ pub struct FullPoint {
     /// max |psi| of the settled motion over its last periods, rad (capsized: the |psi| at which
     /// it passed pi/2).
     pub roll_max_abs_psi: Option<f64>,
-    /// The reduced and the full verdicts compared (None without an orbit).
+    /// The reduced and the full verdicts compared (`capsizes` where the upright branch rolls
+    /// past pi/2 or there is none).
     pub agreement: Option<Agreement>,
-    /// y(0) of the orbit (a Newton start for a neighbour).
-    pub y0: Option<crate::model::full::State>,
+    /// How many distinct periodic orbits were found ([`super::orbit_set`]).
+    pub orbits: usize,
 }
 
 impl FullPoint {
@@ -191,6 +192,9 @@ pub struct Cancelled;
 /// Points per parallel task (and per progress report).
 const CHUNK: usize = 64;
 
+/// Points per parallel work item with the full model.
+const FULL_CHUNK: usize = 4;
+
 /// Number of rayon threads a sweep uses (for the `--stats` line).
 pub fn threads() -> usize {
     rayon::current_num_threads()
@@ -198,18 +202,6 @@ pub fn threads() -> usize {
 
 /// Evaluate one point of a chart: the grid point (delta, epsilon) = (x, y) of `source`.
 pub fn evaluate(source: &dyn GridSource, delta: f64, epsilon: f64, layers: Layers) -> ChartPoint {
-    evaluate_seeded(source, delta, epsilon, layers, None)
-}
-
-/// [`evaluate`] with a Newton start for the full model's orbit (a neighbour's orbit y0; see
-/// [`full_floquet::analyse`]).
-pub fn evaluate_seeded(
-    source: &dyn GridSource,
-    delta: f64,
-    epsilon: f64,
-    layers: Layers,
-    seed: Option<crate::model::full::State>,
-) -> ChartPoint {
     let unreachable = ChartPoint {
         delta,
         epsilon,
@@ -256,7 +248,7 @@ pub fn evaluate_seeded(
         amplitude: finite(response.map(|r| r.amplitude)),
         amplitude_attracting: response.map(|r| r.attracting),
         full: if layers.full {
-            full_point(source, delta, epsilon, &point, seed)
+            full_point(source, delta, epsilon, &point)
         } else {
             None
         },
@@ -264,13 +256,12 @@ pub fn evaluate_seeded(
 }
 
 /// The full model at one point of `source` (None outside sleigh mode, or where a value is
-/// not finite). `seed`: a Newton start (a neighbour's orbit y0).
+/// not finite): exactly what [`full_floquet::analyse`] gives there.
 pub fn full_point(
     source: &dyn GridSource,
     x: f64,
     y: f64,
     point: &super::source::PointEquation,
-    seed: Option<crate::model::full::State>,
 ) -> Option<FullPoint> {
     let setup = source.full_setup(x, y)?;
     let opts = FullOptions {
@@ -278,7 +269,7 @@ pub fn full_point(
         psidot0: setup.psidot0,
         ..FullOptions::default()
     };
-    let a = full_floquet::analyse(&setup.body, point, seed, &opts)?;
+    let a = full_floquet::analyse(&setup.body, point, &opts)?;
     let settled = a.settled?;
     let orbit = a.orbit.ok().filter(|o| o.max_abs.is_finite());
     let finite = |v: f64| Some(v).filter(|v| v.is_finite());
@@ -287,8 +278,8 @@ pub fn full_point(
         max_abs: orbit.as_ref().map(|o| o.max_abs),
         settled: settled.class,
         roll_max_abs_psi: finite(settled.max_abs_psi),
-        agreement: orbit.as_ref().and(a.agreement),
-        y0: orbit.map(|o| o.y0),
+        agreement: a.agreement,
+        orbits: a.orbits.as_ref().map_or(0, |s| s.len()),
     })
 }
 
@@ -313,8 +304,7 @@ pub fn sweep(
 
 /// The points of `spec` with row-major indices in `range` (index = j * n_delta + i, clamped
 /// to the grid), in index order, computed in parallel like [`sweep`]; `progress(done, total)`
-/// counts within the range. Each point depends only on its own (delta, epsilon) (with the
-/// full model, also on the points to its left in its row: see [`sweep_rows`]), so a range
+/// counts within the range. Each point depends only on its own (delta, epsilon), so a range
 /// gives exactly the same points as the same slice of a full sweep.
 pub fn sweep_range(
     spec: &ChartSpec,
@@ -325,15 +315,14 @@ pub fn sweep_range(
 ) -> Result<Vec<ChartPoint>, Cancelled> {
     let end = range.end.min(spec.len());
     let first = range.start.min(end);
-    if spec.layers.full {
-        return sweep_rows(spec, source, first..end, cancel, progress);
-    }
     let total = end - first;
     let done = AtomicUsize::new(0);
-    let chunks: Vec<Vec<ChartPoint>> = (0..total.div_ceil(CHUNK))
+    // A full-model point costs milliseconds: smaller chunks balance the threads.
+    let chunk = if spec.layers.full { FULL_CHUNK } else { CHUNK };
+    let chunks: Vec<Vec<ChartPoint>> = (0..total.div_ceil(chunk))
         .into_par_iter()
         .map(|c| {
-            let range = first + c * CHUNK..(first + (c + 1) * CHUNK).min(end);
+            let range = first + c * chunk..(first + (c + 1) * chunk).min(end);
             let mut out = Vec::with_capacity(range.len());
             for idx in range {
                 if cancel.load(Ordering::Relaxed) {
@@ -355,60 +344,6 @@ pub fn sweep_range(
         })
         .collect::<Result<_, Cancelled>>()?;
     Ok(chunks.into_iter().flatten().collect())
-}
-
-/// The full-model sweep: rows in parallel, each row from its first column in order, so that
-/// each point's orbit search starts (after the harmonic-balance start) from its left
-/// neighbour's orbit ([`evaluate_seeded`]). A range starting inside a row computes that row
-/// from its start (the points left of the range only as seeds), so the points do not depend
-/// on the range. Cancellable before every point.
-fn sweep_rows(
-    spec: &ChartSpec,
-    source: &dyn GridSource,
-    range: Range<usize>,
-    cancel: &AtomicBool,
-    progress: Option<&(dyn Fn(usize, usize) + Sync)>,
-) -> Result<Vec<ChartPoint>, Cancelled> {
-    let n = spec.n_delta.max(1);
-    let total = range.len();
-    if total == 0 {
-        return Ok(Vec::new());
-    }
-    let rows = range.start / n..(range.end - 1) / n + 1;
-    let done = AtomicUsize::new(0);
-    let per_row: Vec<Vec<ChartPoint>> = rows
-        .into_par_iter()
-        .map(|j| {
-            let mut out = Vec::with_capacity(n);
-            let mut seed = None;
-            for i in 0..n {
-                let idx = j * n + i;
-                if idx >= range.end {
-                    break;
-                }
-                if cancel.load(Ordering::Relaxed) {
-                    return Err(Cancelled);
-                }
-                let p = evaluate_seeded(
-                    source,
-                    spec.delta_at(i),
-                    spec.epsilon_at(j),
-                    spec.layers,
-                    seed,
-                );
-                seed = p.full.and_then(|f| f.y0).or(seed);
-                if idx >= range.start {
-                    out.push(p);
-                }
-            }
-            let d = done.fetch_add(out.len(), Ordering::Relaxed) + out.len();
-            if let Some(f) = progress {
-                f(d, total);
-            }
-            Ok(out)
-        })
-        .collect::<Result<_, Cancelled>>()?;
-    Ok(per_row.into_iter().flatten().collect())
 }
 
 /// Shard `k` of `n` (k from 0) of `total` points: the contiguous index range

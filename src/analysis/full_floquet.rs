@@ -1,17 +1,22 @@
 //! The full model side by side with the reduced one (beyond the paper): at a physical point
-//! (A, Omega, C_psi) the periodic orbit of `eq:full` and its 4 multipliers over T
-//! ([`super::orbit`]), where the motion from the upright gait settles ([`super::settle`]), and
-//! the reduced Hill verdict of `eq:hom_lin` at the same gait.
+//! (A, Omega, C_psi) the upright branch of periodic orbits of `eq:full` and its 4 multipliers
+//! over T ([`super::branch`], [`super::orbit`]), where the motion from the upright gait settles
+//! ([`super::settle`]), every coexisting orbit found ([`super::orbit_set`]), and the reduced
+//! Hill verdict of `eq:hom_lin` at the same gait (the precise path, [`floquet::floquet`]).
+//!
+//! The agreement is a stability comparison only where the upright branch exists and stays
+//! upright (max |psi| < pi/2); elsewhere it is [`Agreement::Capsizes`].
 //!
 //! The Hill equation's period is 2 pi in tau = T/2, so |lambda_reduced|^2 is what compares with
 //! the full orbit's roll multipliers; as A -> 0 the two tend to each other.
 
+use super::branch;
 use super::floquet::{self, Class};
 use super::orbit::{self, OrbitError, OrbitOptions, PeriodicOrbit};
+use super::orbit_set::{self, OrbitSet};
 use super::settle::{self, Settled};
 use super::source::PointEquation;
 use crate::model::body::Body;
-use crate::model::full::State;
 
 /// The verdict of the two models on the stability of the roll at one gait.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -24,9 +29,21 @@ pub enum Agreement {
     ReducedOnlyUnstable,
     /// The full orbit is unstable, the reduced Hill equation stable.
     FullOnlyUnstable,
+    /// No stability verdict: the upright branch rolls past pi/2, or there is none.
+    Capsizes,
 }
 
 impl Agreement {
+    /// From the reduced class and the upright branch (see the module doc).
+    pub fn verdict(reduced: Class, branch: Option<&PeriodicOrbit>) -> Agreement {
+        match branch {
+            Some(o) if o.max_abs_psi < std::f64::consts::FRAC_PI_2 => {
+                Agreement::of(reduced, o.class)
+            }
+            _ => Agreement::Capsizes,
+        }
+    }
+
     /// From the two classes.
     pub fn of(reduced: Class, full: Class) -> Agreement {
         match (reduced.is_unstable(), full.is_unstable()) {
@@ -44,6 +61,7 @@ impl Agreement {
             Agreement::BothUnstable => "both-unstable",
             Agreement::ReducedOnlyUnstable => "reduced-only-unstable",
             Agreement::FullOnlyUnstable => "full-only-unstable",
+            Agreement::Capsizes => "capsizes",
         }
     }
 
@@ -71,14 +89,16 @@ pub struct Reduced {
 /// Both models at one physical point.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FullAnalysis {
-    /// The periodic orbit of `eq:full`, or why none was found.
+    /// The upright branch of `eq:full` ([`super::branch`]), or why there is none.
     pub orbit: Result<PeriodicOrbit, OrbitError>,
     /// Where the motion from the upright gait settles (when asked for).
     pub settled: Option<Settled>,
     /// The reduced Hill verdict.
     pub reduced: Reduced,
-    /// The two verdicts compared (None without an orbit).
+    /// The two verdicts compared ([`Agreement::verdict`]; always set).
     pub agreement: Option<Agreement>,
+    /// Every orbit found (when asked for; the branch first).
+    pub orbits: Option<OrbitSet>,
 }
 
 /// What to compute besides the orbit.
@@ -92,6 +112,9 @@ pub struct FullOptions {
     pub psi0: f64,
     /// Initial roll rate dpsi/dtau(0) of the settling run (per unit tau).
     pub psidot0: f64,
+    /// Also collect every coexisting orbit ([`super::orbit_set`]; needs `settle` for its
+    /// settled start and `reached`).
+    pub orbits: bool,
 }
 
 impl Default for FullOptions {
@@ -101,68 +124,53 @@ impl Default for FullOptions {
             settle: true,
             psi0: 0.01,
             psidot0: 0.0,
+            orbits: true,
         }
     }
 }
 
-/// Newton iterations per start when a seed is given (see [`analyse`]).
-pub const SEEDED_NEWTON: usize = 8;
-
-/// Analyse a physical point (its `physical` part must be set: sleigh mode). `seed`: a Newton
-/// start (a neighbour's orbit) tried after the harmonic-balance start (each capped at
-/// [`SEEDED_NEWTON`] iterations; then the harmonic-balance run resumed to its full
-/// iteration count, [`orbit::find_from`]) and before the continuation in A. The integration steps are
-/// chosen from rho(J) at the starts and refined along the orbit found
-/// ([`orbit::steps_along`]).
-pub fn analyse(
-    body: &Body,
-    point: &PointEquation,
-    seed: Option<State>,
-    opts: &FullOptions,
-) -> Option<FullAnalysis> {
+/// Analyse a physical point (its `physical` part must be set: sleigh mode): the upright
+/// branch, the settling run from the upright gait (psi0, psidot0), the orbit set and the
+/// reduced verdict. Depends on (body, point, opts) only.
+pub fn analyse(body: &Body, point: &PointEquation, opts: &FullOptions) -> Option<FullAnalysis> {
     let ph = point.physical.as_ref()?;
     let body = body.with_c_psi(ph.c_psi);
     let gait = ph.gait;
-    let (max_abs, class) = floquet::stability(&point.equation);
+    // The precise Floquet path (not the chart's budgeted one, which may say unresolved).
+    let fl = floquet::floquet(&point.equation);
+    let (max_abs, class) = (fl.max_abs, fl.class);
     let reduced = Reduced { max_abs, class };
     let hb = orbit::harmonic_start(gait, &ph.limit_cycle, &point.equation);
-    let refs: Vec<State> = [Some(hb), seed].into_iter().flatten().collect();
-    let mut steps = orbit::steps_for(&body, gait, &refs, opts.orbit.steps_per_period);
-    // Newton from the harmonic-balance start (capped at SEEDED_NEWTON iterations when there
-    // is a second start: where it converges within the cap the orbit is exactly the one found
-    // without a seed), then from the seed, then continuation in A.
-    let search = |steps: usize, first: State, seed: Option<State>| {
-        let orbit_opts = OrbitOptions {
-            steps_per_period: steps,
-            ..opts.orbit
-        };
-        let starts: Vec<(State, usize)> = match seed {
-            Some(s) => vec![(first, SEEDED_NEWTON), (s, SEEDED_NEWTON)],
-            None => vec![(first, orbit_opts.max_newton)],
-        };
-        orbit::find_from(&body, gait, &starts, &orbit_opts)
+    let steps = orbit::steps_for(&body, gait, &[hb], opts.orbit.steps_per_period);
+    let orbit_opts = OrbitOptions {
+        steps_per_period: steps,
+        ..opts.orbit
     };
-    let mut found = search(steps, hb, seed);
-    // The step count was chosen at the start states; the orbit itself may be stiffer (large
-    // roll rates): refine from the orbit found until the step count suffices along it.
-    for _ in 0..2 {
-        let Ok(o) = &found else { break };
-        let need = orbit::steps_along(&body, gait, &o.y0, steps);
-        if need <= steps {
-            break;
-        }
-        steps = need;
-        found = search(steps, o.y0, Some(hb));
-    }
+    let found = branch::upright_branch(&body, gait, &orbit_opts);
+    let steps = found.as_ref().map_or(steps, |o| o.steps_per_period);
     let settled = opts.settle.then(|| {
         let start = [hb[0], hb[1], 2.0 * gait.omega * opts.psidot0, opts.psi0];
         settle::settle(&body, gait, start, found.as_ref().ok(), steps)
     });
-    let agreement = found.as_ref().ok().map(|o| Agreement::of(class, o.class));
+    let orbits = opts.orbits.then(|| {
+        orbit_set::collect(
+            &body,
+            gait,
+            found.as_ref().ok(),
+            settled.as_ref(),
+            hb,
+            &OrbitOptions {
+                steps_per_period: steps,
+                ..opts.orbit
+            },
+        )
+    });
+    let agreement = Some(Agreement::verdict(class, found.as_ref().ok()));
     Some(FullAnalysis {
         orbit: found,
         settled,
         reduced,
         agreement,
+        orbits,
     })
 }

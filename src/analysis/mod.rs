@@ -3,6 +3,7 @@
 //!
 //! Pure code: no I/O, no terminal; threads only inside a rayon sweep.
 
+pub mod branch;
 pub mod chart;
 pub mod curves;
 pub mod floquet;
@@ -10,6 +11,7 @@ pub mod full_floquet;
 pub mod hill;
 pub mod integrate;
 pub mod orbit;
+pub mod orbit_set;
 pub mod response;
 pub mod settle;
 pub mod source;

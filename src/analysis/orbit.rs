@@ -3,14 +3,17 @@
 //! 4 pi), by Newton shooting on y(T) = y(0), with the monodromy matrix from the variational
 //! equations Phi' = J(t, y) Phi integrated together with the state.
 //!
-//! Integrator: fixed-step classical RK4, [`OrbitOptions::steps_per_period`] steps per period,
-//! deterministic. The variational equations are integrated with the same stages as the state,
-//! so the monodromy is the exact derivative of the discrete period map and Newton converges
-//! quadratically on it.
+//! Integrator: fixed-step explicit Runge-Kutta of order 8 ([`crate::numerics::rk8`]), N steps
+//! per period, deterministic. The variational equations (and the derivative in the torque
+//! amplitude A, for continuation) are integrated with the same stages as the state, so the
+//! monodromy is the exact derivative of the discrete period map and Newton converges
+//! quadratically on it. N: a-priori h rho(J) <= [`STEP_RADIUS`] at the start and along the
+//! orbit, then an a-posteriori step-doubling check ([`solve`]: the period map with 2N steps
+//! moves y(0) by less than [`STEP_CHECK`]).
 //!
-//! Start: the harmonic-balance gait (`eq:lc`) plus the linear forced roll (the 4 pi-periodic
-//! solution of `eq:non_hom_lin`); where Newton fails from there, continuation in A from the
-//! upright rest state at A = 0.
+//! Which orbit: [`newton_orbit`] / [`solve`] find the orbit near a given start;
+//! [`super::branch`] defines the upright branch (continuation from the small-forcing limit)
+//! and [`super::orbit_set`] collects every orbit found from a set of starts.
 
 use super::floquet::{Class, Complex};
 use super::hill::HillEquation;
@@ -18,14 +21,15 @@ use super::response;
 use crate::model::body::Body;
 use crate::model::full::{self, PSI, PSI_DOT, State, U};
 use crate::model::limit_cycle::{Gait, LimitCycle};
-use crate::numerics::ode::rk4_step;
+use crate::numerics::rk8::rk8_step;
+use crate::numerics::roots::brent;
 use nalgebra::{Matrix4, Vector4};
 use std::f64::consts::TAU;
 
 /// Numerical settings of the orbit search.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OrbitOptions {
-    /// RK4 steps per period T (at least; see [`steps_for`]).
+    /// Steps per period T (at least; see [`steps_for`]).
     pub steps_per_period: usize,
     /// Newton stops once max_i |y_i(T) - y_i(0)| (SI units) is below this.
     pub tolerance: f64,
@@ -36,7 +40,7 @@ pub struct OrbitOptions {
 impl Default for OrbitOptions {
     fn default() -> Self {
         Self {
-            steps_per_period: 128,
+            steps_per_period: 64,
             tolerance: 1e-12,
             max_newton: 25,
         }
@@ -58,15 +62,21 @@ pub fn jacobian_radius(body: &Body, gait: Gait, t: f64, y: &State) -> f64 {
     if r.is_finite() { r } else { f64::INFINITY }
 }
 
-/// h rho(J) allowed per RK4 step: RK4 is stable for |h lambda| up to about 2.6 in the left
-/// half-plane (2.78 on the negative real axis, 2.83 on the imaginary one); 1 keeps the orbit
-/// within 5e-6 (nondimensional) of the exact one at the paper's point (176 steps there) and
-/// covers the variation of J along a step.
-const STEP_RADIUS: f64 = 1.0;
+/// h rho(J) allowed per step a priori (the order-8 method is stable for |h lambda| up to about
+/// 6 on the negative real axis and 4.8 on the imaginary one; accuracy, not stability, decides
+/// beyond this, through [`STEP_CHECK`]).
+pub const STEP_RADIUS: f64 = 1.5;
+
+/// Nondimensional max-norm change of y(0) under the period map with twice the steps below
+/// which the step count is accepted ([`solve`]).
+pub const STEP_CHECK: f64 = 1e-11;
+
+/// Most steps per period.
+pub const MAX_STEPS: usize = 16384;
 
 /// Steps per period for `gait`: at least `min_steps`, and enough that h rho(J) <= 1 at the
 /// reference states `refs` and at rest (rho(J) the spectral radius of the Jacobian; the yaw
-/// mode of the default body decays at about 26 /s). A multiple of 8, at most 16384.
+/// mode of the default body decays at about 26 /s). A multiple of 8, at most [`MAX_STEPS`].
 pub fn steps_for(body: &Body, gait: Gait, refs: &[State], min_steps: usize) -> usize {
     let rho = refs
         .iter()
@@ -79,9 +89,9 @@ pub fn steps_for(body: &Body, gait: Gait, refs: &[State], min_steps: usize) -> u
 fn steps_for_radius(gait: Gait, rho: f64, min_steps: usize) -> usize {
     let need = (TAU / gait.omega * rho / STEP_RADIUS).ceil();
     let n = if need.is_finite() {
-        need.min(16384.0) as usize
+        need.min(MAX_STEPS as f64) as usize
     } else {
-        16384
+        MAX_STEPS
     };
     n.max(min_steps).max(8).div_ceil(8) * 8
 }
@@ -174,7 +184,7 @@ pub struct PeriodicOrbit {
     pub max_abs: f64,
     /// Stability class over T (a real multiplier > 1: `unstable-T`, < -1: `unstable-2T`).
     pub class: Class,
-    /// max |psi| over one period, rad.
+    /// max |psi| over one period, rad (at the extremum: psidot = 0 solved between steps).
     pub max_abs_psi: f64,
     /// Mean forward speed (1/T) int u dt, m/s.
     pub mean_u: f64,
@@ -182,10 +192,13 @@ pub struct PeriodicOrbit {
     pub trace_integral: f64,
     /// Newton iterations used in the final solve.
     pub iterations: usize,
-    /// RK4 steps per period of the integration.
+    /// Steps per period of the integration.
     pub steps_per_period: usize,
-    /// True when continuation in A was needed.
+    /// True when found by continuation in A.
     pub continued: bool,
+    /// The a-posteriori check of [`solve`]: the nondimensional change of y(0) under the
+    /// period map with twice the steps (NaN where not checked).
+    pub step_check: f64,
 }
 
 impl PeriodicOrbit {
@@ -204,15 +217,72 @@ pub fn period_map(body: &Body, gait: Gait, t0: f64, y0: &State, steps: usize) ->
     advance(body, gait, t0, y0, steps, steps)
 }
 
-/// `n` RK4 steps of the state from t = t0, with `steps` steps per period.
+/// `n` steps of the state from t = t0, with `steps` steps per period.
 pub fn advance(body: &Body, gait: Gait, t0: f64, y0: &State, n: usize, steps: usize) -> State {
     let dt = TAU / gait.omega / steps as f64;
     let mut f = |t: f64, y: &State| full::field(body, gait, t, y);
     let mut y = *y0;
     for k in 0..n {
-        y = rk4_step(&mut f, t0 + k as f64 * dt, &y, dt);
+        y = rk8_step(&mut f, t0 + k as f64 * dt, &y, dt);
     }
     y
+}
+
+/// The mirror image of the orbit through `y0`: `eq:full` is invariant under
+/// (u, thetadot, psidot, psi)(t) -> (u, -thetadot, -psidot, -psi)(t + T/2) (M and C are even in
+/// psi up to the signs of their (u, thetadot) / (thetadot, psidot) couplings, G is odd, and the
+/// torque -A sin(Omega t) cos psi changes sign over half a period), so S y(T/2) starts a
+/// T-periodic orbit too, S = diag(1, -1, -1, -1). `steps` even.
+pub fn mirror(body: &Body, gait: Gait, y0: &State, steps: usize) -> State {
+    let h = advance(body, gait, 0.0, y0, steps / 2, steps);
+    [h[0], -h[1], -h[2], -h[3]]
+}
+
+/// max |psi| over one period of the orbit through `y0`: every local maximum of |psi| at the
+/// steps within 0.1 % of the largest is refined at its extremum (psidot = 0 by Brent's method
+/// on the time within the two neighbouring steps, each evaluation one step of the integrator
+/// from the earlier one), and the largest refined value is returned (two lobes of |psi| may
+/// differ by less than the sampling error).
+pub fn max_abs_psi(body: &Body, gait: Gait, y0: &State, steps: usize) -> f64 {
+    let dt = TAU / gait.omega / steps as f64;
+    let mut f = |t: f64, y: &State| full::field(body, gait, t, y);
+    let mut ys = Vec::with_capacity(steps + 1);
+    let mut y = *y0;
+    ys.push(y);
+    for k in 0..steps {
+        y = rk8_step(&mut f, k as f64 * dt, &y, dt);
+        ys.push(y);
+    }
+    let a = |k: usize| ys[k % steps][PSI].abs();
+    let m = (0..steps).map(a).fold(0.0f64, f64::max);
+    if !m.is_finite() {
+        return m;
+    }
+    let mut best = m;
+    for k in 0..steps {
+        let (prev, here, next) = (a(k + steps - 1), a(k), a(k + 1));
+        if here < prev || here < next || here < m * (1.0 - 1e-3) {
+            continue;
+        }
+        // The extremum lies between the neighbouring steps k - 1 and k + 1.
+        let k0 = (k + steps - 1) % steps;
+        let (t0, z0) = (k0 as f64 * dt, ys[k0]);
+        let mut g = |tau: f64| {
+            if tau == 0.0 {
+                z0
+            } else {
+                rk8_step(&mut f, t0, &z0, tau)
+            }
+        };
+        let (lo, hi) = (g(0.0)[PSI_DOT], g(2.0 * dt)[PSI_DOT]);
+        if lo * hi >= 0.0 {
+            continue;
+        }
+        if let Ok(tau) = brent(|tau| g(tau)[PSI_DOT], 0.0, 2.0 * dt, 1e-13 * dt.max(1.0)) {
+            best = best.max(g(tau)[PSI].abs());
+        }
+    }
+    best
 }
 
 /// What one period with the variational equations gives.
@@ -228,19 +298,22 @@ pub struct Variational {
     pub mean_u: f64,
     /// max |psi| at the steps (parabola-refined at the largest).
     pub max_abs_psi: f64,
+    /// d y(T) / d A at fixed y(0) (the torque amplitude's derivative of the period map).
+    pub d_amplitude: State,
 }
 
-/// Augmented state: y (4), Phi row-major (16), int tr J, int u.
-const AUG: usize = 22;
+/// Augmented state: y (4), Phi row-major (16), int tr J, int u, d y / d A (4).
+const AUG: usize = 26;
 
 /// One period [t0, t0 + T] of the state and its variational equations Phi' = J Phi,
-/// Phi(t0) = I, with the same RK4 stages; also int tr J dt, the mean of u and max |psi|.
+/// Phi(t0) = I, with the same stages; also int tr J dt, the mean of u, max |psi| at the steps
+/// and d y(T) / d A.
 pub fn variational(body: &Body, gait: Gait, t0: f64, y0: &State, steps: usize) -> Variational {
     let period = TAU / gait.omega;
     let dt = period / steps as f64;
     let mut f = |t: f64, z: &[f64; AUG]| {
         let y = [z[0], z[1], z[2], z[3]];
-        let (fy, j) = full::field_and_jacobian(body, gait, t, &y);
+        let (fy, j, da) = full::field_jacobian_and_amplitude(body, gait, t, &y);
         let mut out = [0.0; AUG];
         out[..4].copy_from_slice(&fy);
         // Phi' = J Phi; the last row of J is e_psidot (psi' = psidot), so the last row of
@@ -255,6 +328,10 @@ pub fn variational(body: &Body, gait: Gait, t0: f64, y0: &State, steps: usize) -
         }
         out[20] = j[0][0] + j[1][1] + j[2][2] + j[3][3];
         out[21] = y[U];
+        // (d y / d A)' = J (d y / d A) + d f / d A.
+        for r in 0..4 {
+            out[22 + r] = da[r] + (0..4).map(|k| j[r][k] * z[22 + k]).sum::<f64>();
+        }
         out
     };
     let mut z = [0.0; AUG];
@@ -265,7 +342,7 @@ pub fn variational(body: &Body, gait: Gait, t0: f64, y0: &State, steps: usize) -
     let mut psi = Vec::with_capacity(steps + 1);
     psi.push(z[PSI]);
     for n in 0..steps {
-        z = rk4_step(&mut f, t0 + n as f64 * dt, &z, dt);
+        z = rk8_step(&mut f, t0 + n as f64 * dt, &z, dt);
         psi.push(z[PSI]);
     }
     let mut monodromy = [[0.0; 4]; 4];
@@ -278,6 +355,7 @@ pub fn variational(body: &Body, gait: Gait, t0: f64, y0: &State, steps: usize) -
         trace_integral: z[20],
         mean_u: z[21] / period,
         max_abs_psi: max_abs_periodic(&psi),
+        d_amplitude: [z[22], z[23], z[24], z[25]],
     }
 }
 
@@ -341,26 +419,24 @@ pub fn harmonic_start(gait: Gait, lc: &LimitCycle, hill: &HillEquation) -> State
 
 /// A Newton iterate: y(0), its variational period and residual.
 #[derive(Clone, Copy)]
-struct Iterate {
-    y: State,
-    v: Variational,
-    r: f64,
+pub(crate) struct Iterate {
+    pub(crate) y: State,
+    pub(crate) v: Variational,
+    pub(crate) r: f64,
 }
 
 /// How a Newton run ended.
-struct NewtonRun {
+pub(crate) struct NewtonRun {
     /// The best iterate.
-    at: Iterate,
+    pub(crate) at: Iterate,
     /// Iterations done.
-    iterations: usize,
+    pub(crate) iterations: usize,
     /// Converged (residual below the tolerance, or below [`ACCEPT_RESIDUAL`] at the end).
-    ok: bool,
-    /// Stopped only by the iteration cap (more iterations from `at` continue the same run).
-    resumable: bool,
+    pub(crate) ok: bool,
 }
 
 /// Newton on y(T) = y(0) from `start`; the best iterate and its variational period.
-fn newton(
+pub(crate) fn newton(
     body: &Body,
     gait: Gait,
     start: State,
@@ -392,32 +468,31 @@ fn newton_from(
         mut v,
         mut r,
     } = at;
-    let run = |y, v, r, iterations, ok, resumable| NewtonRun {
+    let run = |y, v, r, iterations, ok| NewtonRun {
         at: Iterate { y, v, r },
         iterations,
         ok,
-        resumable,
     };
     for it in 0..opts.max_newton {
         if !(r.is_finite()) {
-            return run(y, v, r, it, false, false);
+            return run(y, v, r, it, false);
         }
         if r < opts.tolerance {
-            return run(y, v, r, it, monodromy_finite(&v), false);
+            return run(y, v, r, it, monodromy_finite(&v));
         }
         if *budget == 0 {
             let ok = r < ACCEPT_RESIDUAL && monodromy_finite(&v);
-            return run(y, v, r, it, ok, false);
+            return run(y, v, r, it, ok);
         }
         let j = Matrix4::from_fn(|i, k| v.monodromy[i][k] - if i == k { 1.0 } else { 0.0 });
         let rhs = Vector4::from_fn(|i, _| y[i] - v.end[i]);
         let Some(dy) = j.lu().solve(&rhs) else {
-            return run(y, v, r, it, false, false);
+            return run(y, v, r, it, false);
         };
         // Damped step: halve until the residual decreases (at most 6 halvings). The full step
         // is tried with the variational equations (it is usually accepted); the halved ones
         // with the state alone, about a third of the cost, and the variational period is
-        // integrated only at the one accepted. The state part of the augmented RK4 is the
+        // integrated only at the one accepted. The state part of the augmented step is the
         // same arithmetic as the state alone, so the iterates are the same either way.
         let mut lambda = 1.0;
         let mut accepted = false;
@@ -445,11 +520,11 @@ fn newton_from(
         }
         if !accepted {
             let ok = r < ACCEPT_RESIDUAL && monodromy_finite(&v);
-            return run(y, v, r, it + 1, ok, false);
+            return run(y, v, r, it + 1, ok);
         }
     }
     let ok = r < ACCEPT_RESIDUAL && monodromy_finite(&v);
-    run(y, v, r, opts.max_newton, ok, !ok && r.is_finite())
+    run(y, v, r, opts.max_newton, ok)
 }
 
 fn monodromy_finite(v: &Variational) -> bool {
@@ -468,31 +543,39 @@ fn check(field: &'static str, value: f64, range: &'static str, ok: bool) -> Resu
     }
 }
 
-/// The forced periodic orbit of `eq:full` for `gait` (body with the point's C_psi), by Newton
-/// shooting from `start` (e.g. [`harmonic_start`] or a neighbour's orbit); where that fails,
-/// by continuation in A from the rest state at A = 0 (steps halved down to A/1024).
-pub fn find(
+/// Newton shooting on y(T) = y(0) from `start` with `opts.steps_per_period` steps (no
+/// continuation, no step refinement): the orbit the discrete period map has near `start`.
+pub fn newton_orbit(
     body: &Body,
     gait: Gait,
     start: State,
     opts: &OrbitOptions,
 ) -> Result<PeriodicOrbit, OrbitError> {
-    find_from(body, gait, &[(start, opts.max_newton)], opts)
+    check_inputs(gait, opts)?;
+    let mut budget = MAX_PERIODS_INTEGRATED;
+    let run = newton(body, gait, start, opts, &mut budget);
+    if run.ok {
+        let Iterate { y, v, .. } = run.at;
+        return Ok(finish(
+            body,
+            gait,
+            y,
+            v,
+            run.iterations,
+            false,
+            opts.steps_per_period,
+        ));
+    }
+    Err(OrbitError::NoConvergence {
+        amplitude: gait.amplitude,
+        omega: gait.omega,
+        reached: 0.0,
+        residual: run.at.r,
+    })
 }
 
-/// As [`find`], with several Newton starts tried in order, each with its own iteration cap
-/// (e.g. the harmonic-balance start, then a neighbour's orbit), before the continuation in A.
-/// A start that converges within its cap gives exactly the orbit [`find`] gives from it.
-/// When all fail and the first was stopped by its cap, its run is resumed up to
-/// `opts.max_newton` iterations in all (the same iterates as one uncapped run), so that where
-/// [`find`] from the first start converges late the result is still its orbit, and the
-/// continuation in A runs only where that fails too.
-pub fn find_from(
-    body: &Body,
-    gait: Gait,
-    starts: &[(State, usize)],
-    opts: &OrbitOptions,
-) -> Result<PeriodicOrbit, OrbitError> {
+/// The gait and step count are valid.
+pub(crate) fn check_inputs(gait: Gait, opts: &OrbitOptions) -> Result<(), OrbitError> {
     check(
         "gait.amplitude",
         gait.amplitude,
@@ -501,103 +584,66 @@ pub fn find_from(
     )?;
     check("gait.omega", gait.omega, "> 0 and finite", gait.omega > 0.0)?;
     let steps = opts.steps_per_period as f64;
-    check("steps_per_period", steps, ">= 8", steps >= 8.0)?;
-    let mut budget = MAX_PERIODS_INTEGRATED;
-    // The first start's run when its cap stopped it short of opts.max_newton iterations.
-    let mut pending = None;
-    for (k, &(start, max_newton)) in starts.iter().enumerate() {
-        let capped = OrbitOptions {
-            max_newton,
-            ..*opts
-        };
-        let run = newton(body, gait, start, &capped, &mut budget);
-        if run.ok {
-            let Iterate { y, v, .. } = run.at;
-            return Ok(finish(
-                body,
-                gait,
-                y,
-                v,
-                run.iterations,
-                false,
-                opts.steps_per_period,
-            ));
-        }
-        if k == 0 && run.resumable && max_newton < opts.max_newton {
-            pending = Some((run.at, max_newton));
-        }
-    }
-    // The other starts failed too: resume the first one up to opts.max_newton iterations (the
-    // same iterates as one uncapped run from it), then continue in A.
-    if let Some((at, done)) = pending.filter(|_| starts.len() > 1) {
-        let rest = OrbitOptions {
-            max_newton: opts.max_newton - done,
-            ..*opts
-        };
-        let run = newton_from(body, gait, at, &rest, &mut budget);
-        if run.ok {
-            let Iterate { y, v, .. } = run.at;
-            let it = done + run.iterations;
-            return Ok(finish(body, gait, y, v, it, false, opts.steps_per_period));
-        }
-    }
-    continuation(body, gait, opts, &mut budget)
+    check("steps_per_period", steps, ">= 8", steps >= 8.0)
 }
 
-/// Continuation in A from y = 0 at A = 0 (the upright sleigh at rest), secant predictor.
-fn continuation(
+/// [`newton_orbit`] with the step count made sufficient along the orbit found: at least the
+/// a-priori count of [`steps_for`] at `start`, raised to [`steps_along`] the orbit, then
+/// doubled until the a-posteriori check holds (the period map with twice the steps moves y(0)
+/// by less than [`STEP_CHECK`], nondimensional; at most [`MAX_STEPS`]). Each refinement
+/// restarts Newton from the orbit just found, so it lands on the same orbit of the finer map.
+pub fn solve(
     body: &Body,
     gait: Gait,
+    start: State,
     opts: &OrbitOptions,
-    budget: &mut usize,
 ) -> Result<PeriodicOrbit, OrbitError> {
-    let target = gait.amplitude;
-    let mut a = 0.0;
-    let mut prev: Option<(f64, State)> = None;
-    let mut y: State = [0.0; 4];
-    let mut step = target / 8.0;
-    let min_step = target / 1024.0;
-    let mut best_r = f64::INFINITY;
-    while a < target {
-        let next = (a + step).min(target);
-        let guess = match prev {
-            Some((pa, py)) if a > pa => {
-                let s = (next - a) / (a - pa);
-                std::array::from_fn(|i| y[i] + s * (y[i] - py[i]))
-            }
-            _ => y,
-        };
-        let g = Gait {
-            amplitude: next,
-            omega: gait.omega,
-        };
-        let run = newton(body, g, guess, opts, budget);
-        let Iterate { y: yn, v, .. } = run.at;
-        let (it, ok) = (run.iterations, run.ok);
-        if ok {
-            if next >= target {
-                return Ok(finish(body, gait, yn, v, it, true, opts.steps_per_period));
-            }
-            prev = Some((a, y));
-            a = next;
-            y = yn;
-            step = (step * 1.5).min(target / 4.0);
-        } else {
-            if next >= target {
-                best_r = best_r.min(residual(&v.end, &yn));
-            }
-            step *= 0.5;
-            if step < min_step || *budget == 0 {
-                break;
-            }
+    let mut steps = steps_for(body, gait, &[start], opts.steps_per_period);
+    let mut y = start;
+    let mut last = None;
+    for _ in 0..6 {
+        let o = newton_orbit(
+            body,
+            gait,
+            y,
+            &OrbitOptions {
+                steps_per_period: steps,
+                ..*opts
+            },
+        )?;
+        let need = steps_along(body, gait, &o.y0, steps);
+        if need > steps {
+            steps = need;
+            y = o.y0;
+            last = Some(o);
+            continue;
         }
+        let fine = period_map(body, gait, 0.0, &o.y0, 2 * steps);
+        let e = super::settle::distance(&fine, &o.y0, gait.omega, body.params.b);
+        if e <= STEP_CHECK || 2 * steps > MAX_STEPS {
+            return Ok(PeriodicOrbit { step_check: e, ..o });
+        }
+        steps *= 2;
+        y = o.y0;
+        last = Some(o);
     }
-    Err(OrbitError::NoConvergence {
-        amplitude: target,
+    last.ok_or(OrbitError::NoConvergence {
+        amplitude: gait.amplitude,
         omega: gait.omega,
-        reached: a,
-        residual: best_r,
+        reached: 0.0,
+        residual: f64::INFINITY,
     })
+}
+
+/// Newton from `start` ([`solve`]); where that fails, the upright branch
+/// ([`super::branch::upright_branch`], continuation in A from rest).
+pub fn find(
+    body: &Body,
+    gait: Gait,
+    start: State,
+    opts: &OrbitOptions,
+) -> Result<PeriodicOrbit, OrbitError> {
+    solve(body, gait, start, opts).or_else(|_| super::branch::upright_branch(body, gait, opts))
 }
 
 /// Multipliers (eigenvalues of Phi(T)), larger modulus first; all NaN when an entry of Phi(T)
@@ -665,7 +711,7 @@ pub fn classify(lambda: &[Complex<f64>; 4]) -> Class {
     }
 }
 
-fn finish(
+pub(crate) fn finish(
     body: &Body,
     gait: Gait,
     y0: State,
@@ -684,12 +730,13 @@ fn finish(
         roll_pair: roll_pair(&v.monodromy, &multipliers, gait.omega, body.params.b),
         max_abs: multipliers[0].norm(),
         class: classify(&multipliers),
-        max_abs_psi: v.max_abs_psi,
+        max_abs_psi: max_abs_psi(body, gait, &y0, steps_per_period),
         mean_u: v.mean_u,
         trace_integral: v.trace_integral,
         iterations,
         continued,
         steps_per_period,
+        step_check: f64::NAN,
         multipliers,
     }
 }

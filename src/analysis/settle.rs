@@ -16,14 +16,14 @@ use crate::analysis::floquet::Class;
 use crate::model::body::Body;
 use crate::model::full::{self, PSI, State};
 use crate::model::limit_cycle::Gait;
-use crate::numerics::ode::rk4_step;
+use crate::numerics::rk8::rk8_step;
 use std::f64::consts::{FRAC_PI_2, TAU};
 
 /// Periods integrated before a motion counts as not settled.
 pub const MAX_PERIODS: usize = 300;
 /// Scaled |y_k - y_{k-1}| below which the Poincare map has converged.
 pub const CONVERGED: f64 = 1e-9;
-/// Scaled distance below which the motion is on the orbit of [`super::orbit::find`].
+/// Scaled distance below which the motion is on the orbit of the upright branch ([`super::branch`]).
 pub const SAME_ORBIT: f64 = 1e-6;
 /// Periods whose max |psi| is reported when the motion did not settle.
 pub const LAST_PERIODS: usize = 4;
@@ -67,10 +67,13 @@ pub struct Settled {
     /// periods integrated; capsized, the |psi| at which it passed pi/2 (at the step where it
     /// did).
     pub max_abs_psi: f64,
-    /// Periodic and within [`SAME_ORBIT`] of the orbit of [`super::orbit::find`].
+    /// Periodic and within [`SAME_ORBIT`] of the orbit of the upright branch ([`super::branch`]).
     pub same_orbit: bool,
     /// Periods integrated.
     pub periods: usize,
+    /// The last Poincare iterate y(kT) (periodic: on the periodic motion; not settled: where
+    /// the motion was after [`MAX_PERIODS`]; capsized: where it passed pi/2).
+    pub last: State,
 }
 
 /// The nondimensional max-norm distance of two states at frequency Omega, body length b.
@@ -84,7 +87,8 @@ pub fn distance(a: &State, b: &State, omega: f64, length_b: f64) -> f64 {
     (0..4).fold(0.0f64, |m, i| m.max(w[i] * (a[i] - b[i]).abs()))
 }
 
-/// Integrate whole periods from `start` (at t = 0) with `steps` RK4 steps per period and
+/// Integrate whole periods from `start` (at t = 0) with `steps` steps per period (the order-8
+/// method of [`super::orbit`]) and
 /// classify (see the module doc). `orbit`: the periodic orbit found for this gait, if any.
 pub fn settle(
     body: &Body,
@@ -109,7 +113,7 @@ pub fn settle(
         let prev = y;
         let mut peak = y[PSI].abs();
         for n in 0..steps {
-            y = rk4_step(&mut f, n as f64 * dt, &y, dt);
+            y = rk8_step(&mut f, n as f64 * dt, &y, dt);
             let a = y[PSI].abs();
             if a > FRAC_PI_2 || a.is_nan() {
                 // Passed pi/2 (or the motion blew up to non-finite values).
@@ -118,6 +122,7 @@ pub fn settle(
                     max_abs_psi: if a.is_finite() { a } else { FRAC_PI_2 },
                     same_orbit: false,
                     periods: k,
+                    last: y,
                 };
             }
             peak = peak.max(a);
@@ -134,21 +139,18 @@ pub fn settle(
                 max_abs_psi: o.max_abs_psi,
                 same_orbit: true,
                 periods: k,
+                last: y,
             };
         }
         if distance(&y, &prev, gait.omega, b) < CONVERGED {
-            // One more period from the converged state: the periodic motion's own max |psi|.
-            let mut z = y;
-            let mut peak = z[PSI].abs();
-            for n in 0..steps {
-                z = rk4_step(&mut f, n as f64 * dt, &z, dt);
-                peak = peak.max(z[PSI].abs());
-            }
+            // The periodic motion's own max |psi| over one period from the converged state.
+            let peak = super::orbit::max_abs_psi(body, gait, &y, steps);
             return Settled {
                 class: SettledClass::Periodic,
                 max_abs_psi: peak,
                 same_orbit: orbit.is_some_and(|o| on_orbit(&y, o)),
                 periods: k,
+                last: y,
             };
         }
     }
@@ -157,5 +159,6 @@ pub fn settle(
         max_abs_psi: recent(&maxima, MAX_PERIODS),
         same_orbit: false,
         periods: MAX_PERIODS,
+        last: y,
     }
 }

@@ -14,7 +14,7 @@ pub fn layer_columns(l: LayerName) -> &'static [&'static str] {
         LayerName::XiBar => &["xi_bar"],
         LayerName::Forcing => &["forcing"],
         LayerName::Amplitude => &["amplitude", "amplitude_attracting"],
-        LayerName::Full => &["full_class", "full_max_abs"],
+        LayerName::Full => &["full_class", "full_max_abs", "orbits"],
         LayerName::Roll => &["roll_max_abs_psi", "settled_class"],
         LayerName::Agreement => &["agreement"],
     }
@@ -37,6 +37,7 @@ fn layer_fields(p: &ChartPoint, l: LayerName) -> Vec<String> {
         LayerName::Full => vec![
             full.map(|f| f.class_str().to_string()).unwrap_or_default(),
             opt(full.and_then(|f| f.max_abs)),
+            full.map(|f| f.orbits.to_string()).unwrap_or_default(),
         ],
         LayerName::Roll => vec![
             opt(full.and_then(|f| f.roll_max_abs_psi)),
@@ -53,7 +54,8 @@ fn layer_fields(p: &ChartPoint, l: LayerName) -> Vec<String> {
 
 /// `delta,epsilon,max_abs,class[,LAYER...]`, one row per point in the given order; the
 /// amplitude layer adds `amplitude_attracting` after `amplitude`, the full-model layers
-/// `full_class,full_max_abs` (full), `roll_max_abs_psi,settled_class` (roll) and `agreement`;
+/// `full_class,full_max_abs,orbits` (full; `orbits`: how many distinct periodic orbits were
+/// found), `roll_max_abs_psi,settled_class` (roll) and `agreement`;
 /// a missing value is an empty field.
 pub fn write_chart<W: Write>(
     out: &mut W,

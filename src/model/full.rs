@@ -95,6 +95,19 @@ pub fn field(body: &Body, gait: Gait, t: f64, y: &State) -> State {
 
 /// The field and its Jacobian J[i][j] = d f_i / d y_j at (t, y).
 pub fn field_and_jacobian(body: &Body, gait: Gait, t: f64, y: &State) -> (State, [[f64; 4]; 4]) {
+    let (f, j, _) = field_jacobian_and_amplitude(body, gait, t, y);
+    (f, j)
+}
+
+/// The field, its Jacobian and d f / d A (the derivative in the torque amplitude A: the torque
+/// -A sin(Omega t) cos psi enters the yaw row of M etadot = r, so d etadot / d A =
+/// M^-1 (0, -sin(Omega t) cos psi, 0)).
+pub fn field_jacobian_and_amplitude(
+    body: &Body,
+    gait: Gait,
+    t: f64,
+    y: &State,
+) -> (State, [[f64; 4]; 4], State) {
     let Terms {
         m_inv,
         c,
@@ -161,5 +174,11 @@ pub fn field_and_jacobian(body: &Body, gait: Gait, t: f64, y: &State) -> (State,
         jac[i] = [d_u[i], d_thd[i], d_psd[i], d_psi[i]];
     }
     jac[PSI][PSI_DOT] = 1.0;
-    ([eta_dot[0], eta_dot[1], eta_dot[2], y[PSI_DOT]], jac)
+    let da = -forcing * co;
+    let d_amplitude = [m_inv[0][1] * da, m_inv[1][1] * da, m_inv[2][1] * da, 0.0];
+    (
+        [eta_dot[0], eta_dot[1], eta_dot[2], y[PSI_DOT]],
+        jac,
+        d_amplitude,
+    )
 }

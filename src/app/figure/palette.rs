@@ -49,13 +49,15 @@ const NO_VERDICT: Rgb = (120, 120, 120);
 const CAPSIZED: Rgb = (20, 20, 20);
 
 /// The colour of an agreement verdict: green both stable, red both unstable, orange where
-/// only the reduced model is unstable, purple where only the full one is.
+/// only the reduced model is unstable, purple where only the full one is, the capsized colour
+/// where the upright branch rolls past pi/2 (no verdict).
 pub fn agreement_rgb(a: Agreement) -> Rgb {
     match a {
         Agreement::BothStable => (44, 160, 44),
         Agreement::BothUnstable => (214, 39, 40),
         Agreement::ReducedOnlyUnstable => (255, 127, 14),
         Agreement::FullOnlyUnstable => (148, 103, 189),
+        Agreement::Capsizes => CAPSIZED,
     }
 }
 
@@ -85,6 +87,7 @@ pub fn categories(layer: LayerName) -> Vec<(&'static str, Rgb)> {
             Agreement::BothUnstable,
             Agreement::ReducedOnlyUnstable,
             Agreement::FullOnlyUnstable,
+            Agreement::Capsizes,
         ]
         .into_iter()
         .map(|a| (a.as_str(), agreement_rgb(a)))

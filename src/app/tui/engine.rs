@@ -104,7 +104,7 @@ pub struct Readout {
     /// Sleigh mode with a full-model layer shown (full, roll, agreement): the full model
     /// `eq:full` at the cursor beside the reduced verdict, exactly what
     /// `floquet --model full` computes there (no neighbour's orbit as a start).
-    pub full: Option<FullAnalysis>,
+    pub full: Option<Box<FullAnalysis>>,
 }
 
 /// The full nonlinear sleigh at the cursor's physical point (sleigh mode).
@@ -246,7 +246,7 @@ fn full_readout(
         psidot0: setup.psidot0,
         ..FullOptions::default()
     };
-    analyse(&setup.body, pe, None, &opts)
+    analyse(&setup.body, pe, &opts)
 }
 
 /// Highest tongue index whose transition curves can enter the window.
@@ -315,7 +315,7 @@ impl Engine for AnalysisEngine {
             .physical
             .as_ref()
             .map(|p| physical_info(p, pe.equation.xi_bar()));
-        let full = full_readout(scenario, &plane, &pe, delta, epsilon);
+        let full = full_readout(scenario, &plane, &pe, delta, epsilon).map(Box::new);
         Ok(Readout {
             equation: pe.equation,
             floquet,

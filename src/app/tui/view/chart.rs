@@ -73,7 +73,8 @@ impl ChartFill<'_> {
                 Some(Agreement::BothUnstable) => Look::Unstable,
                 Some(Agreement::ReducedOnlyUnstable) => Look::ReducedOnly,
                 Some(Agreement::FullOnlyUnstable) => Look::FullOnly,
-                None => Look::NoOrbit,
+                // No stability verdict where the upright branch capsizes.
+                Some(Agreement::Capsizes) | None => Look::NoOrbit,
             },
             _ => verdict(p.class.is_unstable()),
         })

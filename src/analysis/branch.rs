@@ -1,0 +1,149 @@
+//! The upright branch of forced periodic orbits of `eq:full` (beyond the paper): the one orbit
+//! per gait whose Floquet multipliers are the full model's analogue of the paper's verdict,
+//! defined as the orbit continued from the small-forcing (small-roll) limit.
+//!
+//! Homotopy: the torque amplitude A_s = s A, s in [0, 1], at fixed Omega and body. At s = 0 the
+//! upright sleigh at rest (y = 0) is the periodic orbit (an equilibrium, asymptotically stable
+//! with the damping C_u, C_theta, C_psi); for small s the orbit is the linear response of order
+//! s, the small gait of `eq:lc` with the small forced roll of `eq:non_hom_lin`, where the
+//! linearisation behind the paper's verdict holds. The branch is followed in s by
+//! natural-parameter continuation:
+//!
+//! - predictor: the tangent dy(0)/ds = A (I - Phi)^-1 dy(T)/dA, from the variational equations
+//!   at the last orbit (so the first step leaves rest along the linear response);
+//! - corrector: Newton shooting, at most [`CORRECTOR_NEWTON`] iterations, accepted only when it
+//!   ends within [`JUMP`] times the predictor's step of the prediction (it did not jump to
+//!   another orbit);
+//! - step: 1/4 at first, doubled after an accepted step (at most 1/2), halved when rejected
+//!   or when the prediction moves y(0) by more than [`MAX_PREDICTION`] (nondimensional), down
+//!   to [`MIN_STEP`].
+//!
+//! Where the continuation cannot pass some s < 1 (a fold: a multiplier through +1, a
+//! saddle-node of the branch) there is no upright branch at this gait (the motion continued
+//! from small forcing jumps elsewhere): an error, reported as no orbit. The orbit reached at
+//! s = 1 is refined by [`orbit::solve`] (steps along it, a-posteriori step doubling) from the
+//! continuation's end, and accepted only within [`JUMP`] of it.
+//!
+//! It depends on (body, gait) only: the same orbit for one point, a chart point of any grid,
+//! any shard, and the explorer.
+
+use super::orbit::{self, OrbitError, OrbitOptions, PeriodicOrbit};
+use super::settle::distance;
+use crate::model::body::Body;
+use crate::model::full::State;
+use crate::model::limit_cycle::Gait;
+use nalgebra::{Matrix4, Vector4};
+
+/// Newton iterations of one corrector.
+pub const CORRECTOR_NEWTON: usize = 10;
+/// The corrector may end at most this fraction of the predictor's step (nondimensional) from
+/// the prediction (plus 1e-6 for rounding).
+pub const JUMP: f64 = 0.5;
+/// Largest nondimensional change of y(0) that a predictor step may make.
+pub const MAX_PREDICTION: f64 = 0.5;
+/// Smallest step in s.
+pub const MIN_STEP: f64 = 1.0 / 512.0;
+
+/// The tangent dy(0)/dA of the branch at an orbit (variational period `v` from its y0):
+/// (I - Phi) dy0/dA = dy(T)/dA. None where I - Phi is singular (a fold).
+fn tangent(v: &orbit::Variational) -> Option<State> {
+    let m = Matrix4::from_fn(|i, k| if i == k { 1.0 } else { 0.0 } - v.monodromy[i][k]);
+    let rhs = Vector4::from_fn(|i, _| v.d_amplitude[i]);
+    let x = m.lu().solve(&rhs)?;
+    let t: State = std::array::from_fn(|i| x[i]);
+    t.iter().all(|v| v.is_finite()).then_some(t)
+}
+
+/// The upright branch at `gait` (see the module doc). `opts.steps_per_period`: the least step
+/// count (raised a priori by [`orbit::steps_for`] at rest and along the branch by
+/// [`orbit::steps_along`]).
+pub fn upright_branch(
+    body: &Body,
+    gait: Gait,
+    opts: &OrbitOptions,
+) -> Result<PeriodicOrbit, OrbitError> {
+    orbit::check_inputs(gait, opts)?;
+    let (omega, b) = (gait.omega, body.params.b);
+    let mut steps = orbit::steps_for(body, gait, &[], opts.steps_per_period);
+    let at = |s: f64| Gait {
+        amplitude: s * gait.amplitude,
+        omega,
+    };
+    let fail = |s: f64, residual: f64| OrbitError::NoConvergence {
+        amplitude: gait.amplitude,
+        omega,
+        reached: s * gait.amplitude,
+        residual,
+    };
+    let mut s = 0.0;
+    let mut y: State = [0.0; 4];
+    let v0 = orbit::variational(body, at(0.0), 0.0, &y, steps);
+    let mut dyda = tangent(&v0).ok_or(fail(0.0, f64::INFINITY))?;
+    let mut ds: f64 = 0.25;
+    let mut budget = orbit::MAX_PERIODS_INTEGRATED;
+    let corrector = OrbitOptions {
+        max_newton: CORRECTOR_NEWTON,
+        steps_per_period: steps,
+        ..*opts
+    };
+    let mut best_r = f64::INFINITY;
+    while s < 1.0 {
+        let next = (s + ds).min(1.0);
+        let da = (next - s) * gait.amplitude;
+        let pred: State = std::array::from_fn(|i| y[i] + da * dyda[i]);
+        let step = distance(&pred, &y, omega, b);
+        if step > MAX_PREDICTION && ds > MIN_STEP {
+            ds *= 0.5;
+            continue;
+        }
+        let run = orbit::newton(
+            body,
+            at(next),
+            pred,
+            &OrbitOptions {
+                steps_per_period: steps,
+                ..corrector
+            },
+            &mut budget,
+        );
+        let jumped = distance(&run.at.y, &pred, omega, b) > JUMP * step + 1e-6;
+        if run.ok && !jumped {
+            s = next;
+            y = run.at.y;
+            match tangent(&run.at.v) {
+                Some(t) => dyda = t,
+                None if s >= 1.0 => {}
+                None => return Err(fail(s, run.at.r)),
+            }
+            if s < 1.0 {
+                steps = orbit::steps_along(body, at(s), &y, steps);
+            }
+            ds = (2.0 * ds).min(0.5);
+        } else {
+            if next >= 1.0 {
+                best_r = best_r.min(run.at.r);
+            }
+            ds *= 0.5;
+            if ds < MIN_STEP || budget == 0 {
+                return Err(fail(s, best_r));
+            }
+        }
+    }
+    let refined = orbit::solve(
+        body,
+        gait,
+        y,
+        &OrbitOptions {
+            steps_per_period: steps,
+            ..*opts
+        },
+    )?;
+    let moved = distance(&refined.y0, &y, omega, b);
+    if moved > 1e-3 {
+        return Err(fail(1.0, refined.residual));
+    }
+    Ok(PeriodicOrbit {
+        continued: true,
+        ..refined
+    })
+}
