@@ -1,8 +1,10 @@
-//! The full model `eq:full` (issue 11): `cargo bench --bench full`.
-//! Targets: one `floquet --model full` point (periodic orbit by Newton shooting with the
-//! variational monodromy, settling run, reduced verdict) under 20 ms; a 100 x 50 agreement
-//! chart over the default window (delta [-0.25, 2.5], epsilon [0, 1], default body) under 3 s
-//! on 2 cores.
+//! The full model `eq:full`: `cargo bench --bench full`.
+//! One `floquet --model full` point (upright branch by continuation in A, settling run, orbit
+//! set, reduced verdict), and the full-model chart (all full-model columns: one sweep gives
+//! `full`, `roll`, `agreement` and `orbits`) over the default window (delta [-0.25, 2.5],
+//! epsilon [0, 1], default body) on 20 x 10, 100 x 50 and 200 x 100 grids. Targets (issue):
+//! 100 x 50 <= 1 s and 200 x 100 <= 3 s on 2 cores. Filter by name to run one, e.g.
+//! `cargo bench --bench full -- chart_20x10`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use sleigh_roll::analysis::chart::{ChartSpec, Layers, sweep};
@@ -17,8 +19,7 @@ fn bench_full_point(c: &mut Criterion) {
     let body = Body::new(BodyParams::default()).unwrap();
     let source = EquationSource::Sleigh(SleighSource { body, xi_bar: None });
     let mut g = c.benchmark_group("full");
-    // The paper's comparison point, and a large-roll point where the harmonic start needs
-    // more Newton iterations.
+    // The paper's comparison point, and a large-roll point.
     for (name, d, e) in [
         ("point_delta0.7_eps0.02", 0.7, 0.02),
         ("point_delta0.67_eps0.25", 0.67, 0.25),
@@ -31,26 +32,29 @@ fn bench_full_point(c: &mut Criterion) {
     g.finish();
 }
 
-fn bench_agreement_chart(c: &mut Criterion) {
+fn bench_full_chart(c: &mut Criterion) {
     let body = Body::new(BodyParams::default()).unwrap();
     let source = EquationSource::Sleigh(SleighSource { body, xi_bar: None });
-    let spec = ChartSpec {
-        delta: (-0.25, 2.5),
-        epsilon: (0.0, 1.0),
-        n_delta: 100,
-        n_epsilon: 50,
-        layers: Layers {
-            full: true,
-            ..Layers::default()
-        },
-    };
     let cancel = AtomicBool::new(false);
     let mut g = c.benchmark_group("full");
     g.sample_size(10);
-    g.measurement_time(Duration::from_secs(30));
-    g.bench_function("agreement_chart_100x50", |b| {
-        b.iter(|| sweep(black_box(&spec), &source, &cancel, None).unwrap())
-    });
+    g.warm_up_time(Duration::from_secs(1));
+    for (n, m) in [(20, 10), (100, 50), (200, 100)] {
+        let spec = ChartSpec {
+            delta: (-0.25, 2.5),
+            epsilon: (0.0, 1.0),
+            n_delta: n,
+            n_epsilon: m,
+            layers: Layers {
+                full: true,
+                ..Layers::default()
+            },
+        };
+        g.measurement_time(Duration::from_secs(if n <= 20 { 10 } else { 60 }));
+        g.bench_function(format!("chart_{n}x{m}"), |b| {
+            b.iter(|| sweep(black_box(&spec), &source, &cancel, None).unwrap())
+        });
+    }
     g.finish();
 }
 
@@ -58,6 +62,6 @@ criterion_group! {
     name = benches;
     // No HTML plots: criterion's plotters backend panics where no system font is found.
     config = Criterion::default().without_plots();
-    targets = bench_full_point, bench_agreement_chart
+    targets = bench_full_point, bench_full_chart
 }
 criterion_main!(benches);

@@ -462,3 +462,55 @@ fn upright_branch_matches_an_independent_adaptive_reference() {
     // Every orbit, large rolls included: y0, all multipliers and max |psi| within 1e-7.
     assert!(worst_y0 < 1e-7 && worst_psi < 1e-7 && worst_all < 1e-7 && worst_large < 1e-7);
 }
+
+/// The chart's full-model columns are the single point's at every reachable point of a whole
+/// 20 x 10 grid (no neighbour seeding: each point depends on its own gait only), for the
+/// default body and a heavier-damped one.
+#[test]
+fn chart_full_point_equals_the_single_point_on_a_whole_grid() {
+    use sleigh_roll::analysis::chart::{ChartSpec, Layers, sweep};
+    use sleigh_roll::analysis::source::{EquationSource, SleighSource};
+    use std::sync::atomic::AtomicBool;
+    for c_psi in [0.01, 0.05] {
+        let body = Body::new(BodyParams {
+            c_psi,
+            ..BodyParams::default()
+        })
+        .unwrap();
+        let source = EquationSource::Sleigh(SleighSource { body, xi_bar: None });
+        let spec = ChartSpec {
+            delta: (-0.25, 2.5),
+            epsilon: (0.0, 1.0),
+            n_delta: 20,
+            n_epsilon: 10,
+            layers: Layers {
+                full: true,
+                ..Layers::default()
+            },
+        };
+        let chart = sweep(&spec, &source, &AtomicBool::new(false), None).unwrap();
+        let mut reachable = 0;
+        for p in &chart.points {
+            let Ok(pe) = source.at(p.delta, p.epsilon) else {
+                assert!(p.full.is_none());
+                continue;
+            };
+            let Some(f) = p.full else { continue };
+            reachable += 1;
+            let a = analyse(&body, &pe, &FullOptions::default()).unwrap();
+            let o = a.orbit.as_ref().ok();
+            assert_eq!(f.class, o.map(|o| o.class), "({}, {})", p.delta, p.epsilon);
+            assert_eq!(
+                f.max_abs,
+                o.map(|o| o.max_abs),
+                "({}, {})",
+                p.delta,
+                p.epsilon
+            );
+            assert_eq!(f.agreement, a.agreement);
+            assert_eq!(f.orbits, a.orbits.as_ref().unwrap().len());
+            assert_eq!(f.settled, a.settled.unwrap().class);
+        }
+        assert!(reachable >= 180, "{reachable}");
+    }
+}

@@ -11,7 +11,8 @@
 //!
 //! - predictor: the tangent dy(0)/ds = A (I - Phi)^-1 dy(T)/dA, from the variational equations
 //!   at the last orbit (so the first step leaves rest along the linear response);
-//! - corrector: Newton shooting, at most [`CORRECTOR_NEWTON`] iterations, accepted only when it
+//! - corrector: Newton shooting, at most [`CORRECTOR_NEWTON`] iterations to a residual of
+//!   [`CORRECTOR_TOLERANCE`], accepted only when it
 //!   ends within [`JUMP`] times the predictor's step of the prediction (it did not jump to
 //!   another orbit);
 //! - step: 1/4 at first, doubled after an accepted step (at most 1/2), halved when rejected
@@ -22,7 +23,7 @@
 //! saddle-node of the branch) there is no upright branch at this gait (the motion continued
 //! from small forcing jumps elsewhere): an error, reported as no orbit. The orbit reached at
 //! s = 1 is refined by [`orbit::solve`] (steps along it, a-posteriori step doubling) from the
-//! continuation's end, and accepted only within [`JUMP`] of it.
+//! continuation's end, and accepted only within 1e-3 (nondimensional) of it.
 //!
 //! It depends on (body, gait) only: the same orbit for one point, a chart point of any grid,
 //! any shard, and the explorer.
@@ -35,14 +36,17 @@ use crate::model::limit_cycle::Gait;
 use nalgebra::{Matrix4, Vector4};
 
 /// Newton iterations of one corrector.
-pub const CORRECTOR_NEWTON: usize = 10;
+pub const CORRECTOR_NEWTON: usize = 8;
+/// Residual (SI units) at which a corrector before s = 1 stops (the final orbit is refined to
+/// the full tolerance by [`orbit::solve`]).
+pub const CORRECTOR_TOLERANCE: f64 = 1e-8;
 /// The corrector may end at most this fraction of the predictor's step (nondimensional) from
 /// the prediction (plus 1e-6 for rounding).
 pub const JUMP: f64 = 0.5;
 /// Largest nondimensional change of y(0) that a predictor step may make.
 pub const MAX_PREDICTION: f64 = 0.5;
 /// Smallest step in s.
-pub const MIN_STEP: f64 = 1.0 / 512.0;
+pub const MIN_STEP: f64 = 1.0 / 128.0;
 
 /// The tangent dy(0)/dA of the branch at an orbit (variational period `v` from its y0):
 /// (I - Phi) dy0/dA = dy(T)/dA. None where I - Phi is singular (a fold).
@@ -55,8 +59,8 @@ fn tangent(v: &orbit::Variational) -> Option<State> {
 }
 
 /// The upright branch at `gait` (see the module doc). `opts.steps_per_period`: the least step
-/// count (raised a priori by [`orbit::steps_for`] at rest and along the branch by
-/// [`orbit::steps_along`]).
+/// count (raised a priori by [`orbit::steps_for`] at rest; along the final orbit by
+/// [`orbit::solve`]).
 pub fn upright_branch(
     body: &Body,
     gait: Gait,
@@ -83,6 +87,7 @@ pub fn upright_branch(
     let mut budget = orbit::MAX_PERIODS_INTEGRATED;
     let corrector = OrbitOptions {
         max_newton: CORRECTOR_NEWTON,
+        tolerance: CORRECTOR_TOLERANCE,
         steps_per_period: steps,
         ..*opts
     };
@@ -114,9 +119,6 @@ pub fn upright_branch(
                 Some(t) => dyda = t,
                 None if s >= 1.0 => {}
                 None => return Err(fail(s, run.at.r)),
-            }
-            if s < 1.0 {
-                steps = orbit::steps_along(body, at(s), &y, steps);
             }
             ds = (2.0 * ds).min(0.5);
         } else {

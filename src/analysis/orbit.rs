@@ -69,7 +69,7 @@ pub const STEP_RADIUS: f64 = 1.5;
 
 /// Nondimensional max-norm change of y(0) under the period map with twice the steps below
 /// which the step count is accepted ([`solve`]).
-pub const STEP_CHECK: f64 = 1e-11;
+pub const STEP_CHECK: f64 = 1e-10;
 
 /// Most steps per period.
 pub const MAX_STEPS: usize = 16384;
@@ -590,7 +590,8 @@ pub(crate) fn check_inputs(gait: Gait, opts: &OrbitOptions) -> Result<(), OrbitE
 /// [`newton_orbit`] with the step count made sufficient along the orbit found: at least the
 /// a-priori count of [`steps_for`] at `start`, raised to [`steps_along`] the orbit, then
 /// doubled until the a-posteriori check holds (the period map with twice the steps moves y(0)
-/// by less than [`STEP_CHECK`], nondimensional; at most [`MAX_STEPS`]). Each refinement
+/// by less than [`STEP_CHECK`], nondimensional; at most [`MAX_STEPS`]; the count raised by the
+/// factor the order 8 predicts). Each refinement
 /// restarts Newton from the orbit just found, so it lands on the same orbit of the finer map.
 pub fn solve(
     body: &Body,
@@ -623,7 +624,15 @@ pub fn solve(
         if e <= STEP_CHECK || 2 * steps > MAX_STEPS {
             return Ok(PeriodicOrbit { step_check: e, ..o });
         }
-        steps *= 2;
+        // Order 8: the error falls as N^-8; the count that meets the check, with 20 % margin
+        // (at least doubled when the estimate is not finite).
+        let factor = (e / STEP_CHECK).powf(1.0 / 8.0) * 1.2;
+        let next = if factor.is_finite() {
+            (steps as f64 * factor.clamp(1.25, 4.0)).ceil() as usize
+        } else {
+            2 * steps
+        };
+        steps = next.min(MAX_STEPS).div_ceil(8) * 8;
         y = o.y0;
         last = Some(o);
     }
