@@ -68,7 +68,7 @@ pub fn upright_branch(
 ) -> Result<PeriodicOrbit, OrbitError> {
     orbit::check_inputs(gait, opts)?;
     let (omega, b) = (gait.omega, body.params.b);
-    let mut steps = orbit::steps_for(body, gait, &[], opts.steps_per_period);
+    let steps = orbit::steps_for(body, gait, &[], opts.steps_per_period);
     let at = |s: f64| Gait {
         amplitude: s * gait.amplitude,
         omega,
@@ -89,7 +89,6 @@ pub fn upright_branch(
         max_newton: CORRECTOR_NEWTON,
         tolerance: CORRECTOR_TOLERANCE,
         steps_per_period: steps,
-        ..*opts
     };
     let mut best_r = f64::INFINITY;
     while s < 1.0 {
@@ -101,16 +100,7 @@ pub fn upright_branch(
             ds *= 0.5;
             continue;
         }
-        let run = orbit::newton(
-            body,
-            at(next),
-            pred,
-            &OrbitOptions {
-                steps_per_period: steps,
-                ..corrector
-            },
-            &mut budget,
-        );
+        let run = orbit::newton(body, at(next), pred, &corrector, &mut budget);
         let jumped = distance(&run.at.y, &pred, omega, b) > JUMP * step + 1e-6;
         if run.ok && !jumped {
             s = next;
