@@ -455,7 +455,7 @@ fn upright_branch_matches_an_independent_adaptive_reference() {
         worst_all = worst_all.max(mult_err);
     }
     eprintln!(
-        "{upright} upright orbits: worst max|mult| rel {worst_mult:e}; all orbits: y0 {worst_y0:e}, max|psi| {worst_psi:e}, large-roll max|mult| {worst_large:e}"
+        "{upright} upright orbits: worst max|mult| rel {worst_mult:e}; all orbits: y0 {worst_y0:e}, every multiplier {worst_all:e}, max|psi| {worst_psi:e}, large-roll max|mult| {worst_large:e}"
     );
     assert!(upright >= 30, "{upright}");
     assert!(worst_mult < 1e-6, "{worst_mult:e}");

@@ -13,8 +13,8 @@
 //!   at the last orbit (so the first step leaves rest along the linear response);
 //! - corrector: Newton shooting, at most [`CORRECTOR_NEWTON`] iterations to a residual of
 //!   [`CORRECTOR_TOLERANCE`], accepted only when it
-//!   ends within [`JUMP`] times the predictor's step of the prediction (it did not jump to
-//!   another orbit);
+//!   ends within [`JUMP`] times the predictor's step plus [`JUMP_ABS`] of the prediction (it
+//!   did not jump to another orbit);
 //! - step: 1/4 at first, doubled after an accepted step (at most 1/2), halved when rejected
 //!   or when the prediction moves y(0) by more than [`MAX_PREDICTION`] (nondimensional), down
 //!   to [`MIN_STEP`].
@@ -43,6 +43,10 @@ pub const CORRECTOR_TOLERANCE: f64 = 1e-8;
 /// The corrector may end at most this fraction of the predictor's step (nondimensional) from
 /// the prediction (plus 1e-6 for rounding).
 pub const JUMP: f64 = 0.5;
+/// Allowed on top of [`JUMP`] times the step (nondimensional): the tangent at rest misses the
+/// parts of the orbit quadratic in A (the mean forward speed), so near s = 0 the corrector
+/// moves by more than the linear prediction; coexisting orbits differ by far more.
+pub const JUMP_ABS: f64 = 0.05;
 /// Largest nondimensional change of y(0) that a predictor step may make.
 pub const MAX_PREDICTION: f64 = 0.5;
 /// Smallest step in s.
@@ -101,7 +105,7 @@ pub fn upright_branch(
             continue;
         }
         let run = orbit::newton(body, at(next), pred, &corrector, &mut budget);
-        let jumped = distance(&run.at.y, &pred, omega, b) > JUMP * step + 1e-6;
+        let jumped = distance(&run.at.y, &pred, omega, b) > JUMP * step + JUMP_ABS;
         if run.ok && !jumped {
             s = next;
             y = run.at.y;
