@@ -333,7 +333,7 @@ mod sweep_cache {
         s.progressive = true;
         let (s, _) = update(s, ch('C'));
         let m = s.message.as_ref().expect("a status message").text.clone();
-        // 200 x 100 points (and the 50 x 25 coarse pass first) at 0.5 ms a point.
+        // 200 x 100 points (and the 50 x 25 coarse pass first) at 6 ms a point.
         assert_eq!(m, "full-model sweep at 200x100: orbit, roll and agreement");
         assert_eq!(
             sleigh_roll::app::tui::view::chart_status(&s),

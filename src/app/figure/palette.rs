@@ -59,6 +59,7 @@ pub fn agreement_rgb(a: Agreement) -> Rgb {
         Agreement::BothUnstable => class_palette::BOTH_UNSTABLE,
         Agreement::ReducedOnlyUnstable => class_palette::REDUCED_ONLY,
         Agreement::FullOnlyUnstable => class_palette::FULL_ONLY,
+        Agreement::Capsizes => class_palette::CAPSIZED,
     })
 }
 
@@ -84,6 +85,7 @@ pub fn category_name(label: &str) -> String {
         "reduced-only-unstable" => "only the reduced model unstable",
         "full-only-unstable" => "only the full sleigh unstable",
         "capsized" => "capsized",
+        "capsizes" => "capsizes (no verdict)",
         other => other,
     }
     .to_string()
@@ -115,6 +117,7 @@ pub fn categories(layer: LayerName) -> Vec<(&'static str, Rgb, bool)> {
             Agreement::BothUnstable,
             Agreement::ReducedOnlyUnstable,
             Agreement::FullOnlyUnstable,
+            Agreement::Capsizes,
         ]
         .into_iter()
         .map(|a| (a.as_str(), agreement_rgb(a)))

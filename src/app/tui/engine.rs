@@ -104,7 +104,7 @@ pub struct Readout {
     /// Sleigh mode with a full-model layer shown (full, roll, agreement): the full model
     /// `eq:full` at the cursor beside the reduced verdict, exactly what
     /// `floquet --model full` computes there (no neighbour's orbit as a start).
-    pub full: Option<FullAnalysis>,
+    pub full: Option<Box<FullAnalysis>>,
     /// The full model's periodic orbits at the cursor (with a full-model layer; from `full`,
     /// [`orbit_summaries`]).
     pub orbits: Vec<OrbitSummary>,
@@ -133,48 +133,27 @@ impl OrbitSummary {
     }
 }
 
-/// The orbits known at a point from its full analysis: the orbit found (`branch`; `reached`
-/// when the settled motion is that orbit), then the settled periodic motion when it is
-/// another orbit (its multipliers are not computed here). A capsizing or unsettled motion
-/// reaches no orbit.
+/// The orbits known at a point from its full analysis: every distinct T-periodic orbit of
+/// its orbit set ([`crate::analysis::orbit_set`]), the upright branch first.
 pub fn orbit_summaries(fa: &FullAnalysis) -> Vec<OrbitSummary> {
-    use crate::analysis::settle::SettledClass;
-    let settled = fa
-        .settled
-        .as_ref()
-        .filter(|st| st.class == SettledClass::Periodic);
-    let mut out = Vec::new();
-    if let Ok(o) = &fa.orbit {
-        out.push(OrbitSummary {
-            class: Some(o.class),
-            max_abs: Some(o.max_abs),
-            max_abs_psi_deg: o.max_abs_psi.to_degrees(),
-            branch: true,
-            reached: settled.is_some_and(|st| st.same_orbit),
-        });
-    }
-    if let Some(st) = settled.filter(|st| !st.same_orbit) {
-        out.push(OrbitSummary {
-            class: None,
-            max_abs: None,
-            max_abs_psi_deg: st.max_abs_psi.to_degrees(),
-            branch: false,
-            reached: true,
-        });
-    }
-    out
+    let Some(set) = &fa.orbits else {
+        return Vec::new();
+    };
+    set.orbits
+        .iter()
+        .map(|f| OrbitSummary {
+            class: Some(f.orbit.class),
+            max_abs: Some(f.orbit.max_abs),
+            max_abs_psi_deg: f.orbit.max_abs_psi.to_degrees(),
+            branch: f.branch,
+            reached: f.reached,
+        })
+        .collect()
 }
 
-/// How many distinct T-periodic orbits a chart point is known to have: the orbit found, and
-/// one more where the upright start settles on a periodic motion although that orbit is
-/// unstable (so it reached another: the motion depends on where it starts). A lower bound
-/// from the point's columns.
+/// How many distinct T-periodic orbits a chart point has (the chart's `orbits` column).
 pub fn orbit_count(p: &FullPoint) -> usize {
-    use crate::analysis::settle::SettledClass;
-    let Some(class) = p.class else {
-        return usize::from(p.settled == SettledClass::Periodic);
-    };
-    1 + usize::from(class.is_unstable() && p.settled == SettledClass::Periodic)
+    p.orbits
 }
 
 /// The full nonlinear sleigh at the cursor's physical point (sleigh mode).
@@ -340,11 +319,11 @@ pub fn curves_key(s: &Scenario) -> Scenario {
 }
 
 /// Wall time per full-model chart point on this 2-core machine, ms, before a sweep has been
-/// timed in the session: `cargo bench --bench full -- --noplot agreement`,
-/// `full/agreement_chart_100x50` 2.51 s for 5000 points (quiet machine, README "Beyond the
-/// paper: the full model"). The explorer's status line estimates a full-model sweep from it
-/// and the grid, then from the coarse pass's own rate.
-pub const FULL_POINT_MS: f64 = 0.5;
+/// timed in the session: the 100 x 50 `full-vs-reduced` chart took 62.7 s of CPU at
+/// C_psi = 0.01 (README "Beyond the paper: the full model"), about 12 ms a point, over 2
+/// cores. The explorer's status line estimates a full-model sweep from it and the grid, then
+/// from the coarse pass's own rate.
+pub const FULL_POINT_MS: f64 = 6.0;
 
 /// Which optional layers a chart needs for the scenario's chosen layer and overlays.
 pub fn wanted_layers(scenario: &Scenario) -> (bool, bool, bool) {
@@ -416,7 +395,7 @@ fn full_readout(
         psidot0: setup.psidot0,
         ..FullOptions::default()
     };
-    analyse(&setup.body, pe, None, &opts)
+    analyse(&setup.body, pe, &opts)
 }
 
 /// Highest tongue index whose transition curves can enter the window.
@@ -482,12 +461,12 @@ impl Engine for AnalysisEngine {
             .physical
             .as_ref()
             .map(|p| physical_info(p, pe.equation.xi_bar()));
-        let full = full_readout(scenario, &plane, &pe, delta, epsilon);
+        let full = full_readout(scenario, &plane, &pe, delta, epsilon).map(Box::new);
         Ok(Readout {
             equation: pe.equation,
             floquet,
             physical,
-            orbits: full.as_ref().map(orbit_summaries).unwrap_or_default(),
+            orbits: full.as_deref().map(orbit_summaries).unwrap_or_default(),
             full,
         })
     }
@@ -618,7 +597,8 @@ impl SyntheticEngine {
             settled,
             roll_max_abs_psi: Some(0.1 + epsilon),
             agreement: Some(Agreement::of(reduced, class)),
-            y0: None,
+            // An unstable orbit beside the periodic motion the upright start settles on.
+            orbits: 1 + usize::from(unstable && settled == SettledClass::Periodic),
         }
     }
 }
