@@ -337,11 +337,11 @@ mod sweep_cache {
         assert_eq!(m, "full-model sweep at 200x100: orbit, roll and agreement");
         assert_eq!(
             sleigh_roll::app::tui::view::chart_status(&s),
-            "full model coarse 0%, about 11 s left"
+            "full model coarse 0%, about 2 min left"
         );
         let t = frame_text(&s, 120, 40, &PLAIN);
         let status = t.lines().last().unwrap();
-        let head = " default [+] | sleigh | full model coarse 0%, about 11 s left | ";
+        let head = " default [+] | sleigh | full model coarse 0%, about 2 min left | ";
         assert_eq!(
             status,
             format!("{head}{m}{}", " ".repeat(120 - head.len() - m.len())),
