@@ -320,3 +320,79 @@ fn absurd_requests_finish() {
     }
     assert!(transition_curves(&src, f64::INFINITY, 3, 1).is_empty());
 }
+
+/// The n = 0 boundary (multiplier +1) at (eps, xi0) by bisection on s tr - (1 + det) with the
+/// Taylor reference's trace and Abel's det = exp(-2 pi xi0), in [lo, hi] (f > 0 at lo).
+fn taylor_abel_root(eps: f64, xi0: f64, lo: f64, hi: f64) -> f64 {
+    let f = |d: f64| {
+        let (t, _) = taylor_trace_det(d, eps, xi0);
+        (t - 1.0 - (-TAU * xi0).exp()) / (1.0 + (-TAU * xi0).exp())
+    };
+    let (mut a, mut b) = (lo, hi);
+    assert!(f(a) > 0.0 && f(b) < 0.0, "{} {}", f(a), f(b));
+    for _ in 0..60 {
+        let m = 0.5 * (a + b);
+        if f(m) > 0.0 { a = m } else { b = m }
+    }
+    0.5 * (a + b)
+}
+
+#[test]
+fn strongly_negative_mean_damping_keeps_the_curves() {
+    // det M = exp(12 pi) ~ 2.4e16 at xi0 = -6: det M recomputed from the entries cancelled
+    // (n = 0 at eps = 0 came out 0.0072 instead of 0, at eps = 0.5 -0.366 instead of -0.003379,
+    // with spurious n = 1, 2 rows). Expected values: the DOP853 reference (-0.0033790)
+    // and the Taylor reference with Abel's det.
+    for xi0 in [-4.0, -5.0, -6.0] {
+        let src = EquationSource::Hill(HillEquation {
+            xi0,
+            ..HillEquation::default()
+        });
+        let c = transition_curves(&src, 2.0, 5, 2);
+        let at0 = find(&c, 0, Side::Hi, 0.0).unwrap();
+        // psi = const solves psi'' + xi0 psi' = 0: multiplier +1 at delta = 0 exactly.
+        assert!(at0.abs() < 1e-10, "xi0 {xi0}: {at0}");
+        for eps in [0.5, 1.0, 2.0] {
+            let got = find(&c, 0, Side::Hi, eps).unwrap();
+            let want = taylor_abel_root(eps, xi0, -0.5, 0.0);
+            assert!(
+                (got - want).abs() < 1e-9,
+                "xi0 {xi0} eps {eps}: {got} vs {want}"
+            );
+        }
+        if xi0 == -6.0 {
+            let got = find(&c, 0, Side::Hi, 0.5).unwrap();
+            assert!((got + 0.0033790).abs() < 1e-7, "{got}");
+            // Tongues 1 and 2 do not reach below eps = 2 at this damping.
+            assert!(c.iter().all(|p| p.n == 0), "{c:?}");
+        }
+    }
+}
+
+#[test]
+fn strongly_negative_damping_sleigh_curves() {
+    // Sleigh mode with C_psi = 0 (negative mean damping from the surge coupling) and a body
+    // where `floquet` shows multipliers 7.8e18 and 0.79 at the n = 0 boundary; expected values
+    // from the DOP853 reference.
+    use sleigh_roll::analysis::source::SleighSource;
+    use sleigh_roll::model::body::{Body, BodyParams};
+    let sleigh = |params: BodyParams| {
+        EquationSource::Sleigh(SleighSource {
+            body: Body::new(params).unwrap(),
+            xi_bar: None,
+        })
+    };
+    let src = sleigh(BodyParams {
+        c_psi: 0.0,
+        ..BodyParams::default()
+    });
+    let got = find(&transition_curves(&src, 1.0, 11, 0), 0, Side::Hi, 1.0).unwrap();
+    assert!((got + 0.134242).abs() < 1e-6, "{got}");
+    let src = sleigh(BodyParams {
+        c_psi: 0.007,
+        semi_major: 0.16,
+        ..BodyParams::default()
+    });
+    let got = find(&transition_curves(&src, 1.25, 6, 0), 0, Side::Hi, 1.25).unwrap();
+    assert!((got + 0.23689).abs() < 1e-5, "{got}");
+}

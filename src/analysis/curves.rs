@@ -13,7 +13,7 @@
 //! this epsilon), then a bracketed root on each side of the peak. n = 0 has only its upper (`hi`)
 //! boundary: the region below it is unstable-T, so it is tracked by bracketing alone.
 
-use super::floquet::floquet;
+use super::integrate::{self, Coefficients, ScaledMonodromy};
 use super::source::EquationSource;
 use crate::numerics::roots::brent;
 use rayon::prelude::*;
@@ -129,12 +129,49 @@ fn indicator(
     if !budget.spend(w) {
         return None;
     }
-    let m = floquet(&p.equation).monodromy;
-    // s tr M - (1 + det M) = m12 m21 - (m11 - s)(m22 - s), all from the entries: the exact Abel
-    // determinant would not share the integration error of the trace, and the difference
-    // matters inside narrow tongues (width eps^3/16 for n = 3).
-    let v = m[0][1] * m[1][0] - (m[0][0] - s) * (m[1][1] - s);
+    let m = integrate::monodromy_scaled(&Coefficients::of(e));
+    let v = normalised_indicator(&m, e.xi0, s);
     v.is_finite().then_some(v)
+}
+
+/// f / (1 + det M) for M = e^L p (`m`): the sign and roots of f, in whichever of two exact forms
+/// rounds less.
+///
+/// - From the entries, f = m12 m21 - (m11 - s)(m22 - s): products of the small entries of
+///   M - s I near a tongue vertex (M close to s I), so it keeps the digits inside narrow
+///   tongues (width eps^3/16 for n = 3), but it is a difference of products ~|M_ij|^2 that
+///   cancels once |M_ij|^2 >> |det M| (strong negative mean damping: at xi0 = -6 the n = 0 curve
+///   came out 0.0072 instead of 0 at epsilon = 0).
+/// - From the trace and Abel's det M = exp(-2 pi xi0) (`eq:hom_lin`), f = s tr M - 1 - det M:
+///   rounding relative to |tr M| + 1 + det M only.
+///
+/// The integrator keeps det p = e^(-2 log p) by construction (unimodular steps), so the two forms
+/// differ only by rounding; the one with the smaller rounding bound is returned.
+fn normalised_indicator(m: &ScaledMonodromy, xi0: f64, s: f64) -> f64 {
+    let log_det = -std::f64::consts::TAU * xi0;
+    // ln(1 + e^x) without overflow.
+    let log_1p_det = if log_det > 0.0 {
+        log_det + (-log_det).exp().ln_1p()
+    } else {
+        log_det.exp().ln_1p()
+    };
+    let p = &m.p;
+    // Trace form, divided by 1 + det M: rounding ~ |tr M| / (1 + det M) + 1.
+    let k = (m.log_scale - log_1p_det).exp();
+    let trace_form = s * (p[0] + p[3]) * k - 1.0;
+    let trace_err = (p[0].abs() + p[3].abs()) * k + 1.0;
+    // Entries form (only where M itself is far from overflow).
+    if m.log_scale < 300.0 {
+        let mm = m.matrix();
+        let off = mm[1] * mm[2];
+        let diag = (mm[0] - s) * (mm[3] - s);
+        let norm = log_1p_det.exp();
+        let entries_err = (off.abs() + diag.abs()) / norm;
+        if entries_err < trace_err {
+            return (off - diag) / norm;
+        }
+    }
+    trace_form
 }
 
 /// Bracketed root of g on [lo, hi] (g(lo), g(hi) of opposite signs): Brent's method.

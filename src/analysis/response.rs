@@ -77,12 +77,17 @@ pub fn simulate(
 }
 
 /// The forcing coefficient |C1 / (4 delta - 1)| of `eq:sol_order_e0` (Fig. 7); None at
-/// delta = 1/4 where it diverges.
+/// delta = 1/4 where it diverges, and within [`POLE_TOLERANCE`] of it.
 pub fn forcing_coefficient(eq: &HillEquation) -> Option<f64> {
     let d = 4.0 * eq.delta - 1.0;
     let v = (eq.forcing.c1_amplitude() / d).abs();
-    (d != 0.0 && v.is_finite()).then_some(v)
+    (d.abs() > POLE_TOLERANCE && v.is_finite()).then_some(v)
 }
+
+/// |4 delta - 1| up to which delta counts as the pole 1/4 of [`forcing_coefficient`]: in sleigh
+/// mode delta is the inverse map's image of the grid's delta, a few ulps off (0.25 comes back
+/// as 0.2500000000000003, where the coefficient would print as 2e16).
+pub const POLE_TOLERANCE: f64 = 1e-12;
 
 /// The initial state x0 = (psi, psi') at tau = 0 of the steady forced response: C(tau) has
 /// period 4 pi, so the steady state is the 4 pi-periodic solution x0 = (I - M_{4 pi})^{-1} p,

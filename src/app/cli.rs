@@ -140,31 +140,31 @@ pub struct EquationFlags {
     #[arg(long, value_enum)]
     pub mode: Option<ModeArg>,
     /// Hill mode: phase gamma of the excitation, rad.
-    #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+    #[arg(long, allow_hyphen_values = true, value_parser = args::finite)]
     pub gamma: Option<f64>,
     /// Hill mode: mean damping xi0.
-    #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+    #[arg(long, allow_hyphen_values = true, value_parser = args::finite)]
     pub xi0: Option<f64>,
     /// Hill mode: cos(tau) coefficient of xi(tau).
-    #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+    #[arg(long, allow_hyphen_values = true, value_parser = args::finite)]
     pub xi_cos: Option<f64>,
     /// Hill mode: sin(tau) coefficient of xi(tau).
-    #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+    #[arg(long, allow_hyphen_values = true, value_parser = args::finite)]
     pub xi_sin: Option<f64>,
     /// Hill mode: forcing coefficient of cos(tau/2).
-    #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+    #[arg(long, allow_hyphen_values = true, value_parser = args::finite)]
     pub c1: Option<f64>,
     /// Hill mode: forcing coefficient of sin(tau/2).
-    #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+    #[arg(long, allow_hyphen_values = true, value_parser = args::finite)]
     pub s1: Option<f64>,
     /// Hill mode: forcing coefficient of cos(3 tau/2).
-    #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+    #[arg(long, allow_hyphen_values = true, value_parser = args::finite)]
     pub c3: Option<f64>,
     /// Hill mode: forcing coefficient of sin(3 tau/2).
-    #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+    #[arg(long, allow_hyphen_values = true, value_parser = args::finite)]
     pub s3: Option<f64>,
     /// Sleigh mode: hold the mean damping xi_bar (C_psi is solved per point).
-    #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+    #[arg(long, allow_hyphen_values = true, value_parser = args::finite)]
     pub xi_bar: Option<f64>,
 }
 
@@ -267,22 +267,22 @@ pub enum Command {
     /// The planar limit cycle and roll coefficients of a gait (A, Omega), as JSON.
     LimitCycle {
         /// Torque amplitude A, N m.
-        #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+        #[arg(long, allow_hyphen_values = true, value_parser = args::finite)]
         amplitude: f64,
         /// Torque frequency Omega, rad/s.
-        #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+        #[arg(long, allow_hyphen_values = true, value_parser = args::finite)]
         omega: f64,
     },
     /// The gait (A, Omega) [and C_psi] that gives a point (delta, epsilon), as JSON.
     Inverse {
         /// delta of the point.
-        #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+        #[arg(long, allow_hyphen_values = true, value_parser = args::finite)]
         delta: f64,
         /// epsilon of the point.
-        #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+        #[arg(long, allow_hyphen_values = true, value_parser = args::finite)]
         epsilon: f64,
         /// Hold the mean damping xi_bar and solve for C_psi.
-        #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+        #[arg(long, allow_hyphen_values = true, value_parser = args::finite)]
         xi_bar: Option<f64>,
     },
     /// A roll trajectory as CSV `tau,psi,psi_dot[,t,u,theta_dot]`.
@@ -291,26 +291,26 @@ pub enum Command {
         #[arg(long, value_enum, default_value_t = ModelArg::Forced)]
         model: ModelArg,
         /// delta of the point (default: the preset's cursor).
-        #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+        #[arg(long, allow_hyphen_values = true, value_parser = args::finite)]
         delta: Option<f64>,
         /// epsilon of the point (default: the preset's cursor).
-        #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+        #[arg(long, allow_hyphen_values = true, value_parser = args::finite)]
         epsilon: Option<f64>,
         /// Sleigh mode: torque amplitude A, N m (with --omega, instead of --delta/--epsilon).
-        #[arg(long, allow_negative_numbers = true, value_parser = args::finite, requires = "omega", conflicts_with_all = ["delta", "epsilon"])]
+        #[arg(long, allow_hyphen_values = true, value_parser = args::finite, requires = "omega", conflicts_with_all = ["delta", "epsilon"])]
         amplitude: Option<f64>,
         /// Sleigh mode: torque frequency Omega, rad/s.
-        #[arg(long, allow_negative_numbers = true, value_parser = args::finite, requires = "amplitude")]
+        #[arg(long, allow_hyphen_values = true, value_parser = args::finite, requires = "amplitude")]
         omega: Option<f64>,
         /// Number of periods (2 pi in tau), 1..=10000 (default: the preset's); periods x
         /// samples-per-period is at most 1000000.
         #[arg(long, value_parser = args::periods)]
         periods: Option<u32>,
         /// Initial roll angle psi(0), rad (default: the preset's).
-        #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+        #[arg(long, allow_hyphen_values = true, value_parser = args::finite)]
         psi0: Option<f64>,
         /// Initial roll rate dpsi/dtau(0) (default: the preset's).
-        #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+        #[arg(long, allow_hyphen_values = true, value_parser = args::finite)]
         psidot0: Option<f64>,
         /// Output samples per period, 1..=10000.
         #[arg(long, default_value_t = 64, value_parser = args::samples_per_period)]
@@ -326,17 +326,17 @@ pub enum Command {
         #[arg(long, value_enum, default_value_t = FloquetModel::Reduced)]
         model: FloquetModel,
         /// delta of the point (default: the preset's cursor).
-        #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+        #[arg(long, allow_hyphen_values = true, value_parser = args::finite)]
         delta: Option<f64>,
         /// epsilon of the point (default: the preset's cursor).
-        #[arg(long, allow_negative_numbers = true, value_parser = args::finite)]
+        #[arg(long, allow_hyphen_values = true, value_parser = args::finite)]
         epsilon: Option<f64>,
         /// Sleigh mode: torque amplitude A, N m (with --omega, instead of --delta/--epsilon;
         /// the forward map).
-        #[arg(long, allow_negative_numbers = true, value_parser = args::finite, requires = "omega", conflicts_with_all = ["delta", "epsilon"])]
+        #[arg(long, allow_hyphen_values = true, value_parser = args::finite, requires = "omega", conflicts_with_all = ["delta", "epsilon"])]
         amplitude: Option<f64>,
         /// Sleigh mode: torque frequency Omega, rad/s.
-        #[arg(long, allow_negative_numbers = true, value_parser = args::finite, requires = "amplitude")]
+        #[arg(long, allow_hyphen_values = true, value_parser = args::finite, requires = "amplitude")]
         omega: Option<f64>,
         #[command(flatten)]
         equation: EquationFlags,
@@ -374,7 +374,7 @@ pub enum Command {
     /// Transition curves as CSV `n,side,epsilon,delta`.
     Curves {
         /// Largest epsilon, 0..=1000 (default: the top of the preset's window).
-        #[arg(long, allow_negative_numbers = true, value_parser = args::non_negative)]
+        #[arg(long, allow_hyphen_values = true, value_parser = args::non_negative)]
         epsilon_max: Option<f64>,
         /// Number of epsilon values from 0 to epsilon-max inclusive, 1..=10000.
         #[arg(long, default_value_t = 11, value_parser = args::samples)]

@@ -177,5 +177,10 @@ pub fn render_report(
         "trajectory",
         s.trajectory.value.as_ref().and_then(|r| r.as_ref().err()),
     );
-    Ok((worker::frame_text(&s, width, height, opts), errors))
+    let frame = if opts.color.on() {
+        worker::frame_ansi(&s, width, height, opts)
+    } else {
+        worker::frame_text(&s, width, height, opts)
+    };
+    Ok((frame, errors))
 }
