@@ -25,9 +25,9 @@ pub enum Class {
     /// unstable, but the multipliers cannot be printed as numbers (the exponents still can).
     Overflow,
     /// Charts only: the point needs more integration steps than a chart point's work budget
-    /// ([`integrate::CHART_MAX_STEPS`] in all: mean damping beyond about 2400, 4800 without
-    /// periodic damping, or where its passes do not agree to [`integrate::CHART_TOLERANCE`]):
-    /// not classified (`floquet` at the point still is).
+    /// ([`integrate::CHART_MAX_STEPS`] in all: see there for the mean damping it reaches, about
+    /// 4800 without periodic damping and less with it, or where its passes do not agree to
+    /// [`integrate::CHART_TOLERANCE`]): not classified (`floquet` at the point still is).
     Unresolved,
 }
 

@@ -546,8 +546,12 @@ fn monodromy_density(
 /// together). Points whose a-priori step count is small get the calibrated first pass and one
 /// refinement within it; larger ones the step-doubling passes of [`spectrum_within`] (64, 128,
 /// 256, 512 steps; the first of them at most 256 for two to fit), which reach a frequency scale
-/// w of about 1.5e6 (mean damping about 2400) on the full period and 6e6 (mean damping about
-/// 4800) on the half period, where the passes agree (benches/budget.rs measures the cost).
+/// w of about 6e6 (mean damping about 4800) on the half period (no periodic damping), where the
+/// passes agree (benches/budget.rs measures the cost). Periodic damping xi_cos, xi_sin needs the
+/// full period and its time dependence adds Magnus error, so less is reached; measured at
+/// (delta, epsilon) = (0.7, 1) (tests/analysis_budget.rs), the first unresolved xi0 is
+/// 2100, 1600, 1200, 920, 710, 570, 540 for xi_cos = 1, 3, 10, 30, 100, 300, 600 (about 2400
+/// at epsilon = 0).
 pub const CHART_MAX_STEPS: usize = 1024;
 
 /// Up to this a-priori step count ([`steps_for`] at `BASE_DENSITY`) a chart point gets the
