@@ -47,3 +47,29 @@ fn periodic_damping_is_resolved_up_to_the_documented_mean_damping() {
     let (_, class) = stability(&eq(3000.0, 0.0));
     assert_eq!(class, floquet(&eq(3000.0, 0.0)).class);
 }
+
+#[test]
+fn the_curves_cost_estimate_bounds_the_work_of_every_preset() {
+    use sleigh_roll::analysis::curves::{curves_cost, transition_curves_within};
+    use sleigh_roll::app::preset;
+    for name in preset::builtin_names() {
+        let s = preset::load(name).unwrap();
+        let Ok(src) = s.source() else { continue };
+        let e_max = s.chart.epsilon[1];
+        // The `curves` command's defaults.
+        for (samples, n_max) in [(11, 4)] {
+            let cost = curves_cost(&src, e_max, samples, n_max);
+            let c = transition_curves_within(&src, e_max, samples, n_max, f64::INFINITY);
+            eprintln!(
+                "{name} {samples}x{n_max}: estimate {cost:.3e}, spent {:.3e} (ratio {:.2})",
+                c.steps,
+                c.steps / cost
+            );
+            assert!(
+                c.complete && c.steps <= cost,
+                "{name}: {} > {cost}",
+                c.steps
+            );
+        }
+    }
+}

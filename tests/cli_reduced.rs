@@ -149,3 +149,93 @@ fn render_color_always_prints_sgr_colours() {
     ]);
     assert!(!never.contains('\x1b'));
 }
+
+fn fails(args: &[&str]) -> (Option<i32>, String) {
+    let o = run(args);
+    (
+        o.status.code(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn over_budget_requests_are_refused_naming_the_knob() {
+    // curves: the a-priori estimate refuses strong damping before any work.
+    let (code, e) = fails(&["curves", "--set", "body.c_psi=2"]);
+    assert_eq!(code, Some(1), "{e}");
+    assert!(
+        e.contains("work budget") && e.contains("--samples") && e.contains("--n-max"),
+        "{e}"
+    );
+    let (code, e) = fails(&["curves", "--n-max", "50", "--samples", "10000"]);
+    assert_eq!(code, Some(1), "{e}");
+    // simulate: a fast roll needs more RK4 steps than the budget.
+    let (code, e) = fails(&["simulate", "--set", "body.c_psi=1000"]);
+    assert_eq!(code, Some(1), "{e}");
+    assert!(e.contains("work budget") && e.contains("--periods"), "{e}");
+    // simulate: the output could exceed the byte cap.
+    let (code, e) = fails(&[
+        "simulate",
+        "--model",
+        "nonlinear",
+        "--periods",
+        "10000",
+        "--samples-per-period",
+        "100",
+    ]);
+    assert_eq!(code, Some(2), "{e}");
+    assert!(e.contains("134217728") && e.contains("--periods"), "{e}");
+}
+
+#[test]
+fn simulate_prints_tiny_numbers_with_an_exponent() {
+    // A roll from psi0 = 1e-300: the plain decimal of such numbers has hundreds of digits
+    // (664 MB of output at the row cap); shortest round-trip with an exponent keeps rows short.
+    let csv = ok(&[
+        "simulate",
+        "--mode",
+        "hill",
+        "--xi0",
+        "0.5",
+        "--delta",
+        "1",
+        "--periods",
+        "3",
+        "--samples-per-period",
+        "8",
+        "--psi0",
+        "1e-300",
+    ]);
+    let mut tiny = 0;
+    for line in csv.lines().skip(1) {
+        assert!(line.len() <= 3 * 26, "{line}");
+        for f in line.split(',') {
+            let v: f64 = f.parse().unwrap();
+            // Round trip: the printed text parses back to a number that prints the same.
+            assert_eq!(format!("{}", sleigh_roll::app::csv::Short(v)), f);
+            if v != 0.0 && v.abs() < 1e-100 {
+                tiny += 1;
+                assert!(f.contains('e'), "{f}");
+            }
+        }
+    }
+    assert!(tiny > 0, "{csv:.300}");
+}
+
+#[test]
+fn oversized_preset_files_are_refused_before_reading() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("huge.toml");
+    let f = std::fs::File::create(&path).unwrap();
+    // A sparse file of 3 GiB: reading it would take seconds and 3 GiB of memory.
+    f.set_len(3 << 30).unwrap();
+    let (code, e) = fails(&["--preset", path.to_str().unwrap(), "curves"]);
+    assert_eq!(code, Some(1), "{e}");
+    assert!(
+        e.contains("3221225472 bytes") && e.contains("1048576"),
+        "{e}"
+    );
+    let (code, e) = fails(&["--preset", "/dev/zero", "curves"]);
+    assert_eq!(code, Some(1), "{e}");
+    assert!(e.contains("cap"), "{e}");
+}

@@ -76,15 +76,17 @@ pub const MAX_TONGUE: u32 = 100;
 /// Largest epsilon step of the internal continuation grid.
 const MAX_EPS_STEP: f64 = 0.02;
 
-/// Work budget of one [`transition_curves`] call, in Magnus steps: about a second of work.
-/// Each tongue gets an equal share; a tongue whose share runs out is traced only up to the
-/// epsilon reached (its higher rows are absent), and [`Curves::complete`] is false. The
-/// default preset's curves (48 samples, tongues 0..=5) take about 1e7.
-pub const CURVES_MAX_STEPS: f64 = 1e8;
+/// Work budget of one [`transition_curves`] call, in Magnus steps (counted as taken, every
+/// pass): about half a second on 2 cores, so that the explorer's and `render`'s curves stay
+/// within their second. Each tongue gets an equal share; a tongue whose share runs out is traced
+/// only up to the epsilon reached (its higher rows are absent), and [`Curves::complete`] is
+/// false. The default preset's curves (48 samples, tongues 0..=5) take about 1.1e7.
+pub const CURVES_MAX_STEPS: f64 = 2.5e7;
 
 /// The Magnus steps left to a tongue's trace (see [`CURVES_MAX_STEPS`]).
 struct Budget {
     left: std::cell::Cell<f64>,
+    spent: std::cell::Cell<f64>,
     exhausted: std::cell::Cell<bool>,
 }
 
@@ -92,20 +94,24 @@ impl Budget {
     fn new(steps: f64) -> Self {
         Self {
             left: std::cell::Cell::new(steps),
+            spent: std::cell::Cell::new(0.0),
             exhausted: std::cell::Cell::new(false),
         }
     }
 
-    /// Spend the steps of one `floquet` at frequency scale w (its a-priori count: 10 steps
-    /// per unit tau per unit sqrt(w + 1) over 2 pi); false when they are not left.
-    fn spend(&self, w: f64) -> bool {
-        let steps = (10.0 * (w + 1.0).sqrt() * std::f64::consts::TAU).max(4.0);
-        if self.exhausted.get() || steps > self.left.get() {
+    /// Whether `steps` (a-priori) are left; marks the budget exhausted when not.
+    fn allows(&self, steps: usize) -> bool {
+        if self.exhausted.get() || steps as f64 > self.left.get() {
             self.exhausted.set(true);
             return false;
         }
-        self.left.set(self.left.get() - steps);
         true
+    }
+
+    /// Charge the steps a monodromy took.
+    fn charge(&self, steps: usize) {
+        self.left.set(self.left.get() - steps as f64);
+        self.spent.set(self.spent.get() + steps as f64);
     }
 }
 
@@ -126,10 +132,12 @@ fn indicator(
         // Beyond what the fixed-step integrator resolves (h sqrt(w) > 1 at its step cap).
         return None;
     }
-    if !budget.spend(w) {
+    let c = Coefficients::of(e);
+    if !budget.allows(integrate::precise_steps(&c)) {
         return None;
     }
-    let m = integrate::monodromy_scaled(&Coefficients::of(e));
+    let (m, steps) = integrate::monodromy_counted(&c);
+    budget.charge(steps);
     let v = normalised_indicator(&m, e.xi0, s);
     v.is_finite().then_some(v)
 }
@@ -366,6 +374,8 @@ pub struct Curves {
     /// False when some tongue's share of the budget ran out before its last epsilon (its
     /// rows above the epsilon reached are absent).
     pub complete: bool,
+    /// Magnus steps spent (all tongues).
+    pub steps: f64,
 }
 
 /// [`transition_curves`] within a budget of `max_steps` Magnus steps in all (an equal share per
@@ -381,8 +391,68 @@ pub fn transition_curves_within(
         return Curves {
             points: Vec::new(),
             complete: true,
+            steps: 0.0,
         };
     }
+    let (grid, is_sample) = continuation_grid(epsilon_max, samples);
+    // The tongues are traced independently, in parallel (rayon); the rows keep tongue order.
+    // Each tongue has its own equal share of the budget, so the result does not depend on
+    // the order the threads run in.
+    let n_max = n_max.min(MAX_TONGUE);
+    let share = max_steps / f64::from(n_max + 1);
+    let traced: Vec<(u32, Vec<TongueRow>, bool, f64)> = (0..=n_max)
+        .into_par_iter()
+        .map(|n| {
+            let budget = Budget::new(share);
+            let rows = trace_tongue(source, &budget, n, &grid);
+            (n, rows, budget.exhausted.get(), budget.spent.get())
+        })
+        .collect();
+    let mut out = Vec::new();
+    let mut complete = true;
+    let mut steps = 0.0;
+    for (n, traced_rows, exhausted, spent) in traced {
+        steps += spent;
+        let rows: Vec<_> = traced_rows
+            .into_iter()
+            .filter(|(e, _, _)| {
+                grid.iter()
+                    .position(|g| g == e)
+                    .is_some_and(|i| is_sample[i])
+            })
+            .collect();
+        if n > 0 {
+            for &(e, lo, _) in &rows {
+                if let Some(lo) = lo {
+                    out.push(CurvePoint {
+                        n,
+                        side: Side::Lo,
+                        epsilon: e,
+                        delta: lo,
+                    });
+                }
+            }
+        }
+        for &(e, _, hi) in &rows {
+            out.push(CurvePoint {
+                n,
+                side: Side::Hi,
+                epsilon: e,
+                delta: hi,
+            });
+        }
+        complete &= !exhausted;
+    }
+    Curves {
+        points: out,
+        complete,
+        steps,
+    }
+}
+
+/// The internal continuation grid of [`transition_curves_within`] (ascending epsilon, each
+/// sample interval subdivided evenly) and which of its values are samples.
+fn continuation_grid(epsilon_max: f64, samples: usize) -> (Vec<f64>, Vec<bool>) {
     let sample_eps: Vec<f64> = (0..samples)
         .map(|k| {
             if samples == 1 {
@@ -418,56 +488,37 @@ pub fn transition_curves_within(
         grid.push(e);
         is_sample.push(true);
     }
-    // The tongues are traced independently, in parallel (rayon); the rows keep tongue order.
-    // Each tongue has its own equal share of the budget, so the result does not depend on
-    // the order the threads run in.
+    (grid, is_sample)
+}
+
+/// Indicator evaluations per tongue and continuation value assumed by [`curves_cost`]
+/// (the built-in presets' defaults spend 0.9 to 2.8 times the estimate at 40, measured in
+/// tests/analysis_budget.rs; 120 leaves a margin).
+const EVALS_PER_VALUE: f64 = 120.0;
+
+/// A-priori estimate of the Magnus steps of [`transition_curves_within`] (before any work): per
+/// tongue, the continuation values times [`EVALS_PER_VALUE`] times the a-priori steps of one
+/// monodromy at the most expensive of a few probe points (the tongue's start delta = n^2/4 at
+/// five epsilon values). Cheap (a few hundred source evaluations at most).
+pub fn curves_cost(source: &EquationSource, epsilon_max: f64, samples: usize, n_max: u32) -> f64 {
+    if samples == 0 || !epsilon_max.is_finite() || epsilon_max < 0.0 {
+        return 0.0;
+    }
+    let (grid, _) = continuation_grid(epsilon_max, samples);
     let n_max = n_max.min(MAX_TONGUE);
-    let share = max_steps / f64::from(n_max + 1);
-    let traced: Vec<(u32, Vec<TongueRow>, bool)> = (0..=n_max)
-        .into_par_iter()
-        .map(|n| {
-            let budget = Budget::new(share);
-            let rows = trace_tongue(source, &budget, n, &grid);
-            (n, rows, budget.exhausted.get())
-        })
-        .collect();
-    let mut out = Vec::new();
-    let mut complete = true;
-    for (n, traced_rows, exhausted) in traced {
-        let rows: Vec<_> = traced_rows
-            .into_iter()
-            .filter(|(e, _, _)| {
-                grid.iter()
-                    .position(|g| g == e)
-                    .is_some_and(|i| is_sample[i])
+    let mut total = 0.0;
+    for n in 0..=n_max {
+        let d = f64::from(n * n) / 4.0;
+        let worst = (0..5)
+            .filter_map(|k| {
+                let e = epsilon_max * f64::from(k) / 4.0;
+                let p = source.at(d, e).ok()?;
+                Some(integrate::precise_steps(&Coefficients::of(&p.equation)) as f64)
             })
-            .collect();
-        if n > 0 {
-            for &(e, lo, _) in &rows {
-                if let Some(lo) = lo {
-                    out.push(CurvePoint {
-                        n,
-                        side: Side::Lo,
-                        epsilon: e,
-                        delta: lo,
-                    });
-                }
-            }
-        }
-        for &(e, _, hi) in &rows {
-            out.push(CurvePoint {
-                n,
-                side: Side::Hi,
-                epsilon: e,
-                delta: hi,
-            });
-        }
-        complete &= !exhausted;
+            .fold(4.0f64, f64::max);
+        total += grid.len() as f64 * EVALS_PER_VALUE * worst;
     }
-    Curves {
-        points: out,
-        complete,
-    }
+    total
 }
 
 /// The lowest epsilon at which tongue `n >= 1` exists, and the delta of its tip, found by

@@ -460,8 +460,43 @@ pub fn monodromy_of(c: &Coefficients) -> Mat2 {
 
 /// [`monodromy_of`] in overflow-safe form.
 pub fn monodromy_scaled(c: &Coefficients) -> ScaledMonodromy {
+    monodromy_counted(c).0
+}
+
+/// [`monodromy_scaled`] and the number of Magnus steps it took (every pass).
+pub fn monodromy_counted(c: &Coefficients) -> (ScaledMonodromy, usize) {
     monodromy_density(c, best_method(c), PRECISE_DENSITY, MAX_STEPS, false)
         .expect("MAX_STEPS is the cap of steps_for")
+}
+
+/// The a-priori Magnus steps of [`monodromy_scaled`]'s first pass (its refinement, where
+/// max |lambda| is ill conditioned, multiplies them by up to 64).
+pub fn precise_steps(c: &Coefficients) -> usize {
+    let (w, length) = if best_method(c) == Method::HalfPeriod {
+        (half_period_scale(c), PI)
+    } else {
+        (c.frequency_scale(), TAU)
+    };
+    table_steps(steps_for(w, length, PRECISE_DENSITY))
+}
+
+/// The frequency scale of the Mathieu equation the half-period method integrates.
+fn half_period_scale(c: &Coefficients) -> f64 {
+    Coefficients {
+        delta: c.delta - 0.25 * c.x0 * c.x0,
+        ec: c.ec,
+        ..Coefficients::default()
+    }
+    .frequency_scale()
+}
+
+/// The steps of the table [`with_table`] uses for a request of `steps`.
+fn table_steps(steps: usize) -> usize {
+    LADDER
+        .iter()
+        .copied()
+        .find(|&n| n >= steps)
+        .unwrap_or(steps)
 }
 
 fn best_method(c: &Coefficients) -> Method {
@@ -477,6 +512,7 @@ fn best_method(c: &Coefficients) -> Method {
 pub fn monodromy_with(c: &Coefficients, method: Method) -> Mat2 {
     monodromy_density(c, method, PRECISE_DENSITY, MAX_STEPS, false)
         .expect("MAX_STEPS is the cap of steps_for")
+        .0
         .matrix()
 }
 
@@ -490,7 +526,7 @@ fn monodromy_density(
     density: f64,
     max_steps: usize,
     total: bool,
-) -> Option<ScaledMonodromy> {
+) -> Option<(ScaledMonodromy, usize)> {
     let refine_cap = |steps: usize| {
         if total { max_steps - steps } else { max_steps }
     };
@@ -513,15 +549,21 @@ fn monodromy_density(
             unfold_half_scaled(&p, log)
         };
         let (mut mphi, mut log_phi) = with_table(steps, true, run);
+        let mut spent = table_steps(steps);
         if let Some(n) = refined_steps(&mphi, w, PI, steps)
             && refine_cap(steps) > steps
         {
-            (mphi, log_phi) = with_table(n.min(refine_cap(steps)), true, run);
+            let n = n.min(refine_cap(steps));
+            (mphi, log_phi) = with_table(n, true, run);
+            spent += table_steps(n);
         }
-        Some(ScaledMonodromy {
-            p: unshear(&mphi, c.x0),
-            log_scale: log_scale + log_phi,
-        })
+        Some((
+            ScaledMonodromy {
+                p: unshear(&mphi, c.x0),
+                log_scale: log_scale + log_phi,
+            },
+            spent,
+        ))
     } else {
         let w = c.frequency_scale();
         let steps = steps_for(w, TAU, density);
@@ -529,16 +571,22 @@ fn monodromy_density(
             return None;
         }
         let (mut p, mut log_p) = with_table(steps, false, |t| propagate_log(c, t));
+        let mut spent = table_steps(steps);
         // The refinement criterion is invariant under scaling, so p stands in for M.
         if let Some(n) = refined_steps(&p, w, TAU, steps)
             && refine_cap(steps) > steps
         {
-            (p, log_p) = with_table(n.min(refine_cap(steps)), false, |t| propagate_log(c, t));
+            let n = n.min(refine_cap(steps));
+            (p, log_p) = with_table(n, false, |t| propagate_log(c, t));
+            spent += table_steps(n);
         }
-        Some(ScaledMonodromy {
-            p,
-            log_scale: log_scale + log_p,
-        })
+        Some((
+            ScaledMonodromy {
+                p,
+                log_scale: log_scale + log_p,
+            },
+            spent,
+        ))
     }
 }
 
@@ -699,7 +747,7 @@ pub fn spectrum_within(c: &Coefficients, max_steps: usize) -> Option<ScaledMonod
         (c.frequency_scale(), TAU)
     };
     if steps_for(w, length, BASE_DENSITY) <= A_PRIORI_MAX {
-        return monodromy_density(&c, method, BASE_DENSITY, max_steps, true);
+        return monodromy_density(&c, method, BASE_DENSITY, max_steps, true).map(|r| r.0);
     }
     // Doubling passes from the smallest count whose steps stay within MAX_STEP_SCALE.
     let least = length * (w + 1.0).sqrt() / MAX_STEP_SCALE;

@@ -36,9 +36,29 @@ pub enum ResponseModel {
     Forced,
 }
 
+/// Work budget of one [`simulate`] run, in RK4 steps (about half a second on one core; a run
+/// takes periods x samples-per-period x the sub-steps of [`rk4_step_bound`]).
+pub const SIMULATE_MAX_STEPS: f64 = 2e6;
+
+/// Work budget of one [`nonlinear`] run per 100 periods, in accepted and rejected Dopri5 steps
+/// (measured: 1e6 of them took 0.84 s of CPU; the run fails beyond it).
+pub const NONLINEAR_MAX_STEPS: usize = 1_000_000;
+
+/// The RK4 steps [`simulate`] takes for these arguments (a-priori; infinite for non-finite
+/// coefficients).
+pub fn simulate_steps(eq: &HillEquation, periods: u32, samples_per_period: usize) -> f64 {
+    let spp = samples_per_period.max(1);
+    let dt = TAU / spp as f64;
+    let sub = (dt / rk4_step_bound(eq)).ceil().clamp(1.0, MAX_RK4_STEPS);
+    let n = f64::from(periods) * spp as f64 * sub;
+    if n.is_nan() { f64::INFINITY } else { n }
+}
+
 /// psi(tau) over `periods` periods 2 pi from (psi0, psidot0) at tau = 0, sampled
 /// `samples_per_period` times per period (plus the initial point), by classical RK4 with
 /// sub-steps of at most [`rk4_step_bound`]. Non-finite coefficients give an empty trajectory.
+/// Bounded: a run that would take more than [`SIMULATE_MAX_STEPS`] ([`simulate_steps`]) ends
+/// at the last sample within them (check [`simulate_steps`] first to refuse instead).
 pub fn simulate(
     eq: &HillEquation,
     model: ResponseModel,
@@ -56,6 +76,7 @@ pub fn simulate(
     let dt = TAU / spp as f64;
     let sub = (dt / rk4_step_bound(eq)).ceil().clamp(1.0, MAX_RK4_STEPS) as usize;
     let h = dt / sub as f64;
+    let n = n.min((SIMULATE_MAX_STEPS / sub as f64) as usize);
     let forced = model == ResponseModel::Forced;
     out.tau.reserve(n + 1);
     out.psi.reserve(n + 1);
@@ -497,12 +518,11 @@ pub fn nonlinear(
     let t_end = n as f64 * dt;
     let initial =
         SleighState::on_limit_cycle(&point.limit_cycle, omega, psi0, 2.0 * omega * psidot0);
-    // The step limit scales with the run: the default budget per 100 periods (an accepted
-    // `periods` never fails for want of steps).
+    // The step limit scales with the run: NONLINEAR_MAX_STEPS per 100 periods (an accepted
+    // `periods` never fails for want of steps at an ordinary point; a stiff roll, large C_psi,
+    // fails here instead of running for hours).
     let opts = Dopri5Options {
-        max_steps: sleigh::default_options()
-            .max_steps
-            .saturating_mul((periods as usize).div_ceil(100).max(1)),
+        max_steps: NONLINEAR_MAX_STEPS.saturating_mul((periods as usize).div_ceil(100).max(1)),
         ..sleigh::default_options()
     };
     let states = sleigh::simulate_with(&body, point.gait, initial, t_end, &samples, &opts)?;

@@ -12,7 +12,7 @@ mod full;
 
 pub use args::{
     AxisWindow, Grid, MAX_HEIGHT, MAX_N_MAX, MAX_SAMPLES, MAX_SAMPLES_PER_PERIOD,
-    MAX_SIMULATE_ROWS, MAX_WIDTH, Point, PxSize, Shard, Size, Window,
+    MAX_SIMULATE_BYTES, MAX_SIMULATE_ROWS, MAX_WIDTH, Point, PxSize, Shard, Size, Window,
 };
 
 use crate::app::preset;

@@ -102,17 +102,45 @@ pub fn write_chart_axes<W: Write>(
     Ok(())
 }
 
-/// `tau,psi,psi_dot` of a linear roll trajectory (`simulate --model homogeneous|forced`).
+/// A number of a time series in shortest round-trip form: `{}` (plain decimal) where that is
+/// short, `{:e}` (exponent) for |x| below 1e-5 or from 1e16 on, where the plain decimal would
+/// spell out hundreds of zeros (1e-300). At most [`NUMBER_BYTES`] bytes.
+pub struct Short(pub f64);
+
+/// The longest [`Short`]: sign, 17 significant digits, point and exponent `e-308`, or
+/// `-0.0000` and 17 digits.
+pub const NUMBER_BYTES: usize = 25;
+
+impl std::fmt::Display for Short {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let a = self.0.abs();
+        if a == 0.0 || (1e-5..1e16).contains(&a) || !a.is_finite() {
+            write!(f, "{}", self.0)
+        } else {
+            write!(f, "{:e}", self.0)
+        }
+    }
+}
+
+/// `tau,psi,psi_dot` of a linear roll trajectory (`simulate --model homogeneous|forced`),
+/// numbers as [`Short`].
 pub fn write_roll<W: Write>(out: &mut W, tr: &Trajectory) -> io::Result<()> {
     writeln!(out, "tau,psi,psi_dot")?;
     for k in 0..tr.tau.len() {
-        writeln!(out, "{},{},{}", tr.tau[k], tr.psi[k], tr.psi_dot[k])?;
+        writeln!(
+            out,
+            "{},{},{}",
+            Short(tr.tau[k]),
+            Short(tr.psi[k]),
+            Short(tr.psi_dot[k])
+        )?;
     }
     Ok(())
 }
 
 /// `tau,psi,psi_dot,t,u,theta_dot` of the full nonlinear sleigh (`simulate --model
-/// nonlinear`): the roll at the samples, time t (s), forward speed u (m/s), yaw rate (rad/s).
+/// nonlinear`): the roll at the samples, time t (s), forward speed u (m/s), yaw rate (rad/s);
+/// numbers as [`Short`].
 pub fn write_nonlinear<W: Write>(
     out: &mut W,
     roll: &Trajectory,
@@ -130,7 +158,12 @@ pub fn write_nonlinear<W: Write>(
         writeln!(
             out,
             "{},{},{},{},{},{}",
-            roll.tau[k], roll.psi[k], roll.psi_dot[k], t[k], u[k], theta_dot[k]
+            Short(roll.tau[k]),
+            Short(roll.psi[k]),
+            Short(roll.psi_dot[k]),
+            Short(t[k]),
+            Short(u[k]),
+            Short(theta_dot[k])
         )?;
     }
     Ok(())

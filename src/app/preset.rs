@@ -147,6 +147,16 @@ pub enum PresetError {
         /// The target file.
         path: PathBuf,
     },
+    /// The file is larger than [`MAX_PRESET_BYTES`] (refused before reading it).
+    #[error("{}: the file has {size} bytes, more than a preset's cap of {max} bytes", path.display())]
+    TooLarge {
+        /// The file.
+        path: PathBuf,
+        /// Its size (or a lower bound, for a file that is not regular).
+        size: u64,
+        /// [`MAX_PRESET_BYTES`].
+        max: u64,
+    },
     /// Reading or writing failed.
     #[error("{}: {error}", path.display())]
     Io {
@@ -180,13 +190,41 @@ pub fn builtin_text(name: &str) -> Option<&'static str> {
     BUILTIN.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
 }
 
-/// Load a preset: a built-in name (see [`builtin`]), else a TOML file path.
+/// Largest preset file, bytes (the built-in ones have 1 to 3 KiB): a larger file is refused
+/// from its size before it is read, and a file that is not regular (a pipe, a device) is read
+/// only up to one byte more.
+pub const MAX_PRESET_BYTES: u64 = 1 << 20;
+
+/// Read at most [`MAX_PRESET_BYTES`] of `path` ([`PresetError::TooLarge`] beyond it).
+fn read_capped(path: &str) -> std::io::Result<Result<Vec<u8>, PresetError>> {
+    use std::io::Read;
+    let file = std::fs::File::open(path)?;
+    let too_large = |size| PresetError::TooLarge {
+        path: PathBuf::from(path),
+        size,
+        max: MAX_PRESET_BYTES,
+    };
+    let len = file.metadata()?.len();
+    if len > MAX_PRESET_BYTES {
+        return Ok(Err(too_large(len)));
+    }
+    let mut bytes = Vec::with_capacity(len as usize);
+    file.take(MAX_PRESET_BYTES + 1).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > MAX_PRESET_BYTES {
+        return Ok(Err(too_large(bytes.len() as u64)));
+    }
+    Ok(Ok(bytes))
+}
+
+/// Load a preset: a built-in name (see [`builtin`]), else a TOML file path of at most
+/// [`MAX_PRESET_BYTES`].
 pub fn load(name_or_path: &str) -> Result<Scenario, PresetError> {
     if let Some(text) = builtin_text(name_or_path) {
         return parse(text, name_or_path);
     }
-    let bytes = match std::fs::read(name_or_path) {
-        Ok(b) => b,
+    let bytes = match read_capped(name_or_path) {
+        Ok(Ok(b)) => b,
+        Ok(Err(e)) => return Err(e),
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
             return Err(PresetError::NotFound {
                 name: name_or_path.to_string(),

@@ -18,6 +18,9 @@ pub const MAX_N_MAX: u32 = 50;
 pub const MAX_SAMPLES_PER_PERIOD: usize = 10_000;
 /// Largest `simulate` output: periods x samples-per-period rows.
 pub const MAX_SIMULATE_ROWS: u64 = 1_000_000;
+/// Largest `simulate` output in bytes, checked before the run from the row count and the
+/// widest number (`csv::NUMBER_BYTES` plus a separator per column).
+pub const MAX_SIMULATE_BYTES: u64 = 128 << 20;
 
 /// An integer in lo..=hi.
 fn int_in<T>(s: &str, lo: T, hi: T) -> Result<T, String>

@@ -4,7 +4,7 @@ use super::{
     Cli, ColorArg, Command, Display, FigureKindArg, FigureLayerArg, Global, LayerArg, MarkerArg,
     ModelArg, Shard,
 };
-use super::{MAX_SIMULATE_ROWS, usage};
+use super::{MAX_SIMULATE_BYTES, MAX_SIMULATE_ROWS, usage};
 use crate::analysis::chart::{self, Layers};
 use crate::analysis::curves;
 use crate::analysis::floquet::{Class, Complex, FloquetResult, floquet};
@@ -27,9 +27,10 @@ use std::io::Write;
 use std::sync::atomic::AtomicBool;
 
 /// Work budget of the `curves` subcommand, in Magnus steps (see
-/// [`curves::CURVES_MAX_STEPS`], the explorer's): a few seconds, which someone who asked for
-/// these curves waits for; beyond it the command fails (exit 1) instead of running for hours.
-const CURVES_COMMAND_STEPS: f64 = 4e8;
+/// [`curves::CURVES_MAX_STEPS`], the explorer's): about a second on 2 cores. A request whose
+/// a-priori estimate ([`curves::curves_cost`]) exceeds it is refused before any work; one that
+/// runs out anyway fails (exit 1) with the same advice.
+const CURVES_COMMAND_STEPS: f64 = 3e7;
 
 /// Run the parsed command line.
 pub fn dispatch(cli: Cli) -> Result<()> {
@@ -153,6 +154,16 @@ pub fn dispatch(cli: Cli) -> Result<()> {
                 )));
             }
             let source = s.source()?;
+            let advice = "higher epsilon, tongues and damping cost more: ask for fewer --samples, \
+                          a lower --n-max or --epsilon-max";
+            let cost = curves::curves_cost(&source, e_max, samples, n_max);
+            if cost > CURVES_COMMAND_STEPS {
+                anyhow::bail!(
+                    "the curves for --samples {samples} --n-max {n_max} --epsilon-max {e_max} would \
+                     take about {cost:.2e} Magnus steps, more than the work budget of \
+                     {CURVES_COMMAND_STEPS:e} ({advice})"
+                );
+            }
             let found = curves::transition_curves_within(
                 &source,
                 e_max,
@@ -163,9 +174,8 @@ pub fn dispatch(cli: Cli) -> Result<()> {
             if !found.complete {
                 anyhow::bail!(
                     "the curves for --samples {samples} --n-max {n_max} --epsilon-max {e_max} need \
-                     more than the work budget of {CURVES_COMMAND_STEPS:e} Magnus steps (higher \
-                     epsilon and tongues cost more): ask for fewer --samples, a lower --n-max or \
-                     --epsilon-max"
+                     more than the work budget of {CURVES_COMMAND_STEPS:e} Magnus steps \
+                     ({advice})"
                 );
             }
             let rows = found.points;
@@ -199,9 +209,29 @@ pub fn dispatch(cli: Cli) -> Result<()> {
                      (got {periods} x {samples_per_period} = {rows})"
                 )));
             }
+            let columns: u64 = if model == ModelArg::Nonlinear { 6 } else { 3 };
+            let bytes = (rows + 2) * columns * (crate::app::csv::NUMBER_BYTES as u64 + 1);
+            if bytes > MAX_SIMULATE_BYTES {
+                return Err(usage(format!(
+                    "the output of --periods {periods} x --samples-per-period {samples_per_period} \
+                     could reach {bytes} bytes, more than the cap of {MAX_SIMULATE_BYTES}: ask for \
+                     fewer --periods or --samples-per-period"
+                )));
+            }
             let psi0 = psi0.unwrap_or(s.trajectory.psi0);
             let psidot0 = psidot0.unwrap_or(s.trajectory.psidot0);
             let point = resolve_point(&s, delta, epsilon, amplitude, omega)?;
+            if model != ModelArg::Nonlinear {
+                let steps = response::simulate_steps(&point.equation, periods, samples_per_period);
+                if steps > response::SIMULATE_MAX_STEPS {
+                    anyhow::bail!(
+                        "this run needs {steps:.3e} RK4 steps, more than the work budget of \
+                         {:e} (the point's roll is fast: strong damping or stiffness needs small \
+                         steps): ask for fewer --periods or --samples-per-period",
+                        response::SIMULATE_MAX_STEPS
+                    );
+                }
+            }
             let mut out = std::io::BufWriter::new(std::io::stdout().lock());
             match model {
                 ModelArg::Homogeneous | ModelArg::Forced => {
@@ -240,14 +270,15 @@ pub fn dispatch(cli: Cli) -> Result<()> {
                         );
                     };
                     let body = s.body()?;
-                    let tr = response::nonlinear(
-                        &body,
-                        &ph,
-                        psi0,
-                        psidot0,
-                        periods,
-                        samples_per_period,
-                    )?;
+                    let tr =
+                        response::nonlinear(&body, &ph, psi0, psidot0, periods, samples_per_period)
+                            .with_context(|| {
+                                format!(
+                                    "the nonlinear run failed (its work budget is {} steps per 100 \
+                             periods: a stiff roll needs fewer --periods)",
+                                    response::NONLINEAR_MAX_STEPS
+                                )
+                            })?;
                     crate::app::csv::write_nonlinear(
                         &mut out,
                         &tr.roll,
