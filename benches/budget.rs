@@ -1,4 +1,9 @@
-//! The work budget of issue 10: `cargo bench --bench budget`.
+//! The work budgets: `cargo bench --bench budget`.
+//! Commands: every built-in preset with any single field set (the values below) runs `curves`,
+//! `render --size 120x40`, `simulate` and `floquet` as a user would (the release binary, whole
+//! process): target 0 accepted requests over 1 s and every refusal under 100 ms. Set
+//! `BUDGET_SCAN=charts` or `commands` for one scan only, `BUDGET_STRIDE=k` to run every k-th
+//! command case only.
 //! Target: every built-in preset with any single field set anywhere in its accepted range
 //! finishes a 200 x 100 chart (the stability layer and the preset's layers) in under 1 s on 2
 //! cores. Each field is sampled at the extremes of its accepted range and a few interior
@@ -192,7 +197,113 @@ fn scan() -> Vec<Case> {
 /// The target: a 200 x 100 chart in under 1 s (on 2 cores).
 const TARGET: Duration = Duration::from_secs(1);
 
+/// One command run: (wall time, exit code).
+fn command(args: &[String]) -> (Duration, Option<i32>) {
+    let t = Instant::now();
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_sleigh-roll"))
+        .args(args)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .status()
+        .expect("run sleigh-roll");
+    (t.elapsed(), status.code())
+}
+
+/// The command scan (see the module doc): prints each slow case and a summary per command.
+fn command_scan() {
+    let stride: usize = std::env::var("BUDGET_STRIDE")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1)
+        .max(1);
+    let commands: [(&str, &[&str]); 4] = [
+        ("curves", &["curves"]),
+        ("render", &["render", "--size", "120x40"]),
+        ("simulate", &["simulate"]),
+        ("floquet", &["floquet"]),
+    ];
+    let load_before = load_average();
+    let mut k = 0usize;
+    // Per command: accepted, accepted over 1 s, refused, refused over 100 ms, worst accepted,
+    // worst refusal.
+    let mut stats = [(
+        0usize,
+        0usize,
+        0usize,
+        0usize,
+        Duration::ZERO,
+        Duration::ZERO,
+    ); 4];
+    for name in preset::builtin_names() {
+        let base = preset::load(name).unwrap();
+        for (field, values) in fields(base.mode) {
+            for value in values {
+                let assignment = format!("{field}={value}");
+                for (i, (cmd, tail)) in commands.iter().enumerate() {
+                    k += 1;
+                    if !k.is_multiple_of(stride) {
+                        continue;
+                    }
+                    let mut args = vec![
+                        "--preset".to_string(),
+                        name.to_string(),
+                        "--set".to_string(),
+                        assignment.clone(),
+                    ];
+                    args.extend(tail.iter().map(|s| s.to_string()));
+                    let (wall, code) = command(&args);
+                    let st = &mut stats[i];
+                    if code == Some(0) {
+                        st.0 += 1;
+                        st.4 = st.4.max(wall);
+                        if wall >= TARGET {
+                            st.1 += 1;
+                            eprintln!(
+                                "  accepted over 1 s: {:.3} s  {name} --set {assignment} {cmd}",
+                                wall.as_secs_f64()
+                            );
+                        }
+                    } else {
+                        st.2 += 1;
+                        st.5 = st.5.max(wall);
+                        if wall >= REFUSAL {
+                            st.3 += 1;
+                            eprintln!(
+                                "  refusal over 100 ms: {:.3} s (exit {code:?})  {name} --set {assignment} {cmd}",
+                                wall.as_secs_f64()
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+    for (i, (cmd, _)) in commands.iter().enumerate() {
+        let st = stats[i];
+        eprintln!(
+            "command budget {cmd}: {} accepted ({} over 1 s, worst {:.3} s), {} refused ({} over 100 ms, worst {:.3} s); stride {stride}, load average {load_before} -> {}",
+            st.0,
+            st.1,
+            st.4.as_secs_f64(),
+            st.2,
+            st.3,
+            st.5.as_secs_f64(),
+            load_average()
+        );
+    }
+}
+
+/// The refusal target: an over-budget request is refused in under 100 ms.
+const REFUSAL: Duration = Duration::from_millis(100);
+
 fn bench_budget(c: &mut Criterion) {
+    let which = std::env::var("BUDGET_SCAN").unwrap_or_default();
+    if which != "charts" {
+        command_scan();
+    }
+    if which == "commands" {
+        return;
+    }
     let cases = scan();
     let mut g = c.benchmark_group("budget");
     g.sample_size(10);

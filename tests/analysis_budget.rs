@@ -57,19 +57,18 @@ fn the_curves_cost_estimate_bounds_the_work_of_every_preset() {
         let Ok(src) = s.source() else { continue };
         let e_max = s.chart.epsilon[1];
         // The `curves` command's defaults.
-        for (samples, n_max) in [(11, 4)] {
-            let cost = curves_cost(&src, e_max, samples, n_max);
-            let c = transition_curves_within(&src, e_max, samples, n_max, f64::INFINITY);
-            eprintln!(
-                "{name} {samples}x{n_max}: estimate {cost:.3e}, spent {:.3e} (ratio {:.2})",
-                c.steps,
-                c.steps / cost
-            );
-            assert!(
-                c.complete && c.steps <= cost,
-                "{name}: {} > {cost}",
-                c.steps
-            );
-        }
+        let (samples, n_max) = (11, 4);
+        let cost = curves_cost(&src, e_max, samples, n_max);
+        let c = transition_curves_within(&src, e_max, samples, n_max, f64::INFINITY);
+        eprintln!(
+            "{name} {samples}x{n_max}: estimate {cost:.3e}, spent {:.3e} (ratio {:.2})",
+            c.steps,
+            c.steps / cost
+        );
+        assert!(
+            c.complete && c.steps <= cost,
+            "{name}: {} > {cost}",
+            c.steps
+        );
     }
 }
