@@ -1083,3 +1083,97 @@ fn user_files_in_the_picker_show_their_description() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The picker open on two entries, `fig3a-mathieu` selected.
+fn picker_on_fig3a(s: State) -> State {
+    let entries = vec![
+        PresetEntry {
+            name: "default".into(),
+            description: "a".into(),
+        },
+        PresetEntry {
+            name: "fig3a-mathieu".into(),
+            description: "b".into(),
+        },
+    ];
+    let (s, _) = feed(s, [ch('p'), Event::PresetList(entries), key(KeyCode::Down)]);
+    s
+}
+
+#[test]
+fn loading_a_preset_with_unsaved_edits_asks_and_undo_restores_the_edits() {
+    let s = settled(hill());
+    let (s, _) = feed(s, [ch('+')]);
+    assert!(s.modified());
+    let edited = s.scenario.clone();
+    // p, Enter asks instead of loading.
+    let (asked, cmds) = feed(picker_on_fig3a(s), [key(KeyCode::Enter)]);
+    assert_eq!(
+        asked.overlay,
+        Overlay::ConfirmLoad {
+            name: "fig3a-mathieu".into()
+        }
+    );
+    assert!(!work(&cmds).contains(&"load"));
+    // n (or any other key) keeps the edit.
+    let (kept, cmds) = feed(asked.clone(), [ch('n')]);
+    assert_eq!(kept.overlay, Overlay::None);
+    assert!(work(&cmds).is_empty());
+    assert_eq!(kept.scenario, edited);
+    assert!(text(&kept).contains("not loaded"), "{}", text(&kept));
+    // y loads; the load is an undoable step back to the edited scenario, [+] and name included.
+    let (s, cmds) = feed(asked.clone(), [ch('y')]);
+    assert!(cmds.contains(&Command::LoadPreset("fig3a-mathieu".into())));
+    let loaded = Scenario::default();
+    let (s, _) = feed(
+        s,
+        [Event::PresetLoaded(Ok((
+            "fig3a-mathieu".into(),
+            loaded.clone(),
+        )))],
+    );
+    assert_eq!(s.preset_name, "fig3a-mathieu");
+    assert!(!s.modified());
+    let (s, cmds) = feed(s, [ch('u')]);
+    assert_eq!(s.scenario, edited, "undo returns to the edited scenario");
+    assert_eq!(s.preset_name, "test");
+    assert!(s.modified(), "the edits are still unsaved");
+    assert_eq!(s.scenario.mode, Mode::Hill);
+    assert!(work(&cmds).contains(&"chart"));
+    assert!(text(&s).contains("preset load undone"), "{}", text(&s));
+    // Redo loads it again; a second undo reaches the edit before it.
+    let (s, _) = feed(s, [ctrl('r')]);
+    assert_eq!(s.preset_name, "fig3a-mathieu");
+    assert_eq!(s.scenario.mode, loaded.mode);
+    let (s, _) = feed(s, [ch('u'), ch('u')]);
+    assert!(!s.modified(), "the edit before the load is undone too");
+    // s saves first, then loads.
+    let (s, _) = feed(s, [ch('+')]);
+    let (s, _) = feed(picker_on_fig3a(s), [key(KeyCode::Enter), ch('s')]);
+    assert!(matches!(s.overlay, Overlay::SavePrompt { .. }));
+    let (s, cmds) = feed(s, [key(KeyCode::Enter)]);
+    assert_eq!(work(&cmds), ["save"]);
+    let (s, cmds) = feed(s, [Event::Saved(Ok("test-copy.toml".into()))]);
+    assert!(cmds.contains(&Command::LoadPreset("fig3a-mathieu".into())));
+    assert!(!s.modified());
+    // A failed save does not load.
+    let (s, _) = feed(s, [ch('+')]);
+    let (s, _) = feed(
+        picker_on_fig3a(s),
+        [key(KeyCode::Enter), ch('s'), key(KeyCode::Enter)],
+    );
+    let (s, cmds) = feed(s, [Event::Saved(Err("disk full".into()))]);
+    assert!(!cmds.contains(&Command::LoadPreset("fig3a-mathieu".into())));
+    assert!(text(&s).contains("not loaded"), "{}", text(&s));
+}
+
+#[test]
+fn quitting_s_saves_first_then_quits() {
+    let s = settled(hill());
+    let (s, _) = feed(s, [ch('+'), ch('q'), ch('s')]);
+    assert!(matches!(s.overlay, Overlay::SavePrompt { .. }));
+    let (s, _) = feed(s, [key(KeyCode::Enter)]);
+    assert!(!s.quit);
+    let (s, cmds) = feed(s, [Event::Saved(Ok("x.toml".into()))]);
+    assert!(s.quit && cmds.contains(&Command::Quit));
+}

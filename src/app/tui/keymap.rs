@@ -233,7 +233,7 @@ pub const BINDINGS: &[Binding] = &[
     b(
         S::Main,
         "q",
-        "quit (with unsaved edits: asks y/N; q again quits)",
+        "quit (with unsaved edits: asks y/N; q again quits, s saves first)",
         &[(c('q'), A::Quit)],
     ),
     b(
@@ -347,7 +347,7 @@ pub const BINDINGS: &[Binding] = &[
     b(
         S::Main,
         "p",
-        "preset picker (built-ins and ./*.toml)",
+        "preset picker; with unsaved edits a load asks (y/N, s saves first)",
         &[(c('p'), A::Picker)],
     ),
     b(
@@ -365,7 +365,7 @@ pub const BINDINGS: &[Binding] = &[
     b(
         S::Main,
         "u / Ctrl-R",
-        "undo / redo a parameter edit",
+        "undo / redo a parameter edit or a preset load",
         &[(c('u'), A::Undo), (ctrl('r'), A::Redo)],
     ),
     b(

@@ -148,8 +148,14 @@ pub enum Overlay {
         /// Target path.
         path: String,
     },
-    /// Unsaved edits: quit anyway? (y / q quit, anything else stays)
+    /// Unsaved edits: quit anyway? (y / q quit, s saves first, anything else stays)
     ConfirmQuit,
+    /// Unsaved edits: load this preset anyway? (y loads, s saves first, anything else keeps
+    /// the edits)
+    ConfirmLoad {
+        /// The preset to load (name or path).
+        name: String,
+    },
     /// Export files exist: overwrite them?
     ConfirmExport {
         /// The existing targets.
@@ -231,13 +237,48 @@ pub enum Pending {
     Jump,
 }
 
-/// Undo / redo of parameter edits: scenarios before (undo) and after (redo) the current one.
+/// Where a scenario came from: what a preset load replaces besides the scenario, and what
+/// undoing the load restores.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Origin {
+    /// Preset name shown in the status bar.
+    pub preset_name: String,
+    /// What the preset was loaded from.
+    pub preset_source: String,
+    /// The scenario as loaded or last saved.
+    pub saved: Scenario,
+    /// The loaded chart axes and windows.
+    pub base_window: BaseWindow,
+}
+
+/// One undo step: a scenario, and its origin when the step is a preset load (undoing it
+/// returns to the scenario as it was, edits and preset name included).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Step {
+    /// The scenario.
+    pub scenario: Scenario,
+    /// Set for a preset load.
+    pub origin: Option<Box<Origin>>,
+}
+
+/// What to do once a save asked for by a confirmation (`s` in the quit or load question)
+/// has succeeded.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum AfterSave {
+    /// Quit.
+    Quit,
+    /// Load this preset.
+    Load(String),
+}
+
+/// Undo / redo of parameter edits and preset loads: steps before (undo) and after (redo) the
+/// current one.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct History {
-    /// Older scenarios, newest last.
-    pub undo: Vec<Scenario>,
-    /// Undone scenarios, newest undo last.
-    pub redo: Vec<Scenario>,
+    /// Older steps, newest last.
+    pub undo: Vec<Step>,
+    /// Undone steps, newest undo last.
+    pub redo: Vec<Step>,
 }
 
 /// Most undo steps kept.
@@ -264,6 +305,8 @@ pub struct State {
     pub loading: Option<String>,
     /// The scenario being saved, until the save is confirmed.
     pub saving: Option<Scenario>,
+    /// What follows a save started from a confirmation (quit, load).
+    pub after_save: Option<AfterSave>,
     /// The chart axes and windows of the loaded preset (reset with `0`).
     pub base_window: BaseWindow,
     /// Terminal size (columns, rows).
@@ -326,6 +369,7 @@ impl State {
             message_seq: 0,
             loading: None,
             saving: None,
+            after_save: None,
             base_window,
             size,
             focus: Focus::Chart,
@@ -352,6 +396,16 @@ impl State {
         }
         s.clamp_cursor();
         s
+    }
+
+    /// Where the current scenario came from.
+    pub fn origin(&self) -> Origin {
+        Origin {
+            preset_name: self.preset_name.clone(),
+            preset_source: self.preset_source.clone(),
+            saved: self.saved.clone(),
+            base_window: self.base_window,
+        }
     }
 
     /// The fields shown in the current mode.

@@ -8,7 +8,8 @@ use super::fields::{self, FieldId};
 use super::keymap::{Action, Section, lookup};
 use super::layout;
 use super::state::{
-    Focus, MAX_UNDO, Message, Overlay, Pending, Picker, PresetEntry, State, TrajView,
+    AfterSave, Focus, MAX_UNDO, Message, Overlay, Pending, Picker, PresetEntry, State, Step,
+    TrajView,
 };
 use crate::app::axes::Axis;
 use crate::app::scenario::{Bookmark, Mode, Scenario, TrajectoryModel};
@@ -360,6 +361,16 @@ fn transition(mut s: State, ev: Event) -> (State, Vec<Command>) {
             let (cg, pg, timings, seq) = (s.chart_gen, s.point_gen, s.timings, s.message_seq);
             let mut n = State::new(scenario, &name, size);
             n.preset_source = s.loading.take().unwrap_or(name.clone());
+            // A load is an undoable step: undo returns to the scenario as it was.
+            n.history = std::mem::take(&mut s.history);
+            n.history.redo.clear();
+            push_undo(
+                &mut n,
+                Step {
+                    scenario: s.scenario.clone(),
+                    origin: Some(Box::new(s.origin())),
+                },
+            );
             n.interactive = interactive;
             n.progressive = progressive;
             n.chart_gen = cg;
@@ -385,11 +396,21 @@ fn transition(mut s: State, ev: Event) -> (State, Vec<Command>) {
                 s.saved = saved;
             }
             info(&mut s, format!("saved {path}"));
+            match s.after_save.take() {
+                Some(AfterSave::Quit) => quit(&mut s, &mut cmds),
+                Some(AfterSave::Load(name)) => load(&mut s, name, &mut cmds),
+                None => {}
+            }
         }
         Event::Saved(Err(e)) => {
             s.overlay = Overlay::None;
             s.saving = None;
-            error(&mut s, e);
+            let then = match s.after_save.take() {
+                Some(AfterSave::Quit) => " (not quitting)",
+                Some(AfterSave::Load(_)) => " (preset not loaded)",
+                None => "",
+            };
+            error(&mut s, format!("{e}{then}"));
         }
         Event::SaveExists(path) => s.overlay = Overlay::ConfirmOverwrite { path },
         Event::MessageExpired(id) => {
@@ -514,17 +535,30 @@ fn overlay_key(s: &mut State, k: &KeyEvent, cmds: &mut Vec<Command>) -> bool {
                 }
             }
         },
-        Overlay::Picker(p) => {
-            if picker_key(p, k, cmds, &mut s.loading) {
-                s.overlay = Overlay::None;
+        Overlay::Picker(p) => match picker_key(p, k) {
+            PickerOutcome::Stay => {}
+            PickerOutcome::Close => s.overlay = Overlay::None,
+            PickerOutcome::Load(name) => {
+                if s.modified() {
+                    s.overlay = Overlay::ConfirmLoad { name };
+                } else {
+                    s.overlay = Overlay::None;
+                    load(s, name, cmds);
+                }
             }
-        }
+        },
         Overlay::SavePrompt { text } => match type_into(text, k, Section::Typing) {
-            Some(Action::Cancel) => s.overlay = Overlay::None,
+            Some(Action::Cancel) => {
+                s.overlay = Overlay::None;
+                if s.after_save.take().is_some() {
+                    info(s, "save cancelled: edits kept");
+                }
+            }
             Some(Action::Accept) => {
                 let path = text.trim().to_string();
                 if path.is_empty() {
                     s.overlay = Overlay::None;
+                    s.after_save = None;
                     error(s, "save cancelled: empty file name");
                 } else {
                     s.saving = Some(s.scenario.clone());
@@ -548,16 +582,26 @@ fn overlay_key(s: &mut State, k: &KeyEvent, cmds: &mut Vec<Command>) -> bool {
                 });
             } else {
                 s.saving = None;
+                s.after_save = None;
                 info(s, "not overwritten");
             }
             s.overlay = Overlay::None;
         }
         Overlay::ConfirmQuit => {
             s.overlay = Overlay::None;
-            if matches!(k.code, KeyCode::Char('y' | 'Y' | 'q' | 'Q')) {
-                quit(s, cmds);
-            } else {
-                info(s, "not quitting (Q quits at once)");
+            match k.code {
+                KeyCode::Char('y' | 'Y' | 'q' | 'Q') => quit(s, cmds),
+                KeyCode::Char('s') => save_then(s, AfterSave::Quit),
+                _ => info(s, "not quitting (Q quits at once)"),
+            }
+        }
+        Overlay::ConfirmLoad { name } => {
+            let name = name.clone();
+            s.overlay = Overlay::None;
+            match k.code {
+                KeyCode::Char('y' | 'Y') => load(s, name, cmds),
+                KeyCode::Char('s') => save_then(s, AfterSave::Load(name)),
+                _ => info(s, format!("{name} not loaded: edits kept")),
             }
         }
         Overlay::ConfirmExport { .. } => {
@@ -572,13 +616,32 @@ fn overlay_key(s: &mut State, k: &KeyEvent, cmds: &mut Vec<Command>) -> bool {
     true
 }
 
-/// A key in the picker; true when the picker closes.
-fn picker_key(
-    p: &mut Picker,
-    k: &KeyEvent,
-    cmds: &mut Vec<Command>,
-    loading: &mut Option<String>,
-) -> bool {
+/// What a key in the picker leads to.
+enum PickerOutcome {
+    /// The picker stays open.
+    Stay,
+    /// The picker closes.
+    Close,
+    /// Load this preset (the caller asks first when there are unsaved edits).
+    Load(String),
+}
+
+/// Ask the runtime to load preset `name` (replacing the scenario; an undoable step).
+fn load(s: &mut State, name: String, cmds: &mut Vec<Command>) {
+    s.loading = Some(name.clone());
+    cmds.push(Command::LoadPreset(name));
+}
+
+/// Open the save prompt; `then` follows a successful save.
+fn save_then(s: &mut State, then: AfterSave) {
+    s.after_save = Some(then);
+    s.overlay = Overlay::SavePrompt {
+        text: format!("{}-copy.toml", file_stem(&s.preset_name)),
+    };
+}
+
+/// A key in the picker.
+fn picker_key(p: &mut Picker, k: &KeyEvent) -> PickerOutcome {
     let listed = if p.list_keys {
         lookup(Section::PickerList, k)
     } else {
@@ -617,15 +680,13 @@ fn picker_key(
         Some(Action::ListKeys) => p.list_keys = !p.list_keys,
         Some(Action::Load) => {
             if let Some(e) = p.selected_entry() {
-                *loading = Some(e.name.clone());
-                cmds.push(Command::LoadPreset(e.name.clone()));
-                return true;
+                return PickerOutcome::Load(e.name.clone());
             }
         }
-        Some(Action::Close) => return true,
+        Some(Action::Close) => return PickerOutcome::Close,
         _ => {}
     }
-    false
+    PickerOutcome::Stay
 }
 
 /// The letter after `m` (set a mark at the cursor) or `'` (jump to it).
@@ -795,6 +856,7 @@ fn main_action(s: &mut State, action: Action, cmds: &mut Vec<Command>) {
             cmds.push(Command::ListPresets);
         }
         Action::Save => {
+            s.after_save = None;
             s.overlay = Overlay::SavePrompt {
                 text: format!("{}-copy.toml", file_stem(&s.preset_name)),
             };
@@ -866,24 +928,69 @@ fn with_display_of(mut prev: Scenario, cur: &Scenario) -> Scenario {
     prev
 }
 
+/// Go to `step` (undo or redo); returns the step that leaves (for the other stack). A load
+/// step restores the whole scenario (cursor and marks too) and where it came from.
+fn go_to(s: &mut State, step: Step, cmds: &mut Vec<Command>) -> Step {
+    let cur = s.scenario.clone();
+    match step.origin {
+        None => {
+            keep(
+                s,
+                FieldId::DeltaMin,
+                with_display_of(step.scenario, &cur),
+                cmds,
+            );
+            Step {
+                scenario: cur,
+                origin: None,
+            }
+        }
+        Some(o) => {
+            let leaving = Step {
+                scenario: cur,
+                origin: Some(Box::new(s.origin())),
+            };
+            s.preset_name = o.preset_name;
+            s.preset_source = o.preset_source;
+            s.saved = o.saved;
+            s.base_window = o.base_window;
+            s.traj_view = step.scenario.trajectory.view;
+            // The restored scenario's own cursor (keep() writes s.cursor into it).
+            s.cursor = super::state::plane_cursor(&step.scenario);
+            keep(s, FieldId::DeltaMin, step.scenario, cmds);
+            leaving
+        }
+    }
+}
+
 fn undo(s: &mut State, cmds: &mut Vec<Command>) {
     let Some(prev) = s.history.undo.pop() else {
         return info(s, "nothing to undo");
     };
-    let cur = s.scenario.clone();
-    s.history.redo.push(cur.clone());
-    keep(s, FieldId::DeltaMin, with_display_of(prev, &cur), cmds);
-    info(s, format!("undone ({} more)", s.history.undo.len()));
+    let load = prev.origin.is_some();
+    let leaving = go_to(s, prev, cmds);
+    s.history.redo.push(leaving);
+    let what = if load { "preset load undone" } else { "undone" };
+    info(s, format!("{what} ({} more)", s.history.undo.len()));
 }
 
 fn redo(s: &mut State, cmds: &mut Vec<Command>) {
     let Some(next) = s.history.redo.pop() else {
         return info(s, "nothing to redo");
     };
-    let cur = s.scenario.clone();
-    s.history.undo.push(cur.clone());
-    keep(s, FieldId::DeltaMin, with_display_of(next, &cur), cmds);
-    info(s, format!("redone ({} more)", s.history.redo.len()));
+    let load = next.origin.is_some();
+    let leaving = go_to(s, next, cmds);
+    s.history.undo.push(leaving);
+    let what = if load { "preset load redone" } else { "redone" };
+    info(s, format!("{what} ({} more)", s.history.redo.len()));
+}
+
+/// Push an undo step (the oldest goes beyond [`MAX_UNDO`]).
+fn push_undo(s: &mut State, step: Step) {
+    s.history.undo.push(step);
+    if s.history.undo.len() > MAX_UNDO {
+        s.history.undo.remove(0);
+    }
 }
 
 fn params_step(s: &mut State, dx: i8, dy: i8, coarse: bool, cmds: &mut Vec<Command>) {
@@ -1127,10 +1234,11 @@ fn apply(s: &mut State, id: FieldId, mut next: Scenario, cmds: &mut Vec<Command>
         error(s, format!("refused: {e}"));
         return false;
     }
-    s.history.undo.push(s.scenario.clone());
-    if s.history.undo.len() > MAX_UNDO {
-        s.history.undo.remove(0);
-    }
+    let step = Step {
+        scenario: s.scenario.clone(),
+        origin: None,
+    };
+    push_undo(s, step);
     s.history.redo.clear();
     keep(s, id, next, cmds);
     if let Some(n) = note {

@@ -64,8 +64,18 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
             Clear.render(r, buf);
             th.block(" Unsaved edits ", true).render(r, buf);
             Paragraph::new(
-                "The scenario has unsaved edits [+]. Quit anyway? (y/N; q again quits, s saves)",
+                "The scenario has unsaved edits [+]. Quit anyway? (y/N; q again quits, s saves first)",
             )
+            .wrap(Wrap { trim: true })
+            .render(inner(r), buf);
+        }
+        Overlay::ConfirmLoad { name } => {
+            let r = centered(area, 64, 5);
+            Clear.render(r, buf);
+            th.block(" Unsaved edits ", true).render(r, buf);
+            Paragraph::new(format!(
+                "The scenario has unsaved edits [+]. Load {name} anyway? (y/N; s saves first; u undoes a load)"
+            ))
             .wrap(Wrap { trim: true })
             .render(inner(r), buf);
         }
