@@ -97,8 +97,10 @@ fn the_parameters_pane_cycles_the_x_axis_to_the_gait_plane() {
         "Stability: omega vs amplitude",
         ">x             amplitude",
         " y             omega",
-        " amplitude.min 0.02",
-        " omega.max     2",
+        " x.min         0.02",
+        " y.max         2",
+        "amplitude (N m)",
+        "omega (rad/s)",
         "Floquet at delta 0.7, epsilon 0.02",
     ] {
         assert!(t.contains(want), "{want:?} missing:\n{t}");
@@ -226,7 +228,11 @@ fn render_takes_the_axes_and_the_legend_notes_missing_curves() {
     let t = String::from_utf8(o.stdout).unwrap();
     assert!(t.contains("Stability: body.c_psi vs epsilon"), "{t}");
     assert!(t.contains("(curves undefined here)"), "{t}");
-    assert!(t.contains(" body.c_psi.mi 0.001"), "{t}");
+    assert!(t.contains(" y.min         0.001"), "{t}");
+    assert!(
+        t.contains("body.c_psi (kg m2/s)"),
+        "the y title with its unit:\n{t}"
+    );
     // A bad axis typed on the command line is a usage error.
     let o = std::process::Command::new(env!("CARGO_BIN_EXE_sleigh-roll"))
         .args(["render", "--x", "amplitude:0.1:1"])
@@ -250,4 +256,59 @@ fn gait_plane_frame_snapshot() {
     .unwrap();
     let t = frame_text(&s, 120, 40, &opts());
     insta::assert_snapshot!("gait_plane_120x40_braille", t);
+}
+
+#[test]
+fn render_titles_both_axes_with_full_names_and_units() {
+    for size in ["120x40", "200x60"] {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_sleigh-roll"))
+            .args([
+                "render",
+                "--x",
+                "body.semi_major:0.1:0.2",
+                "--y",
+                "body.semi_minor:0.03:0.06",
+                "--set",
+                "chart.grid=[12,8]",
+                "--size",
+                size,
+            ])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let t = String::from_utf8(o.stdout).unwrap();
+        assert!(t.contains("body.semi_major (m)"), "{size}:\n{t}");
+        assert!(t.contains("body.semi_minor (m)"), "{size}:\n{t}");
+        // The legend's cursor names its coordinates.
+        assert!(
+            t.contains("+ semi_major 0.125, semi_minor 0.05"),
+            "{size}:\n{t}"
+        );
+        // The window rows sit under their axis row.
+        let rows: Vec<&str> = t.lines().collect();
+        let at = |p: &str| rows.iter().position(|l| l.contains(p)).unwrap();
+        assert_eq!(at("│ x.min"), at("│ x   ") + 1, "{t}");
+        assert_eq!(at("│ y.min"), at("│ y   ") + 1, "{t}");
+    }
+}
+
+#[test]
+fn axis_titles_shorten_by_the_documented_rule_and_stay_distinct() {
+    use sleigh_roll::app::axes::FIELDS;
+    use sleigh_roll::app::tui::view::plot::axis_title_fit;
+    let t = "body.semi_major (m)";
+    assert_eq!(axis_title_fit(t, 40, false), t);
+    assert_eq!(axis_title_fit(t, 15, false), "semi_major (m)");
+    assert_eq!(axis_title_fit(t, 8, false), "semi_ma…");
+    assert_eq!(axis_title_fit(t, 8, true), "semi_...");
+    // The group prefix can go because the last components are unique.
+    let mut leaves: Vec<&str> = FIELDS
+        .iter()
+        .map(|f| f.path.rsplit('.').next().unwrap())
+        .chain(["delta", "epsilon", "amplitude", "omega", "xi_bar"])
+        .collect();
+    let n = leaves.len();
+    leaves.sort_unstable();
+    leaves.dedup();
+    assert_eq!(leaves.len(), n, "field names' last components are distinct");
 }

@@ -65,8 +65,9 @@ fn every_layer_with_and_without_colour() {
             let heat = layer != LayerName::Stability;
             if heat {
                 // A viridis map: many cell colours, and the bar's tick labels in the text.
+                // (80x24: a plot of 7 rows under the y-axis title.)
                 let n = backgrounds(&ansi).len();
-                assert!(n >= 8, "{name} {w}x{h}: {n} background colours");
+                assert!(n >= 7, "{name} {w}x{h}: {n} background colours");
                 assert!(plain.contains(&format!("[{name}]")), "{name}");
             } else {
                 assert!(backgrounds(&ansi).is_empty(), "classes have no heat map");

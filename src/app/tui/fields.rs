@@ -138,11 +138,11 @@ pub const ALL: &[FieldSpec] = &[
     f(C3, "hill", "forcing.c3", "", 0.01),
     f(S3, "hill", "forcing.s3", "", 0.01),
     f(XAxis, "chart", "x", "", 1.0),
+    f(DeltaMin, "chart", "x.min", "", 0.05),
+    f(DeltaMax, "chart", "x.max", "", 0.05),
     f(YAxis, "chart", "y", "", 1.0),
-    f(DeltaMin, "chart", "delta.min", "", 0.05),
-    f(DeltaMax, "chart", "delta.max", "", 0.05),
-    f(EpsMin, "chart", "epsilon.min", "", 0.02),
-    f(EpsMax, "chart", "epsilon.max", "", 0.02),
+    f(EpsMin, "chart", "y.min", "", 0.02),
+    f(EpsMax, "chart", "y.max", "", 0.02),
     f(NDelta, "chart", "grid.delta", "", 10.0),
     f(NEps, "chart", "grid.epsilon", "", 10.0),
     f(Layer, "chart", "layer", "", 1.0),
@@ -171,17 +171,10 @@ pub fn visible(mode: Mode) -> Vec<FieldId> {
         .collect()
 }
 
-/// The field's label as shown: the window fields name their axis (`delta.min` on the default
-/// axes, `amplitude.min` on the gait plane, `body.c_psi.max`, ...).
-pub fn label(s: &Scenario, id: FieldId) -> String {
-    let (x, y) = s.axes();
-    match id {
-        DeltaMin => format!("{x}.min"),
-        DeltaMax => format!("{x}.max"),
-        EpsMin => format!("{y}.min"),
-        EpsMax => format!("{y}.max"),
-        _ => spec(id).label.to_string(),
-    }
+/// The field's label as shown: the window fields are `x.min`, `x.max`, `y.min`, `y.max`,
+/// listed under their axis row (`x`, `y`), which names the axis in full.
+pub fn label(_s: &Scenario, id: FieldId) -> String {
+    spec(id).label.to_string()
 }
 
 /// The nudge step of a field: a window field steps by 1/50 of its axis's window (the fixed

@@ -88,16 +88,17 @@ pub fn inner(r: Rect) -> Rect {
     Rect::new(r.x + 1, r.y + 1, r.width - 2, r.height - 2)
 }
 
-/// The plotting area of a plot drawn in `area` (minus the y gutter and the x tick row).
+/// The plotting area of a plot drawn in `area` (minus the y gutter, the y-axis title row at
+/// the top and the x tick row with the x-axis title at the bottom).
 pub fn plot_area(area: Rect) -> Rect {
-    if area.width <= Y_GUTTER + 2 || area.height < 3 {
+    if area.width <= Y_GUTTER + 2 || area.height < 4 {
         return Rect::new(area.x, area.y, 0, 0);
     }
     Rect::new(
         area.x + Y_GUTTER,
-        area.y,
+        area.y + 1,
         area.width - Y_GUTTER,
-        area.height - 1,
+        area.height - 2,
     )
 }
 

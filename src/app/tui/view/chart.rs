@@ -132,6 +132,18 @@ impl Fill for ChartFill<'_> {
     }
 }
 
+/// The unit of an axis as the Parameters pane writes it (ASCII: `kg m2/s`), "" when
+/// nondimensional.
+pub fn axis_unit(a: crate::app::axes::Axis) -> String {
+    use crate::app::axes::Axis;
+    match a {
+        Axis::Amplitude => "N m".into(),
+        Axis::Omega => "rad/s".into(),
+        Axis::Field(f) => f.unit.replace('²', "2").replace('³', "3"),
+        _ => String::new(),
+    }
+}
+
 /// Points where xi_bar changes sign between grid neighbours (linear interpolation).
 pub fn xi_bar_zero_locus(c: &ChartData) -> Vec<(f64, f64)> {
     let mut out = Vec::new();
@@ -182,8 +194,17 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
     } else {
         0
     };
-    let plot_r = Rect::new(r.x, r.y, r.width - bar_w, r.height - 1);
-    let legend_r = Rect::new(r.x, r.y + r.height - 1, r.width, 1);
+    // The legend: one line, or two when it does not fit on one and the pane is tall enough;
+    // entries are never cut (the ones that do not fit give way to a `more` marker).
+    let legend_lines = legend_layout(
+        legend(state, chart, th),
+        r.width as usize,
+        if r.height >= 14 { 2 } else { 1 },
+        th.marker == Marker::Ascii,
+    );
+    let lh = legend_lines.len().max(1) as u16;
+    let plot_r = Rect::new(r.x, r.y, r.width - bar_w, r.height - lh);
+    let legend_r = Rect::new(r.x, r.y + r.height - lh, r.width, lh);
     let [x0, x1] = sc.axis_window(0);
     let [y0, y1] = sc.axis_window(1);
     let (x, y) = ((x0, x1), (y0, y1));
@@ -276,10 +297,15 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
         color: Color::White,
         ch: '+',
     });
+    let (x_title, y_title) = (
+        plot::axis_title(ax.name(), &axis_unit(ax)),
+        plot::axis_title(ay.name(), &axis_unit(ay)),
+    );
     let p = Plot {
         x,
         y,
-        x_label: ax.name(),
+        x_label: &x_title,
+        y_label: &y_title,
         items,
         axes: true,
     };
@@ -297,22 +323,83 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
         };
         plot::message(buf, plot_r, &msg);
     }
-    // Legend: shortened until it fits (the locus glyph itself shows the dots; then single
-    // spaces).
-    let mut spans = legend(state, chart, th);
-    let width = |sp: &[Span]| sp.iter().map(|s| s.content.chars().count()).sum::<usize>();
-    let w = legend_r.width as usize;
-    for (from, to) in [(" dotted", ""), ("  ", " "), (" edge", "")] {
-        if width(&spans) > w {
-            for sp in spans.iter_mut() {
-                sp.content = sp.content.replace(from, to).into();
+    let lines: Vec<Line> = legend_lines.into_iter().map(Line::from).collect();
+    Paragraph::new(lines).render(legend_r, buf);
+}
+
+fn spans_width(sp: &[Span]) -> usize {
+    sp.iter().map(|s| s.content.chars().count()).sum()
+}
+
+/// Lay the legend's spans out in at most `max_lines` lines of `width`: first shortened
+/// (the locus glyph itself shows the dots, then single spaces, then `edge` goes); then, on
+/// two lines, wrapped between entries; what still does not fit is dropped entry by entry
+/// before the cursor (the last entry, always kept) with a `more` marker in its place.
+/// Entries (a glyph and its text) end with two spaces; no entry is ever cut.
+fn legend_layout(
+    mut spans: Vec<Span<'static>>,
+    width: usize,
+    max_lines: usize,
+    ascii: bool,
+) -> Vec<Vec<Span<'static>>> {
+    if spans_width(&spans) <= width {
+        return vec![spans];
+    }
+    // Entries: runs of spans up to one ending with the separator.
+    let entries = |spans: &[Span<'static>], sep: &str| {
+        let mut out: Vec<Vec<Span<'static>>> = vec![Vec::new()];
+        for sp in spans {
+            out.last_mut().expect("one entry").push(sp.clone());
+            if sp.content.ends_with(sep) {
+                out.push(Vec::new());
             }
         }
+        out.retain(|e| !e.is_empty());
+        out
+    };
+    let shorten = |spans: &mut Vec<Span<'static>>, from: &str, to: &str| {
+        for sp in spans.iter_mut() {
+            sp.content = sp.content.replace(from, to).into();
+        }
+    };
+    shorten(&mut spans, " dotted", "");
+    if spans_width(&spans) <= width {
+        return vec![spans];
     }
-    if width(&spans) > w {
-        spans.retain(|sp| !sp.content.starts_with('['));
+    let spaced = spans.clone();
+    for (from, to) in [("  ", " "), (" edge", "")] {
+        shorten(&mut spans, from, to);
+        if spans_width(&spans) <= width {
+            return vec![spans];
+        }
     }
-    Paragraph::new(Line::from(spans)).render(legend_r, buf);
+    if max_lines >= 2 {
+        // Wrap between entries (with their double spaces).
+        let mut lines: Vec<Vec<Span<'static>>> = vec![Vec::new()];
+        for e in entries(&spaced, "  ") {
+            let cur = lines.last().expect("a line");
+            if !cur.is_empty() && spans_width(cur) + spans_width(&e) > width + 2 {
+                lines.push(Vec::new());
+            }
+            lines.last_mut().expect("a line").extend(e);
+        }
+        if lines.len() <= max_lines && lines.iter().all(|l| spans_width(l) <= width + 2) {
+            return lines;
+        }
+    }
+    // One line: drop whole entries before the cursor, marking that there is more.
+    let mut es = entries(&spans, " ");
+    let cursor = es.pop().unwrap_or_default();
+    let more = Span::raw(if ascii { "...more " } else { "\u{2026}more " });
+    loop {
+        let mut line: Vec<Span<'static>> = es.iter().flatten().cloned().collect();
+        line.push(more.clone());
+        line.extend(cursor.iter().cloned());
+        if spans_width(&line) <= width || es.is_empty() {
+            return vec![line];
+        }
+        es.pop();
+    }
 }
 
 fn legend(state: &State, chart: Option<&ChartData>, th: &Theme) -> Vec<Span<'static>> {
@@ -322,7 +409,10 @@ fn legend(state: &State, chart: Option<&ChartData>, th: &Theme) -> Vec<Span<'sta
         Marker::HalfBlock => ("\u{2588}", "\u{2580}", "\u{2588} \u{2588}"),
     };
     let (cd, ce) = state.cursor;
-    let cur = format!("+ ({}, {})", num(cd), num(ce));
+    // The cursor names its coordinates (x first), by their last path component.
+    let (ax0, ay0) = state.scenario.axes();
+    let leaf = |a: crate::app::axes::Axis| a.name().rsplit('.').next().unwrap_or("").to_string();
+    let cur = format!("+ {} {}, {} {}", leaf(ax0), num(cd), leaf(ay0), num(ce));
     let sleigh = state.scenario.mode == Mode::Sleigh;
     let overlays = &state.scenario.chart.overlays;
     let spec = LayerSpec::of(state.scenario.chart.layer);

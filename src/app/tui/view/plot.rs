@@ -72,12 +72,45 @@ pub struct Plot<'a> {
     pub x: (f64, f64),
     /// y range.
     pub y: (f64, f64),
-    /// x-axis name (bottom-left corner).
+    /// x-axis title (name and unit; right-aligned on the tick row, see [`axis_title`]).
     pub x_label: &'a str,
+    /// y-axis title (on the row above the plotting area, left-aligned).
+    pub y_label: &'a str,
     /// Items.
     pub items: Vec<Item<'a>>,
     /// Draw tick labels (false for tiny inset plots).
     pub axes: bool,
+}
+
+/// An axis title: the full name and the unit in parentheses, `body.semi_major (m)`,
+/// `amplitude (N m)`, `delta` (no unit when nondimensional).
+pub fn axis_title(name: &str, unit: &str) -> String {
+    if unit.is_empty() {
+        name.to_string()
+    } else {
+        format!("{name} ({unit})")
+    }
+}
+
+/// An axis title shortened to `width` columns by one documented rule that keeps the names
+/// of different fields distinct: first the group prefix goes (`body.semi_major (m)` ->
+/// `semi_major (m)`; the last component of every field path is unique), then the unit, and
+/// only then is the name cut at its end with an ellipsis.
+pub fn axis_title_fit(title: &str, width: usize, ascii: bool) -> String {
+    let fits = |s: &str| s.chars().count() <= width;
+    if fits(title) {
+        return title.to_string();
+    }
+    let (name, unit) = match title.find(" (") {
+        Some(i) => (&title[..i], &title[i..]),
+        None => (title, ""),
+    };
+    let leaf = name.rsplit('.').next().unwrap_or(name);
+    let short = format!("{leaf}{unit}");
+    if fits(&short) {
+        return short;
+    }
+    super::ellipsize(leaf, width, ascii)
 }
 
 /// Subpixel resolution of a plotting rectangle for a marker.
@@ -174,8 +207,37 @@ pub fn draw(buf: &mut Buffer, area: Rect, plot: &Plot, th: &Theme) {
             put_str(buf, start, row, &s, r.x + r.width, label_style);
             next_free = start + s.len() as u16 + 1;
         }
-        let name: String = plot.x_label.chars().take(Y_GUTTER as usize - 1).collect();
-        put_str(buf, area.x, row, &name, r.x, th.style(Color::White));
+        // The y title above the plot, the x title at the right end of the tick row; the
+        // ticks leave room for it (drawn over them, then the ticks it covered cleared).
+        let title_style = th.style(Color::White);
+        let ascii = th.marker == Marker::Ascii;
+        let y_title = axis_title_fit(plot.y_label, area.width as usize, ascii);
+        put_str(
+            buf,
+            area.x,
+            area.y,
+            &y_title,
+            area.x + area.width,
+            title_style,
+        );
+        if !plot.x_label.is_empty() {
+            let x_title = axis_title_fit(plot.x_label, r.width as usize, ascii);
+            let w = x_title.chars().count() as u16;
+            let start = (r.x + r.width).saturating_sub(w);
+            // Clear the tick labels the title would cut (a whole label or nothing).
+            let mut cx = start.saturating_sub(1);
+            while cx > r.x {
+                let blank = buf.cell((cx, row)).is_none_or(|c| c.symbol() == " ");
+                if blank {
+                    break;
+                }
+                if let Some(c) = buf.cell_mut((cx, row)) {
+                    c.set_char(' ');
+                }
+                cx -= 1;
+            }
+            put_str(buf, start, row, &x_title, r.x + r.width, title_style);
+        }
     }
     match th.marker {
         Marker::Ascii => draw_ascii(buf, r, plot, th, true),

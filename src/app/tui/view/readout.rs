@@ -603,6 +603,7 @@ fn unit_circle(rd: &Readout, r: Rect, buf: &mut Buffer, th: &Theme) {
         x: xr,
         y: yr,
         x_label: "",
+        y_label: "",
         items: vec![
             Item::Line {
                 pts: vec![(xr.0, 0.0), (xr.1, 0.0)],

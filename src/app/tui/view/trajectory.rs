@@ -139,10 +139,14 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
     let mut all: Vec<(f64, f64)> = Vec::new();
     let mut legend: Vec<Span> = Vec::new();
     let mut short_legend: Vec<Span> = Vec::new();
-    let x_label;
+    let (x_label, y_label);
     match view {
         TrajView::Time | TrajView::Phase => {
-            x_label = if view == TrajView::Time { "tau" } else { "psi" };
+            (x_label, y_label) = if view == TrajView::Time {
+                ("tau", "psi (rad)")
+            } else {
+                ("psi (rad)", "dpsi/dtau (rad)")
+            };
             for (s, m) in series.iter().zip(models) {
                 if m == TrajectoryModel::Nonlinear && !sleigh {
                     continue;
@@ -189,7 +193,7 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
             }
         }
         TrajView::Figure8 => {
-            x_label = "u m/s";
+            (x_label, y_label) = ("u (m/s)", "thetadot (rad/s)");
             if let Some(p) = state.readout.ok().and_then(|r| r.physical) {
                 let pts: Vec<(f64, f64)> = (0..=128)
                     .map(|k| {
@@ -253,6 +257,7 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
         x,
         y,
         x_label,
+        y_label,
         items,
         axes: true,
     };
