@@ -1177,3 +1177,35 @@ fn quitting_s_saves_first_then_quits() {
     let (s, cmds) = feed(s, [Event::Saved(Ok("x.toml".into()))]);
     assert!(s.quit && cmds.contains(&Command::Quit));
 }
+
+#[test]
+fn the_message_log_keeps_every_message_in_full_and_long_errors_open_it() {
+    let s = settled(hill());
+    let (s, _) = feed(s, [ch('u'), ch('m'), key(KeyCode::Esc)]);
+    assert_eq!(s.log.len(), 3, "{:?}", s.log);
+    assert_eq!(s.log[0].text, "nothing to undo");
+    let (s, _) = feed(s, [ch('!')]);
+    assert!(matches!(s.overlay, Overlay::Messages { .. }));
+    let t = sleigh_roll::app::tui::worker::frame_text(&s, 120, 40, &Default::default());
+    assert!(
+        t.contains("nothing to undo") && t.contains("Messages 3 of 3"),
+        "{t}"
+    );
+    let (s, _) = feed(s, [ch('k'), ch('x')]);
+    assert_eq!(s.overlay, Overlay::None, "other keys close it");
+    // A long error (a preset parse error) opens the log with it in full.
+    let long = format!(
+        "bad.toml:3:1: {}",
+        "chart.grid must be [N_delta, N_epsilon] ".repeat(4)
+    );
+    let (s, _) = feed(s, [Event::PresetLoaded(Err(long.clone()))]);
+    assert!(matches!(s.overlay, Overlay::Messages { .. }));
+    assert_eq!(s.log.last().unwrap().text, long);
+    let t = sleigh_roll::app::tui::worker::frame_text(&s, 120, 40, &Default::default());
+    let words = long.split_whitespace().count();
+    let shown: usize = t.matches("N_epsilon]").count();
+    assert!(
+        shown >= 4,
+        "every part of the error is shown ({words} words):\n{t}"
+    );
+}

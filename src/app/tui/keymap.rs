@@ -40,6 +40,8 @@ impl Section {
 pub enum Action {
     /// Open the help.
     Help,
+    /// Open the message log.
+    Messages,
     /// Quit (asks when there are unsaved edits).
     Quit,
     /// Quit at once.
@@ -230,6 +232,12 @@ use Section as S;
 /// Every key of the explorer, in help order.
 pub const BINDINGS: &[Binding] = &[
     b(S::Main, "?", "this help", &[(c('?'), A::Help)]),
+    b(
+        S::Main,
+        "!",
+        "message log: every status message and error in full",
+        &[(c('!'), A::Messages)],
+    ),
     b(
         S::Main,
         "q",
@@ -472,7 +480,7 @@ pub const BINDINGS: &[Binding] = &[
     b(
         S::Help,
         "j k / arrows / PageUp PageDown",
-        "scroll this help; any other key closes it",
+        "scroll this help or the message log; any other key closes it",
         &[
             (c('j'), A::Scroll(1)),
             (c('k'), A::Scroll(-1)),

@@ -156,6 +156,12 @@ pub enum Overlay {
         /// The preset to load (name or path).
         name: String,
     },
+    /// The message log (`!`): every status message and error of the session in full, newest
+    /// last, scrolled by `first` lines; also opened for an error too long for the status line.
+    Messages {
+        /// First line shown (`usize::MAX`: the end).
+        first: usize,
+    },
     /// Export files exist: overwrite them?
     ConfirmExport {
         /// The existing targets.
@@ -224,6 +230,9 @@ pub struct Message {
     /// Serial number (a timer for an older message does not clear a newer one).
     pub id: u64,
 }
+
+/// Most messages the log keeps (the oldest go first).
+pub const MAX_LOG: usize = 500;
 
 /// Seconds a status message stays (unless a key clears it sooner).
 pub const MESSAGE_SECONDS: u64 = 5;
@@ -322,6 +331,8 @@ pub struct State {
     pub edit: Option<String>,
     /// Status message.
     pub message: Option<Message>,
+    /// Every message of the session, newest last (at most [`MAX_LOG`]).
+    pub log: Vec<Message>,
     /// Chart cursor (x, y) on the chart's axes (delta, epsilon by default), always inside the
     /// chart window. Its delta and epsilon, where they are axes, are the scenario's cursor.
     pub cursor: (f64, f64),
@@ -377,6 +388,7 @@ impl State {
             params_first: 0,
             edit: None,
             message: None,
+            log: Vec::new(),
             chart: Slot::default(),
             progress: ChartProgress::default(),
             curves: Slot::default(),

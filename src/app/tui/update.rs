@@ -240,12 +240,32 @@ fn recompute_point(s: &mut State, cmds: &mut Vec<Command>) {
 
 fn say(s: &mut State, text: String, error: bool) {
     s.message_seq += 1;
-    s.message = Some(Message {
+    let m = Message {
         text,
         error,
         id: s.message_seq,
-    });
+    };
+    s.log.push(m.clone());
+    if s.log.len() > super::state::MAX_LOG {
+        s.log.remove(0);
+    }
+    // An error too long for the status line opens the log at its end (any key closes it);
+    // not while typing or in the Parameters pane, which shows its refusals wrapped.
+    let room = (s.size.0 as usize).saturating_sub(STATUS_HEAD);
+    if error
+        && m.text.chars().count() + 2 > room
+        && s.overlay == Overlay::None
+        && s.edit.is_none()
+        && s.focus == Focus::Chart
+    {
+        s.overlay = Overlay::Messages { first: usize::MAX };
+    }
+    s.message = Some(m);
 }
+
+/// Columns the status line gives the preset name, mode and chart status before a message
+/// (an estimate for deciding when an error needs the log popup).
+const STATUS_HEAD: usize = 40;
 
 fn info(s: &mut State, text: impl Into<String>) {
     say(s, text.into(), false);
@@ -377,6 +397,7 @@ fn transition(mut s: State, ev: Event) -> (State, Vec<Command>) {
             n.point_gen = pg;
             n.timings = timings;
             n.message_seq = seq;
+            n.log = std::mem::take(&mut s.log);
             // Keep the old pictures visible (marked stale) until the new ones arrive.
             n.chart.value = s.chart.value.take();
             n.curves.value = s.curves.value.take();
@@ -526,6 +547,16 @@ fn key(s: &mut State, k: KeyEvent, cmds: &mut Vec<Command>) {
 fn overlay_key(s: &mut State, k: &KeyEvent, cmds: &mut Vec<Command>) -> bool {
     match &mut s.overlay {
         Overlay::None => return false,
+        Overlay::Messages { first } => match lookup(Section::Help, k) {
+            Some(Action::Scroll(n)) => {
+                let last = s.log.len().saturating_sub(1);
+                *first = (*first)
+                    .min(last)
+                    .saturating_add_signed(n as isize)
+                    .min(last)
+            }
+            _ => s.overlay = Overlay::None,
+        },
         Overlay::Help { first } => match lookup(Section::Help, k) {
             Some(Action::Scroll(n)) => *first = first.saturating_add_signed(n as isize),
             _ => {
@@ -780,6 +811,7 @@ pub fn builtin_entries() -> Vec<PresetEntry> {
 fn main_action(s: &mut State, action: Action, cmds: &mut Vec<Command>) {
     match action {
         Action::Help => s.overlay = Overlay::Help { first: 0 },
+        Action::Messages => s.overlay = Overlay::Messages { first: usize::MAX },
         Action::Quit => request_quit(s, cmds),
         Action::QuitNow => quit(s, cmds),
         Action::Focus => {

@@ -250,10 +250,19 @@ fn status(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
     let mut spans = vec![Span::styled(head, th.bold()), Span::raw(mid)];
     let ascii = th.marker == super::Marker::Ascii;
     match &state.message {
-        Some(m) => spans.push(Span::styled(
-            ellipsize(&format!("| {} ", m.text), room, ascii),
-            th.style(if m.error { Color::Red } else { Color::Green }),
-        )),
+        Some(m) => {
+            // A message cut to fit says where the rest is.
+            let full = format!("| {} ", m.text);
+            let text = if full.chars().count() > room && room > 20 {
+                format!("{}(! log)", ellipsize(&full, room - 7, ascii))
+            } else {
+                ellipsize(&full, room, ascii)
+            };
+            spans.push(Span::styled(
+                text,
+                th.style(if m.error { Color::Red } else { Color::Green }),
+            ))
+        }
         None => {
             // The longest key hint that fits beside the timings; while typing, the longest
             // that fits at all (the timings go first, never the field's valid range).
