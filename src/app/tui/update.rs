@@ -249,17 +249,6 @@ fn say(s: &mut State, text: String, error: bool) {
     if s.log.len() > super::state::MAX_LOG {
         s.log.remove(0);
     }
-    // An error too long for the status line opens the log at its end (any key closes it);
-    // not while typing or in the Parameters pane, which shows its refusals wrapped.
-    let room = (s.size.0 as usize).saturating_sub(STATUS_HEAD);
-    if error
-        && m.text.chars().count() + 2 > room
-        && s.overlay == Overlay::None
-        && s.edit.is_none()
-        && s.focus == Focus::Chart
-    {
-        s.overlay = Overlay::Messages { first: usize::MAX };
-    }
     s.message = Some(m);
 }
 
@@ -409,6 +398,12 @@ fn transition(mut s: State, ev: Event) -> (State, Vec<Command>) {
         }
         Event::PresetLoaded(Err(e)) => {
             s.loading = None;
+            // A load error too long for the status line (a preset parse error) opens the log
+            // at its end; any key closes it.
+            let room = (s.size.0 as usize).saturating_sub(STATUS_HEAD);
+            if e.chars().count() + 2 > room && s.overlay == Overlay::None {
+                s.overlay = Overlay::Messages { first: usize::MAX };
+            }
             error(&mut s, e)
         }
         Event::Saved(Ok(path)) => {
