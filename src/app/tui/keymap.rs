@@ -40,6 +40,8 @@ impl Section {
 pub enum Action {
     /// Open the help.
     Help,
+    /// Open the message log.
+    Messages,
     /// Quit (asks when there are unsaved edits).
     Quit,
     /// Quit at once.
@@ -232,8 +234,14 @@ pub const BINDINGS: &[Binding] = &[
     b(S::Main, "?", "this help", &[(c('?'), A::Help)]),
     b(
         S::Main,
+        "!",
+        "message log: every status message and error in full",
+        &[(c('!'), A::Messages)],
+    ),
+    b(
+        S::Main,
         "q",
-        "quit (with unsaved edits: asks y/N; q again quits)",
+        "quit (with unsaved edits: asks y/N; q again quits, s saves first)",
         &[(c('q'), A::Quit)],
     ),
     b(
@@ -347,7 +355,7 @@ pub const BINDINGS: &[Binding] = &[
     b(
         S::Main,
         "p",
-        "preset picker (built-ins and ./*.toml)",
+        "preset picker; with unsaved edits a load asks (y/N, s saves first)",
         &[(c('p'), A::Picker)],
     ),
     b(
@@ -365,7 +373,7 @@ pub const BINDINGS: &[Binding] = &[
     b(
         S::Main,
         "u / Ctrl-R",
-        "undo / redo a parameter edit",
+        "undo / redo a parameter edit or a preset load",
         &[(c('u'), A::Undo), (ctrl('r'), A::Redo)],
     ),
     b(
@@ -472,7 +480,7 @@ pub const BINDINGS: &[Binding] = &[
     b(
         S::Help,
         "j k / arrows / PageUp PageDown",
-        "scroll this help; any other key closes it",
+        "scroll this help or the message log; any other key closes it",
         &[
             (c('j'), A::Scroll(1)),
             (c('k'), A::Scroll(-1)),
