@@ -166,7 +166,11 @@ fn status_messages_end_in_an_ellipsis_and_typing_shows_the_range() {
     for (m, dots) in [(Marker::Ascii, "..."), (Marker::Braille, "\u{2026}")] {
         let t = frame_text(&s, 80, 24, &opts(m));
         let last = t.lines().last().unwrap();
-        assert!(last.trim_end().ends_with(dots), "{last:?}");
+        // Cut with an ellipsis, and the message log holds the rest.
+        assert!(
+            last.trim_end().ends_with(&format!("{dots}(! log)")),
+            "{last:?}"
+        );
         assert_eq!(last.chars().count(), 80);
     }
     // Typing a value: the hint names Enter / Esc and the field's valid range.

@@ -493,8 +493,9 @@ fn continuation_grid(epsilon_max: f64, samples: usize) -> (Vec<f64>, Vec<bool>) 
 
 /// Indicator evaluations per tongue and continuation value assumed by [`curves_cost`]
 /// (the built-in presets' defaults spend 0.9 to 2.8 times the estimate at 40, measured in
-/// tests/analysis_budget.rs; 120 leaves a margin).
-const EVALS_PER_VALUE: f64 = 120.0;
+/// tests/analysis_budget.rs; at 120 fig9's small-epsilon window, [0, 0.02], spent 1.02 times
+/// it, the rest 0.29 to 0.79: 132 keeps every preset below its estimate).
+const EVALS_PER_VALUE: f64 = 132.0;
 
 /// A-priori estimate of the Magnus steps of [`transition_curves_within`] (before any work): per
 /// tongue, the continuation values times [`EVALS_PER_VALUE`] times the a-priori steps of one
