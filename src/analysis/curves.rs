@@ -494,8 +494,14 @@ fn continuation_grid(epsilon_max: f64, samples: usize) -> (Vec<f64>, Vec<bool>) 
 /// Indicator evaluations per tongue and continuation value assumed by [`curves_cost`]
 /// (the built-in presets' defaults spend 0.9 to 2.8 times the estimate at 40, measured in
 /// tests/analysis_budget.rs; at 120 fig9's small-epsilon window, [0, 0.02], spent 1.02 times
-/// it, the rest 0.29 to 0.79: 132 keeps every preset below its estimate).
+/// it, the rest 0.29 to 0.79).
 const EVALS_PER_VALUE: f64 = 132.0;
+
+/// Indicator evaluations per tongue independent of the continuation grid (the tip's
+/// bisection in epsilon and its peak searches), assumed by [`curves_cost`]: they dominate a
+/// small-epsilon window such as fig9's [0, 0.02], where the grid-proportional term alone was
+/// 0.85 times what the defaults spent (tests/analysis_budget.rs).
+const EVALS_PER_TONGUE: f64 = 300.0;
 
 /// A-priori estimate of the Magnus steps of [`transition_curves_within`] (before any work): per
 /// tongue, the continuation values times [`EVALS_PER_VALUE`] times the a-priori steps of one
@@ -517,7 +523,7 @@ pub fn curves_cost(source: &EquationSource, epsilon_max: f64, samples: usize, n_
                 Some(integrate::precise_steps(&Coefficients::of(&p.equation)) as f64)
             })
             .fold(4.0f64, f64::max);
-        total += grid.len() as f64 * EVALS_PER_VALUE * worst;
+        total += (grid.len() as f64 * EVALS_PER_VALUE + EVALS_PER_TONGUE) * worst;
     }
     total
 }

@@ -18,6 +18,9 @@ use crossterm::event::{
 };
 
 /// An input to [`update`].
+// A loaded scenario (with its print title and caption) makes the largest variant ~550 bytes;
+// events are moved a few times per key press or finished job, so boxing would buy nothing.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq)]
 pub enum Event {
     /// A key press.
