@@ -1,5 +1,5 @@
 //! A ratatui backend that writes fewer bytes per frame than `CrosstermBackend` for the same
-//! cells (issue 8: bytes per cursor move, which matter over SSH).
+//! cells (bytes per cursor move matter over SSH).
 //!
 //! ratatui's diffing already sends only the cells that changed; how they are written is up to
 //! the backend. `CrosstermBackend` positions every run of changed cells with an absolute

@@ -1,4 +1,4 @@
-//! The interactive explorer (issue 4): state / update / view, background workers.
+//! The interactive explorer: state / update / view, background workers.
 //!
 //! - [`state`]: everything the screen shows, as plain data ([`state::State`]).
 //! - [`update`]: the pure transition `update(state, event) -> (state', commands)`.
