@@ -6,18 +6,14 @@
 //! server allows, whatever they are.
 
 use super::limits::{SERVED_MAX_GRID_POINTS, SERVED_MAX_PERIODS, SERVED_MAX_TRAJECTORY_STEPS};
-use crate::analysis::integrate::rk4_step_bound;
+use crate::analysis::response::simulate_steps;
 use crate::app::scenario::Scenario;
 use crate::app::tui::engine::{
     ChartData, ChartRequest, CurveSample, Engine, JobError, Progress, Readout, SAMPLES_PER_PERIOD,
     TrajectoryData,
 };
-use std::f64::consts::TAU;
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
-
-/// The largest number of RK4 steps `analysis::response::simulate` takes per sample interval.
-const MAX_RK4_SUBSTEPS: f64 = 1e5;
 
 /// An engine that refuses work beyond the served sessions' budget and passes the rest on.
 pub struct Budgeted {
@@ -42,20 +38,13 @@ pub fn chart_refusal(n_delta: usize, n_epsilon: usize) -> Option<String> {
     })
 }
 
-/// The RK4 steps of the two linear trajectories (homogeneous and forced) at (x, y), as
-/// `analysis::response::simulate` takes them.
+/// The RK4 steps of the two linear trajectories (homogeneous and forced) at (x, y):
+/// [`simulate_steps`] of each.
 pub fn trajectory_steps(scenario: &Scenario, x: f64, y: f64) -> Result<f64, String> {
     let plane = crate::app::axes::Plane::new(scenario).map_err(|e| e.to_string())?;
     let pe = plane.equation_at(x, y).map_err(|e| e.to_string())?;
-    let dt = TAU / SAMPLES_PER_PERIOD as f64;
-    let bound = rk4_step_bound(&pe.equation);
-    let sub = if bound.is_finite() && bound > 0.0 {
-        (dt / bound).ceil().clamp(1.0, MAX_RK4_SUBSTEPS)
-    } else {
-        MAX_RK4_SUBSTEPS
-    };
-    let samples = scenario.trajectory.periods as f64 * SAMPLES_PER_PERIOD as f64;
-    Ok(2.0 * samples * sub)
+    let periods = scenario.trajectory.periods;
+    Ok(2.0 * simulate_steps(&pe.equation, periods, SAMPLES_PER_PERIOD))
 }
 
 /// Why the trajectory at (x, y) is refused, if it is.
