@@ -394,8 +394,15 @@ fn without_allow_save_s_and_e_say_so_leave_the_hint_bar_and_sftp_is_refused() {
     let server = Server::start_in(dir.clone(), key.clone(), CHEAP);
     let before = names(&dir.0);
     let mut c = Client::spawn(&server.ssh_args(&key), 120, 40);
-    assert!(c.wait_for(LONG, ready).is_some(), "{}", c.contents());
-    let screen = c.contents();
+    // The first frame can arrive in pieces: wait for the hint bar (the last row) too.
+    let screen = c
+        .wait_for(LONG, |t| ready(t) && t.contains("p presets"))
+        .map(|_| {
+            // and let the rest of that frame arrive before reading what the bar does not say.
+            std::thread::sleep(Duration::from_millis(500));
+            c.contents()
+        })
+        .unwrap_or_else(|| panic!("{}", c.contents()));
     assert!(
         screen.contains("p presets") && !screen.contains("s save") && !screen.contains("e export"),
         "{screen}"
