@@ -119,7 +119,9 @@ pub fn upright_branch(
             if next >= 1.0 {
                 best_r = best_r.min(run.at.r);
             }
-            ds *= 0.5;
+            // Halve the step actually tried (a step cut at s = 1 is shorter than ds; halving
+            // ds alone could retry the same corrector).
+            ds = 0.5 * (next - s);
             if ds < MIN_STEP || budget == 0 {
                 return Err(fail(s, best_r));
             }

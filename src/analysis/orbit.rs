@@ -62,10 +62,12 @@ pub fn jacobian_radius(body: &Body, gait: Gait, t: f64, y: &State) -> f64 {
     if r.is_finite() { r } else { f64::INFINITY }
 }
 
-/// h rho(J) allowed per step a priori (the order-8 method is stable for |h lambda| up to about
-/// 6 on the negative real axis and 4.8 on the imaginary one; accuracy, not stability, decides
-/// beyond this, through [`STEP_CHECK`]).
-pub const STEP_RADIUS: f64 = 1.5;
+/// h rho(J) allowed per step a priori. The stiffest mode of `eq:full` is the yaw damping (a
+/// real eigenvalue, about -26 /s for the default body), and the order-8 method's amplification
+/// |R(z)| on the negative real axis is 0.013 at z = -4 (exp(-4) = 0.018; stable to about -6.3);
+/// on the imaginary axis |R(4i)| = 0.977 (stable to about 5.9i). Accuracy, not stability, decides
+/// beyond this, through [`STEP_CHECK`].
+pub const STEP_RADIUS: f64 = 4.0;
 
 /// Nondimensional max-norm change of y(0) under the period map with twice the steps below
 /// which the step count is accepted ([`solve`]).
@@ -74,7 +76,7 @@ pub const STEP_CHECK: f64 = 1e-10;
 /// Most steps per period.
 pub const MAX_STEPS: usize = 16384;
 
-/// Steps per period for `gait`: at least `min_steps`, and enough that h rho(J) <= 1 at the
+/// Steps per period for `gait`: at least `min_steps`, and enough that h rho(J) <= [`STEP_RADIUS`] at the
 /// reference states `refs` and at rest (rho(J) the spectral radius of the Jacobian; the yaw
 /// mode of the default body decays at about 26 /s). A multiple of 8, at most [`MAX_STEPS`].
 pub fn steps_for(body: &Body, gait: Gait, refs: &[State], min_steps: usize) -> usize {
