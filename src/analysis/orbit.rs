@@ -19,9 +19,10 @@ use super::floquet::{Class, Complex};
 use super::hill::HillEquation;
 use super::response;
 use crate::model::body::Body;
+use crate::model::full::StageForcing;
 use crate::model::full::{self, PSI, PSI_DOT, State, U};
 use crate::model::limit_cycle::{Gait, LimitCycle};
-use crate::numerics::rk8::rk8_step;
+use crate::numerics::rk8::{rk8_step, rk8_step_staged};
 use crate::numerics::roots::brent;
 use nalgebra::{Matrix4, Vector4};
 use std::f64::consts::TAU;
@@ -222,10 +223,11 @@ pub fn period_map(body: &Body, gait: Gait, t0: f64, y0: &State, steps: usize) ->
 /// `n` steps of the state from t = t0, with `steps` steps per period.
 pub fn advance(body: &Body, gait: Gait, t0: f64, y0: &State, n: usize, steps: usize) -> State {
     let dt = TAU / gait.omega / steps as f64;
-    let mut f = |t: f64, y: &State| full::field(body, gait, t, y);
+    let mut forcing = StageForcing::new(gait.omega, dt);
+    let mut f = |i: usize, t: f64, y: &State| full::field_forced(body, gait, forcing.at(i, t), y);
     let mut y = *y0;
     for k in 0..n {
-        y = rk8_step(&mut f, t0 + k as f64 * dt, &y, dt);
+        y = rk8_step_staged(&mut f, t0 + k as f64 * dt, &y, dt);
     }
     y
 }
@@ -247,14 +249,17 @@ pub fn mirror(body: &Body, gait: Gait, y0: &State, steps: usize) -> State {
 /// differ by less than the sampling error).
 pub fn max_abs_psi(body: &Body, gait: Gait, y0: &State, steps: usize) -> f64 {
     let dt = TAU / gait.omega / steps as f64;
-    let mut f = |t: f64, y: &State| full::field(body, gait, t, y);
+    let mut forcing = StageForcing::new(gait.omega, dt);
+    let mut staged =
+        |i: usize, t: f64, y: &State| full::field_forced(body, gait, forcing.at(i, t), y);
     let mut ys = Vec::with_capacity(steps + 1);
     let mut y = *y0;
     ys.push(y);
     for k in 0..steps {
-        y = rk8_step(&mut f, k as f64 * dt, &y, dt);
+        y = rk8_step_staged(&mut staged, k as f64 * dt, &y, dt);
         ys.push(y);
     }
+    let mut f = |t: f64, y: &State| full::field(body, gait, t, y);
     let a = |k: usize| ys[k % steps][PSI].abs();
     let m = (0..steps).map(a).fold(0.0f64, f64::max);
     if !m.is_finite() {
@@ -313,9 +318,11 @@ const AUG: usize = 26;
 pub fn variational(body: &Body, gait: Gait, t0: f64, y0: &State, steps: usize) -> Variational {
     let period = TAU / gait.omega;
     let dt = period / steps as f64;
-    let mut f = |t: f64, z: &[f64; AUG]| {
+    let mut forcing = StageForcing::new(gait.omega, dt);
+    let mut f = |i: usize, t: f64, z: &[f64; AUG]| {
         let y = [z[0], z[1], z[2], z[3]];
-        let (fy, j, da) = full::field_jacobian_and_amplitude(body, gait, t, &y);
+        let (fy, j, da) =
+            full::field_jacobian_and_amplitude_forced(body, gait, forcing.at(i, t), &y);
         let mut out = [0.0; AUG];
         out[..4].copy_from_slice(&fy);
         // Phi' = J Phi; the last row of J is e_psidot (psi' = psidot), so the last row of
@@ -344,7 +351,7 @@ pub fn variational(body: &Body, gait: Gait, t0: f64, y0: &State, steps: usize) -
     let mut psi = Vec::with_capacity(steps + 1);
     psi.push(z[PSI]);
     for n in 0..steps {
-        z = rk8_step(&mut f, t0 + n as f64 * dt, &z, dt);
+        z = rk8_step_staged(&mut f, t0 + n as f64 * dt, &z, dt);
         psi.push(z[PSI]);
     }
     let mut monodromy = [[0.0; 4]; 4];

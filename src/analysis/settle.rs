@@ -16,7 +16,7 @@ use crate::analysis::floquet::Class;
 use crate::model::body::Body;
 use crate::model::full::{self, PSI, State};
 use crate::model::limit_cycle::Gait;
-use crate::numerics::rk8::rk8_step;
+use crate::numerics::rk8::rk8_step_staged;
 use std::f64::consts::{FRAC_PI_2, TAU};
 
 /// Periods integrated before a motion counts as not settled.
@@ -100,7 +100,8 @@ pub fn settle(
     let steps = steps.max(8);
     let dt = TAU / gait.omega / steps as f64;
     let b = body.params.b;
-    let mut f = |t: f64, y: &State| full::field(body, gait, t, y);
+    let mut forcing = full::StageForcing::new(gait.omega, dt);
+    let mut f = |i: usize, t: f64, y: &State| full::field_forced(body, gait, forcing.at(i, t), y);
     let mut y = start;
     let mut maxima = [0.0f64; LAST_PERIODS];
     let recent = |maxima: &[f64; LAST_PERIODS], k: usize| {
@@ -113,7 +114,7 @@ pub fn settle(
         let prev = y;
         let mut peak = y[PSI].abs();
         for n in 0..steps {
-            y = rk8_step(&mut f, n as f64 * dt, &y, dt);
+            y = rk8_step_staged(&mut f, n as f64 * dt, &y, dt);
             let a = y[PSI].abs();
             if a > FRAC_PI_2 || a.is_nan() {
                 // Passed pi/2 (or the motion blew up to non-finite values).

@@ -10,6 +10,7 @@
 use super::body::Body;
 use super::limit_cycle::Gait;
 use super::sleigh::{coriolis_sc, mass_matrix_sc};
+use crate::numerics::rk8::{C, STAGES};
 
 /// Index of u in the reduced state.
 pub const U: usize = 0;
@@ -66,9 +67,8 @@ struct Terms {
 }
 
 #[inline]
-fn terms(body: &Body, gait: Gait, t: f64, y: &State) -> Terms {
+fn terms(body: &Body, gait: Gait, forcing: f64, y: &State) -> Terms {
     let (s, co) = y[PSI].sin_cos();
-    let forcing = (gait.omega * t).sin();
     let eta = [y[U], y[THETA_DOT], y[PSI_DOT]];
     let m_inv = inverse_mass(&mass_matrix_sc(body, s, co));
     let c = coriolis_sc(body, s, co, eta[2], eta[1]);
@@ -89,8 +89,47 @@ fn terms(body: &Body, gait: Gait, t: f64, y: &State) -> Terms {
 
 /// y' = f(t, y) of `eq:full` (torque A sin(Omega t), t in s).
 pub fn field(body: &Body, gait: Gait, t: f64, y: &State) -> State {
-    let e = terms(body, gait, t, y).eta_dot;
+    field_forced(body, gait, (gait.omega * t).sin(), y)
+}
+
+/// [`field`] with the torque phase given: `forcing` = sin(Omega t).
+#[inline]
+pub fn field_forced(body: &Body, gait: Gait, forcing: f64, y: &State) -> State {
+    let e = terms(body, gait, forcing, y).eta_dot;
     [e[0], e[1], e[2], y[PSI_DOT]]
+}
+
+/// sin(Omega t) at the stages of a fixed-step order-8 integration (step dt): one sin_cos per
+/// step, at stage 0, and the angle-addition formula with the stage offsets Omega c_i dt,
+/// instead of a sine per stage.
+#[derive(Debug, Clone, Copy)]
+pub struct StageForcing {
+    omega: f64,
+    offsets: [(f64, f64); STAGES],
+    step: (f64, f64),
+}
+
+impl StageForcing {
+    /// For frequency `omega` and step `dt`.
+    pub fn new(omega: f64, dt: f64) -> Self {
+        Self {
+            omega,
+            offsets: std::array::from_fn(|i| (omega * C[i] * dt).sin_cos()),
+            step: (0.0, 1.0),
+        }
+    }
+
+    /// sin(Omega t) at stage `stage` of the step that started at stage 0 (t = its time).
+    #[inline]
+    pub fn at(&mut self, stage: usize, t: f64) -> f64 {
+        if stage == 0 {
+            self.step = (self.omega * t).sin_cos();
+            return self.step.0;
+        }
+        let (s, c) = self.step;
+        let (so, co) = self.offsets[stage];
+        s * co + c * so
+    }
 }
 
 /// The field and its Jacobian J[i][j] = d f_i / d y_j at (t, y).
@@ -99,13 +138,24 @@ pub fn field_and_jacobian(body: &Body, gait: Gait, t: f64, y: &State) -> (State,
     (f, j)
 }
 
-/// The field, its Jacobian and d f / d A (the derivative in the torque amplitude A: the torque
-/// -A sin(Omega t) cos psi enters the yaw row of M etadot = r, so d etadot / d A =
-/// M^-1 (0, -sin(Omega t) cos psi, 0)).
+/// [`field_jacobian_and_amplitude`] at (t, y).
 pub fn field_jacobian_and_amplitude(
     body: &Body,
     gait: Gait,
     t: f64,
+    y: &State,
+) -> (State, [[f64; 4]; 4], State) {
+    field_jacobian_and_amplitude_forced(body, gait, (gait.omega * t).sin(), y)
+}
+
+/// The field, its Jacobian and d f / d A (the derivative in the torque amplitude A: the torque
+/// -A sin(Omega t) cos psi enters the yaw row of M etadot = r, so d etadot / d A =
+/// M^-1 (0, -sin(Omega t) cos psi, 0)), with the torque phase given: `forcing` = sin(Omega t).
+#[inline]
+pub fn field_jacobian_and_amplitude_forced(
+    body: &Body,
+    gait: Gait,
+    forcing: f64,
     y: &State,
 ) -> (State, [[f64; 4]; 4], State) {
     let Terms {
@@ -116,7 +166,7 @@ pub fn field_jacobian_and_amplitude(
         s,
         co,
         forcing,
-    } = terms(body, gait, t, y);
+    } = terms(body, gait, forcing, y);
     let p = &body.params;
     let (b, h) = (p.b, p.h);
     let (m, m11, m22) = (body.mass, body.m11, body.m22);

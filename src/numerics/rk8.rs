@@ -6,10 +6,11 @@
 // The published coefficients, to 30 digits (more than f64 holds: rounded once, at compile time).
 #![allow(clippy::excessive_precision)]
 
-const STAGES: usize = 12;
+/// Stages per step.
+pub const STAGES: usize = 12;
 
-/// Nodes c_i.
-const C: [f64; STAGES] = [
+/// Nodes c_i (the stage times are t + c_i dt).
+pub const C: [f64; STAGES] = [
     0.0,
     0.526001519587677318785587544488e-1,
     0.789002279381515978178381316732e-1,
@@ -104,8 +105,20 @@ pub fn rk8_step<const N: usize, F: FnMut(f64, &[f64; N]) -> [f64; N]>(
     y: &[f64; N],
     dt: f64,
 ) -> [f64; N] {
+    rk8_step_staged(&mut |_, t, y: &[f64; N]| f(t, y), t, y, dt)
+}
+
+/// [`rk8_step`] with the stage index i passed to the field, `f(i, t + c_i dt, z_i)`, stages in
+/// order 0..[`STAGES`] (so a field can reuse per-step work done at stage 0).
+#[inline(always)]
+pub fn rk8_step_staged<const N: usize, F: FnMut(usize, f64, &[f64; N]) -> [f64; N]>(
+    f: &mut F,
+    t: f64,
+    y: &[f64; N],
+    dt: f64,
+) -> [f64; N] {
     let mut k = [[0.0; N]; STAGES];
-    k[0] = f(t, y);
+    k[0] = f(0, t, y);
     for i in 1..STAGES {
         let mut z = *y;
         for (j, kj) in k.iter().enumerate().take(i) {
@@ -116,7 +129,7 @@ pub fn rk8_step<const N: usize, F: FnMut(f64, &[f64; N]) -> [f64; N]>(
                 }
             }
         }
-        k[i] = f(t + C[i] * dt, &z);
+        k[i] = f(i, t + C[i] * dt, &z);
     }
     let mut out = *y;
     for (b, ki) in B.iter().zip(&k) {
