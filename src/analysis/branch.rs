@@ -10,7 +10,8 @@
 //! natural-parameter continuation:
 //!
 //! - predictor: the tangent dy(0)/ds = A (I - Phi)^-1 dy(T)/dA, from the variational equations
-//!   at the last orbit (so the first step leaves rest along the linear response);
+//!   at the last orbit; at rest, the linear response to the torque itself (the first step
+//!   leaves rest along it);
 //! - corrector: Newton shooting, at most [`CORRECTOR_NEWTON`] iterations to a residual of
 //!   [`CORRECTOR_TOLERANCE`], accepted only when it
 //!   ends within [`JUMP`] times the predictor's step plus [`JUMP_ABS`] of the prediction (it
@@ -31,15 +32,15 @@
 use super::orbit::{self, OrbitError, OrbitOptions, PeriodicOrbit};
 use super::settle::distance;
 use crate::model::body::Body;
-use crate::model::full::State;
+use crate::model::full::{self, State};
 use crate::model::limit_cycle::Gait;
-use nalgebra::{Matrix4, Vector4};
+use nalgebra::{Complex, Matrix4, Vector4};
 
 /// Newton iterations of one corrector.
 pub const CORRECTOR_NEWTON: usize = 8;
 /// Residual (SI units) at which a corrector before s = 1 stops (the final orbit is refined to
 /// the full tolerance by [`orbit::solve`]).
-pub const CORRECTOR_TOLERANCE: f64 = 1e-8;
+pub const CORRECTOR_TOLERANCE: f64 = 1e-6;
 /// The corrector may end at most this fraction of the predictor's step (nondimensional) from
 /// the prediction (plus 1e-6 for rounding).
 pub const JUMP: f64 = 0.5;
@@ -59,6 +60,23 @@ fn tangent(v: &orbit::Variational) -> Option<State> {
     let rhs = Vector4::from_fn(|i, _| v.d_amplitude[i]);
     let x = m.lu().solve(&rhs)?;
     let t: State = std::array::from_fn(|i| x[i]);
+    t.iter().all(|v| v.is_finite()).then_some(t)
+}
+
+/// The tangent at rest, dy(0)/dA at A = 0: the initial value of the T-periodic solution of
+/// the linearisation at rest w' = L w + b sin(Omega t) (L the Jacobian at y = 0, b = d f / d A
+/// per unit sin(Omega t)), w(0) = Im x with (i Omega - L) x = b. The exact value of what the
+/// variational equations give to the integrator's accuracy. None where i Omega - L is singular.
+fn tangent_at_rest(body: &Body, omega: f64) -> Option<State> {
+    let rest = Gait {
+        amplitude: 0.0,
+        omega,
+    };
+    let (_, l, b) = full::field_jacobian_and_amplitude_forced(body, rest, 1.0, &[0.0; 4]);
+    let m = Matrix4::from_fn(|i, k| Complex::new(-l[i][k], if i == k { omega } else { 0.0 }));
+    let rhs = Vector4::from_fn(|i, _| Complex::new(b[i], 0.0));
+    let x = m.lu().solve(&rhs)?;
+    let t: State = std::array::from_fn(|i| x[i].im);
     t.iter().all(|v| v.is_finite()).then_some(t)
 }
 
@@ -85,8 +103,8 @@ pub fn upright_branch(
     };
     let mut s = 0.0;
     let mut y: State = [0.0; 4];
-    let v0 = orbit::variational(body, at(0.0), 0.0, &y, steps);
-    let mut dyda = tangent(&v0).ok_or(fail(0.0, f64::INFINITY))?;
+    let mut dyda = tangent_at_rest(body, omega).ok_or(fail(0.0, f64::INFINITY))?;
+    let mut last_v = None;
     let mut ds: f64 = 0.25;
     let mut budget = orbit::MAX_PERIODS_INTEGRATED;
     let corrector = OrbitOptions {
@@ -109,6 +127,7 @@ pub fn upright_branch(
         if run.ok && !jumped {
             s = next;
             y = run.at.y;
+            last_v = Some(run.at.v);
             match tangent(&run.at.v) {
                 Some(t) => dyda = t,
                 None if s >= 1.0 => {}
@@ -127,10 +146,13 @@ pub fn upright_branch(
             }
         }
     }
-    let refined = orbit::solve(
+    // The last corrector's variational period (at s = 1, from y, with `steps` steps) starts
+    // the refinement.
+    let refined = orbit::solve_seeded(
         body,
         gait,
         y,
+        last_v,
         &OrbitOptions {
             steps_per_period: steps,
             ..*opts

@@ -560,9 +560,31 @@ pub fn newton_orbit(
     start: State,
     opts: &OrbitOptions,
 ) -> Result<PeriodicOrbit, OrbitError> {
+    newton_orbit_seeded(body, gait, start, None, opts)
+}
+
+/// [`newton_orbit`], with the variational period at `start` already integrated (`seed`, with
+/// `opts.steps_per_period` steps) when given.
+fn newton_orbit_seeded(
+    body: &Body,
+    gait: Gait,
+    start: State,
+    seed: Option<Variational>,
+    opts: &OrbitOptions,
+) -> Result<PeriodicOrbit, OrbitError> {
     check_inputs(gait, opts)?;
     let mut budget = MAX_PERIODS_INTEGRATED;
-    let run = newton(body, gait, start, opts, &mut budget);
+    let run = match seed {
+        Some(v) => {
+            let at = Iterate {
+                y: start,
+                r: residual(&v.end, &start),
+                v,
+            };
+            newton_from(body, gait, at, opts, &mut budget)
+        }
+        None => newton(body, gait, start, opts, &mut budget),
+    };
     if run.ok {
         let Iterate { y, v, .. } = run.at;
         return Ok(finish(
@@ -608,14 +630,29 @@ pub fn solve(
     start: State,
     opts: &OrbitOptions,
 ) -> Result<PeriodicOrbit, OrbitError> {
+    solve_seeded(body, gait, start, None, opts)
+}
+
+/// [`solve`], with the variational period at `start` with `opts.steps_per_period` steps
+/// already integrated (`seed`): used where the first step count is that one (the same
+/// arithmetic as integrating it again).
+pub(crate) fn solve_seeded(
+    body: &Body,
+    gait: Gait,
+    start: State,
+    seed: Option<Variational>,
+    opts: &OrbitOptions,
+) -> Result<PeriodicOrbit, OrbitError> {
     let mut steps = steps_for(body, gait, &[start], opts.steps_per_period);
+    let mut seed = seed.filter(|_| steps == opts.steps_per_period);
     let mut y = start;
     let mut last = None;
     for _ in 0..6 {
-        let o = newton_orbit(
+        let o = newton_orbit_seeded(
             body,
             gait,
             y,
+            seed.take(),
             &OrbitOptions {
                 steps_per_period: steps,
                 ..*opts
