@@ -1,6 +1,7 @@
 //! The periodic orbit of the full sleigh `eq:full`, its variational monodromy and the
 //! comparison with the reduced Hill equation (issue 11, item 4).
 
+use sleigh_roll::analysis::branch;
 use sleigh_roll::analysis::floquet::{self, Class, Complex};
 use sleigh_roll::analysis::full_floquet::{Agreement, FullOptions, analyse};
 use sleigh_roll::analysis::hill::HillEquation;
@@ -329,7 +330,7 @@ fn a_stable_orbit_is_where_a_long_direct_simulation_goes() {
         steps_per_period: 4 * o.steps_per_period,
         ..OrbitOptions::default()
     };
-    let fine = orbit::find(&body, ph.gait, o.y0, &fine_opts).unwrap();
+    let fine = branch::find(&body, ph.gait, o.y0, &fine_opts).unwrap();
     let d_fine = settle::distance(&y, &fine.y0, ph.gait.omega, body.params.b);
     eprintln!(
         "distance after {periods} periods: {d:e} ({} steps), {d_fine:e} ({} steps)",
@@ -368,7 +369,7 @@ fn continuation_in_a_finds_the_same_orbit_from_a_bad_start() {
         steps_per_period: good.steps_per_period,
         ..OrbitOptions::default()
     };
-    let bad = orbit::find(&body, gait, [0.0, -3.0, 3.0, 2.5], &opts).unwrap();
+    let bad = branch::find(&body, gait, [0.0, -3.0, 3.0, 2.5], &opts).unwrap();
     assert!(bad.continued);
     for i in 0..4 {
         assert!(

@@ -30,7 +30,7 @@
 //! any shard, and the explorer.
 
 use super::orbit::{self, OrbitError, OrbitOptions, PeriodicOrbit};
-use super::settle::distance;
+use super::orbit::distance;
 use crate::model::body::Body;
 use crate::model::full::{self, State};
 use crate::model::limit_cycle::Gait;
@@ -166,4 +166,15 @@ pub fn upright_branch(
         continued: true,
         ..refined
     })
+}
+
+/// Newton from `start` ([`orbit::solve`]); where that fails, the upright branch
+/// ([`upright_branch`], continuation in A from rest).
+pub fn find(
+    body: &Body,
+    gait: Gait,
+    start: State,
+    opts: &OrbitOptions,
+) -> Result<PeriodicOrbit, OrbitError> {
+    orbit::solve(body, gait, start, opts).or_else(|_| upright_branch(body, gait, opts))
 }

@@ -645,6 +645,16 @@ pub(crate) fn solve_seeded(
 ) -> Result<PeriodicOrbit, OrbitError> {
     let mut steps = steps_for(body, gait, &[start], opts.steps_per_period);
     let mut seed = seed.filter(|_| steps == opts.steps_per_period);
+    if let Some(v) = &seed {
+        // The step check at the start first (the period maps with N and 2N steps from it):
+        // where N is not enough, Newton at N would be thrown away.
+        let fine = period_map(body, gait, 0.0, &start, 2 * steps);
+        let e = distance(&fine, &v.end, gait.omega, body.params.b);
+        if e > STEP_CHECK && 2 * steps <= MAX_STEPS {
+            steps = refined_steps(steps, e);
+            seed = None;
+        }
+    }
     let mut y = start;
     let mut last = None;
     for _ in 0..6 {
@@ -666,19 +676,11 @@ pub(crate) fn solve_seeded(
             continue;
         }
         let fine = period_map(body, gait, 0.0, &o.y0, 2 * steps);
-        let e = super::settle::distance(&fine, &o.y0, gait.omega, body.params.b);
+        let e = distance(&fine, &o.y0, gait.omega, body.params.b);
         if e <= STEP_CHECK || 2 * steps > MAX_STEPS {
             return Ok(PeriodicOrbit { step_check: e, ..o });
         }
-        // Order 8: the error falls as N^-8; the count that meets the check, with 20 % margin
-        // (at least doubled when the estimate is not finite).
-        let factor = (e / STEP_CHECK).powf(1.0 / 8.0) * 1.2;
-        let next = if factor.is_finite() {
-            (steps as f64 * factor.clamp(1.25, 4.0)).ceil() as usize
-        } else {
-            2 * steps
-        };
-        steps = next.min(MAX_STEPS).div_ceil(8) * 8;
+        steps = refined_steps(steps, e);
         y = o.y0;
         last = Some(o);
     }
@@ -690,15 +692,29 @@ pub(crate) fn solve_seeded(
     })
 }
 
-/// Newton from `start` ([`solve`]); where that fails, the upright branch
-/// ([`super::branch::upright_branch`], continuation in A from rest).
-pub fn find(
-    body: &Body,
-    gait: Gait,
-    start: State,
-    opts: &OrbitOptions,
-) -> Result<PeriodicOrbit, OrbitError> {
-    solve(body, gait, start, opts).or_else(|_| super::branch::upright_branch(body, gait, opts))
+/// The step count after a failed step check `e` at `steps`: order 8, the error falls as N^-8;
+/// the count that meets the check with 20 % margin, at least 1.25 and at most 4 times `steps`
+/// (doubled when the estimate is not finite), a multiple of 8, at most [`MAX_STEPS`].
+fn refined_steps(steps: usize, e: f64) -> usize {
+    let factor = (e / STEP_CHECK).powf(1.0 / 8.0) * 1.2;
+    let next = if factor.is_finite() {
+        (steps as f64 * factor.clamp(1.25, 4.0)).ceil() as usize
+    } else {
+        2 * steps
+    };
+    next.min(MAX_STEPS).div_ceil(8) * 8
+}
+
+/// The nondimensional max-norm distance of two states at frequency Omega, body length b:
+/// (u / (2 Omega b), thetadot / (2 Omega), psidot / (2 Omega), psi).
+pub fn distance(a: &State, b: &State, omega: f64, length_b: f64) -> f64 {
+    let w = [
+        1.0 / (2.0 * omega * length_b),
+        1.0 / (2.0 * omega),
+        1.0 / (2.0 * omega),
+        1.0,
+    ];
+    (0..4).fold(0.0f64, |m, i| m.max(w[i] * (a[i] - b[i]).abs()))
 }
 
 /// Multipliers (eigenvalues of Phi(T)), larger modulus first; all NaN when an entry of Phi(T)

@@ -13,7 +13,7 @@
 //!    `eq:full`) of every orbit found by 1-3.
 //!
 //! Two orbits are the same when their y(0) are within [`SAME`] (nondimensional max norm,
-//! [`super::settle::distance`]). `reached`: the motion from the upright start settled on it.
+//! [`super::orbit::distance`]). `reached`: the motion from the upright start settled on it.
 
 use super::orbit::{self, OrbitOptions, PeriodicOrbit};
 use super::settle::{Settled, SettledClass, distance};

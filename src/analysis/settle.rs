@@ -11,6 +11,7 @@
 //! Distances use the nondimensional state (u / (2 Omega b), thetadot / (2 Omega),
 //! psidot / (2 Omega), psi), max norm.
 
+pub use super::orbit::distance;
 use super::orbit::PeriodicOrbit;
 use crate::analysis::floquet::Class;
 use crate::model::body::Body;
@@ -76,16 +77,6 @@ pub struct Settled {
     pub last: State,
 }
 
-/// The nondimensional max-norm distance of two states at frequency Omega, body length b.
-pub fn distance(a: &State, b: &State, omega: f64, length_b: f64) -> f64 {
-    let w = [
-        1.0 / (2.0 * omega * length_b),
-        1.0 / (2.0 * omega),
-        1.0 / (2.0 * omega),
-        1.0,
-    ];
-    (0..4).fold(0.0f64, |m, i| m.max(w[i] * (a[i] - b[i]).abs()))
-}
 
 /// Integrate whole periods from `start` (at t = 0) with `steps` steps per period (the order-8
 /// method of [`super::orbit`]) and
