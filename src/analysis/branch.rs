@@ -29,8 +29,8 @@
 //! It depends on (body, gait) only: the same orbit for one point, a chart point of any grid,
 //! any shard, and the explorer.
 
-use super::orbit::{self, OrbitError, OrbitOptions, PeriodicOrbit};
 use super::orbit::distance;
+use super::orbit::{self, OrbitError, OrbitOptions, PeriodicOrbit};
 use crate::model::body::Body;
 use crate::model::full::{self, State};
 use crate::model::limit_cycle::Gait;
@@ -88,6 +88,21 @@ pub fn upright_branch(
     gait: Gait,
     opts: &OrbitOptions,
 ) -> Result<PeriodicOrbit, OrbitError> {
+    continue_branch(body, gait, opts).map(|b| b.orbit)
+}
+
+/// The upright branch and the step count its continuation used.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Branch {
+    /// The orbit, refined ([`orbit::solve`]).
+    pub orbit: PeriodicOrbit,
+    /// Steps per period of the continuation (at most the orbit's): the step count at which
+    /// other starts are located cheaply ([`super::orbit_set`]).
+    pub continuation_steps: usize,
+}
+
+/// [`upright_branch`], with the continuation's step count.
+pub fn continue_branch(body: &Body, gait: Gait, opts: &OrbitOptions) -> Result<Branch, OrbitError> {
     orbit::check_inputs(gait, opts)?;
     let (omega, b) = (gait.omega, body.params.b);
     let steps = orbit::steps_for(body, gait, &[], opts.steps_per_period);
@@ -162,9 +177,12 @@ pub fn upright_branch(
     if moved > 1e-3 {
         return Err(fail(1.0, refined.residual));
     }
-    Ok(PeriodicOrbit {
-        continued: true,
-        ..refined
+    Ok(Branch {
+        orbit: PeriodicOrbit {
+            continued: true,
+            ..refined
+        },
+        continuation_steps: steps,
     })
 }
 

@@ -146,7 +146,9 @@ pub fn analyse(body: &Body, point: &PointEquation, opts: &FullOptions) -> Option
         steps_per_period: steps,
         ..opts.orbit
     };
-    let found = branch::upright_branch(&body, gait, &orbit_opts);
+    let continued = branch::continue_branch(&body, gait, &orbit_opts);
+    let coarse = continued.as_ref().ok().map(|b| b.continuation_steps);
+    let found = continued.map(|b| b.orbit);
     let steps = found.as_ref().map_or(steps, |o| o.steps_per_period);
     let settled = opts.settle.then(|| {
         let start = [hb[0], hb[1], 2.0 * gait.omega * opts.psidot0, opts.psi0];
@@ -157,6 +159,7 @@ pub fn analyse(body: &Body, point: &PointEquation, opts: &FullOptions) -> Option
             &body,
             gait,
             found.as_ref().ok(),
+            coarse,
             settled.as_ref(),
             hb,
             &OrbitOptions {

@@ -2,8 +2,9 @@
 //! several coexist the motion depends on its history (hysteresis), and the upright branch
 //! ([`super::branch`]) is only one of them.
 //!
-//! Starts, in this order (each by Newton shooting, [`orbit::solve`], at most [`SET_NEWTON`]
-//! iterations, except the branch):
+//! Starts, in this order (each by Newton shooting, at most [`SET_NEWTON`] iterations, except
+//! the branch; the settled and harmonic starts are located at the branch's continuation step
+//! count and refined by [`orbit::solve`] only where they land on another orbit than the branch):
 //!
 //! 1. the upright branch (continuation from the small-forcing limit);
 //! 2. the motion settled from the upright gait ([`super::settle`]): its last Poincare iterate
@@ -124,12 +125,45 @@ impl OrbitSet {
     }
 }
 
+/// Newton from `start` at the continuation's step count `coarse` (fewer steps than the
+/// orbit's where the step check raised them): None where it does not converge; Some(None) where
+/// it lands within [`SAME`] of the branch (that orbit, not solved again); else the orbit refined
+/// by [`orbit::solve`] from where it landed.
+fn locate(
+    body: &Body,
+    gait: Gait,
+    start: State,
+    branch: Option<&PeriodicOrbit>,
+    coarse: usize,
+    newton: &OrbitOptions,
+) -> Option<Option<PeriodicOrbit>> {
+    let at = OrbitOptions {
+        steps_per_period: coarse,
+        ..*newton
+    };
+    let mut budget = orbit::MAX_PERIODS_INTEGRATED;
+    let run = orbit::newton(body, gait, start, &at, &mut budget);
+    if !run.ok {
+        return None;
+    }
+    let (omega, b) = (gait.omega, body.params.b);
+    if branch.is_some_and(|o| distance(&run.at.y, &o.y0, omega, b) < SAME) {
+        return Some(None);
+    }
+    orbit::solve_seeded(body, gait, run.at.y, Some(run.at.v), &at)
+        .ok()
+        .map(Some)
+}
+
 /// The orbit set at `gait` (body with the point's C_psi) from the starts of the module doc.
-/// `steps`: the least steps per period of the Newton runs (e.g. the branch's).
+/// `steps`: the least steps per period of the Newton runs (e.g. the branch's). `coarse`: the
+/// branch's continuation step count, at which the settled and harmonic starts are located
+/// first ([`locate`]; None: at `steps`).
 pub fn collect(
     body: &Body,
     gait: Gait,
     branch: Option<&PeriodicOrbit>,
+    coarse: Option<usize>,
     settled: Option<&Settled>,
     harmonic: State,
     opts: &OrbitOptions,
@@ -139,6 +173,11 @@ pub fn collect(
         max_newton: SET_NEWTON,
         ..*opts
     };
+    let find = |start: State| match coarse {
+        Some(c) => locate(body, gait, start, branch, c, &newton)
+            .and_then(|o| o.or_else(|| branch.cloned())),
+        None => orbit::solve(body, gait, start, &newton).ok(),
+    };
     let mut set = OrbitSet::default();
     if let Some(o) = branch {
         set.insert(o.clone(), Start::Branch, omega, b);
@@ -147,7 +186,7 @@ pub fn collect(
         let found = if s.same_orbit {
             branch.cloned()
         } else {
-            orbit::solve(body, gait, s.last, &newton).ok()
+            find(s.last)
         };
         if let Some(o) = found {
             let i = set.insert(o, Start::Settled, omega, b);
@@ -156,7 +195,7 @@ pub fn collect(
             }
         }
     }
-    if let Ok(o) = orbit::solve(body, gait, harmonic, &newton) {
+    if let Some(o) = find(harmonic) {
         set.insert(o, Start::Harmonic, omega, b);
     }
     let found = set.orbits.len();

@@ -11,8 +11,8 @@
 //! Distances use the nondimensional state (u / (2 Omega b), thetadot / (2 Omega),
 //! psidot / (2 Omega), psi), max norm.
 
-pub use super::orbit::distance;
 use super::orbit::PeriodicOrbit;
+pub use super::orbit::distance;
 use crate::analysis::floquet::Class;
 use crate::model::body::Body;
 use crate::model::full::{self, PSI, State};
@@ -76,7 +76,6 @@ pub struct Settled {
     /// the motion was after [`MAX_PERIODS`]; capsized: where it passed pi/2).
     pub last: State,
 }
-
 
 /// Integrate whole periods from `start` (at t = 0) with `steps` steps per period (the order-8
 /// method of [`super::orbit`]) and
