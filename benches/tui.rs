@@ -8,11 +8,11 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
+use sleigh_roll::app::render::settled_state;
 use sleigh_roll::app::scenario::{Mode, Scenario};
 use sleigh_roll::app::tui::engine::{AnalysisEngine, Engine};
 use sleigh_roll::app::tui::update::{Event, update};
 use sleigh_roll::app::tui::view::view;
-use sleigh_roll::app::tui::worker::settled_state;
 use sleigh_roll::app::tui::{ColorDepth, Marker, TuiOptions};
 use std::hint::black_box;
 

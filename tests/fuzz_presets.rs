@@ -9,7 +9,8 @@
 use proptest::prelude::*;
 use proptest::test_runner::Config;
 use sleigh_roll::app::preset;
-use sleigh_roll::app::tui::{Marker, TuiOptions, render_report};
+use sleigh_roll::app::render::render_report;
+use sleigh_roll::app::tui::{Marker, TuiOptions};
 use std::sync::atomic::AtomicBool;
 
 /// Literals that replace a number: huge, subnormal, non-finite, zero and negative, and values

@@ -6,12 +6,13 @@
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 use sleigh_roll::app::axes::Axis;
 use sleigh_roll::app::preset;
+use sleigh_roll::app::render::{frame_text, settled_state};
 use sleigh_roll::app::scenario::Scenario;
 use sleigh_roll::app::tui::engine::{AnalysisEngine, Engine};
 use sleigh_roll::app::tui::fields::FieldId;
+use sleigh_roll::app::tui::jobs::run_sync;
 use sleigh_roll::app::tui::state::{Focus, State};
 use sleigh_roll::app::tui::update::{Command, Event, update};
-use sleigh_roll::app::tui::worker::{frame_text, run_sync, settled_state};
 use sleigh_roll::app::tui::{ColorDepth, Marker, TuiOptions};
 
 fn opts() -> TuiOptions {

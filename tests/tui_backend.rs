@@ -5,13 +5,13 @@
 //! moves, then parameter selection (reversed rows) and the preset picker.
 
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+use sleigh_roll::app::render::settled_state;
 use sleigh_roll::app::scenario::{LayerName, Scenario};
 use sleigh_roll::app::tui::backend::LeanBackend;
 use sleigh_roll::app::tui::engine::SyntheticEngine;
 use sleigh_roll::app::tui::state::State;
 use sleigh_roll::app::tui::terminal::draw;
 use sleigh_roll::app::tui::update::{Event, update};
-use sleigh_roll::app::tui::worker::settled_state;
 use sleigh_roll::app::tui::{ColorDepth, Marker, TuiOptions};
 
 #[path = "support/recorder.rs"]
@@ -132,7 +132,7 @@ fn compare(states: &[State], opts: &TuiOptions) -> (Vec<usize>, Vec<usize>) {
             );
         }
         // And the screen is the frame itself.
-        let buf = sleigh_roll::app::tui::worker::frame_buffer(s, W, H, opts);
+        let buf = sleigh_roll::app::render::frame_buffer(s, W, H, opts);
         for y in 0..H {
             for x in 0..W {
                 let want = buf[(x, y)].symbol();

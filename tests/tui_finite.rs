@@ -4,10 +4,11 @@
 
 use proptest::prelude::*;
 use sleigh_roll::app::preset;
+use sleigh_roll::app::render::render_frame;
 use sleigh_roll::app::scenario::Overlay;
 use sleigh_roll::app::tui::fields::num;
 use sleigh_roll::app::tui::view::readout::sig4;
-use sleigh_roll::app::tui::{ColorDepth, Marker, TuiOptions, render_frame};
+use sleigh_roll::app::tui::{ColorDepth, Marker, TuiOptions};
 
 fn assert_finite_text(t: &str, what: &str) {
     for bad in ["NaN", "nan", "inf"] {

@@ -5,10 +5,10 @@
 //! the values of `sleigh-roll floquet --model full` at the cursor.
 
 use sleigh_roll::app::preset;
+use sleigh_roll::app::render::{frame_text, settled_state};
 use sleigh_roll::app::scenario::{LayerName, Overlay};
 use sleigh_roll::app::tui::engine::AnalysisEngine;
 use sleigh_roll::app::tui::view::readout::sig4;
-use sleigh_roll::app::tui::worker::{frame_text, settled_state};
 use sleigh_roll::app::tui::{ColorDepth, Marker, TuiOptions};
 use std::process::Command;
 

@@ -2,12 +2,13 @@
 //! the help overlay and the README list it. These tests keep the three from drifting apart.
 
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+use sleigh_roll::app::render::frame_text;
 use sleigh_roll::app::scenario::{Mode, Scenario};
 use sleigh_roll::app::tui::engine::SyntheticEngine;
+use sleigh_roll::app::tui::jobs::run_sync;
 use sleigh_roll::app::tui::keymap::{BINDINGS, Section, lookup, markdown_table};
 use sleigh_roll::app::tui::state::{Overlay, State};
 use sleigh_roll::app::tui::update::{start, update};
-use sleigh_roll::app::tui::worker::{frame_text, run_sync};
 use sleigh_roll::app::tui::{Marker, TuiOptions};
 
 fn settled() -> State {

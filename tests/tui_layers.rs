@@ -3,9 +3,9 @@
 //! maps with their colour bar, the stability classes. Synthetic engine (about the drawing, not
 //! the numerics).
 
+use sleigh_roll::app::render::{frame_ansi, frame_text, settled_state};
 use sleigh_roll::app::scenario::{LayerName, Scenario};
 use sleigh_roll::app::tui::engine::SyntheticEngine;
-use sleigh_roll::app::tui::worker::{frame_ansi, frame_text, settled_state};
 use sleigh_roll::app::tui::{ColorDepth, Marker, TuiOptions};
 use std::collections::BTreeSet;
 
@@ -87,14 +87,15 @@ mod sweep_cache {
     //! edit of anything the sweep reads sweeps again; stale results never show.
 
     use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+    use sleigh_roll::app::render::{frame_text, settled_state};
     use sleigh_roll::app::scenario::{LayerName, Scenario};
     use sleigh_roll::app::tui::engine::{
         ChartData, ChartRequest, CurveSample, Engine, JobError, Progress, Readout, SyntheticEngine,
         TrajectoryData, chart_layers,
     };
+    use sleigh_roll::app::tui::jobs::run_sync;
     use sleigh_roll::app::tui::state::State;
     use sleigh_roll::app::tui::update::{Command, Event, start, update};
-    use sleigh_roll::app::tui::worker::{frame_text, run_sync, settled_state};
     use sleigh_roll::app::tui::{Marker, TuiOptions};
     use std::sync::Mutex;
     use std::sync::atomic::AtomicBool;

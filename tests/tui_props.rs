@@ -3,11 +3,12 @@
 
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers, MouseButton, MouseEvent, MouseEventKind};
 use proptest::prelude::*;
+use sleigh_roll::app::render::frame_text;
 use sleigh_roll::app::scenario::{Mode, Scenario};
 use sleigh_roll::app::tui::engine::SyntheticEngine;
+use sleigh_roll::app::tui::jobs::run_sync;
 use sleigh_roll::app::tui::state::State;
 use sleigh_roll::app::tui::update::{Event, start, update};
-use sleigh_roll::app::tui::worker::{frame_text, run_sync};
 use sleigh_roll::app::tui::{ColorDepth, Marker, TuiOptions};
 
 fn key_strategy() -> impl Strategy<Value = Event> {

@@ -3,10 +3,10 @@
 
 use sleigh_roll::analysis::floquet::floquet;
 use sleigh_roll::analysis::hill::HillEquation;
+use sleigh_roll::app::render::{frame_text, settled_state};
 use sleigh_roll::app::scenario::{Mode, Scenario};
 use sleigh_roll::app::tui::engine::{AnalysisEngine, Engine};
 use sleigh_roll::app::tui::view::readout::{Glyphs, compact_lines, full_width, lines, sig};
-use sleigh_roll::app::tui::worker::{frame_text, settled_state};
 use sleigh_roll::app::tui::{Marker, TuiOptions};
 
 fn opts(marker: Marker) -> TuiOptions {

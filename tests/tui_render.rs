@@ -4,8 +4,9 @@
 use sleigh_roll::analysis::floquet::floquet;
 use sleigh_roll::analysis::hill::HillEquation;
 use sleigh_roll::app::preset;
+use sleigh_roll::app::render::render_frame;
 use sleigh_roll::app::scenario::{Mode, Scenario};
-use sleigh_roll::app::tui::{ColorDepth, Marker, TuiOptions, render_frame};
+use sleigh_roll::app::tui::{ColorDepth, Marker, TuiOptions};
 
 fn opts(marker: Marker) -> TuiOptions {
     TuiOptions {

@@ -4,11 +4,12 @@
 //! numerics; `tui_render.rs` checks frames drawn from the real analysis.
 
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+use sleigh_roll::app::render::{frame_text, settled_state};
 use sleigh_roll::app::scenario::{LayerName, Mode, Scenario};
 use sleigh_roll::app::tui::engine::SyntheticEngine;
+use sleigh_roll::app::tui::jobs::run_sync;
 use sleigh_roll::app::tui::state::{Focus, Overlay, PresetEntry, State, TrajView};
 use sleigh_roll::app::tui::update::{Event, update};
-use sleigh_roll::app::tui::worker::{frame_text, run_sync, settled_state};
 use sleigh_roll::app::tui::{ColorDepth, Marker, TuiOptions};
 
 fn opts(marker: Marker) -> TuiOptions {

@@ -5,12 +5,12 @@
 //! frontend.
 
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+use sleigh_roll::app::render::settled_state;
 use sleigh_roll::app::scenario::Scenario;
 use sleigh_roll::app::tui::detect::{ColorChoice, Env};
 use sleigh_roll::app::tui::engine::SyntheticEngine;
 use sleigh_roll::app::tui::terminal::{Explorer, Frontend, draw, leave_bytes, run_session};
 use sleigh_roll::app::tui::update::Event;
-use sleigh_roll::app::tui::worker::settled_state;
 use sleigh_roll::app::tui::{ColorDepth, Marker, TuiOptions};
 use std::io;
 use std::sync::{Arc, mpsc};

@@ -4,11 +4,11 @@ use crossterm::event::{KeyCode, KeyEvent, KeyModifiers, MouseButton, MouseEvent,
 use sleigh_roll::app::scenario::{Mode, Scenario};
 use sleigh_roll::app::tui::engine::SyntheticEngine;
 use sleigh_roll::app::tui::fields::FieldId;
+use sleigh_roll::app::tui::jobs::run_sync;
 use sleigh_roll::app::tui::layout;
 use sleigh_roll::app::tui::state::{Focus, Overlay, PresetEntry, State};
 use sleigh_roll::app::tui::state::{Picker, TrajView};
 use sleigh_roll::app::tui::update::{Command, Event, start, update};
-use sleigh_roll::app::tui::worker::run_sync;
 
 fn hill() -> Scenario {
     Scenario {
@@ -419,7 +419,7 @@ fn click(column: u16, row: u16) -> Event {
 
 #[test]
 fn clicking_a_parameter_row_selects_that_field() {
-    use sleigh_roll::app::tui::worker::frame_text;
+    use sleigh_roll::app::render::frame_text;
     use sleigh_roll::app::tui::{ColorDepth, Marker, TuiOptions};
     let opts = TuiOptions {
         marker: Marker::Ascii,
@@ -938,7 +938,7 @@ fn messages_clear_on_the_next_key_and_after_a_while() {
 
 #[test]
 fn export_writes_chart_csv_and_svg_and_trajectory_csv_and_asks_before_overwriting() {
-    use sleigh_roll::app::tui::worker::io;
+    use sleigh_roll::app::export;
     let dir = std::env::temp_dir().join(format!("sleigh-w9-export-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
@@ -953,7 +953,7 @@ fn export_writes_chart_csv_and_svg_and_trajectory_csv_and_asks_before_overwritin
     };
     assert_eq!(req.stem, "test");
     req.stem = dir.join("test").display().to_string();
-    let ev = io::export(&req);
+    let ev = export::export(&req);
     let Event::Exported(Ok(paths)) = &ev else {
         panic!("{ev:?}")
     };
@@ -1020,7 +1020,7 @@ fn export_writes_chart_csv_and_svg_and_trajectory_csv_and_asks_before_overwritin
         s.message
     );
     // Again: the files exist, so it asks; n keeps them, y overwrites.
-    let again = io::export(&req);
+    let again = export::export(&req);
     let Event::ExportExists(existing) = &again else {
         panic!("{again:?}")
     };
@@ -1031,7 +1031,7 @@ fn export_writes_chart_csv_and_svg_and_trajectory_csv_and_asks_before_overwritin
             std::fs::remove_file(p).unwrap();
         }
     }
-    let Event::ExportExists(only_svg) = io::export(&req) else {
+    let Event::ExportExists(only_svg) = export::export(&req) else {
         panic!("an existing SVG must be asked about")
     };
     assert_eq!(only_svg, vec![paths[1].clone()]);
@@ -1046,7 +1046,7 @@ fn export_writes_chart_csv_and_svg_and_trajectory_csv_and_asks_before_overwritin
 
 #[test]
 fn user_files_in_the_picker_show_their_description() {
-    use sleigh_roll::app::tui::worker::io;
+    use sleigh_roll::app::storage::io;
     let dir = std::env::temp_dir().join(format!("sleigh-w9-list-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
@@ -1211,7 +1211,7 @@ fn the_message_log_keeps_every_message_in_full_and_long_errors_open_it() {
     assert_eq!(s.log[0].text, "nothing to undo");
     let (s, _) = feed(s, [ch('!')]);
     assert!(matches!(s.overlay, Overlay::Messages { .. }));
-    let t = sleigh_roll::app::tui::worker::frame_text(&s, 120, 40, &Default::default());
+    let t = sleigh_roll::app::render::frame_text(&s, 120, 40, &Default::default());
     assert!(
         t.contains("nothing to undo") && t.contains("Messages 3 of 3"),
         "{t}"
@@ -1226,7 +1226,7 @@ fn the_message_log_keeps_every_message_in_full_and_long_errors_open_it() {
     let (s, _) = feed(s, [Event::PresetLoaded(Err(long.clone()))]);
     assert!(matches!(s.overlay, Overlay::Messages { .. }));
     assert_eq!(s.log.last().unwrap().text, long);
-    let t = sleigh_roll::app::tui::worker::frame_text(&s, 120, 40, &Default::default());
+    let t = sleigh_roll::app::render::frame_text(&s, 120, 40, &Default::default());
     let words = long.split_whitespace().count();
     let shown: usize = t.matches("N_epsilon]").count();
     assert!(

@@ -4,12 +4,12 @@
 
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 use sleigh_roll::app::scenario::Scenario;
+use sleigh_roll::app::storage::Storage;
 use sleigh_roll::app::tui::engine::{
     ChartData, ChartRequest, CurveSample, Engine, JobError, Progress, Readout, SyntheticEngine,
     TrajectoryData,
 };
 use sleigh_roll::app::tui::state::State;
-use sleigh_roll::app::tui::storage::Storage;
 use sleigh_roll::app::tui::update::{Command, Event, start, update};
 use sleigh_roll::app::tui::worker::{Runtime, WorkerOptions};
 use std::sync::Arc;

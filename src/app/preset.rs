@@ -211,6 +211,10 @@ pub fn builtin_text(name: &str) -> Option<&'static str> {
 /// only up to one byte more.
 pub const MAX_PRESET_BYTES: u64 = 1 << 20;
 
+/// Largest preset file a served session reads from `--preset-dir` (`serve::limits` lists it
+/// with the server's other caps).
+pub const MAX_SERVED_PRESET_BYTES: u64 = 256 << 10;
+
 /// Read at most [`MAX_PRESET_BYTES`] of `path` ([`PresetError::TooLarge`] beyond it).
 fn read_capped(path: &str) -> std::io::Result<Result<Vec<u8>, PresetError>> {
     use std::io::Read;

@@ -396,7 +396,7 @@ pub fn dispatch(cli: Cli) -> Result<()> {
             display,
         }) => {
             let (s, name) = super::scenario(&global)?;
-            tui::fields::check(&s).map_err(|e| anyhow::anyhow!(e))?;
+            s.validate().map_err(|e| anyhow::anyhow!(e.to_string()))?;
             let (marker, color) = display_choice(&display, ColorChoice::Auto);
             let dir = |flag: &str, p: std::path::PathBuf| -> Result<std::path::PathBuf> {
                 anyhow::ensure!(p.is_dir(), "{flag} {}: not a directory", p.display());
@@ -421,7 +421,7 @@ pub fn dispatch(cli: Cli) -> Result<()> {
                     scenario: s,
                     preset_name: name,
                     opts: TuiOptions::default(),
-                    storage: tui::storage::Storage::Served { presets, save },
+                    storage: crate::app::storage::Storage::Served { presets, save },
                     // `serve::run` sets the served sessions' own.
                     workers: Default::default(),
                 },
@@ -455,8 +455,14 @@ pub fn dispatch(cli: Cli) -> Result<()> {
             if let Some(p) = cursor {
                 scenario::check_point(p.0, p.1).map_err(usage)?;
             }
-            let (frame, errors) =
-                tui::render_report(&s, &name, size.0, size.1, cursor.map(|p| (p.0, p.1)), &opts)?;
+            let (frame, errors) = crate::app::render::render_report(
+                &s,
+                &name,
+                size.0,
+                size.1,
+                cursor.map(|p| (p.0, p.1)),
+                &opts,
+            )?;
             let mut out = std::io::stdout().lock();
             out.write_all(frame.as_bytes())?;
             if !frame.ends_with('\n') {

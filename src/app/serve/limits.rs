@@ -83,7 +83,7 @@ pub const SERVED_MAX_TRAJECTORY_STEPS: u64 = 4_000_000;
 pub const MAX_CLIENT_STRING: usize = 256;
 
 /// Largest preset file a served session reads from `--preset-dir`.
-pub const MAX_PRESET_BYTES: u64 = 256 << 10;
+pub const MAX_PRESET_BYTES: u64 = crate::app::preset::MAX_SERVED_PRESET_BYTES;
 
 #[cfg(test)]
 mod tests {

@@ -26,8 +26,8 @@ pub mod priority;
 pub mod session;
 pub mod sftp;
 
+use crate::app::tui::WorkerOptions;
 use crate::app::tui::terminal::Explorer;
-use crate::app::tui::worker::WorkerOptions;
 use anyhow::{Context, Result};
 use russh::MethodKind;
 use session::{Conn, Shared, log};

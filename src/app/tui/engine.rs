@@ -734,3 +734,12 @@ impl Engine for SyntheticEngine {
         })
     }
 }
+
+/// The coarse grid of the first, progressive chart pass (None when the grid is small enough).
+pub fn coarse_grid(grid: [usize; 2]) -> Option<[usize; 2]> {
+    let [nd, ne] = grid;
+    if nd * ne <= 2500 {
+        return None;
+    }
+    Some([(nd / 4).max(8), (ne / 4).max(6)])
+}

@@ -5,13 +5,13 @@
 //! - [`view`]: the deterministic drawing of a state into a ratatui frame, one module per pane.
 //! - [`engine`]: the computations behind a small trait ([`engine::Engine`]) so tests can inject a
 //!   synthetic one; [`engine::AnalysisEngine`] calls the analysis layer.
-//! - [`worker`]: background jobs with generations and coalescing (newest wins), and the
-//!   synchronous runner used by [`render_frame`].
+//! - [`jobs`]: what each command does (chart, curves, readout, trajectory, files), and the
+//!   synchronous runner behind headless rendering (`app::render`).
+//! - [`worker`]: background jobs with generations and coalescing (newest wins).
 //! - [`terminal`]: the interactive event loop, generic over a [`terminal::Frontend`] (the local
 //!   terminal, or an SSH channel for `serve`); restores the terminal on every exit path.
 //! - [`signals`]: SIGHUP, SIGINT, SIGQUIT, SIGTERM end the local explorer with the terminal
 //!   restored and exit code 128 + signal.
-//! - [`storage`]: where presets are listed and loaded from and saves go (local or served).
 //! - [`backend`]: the ratatui backend that writes each frame's changed cells in few bytes.
 //! - [`detect`]: colour depth, locale and terminal checks from the flags and the environment.
 
@@ -19,15 +19,17 @@ pub mod backend;
 pub mod detect;
 pub mod engine;
 pub mod fields;
+pub mod jobs;
 pub mod keymap;
 pub mod layout;
 pub mod signals;
 pub mod state;
-pub mod storage;
 pub mod terminal;
 pub mod update;
 pub mod view;
 pub mod worker;
+
+pub use worker::WorkerOptions;
 
 use crate::app::scenario::Scenario;
 use std::str::FromStr;
@@ -126,61 +128,4 @@ impl TuiOptions {
 /// The terminal is restored on every exit path, including a panic.
 pub fn run(scenario: Scenario, preset_name: String, opts: TuiOptions) -> anyhow::Result<()> {
     terminal::run(scenario, preset_name, opts)
-}
-
-/// Draw the frame the TUI would show for this state once all background work has finished:
-/// `height` lines of exactly `width` columns, `\n`-separated (no trailing newline): plain text, or
-/// ANSI-coloured (SGR codes, each line ending with a reset) when `opts.color` is on.
-/// `cursor` is (delta, epsilon); `None` keeps the scenario's cursor. Nothing time-dependent is drawn.
-pub fn render_frame(
-    scenario: &Scenario,
-    preset_name: &str,
-    width: u16,
-    height: u16,
-    cursor: Option<(f64, f64)>,
-    opts: &TuiOptions,
-) -> anyhow::Result<String> {
-    render_report(scenario, preset_name, width, height, cursor, opts).map(|r| r.0)
-}
-
-/// [`render_frame`], and the analysis errors the frame shows (a failed chart, curves, readout or
-/// trajectory job, as `"chart: message"`; empty when every job succeeded).
-pub fn render_report(
-    scenario: &Scenario,
-    preset_name: &str,
-    width: u16,
-    height: u16,
-    cursor: Option<(f64, f64)>,
-    opts: &TuiOptions,
-) -> anyhow::Result<(String, Vec<String>)> {
-    let engine = engine::AnalysisEngine;
-    let s = worker::settled_state(&engine, scenario, preset_name, width, height, cursor)?;
-    let mut errors = Vec::new();
-    let mut note = |what: &str, e: Option<&String>| {
-        if let Some(e) = e {
-            errors.push(format!("{what}: {e}"));
-        }
-    };
-    note(
-        "chart",
-        s.chart.value.as_ref().and_then(|r| r.as_ref().err()),
-    );
-    note(
-        "curves",
-        s.curves.value.as_ref().and_then(|r| r.as_ref().err()),
-    );
-    note(
-        "readout",
-        s.readout.value.as_ref().and_then(|r| r.as_ref().err()),
-    );
-    note(
-        "trajectory",
-        s.trajectory.value.as_ref().and_then(|r| r.as_ref().err()),
-    );
-    let frame = if opts.color.on() {
-        worker::frame_ansi(&s, width, height, opts)
-    } else {
-        worker::frame_text(&s, width, height, opts)
-    };
-    Ok((frame, errors))
 }

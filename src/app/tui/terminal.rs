@@ -15,11 +15,11 @@ use super::backend::LeanBackend;
 use super::engine::{AnalysisEngine, Engine};
 use super::signals::Watcher;
 use super::state::State;
-use super::storage::Storage;
 use super::update::{Command, Event, start, update};
 use super::view::view;
 use super::worker::{Runtime, WorkerOptions};
 use crate::app::scenario::Scenario;
+use crate::app::storage::Storage;
 use crossterm::event::{self as ct};
 use crossterm::queue;
 use crossterm::terminal::{

@@ -226,7 +226,7 @@ fn recompute_chart(s: &mut State, cmds: &mut Vec<Command>) {
         let grid = s.scenario.chart.grid;
         let coarse = s
             .progressive
-            .then(|| super::worker::coarse_grid(grid))
+            .then(|| super::engine::coarse_grid(grid))
             .flatten();
         s.progress = super::state::ChartProgress {
             done: 0,

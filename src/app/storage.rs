@@ -2,12 +2,12 @@
 //! writes where its user says; a served session (`sleigh-roll serve`) offers the built-ins plus
 //! one directory's `*.toml` files, loads nothing else, and saves only into `--allow-save DIR`.
 //! A served preset is a regular file of the directory itself (no symlink, whatever it points
-//! to), at most `serve::limits::MAX_PRESET_BYTES`, and its errors name the file, line and
+//! to), at most `preset::MAX_SERVED_PRESET_BYTES`, and its errors name the file, line and
 //! field without quoting its contents to the remote user.
 
-use super::state::PresetEntry;
-use super::update::{Event, ExportRequest};
 use crate::app::scenario::Scenario;
+use crate::app::tui::state::PresetEntry;
+use crate::app::tui::update::{Event, ExportRequest};
 use std::path::{Path, PathBuf};
 
 /// The file policy of an explorer session.
@@ -30,9 +30,9 @@ impl Storage {
     /// The picker's entries: built-ins, then the user files.
     pub fn list(&self) -> Vec<PresetEntry> {
         match self {
-            Storage::Local => super::worker::io::list_presets(),
+            Storage::Local => io::list_presets(),
             Storage::Served { presets, .. } => {
-                let mut entries = super::worker::io::list_presets_in(presets);
+                let mut entries = io::list_presets_in(presets);
                 entries.retain(|e| {
                     crate::app::preset::builtin_text(&e.name).is_some()
                         || served_file(Path::new(&e.name)).is_ok()
@@ -52,7 +52,7 @@ impl Storage {
                 return load_served(Path::new(name));
             }
         }
-        super::worker::io::load_preset(name)
+        io::load_preset(name)
     }
 
     /// Why saving and exporting are refused here, or None when they work.
@@ -93,7 +93,7 @@ impl Storage {
     /// session's messages name the file only, never the server's directories.
     pub fn save(&self, scenario: &Scenario, path: &str, force: bool) -> Event {
         match self {
-            Storage::Local => super::worker::io::save(scenario, path, force),
+            Storage::Local => io::save(scenario, path, force),
             Storage::Served { save: None, .. } => {
                 Event::Saved(Err(self.save_refusal().unwrap_or_default()))
             }
@@ -105,7 +105,7 @@ impl Storage {
                         return Event::Saved(Err(e));
                     }
                     let target = dir.join(name);
-                    match super::worker::io::save(scenario, &target.display().to_string(), force) {
+                    match io::save(scenario, &target.display().to_string(), force) {
                         Event::Saved(Ok(_)) => Event::Saved(Ok(name.to_string())),
                         // Asked again with the name, which the confirmation sends back.
                         Event::SaveExists(_) => Event::SaveExists(name.to_string()),
@@ -123,7 +123,7 @@ impl Storage {
     /// Export the chart and trajectories (`e`); a served session writes into `save` only.
     pub fn export(&self, req: &ExportRequest) -> Event {
         match self {
-            Storage::Local => super::worker::io::export(req),
+            Storage::Local => crate::app::export::export(req),
             Storage::Served { save: None, .. } => {
                 Event::Exported(Err(self.save_refusal().unwrap_or_default()))
             }
@@ -137,7 +137,7 @@ impl Storage {
                 req.stem = dir.join(&req.stem).display().to_string();
                 let names =
                     |paths: Vec<String>| paths.iter().map(|p| unrooted(p, dir)).collect::<Vec<_>>();
-                match super::worker::io::export(&req) {
+                match crate::app::export::export(&req) {
                     Event::Exported(Ok(paths)) => Event::Exported(Ok(names(paths))),
                     Event::ExportExists(paths) => Event::ExportExists(names(paths)),
                     Event::Exported(Err(e)) => Event::Exported(Err(unrooted(&e, dir))),
@@ -149,9 +149,9 @@ impl Storage {
 }
 
 /// The size of a served preset file: a regular file (not a symlink) of at most
-/// `MAX_PRESET_BYTES`, else why not.
+/// `MAX_SERVED_PRESET_BYTES`, else why not.
 fn served_file(path: &Path) -> Result<u64, String> {
-    use crate::app::serve::limits::MAX_PRESET_BYTES;
+    use crate::app::preset::MAX_SERVED_PRESET_BYTES;
     let name = path.file_name().map_or_else(
         || path.display().to_string(),
         |n| n.to_string_lossy().into_owned(),
@@ -160,9 +160,9 @@ fn served_file(path: &Path) -> Result<u64, String> {
     if !meta.file_type().is_file() {
         return Err(format!("{name}: not a regular file"));
     }
-    if meta.len() > MAX_PRESET_BYTES {
+    if meta.len() > MAX_SERVED_PRESET_BYTES {
         return Err(format!(
-            "{name}: {} bytes, more than the {MAX_PRESET_BYTES} a served preset may have",
+            "{name}: {} bytes, more than the {MAX_SERVED_PRESET_BYTES} a served preset may have",
             meta.len()
         ));
     }
@@ -173,8 +173,8 @@ fn served_file(path: &Path) -> Result<u64, String> {
 /// without following a symlink and at most the cap, parsed; an error names the file, the
 /// line and the field, never quoting the file.
 fn load_served(path: &Path) -> Result<(String, Scenario), String> {
+    use crate::app::preset::MAX_SERVED_PRESET_BYTES;
     use crate::app::preset::PresetError;
-    use crate::app::serve::limits::MAX_PRESET_BYTES;
     use std::io::Read;
     use std::os::unix::fs::OpenOptionsExt;
     served_file(path)?;
@@ -187,10 +187,12 @@ fn load_served(path: &Path) -> Result<(String, Scenario), String> {
         .read(true)
         .custom_flags(libc::O_NOFOLLOW | libc::O_NONBLOCK)
         .open(path)
-        .and_then(|f| f.take(MAX_PRESET_BYTES + 1).read_to_end(&mut bytes))
+        .and_then(|f| f.take(MAX_SERVED_PRESET_BYTES + 1).read_to_end(&mut bytes))
         .map_err(|e| format!("{file}: cannot read it ({})", e.kind()))?;
-    if bytes.len() as u64 > MAX_PRESET_BYTES {
-        return Err(format!("{file}: larger than {MAX_PRESET_BYTES} bytes"));
+    if bytes.len() as u64 > MAX_SERVED_PRESET_BYTES {
+        return Err(format!(
+            "{file}: larger than {MAX_SERVED_PRESET_BYTES} bytes"
+        ));
     }
     let text = String::from_utf8(bytes).map_err(|_| format!("{file}: not valid UTF-8"))?;
     let at = |loc: &Option<crate::app::preset::Location>| {
@@ -270,13 +272,85 @@ fn plain_file_name(path: &str) -> Option<&str> {
     }
 }
 
+/// Preset listing, loading and saving through `app::preset` (the local explorer's policy).
+pub mod io {
+    use crate::app::scenario::Scenario;
+    use crate::app::tui::state::PresetEntry;
+    use crate::app::tui::update::Event;
+
+    /// Built-in presets, then `*.toml` files in the current directory (user scenarios) with
+    /// their `description` field (read without validating, so a broken file still lists).
+    pub fn list_presets() -> Vec<PresetEntry> {
+        list_presets_in(std::path::Path::new("."))
+    }
+
+    /// Built-in presets, then the `*.toml` files of `dir`, as [`list_presets`].
+    pub fn list_presets_in(dir: &std::path::Path) -> Vec<PresetEntry> {
+        let mut out = crate::app::tui::update::builtin_entries();
+        if let Ok(rd) = std::fs::read_dir(dir) {
+            let mut files: Vec<std::path::PathBuf> = rd
+                .filter_map(|e| e.ok())
+                .map(|e| e.path())
+                .filter(|p| p.extension().is_some_and(|x| x == "toml") && p.is_file())
+                .filter(|p| p.file_name().is_some_and(|n| n != "Cargo.toml"))
+                .collect();
+            files.sort();
+            out.extend(files.into_iter().map(|f| PresetEntry {
+                description: user_description(&f),
+                name: f.display().to_string(),
+            }));
+        }
+        out
+    }
+
+    /// A user file's `description`, or why it has none.
+    fn user_description(path: &std::path::Path) -> String {
+        // (A file larger than any preset is not read to find out.)
+        let max = crate::app::preset::MAX_SERVED_PRESET_BYTES;
+        if std::fs::metadata(path).is_ok_and(|m| m.len() > max) {
+            return "(user file, too large)".into();
+        }
+        let Ok(text) = std::fs::read_to_string(path) else {
+            return "(user file, unreadable)".into();
+        };
+        match toml::from_str::<toml::Table>(&text) {
+            Ok(t) => match t.get("description").and_then(|d| d.as_str()) {
+                Some(d) if !d.trim().is_empty() => d.trim().to_string(),
+                _ => "(user file, no description)".into(),
+            },
+            Err(_) => "(user file, not valid TOML)".into(),
+        }
+    }
+
+    /// Load a preset by name or path (the message names file, line, column and field).
+    pub fn load_preset(name: &str) -> Result<(String, Scenario), String> {
+        let s = crate::app::preset::load(name).map_err(|e| e.to_string())?;
+        let shown = std::path::Path::new(name)
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| name.to_string());
+        Ok((shown, s))
+    }
+
+    /// Save atomically through `preset::save`; never overwrite unless `force`.
+    pub fn save(scenario: &Scenario, path: &str, force: bool) -> Event {
+        match crate::app::preset::save(scenario, std::path::Path::new(path), force) {
+            Ok(()) => Event::Saved(Ok(path.to_string())),
+            Err(crate::app::preset::PresetError::Exists { .. }) => {
+                Event::SaveExists(path.to_string())
+            }
+            Err(e) => Event::Saved(Err(e.to_string())),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
     fn served_presets_are_regular_capped_files_and_errors_do_not_quote_them() {
-        use crate::app::serve::limits::MAX_PRESET_BYTES;
+        use crate::app::preset::MAX_SERVED_PRESET_BYTES;
         let dir = std::env::temp_dir().join(format!("sleigh-roll-served-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
@@ -285,7 +359,10 @@ mod tests {
         std::fs::write(dir.join("secret.txt"), "SECRET-CONTENTS = 1\n").unwrap();
         std::os::unix::fs::symlink(dir.join("secret.txt"), dir.join("link.toml")).unwrap();
         std::fs::write(dir.join("bad.toml"), "SECRET-CONTENTS = [\n").unwrap();
-        let big = format!("{good}\n#{}\n", "x".repeat(MAX_PRESET_BYTES as usize));
+        let big = format!(
+            "{good}\n#{}\n",
+            "x".repeat(MAX_SERVED_PRESET_BYTES as usize)
+        );
         std::fs::write(dir.join("big.toml"), big).unwrap();
         let st = Storage::Served {
             presets: dir.clone(),
