@@ -15,7 +15,7 @@ use super::floquet::{self, Class};
 use super::orbit::{self, OrbitError, OrbitOptions, PeriodicOrbit};
 use super::orbit_set::{self, OrbitSet};
 use super::settle::{self, Settled};
-use super::source::PointEquation;
+use super::source::{FullSetup, PointEquation};
 use crate::model::body::Body;
 
 /// The verdict of the two models on the stability of the roll at one gait.
@@ -122,8 +122,8 @@ impl Default for FullOptions {
         Self {
             orbit: OrbitOptions::default(),
             settle: true,
-            psi0: 0.01,
-            psidot0: 0.0,
+            psi0: FullSetup::PSI0,
+            psidot0: FullSetup::PSIDOT0,
             orbits: true,
         }
     }

@@ -35,24 +35,28 @@ pub struct FullSetup {
     pub psidot0: f64,
 }
 
+impl FullSetup {
+    /// The default psi(0) of the settling run, rad (a small roll off upright).
+    pub const PSI0: f64 = 0.01;
+    /// The default dpsi/dtau(0) of the settling run.
+    pub const PSIDOT0: f64 = 0.0;
+}
+
 impl GridSource for EquationSource {
     /// x = delta, y = epsilon.
     fn point_at(&self, x: f64, y: f64) -> Option<PointEquation> {
         self.at(x, y).ok()
     }
 
-    /// Sleigh mode: the source's body, the default initial roll of
-    /// [`super::full_floquet::FullOptions`].
+    /// Sleigh mode: the source's body, the default initial roll ([`FullSetup::PSI0`],
+    /// [`FullSetup::PSIDOT0`]).
     fn full_setup(&self, _x: f64, _y: f64) -> Option<FullSetup> {
         match self {
-            EquationSource::Sleigh(s) => {
-                let d = super::full_floquet::FullOptions::default();
-                Some(FullSetup {
-                    body: s.body,
-                    psi0: d.psi0,
-                    psidot0: d.psidot0,
-                })
-            }
+            EquationSource::Sleigh(s) => Some(FullSetup {
+                body: s.body,
+                psi0: FullSetup::PSI0,
+                psidot0: FullSetup::PSIDOT0,
+            }),
             EquationSource::Hill(_) => None,
         }
     }

@@ -9,6 +9,7 @@
 mod args;
 mod commands;
 mod full;
+mod json;
 
 pub use args::{
     AxisWindow, Grid, MAX_HEIGHT, MAX_N_MAX, MAX_SAMPLES, MAX_SAMPLES_PER_PERIOD,

@@ -7,8 +7,10 @@ use crate::analysis::hill::Forcing;
 use crate::analysis::hill::HillEquation;
 use crate::analysis::settle::SettledClass;
 use crate::analysis::source::{EquationSource, SleighSource};
-use crate::app::axes::{self, Axis};
+pub mod axis;
+
 use crate::model::body::{Body, BodyError, BodyParams};
+use axis::Axis;
 use serde::{Deserialize, Serialize};
 use std::sync::atomic::AtomicBool;
 
@@ -511,7 +513,7 @@ impl Scenario {
             }
         }
         let (x, y) = self.axes();
-        axes::check_axes(self, x, y)?;
+        axis::check_axes(self, x, y)?;
         for (i, (name, range)) in [("chart.x_range", c.x_range), ("chart.y_range", c.y_range)]
             .into_iter()
             .enumerate()

@@ -2,7 +2,7 @@
 //! multipliers over T, where the motion from the upright gait settles, every coexisting orbit
 //! found, and the reduced Hill verdict, as JSON.
 
-use super::commands::{ComplexJson, print_json};
+use super::json::{ComplexJson, print_json};
 use crate::analysis::full_floquet::{FullOptions, analyse};
 use crate::analysis::orbit::PeriodicOrbit;
 use crate::analysis::orbit_set::FoundOrbit;

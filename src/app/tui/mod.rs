@@ -10,6 +10,7 @@
 //! - [`worker`]: background jobs with generations and coalescing (newest wins).
 //! - [`terminal`]: the interactive event loop, generic over a [`terminal::Frontend`] (the local
 //!   terminal, or an SSH channel for `serve`); restores the terminal on every exit path.
+//! - [`screen`]: the escape sequences that enter and leave the explorer's screen.
 //! - [`signals`]: SIGHUP, SIGINT, SIGQUIT, SIGTERM end the local explorer with the terminal
 //!   restored and exit code 128 + signal.
 //! - [`backend`]: the ratatui backend that writes each frame's changed cells in few bytes.
@@ -22,6 +23,7 @@ pub mod fields;
 pub mod jobs;
 pub mod keymap;
 pub mod layout;
+pub mod screen;
 pub mod signals;
 pub mod state;
 pub mod terminal;

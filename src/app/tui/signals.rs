@@ -9,7 +9,7 @@
 //! restores raw mode itself, writes [`leave_bytes`] without blocking and exits at once.
 
 use super::TuiOptions;
-use super::terminal::leave_bytes;
+use super::screen::leave_bytes;
 use super::update::Event;
 use signal_hook::consts::{SIGHUP, SIGINT, SIGQUIT, SIGTERM};
 use signal_hook::iterator::{Handle, Signals};

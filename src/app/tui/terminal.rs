@@ -13,6 +13,7 @@
 use super::TuiOptions;
 use super::backend::LeanBackend;
 use super::engine::{AnalysisEngine, Engine};
+pub use super::screen::{MOUSE_OFF, MOUSE_ON, enter, leave, leave_bytes};
 use super::signals::Watcher;
 use super::state::State;
 use super::update::{Command, Event, start, update};
@@ -22,9 +23,7 @@ use crate::app::scenario::Scenario;
 use crate::app::storage::Storage;
 use crossterm::event::{self as ct};
 use crossterm::queue;
-use crossterm::terminal::{
-    BeginSynchronizedUpdate, EndSynchronizedUpdate, EnterAlternateScreen, LeaveAlternateScreen,
-};
+use crossterm::terminal::{BeginSynchronizedUpdate, EndSynchronizedUpdate};
 use ratatui::layout::Rect;
 use ratatui::{Terminal, TerminalOptions, Viewport};
 use std::io::{self, Write};
@@ -67,43 +66,6 @@ pub trait Frontend {
     fn coalesce(&self) -> Duration {
         COALESCE
     }
-}
-
-/// Mouse reporting of presses, releases and drags only (1000 + 1002, SGR encoding 1006): no
-/// reports while the pointer merely moves (crossterm's `EnableMouseCapture` also enables 1003,
-/// all-motion tracking, which makes every hover a report and a redraw).
-pub const MOUSE_ON: &str = "\x1b[?1000h\x1b[?1002h\x1b[?1006h";
-/// Undoes [`MOUSE_ON`].
-pub const MOUSE_OFF: &str = "\x1b[?1006l\x1b[?1002l\x1b[?1000l";
-
-/// The escape sequences that switch a terminal to the explorer: the alternate screen, and
-/// mouse reporting ([`MOUSE_ON`]) when `opts.mouse`.
-pub fn enter(w: &mut impl Write, opts: &TuiOptions) -> io::Result<()> {
-    queue!(w, EnterAlternateScreen)?;
-    if opts.mouse {
-        w.write_all(MOUSE_ON.as_bytes())?;
-    }
-    w.flush()
-}
-
-/// The escape sequences that undo [`enter`] (and show the cursor), after ending a synchronized
-/// update a frame may have left open: see [`leave_bytes`].
-pub fn leave(w: &mut impl Write, opts: &TuiOptions) -> io::Result<()> {
-    w.write_all(&leave_bytes(opts))?;
-    w.flush()
-}
-
-/// The bytes of [`leave`]: end of synchronized update (CSI ? 2026 l), [`MOUSE_OFF`] when
-/// `opts.mouse`, the main screen (CSI ? 1049 l) and the cursor shown (CSI ? 25 h).
-pub fn leave_bytes(opts: &TuiOptions) -> Vec<u8> {
-    let mut b = Vec::new();
-    // Writing into a Vec cannot fail.
-    let _ = queue!(b, EndSynchronizedUpdate);
-    if opts.mouse {
-        b.extend_from_slice(MOUSE_OFF.as_bytes());
-    }
-    let _ = queue!(b, LeaveAlternateScreen, crossterm::cursor::Show);
-    b
 }
 
 /// Draw one frame of `state`, wrapped in synchronized-update markers (CSI ? 2026 h / l) so the
