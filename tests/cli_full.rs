@@ -432,8 +432,9 @@ fn chart_full_layers_match_floquet_model_full() {
         assert!(["periodic", "capsized", "not-settled"].contains(&r[8].as_str()));
         let psi: f64 = r[7].parse().unwrap();
         assert!(psi.is_finite() && psi >= 0.0);
-        // Every point is exactly the point of `floquet --model full` (no neighbour seeding).
-        let f = json(&[
+        // Every point is exactly the point of `floquet --model full` (no neighbour seeding);
+        // where no orbit at all was found that is a failed request (exit 1, documented).
+        let args = [
             "floquet",
             "--model",
             "full",
@@ -441,7 +442,15 @@ fn chart_full_layers_match_floquet_model_full() {
             &r[0],
             "--epsilon",
             &r[1],
-        ]);
+        ];
+        if r[4] == "no-orbit" && r[6] == "0" {
+            let o = run(&args);
+            assert_eq!(o.status.code(), Some(1), "{r:?}");
+            let err = String::from_utf8_lossy(&o.stderr);
+            assert!(err.contains("no periodic orbit of eq:full"), "{err}");
+            continue;
+        }
+        let f = json(&args);
         assert_eq!(r[4], f["class"].as_str().unwrap(), "{r:?}");
         // serde_json's float parsing may be 1 ulp off the shortest round-trip text.
         let same = |a: &str, b: &serde_json::Value| {
