@@ -6,11 +6,12 @@
 //! field names `delta` / `epsilon` of [`ChartSpec`] and [`ChartPoint`] are the x / y grid
 //! coordinates; they are delta and epsilon on the default axes.
 
-use super::floquet::{self, Class};
+use super::floquet::{self, ChartStability, Class};
 use super::full_floquet::{self, Agreement, FullOptions};
+use super::hill::HillEquation;
 use super::response;
 use super::settle::SettledClass;
-use super::source::GridSource;
+use super::source::{GridSource, PointEquation};
 use rayon::prelude::*;
 use std::ops::Range;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -202,6 +203,22 @@ pub fn threads() -> usize {
 
 /// Evaluate one point of a chart: the grid point (delta, epsilon) = (x, y) of `source`.
 pub fn evaluate(source: &dyn GridSource, delta: f64, epsilon: f64, layers: Layers) -> ChartPoint {
+    let point = source.point_at(delta, epsilon);
+    let verdict = point
+        .as_ref()
+        .map(|p| (p, floquet::chart_stability(&p.equation)));
+    finish(source, delta, epsilon, layers, verdict)
+}
+
+/// A point whose stability verdict is known (None: no equation there, unreachable): the
+/// layers and the point as [`evaluate`] gives it.
+fn finish(
+    source: &dyn GridSource,
+    delta: f64,
+    epsilon: f64,
+    layers: Layers,
+    verdict: Option<(&PointEquation, ChartStability)>,
+) -> ChartPoint {
     let unreachable = ChartPoint {
         delta,
         epsilon,
@@ -213,11 +230,10 @@ pub fn evaluate(source: &dyn GridSource, delta: f64, epsilon: f64, layers: Layer
         amplitude_attracting: None,
         full: None,
     };
-    let Some(point) = source.point_at(delta, epsilon) else {
+    let Some((point, verdict)) = verdict else {
         return unreachable;
     };
     let eq = &point.equation;
-    let verdict = floquet::chart_stability(eq);
     let (max_abs, class) = (verdict.max_abs, verdict.class);
     if class == Class::Unresolved {
         return ChartPoint {
@@ -248,7 +264,7 @@ pub fn evaluate(source: &dyn GridSource, delta: f64, epsilon: f64, layers: Layer
         amplitude: finite(response.map(|r| r.amplitude)),
         amplitude_attracting: response.map(|r| r.attracting),
         full: if layers.full {
-            full_point(source, delta, epsilon, &point)
+            full_point(source, delta, epsilon, point)
         } else {
             None
         },
@@ -261,7 +277,7 @@ pub fn full_point(
     source: &dyn GridSource,
     x: f64,
     y: f64,
-    point: &super::source::PointEquation,
+    point: &PointEquation,
 ) -> Option<FullPoint> {
     let setup = source.full_setup(x, y)?;
     let opts = FullOptions {
@@ -283,8 +299,10 @@ pub fn full_point(
     })
 }
 
-/// Sweep the grid of `spec` in parallel. The flag `cancel` is read before every point; once it
-/// is set the sweep returns `Err(Cancelled)` within about one point's work per thread. `progress(done, total)` is called from the
+/// Sweep the grid of `spec` in parallel. The flag `cancel` is read before every point's
+/// equation and before every point's layers; once it is set the sweep returns `Err(Cancelled)`
+/// within about one chunk's stability verdicts ([`CHUNK`] points, integrated together) or one
+/// point's layers per thread. `progress(done, total)` is called from the
 /// worker threads after each chunk.
 pub fn sweep(
     spec: &ChartSpec,
@@ -319,31 +337,58 @@ pub fn sweep_range(
     let done = AtomicUsize::new(0);
     // A full-model point costs milliseconds: smaller chunks balance the threads.
     let chunk = if spec.layers.full { FULL_CHUNK } else { CHUNK };
-    let chunks: Vec<Vec<ChartPoint>> = (0..total.div_ceil(chunk))
-        .into_par_iter()
-        .map(|c| {
-            let range = first + c * chunk..(first + (c + 1) * chunk).min(end);
-            let mut out = Vec::with_capacity(range.len());
-            for idx in range {
+    let mut points = vec![finish(source, 0.0, 0.0, spec.layers, None); total];
+    points
+        .par_chunks_mut(chunk)
+        .enumerate()
+        .try_for_each(|(c, out)| {
+            let start = first + c * chunk;
+            // The equations of the chunk's reachable points, then their verdicts together (the
+            // kernel integrates several points at once), then each point's layers.
+            let mut found = Vec::with_capacity(out.len());
+            for (k, slot) in out.iter_mut().enumerate() {
                 if cancel.load(Ordering::Relaxed) {
                     return Err(Cancelled);
                 }
+                let idx = start + k;
                 let (i, j) = (idx % spec.n_delta, idx / spec.n_delta);
-                out.push(evaluate(
+                let (x, y) = (spec.delta_at(i), spec.epsilon_at(j));
+                match source.point_at(x, y) {
+                    Some(p) => found.push((k, p)),
+                    None => *slot = finish(source, x, y, spec.layers, None),
+                }
+            }
+            let eqs: Vec<HillEquation> = found.iter().map(|(_, p)| p.equation).collect();
+            let mut verdicts = vec![
+                ChartStability {
+                    max_abs: f64::NAN,
+                    class: Class::Unresolved,
+                    multipliers: None,
+                };
+                eqs.len()
+            ];
+            floquet::chart_stability_batch(&eqs, &mut verdicts);
+            for ((k, p), v) in found.iter().zip(verdicts) {
+                if cancel.load(Ordering::Relaxed) {
+                    return Err(Cancelled);
+                }
+                let idx = start + k;
+                let (i, j) = (idx % spec.n_delta, idx / spec.n_delta);
+                out[*k] = finish(
                     source,
                     spec.delta_at(i),
                     spec.epsilon_at(j),
                     spec.layers,
-                ));
+                    Some((p, v)),
+                );
             }
             let d = done.fetch_add(out.len(), Ordering::Relaxed) + out.len();
             if let Some(f) = progress {
                 f(d, total);
             }
-            Ok(out)
-        })
-        .collect::<Result<_, Cancelled>>()?;
-    Ok(chunks.into_iter().flatten().collect())
+            Ok(())
+        })?;
+    Ok(points)
 }
 
 /// Shard `k` of `n` (k from 0) of `total` points: the contiguous index range

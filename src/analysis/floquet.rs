@@ -352,12 +352,49 @@ pub fn chart_stability(eq: &HillEquation) -> ChartStability {
         class,
         multipliers: None,
     };
-    if -std::f64::consts::PI * eq.xi0 >= f64::MAX.ln() {
+    if overflows(eq) {
         return none(f64::INFINITY, Class::Overflow);
     }
-    let Some(m) = integrate::spectrum_within(&Coefficients::of(eq), integrate::CHART_MAX_STEPS)
-    else {
-        return none(f64::NAN, Class::Unresolved);
+    verdict(
+        eq,
+        integrate::spectrum_within(&Coefficients::of(eq), integrate::CHART_MAX_STEPS),
+    )
+}
+
+/// Where max |lambda| >= sqrt(det M) = exp(-pi xi0) overflows f64: `Overflow` without
+/// integrating.
+fn overflows(eq: &HillEquation) -> bool {
+    -std::f64::consts::PI * eq.xi0 >= f64::MAX.ln()
+}
+
+/// [`chart_stability`] of every equation of `eqs` into `out` (same length), exactly as one by
+/// one, with the monodromies of [`super::lanes::spectrum_batch`] (several points at once).
+pub fn chart_stability_batch(eqs: &[HillEquation], out: &mut [ChartStability]) {
+    assert_eq!(eqs.len(), out.len(), "one output per equation");
+    let todo: Vec<usize> = (0..eqs.len()).filter(|&i| !overflows(&eqs[i])).collect();
+    let cs: Vec<Coefficients> = todo.iter().map(|&i| Coefficients::of(&eqs[i])).collect();
+    let mut ms = vec![None; cs.len()];
+    super::lanes::spectrum_batch(&cs, &mut ms);
+    for o in out.iter_mut() {
+        *o = ChartStability {
+            max_abs: f64::INFINITY,
+            class: Class::Overflow,
+            multipliers: None,
+        };
+    }
+    for (&i, m) in todo.iter().zip(ms) {
+        out[i] = verdict(&eqs[i], m);
+    }
+}
+
+/// The chart's verdict from the fast-path monodromy (None: unresolved).
+fn verdict(eq: &HillEquation, m: Option<ScaledMonodromy>) -> ChartStability {
+    let Some(m) = m else {
+        return ChartStability {
+            max_abs: f64::NAN,
+            class: Class::Unresolved,
+            multipliers: None,
+        };
     };
     let p = m.p;
     // det p from Abel (det M = exp(-2 pi xi0)), not from the entries (see `from_scaled_abel`).

@@ -28,7 +28,7 @@ use std::sync::OnceLock;
 /// A 2x2 matrix stored row-major: [m11, m12, m21, m22].
 pub type Mat2 = [f64; 4];
 
-const IDENTITY: Mat2 = [1.0, 0.0, 0.0, 1.0];
+pub(super) const IDENTITY: Mat2 = [1.0, 0.0, 0.0, 1.0];
 
 /// The six numbers that fix A(tau) for one point:
 /// k(tau) = delta + ec cos tau + es sin tau, xi(tau) = x0 + xc cos tau + xs sin tau.
@@ -64,7 +64,7 @@ impl Coefficients {
 
     /// A scale of the solution's squared angular frequency (1/rad^2 in tau): it decides the
     /// step count.
-    fn frequency_scale(&self) -> f64 {
+    pub(super) fn frequency_scale(&self) -> f64 {
         let eps = self.ec.hypot(self.es);
         let xi = self.x0.abs() + self.xc.hypot(self.xs);
         self.delta.abs() + eps + 0.25 * xi * xi + self.xc.hypot(self.xs)
@@ -82,14 +82,14 @@ pub struct TauTable {
     /// Step size h = length / steps.
     pub h: f64,
     /// h cos(tau_mid), h sin(tau_mid).
-    hc: Vec<f64>,
-    hs: Vec<f64>,
+    pub(super) hc: Vec<f64>,
+    pub(super) hs: Vec<f64>,
     /// (sqrt 15 h / 3) (cos tau_3 - cos tau_1), same for sin.
-    d1c: Vec<f64>,
-    d1s: Vec<f64>,
+    pub(super) d1c: Vec<f64>,
+    pub(super) d1s: Vec<f64>,
     /// (10 h / 3) (cos tau_3 - 2 cos tau_mid + cos tau_1), same for sin.
-    d2c: Vec<f64>,
-    d2s: Vec<f64>,
+    pub(super) d2c: Vec<f64>,
+    pub(super) d2s: Vec<f64>,
 }
 
 impl TauTable {
@@ -140,7 +140,7 @@ static HALF: [OnceLock<TauTable>; LADDER.len()] = [const { OnceLock::new() }; LA
 /// `Coefficients::frequency_scale`): `BASE_DENSITY` steps per unit tau per unit sqrt(w + 1).
 /// This suffices wherever max |lambda| is well conditioned (complex multipliers, whose modulus
 /// sqrt(det M) is exact by construction); [`refined_steps`] adds steps where it is not.
-fn steps_for(w: f64, length: f64, density: f64) -> usize {
+pub(super) fn steps_for(w: f64, length: f64, density: f64) -> usize {
     let n = density * (w + 1.0).sqrt() * length;
     if n.is_finite() {
         (n.ceil().min(MAX_STEPS as f64) as usize).max(4)
@@ -154,7 +154,7 @@ fn steps_for(w: f64, length: f64, density: f64) -> usize {
 pub const MAX_STEPS: usize = 1 << 16;
 
 /// Steps per unit tau per unit sqrt(w + 1) of the first pass (charts: multipliers only).
-const BASE_DENSITY: f64 = 2.0;
+pub(super) const BASE_DENSITY: f64 = 2.0;
 
 /// Steps per unit tau per unit sqrt(w + 1) when every entry of M matters (`floquet`):
 /// ERROR_CONSTANT / PRECISE_DENSITY^6 = 1e-10.
@@ -174,7 +174,7 @@ const TARGET: f64 = 1e-10;
 /// relative error of max |lambda| below `TARGET` (None if the first pass already does).
 /// With real multipliers, max |lambda| = |tr|/2 + sqrt(disc) amplifies the error of tr by
 /// cond = max|M_ij| (1/2 + |tr| / (4 sqrt disc)) / max|lambda|.
-fn refined_steps(m: &Mat2, w: f64, length: f64, steps: usize) -> Option<usize> {
+pub(super) fn refined_steps(m: &Mat2, w: f64, length: f64, steps: usize) -> Option<usize> {
     let tr = m[0] + m[3];
     let det = m[0] * m[3] - m[1] * m[2];
     let disc = 0.25 * tr * tr - det;
@@ -209,14 +209,19 @@ fn refined_steps(m: &Mat2, w: f64, length: f64, steps: usize) -> Option<usize> {
 /// Run `f` with the shared table of at least `steps` steps over [0, length] (length is 2 pi or
 /// pi); very large counts beyond the ladder get a one-off table.
 fn with_table<R>(steps: usize, half: bool, f: impl FnOnce(&TauTable) -> R) -> R {
-    let length = if half { PI } else { TAU };
-    match LADDER.iter().position(|&n| n >= steps) {
-        Some(i) => {
-            let cells = if half { &HALF } else { &FULL };
-            f(cells[i].get_or_init(|| TauTable::new(LADDER[i], length)))
-        }
-        None => f(&TauTable::new(steps, length)),
+    match shared_table(steps, half) {
+        Some(t) => f(t),
+        None => f(&TauTable::new(steps, if half { PI } else { TAU })),
     }
+}
+
+/// The shared table of at least `steps` steps over [0, pi] (`half`) or [0, 2 pi]: the first
+/// ladder entry that is large enough (None beyond the ladder).
+pub(super) fn shared_table(steps: usize, half: bool) -> Option<&'static TauTable> {
+    let length = if half { PI } else { TAU };
+    let i = LADDER.iter().position(|&n| n >= steps)?;
+    let cells = if half { &HALF } else { &FULL };
+    Some(cells[i].get_or_init(|| TauTable::new(LADDER[i], length)))
 }
 
 #[inline(always)]
@@ -229,7 +234,7 @@ fn commutator(l: &Mat2, r: &Mat2) -> Mat2 {
 
 /// (cosh sqrt q, sinh sqrt q / sqrt q), for any real q.
 #[inline(always)]
-fn ch_sh(q: f64) -> (f64, f64) {
+pub(super) fn ch_sh(q: f64) -> (f64, f64) {
     const C: [f64; 11] = [
         1.0,
         1.0 / 2.0,
@@ -305,7 +310,7 @@ pub fn propagate_mathieu(delta: f64, ec: f64, table: &TauTable) -> Mat2 {
 
 /// e^log m = the propagator of [`propagate_mathieu`], renormalised against overflow.
 #[inline]
-fn propagate_mathieu_log(delta: f64, ec: f64, table: &TauTable) -> (Mat2, f64) {
+pub(super) fn propagate_mathieu_log(delta: f64, ec: f64, table: &TauTable) -> (Mat2, f64) {
     let mut log = 0.0;
     let h = table.h;
     let hd = h * delta;
@@ -330,7 +335,7 @@ fn propagate_mathieu_log(delta: f64, ec: f64, table: &TauTable) -> (Mat2, f64) {
 
 /// Divide m by its largest entry when that exceeds 1e100 (keeping e^log m unchanged).
 #[inline(always)]
-fn renormalise(m: &mut Mat2, log: &mut f64) {
+pub(super) fn renormalise(m: &mut Mat2, log: &mut f64) {
     let big = m[0].abs().max(m[1].abs()).max(m[2].abs()).max(m[3].abs());
     if big > 1e100 && big.is_finite() {
         *m = m.map(|x| x / big);
@@ -354,7 +359,7 @@ pub fn propagate(c: &Coefficients, table: &TauTable) -> Mat2 {
 
 /// e^log m = the propagator of [`propagate`], renormalised against overflow.
 #[inline]
-fn propagate_log(c: &Coefficients, table: &TauTable) -> (Mat2, f64) {
+pub(super) fn propagate_log(c: &Coefficients, table: &TauTable) -> (Mat2, f64) {
     let mut log = 0.0;
     let h = table.h;
     let mut m = IDENTITY;
@@ -407,7 +412,7 @@ fn propagate_log(c: &Coefficients, table: &TauTable) -> (Mat2, f64) {
 /// and M = e^{2 log} R adj(p) R p. Dividing by the computed det p instead would be wrong once
 /// Phi grows: det p = e^{-2 log} is then the difference of two products ~|p|^2 that cancel
 /// (relative error ~1e-16 |Phi|^2: max |lambda| off by 6e-5 at delta = -20, NaN at -50).
-fn unfold_half_scaled(p: &Mat2, log: f64) -> (Mat2, f64) {
+pub(super) fn unfold_half_scaled(p: &Mat2, log: f64) -> (Mat2, f64) {
     let a = [p[3], p[1], p[2], p[0]];
     let q = [
         a[0] * p[0] + a[1] * p[2],
@@ -491,7 +496,7 @@ fn half_period_scale(c: &Coefficients) -> f64 {
 }
 
 /// The steps of the table [`with_table`] uses for a request of `steps`.
-fn table_steps(steps: usize) -> usize {
+pub(super) fn table_steps(steps: usize) -> usize {
     LADDER
         .iter()
         .copied()
@@ -605,7 +610,7 @@ pub const CHART_MAX_STEPS: usize = 1024;
 /// Up to this a-priori step count ([`steps_for`] at `BASE_DENSITY`) a chart point gets the
 /// calibrated first pass and refinement (the accuracy box of the tests); beyond it, passes
 /// checked against each other.
-const A_PRIORI_MAX: usize = 256;
+pub(super) const A_PRIORI_MAX: usize = 256;
 
 /// The first step count of the doubling passes.
 const DOUBLING_START: usize = 64;
@@ -621,7 +626,7 @@ pub const CHART_TOLERANCE: f64 = 1e-6;
 
 /// The monodromy of psi from that of phi = exp(x0 tau / 2) psi (without the factor
 /// exp(-pi x0)): M_psi = S M_phi S^{-1}, S = [[1, 0], [-x0/2, 1]].
-fn unshear(mphi: &Mat2, x0: f64) -> Mat2 {
+pub(super) fn unshear(mphi: &Mat2, x0: f64) -> Mat2 {
     let s = -0.5 * x0;
     // S M: row2 += s row1; then (S M) S^{-1}: col1 -= s col2.
     let sm = [
@@ -713,6 +718,23 @@ pub fn spectrum(c: &Coefficients) -> Option<ScaledMonodromy> {
 /// pass whose max |lambda| is then within `TARGET` is returned; when the budget ends first, the
 /// last pass if within `CHART_TOLERANCE`, else None.
 pub fn spectrum_within(c: &Coefficients, max_steps: usize) -> Option<ScaledMonodromy> {
+    let (c, half, w, length) = spectrum_setup(c);
+    let c = &c;
+    if steps_for(w, length, BASE_DENSITY) <= A_PRIORI_MAX {
+        let method = if half {
+            Method::HalfPeriod
+        } else {
+            Method::FullPeriod
+        };
+        return monodromy_density(c, method, BASE_DENSITY, max_steps, true).map(|r| r.0);
+    }
+    spectrum_doubling(c, half, w, length, max_steps)
+}
+
+/// What [`spectrum_within`] integrates: the coefficients with tiny values flushed to zero (and
+/// the phase dropped without periodic damping), whether the half-period method applies, and the
+/// frequency scale and length of the interval integrated.
+pub(super) fn spectrum_setup(c: &Coefficients) -> (Coefficients, bool, f64, f64) {
     // Coefficients below 1e-200 change nothing a chart shows, but their products with the step
     // tables are subnormal numbers, about 100 times slower (a chart with epsilon <= 1e-300 took
     // 230 us a point): they are dropped.
@@ -746,9 +768,18 @@ pub fn spectrum_within(c: &Coefficients, max_steps: usize) -> Option<ScaledMonod
     } else {
         (c.frequency_scale(), TAU)
     };
-    if steps_for(w, length, BASE_DENSITY) <= A_PRIORI_MAX {
-        return monodromy_density(&c, method, BASE_DENSITY, max_steps, true).map(|r| r.0);
-    }
+    (c, half, w, length)
+}
+
+/// The doubling passes of [`spectrum_within`] (points beyond `A_PRIORI_MAX`), on coefficients
+/// from [`spectrum_setup`].
+pub(super) fn spectrum_doubling(
+    c: &Coefficients,
+    half: bool,
+    w: f64,
+    length: f64,
+    max_steps: usize,
+) -> Option<ScaledMonodromy> {
     // Doubling passes from the smallest count whose steps stay within MAX_STEP_SCALE.
     let least = length * (w + 1.0).sqrt() / MAX_STEP_SCALE;
     if least.is_nan() || least > max_steps as f64 {

@@ -10,6 +10,7 @@ pub mod floquet;
 pub mod full_floquet;
 pub mod hill;
 pub mod integrate;
+pub mod lanes;
 pub mod orbit;
 pub mod orbit_set;
 pub mod response;

@@ -1,0 +1,388 @@
+//! The chart's kernel for many points at once: the Magnus passes of [`super::integrate`] run on
+//! `LANES` grid points side by side (struct of arrays), so that the compiler issues one SIMD
+//! instruction for the same operation of every lane.
+//!
+//! Every lane performs exactly the floating-point operations of the one-point kernels
+//! (`propagate_mathieu_log`, `propagate_log`) in the same order, with the same step counts and
+//! tables: [`spectrum_batch`] gives bit for bit what [`integrate::spectrum_within`] gives point
+//! by point (tests/analysis_lanes.rs checks this), so the chart's accuracy is that of the
+//! one-point path. Vector instructions round like scalar ones and no multiply-add is fused, so
+//! the AVX2 build of the kernel (chosen at run time where the CPU has it) gives the same bits as
+//! the portable one.
+
+use super::integrate::{
+    self, A_PRIORI_MAX, BASE_DENSITY, CHART_MAX_STEPS, Coefficients, IDENTITY, Mat2,
+    ScaledMonodromy, TauTable, ch_sh, refined_steps, renormalise, shared_table, steps_for,
+    table_steps, unfold_half_scaled, unshear,
+};
+use std::f64::consts::PI;
+
+/// Points integrated side by side.
+pub const LANES: usize = 4;
+
+type V = [f64; LANES];
+
+#[inline(always)]
+fn lanes(f: impl FnMut(usize) -> f64) -> V {
+    std::array::from_fn(f)
+}
+
+/// (cosh sqrt q, sinh sqrt q / sqrt q) per lane: [`ch_sh`]'s series where every lane takes the
+/// same branch, [`ch_sh`] lane by lane otherwise.
+#[inline(always)]
+fn ch_sh_lanes(q: &V) -> (V, V) {
+    const C: [f64; 11] = [
+        1.0,
+        1.0 / 2.0,
+        1.0 / 24.0,
+        1.0 / 720.0,
+        1.0 / 40320.0,
+        1.0 / 3628800.0,
+        1.0 / 479001600.0,
+        1.0 / 87178291200.0,
+        1.0 / 20922789888000.0,
+        1.0 / 6402373705728000.0,
+        1.0 / 2432902008176640000.0,
+    ];
+    const S: [f64; 11] = [
+        1.0,
+        1.0 / 6.0,
+        1.0 / 120.0,
+        1.0 / 5040.0,
+        1.0 / 362880.0,
+        1.0 / 39916800.0,
+        1.0 / 6227020800.0,
+        1.0 / 1307674368000.0,
+        1.0 / 355687428096000.0,
+        1.0 / 121645100408832000.0,
+        1.0 / 51090942171709440000.0,
+    ];
+    let horner = |deg: usize| {
+        let mut c = [C[deg]; LANES];
+        let mut s = [S[deg]; LANES];
+        for k in (0..deg).rev() {
+            c = lanes(|l| c[l] * q[l] + C[k]);
+            s = lanes(|l| s[l] * q[l] + S[k]);
+        }
+        (c, s)
+    };
+    let small = q.iter().fold(true, |a, x| a & (x.abs() <= 0.0625));
+    if small {
+        return horner(6);
+    }
+    let mid = q
+        .iter()
+        .fold(true, |a, x| a & (x.abs() > 0.0625) & (x.abs() <= 1.0));
+    if mid {
+        return horner(10);
+    }
+    let mut c = [0.0; LANES];
+    let mut s = [0.0; LANES];
+    for l in 0..LANES {
+        (c[l], s[l]) = ch_sh(q[l]);
+    }
+    (c, s)
+}
+
+/// Left-multiply m (entries by lane) by exp(N) = ch(q) I + sh(q) N, N = [[n11, n12], [n21,
+/// -n11]]: `integrate::step` per lane.
+#[inline(always)]
+fn step_lanes(m: &[V; 4], n11: &V, n12: &V, n21: &V) -> [V; 4] {
+    let q = lanes(|l| n11[l] * n11[l] + n12[l] * n21[l]);
+    let (chq, shq) = ch_sh_lanes(&q);
+    let e0 = lanes(|l| chq[l] + shq[l] * n11[l]);
+    let e1 = lanes(|l| shq[l] * n12[l]);
+    let e2 = lanes(|l| shq[l] * n21[l]);
+    let e3 = lanes(|l| chq[l] - shq[l] * n11[l]);
+    [
+        lanes(|l| e0[l] * m[0][l] + e1[l] * m[2][l]),
+        lanes(|l| e0[l] * m[1][l] + e1[l] * m[3][l]),
+        lanes(|l| e2[l] * m[0][l] + e3[l] * m[2][l]),
+        lanes(|l| e2[l] * m[1][l] + e3[l] * m[3][l]),
+    ]
+}
+
+/// Renormalise every lane as [`renormalise`] does (every 16 steps).
+#[inline(always)]
+fn renormalise_lanes(m: &mut [V; 4], log: &mut V) {
+    for l in 0..LANES {
+        let mut one: Mat2 = [m[0][l], m[1][l], m[2][l], m[3][l]];
+        renormalise(&mut one, &mut log[l]);
+        for (i, x) in one.iter().enumerate() {
+            m[i][l] = *x;
+        }
+    }
+}
+
+fn unpack(m: &[V; 4], log: &V) -> [(Mat2, f64); LANES] {
+    std::array::from_fn(|l| ([m[0][l], m[1][l], m[2][l], m[3][l]], log[l]))
+}
+
+/// `integrate::propagate_mathieu_log` for `LANES` equations (delta, ec) at once.
+#[inline(always)]
+fn mathieu_generic(delta: &V, ec: &V, table: &TauTable) -> [(Mat2, f64); LANES] {
+    let mut log = [0.0; LANES];
+    let h = table.h;
+    let hd = lanes(|l| h * delta[l]);
+    let mut m: [V; 4] = std::array::from_fn(|i| [IDENTITY[i]; LANES]);
+    for k in 0..table.steps {
+        let (hc, d1c, d2c) = (table.hc[k], table.d1c[k], table.d2c[k]);
+        let p = lanes(|l| -(hd[l] + ec[l] * hc));
+        let u = lanes(|l| -ec[l] * d1c);
+        let w = lanes(|l| -ec[l] * d2c);
+        let hu = lanes(|l| h * u[l]);
+        let l21 = lanes(|l| -20.0 * p[l] - w[l]);
+        let r21 = lanes(|l| u[l] - p[l] * hu[l] / 30.0);
+        let c11 = lanes(|l| -20.0 * h * r21[l] - (h * hu[l] / 30.0) * l21[l]);
+        let c12 = lanes(|l| h * hu[l] * hu[l] / 15.0 - 4.0 * h * h * w[l] / 3.0);
+        let c21 = lanes(|l| l21[l] * (-h * w[l] / 15.0) - r21[l] * (2.0 * hu[l]));
+        let n11 = lanes(|l| c11[l] / 240.0);
+        let n12 = lanes(|l| h + c12[l] / 240.0);
+        let n21 = lanes(|l| p[l] + w[l] / 12.0 + c21[l] / 240.0);
+        m = step_lanes(&m, &n11, &n12, &n21);
+        if k % 16 == 15 {
+            renormalise_lanes(&mut m, &mut log);
+        }
+    }
+    unpack(&m, &log)
+}
+
+/// `integrate::commutator` per lane.
+#[inline(always)]
+fn commutator_lanes(l: &[V; 4], r: &[V; 4]) -> [V; 4] {
+    let d_l = lanes(|i| l[0][i] - l[3][i]);
+    let d_r = lanes(|i| r[0][i] - r[3][i]);
+    let c11 = lanes(|i| l[1][i] * r[2][i] - r[1][i] * l[2][i]);
+    [
+        c11,
+        lanes(|i| r[1][i] * d_l[i] - l[1][i] * d_r[i]),
+        lanes(|i| l[2][i] * d_r[i] - r[2][i] * d_l[i]),
+        lanes(|i| -c11[i]),
+    ]
+}
+
+/// `integrate::propagate_log` for `LANES` coefficient sets at once.
+#[inline(always)]
+fn general_generic(c: &[Coefficients; LANES], table: &TauTable) -> [(Mat2, f64); LANES] {
+    let mut log = [0.0; LANES];
+    let h = table.h;
+    let delta = lanes(|l| c[l].delta);
+    let ec = lanes(|l| c[l].ec);
+    let es = lanes(|l| c[l].es);
+    let x0 = lanes(|l| c[l].x0);
+    let xc = lanes(|l| c[l].xc);
+    let xs = lanes(|l| c[l].xs);
+    let zero = [0.0; LANES];
+    let hh = [h; LANES];
+    let mut m: [V; 4] = std::array::from_fn(|i| [IDENTITY[i]; LANES]);
+    for k in 0..table.steps {
+        let (hc, hs) = (table.hc[k], table.hs[k]);
+        let (d1c, d1s, d2c, d2s) = (table.d1c[k], table.d1s[k], table.d2c[k], table.d2s[k]);
+        let p = lanes(|l| -(h * delta[l] + ec[l] * hc + es[l] * hs));
+        let r = lanes(|l| -(h * x0[l] + xc[l] * hc + xs[l] * hs));
+        let u = lanes(|l| -(ec[l] * d1c + es[l] * d1s));
+        let v = lanes(|l| -(xc[l] * d1c + xs[l] * d1s));
+        let w = lanes(|l| -(ec[l] * d2c + es[l] * d2s));
+        let z = lanes(|l| -(xc[l] * d2c + xs[l] * d2s));
+        let a1 = [zero, hh, p, r];
+        let c1 = [
+            lanes(|l| h * u[l]),
+            lanes(|l| h * v[l]),
+            lanes(|l| r[l] * u[l] - p[l] * v[l]),
+            lanes(|l| -h * u[l]),
+        ];
+        let g = [
+            c1[0],
+            c1[1],
+            lanes(|l| 2.0 * w[l] + c1[2][l]),
+            lanes(|l| 2.0 * z[l] + c1[3][l]),
+        ];
+        let cg = commutator_lanes(&a1, &g);
+        let c2: [V; 4] = std::array::from_fn(|i| lanes(|l| -cg[i][l] / 60.0));
+        let left = [
+            c1[0],
+            lanes(|l| -20.0 * h + c1[1][l]),
+            lanes(|l| -20.0 * p[l] - w[l] + c1[2][l]),
+            lanes(|l| -20.0 * r[l] - z[l] + c1[3][l]),
+        ];
+        let right = [
+            c2[0],
+            c2[1],
+            lanes(|l| u[l] + c2[2][l]),
+            lanes(|l| v[l] + c2[3][l]),
+        ];
+        let lr = commutator_lanes(&left, &right);
+        let o0 = lanes(|l| lr[0][l] / 240.0);
+        let o1 = lanes(|l| h + lr[1][l] / 240.0);
+        let o2 = lanes(|l| p[l] + w[l] / 12.0 + lr[2][l] / 240.0);
+        let o3 = lanes(|l| r[l] + z[l] / 12.0 + lr[3][l] / 240.0);
+        let t = lanes(|l| 0.5 * (o0[l] + o3[l]));
+        let n11 = lanes(|l| o0[l] - t[l]);
+        m = step_lanes(&m, &n11, &o1, &o2);
+        if k % 16 == 15 {
+            renormalise_lanes(&mut m, &mut log);
+        }
+    }
+    unpack(&m, &log)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn mathieu_avx2(delta: &V, ec: &V, table: &TauTable) -> [(Mat2, f64); LANES] {
+    mathieu_generic(delta, ec, table)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn general_avx2(c: &[Coefficients; LANES], table: &TauTable) -> [(Mat2, f64); LANES] {
+    general_generic(c, table)
+}
+
+#[cfg(target_arch = "x86_64")]
+fn has_avx2() -> bool {
+    std::arch::is_x86_feature_detected!("avx2")
+}
+
+/// The half-period propagators e^log p of `LANES` Mathieu equations
+/// psi'' + (delta + ec cos tau) psi = 0 over the table.
+fn mathieu_lanes(delta: &V, ec: &V, table: &TauTable) -> [(Mat2, f64); LANES] {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2() {
+        // SAFETY: the CPU has AVX2 (checked just above), the only feature the function enables.
+        return unsafe { mathieu_avx2(delta, ec, table) };
+    }
+    mathieu_generic(delta, ec, table)
+}
+
+/// The full-period propagators e^log p of `LANES` general coefficient sets over the table.
+fn general_lanes(c: &[Coefficients; LANES], table: &TauTable) -> [(Mat2, f64); LANES] {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2() {
+        // SAFETY: the CPU has AVX2 (checked just above), the only feature the function enables.
+        return unsafe { general_avx2(c, table) };
+    }
+    general_generic(c, table)
+}
+
+/// One point's integration job within a batch.
+#[derive(Clone, Copy)]
+struct Job {
+    /// Index of the point in the batch.
+    point: usize,
+    /// Steps of the table (a ladder entry).
+    steps: usize,
+}
+
+/// Run one pass of every job (grouped by step count, `LANES` at a time) and hand each result
+/// (the pass's monodromy as `integrate::monodromy_density` forms it: M_phi after the unfolding
+/// on the half period, p on the full period, with its log scale) to `done(point, m, log)`.
+fn run_pass(
+    jobs: &mut [Job],
+    coefficients: &[Coefficients],
+    half: bool,
+    mut done: impl FnMut(usize, Mat2, f64),
+) {
+    jobs.sort_unstable_by_key(|j| (j.steps, j.point));
+    let mut rest = &jobs[..];
+    while let Some(first) = rest.first() {
+        let same = rest.iter().take_while(|j| j.steps == first.steps).count();
+        let (group, tail) = rest.split_at(same);
+        rest = tail;
+        let table = shared_table(first.steps, half).expect("chart passes stay on the ladder");
+        for chunk in group.chunks(LANES) {
+            // A short chunk repeats its last point in the spare lanes.
+            let pick = |l: usize| coefficients[chunk[l.min(chunk.len() - 1)].point];
+            let out = if half {
+                let delta = lanes(|l| {
+                    let c = pick(l);
+                    c.delta - 0.25 * c.x0 * c.x0
+                });
+                let ec = lanes(|l| pick(l).ec);
+                mathieu_lanes(&delta, &ec, table)
+            } else {
+                general_lanes(&std::array::from_fn(pick), table)
+            };
+            for (job, &(p, log)) in chunk.iter().zip(&out) {
+                if half {
+                    let (q, l) = unfold_half_scaled(&p, log);
+                    done(job.point, q, l);
+                } else {
+                    done(job.point, p, log);
+                }
+            }
+        }
+    }
+}
+
+/// [`integrate::spectrum_within`]`(c, CHART_MAX_STEPS)` for every point of `cs`, bit for bit,
+/// into `out` (same length): points within the a-priori step count run `LANES` at a time, the
+/// others (strong damping, large coefficients) one by one.
+pub fn spectrum_batch(cs: &[Coefficients], out: &mut [Option<ScaledMonodromy>]) {
+    assert_eq!(cs.len(), out.len(), "one output per point");
+    let n = cs.len();
+    let mut setup = Vec::with_capacity(n);
+    // Per point: the requested first-pass steps, its result (M or M_phi, log) and, for the
+    // refinement, the requested steps again.
+    let mut first: Vec<(usize, Mat2, f64)> = vec![(0, IDENTITY, 0.0); n];
+    let mut jobs: [Vec<Job>; 2] = [Vec::with_capacity(n), Vec::with_capacity(n)];
+    for (i, c) in cs.iter().enumerate() {
+        let s = integrate::spectrum_setup(c);
+        let (_, half, w, length) = s;
+        let steps = steps_for(w, length, BASE_DENSITY);
+        if steps <= A_PRIORI_MAX {
+            first[i].0 = steps;
+            jobs[half as usize].push(Job {
+                point: i,
+                steps: table_steps(steps),
+            });
+        } else {
+            out[i] = integrate::spectrum_doubling(&s.0, half, w, length, CHART_MAX_STEPS);
+        }
+        setup.push(s);
+    }
+    let coefficients: Vec<Coefficients> = setup.iter().map(|s| s.0).collect();
+    for half in [false, true] {
+        let mut js = std::mem::take(&mut jobs[half as usize]);
+        run_pass(&mut js, &coefficients, half, |i, m, log| {
+            first[i].1 = m;
+            first[i].2 = log;
+        });
+        // The refinement (`integrate::monodromy_density` with a total budget).
+        let mut refine = Vec::new();
+        for job in &js {
+            let i = job.point;
+            let (_, _, w, length) = setup[i];
+            let steps = first[i].0;
+            let cap = CHART_MAX_STEPS - steps;
+            if let Some(r) = refined_steps(&first[i].1, w, length, steps)
+                && cap > steps
+            {
+                refine.push(Job {
+                    point: i,
+                    steps: table_steps(r.min(cap)),
+                });
+            }
+        }
+        run_pass(&mut refine, &coefficients, half, |i, m, log| {
+            first[i].1 = m;
+            first[i].2 = log;
+        });
+        for job in &js {
+            let i = job.point;
+            let (c, _, _, _) = setup[i];
+            let (_, m, log) = first[i];
+            let log_scale = -PI * c.x0;
+            out[i] = Some(if half {
+                ScaledMonodromy {
+                    p: unshear(&m, c.x0),
+                    log_scale: log_scale + log,
+                }
+            } else {
+                ScaledMonodromy {
+                    p: m,
+                    log_scale: log_scale + log,
+                }
+            });
+        }
+    }
+}
