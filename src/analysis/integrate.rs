@@ -321,17 +321,26 @@ pub(super) fn propagate_mathieu_log(delta: f64, ec: f64, table: &TauTable) -> (M
         let w = -ec * table.d2c[k];
         let hu = h * u;
         let l21 = -20.0 * p - w;
-        let r21 = u - p * hu / 30.0;
-        let c11 = -20.0 * h * r21 - (h * hu / 30.0) * l21;
-        let c12 = h * hu * hu / 15.0 - 4.0 * h * h * w / 3.0;
-        let c21 = l21 * (-h * w / 15.0) - r21 * (2.0 * hu);
-        m = step(&m, c11 / 240.0, h + c12 / 240.0, p + w / 12.0 + c21 / 240.0);
+        let r21 = u - p * hu * R30;
+        let c11 = -20.0 * h * r21 - (h * hu * R30) * l21;
+        let c12 = h * hu * hu * R15 - 4.0 * h * h * w * R3;
+        let c21 = l21 * (-h * w * R15) - r21 * (2.0 * hu);
+        m = step(&m, c11 * R240, h + c12 * R240, p + w * R12 + c21 * R240);
         if k % 16 == 15 {
             renormalise(&mut m, &mut log);
         }
     }
     (m, log)
 }
+
+// The constant divisors of the Magnus-6 terms as reciprocals: a multiplication costs a
+// fraction of a division (the hot loop had nine divisions a step), at one rounding in 1e16.
+pub(super) const R3: f64 = 1.0 / 3.0;
+pub(super) const R12: f64 = 1.0 / 12.0;
+pub(super) const R15: f64 = 1.0 / 15.0;
+pub(super) const R30: f64 = 1.0 / 30.0;
+pub(super) const R60: f64 = 1.0 / 60.0;
+pub(super) const R240: f64 = 1.0 / 240.0;
 
 /// Divide m by its largest entry when that exceeds 1e100 (keeping e^log m unchanged).
 #[inline(always)]
@@ -379,7 +388,7 @@ pub(super) fn propagate_log(c: &Coefficients, table: &TauTable) -> (Mat2, f64) {
         // C2 = -(1/60) [alpha1, 2 alpha3 + C1].
         let g: Mat2 = [c1[0], c1[1], 2.0 * w + c1[2], 2.0 * z + c1[3]];
         let cg = commutator(&a1, &g);
-        let c2: Mat2 = [-cg[0] / 60.0, -cg[1] / 60.0, -cg[2] / 60.0, -cg[3] / 60.0];
+        let c2: Mat2 = [-cg[0] * R60, -cg[1] * R60, -cg[2] * R60, -cg[3] * R60];
         // Omega = alpha1 + alpha3/12 + (1/240) [-20 alpha1 - alpha3 + C1, alpha2 + C2].
         let l: Mat2 = [
             c1[0],
@@ -390,10 +399,10 @@ pub(super) fn propagate_log(c: &Coefficients, table: &TauTable) -> (Mat2, f64) {
         let rr: Mat2 = [c2[0], c2[1], a2[2] + c2[2], a2[3] + c2[3]];
         let lr = commutator(&l, &rr);
         let o: Mat2 = [
-            lr[0] / 240.0,
-            h + lr[1] / 240.0,
-            p + w / 12.0 + lr[2] / 240.0,
-            r + z / 12.0 + lr[3] / 240.0,
+            lr[0] * R240,
+            h + lr[1] * R240,
+            p + w * R12 + lr[2] * R240,
+            r + z * R12 + lr[3] * R240,
         ];
         // Traceless part N and N^2 = q I.
         let t = 0.5 * (o[0] + o[3]);

@@ -11,9 +11,9 @@
 //! the portable one.
 
 use super::integrate::{
-    self, A_PRIORI_MAX, BASE_DENSITY, CHART_MAX_STEPS, Coefficients, IDENTITY, Mat2,
-    ScaledMonodromy, TauTable, ch_sh, refined_steps, renormalise, shared_table, steps_for,
-    table_steps, unfold_half_scaled, unshear,
+    self, A_PRIORI_MAX, BASE_DENSITY, CHART_MAX_STEPS, Coefficients, IDENTITY, Mat2, R3, R12, R15,
+    R30, R60, R240, ScaledMonodromy, TauTable, ch_sh, refined_steps, renormalise, shared_table,
+    steps_for, table_steps, unfold_half_scaled, unshear,
 };
 use std::f64::consts::PI;
 
@@ -27,10 +27,12 @@ fn lanes(f: impl FnMut(usize) -> f64) -> V {
     std::array::from_fn(f)
 }
 
-/// (cosh sqrt q, sinh sqrt q / sqrt q) per lane: [`ch_sh`]'s series where every lane takes the
-/// same branch, [`ch_sh`] lane by lane otherwise.
+/// (cosh sqrt q, sinh sqrt q / sqrt q) per lane where |q| <= 1, exactly as [`ch_sh`] gives
+/// them (its degree-6 series up to |q| = 1/16, its degree-10 series beyond: both are evaluated
+/// and one is chosen per lane, without branches). Lanes with |q| > 1 (or NaN) set `beyond`;
+/// the caller redoes them with [`ch_sh`].
 #[inline(always)]
-fn ch_sh_lanes(q: &V) -> (V, V) {
+fn ch_sh_lanes(q: &V, beyond: &mut V) -> (V, V) {
     const C: [f64; 11] = [
         1.0,
         1.0 / 2.0,
@@ -66,43 +68,57 @@ fn ch_sh_lanes(q: &V) -> (V, V) {
         }
         (c, s)
     };
-    let small = q.iter().fold(true, |a, x| a & (x.abs() <= 0.0625));
-    if small {
-        return horner(6);
-    }
-    let mid = q
-        .iter()
-        .fold(true, |a, x| a & (x.abs() > 0.0625) & (x.abs() <= 1.0));
-    if mid {
-        return horner(10);
-    }
-    let mut c = [0.0; LANES];
-    let mut s = [0.0; LANES];
-    for l in 0..LANES {
-        (c[l], s[l]) = ch_sh(q[l]);
-    }
-    (c, s)
+    let (c6, s6) = horner(6);
+    let (c10, s10) = horner(10);
+    let a = lanes(|l| q[l].abs());
+    *beyond = lanes(|l| if a[l] <= 1.0 { beyond[l] } else { 1.0 });
+    (
+        lanes(|l| if a[l] <= 0.0625 { c6[l] } else { c10[l] }),
+        lanes(|l| if a[l] <= 0.0625 { s6[l] } else { s10[l] }),
+    )
 }
 
-/// Left-multiply m (entries by lane) by exp(N) = ch(q) I + sh(q) N, N = [[n11, n12], [n21,
-/// -n11]]: `integrate::step` per lane.
+/// Steps whose exponentials are formed before they are applied: the one-point kernels'
+/// renormalisation period.
+const BLOCK: usize = 16;
+
+/// exp(N) = ch(q) I + sh(q) N of `integrate::step` per lane, N = [[n11, n12], [n21, -n11]],
+/// as its four entries (row-major); `beyond` as in [`ch_sh_lanes`].
 #[inline(always)]
-fn step_lanes(m: &[V; 4], n11: &V, n12: &V, n21: &V) -> [V; 4] {
+fn exp_lanes(n: &[V; 3], beyond: &mut V) -> [V; 4] {
+    let [n11, n12, n21] = n;
     let q = lanes(|l| n11[l] * n11[l] + n12[l] * n21[l]);
-    let (chq, shq) = ch_sh_lanes(&q);
-    let e0 = lanes(|l| chq[l] + shq[l] * n11[l]);
-    let e1 = lanes(|l| shq[l] * n12[l]);
-    let e2 = lanes(|l| shq[l] * n21[l]);
-    let e3 = lanes(|l| chq[l] - shq[l] * n11[l]);
+    let (chq, shq) = ch_sh_lanes(&q, beyond);
     [
-        lanes(|l| e0[l] * m[0][l] + e1[l] * m[2][l]),
-        lanes(|l| e0[l] * m[1][l] + e1[l] * m[3][l]),
-        lanes(|l| e2[l] * m[0][l] + e3[l] * m[2][l]),
-        lanes(|l| e2[l] * m[1][l] + e3[l] * m[3][l]),
+        lanes(|l| chq[l] + shq[l] * n11[l]),
+        lanes(|l| shq[l] * n12[l]),
+        lanes(|l| shq[l] * n21[l]),
+        lanes(|l| chq[l] - shq[l] * n11[l]),
     ]
 }
 
-/// Renormalise every lane as [`renormalise`] does (every 16 steps).
+/// exp(N) of one lane with [`ch_sh`] itself (the lanes beyond the series).
+fn exp_one(n11: f64, n12: f64, n21: f64) -> ([f64; 4], bool) {
+    let q = n11 * n11 + n12 * n21;
+    let (chq, shq) = ch_sh(q);
+    (
+        [chq + shq * n11, shq * n12, shq * n21, chq - shq * n11],
+        q.abs() <= 1.0,
+    )
+}
+
+/// Left-multiply m (entries by lane) by e = exp(N): the product of `integrate::step`.
+#[inline(always)]
+fn apply(m: &[V; 4], e: &[V; 4]) -> [V; 4] {
+    [
+        lanes(|l| e[0][l] * m[0][l] + e[1][l] * m[2][l]),
+        lanes(|l| e[0][l] * m[1][l] + e[1][l] * m[3][l]),
+        lanes(|l| e[2][l] * m[0][l] + e[3][l] * m[2][l]),
+        lanes(|l| e[2][l] * m[1][l] + e[3][l] * m[3][l]),
+    ]
+}
+
+/// Renormalise every lane as [`renormalise`] does.
 #[inline(always)]
 fn renormalise_lanes(m: &mut [V; 4], log: &mut V) {
     for l in 0..LANES {
@@ -114,37 +130,69 @@ fn renormalise_lanes(m: &mut [V; 4], log: &mut V) {
     }
 }
 
-fn unpack(m: &[V; 4], log: &V) -> [(Mat2, f64); LANES] {
+/// The propagators e^log m over `steps` steps whose traceless matrices N_k the closure gives
+/// ((n11, n12, n21) per lane): the exponentials of a block of steps first (they do not depend
+/// on the product, so they vectorise), then their product, renormalised after every
+/// [`BLOCK`] steps like the one-point kernels.
+#[inline(always)]
+fn product(steps: usize, mut n: impl FnMut(usize) -> [V; 3]) -> [(Mat2, f64); LANES] {
+    let mut log = [0.0; LANES];
+    let mut m: [V; 4] = std::array::from_fn(|i| [IDENTITY[i]; LANES]);
+    let mut e = [[[0.0; LANES]; 4]; BLOCK];
+    let mut ns = [[[0.0; LANES]; 3]; BLOCK];
+    let mut k0 = 0;
+    while k0 < steps {
+        let len = BLOCK.min(steps - k0);
+        let mut beyond = [0.0; LANES];
+        for b in 0..len {
+            ns[b] = n(k0 + b);
+            e[b] = exp_lanes(&ns[b], &mut beyond);
+        }
+        if beyond.iter().any(|&x| x != 0.0) {
+            for b in 0..len {
+                for l in 0..LANES {
+                    let (one, series) = exp_one(ns[b][0][l], ns[b][1][l], ns[b][2][l]);
+                    if !series {
+                        for (i, x) in one.iter().enumerate() {
+                            e[b][i][l] = *x;
+                        }
+                    }
+                }
+            }
+        }
+        for eb in e.iter().take(len) {
+            m = apply(&m, eb);
+        }
+        if len == BLOCK {
+            renormalise_lanes(&mut m, &mut log);
+        }
+        k0 += len;
+    }
     std::array::from_fn(|l| ([m[0][l], m[1][l], m[2][l], m[3][l]], log[l]))
 }
 
 /// `integrate::propagate_mathieu_log` for `LANES` equations (delta, ec) at once.
 #[inline(always)]
 fn mathieu_generic(delta: &V, ec: &V, table: &TauTable) -> [(Mat2, f64); LANES] {
-    let mut log = [0.0; LANES];
     let h = table.h;
     let hd = lanes(|l| h * delta[l]);
-    let mut m: [V; 4] = std::array::from_fn(|i| [IDENTITY[i]; LANES]);
-    for k in 0..table.steps {
+    product(table.steps, |k| {
         let (hc, d1c, d2c) = (table.hc[k], table.d1c[k], table.d2c[k]);
         let p = lanes(|l| -(hd[l] + ec[l] * hc));
         let u = lanes(|l| -ec[l] * d1c);
         let w = lanes(|l| -ec[l] * d2c);
         let hu = lanes(|l| h * u[l]);
         let l21 = lanes(|l| -20.0 * p[l] - w[l]);
-        let r21 = lanes(|l| u[l] - p[l] * hu[l] / 30.0);
-        let c11 = lanes(|l| -20.0 * h * r21[l] - (h * hu[l] / 30.0) * l21[l]);
-        let c12 = lanes(|l| h * hu[l] * hu[l] / 15.0 - 4.0 * h * h * w[l] / 3.0);
-        let c21 = lanes(|l| l21[l] * (-h * w[l] / 15.0) - r21[l] * (2.0 * hu[l]));
-        let n11 = lanes(|l| c11[l] / 240.0);
-        let n12 = lanes(|l| h + c12[l] / 240.0);
-        let n21 = lanes(|l| p[l] + w[l] / 12.0 + c21[l] / 240.0);
-        m = step_lanes(&m, &n11, &n12, &n21);
-        if k % 16 == 15 {
-            renormalise_lanes(&mut m, &mut log);
-        }
-    }
-    unpack(&m, &log)
+        let r21 = lanes(|l| u[l] - p[l] * hu[l] * R30);
+        let c11 = lanes(|l| -20.0 * h * r21[l] - (h * hu[l] * R30) * l21[l]);
+        let c12 = lanes(|l| h * hu[l] * hu[l] * R15 - 4.0 * h * h * w[l] * R3);
+        let c21 = lanes(|l| l21[l] * (-h * w[l] * R15) - r21[l] * (2.0 * hu[l]));
+        [
+            lanes(|l| c11[l] * R240),
+            lanes(|l| h + c12[l] * R240),
+            lanes(|l| p[l] + w[l] * R12 + c21[l] * R240),
+        ]
+    })
 }
 
 /// `integrate::commutator` per lane.
@@ -164,7 +212,6 @@ fn commutator_lanes(l: &[V; 4], r: &[V; 4]) -> [V; 4] {
 /// `integrate::propagate_log` for `LANES` coefficient sets at once.
 #[inline(always)]
 fn general_generic(c: &[Coefficients; LANES], table: &TauTable) -> [(Mat2, f64); LANES] {
-    let mut log = [0.0; LANES];
     let h = table.h;
     let delta = lanes(|l| c[l].delta);
     let ec = lanes(|l| c[l].ec);
@@ -174,8 +221,7 @@ fn general_generic(c: &[Coefficients; LANES], table: &TauTable) -> [(Mat2, f64);
     let xs = lanes(|l| c[l].xs);
     let zero = [0.0; LANES];
     let hh = [h; LANES];
-    let mut m: [V; 4] = std::array::from_fn(|i| [IDENTITY[i]; LANES]);
-    for k in 0..table.steps {
+    product(table.steps, |k| {
         let (hc, hs) = (table.hc[k], table.hs[k]);
         let (d1c, d1s, d2c, d2s) = (table.d1c[k], table.d1s[k], table.d2c[k], table.d2s[k]);
         let p = lanes(|l| -(h * delta[l] + ec[l] * hc + es[l] * hs));
@@ -198,7 +244,7 @@ fn general_generic(c: &[Coefficients; LANES], table: &TauTable) -> [(Mat2, f64);
             lanes(|l| 2.0 * z[l] + c1[3][l]),
         ];
         let cg = commutator_lanes(&a1, &g);
-        let c2: [V; 4] = std::array::from_fn(|i| lanes(|l| -cg[i][l] / 60.0));
+        let c2: [V; 4] = std::array::from_fn(|i| lanes(|l| -cg[i][l] * R60));
         let left = [
             c1[0],
             lanes(|l| -20.0 * h + c1[1][l]),
@@ -212,18 +258,13 @@ fn general_generic(c: &[Coefficients; LANES], table: &TauTable) -> [(Mat2, f64);
             lanes(|l| v[l] + c2[3][l]),
         ];
         let lr = commutator_lanes(&left, &right);
-        let o0 = lanes(|l| lr[0][l] / 240.0);
-        let o1 = lanes(|l| h + lr[1][l] / 240.0);
-        let o2 = lanes(|l| p[l] + w[l] / 12.0 + lr[2][l] / 240.0);
-        let o3 = lanes(|l| r[l] + z[l] / 12.0 + lr[3][l] / 240.0);
+        let o0 = lanes(|l| lr[0][l] * R240);
+        let o1 = lanes(|l| h + lr[1][l] * R240);
+        let o2 = lanes(|l| p[l] + w[l] * R12 + lr[2][l] * R240);
+        let o3 = lanes(|l| r[l] + z[l] * R12 + lr[3][l] * R240);
         let t = lanes(|l| 0.5 * (o0[l] + o3[l]));
-        let n11 = lanes(|l| o0[l] - t[l]);
-        m = step_lanes(&m, &n11, &o1, &o2);
-        if k % 16 == 15 {
-            renormalise_lanes(&mut m, &mut log);
-        }
-    }
-    unpack(&m, &log)
+        [lanes(|l| o0[l] - t[l]), o1, o2]
+    })
 }
 
 #[cfg(target_arch = "x86_64")]

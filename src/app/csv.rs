@@ -4,6 +4,7 @@
 use crate::analysis::chart::ChartPoint;
 use crate::analysis::response::Trajectory;
 use crate::app::scenario::LayerName;
+use rayon::prelude::*;
 use std::io::{self, Write};
 
 /// The column names of an optional chart layer (none for the stability and max |lambda|
@@ -20,37 +21,57 @@ pub fn layer_columns(l: LayerName) -> &'static [&'static str] {
     }
 }
 
-/// The fields of [`layer_columns`] at one point (empty where undefined).
-fn layer_fields(p: &ChartPoint, l: LayerName) -> Vec<String> {
-    let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
+/// Append `,FIELD` for each of [`layer_columns`] at one point (empty where undefined).
+fn write_layer_fields(out: &mut Vec<u8>, p: &ChartPoint, l: LayerName) -> io::Result<()> {
     let full = p.full.as_ref();
     match l {
-        LayerName::Stability | LayerName::MaxAbs => vec![],
-        LayerName::XiBar => vec![opt(p.xi_bar)],
-        LayerName::Forcing => vec![opt(p.forcing)],
-        LayerName::Amplitude => vec![
-            opt(p.amplitude),
-            p.amplitude_attracting
-                .map(|b| b.to_string())
-                .unwrap_or_default(),
-        ],
-        LayerName::Full => vec![
-            full.map(|f| f.class_str().to_string()).unwrap_or_default(),
-            opt(full.and_then(|f| f.max_abs)),
-            full.map(|f| f.orbits.to_string()).unwrap_or_default(),
-        ],
-        LayerName::Roll => vec![
-            opt(full.and_then(|f| f.roll_max_abs_psi)),
-            full.map(|f| f.settled.as_str().to_string())
-                .unwrap_or_default(),
-        ],
-        LayerName::Agreement => vec![
-            full.and_then(|f| f.agreement)
-                .map(|a| a.as_str().to_string())
-                .unwrap_or_default(),
-        ],
+        LayerName::Stability | LayerName::MaxAbs => Ok(()),
+        LayerName::XiBar => num_field(out, p.xi_bar),
+        LayerName::Forcing => num_field(out, p.forcing),
+        LayerName::Amplitude => {
+            num_field(out, p.amplitude)?;
+            text(
+                out,
+                p.amplitude_attracting
+                    .map(|b| if b { "true" } else { "false" }),
+            )
+        }
+        LayerName::Full => {
+            text(out, full.map(|f| f.class_str()))?;
+            num_field(out, full.and_then(|f| f.max_abs))?;
+            match full {
+                Some(f) => write!(out, ",{}", f.orbits),
+                None => out.write_all(b","),
+            }
+        }
+        LayerName::Roll => {
+            num_field(out, full.and_then(|f| f.roll_max_abs_psi))?;
+            text(out, full.map(|f| f.settled.as_str()))
+        }
+        LayerName::Agreement => text(out, full.and_then(|f| f.agreement).map(|a| a.as_str())),
     }
 }
+
+/// `,x` (plain decimal) or `,` where undefined.
+fn num_field(out: &mut Vec<u8>, v: Option<f64>) -> io::Result<()> {
+    match v {
+        Some(x) => write!(out, ",{x}"),
+        None => out.write_all(b","),
+    }
+}
+
+/// `,s` or `,` where undefined.
+fn text(out: &mut Vec<u8>, v: Option<&str>) -> io::Result<()> {
+    out.write_all(b",")?;
+    out.write_all(v.unwrap_or("").as_bytes())
+}
+
+/// Rows formatted per parallel task (the formatting of 80,000 rows took about as long as
+/// their computation on one thread).
+const ROWS_PER_TASK: usize = 2048;
+
+/// Rows formatted before they are written (bounds the memory of the formatted text).
+const ROWS_PER_WINDOW: usize = 16 * ROWS_PER_TASK;
 
 /// `delta,epsilon,max_abs,class[,LAYER...]`, one row per point in the given order; the
 /// amplitude layer adds `amplitude_attracting` after `amplitude`, the full-model layers
@@ -84,22 +105,29 @@ pub fn write_chart_axes<W: Write>(
         }
         writeln!(out)?;
     }
-    let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
-    for p in points {
-        write!(
-            out,
-            "{},{},{},{}",
-            p.delta,
-            p.epsilon,
-            opt(p.max_abs),
-            p.class.as_str()
-        )?;
-        for l in layers {
-            for f in layer_fields(p, *l) {
-                write!(out, ",{f}")?;
-            }
+    for window in points.chunks(ROWS_PER_WINDOW) {
+        let parts: Vec<io::Result<Vec<u8>>> = window
+            .par_chunks(ROWS_PER_TASK)
+            .map(|rows| {
+                let mut buf = Vec::with_capacity(rows.len() * 48);
+                for p in rows {
+                    write!(buf, "{},{},", p.delta, p.epsilon)?;
+                    if let Some(m) = p.max_abs {
+                        write!(buf, "{m}")?;
+                    }
+                    buf.write_all(b",")?;
+                    buf.write_all(p.class.as_str().as_bytes())?;
+                    for l in layers {
+                        write_layer_fields(&mut buf, p, *l)?;
+                    }
+                    buf.write_all(b"\n")?;
+                }
+                Ok(buf)
+            })
+            .collect();
+        for part in parts {
+            out.write_all(&part?)?;
         }
-        writeln!(out)?;
     }
     Ok(())
 }
