@@ -130,12 +130,17 @@ fn renormalise_lanes(m: &mut [V; 4], log: &mut V) {
     }
 }
 
-/// The propagators e^log m over `steps` steps whose traceless matrices N_k the closure gives
+/// The traceless matrices N_k of the Magnus steps, (n11, n12, n21) per lane.
+trait StepMatrices {
+    fn at(&self, k: usize) -> [V; 3];
+}
+
+/// The propagators e^log m over `steps` steps whose traceless matrices N_k `n` gives
 /// ((n11, n12, n21) per lane): the exponentials of a block of steps first (they do not depend
 /// on the product, so they vectorise), then their product, renormalised after every
 /// [`BLOCK`] steps like the one-point kernels.
 #[inline(always)]
-fn product(steps: usize, mut n: impl FnMut(usize) -> [V; 3]) -> [(Mat2, f64); LANES] {
+fn product(steps: usize, n: &impl StepMatrices) -> [(Mat2, f64); LANES] {
     let mut log = [0.0; LANES];
     let mut m: [V; 4] = std::array::from_fn(|i| [IDENTITY[i]; LANES]);
     let mut e = [[[0.0; LANES]; 4]; BLOCK];
@@ -145,7 +150,7 @@ fn product(steps: usize, mut n: impl FnMut(usize) -> [V; 3]) -> [(Mat2, f64); LA
         let len = BLOCK.min(steps - k0);
         let mut beyond = [0.0; LANES];
         for b in 0..len {
-            ns[b] = n(k0 + b);
+            ns[b] = n.at(k0 + b);
             e[b] = exp_lanes(&ns[b], &mut beyond);
         }
         if beyond.iter().any(|&x| x != 0.0) {
@@ -171,13 +176,18 @@ fn product(steps: usize, mut n: impl FnMut(usize) -> [V; 3]) -> [(Mat2, f64); LA
     std::array::from_fn(|l| ([m[0][l], m[1][l], m[2][l], m[3][l]], log[l]))
 }
 
-/// `integrate::propagate_mathieu_log` for `LANES` equations (delta, ec) at once.
-#[inline(always)]
-fn mathieu_generic(delta: &V, ec: &V, table: &TauTable) -> [(Mat2, f64); LANES] {
-    let h = table.h;
-    let hd = lanes(|l| h * delta[l]);
-    product(table.steps, |k| {
-        let (hc, d1c, d2c) = (table.hc[k], table.d1c[k], table.d2c[k]);
+/// The steps of `integrate::propagate_mathieu_log` for `LANES` equations (delta, ec).
+struct MathieuSteps<'a> {
+    table: &'a TauTable,
+    hd: V,
+    ec: V,
+}
+
+impl StepMatrices for MathieuSteps<'_> {
+    #[inline(always)]
+    fn at(&self, k: usize) -> [V; 3] {
+        let (ec, hd, h) = (&self.ec, &self.hd, self.table.h);
+        let (hc, d1c, d2c) = (self.table.hc[k], self.table.d1c[k], self.table.d2c[k]);
         let p = lanes(|l| -(hd[l] + ec[l] * hc));
         let u = lanes(|l| -ec[l] * d1c);
         let w = lanes(|l| -ec[l] * d2c);
@@ -192,7 +202,19 @@ fn mathieu_generic(delta: &V, ec: &V, table: &TauTable) -> [(Mat2, f64); LANES] 
             lanes(|l| h + c12[l] * R240),
             lanes(|l| p[l] + w[l] * R12 + c21[l] * R240),
         ]
-    })
+    }
+}
+
+/// `integrate::propagate_mathieu_log` for `LANES` equations (delta, ec) at once.
+#[inline(always)]
+fn mathieu_generic(delta: &V, ec: &V, table: &TauTable) -> [(Mat2, f64); LANES] {
+    let h = table.h;
+    let steps = MathieuSteps {
+        table,
+        hd: lanes(|l| h * delta[l]),
+        ec: *ec,
+    };
+    product(table.steps, &steps)
 }
 
 /// `integrate::commutator` per lane.
@@ -209,28 +231,35 @@ fn commutator_lanes(l: &[V; 4], r: &[V; 4]) -> [V; 4] {
     ]
 }
 
-/// `integrate::propagate_log` for `LANES` coefficient sets at once.
-#[inline(always)]
-fn general_generic(c: &[Coefficients; LANES], table: &TauTable) -> [(Mat2, f64); LANES] {
-    let h = table.h;
-    let delta = lanes(|l| c[l].delta);
-    let ec = lanes(|l| c[l].ec);
-    let es = lanes(|l| c[l].es);
-    let x0 = lanes(|l| c[l].x0);
-    let xc = lanes(|l| c[l].xc);
-    let xs = lanes(|l| c[l].xs);
-    let zero = [0.0; LANES];
-    let hh = [h; LANES];
-    product(table.steps, |k| {
-        let (hc, hs) = (table.hc[k], table.hs[k]);
-        let (d1c, d1s, d2c, d2s) = (table.d1c[k], table.d1s[k], table.d2c[k], table.d2s[k]);
-        let p = lanes(|l| -(h * delta[l] + ec[l] * hc + es[l] * hs));
-        let r = lanes(|l| -(h * x0[l] + xc[l] * hc + xs[l] * hs));
-        let u = lanes(|l| -(ec[l] * d1c + es[l] * d1s));
-        let v = lanes(|l| -(xc[l] * d1c + xs[l] * d1s));
-        let w = lanes(|l| -(ec[l] * d2c + es[l] * d2s));
-        let z = lanes(|l| -(xc[l] * d2c + xs[l] * d2s));
-        let a1 = [zero, hh, p, r];
+/// The steps of `integrate::propagate_log` for `LANES` coefficient sets.
+struct GeneralSteps<'a> {
+    table: &'a TauTable,
+    delta: V,
+    ec: V,
+    es: V,
+    x0: V,
+    xc: V,
+    xs: V,
+}
+
+impl StepMatrices for GeneralSteps<'_> {
+    #[inline(always)]
+    fn at(&self, k: usize) -> [V; 3] {
+        let h = self.table.h;
+        let (hc, hs) = (self.table.hc[k], self.table.hs[k]);
+        let (d1c, d1s, d2c, d2s) = (
+            self.table.d1c[k],
+            self.table.d1s[k],
+            self.table.d2c[k],
+            self.table.d2s[k],
+        );
+        let p = lanes(|l| -(h * self.delta[l] + self.ec[l] * hc + self.es[l] * hs));
+        let r = lanes(|l| -(h * self.x0[l] + self.xc[l] * hc + self.xs[l] * hs));
+        let u = lanes(|l| -(self.ec[l] * d1c + self.es[l] * d1s));
+        let v = lanes(|l| -(self.xc[l] * d1c + self.xs[l] * d1s));
+        let w = lanes(|l| -(self.ec[l] * d2c + self.es[l] * d2s));
+        let z = lanes(|l| -(self.xc[l] * d2c + self.xs[l] * d2s));
+        let a1 = [[0.0; LANES], [h; LANES], p, r];
         let c1 = [
             lanes(|l| h * u[l]),
             lanes(|l| h * v[l]),
@@ -264,7 +293,22 @@ fn general_generic(c: &[Coefficients; LANES], table: &TauTable) -> [(Mat2, f64);
         let o3 = lanes(|l| r[l] + z[l] * R12 + lr[3][l] * R240);
         let t = lanes(|l| 0.5 * (o0[l] + o3[l]));
         [lanes(|l| o0[l] - t[l]), o1, o2]
-    })
+    }
+}
+
+/// `integrate::propagate_log` for `LANES` coefficient sets at once.
+#[inline(always)]
+fn general_generic(c: &[Coefficients; LANES], table: &TauTable) -> [(Mat2, f64); LANES] {
+    let steps = GeneralSteps {
+        table,
+        delta: lanes(|l| c[l].delta),
+        ec: lanes(|l| c[l].ec),
+        es: lanes(|l| c[l].es),
+        x0: lanes(|l| c[l].x0),
+        xc: lanes(|l| c[l].xc),
+        xs: lanes(|l| c[l].xs),
+    };
+    product(table.steps, &steps)
 }
 
 #[cfg(target_arch = "x86_64")]

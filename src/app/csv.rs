@@ -55,9 +55,100 @@ fn write_layer_fields(out: &mut Vec<u8>, p: &ChartPoint, l: LayerName) -> io::Re
 /// `,x` (plain decimal) or `,` where undefined.
 fn num_field(out: &mut Vec<u8>, v: Option<f64>) -> io::Result<()> {
     match v {
-        Some(x) => write!(out, ",{x}"),
+        Some(x) => {
+            out.push(b',');
+            write_plain(out, x);
+            Ok(())
+        }
         None => out.write_all(b","),
     }
+}
+
+/// `x` exactly as `{}` (f64's Display) writes it: the shortest digits that round-trip, in plain
+/// decimal without an exponent (`1`, `0.0001`, `1000000000000000000000`), `-` for negatives;
+/// zero, infinities, NaN and possible ties (below) through Display itself. The digits come
+/// from `ryu` (several times faster than the standard formatting). Where x lies exactly halfway
+/// between two shortest candidates, ryu rounds to even and Display away from zero: such a tie
+/// needs an exact decimal expansion of at most 18 significant digits. x = m 2^-k (m odd) has
+/// the digits of m 5^k, about 0.30103 bits(m) + 0.69897 k of them, so only short mantissas,
+/// integers and |x| beyond about 2^46 can tie; those go through Display.
+pub fn write_plain(out: &mut Vec<u8>, x: f64) {
+    if x == 0.0 || !x.is_finite() || may_tie(x) {
+        let _ = write!(out, "{x}");
+        return;
+    }
+    let mut buf = ryu::Buffer::new();
+    let s = buf.format_finite(x).as_bytes();
+    let (neg, s) = match s.split_first() {
+        Some((b'-', rest)) => (true, rest),
+        _ => (false, s),
+    };
+    // s = mantissa [e exponent]; the mantissa has at most one '.'.
+    let (mantissa, exp) = match s.iter().position(|&c| c == b'e') {
+        Some(i) => {
+            let e = std::str::from_utf8(&s[i + 1..])
+                .ok()
+                .and_then(|e| e.parse::<i32>().ok())
+                .unwrap_or(0);
+            (&s[..i], e)
+        }
+        None => (s, 0),
+    };
+    let point = mantissa
+        .iter()
+        .position(|&c| c == b'.')
+        .unwrap_or(mantissa.len());
+    let mut digits = [0u8; 32];
+    let mut n = 0;
+    for &c in mantissa.iter().filter(|&&c| c != b'.') {
+        digits[n] = c;
+        n += 1;
+    }
+    // value = 0.d1 d2 ... dn x 10^pos, without leading or trailing zeros.
+    let mut pos = point as i32 + exp;
+    let lead = digits[..n].iter().take_while(|&&c| c == b'0').count();
+    pos -= lead as i32;
+    let trail = digits[lead..n]
+        .iter()
+        .rev()
+        .take_while(|&&c| c == b'0')
+        .count();
+    let d = &digits[lead..n - trail];
+    if neg {
+        out.push(b'-');
+    }
+    if pos <= 0 {
+        out.extend_from_slice(b"0.");
+        out.extend(std::iter::repeat_n(b'0', (-pos) as usize));
+        out.extend_from_slice(d);
+    } else if pos as usize >= d.len() {
+        out.extend_from_slice(d);
+        out.extend(std::iter::repeat_n(b'0', pos as usize - d.len()));
+    } else {
+        out.extend_from_slice(&d[..pos as usize]);
+        out.push(b'.');
+        out.extend_from_slice(&d[pos as usize..]);
+    }
+}
+
+/// Whether the exact value of x (finite, nonzero) has at most about 20 significant decimal
+/// digits (see [`write_plain`]).
+fn may_tie(x: f64) -> bool {
+    let bits = x.abs().to_bits();
+    let field = (bits >> 52) as i32;
+    let frac = bits & ((1u64 << 52) - 1);
+    let (m, e) = if field == 0 {
+        (frac, -1074)
+    } else {
+        (frac | (1u64 << 52), field - 1075)
+    };
+    let tz = m.trailing_zeros();
+    let (m, e) = (m >> tz, e + tz as i32);
+    if e >= 0 {
+        return true;
+    }
+    let m_bits = (64 - m.leading_zeros()) as f64;
+    m_bits * 0.30103 + (-e) as f64 * 0.69897 <= 21.0
 }
 
 /// `,s` or `,` where undefined.
@@ -111,11 +202,14 @@ pub fn write_chart_axes<W: Write>(
             .map(|rows| {
                 let mut buf = Vec::with_capacity(rows.len() * 48);
                 for p in rows {
-                    write!(buf, "{},{},", p.delta, p.epsilon)?;
+                    write_plain(&mut buf, p.delta);
+                    buf.push(b',');
+                    write_plain(&mut buf, p.epsilon);
+                    buf.push(b',');
                     if let Some(m) = p.max_abs {
-                        write!(buf, "{m}")?;
+                        write_plain(&mut buf, m);
                     }
-                    buf.write_all(b",")?;
+                    buf.push(b',');
                     buf.write_all(p.class.as_str().as_bytes())?;
                     for l in layers {
                         write_layer_fields(&mut buf, p, *l)?;
