@@ -190,8 +190,9 @@ impl Chart {
 #[error("chart sweep cancelled")]
 pub struct Cancelled;
 
-/// Points per parallel task (and per progress report).
-const CHUNK: usize = 64;
+/// Points per parallel task (and per progress report): their verdicts are integrated together,
+/// grouped by step count, several at a time.
+const CHUNK: usize = 128;
 
 /// Points per parallel work item with the full model.
 const FULL_CHUNK: usize = 4;

@@ -27,12 +27,9 @@ fn lanes(f: impl FnMut(usize) -> f64) -> V {
     std::array::from_fn(f)
 }
 
-/// (cosh sqrt q, sinh sqrt q / sqrt q) per lane where |q| <= 1, exactly as [`ch_sh`] gives
-/// them (its degree-6 series up to |q| = 1/16, its degree-10 series beyond: both are evaluated
-/// and one is chosen per lane, without branches). Lanes with |q| > 1 (or NaN) set `beyond`;
-/// the caller redoes them with [`ch_sh`].
+/// The series of [`ch_sh`] of degree `deg` (6 or 10) per lane, in its order of operations.
 #[inline(always)]
-fn ch_sh_lanes(q: &V, beyond: &mut V) -> (V, V) {
+fn horner_lanes(q: &V, deg: usize) -> (V, V) {
     const C: [f64; 11] = [
         1.0,
         1.0 / 2.0,
@@ -59,17 +56,23 @@ fn ch_sh_lanes(q: &V, beyond: &mut V) -> (V, V) {
         1.0 / 121645100408832000.0,
         1.0 / 51090942171709440000.0,
     ];
-    let horner = |deg: usize| {
-        let mut c = [C[deg]; LANES];
-        let mut s = [S[deg]; LANES];
-        for k in (0..deg).rev() {
-            c = lanes(|l| c[l] * q[l] + C[k]);
-            s = lanes(|l| s[l] * q[l] + S[k]);
-        }
-        (c, s)
-    };
-    let (c6, s6) = horner(6);
-    let (c10, s10) = horner(10);
+    let mut c = [C[deg]; LANES];
+    let mut s = [S[deg]; LANES];
+    for k in (0..deg).rev() {
+        c = lanes(|l| c[l] * q[l] + C[k]);
+        s = lanes(|l| s[l] * q[l] + S[k]);
+    }
+    (c, s)
+}
+
+/// (cosh sqrt q, sinh sqrt q / sqrt q) per lane where |q| <= 1, exactly as [`ch_sh`] gives
+/// them (its degree-6 series up to |q| = 1/16, its degree-10 series beyond: both are evaluated
+/// and one is chosen per lane, without branches). Lanes with |q| > 1 (or NaN) set `beyond`;
+/// the caller redoes them with [`ch_sh`].
+#[inline(always)]
+fn ch_sh_lanes(q: &V, beyond: &mut V) -> (V, V) {
+    let (c6, s6) = horner_lanes(q, 6);
+    let (c10, s10) = horner_lanes(q, 10);
     let a = lanes(|l| q[l].abs());
     *beyond = lanes(|l| if a[l] <= 1.0 { beyond[l] } else { 1.0 });
     (
@@ -89,6 +92,20 @@ fn exp_lanes(n: &[V; 3], beyond: &mut V) -> [V; 4] {
     let [n11, n12, n21] = n;
     let q = lanes(|l| n11[l] * n11[l] + n12[l] * n21[l]);
     let (chq, shq) = ch_sh_lanes(&q, beyond);
+    [
+        lanes(|l| chq[l] + shq[l] * n11[l]),
+        lanes(|l| shq[l] * n12[l]),
+        lanes(|l| shq[l] * n21[l]),
+        lanes(|l| chq[l] - shq[l] * n11[l]),
+    ]
+}
+
+/// [`exp_lanes`] where every lane has |q| <= 1/16: [`ch_sh`]'s degree-6 series.
+#[inline(always)]
+fn exp_small(n: &[V; 3]) -> [V; 4] {
+    let [n11, n12, n21] = n;
+    let q = lanes(|l| n11[l] * n11[l] + n12[l] * n21[l]);
+    let (chq, shq) = horner_lanes(&q, 6);
     [
         lanes(|l| chq[l] + shq[l] * n11[l]),
         lanes(|l| shq[l] * n12[l]),
@@ -149,9 +166,23 @@ fn product(steps: usize, n: &impl StepMatrices) -> [(Mat2, f64); LANES] {
     while k0 < steps {
         let len = BLOCK.min(steps - k0);
         let mut beyond = [0.0; LANES];
+        // All lanes of the whole block within the degree-6 series (the refinement passes,
+        // h sqrt(w + 1) <= 1/4): that series alone; otherwise both, chosen per lane.
+        let mut small = [1.0; LANES];
         for b in 0..len {
             ns[b] = n.at(k0 + b);
-            e[b] = exp_lanes(&ns[b], &mut beyond);
+            let [n11, n12, n21] = &ns[b];
+            let q = lanes(|l| n11[l] * n11[l] + n12[l] * n21[l]);
+            small = lanes(|l| if q[l].abs() <= 0.0625 { small[l] } else { 0.0 });
+        }
+        if small.iter().all(|&x| x != 0.0) {
+            for b in 0..len {
+                e[b] = exp_small(&ns[b]);
+            }
+        } else {
+            for b in 0..len {
+                e[b] = exp_lanes(&ns[b], &mut beyond);
+            }
         }
         if beyond.iter().any(|&x| x != 0.0) {
             for b in 0..len {

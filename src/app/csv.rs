@@ -79,6 +79,11 @@ pub fn write_plain(out: &mut Vec<u8>, x: f64) {
     }
     let mut buf = ryu::Buffer::new();
     let s = buf.format_finite(x).as_bytes();
+    if !s.contains(&b'e') {
+        // Plain decimal with a fractional part: Display's form already.
+        out.extend_from_slice(s);
+        return;
+    }
     let (neg, s) = match s.split_first() {
         Some((b'-', rest)) => (true, rest),
         _ => (false, s),
