@@ -1,6 +1,9 @@
 //! Chart sweep and Floquet benchmarks: `cargo bench --bench chart`.
-//! Targets (issue 3): undamped Mathieu 400 x 200 over delta [-0.25, 2.5], epsilon [0, 1] under
-//! 100 ms on 2 cores; sleigh mode 100 x 50 under 50 ms; a cancelled sweep returns within 10 ms.
+//! Targets of the chart kernel (2 cores, quiet machine): undamped Mathieu 400 x 200 over delta
+//! [-0.25, 2.5], epsilon [0, 1] (`chart --preset hill --grid 400x200`) <= 10 ms
+//! (`chart/mathieu_400x200`); the sleigh default 200 x 100 (`chart --preset default`) <= 20 ms
+//! (`chart/sleigh_default_200x100`); the amplitude layer of fig9 at 400 x 200 <= 150 ms
+//! (`chart/fig9_amplitude_400x200`); a cancelled sweep returns within 10 ms.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use sleigh_roll::analysis::chart::{ChartSpec, Layers, sweep};
@@ -41,6 +44,44 @@ fn bench_mathieu_chart(c: &mut Criterion) {
     });
     g.bench_function("periodic_damping_400x200", |b| {
         b.iter(|| sweep(black_box(&spec), &damped, &cancel, None).unwrap())
+    });
+    g.finish();
+}
+
+fn bench_preset_targets(c: &mut Criterion) {
+    let body = Body::new(BodyParams::default()).unwrap();
+    let cancel = AtomicBool::new(false);
+    let mut g = c.benchmark_group("chart");
+    g.sample_size(20);
+    // presets/default.toml: the paper's body, C_psi = 0.01, no layers (as `chart` computes it).
+    let default = ChartSpec {
+        delta: (-0.25, 2.5),
+        epsilon: (0.0, 1.0),
+        n_delta: 200,
+        n_epsilon: 100,
+        layers: Layers::default(),
+    };
+    let plain = EquationSource::Sleigh(SleighSource { body, xi_bar: None });
+    g.bench_function("sleigh_default_200x100", |b| {
+        b.iter(|| sweep(black_box(&default), &plain, &cancel, None).unwrap())
+    });
+    // presets/fig9-response-amplitude.toml at 400 x 200: xi_bar held at 0, small epsilon.
+    let fig9 = ChartSpec {
+        delta: (-0.25, 2.5),
+        epsilon: (0.0, 0.02),
+        n_delta: 400,
+        n_epsilon: 200,
+        layers: Layers {
+            amplitude: true,
+            ..Layers::default()
+        },
+    };
+    let held = EquationSource::Sleigh(SleighSource {
+        body,
+        xi_bar: Some(0.0),
+    });
+    g.bench_function("fig9_amplitude_400x200", |b| {
+        b.iter(|| sweep(black_box(&fig9), &held, &cancel, None).unwrap())
     });
     g.finish();
 }
@@ -150,6 +191,7 @@ fn bench_cancel_latency(c: &mut Criterion) {
 criterion_group!(
     benches,
     bench_mathieu_chart,
+    bench_preset_targets,
     bench_sleigh_chart,
     bench_floquet,
     bench_curves,

@@ -192,7 +192,7 @@ pub struct Cancelled;
 
 /// Points per parallel task (and per progress report): their verdicts are integrated together,
 /// grouped by step count, several at a time.
-const CHUNK: usize = 128;
+const CHUNK: usize = 64;
 
 /// Points per parallel work item with the full model.
 const FULL_CHUNK: usize = 4;
