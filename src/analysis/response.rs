@@ -252,12 +252,18 @@ fn periodic_amplitude_within(eq: &HillEquation, max_harmonic: usize) -> Option<f
     };
     let m = 8 * located.len().max(8);
     let mut best = (0.0f64, 0.0f64);
+    // z = e^{i tau/2} at tau = 2 pi j / m by rotation (one sin_cos for all samples; the
+    // sample only locates the maximum, which Newton then polishes).
+    let (s1, c1) = (PI / m as f64).sin_cos();
+    let rot = Complex::new(c1, s1);
+    let mut z = Complex::new(1.0, 0.0);
     for j in 0..m {
         let tau = TAU * j as f64 / m as f64;
-        let v = psi_at(located, tau).abs();
+        let v = psi_at_z(located, z).abs();
         if v > best.0 {
             best = (v, tau);
         }
+        z *= rot;
     }
     if located.len() < a.len() {
         best.0 = psi_at(&a, best.1).abs();
@@ -315,7 +321,11 @@ fn steady_harmonics_within(eq: &HillEquation, max_harmonic: usize) -> Option<Vec
 /// psi(tau) = 2 Re (z sum_j a_j (z^2)^j), z = e^{i tau/2}, by Horner in z^2.
 fn psi_at(a: &[Complex<f64>], tau: f64) -> f64 {
     let (s, c) = (0.5 * tau).sin_cos();
-    let z = Complex::new(c, s);
+    psi_at_z(a, Complex::new(c, s))
+}
+
+/// [`psi_at`] at z = e^{i tau/2}.
+fn psi_at_z(a: &[Complex<f64>], z: Complex<f64>) -> f64 {
     let z2 = z * z;
     let mut acc = Complex::new(0.0, 0.0);
     for ak in a.iter().rev() {
@@ -325,13 +335,23 @@ fn psi_at(a: &[Complex<f64>], tau: f64) -> f64 {
 }
 
 /// sum over k > 0 of 2 Re (a_k (i k/2)^order e^{i k tau/2}): psi, psi' or psi'' at tau.
+/// The phases e^{i k tau/2} follow by multiplication with e^{i tau} (one sin_cos per sum; the
+/// sums ran ~13 per chart point, each with a sin_cos per harmonic).
 fn harmonic_sum(a: &[Complex<f64>], tau: f64, order: u32) -> f64 {
     let mut acc = 0.0;
+    let (s, c) = (0.5 * tau).sin_cos();
+    let mut phase = Complex::new(c, s);
+    let step = phase * phase;
     for (j, ak) in a.iter().enumerate() {
         let om = (2 * j + 1) as f64 / 2.0;
-        let (s, c) = (om * tau).sin_cos();
-        let z = ak * Complex::new(c, s) * Complex::new(0.0, om).powu(order);
-        acc += 2.0 * z.re;
+        // (i om)^order for order 0, 1, 2.
+        let factor = match order {
+            0 => Complex::new(1.0, 0.0),
+            1 => Complex::new(0.0, om),
+            _ => Complex::new(-om * om, 0.0),
+        };
+        acc += 2.0 * (ak * phase * factor).re;
+        phase *= step;
     }
     acc
 }
