@@ -244,8 +244,7 @@ fn periodic_amplitude_within(eq: &HillEquation, max_harmonic: usize) -> Option<f
     // sampling costs m x len; the tail moves a sample by < 1e-9 len of the amplitude), then
     // evaluates and polishes it with all of them.
     let located = if max_harmonic < MAX_HARMONIC {
-        let big = a.iter().fold(0.0f64, |m, z| m.max(z.norm()));
-        let last = a.iter().rposition(|z| z.norm() > 1e-9 * big).unwrap_or(0);
+        let last = last_above(&a, 1e-9);
         &a[..=last]
     } else {
         &a[..]
@@ -306,15 +305,27 @@ fn steady_harmonics_within(eq: &HillEquation, max_harmonic: usize) -> Option<Vec
     let mut k_max = wanted.min(MAX_HARMONIC);
     loop {
         let a = solve_balance(eq, k_max)?;
-        let big = a.iter().fold(0.0f64, |m, z| m.max(z.norm()));
-        let tail = a[a.len() - 2..].iter().fold(0.0f64, |m, z| m.max(z.norm()));
-        if tail <= 1e-14 * big || k_max >= MAX_HARMONIC {
+        let negligible = last_above(&a, 1e-14) + 2 < a.len();
+        if negligible || k_max >= MAX_HARMONIC {
             return Some(a);
         }
         if k_max >= max_harmonic {
             return None;
         }
         k_max = (2 * k_max + 1).min(max_harmonic);
+    }
+}
+
+/// The index of the last a_j with |a_j| > rel max |a| (0 when none), compared in squared moduli
+/// (no hypot per harmonic) unless they overflow.
+fn last_above(a: &[Complex<f64>], rel: f64) -> usize {
+    let big2 = a.iter().fold(0.0f64, |m, z| m.max(z.norm_sqr()));
+    if big2.is_finite() && big2 > 0.0 {
+        let bound = rel * rel * big2;
+        a.iter().rposition(|z| z.norm_sqr() > bound).unwrap_or(0)
+    } else {
+        let big = a.iter().fold(0.0f64, |m, z| m.max(z.norm()));
+        a.iter().rposition(|z| z.norm() > rel * big).unwrap_or(0)
     }
 }
 
@@ -407,7 +418,13 @@ fn gtsv(
     let n = d.len();
     let zero = Complex::new(0.0, 0.0);
     for i in 0..n.saturating_sub(1) {
-        if d[i].norm() >= dl[i].norm() {
+        let (pd, pl) = (d[i].norm_sqr(), dl[i].norm_sqr());
+        let keep = if pd.is_finite() && pl.is_finite() {
+            pd >= pl
+        } else {
+            d[i].norm() >= dl[i].norm()
+        };
+        if keep {
             if d[i] == zero {
                 return None;
             }
