@@ -801,13 +801,13 @@ pub(super) fn spectrum_doubling(
     if 3 * n > max_steps {
         return None;
     }
-    let mut prev = chart_pass(&c, half, n);
+    let mut prev = chart_pass(c, half, n);
     let mut spent = n;
     let mut last = None;
     while spent + 2 * n <= max_steps {
         n *= 2;
         spent += n;
-        let m = chart_pass(&c, half, n);
+        let m = chart_pass(c, half, n);
         let err = doubling_error(&prev, &m, c.x0);
         if err <= TARGET {
             return Some(m);

@@ -169,28 +169,29 @@ fn product(steps: usize, n: &impl StepMatrices) -> [(Mat2, f64); LANES] {
         // All lanes of the whole block within the degree-6 series (the refinement passes,
         // h sqrt(w + 1) <= 1/4): that series alone; otherwise both, chosen per lane.
         let mut small = [1.0; LANES];
-        for b in 0..len {
-            ns[b] = n.at(k0 + b);
-            let [n11, n12, n21] = &ns[b];
+        for (b, nb) in ns.iter_mut().enumerate().take(len) {
+            *nb = n.at(k0 + b);
+            let [n11, n12, n21] = &*nb;
             let q = lanes(|l| n11[l] * n11[l] + n12[l] * n21[l]);
             small = lanes(|l| if q[l].abs() <= 0.0625 { small[l] } else { 0.0 });
         }
+        let pairs = e.iter_mut().zip(&ns).take(len);
         if small.iter().all(|&x| x != 0.0) {
-            for b in 0..len {
-                e[b] = exp_small(&ns[b]);
+            for (eb, nb) in pairs {
+                *eb = exp_small(nb);
             }
         } else {
-            for b in 0..len {
-                e[b] = exp_lanes(&ns[b], &mut beyond);
+            for (eb, nb) in pairs {
+                *eb = exp_lanes(nb, &mut beyond);
             }
         }
         if beyond.iter().any(|&x| x != 0.0) {
-            for b in 0..len {
+            for (eb, nb) in e.iter_mut().zip(&ns).take(len) {
                 for l in 0..LANES {
-                    let (one, series) = exp_one(ns[b][0][l], ns[b][1][l], ns[b][2][l]);
+                    let (one, series) = exp_one(nb[0][l], nb[1][l], nb[2][l]);
                     if !series {
                         for (i, x) in one.iter().enumerate() {
-                            e[b][i][l] = *x;
+                            eb[i][l] = *x;
                         }
                     }
                 }

@@ -153,7 +153,8 @@ fn may_tie(x: f64) -> bool {
         return true;
     }
     let m_bits = (64 - m.leading_zeros()) as f64;
-    m_bits * 0.30103 + (-e) as f64 * 0.69897 <= 21.0
+    let log10_5 = 1.0 - std::f64::consts::LOG10_2;
+    m_bits * std::f64::consts::LOG10_2 + (-e) as f64 * log10_5 <= 21.0
 }
 
 /// `,s` or `,` where undefined.
