@@ -4,6 +4,7 @@
 use crate::analysis::chart::ChartPoint;
 use crate::analysis::response::Trajectory;
 use crate::app::scenario::LayerName;
+use rayon::prelude::*;
 use std::io::{self, Write};
 
 /// The column names of an optional chart layer (none for the stability and max |lambda|
@@ -20,37 +21,154 @@ pub fn layer_columns(l: LayerName) -> &'static [&'static str] {
     }
 }
 
-/// The fields of [`layer_columns`] at one point (empty where undefined).
-fn layer_fields(p: &ChartPoint, l: LayerName) -> Vec<String> {
-    let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
+/// Append `,FIELD` for each of [`layer_columns`] at one point (empty where undefined).
+fn write_layer_fields(out: &mut Vec<u8>, p: &ChartPoint, l: LayerName) -> io::Result<()> {
     let full = p.full.as_ref();
     match l {
-        LayerName::Stability | LayerName::MaxAbs => vec![],
-        LayerName::XiBar => vec![opt(p.xi_bar)],
-        LayerName::Forcing => vec![opt(p.forcing)],
-        LayerName::Amplitude => vec![
-            opt(p.amplitude),
-            p.amplitude_attracting
-                .map(|b| b.to_string())
-                .unwrap_or_default(),
-        ],
-        LayerName::Full => vec![
-            full.map(|f| f.class_str().to_string()).unwrap_or_default(),
-            opt(full.and_then(|f| f.max_abs)),
-            full.map(|f| f.orbits.to_string()).unwrap_or_default(),
-        ],
-        LayerName::Roll => vec![
-            opt(full.and_then(|f| f.roll_max_abs_psi)),
-            full.map(|f| f.settled.as_str().to_string())
-                .unwrap_or_default(),
-        ],
-        LayerName::Agreement => vec![
-            full.and_then(|f| f.agreement)
-                .map(|a| a.as_str().to_string())
-                .unwrap_or_default(),
-        ],
+        LayerName::Stability | LayerName::MaxAbs => Ok(()),
+        LayerName::XiBar => num_field(out, p.xi_bar),
+        LayerName::Forcing => num_field(out, p.forcing),
+        LayerName::Amplitude => {
+            num_field(out, p.amplitude)?;
+            text(
+                out,
+                p.amplitude_attracting
+                    .map(|b| if b { "true" } else { "false" }),
+            )
+        }
+        LayerName::Full => {
+            text(out, full.map(|f| f.class_str()))?;
+            num_field(out, full.and_then(|f| f.max_abs))?;
+            match full {
+                Some(f) => write!(out, ",{}", f.orbits),
+                None => out.write_all(b","),
+            }
+        }
+        LayerName::Roll => {
+            num_field(out, full.and_then(|f| f.roll_max_abs_psi))?;
+            text(out, full.map(|f| f.settled.as_str()))
+        }
+        LayerName::Agreement => text(out, full.and_then(|f| f.agreement).map(|a| a.as_str())),
     }
 }
+
+/// `,x` (plain decimal) or `,` where undefined.
+fn num_field(out: &mut Vec<u8>, v: Option<f64>) -> io::Result<()> {
+    match v {
+        Some(x) => {
+            out.push(b',');
+            write_plain(out, x);
+            Ok(())
+        }
+        None => out.write_all(b","),
+    }
+}
+
+/// `x` exactly as `{}` (f64's Display) writes it: the shortest digits that round-trip, in plain
+/// decimal without an exponent (`1`, `0.0001`, `1000000000000000000000`), `-` for negatives;
+/// zero, infinities, NaN and possible ties (below) through Display itself. The digits come
+/// from `ryu` (several times faster than the standard formatting). Where x lies exactly halfway
+/// between two shortest candidates, ryu rounds to even and Display away from zero: such a tie
+/// needs an exact decimal expansion of at most 18 significant digits. x = m 2^-k (m odd) has
+/// the digits of m 5^k, about 0.30103 bits(m) + 0.69897 k of them, so only short mantissas,
+/// integers and |x| beyond about 2^46 can tie; those go through Display.
+pub fn write_plain(out: &mut Vec<u8>, x: f64) {
+    if x == 0.0 || !x.is_finite() || may_tie(x) {
+        let _ = write!(out, "{x}");
+        return;
+    }
+    let mut buf = ryu::Buffer::new();
+    let s = buf.format_finite(x).as_bytes();
+    if !s.contains(&b'e') {
+        // Plain decimal with a fractional part: Display's form already.
+        out.extend_from_slice(s);
+        return;
+    }
+    let (neg, s) = match s.split_first() {
+        Some((b'-', rest)) => (true, rest),
+        _ => (false, s),
+    };
+    // s = mantissa [e exponent]; the mantissa has at most one '.'.
+    let (mantissa, exp) = match s.iter().position(|&c| c == b'e') {
+        Some(i) => {
+            let e = std::str::from_utf8(&s[i + 1..])
+                .ok()
+                .and_then(|e| e.parse::<i32>().ok())
+                .unwrap_or(0);
+            (&s[..i], e)
+        }
+        None => (s, 0),
+    };
+    let point = mantissa
+        .iter()
+        .position(|&c| c == b'.')
+        .unwrap_or(mantissa.len());
+    let mut digits = [0u8; 32];
+    let mut n = 0;
+    for &c in mantissa.iter().filter(|&&c| c != b'.') {
+        digits[n] = c;
+        n += 1;
+    }
+    // value = 0.d1 d2 ... dn x 10^pos, without leading or trailing zeros.
+    let mut pos = point as i32 + exp;
+    let lead = digits[..n].iter().take_while(|&&c| c == b'0').count();
+    pos -= lead as i32;
+    let trail = digits[lead..n]
+        .iter()
+        .rev()
+        .take_while(|&&c| c == b'0')
+        .count();
+    let d = &digits[lead..n - trail];
+    if neg {
+        out.push(b'-');
+    }
+    if pos <= 0 {
+        out.extend_from_slice(b"0.");
+        out.extend(std::iter::repeat_n(b'0', (-pos) as usize));
+        out.extend_from_slice(d);
+    } else if pos as usize >= d.len() {
+        out.extend_from_slice(d);
+        out.extend(std::iter::repeat_n(b'0', pos as usize - d.len()));
+    } else {
+        out.extend_from_slice(&d[..pos as usize]);
+        out.push(b'.');
+        out.extend_from_slice(&d[pos as usize..]);
+    }
+}
+
+/// Whether the exact value of x (finite, nonzero) has at most about 20 significant decimal
+/// digits (see [`write_plain`]).
+fn may_tie(x: f64) -> bool {
+    let bits = x.abs().to_bits();
+    let field = (bits >> 52) as i32;
+    let frac = bits & ((1u64 << 52) - 1);
+    let (m, e) = if field == 0 {
+        (frac, -1074)
+    } else {
+        (frac | (1u64 << 52), field - 1075)
+    };
+    let tz = m.trailing_zeros();
+    let (m, e) = (m >> tz, e + tz as i32);
+    if e >= 0 {
+        return true;
+    }
+    let m_bits = (64 - m.leading_zeros()) as f64;
+    let log10_5 = 1.0 - std::f64::consts::LOG10_2;
+    m_bits * std::f64::consts::LOG10_2 + (-e) as f64 * log10_5 <= 21.0
+}
+
+/// `,s` or `,` where undefined.
+fn text(out: &mut Vec<u8>, v: Option<&str>) -> io::Result<()> {
+    out.write_all(b",")?;
+    out.write_all(v.unwrap_or("").as_bytes())
+}
+
+/// Rows formatted per parallel task (the formatting of 80,000 rows took about as long as
+/// their computation on one thread).
+const ROWS_PER_TASK: usize = 2048;
+
+/// Rows formatted before they are written (bounds the memory of the formatted text).
+const ROWS_PER_WINDOW: usize = 16 * ROWS_PER_TASK;
 
 /// `delta,epsilon,max_abs,class[,LAYER...]`, one row per point in the given order; the
 /// amplitude layer adds `amplitude_attracting` after `amplitude`, the full-model layers
@@ -84,22 +202,32 @@ pub fn write_chart_axes<W: Write>(
         }
         writeln!(out)?;
     }
-    let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
-    for p in points {
-        write!(
-            out,
-            "{},{},{},{}",
-            p.delta,
-            p.epsilon,
-            opt(p.max_abs),
-            p.class.as_str()
-        )?;
-        for l in layers {
-            for f in layer_fields(p, *l) {
-                write!(out, ",{f}")?;
-            }
+    for window in points.chunks(ROWS_PER_WINDOW) {
+        let parts: Vec<io::Result<Vec<u8>>> = window
+            .par_chunks(ROWS_PER_TASK)
+            .map(|rows| {
+                let mut buf = Vec::with_capacity(rows.len() * 48);
+                for p in rows {
+                    write_plain(&mut buf, p.delta);
+                    buf.push(b',');
+                    write_plain(&mut buf, p.epsilon);
+                    buf.push(b',');
+                    if let Some(m) = p.max_abs {
+                        write_plain(&mut buf, m);
+                    }
+                    buf.push(b',');
+                    buf.write_all(p.class.as_str().as_bytes())?;
+                    for l in layers {
+                        write_layer_fields(&mut buf, p, *l)?;
+                    }
+                    buf.write_all(b"\n")?;
+                }
+                Ok(buf)
+            })
+            .collect();
+        for part in parts {
+            out.write_all(&part?)?;
         }
-        writeln!(out)?;
     }
     Ok(())
 }
