@@ -7,6 +7,8 @@
 //! the xterm 256-colour index, a 16-colour ANSI index and an ordered-dither density ramp for
 //! displays without colour.
 
+use crate::analysis::floquet::Class;
+use crate::analysis::full_floquet::Agreement;
 use std::fmt;
 
 /// An sRGB colour, 8 bits per channel.
@@ -493,44 +495,173 @@ pub fn ansi16(t: f64) -> u8 {
     ANSI16_RAMP[i.min(n - 1)]
 }
 
-/// The stability-class palette shared by the explorer and the figures: Okabe and Ito's
-/// colour-blind-safe set (no red / green pair), ordered so the classes also differ in
-/// lightness (luminance in brackets); the unstable classes are in addition hatched in figures
-/// and drawn solid in the explorer, so a greyscale print keeps them apart.
-pub mod class_palette {
-    use super::Rgb;
+/// The class palettes a theme can name (`okabe-ito`, the default).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ClassTheme {
+    /// Okabe and Ito's colour-blind-safe set ([`ClassPalette::OKABE_ITO`]).
+    #[default]
+    OkabeIto,
+}
 
-    const fn rgb(r: u8, g: u8, b: u8) -> Rgb {
-        Rgb { r, g, b }
+impl ClassTheme {
+    /// Every theme, in the order a picker lists them.
+    pub const ALL: [ClassTheme; 1] = [ClassTheme::OkabeIto];
+
+    /// The theme's name in a configuration file.
+    pub fn name(self) -> &'static str {
+        match self {
+            ClassTheme::OkabeIto => "okabe-ito",
+        }
     }
-    /// Asymptotically stable, |lambda| < 1: Okabe-Ito sky blue (0.64).
-    pub const STABLE: Rgb = rgb(86, 180, 233);
-    /// Bounded, |lambda| = 1 (undamped): Okabe-Ito yellow (0.86).
-    pub const BOUNDED: Rgb = rgb(240, 228, 66);
-    /// Unstable, real multiplier > 1 (period T): Okabe-Ito vermillion (0.44).
-    pub const UNSTABLE_T: Rgb = rgb(213, 94, 0);
-    /// Unstable, real multiplier < -1 (period 2T): Okabe-Ito orange (0.64).
-    pub const UNSTABLE_2T: Rgb = rgb(230, 159, 0);
-    /// Unstable, complex multipliers: Okabe-Ito reddish purple (0.56).
-    pub const UNSTABLE_COMPLEX: Rgb = rgb(204, 121, 167);
-    /// Growth beyond the representable range: near black (0.13).
-    pub const OVERFLOW: Rgb = rgb(40, 30, 30);
-    /// No verdict at a reachable point: mid grey (0.50).
-    pub const UNRESOLVED: Rgb = rgb(128, 128, 128);
-    /// No gait reaches the point: very light grey (0.92).
-    pub const UNREACHABLE: Rgb = rgb(235, 235, 235);
-    /// The full model found no periodic orbit: Okabe-Ito blue (0.37).
-    pub const NO_ORBIT: Rgb = rgb(0, 114, 178);
-    /// Both models stable: as [`STABLE`].
-    pub const BOTH_STABLE: Rgb = STABLE;
-    /// Both models unstable: as [`UNSTABLE_T`].
-    pub const BOTH_UNSTABLE: Rgb = UNSTABLE_T;
-    /// Only the reduced model unstable: Okabe-Ito orange.
-    pub const REDUCED_ONLY: Rgb = UNSTABLE_2T;
-    /// Only the full model unstable: Okabe-Ito bluish green (0.47).
-    pub const FULL_ONLY: Rgb = rgb(0, 158, 115);
-    /// A capsized motion on the roll layer: black.
-    pub const CAPSIZED: Rgb = rgb(0, 0, 0);
+
+    /// The theme of a name (as [`ClassTheme::name`] prints it); None for an unknown name.
+    pub fn from_name(name: &str) -> Option<ClassTheme> {
+        Self::ALL.into_iter().find(|t| t.name() == name)
+    }
+}
+
+/// The colours of the stability classes, the full model's verdicts and the agreement layer,
+/// shared by the explorer's chart and the figures ([`class_palette`] of a theme).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ClassPalette {
+    /// Asymptotically stable, |lambda| < 1.
+    pub stable: Rgb,
+    /// Bounded, |lambda| = 1 (undamped).
+    pub bounded: Rgb,
+    /// Unstable, real multiplier > 1 (period T).
+    pub unstable_t: Rgb,
+    /// Unstable, real multiplier < -1 (period 2T).
+    pub unstable_2t: Rgb,
+    /// Unstable, complex multipliers.
+    pub unstable_complex: Rgb,
+    /// Growth beyond the representable range.
+    pub overflow: Rgb,
+    /// No verdict at a reachable point.
+    pub unresolved: Rgb,
+    /// No gait reaches the point.
+    pub unreachable: Rgb,
+    /// The full model found no periodic orbit.
+    pub no_orbit: Rgb,
+    /// Both models stable.
+    pub both_stable: Rgb,
+    /// Both models unstable.
+    pub both_unstable: Rgb,
+    /// Only the reduced model unstable.
+    pub reduced_only: Rgb,
+    /// Only the full model unstable.
+    pub full_only: Rgb,
+    /// A capsized motion on the roll layer.
+    pub capsized: Rgb,
+}
+
+const fn rgb(r: u8, g: u8, b: u8) -> Rgb {
+    Rgb { r, g, b }
+}
+
+impl ClassPalette {
+    /// Okabe and Ito's colour-blind-safe set (no red / green pair), ordered so the classes also
+    /// differ in lightness (luminance in brackets); the unstable classes are in addition hatched
+    /// in figures and drawn solid in the explorer, so a greyscale print keeps them apart.
+    pub const OKABE_ITO: ClassPalette = ClassPalette {
+        // Sky blue (0.64).
+        stable: rgb(86, 180, 233),
+        // Yellow (0.86).
+        bounded: rgb(240, 228, 66),
+        // Vermillion (0.44).
+        unstable_t: rgb(213, 94, 0),
+        // Orange (0.64).
+        unstable_2t: rgb(230, 159, 0),
+        // Reddish purple (0.56).
+        unstable_complex: rgb(204, 121, 167),
+        // Near black (0.13).
+        overflow: rgb(40, 30, 30),
+        // Mid grey (0.50).
+        unresolved: rgb(128, 128, 128),
+        // Very light grey (0.92).
+        unreachable: rgb(235, 235, 235),
+        // Blue (0.37).
+        no_orbit: rgb(0, 114, 178),
+        // As stable.
+        both_stable: rgb(86, 180, 233),
+        // As unstable (period T).
+        both_unstable: rgb(213, 94, 0),
+        // Orange, as unstable (period 2T).
+        reduced_only: rgb(230, 159, 0),
+        // Bluish green (0.47).
+        full_only: rgb(0, 158, 115),
+        // Black.
+        capsized: rgb(0, 0, 0),
+    };
+}
+
+impl ClassPalette {
+    /// The colour of a stability class of the reduced model (or of the full model's orbit).
+    pub fn class(&self, k: Class) -> Rgb {
+        match k {
+            Class::Stable => self.stable,
+            Class::Bounded => self.bounded,
+            Class::UnstableT => self.unstable_t,
+            Class::UnstableTwoT => self.unstable_2t,
+            Class::UnstableComplex => self.unstable_complex,
+            Class::Overflow => self.overflow,
+            Class::Unresolved => self.unresolved,
+            Class::Unreachable => self.unreachable,
+        }
+    }
+
+    /// The colour of an agreement verdict (reduced against full model).
+    pub fn agreement(&self, a: Agreement) -> Rgb {
+        match a {
+            Agreement::BothStable => self.both_stable,
+            Agreement::BothUnstable => self.both_unstable,
+            Agreement::ReducedOnlyUnstable => self.reduced_only,
+            Agreement::FullOnlyUnstable => self.full_only,
+            Agreement::Capsizes => self.capsized,
+        }
+    }
+}
+
+/// The class palette of a theme.
+pub fn class_palette(theme: ClassTheme) -> ClassPalette {
+    match theme {
+        ClassTheme::OkabeIto => ClassPalette::OKABE_ITO,
+    }
+}
+
+/// xterm's default 16 colours (the ANSI indices 0-15).
+const XTERM16: [Rgb; 16] = [
+    rgb(0, 0, 0),
+    rgb(205, 0, 0),
+    rgb(0, 205, 0),
+    rgb(205, 205, 0),
+    rgb(0, 0, 238),
+    rgb(205, 0, 205),
+    rgb(0, 205, 205),
+    rgb(229, 229, 229),
+    rgb(127, 127, 127),
+    rgb(255, 0, 0),
+    rgb(0, 255, 0),
+    rgb(255, 255, 0),
+    rgb(92, 92, 255),
+    rgb(255, 0, 255),
+    rgb(0, 255, 255),
+    rgb(255, 255, 255),
+];
+
+/// The nearest of the 16 ANSI colours (xterm's defaults, squared RGB distance): the index, for
+/// a terminal without 256 colours.
+pub fn ansi16_nearest(c: Rgb) -> u8 {
+    let d = |a: &Rgb| {
+        let (r, g, b) = (
+            a.r as i32 - c.r as i32,
+            a.g as i32 - c.g as i32,
+            a.b as i32 - c.b as i32,
+        );
+        r * r + g * g + b * b
+    };
+    (0..16u8)
+        .min_by_key(|&i| d(&XTERM16[i as usize]))
+        .unwrap_or(15)
 }
 
 #[cfg(test)]
@@ -551,6 +682,33 @@ mod tests {
                 .enumerate()
                 .all(|(k, v)| (v - 0.2 * k as f64).abs() < 1e-12)
         );
+    }
+
+    #[test]
+    fn the_class_palette_is_a_themes_and_survives_fewer_colours() {
+        assert_eq!(
+            ClassTheme::from_name("okabe-ito"),
+            Some(ClassTheme::OkabeIto)
+        );
+        assert_eq!(ClassTheme::from_name("rainbow"), None);
+        for t in ClassTheme::ALL {
+            assert_eq!(ClassTheme::from_name(t.name()), Some(t));
+        }
+        let p = class_palette(ClassTheme::default());
+        assert_eq!(p, ClassPalette::OKABE_ITO);
+        assert_eq!(p.class(Class::Stable), p.agreement(Agreement::BothStable));
+        assert_eq!(
+            p.class(Class::UnstableT),
+            p.agreement(Agreement::BothUnstable)
+        );
+        // Stable and unstable stay apart in lightness and on a 16-colour terminal, and not as
+        // the red / green pair: vermillion -> red (1), sky blue -> bright blue (12).
+        assert!((p.stable.luminance() - p.unstable_t.luminance()).abs() > 0.15);
+        assert_eq!(ansi16_nearest(p.unstable_t), 1);
+        assert_eq!(ansi16_nearest(p.stable), 12);
+        assert_eq!(ansi16_nearest(p.reduced_only), 3);
+        assert_eq!(ansi16_nearest(rgb(0, 0, 0)), 0);
+        assert_eq!(ansi16_nearest(rgb(255, 255, 255)), 15);
     }
 
     #[test]

@@ -6,25 +6,20 @@ use crate::analysis::chart::ChartPoint;
 use crate::analysis::floquet::Class;
 use crate::analysis::full_floquet::Agreement;
 use crate::analysis::settle::SettledClass;
-use crate::app::colormap::{ColorMap, Palette, Scale, class_palette};
+use crate::app::colormap::{ClassPalette, ClassTheme, ColorMap, Palette, Scale, class_palette};
 use crate::app::scenario::LayerName;
 
 /// An sRGB colour.
 pub type Rgb = (u8, u8, u8);
 
+/// The figures' class palette (the default theme's, as the explorer's).
+fn theme_palette() -> ClassPalette {
+    class_palette(ClassTheme::default())
+}
+
 /// The colour of a stability class ([`class_palette`], shared with the explorer).
 pub fn class_rgb(class: Class) -> Rgb {
-    let c = match class {
-        Class::Stable => class_palette::STABLE,
-        Class::Bounded => class_palette::BOUNDED,
-        Class::UnstableT => class_palette::UNSTABLE_T,
-        Class::UnstableTwoT => class_palette::UNSTABLE_2T,
-        Class::UnstableComplex => class_palette::UNSTABLE_COMPLEX,
-        Class::Overflow => class_palette::OVERFLOW,
-        Class::Unresolved => class_palette::UNRESOLVED,
-        Class::Unreachable => class_palette::UNREACHABLE,
-    };
-    (c.r, c.g, c.b)
+    rgb(theme_palette().class(class))
 }
 
 fn rgb(c: crate::app::colormap::Rgb) -> Rgb {
@@ -48,19 +43,13 @@ pub fn layer_value(p: &ChartPoint, layer: LayerName) -> Option<f64> {
 }
 
 /// No verdict (no full-model value at a reachable point, or no orbit found).
-const NO_VERDICT: Rgb = (0, 114, 178);
-/// A capsized motion on the roll layer.
-const CAPSIZED: Rgb = (0, 0, 0);
+fn no_verdict() -> Rgb {
+    rgb(theme_palette().no_orbit)
+}
 
 /// The colour of an agreement verdict.
 pub fn agreement_rgb(a: Agreement) -> Rgb {
-    rgb(match a {
-        Agreement::BothStable => class_palette::BOTH_STABLE,
-        Agreement::BothUnstable => class_palette::BOTH_UNSTABLE,
-        Agreement::ReducedOnlyUnstable => class_palette::REDUCED_ONLY,
-        Agreement::FullOnlyUnstable => class_palette::FULL_ONLY,
-        Agreement::Capsizes => class_palette::CAPSIZED,
-    })
+    rgb(theme_palette().agreement(a))
 }
 
 /// Whether a category is drawn hatched (the unstable ones, so a greyscale print shows them).
@@ -110,7 +99,7 @@ pub fn categories(layer: LayerName) -> Vec<(&'static str, Rgb, bool)> {
         LayerName::Full => classes
             .into_iter()
             .map(class)
-            .chain([("no-orbit", NO_VERDICT)])
+            .chain([("no-orbit", no_verdict())])
             .collect(),
         LayerName::Agreement => [
             Agreement::BothStable,
@@ -121,9 +110,9 @@ pub fn categories(layer: LayerName) -> Vec<(&'static str, Rgb, bool)> {
         ]
         .into_iter()
         .map(|a| (a.as_str(), agreement_rgb(a)))
-        .chain([("no-orbit", NO_VERDICT), class(Class::Unreachable)])
+        .chain([("no-orbit", no_verdict()), class(Class::Unreachable)])
         .collect(),
-        LayerName::Roll => vec![("capsized", CAPSIZED)],
+        LayerName::Roll => vec![("capsized", rgb(theme_palette().capsized))],
         LayerName::MaxAbs | LayerName::XiBar | LayerName::Forcing | LayerName::Amplitude => {
             vec![]
         }
@@ -141,20 +130,20 @@ pub fn category(p: &ChartPoint, layer: LayerName) -> Option<(&'static str, Rgb)>
             (Class::Unreachable, _) | (_, None) => unreachable,
             (_, Some(f)) => match f.class {
                 Some(k) => (k.as_str(), class_rgb(k)),
-                None => ("no-orbit", NO_VERDICT),
+                None => ("no-orbit", no_verdict()),
             },
         }),
         LayerName::Agreement => Some(match (p.class, p.full) {
             (Class::Unreachable, _) | (_, None) => unreachable,
             (_, Some(f)) => match f.agreement {
                 Some(a) => (a.as_str(), agreement_rgb(a)),
-                None => ("no-orbit", NO_VERDICT),
+                None => ("no-orbit", no_verdict()),
             },
         }),
         LayerName::Roll => p
             .full
             .filter(|f| f.settled == SettledClass::Capsized)
-            .map(|_| ("capsized", CAPSIZED)),
+            .map(|_| ("capsized", rgb(theme_palette().capsized))),
         LayerName::MaxAbs | LayerName::XiBar | LayerName::Forcing | LayerName::Amplitude => None,
     }
 }

@@ -9,12 +9,13 @@ use super::heatmap::{self, HeatFill, LayerSpec};
 use super::plot::{self, Fill, Item, Plot};
 use crate::analysis::floquet::Class;
 use crate::analysis::full_floquet::Agreement;
+use crate::app::colormap::{self, ClassPalette, ClassTheme};
 use crate::app::scenario::{LayerName, Mode, Overlay};
-use crate::app::tui::Marker;
 use crate::app::tui::engine::ChartData;
 use crate::app::tui::fields::{layer_name, num};
 use crate::app::tui::layout::inner;
 use crate::app::tui::state::{Focus, State};
+use crate::app::tui::{ColorDepth, Marker};
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::style::Color;
@@ -26,6 +27,7 @@ struct ChartFill<'a> {
     stale: bool,
     marker: Marker,
     layer: LayerName,
+    theme: Theme,
 }
 
 enum Look {
@@ -84,14 +86,34 @@ impl ChartFill<'_> {
         if self.stale {
             return Color::DarkGray;
         }
-        match look {
-            Look::Unstable => Color::Red,
-            Look::Stable => Color::Green,
-            Look::Unreachable => Color::DarkGray,
-            Look::ReducedOnly => Color::LightBlue,
-            Look::FullOnly => Color::LightMagenta,
-            Look::NoOrbit => Color::Gray,
-        }
+        look_color(&self.theme, look)
+    }
+}
+
+/// The explorer's class palette: the figures' ([`colormap::class_palette`]).
+fn classes(_th: &Theme) -> ClassPalette {
+    colormap::class_palette(ClassTheme::default())
+}
+
+/// The terminal colour of a look, from the class palette at the theme's colour depth (the
+/// nearest xterm-256 or ANSI colour where the terminal has fewer colours). Unreachable and
+/// unresolved points are the palette's mid grey (the figures' near-white would be the brightest
+/// thing on a dark terminal).
+fn look_color(th: &Theme, look: &Look) -> Color {
+    let p = classes(th);
+    let c = match look {
+        Look::Unstable => p.unstable_t,
+        Look::Stable => p.stable,
+        Look::Unreachable => p.unresolved,
+        Look::ReducedOnly => p.reduced_only,
+        Look::FullOnly => p.full_only,
+        Look::NoOrbit => p.no_orbit,
+    };
+    match th.depth {
+        ColorDepth::None => Color::Reset,
+        ColorDepth::TrueColor => Color::Rgb(c.r, c.g, c.b),
+        ColorDepth::Ansi256 => Color::Indexed(colormap::xterm256(c)),
+        ColorDepth::Ansi16 => Color::Indexed(colormap::ansi16_nearest(c)),
     }
 }
 
@@ -237,6 +259,7 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
         stale: stale && th.color,
         marker: th.marker,
         layer,
+        theme: *th,
     });
     let heat_fill = heat.as_ref().map(|(sp, c, (m, _))| HeatFill {
         chart: c,
@@ -478,26 +501,27 @@ fn legend(state: &State, chart: Option<&ChartData>, th: &Theme) -> Vec<Span<'sta
                 Marker::Braille => ("\u{2847}", "\u{282d}"),
                 Marker::HalfBlock => ("\u{2588} \u{2588}", "\u{2580}\u{2580}"),
             };
-            key(unst, Color::Red, " both unstable");
-            key(stab, Color::Green, " both stable");
-            key(r, Color::LightBlue, " reduced-only");
-            key(f, Color::LightMagenta, " full-only");
-            key(unr, Color::DarkGray, " unreachable");
+            let c = |l: Look| look_color(th, &l);
+            key(unst, c(Look::Unstable), " both unstable");
+            key(stab, c(Look::Stable), " both stable");
+            key(r, c(Look::ReducedOnly), " reduced-only");
+            key(f, c(Look::FullOnly), " full-only");
+            key(unr, c(Look::Unreachable), " unreachable");
         }
         None => {
             let full = state.scenario.chart.layer == LayerName::Full;
             key(
                 unst,
-                Color::Red,
+                look_color(th, &Look::Unstable),
                 if full { " full unstable" } else { " unstable" },
             );
             key(
                 stab,
-                Color::Green,
+                look_color(th, &Look::Stable),
                 if full { " full stable" } else { " stable" },
             );
             if sleigh {
-                key(unr, Color::DarkGray, " unreachable");
+                key(unr, look_color(th, &Look::Unreachable), " unreachable");
             }
         }
         Some(sp) => {
