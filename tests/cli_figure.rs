@@ -557,6 +557,74 @@ fn fig4_is_three_panels_with_one_colour_key() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// Panels of different layers: one key per layer, titled with its panels' letters; the two
+/// forcing panels share one colour bar (one scale), the amplitude panel has its own and is
+/// coloured on it (no undefined white cells); the class key names its two panels. Axes are
+/// shared where neighbours match: the top row's x axes (the same as below) have no tick labels,
+/// the right column keeps its y labels only where its window differs from its left neighbour's.
+#[test]
+fn panels_of_different_layers_get_one_key_per_layer() {
+    use sleigh_roll::app::figure::scene::{Rect, Shape};
+    use sleigh_roll::app::figure::{self, FigureOptions, Kind, Panel};
+    let names = [
+        "fig7-forcing-coefficient",
+        "fig9-response-amplitude",
+        "fig7-forcing-coefficient-xi-bar-0.2",
+        "fig3a-mathieu",
+    ];
+    let panels: Vec<Panel> = names
+        .iter()
+        .map(|n| {
+            let mut s = sleigh_roll::app::preset::load(n).unwrap();
+            s.chart.grid = [40, 20];
+            Panel {
+                data: figure::compute(&s, Kind::Chart).unwrap(),
+                title: s.title_or(n),
+            }
+        })
+        .collect();
+    let opts = FigureOptions {
+        size: (1200, 800),
+        layout: Some((2, 2)),
+        ..FigureOptions::default()
+    };
+    let sc = figure::scene(&panels, &opts).unwrap();
+    check_scene(&sc, "mixed layers");
+    let t: Vec<&str> = sc.texts.iter().map(|t| t.text.as_str()).collect();
+    let joined = t.join(" ");
+    // Two colour bars and one class key.
+    assert_eq!(sc.bars.len(), 3, "{t:?}");
+    assert!(joined.contains("(a, c) forcing coefficient"), "{t:?}");
+    assert!(joined.contains("(b) steady amplitude"), "{t:?}");
+    assert!(joined.contains("(d) stability class"), "{t:?}");
+    // Panel (b) is coloured on its own bar: no white cell inside its plot.
+    let inside = |r: &Rect, p: &Rect| {
+        r.x0 >= p.x0 - 1.0 && r.x1 <= p.x1 + 1.0 && r.y0 >= p.y0 - 1.0 && r.y1 <= p.y1 + 1.0
+    };
+    let cells = |k: usize| {
+        sc.shapes
+            .iter()
+            .filter_map(|s| match s {
+                Shape::Fill(r, c) if inside(r, &sc.plots[k]) => Some(*c),
+                _ => None,
+            })
+            .collect::<Vec<_>>()
+    };
+    for k in 0..3 {
+        let c = cells(k);
+        assert!(c.len() > 20, "panel {k}: {} cells", c.len());
+        assert!(
+            !c.contains(&(255, 255, 255)),
+            "panel {k} has undefined cells"
+        );
+    }
+    // Shared axes: the top row's x tick labels and titles are left out (the same axes below);
+    // (b)'s epsilon window differs from (a)'s, (d)'s equals (c)'s.
+    assert_eq!(t.iter().filter(|s| **s == "δ").count(), 2, "{t:?}");
+    assert_eq!(t.iter().filter(|s| **s == "ε").count(), 3, "{t:?}");
+    assert!(joined.contains("0.015"), "(b) keeps its y ticks: {t:?}");
+}
+
 /// `figure --preset fig6-linear-response --kind trajectory --log-y`: the homogeneous roll, as
 /// drawn, decays along a straight line (at this point it is overdamped: |psi| decays without
 /// oscillating, and the drawn points fit a line with r^2 > 0.999, going down the page), and

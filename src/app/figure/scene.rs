@@ -446,7 +446,16 @@ enum KeyEntry {
     Marker(String),
 }
 
-/// The shared colour scale of the panels' continuous layer.
+/// A key of the key column, with its title.
+enum KeyGroup {
+    /// The class swatches of a categorical layer.
+    Classes(String, Vec<KeyEntry>),
+    /// The colour bar of a continuous layer.
+    Scale(String, Bar),
+}
+
+/// The colour scale of a continuous layer, shared by the panels showing it.
+#[derive(Clone)]
 struct Bar {
     layer: LayerName,
     map: ColorMap,
@@ -533,17 +542,12 @@ pub fn layout(panels: &[Panel], opts: &FigureOptions) -> Scene {
         sc.texts.push(text(l, (m, ny), ns, Align::Left, GREY));
         ny += (font::BELOW + 0.1) * ns;
     }
-    // The key column: its entries and width.
-    let bar = shared_bar(panels);
-    let entries = key_entries(panels, fs);
-    let class_title = panels.iter().find_map(|p| match &p.data {
-        FigureData::Chart(c) if palette::layer_scale(c.layer).is_none() => {
-            Some(layer_label(c.layer))
-        }
-        _ => None,
-    });
+    // The key column: one key per layer (class swatches or a colour bar), then the legend.
+    let bars = shared_bars(panels);
+    let groups = key_groups(panels, &bars);
+    let entries = legend_entries(panels, fs);
     let col_max = (0.3 * w).max(6.0 * fs);
-    let key_w = key_width(&entries, &bar, fs).min(col_max);
+    let key_w = key_width(&groups, &entries, fs).min(col_max);
     let gap = fs;
     let grid = Rect {
         x0: m,
@@ -553,9 +557,8 @@ pub fn layout(panels: &[Panel], opts: &FigureOptions) -> Scene {
     };
     draw_key(
         &mut sc,
+        &groups,
         &entries,
-        &bar,
-        class_title,
         fs,
         grid.x1 + gap,
         w - m,
@@ -567,14 +570,19 @@ pub fn layout(panels: &[Panel], opts: &FigureOptions) -> Scene {
         .iter()
         .map(|p| panel_axes(&p.data, opts.log_y))
         .collect();
-    let same = |f: &dyn Fn(&PanelAxes) -> (String, f64, f64)| {
-        axes.windows(2).all(|a| {
-            let (p, q) = (f(&a[0]), f(&a[1]));
-            p.0 == q.0 && (p.1 - q.1).abs() < 1e-12 && (p.2 - q.2).abs() < 1e-12
-        })
+    // A panel leaves out its x tick labels and title when the panel below has the same x axis,
+    // and its y labels when the panel to its left has the same y axis.
+    let same_x = |a: &PanelAxes, b: &PanelAxes| {
+        a.labels.0 == b.labels.0
+            && (a.x.lo - b.x.lo).abs() < 1e-12
+            && (a.x.hi - b.x.hi).abs() < 1e-12
     };
-    let share_x = n > 1 && same(&|a| (a.labels.0.clone(), a.x.lo, a.x.hi));
-    let share_y = n > 1 && same(&|a| (a.labels.1.clone(), a.y.lo, a.y.hi));
+    let same_y = |a: &PanelAxes, b: &PanelAxes| {
+        a.labels.1 == b.labels.1
+            && a.y.log == b.y.log
+            && (a.y.lo - b.y.lo).abs() < 1e-12
+            && (a.y.hi - b.y.hi).abs() < 1e-12
+    };
     let cell_w = grid.w() / cols as f64;
     let cell_h = grid.h() / rows as f64;
     let mut placed = Vec::new();
@@ -604,8 +612,8 @@ pub fn layout(panels: &[Panel], opts: &FigureOptions) -> Scene {
             cell_top += 0.3 * fs;
             sc.panel_labels.push(label);
         }
-        let x_labels = !share_x || r == rows - 1 || k + cols >= n;
-        let y_labels = !share_y || c == 0;
+        let x_labels = k + cols >= n || !same_x(&axes[k], &axes[k + cols]);
+        let y_labels = c == 0 || !same_y(&axes[k], &axes[k - 1]);
         let a = &axes[k];
         placed.push((r, c, x_labels, y_labels));
         sc.plots
@@ -632,7 +640,7 @@ pub fn layout(panels: &[Panel], opts: &FigureOptions) -> Scene {
         let a = &axes[k];
         let plot = sc.plots[k];
         match &p.data {
-            FigureData::Chart(ch) => draw_chart(&mut sc, ch, plot, bar.as_ref(), fs),
+            FigureData::Chart(ch) => draw_chart(&mut sc, ch, plot, &bars, fs),
             FigureData::Lines(l) => draw_lines(&mut sc, k, l, plot, a, opts.log_y, fs),
         }
         draw_axes(&mut sc, a, plot, fs, x_labels, y_labels);
@@ -752,9 +760,10 @@ fn line(points: Vec<(f64, f64)>, colour: Rgb, width: f64) -> Shape {
     }
 }
 
-/// The colour scale shared by the panels (the first panel's continuous layer; every chart
-/// panel showing that layer is coloured on it), from the values of all of them.
-fn shared_bar(panels: &[Panel]) -> Option<Bar> {
+/// One colour scale per continuous layer, in the order the panels show them: every chart
+/// panel of that layer is coloured on it, from the values of all of them (the same scale, so a
+/// reader compares the panels).
+fn shared_bars(panels: &[Panel]) -> Vec<Bar> {
     let charts: Vec<&ChartFigure> = panels
         .iter()
         .filter_map(|p| match &p.data {
@@ -762,63 +771,126 @@ fn shared_bar(panels: &[Panel]) -> Option<Bar> {
             FigureData::Lines(_) => None,
         })
         .collect();
-    let layer = charts.first()?.layer;
-    palette::layer_scale(layer)?;
-    let values: Vec<f64> = charts
-        .iter()
-        .filter(|c| c.layer == layer)
-        .flat_map(|c| c.chart.points.iter())
-        .filter_map(|p| palette::layer_value(p, layer))
-        .collect();
-    let mut map = palette::layer_map_of(values.iter().copied(), layer)?;
-    if layer == LayerName::Amplitude && map.hi() > AMPLITUDE_CAP_RAD {
-        let lo = if map.lo() < AMPLITUDE_CAP_RAD {
-            map.lo()
-        } else {
-            AMPLITUDE_CAP_RAD / 10.0
-        };
-        map = ColorMap::new(lo, AMPLITUDE_CAP_RAD, map.scale(), map.palette()).ok()?;
+    let mut layers: Vec<LayerName> = Vec::new();
+    for c in &charts {
+        if palette::layer_scale(c.layer).is_some() && !layers.contains(&c.layer) {
+            layers.push(c.layer);
+        }
     }
-    let sat = map.saturation(values.iter().copied());
-    Some(Bar {
-        layer,
-        above: sat.above > 0,
-        below: sat.below > 0 && map.scale() == Scale::Linear,
-        map,
-    })
+    layers
+        .into_iter()
+        .filter_map(|layer| {
+            let values: Vec<f64> = charts
+                .iter()
+                .filter(|c| c.layer == layer)
+                .flat_map(|c| c.chart.points.iter())
+                .filter_map(|p| palette::layer_value(p, layer))
+                .collect();
+            let mut map = palette::layer_map_of(values.iter().copied(), layer)?;
+            if layer == LayerName::Amplitude && map.hi() > AMPLITUDE_CAP_RAD {
+                let lo = if map.lo() < AMPLITUDE_CAP_RAD {
+                    map.lo()
+                } else {
+                    AMPLITUDE_CAP_RAD / 10.0
+                };
+                map = ColorMap::new(lo, AMPLITUDE_CAP_RAD, map.scale(), map.palette()).ok()?;
+            }
+            let sat = map.saturation(values.iter().copied());
+            Some(Bar {
+                layer,
+                above: sat.above > 0,
+                below: sat.below > 0 && map.scale() == Scale::Linear,
+                map,
+            })
+        })
+        .collect()
 }
 
-fn key_entries(panels: &[Panel], fs: f64) -> Vec<KeyEntry> {
+/// The panel letters of the chart panels showing `layer`: "(a, c) " (empty for one panel).
+fn panel_letters(panels: &[Panel], layer: LayerName) -> String {
+    if panels.len() < 2 {
+        return String::new();
+    }
+    let letters: Vec<String> = panels
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| matches!(&p.data, FigureData::Chart(c) if c.layer == layer))
+        .map(|(k, _)| ((b'a' + (k % 26) as u8) as char).to_string())
+        .collect();
+    format!("({}) ", letters.join(", "))
+}
+
+/// The keys of the panels' layers: the class swatches of each categorical layer (the
+/// categories present in any panel of it, in legend order) and the colour bar of each
+/// continuous layer. With more than one key, each title names its panels.
+fn key_groups(panels: &[Panel], bars: &[Bar]) -> Vec<KeyGroup> {
+    let mut layers: Vec<LayerName> = Vec::new();
+    for p in panels {
+        if let FigureData::Chart(c) = &p.data
+            && !layers.contains(&c.layer)
+        {
+            layers.push(c.layer);
+        }
+    }
+    let mut groups: Vec<(LayerName, KeyGroup)> = Vec::new();
+    for layer in layers {
+        if let Some(b) = bars.iter().find(|b| b.layer == layer) {
+            groups.push((layer, KeyGroup::Scale(String::new(), b.clone())));
+            continue;
+        }
+        if palette::layer_scale(layer).is_some() {
+            continue;
+        }
+        let present = |label: &str| {
+            panels.iter().any(|p| match &p.data {
+                FigureData::Chart(c) if c.layer == layer => c
+                    .chart
+                    .points
+                    .iter()
+                    .any(|q| palette::category(q, layer).is_some_and(|(l, _)| l == label)),
+                _ => false,
+            })
+        };
+        let swatches: Vec<KeyEntry> = palette::categories(layer)
+            .into_iter()
+            .filter(|(label, _, _)| present(label))
+            .map(|(label, colour, hatched)| {
+                KeyEntry::Swatch(colour, hatched, palette::category_name(label))
+            })
+            .collect();
+        if !swatches.is_empty() {
+            groups.push((layer, KeyGroup::Classes(String::new(), swatches)));
+        }
+    }
+    let many = groups.len() > 1;
+    groups
+        .into_iter()
+        .map(|(layer, g)| {
+            let prefix = if many {
+                panel_letters(panels, layer)
+            } else {
+                String::new()
+            };
+            let title = format!("{prefix}{}", layer_label(layer));
+            match g {
+                KeyGroup::Classes(_, s) => KeyGroup::Classes(title, s),
+                KeyGroup::Scale(_, b) => KeyGroup::Scale(title, b),
+            }
+        })
+        .collect()
+}
+
+/// The legend: the curves, the locus, the cursor, the series, once each.
+fn legend_entries(panels: &[Panel], fs: f64) -> Vec<KeyEntry> {
     let mut out = Vec::new();
     let mut labels: Vec<String> = Vec::new();
     let mut push = |e: KeyEntry, out: &mut Vec<KeyEntry>| {
-        let l = match &e {
-            KeyEntry::Swatch(_, _, l) | KeyEntry::Line(_, l) | KeyEntry::Marker(l) => l.clone(),
-        };
+        let l = entry_label(&e).to_string();
         if !labels.contains(&l) {
             labels.push(l);
             out.push(e);
         }
     };
-    // Class swatches of a categorical layer, in legend order, where present in any panel.
-    for p in panels {
-        if let FigureData::Chart(c) = &p.data
-            && palette::layer_scale(c.layer).is_none()
-        {
-            for (label, colour, hatched) in palette::categories(c.layer) {
-                if c.chart
-                    .points
-                    .iter()
-                    .any(|q| palette::category(q, c.layer).is_some_and(|(l, _)| l == label))
-                {
-                    push(
-                        KeyEntry::Swatch(colour, hatched, palette::category_name(label)),
-                        &mut out,
-                    );
-                }
-            }
-        }
-    }
     let lw = (fs / 8.0).max(1.0) + 1.0;
     for p in panels {
         match &p.data {
@@ -855,6 +927,12 @@ fn key_entries(panels: &[Panel], fs: f64) -> Vec<KeyEntry> {
     out
 }
 
+fn entry_label(e: &KeyEntry) -> &str {
+    match e {
+        KeyEntry::Swatch(_, _, l) | KeyEntry::Line(_, l) | KeyEntry::Marker(l) => l,
+    }
+}
+
 fn locus_style(points: Vec<(f64, f64)>, fs: f64) -> Shape {
     Shape::Line {
         points,
@@ -875,30 +953,37 @@ fn series_style(k: usize, points: Vec<(f64, f64)>, fs: f64) -> Shape {
     }
 }
 
-fn key_width(entries: &[KeyEntry], bar: &Option<Bar>, fs: f64) -> f64 {
+fn key_width(groups: &[KeyGroup], legend: &[KeyEntry], fs: f64) -> f64 {
     let sample = 2.2 * fs;
     let mut w: f64 = 0.0;
-    for e in entries {
-        let l = match e {
-            KeyEntry::Swatch(_, _, l) | KeyEntry::Line(_, l) | KeyEntry::Marker(l) => l,
-        };
-        w = w.max(sample + 0.5 * fs + font::text_width(l, fs) + 2.0);
+    let row = |e: &KeyEntry| sample + 0.5 * fs + font::text_width(entry_label(e), fs) + 2.0;
+    for e in legend {
+        w = w.max(row(e));
     }
-    if let Some(b) = bar {
-        let ticks = bar_ticks(b, 8);
-        let tw = ticks
-            .iter()
-            .map(|(_, l)| font::text_width(l, fs))
-            .fold(0.0, f64::max);
-        w = w.max(1.3 * fs + 0.5 * fs + tw + 0.3 * fs);
-        w = w.max((font::text_width(layer_label(b.layer), fs * 0.9) + 2.0).min(14.0 * fs));
+    for g in groups {
+        match g {
+            KeyGroup::Classes(_, swatches) => {
+                for e in swatches {
+                    w = w.max(row(e));
+                }
+            }
+            KeyGroup::Scale(title, b) => {
+                let ticks = bar_ticks(b, 8, 0.0);
+                let tw = ticks
+                    .iter()
+                    .map(|(_, l)| font::text_width(l, fs))
+                    .fold(0.0, f64::max);
+                w = w.max(1.3 * fs + 0.5 * fs + tw + 0.3 * fs);
+                w = w.max((font::text_width(title, fs * 0.9) + 2.0).min(14.0 * fs));
+            }
+        }
     }
     w
 }
 
 /// Ticks of a colour bar: the map's ticks plus both ends (labelled with their values unless a
-/// tick is nearby), as (t in [0, 1], label).
-fn bar_ticks(b: &Bar, n: usize) -> Vec<(f64, String)> {
+/// tick is nearer than `sep` along the bar, at least 0.08 of it), as (t in [0, 1], label).
+fn bar_ticks(b: &Bar, n: usize, sep: f64) -> Vec<(f64, String)> {
     let mut t: Vec<(f64, String)> = b
         .map
         .ticks(n)
@@ -906,7 +991,7 @@ fn bar_ticks(b: &Bar, n: usize) -> Vec<(f64, String)> {
         .map(|k| (k.t, clean_label(&k.label)))
         .collect();
     for (end, v) in [(0.0, b.map.lo()), (1.0, b.map.hi())] {
-        if t.iter().all(|(p, _)| (p - end).abs() > 0.08) {
+        if t.iter().all(|(p, _)| (p - end).abs() > sep.max(0.08)) {
             let label = if b.map.scale() == Scale::Log10 {
                 significant(v)
             } else {
@@ -942,9 +1027,8 @@ fn clean_label(l: &str) -> String {
 #[allow(clippy::too_many_arguments)]
 fn draw_key(
     sc: &mut Scene,
-    entries: &[KeyEntry],
-    bar: &Option<Bar>,
-    class_title: Option<&str>,
+    groups: &[KeyGroup],
+    legend: &[KeyEntry],
     fs: f64,
     x0: f64,
     x1: f64,
@@ -953,121 +1037,168 @@ fn draw_key(
 ) {
     let width = x1 - x0;
     let mut y = top + 0.5 * fs;
-    let key_top = y;
-    if let (None, Some(t)) = (bar, class_title)
-        && entries.iter().any(|e| matches!(e, KeyEntry::Swatch(..)))
-    {
-        let (lines, s) = fit(t, fs * 0.9, width, 2);
-        for l in lines {
-            y += font::ABOVE * s;
-            sc.texts.push(text(l, (x0, y), s, Align::Left, BLACK));
-            y += (font::BELOW + 0.1) * s;
+    // The class keys first, then the colour bars sharing the height left above the legend.
+    for g in groups {
+        if let KeyGroup::Classes(title, swatches) = g {
+            let start = y;
+            let (lines, s) = fit(title, fs * 0.9, width, 2);
+            for l in lines {
+                y += font::ABOVE * s;
+                sc.texts.push(text(l, (x0, y), s, Align::Left, BLACK));
+                y += (font::BELOW + 0.1) * s;
+            }
+            y += 0.4 * fs;
+            y = draw_rows(sc, swatches, fs, x0, x1, y);
+            sc.bars.push(Rect {
+                x0,
+                x1,
+                y0: start,
+                y1: y,
+            });
+            if legend.is_empty() || groups.len() > 1 {
+                y += 0.8 * fs;
+            }
         }
-        y += 0.4 * fs;
     }
-    if let Some(b) = bar {
-        let (lines, s) = fit(layer_label(b.layer), fs * 0.9, width, 3);
-        let start = y;
-        for l in lines {
-            y += font::ABOVE * s;
-            sc.texts.push(text(l, (x0, y), s, Align::Left, BLACK));
-            y += (font::BELOW + 0.1) * s;
-        }
-        // The strip, leaving room below for the legend entries and the saturation marks.
-        let legend_h = entries.len() as f64 * 1.8 * fs + 1.5 * fs;
-        let tri = 0.9 * fs;
-        let y_top = y + 0.6 * fs + if b.above { tri } else { 0.0 };
-        let y_bot = (bottom - legend_h - if b.below { tri } else { 0.0 })
-            .min(y_top + 0.7 * (bottom - top))
-            .max(y_top + 4.0 * fs);
-        let strip = Rect {
-            x0,
-            x1: x0 + 1.3 * fs,
-            y0: y_top,
-            y1: y_bot,
-        };
-        let steps = 160;
-        for k in 0..steps {
-            let (a, c) = (k as f64 / steps as f64, (k + 1) as f64 / steps as f64);
-            let r = Rect {
-                x0: strip.x0,
-                x1: strip.x1,
-                y0: strip.y1 - c * strip.h(),
-                y1: strip.y1 - a * strip.h() + 0.5,
-            };
-            sc.shapes
-                .push(Shape::Fill(r, palette::bar_rgb(&b.map, (a + c) / 2.0)));
-        }
-        sc.shapes.push(Shape::Frame(strip, BLACK, 1.0));
-        let n = ((strip.h() / (2.2 * fs)) as usize).max(2);
-        for (t, l) in bar_ticks(b, n) {
-            let ty = strip.y1 - t * strip.h();
-            sc.shapes.push(line(
-                vec![(strip.x1, ty), (strip.x1 + 0.4 * fs, ty)],
-                BLACK,
-                1.0,
-            ));
-            sc.texts.push(text(
-                l,
-                (strip.x1 + 0.6 * fs, ty - 0.25 * fs),
-                fs,
-                Align::Left,
-                BLACK,
-            ));
-        }
-        let mut marks = Rect { ..strip };
-        if b.above {
-            let c = palette::bar_rgb(&b.map, 1.0);
-            let pts = [
-                (strip.x0, strip.y0),
-                (strip.x1, strip.y0),
-                ((strip.x0 + strip.x1) / 2.0, strip.y0 - tri),
-            ];
-            sc.shapes.push(Shape::Triangle(pts, c));
-            sc.shapes
-                .push(line(vec![pts[0], pts[2], pts[1]], BLACK, 1.0));
-            sc.texts.push(text(
-                "saturated",
-                (strip.x1 + 0.6 * fs, strip.y0 - tri - 0.1 * fs),
-                fs * 0.8,
-                Align::Left,
-                GREY,
-            ));
-            marks.y0 = strip.y0 - tri - 0.4 * fs;
-        }
-        if b.below {
-            let c = palette::bar_rgb(&b.map, 0.0);
-            let pts = [
-                (strip.x0, strip.y1),
-                (strip.x1, strip.y1),
-                ((strip.x0 + strip.x1) / 2.0, strip.y1 + tri),
-            ];
-            sc.shapes.push(Shape::Triangle(pts, c));
-            sc.shapes
-                .push(line(vec![pts[0], pts[2], pts[1]], BLACK, 1.0));
-            marks.y1 = strip.y1 + tri;
-        }
-        sc.bars.push(Rect {
-            x0: strip.x0,
-            x1,
-            y0: start,
-            y1: marks.y1,
-        });
-        y = marks.y1 + 1.2 * fs;
+    let scales: Vec<(&String, &Bar)> = groups
+        .iter()
+        .filter_map(|g| match g {
+            KeyGroup::Scale(t, b) => Some((t, b)),
+            _ => None,
+        })
+        .collect();
+    let legend_h = legend.len() as f64 * 1.8 * fs + 1.5 * fs;
+    let bars_top = y;
+    let share = (bottom - legend_h - bars_top) / scales.len().max(1) as f64;
+    for (k, (title, b)) in scales.iter().enumerate() {
+        let limit = bars_top + (k + 1) as f64 * share;
+        y = draw_bar(sc, title, b, fs, (x0, x1), y, limit, top, bottom);
     }
-    if entries.is_empty() {
+    if legend.is_empty() {
         return;
     }
-    let start = if bar.is_none() { key_top } else { y };
+    let start = y;
+    y = draw_rows(sc, legend, fs, x0, x1, y);
+    sc.legends.push(Rect {
+        x0,
+        x1,
+        y0: start,
+        y1: y,
+    });
+}
+
+/// A colour bar from `y` (its title, the strip, its ticks and saturation marks), its strip
+/// ending above `limit`: the y where the next key starts.
+#[allow(clippy::too_many_arguments)]
+fn draw_bar(
+    sc: &mut Scene,
+    title: &str,
+    b: &Bar,
+    fs: f64,
+    (x0, x1): (f64, f64),
+    mut y: f64,
+    limit: f64,
+    top: f64,
+    bottom: f64,
+) -> f64 {
+    let width = x1 - x0;
+    let (lines, s) = fit(title, fs * 0.9, width, 3);
+    let start = y;
+    for l in lines {
+        y += font::ABOVE * s;
+        sc.texts.push(text(l, (x0, y), s, Align::Left, BLACK));
+        y += (font::BELOW + 0.1) * s;
+    }
+    // The strip, leaving room below for the saturation mark.
+    let tri = 0.9 * fs;
+    let y_top = y + 0.6 * fs + if b.above { tri } else { 0.0 };
+    let y_bot = (limit - if b.below { tri } else { 0.0 })
+        .min(y_top + 0.7 * (bottom - top))
+        .max(y_top + 4.0 * fs);
+    let strip = Rect {
+        x0,
+        x1: x0 + 1.3 * fs,
+        y0: y_top,
+        y1: y_bot,
+    };
+    let steps = 160;
+    for k in 0..steps {
+        let (a, c) = (k as f64 / steps as f64, (k + 1) as f64 / steps as f64);
+        let r = Rect {
+            x0: strip.x0,
+            x1: strip.x1,
+            y0: strip.y1 - c * strip.h(),
+            y1: strip.y1 - a * strip.h() + 0.5,
+        };
+        sc.shapes
+            .push(Shape::Fill(r, palette::bar_rgb(&b.map, (a + c) / 2.0)));
+    }
+    sc.shapes.push(Shape::Frame(strip, BLACK, 1.0));
+    let n = ((strip.h() / (2.2 * fs)) as usize).max(2);
+    for (t, l) in bar_ticks(b, n, 1.5 * fs / strip.h()) {
+        let ty = strip.y1 - t * strip.h();
+        sc.shapes.push(line(
+            vec![(strip.x1, ty), (strip.x1 + 0.4 * fs, ty)],
+            BLACK,
+            1.0,
+        ));
+        sc.texts.push(text(
+            l,
+            (strip.x1 + 0.6 * fs, ty - 0.25 * fs),
+            fs,
+            Align::Left,
+            BLACK,
+        ));
+    }
+    let mut marks = Rect { ..strip };
+    if b.above {
+        let c = palette::bar_rgb(&b.map, 1.0);
+        let pts = [
+            (strip.x0, strip.y0),
+            (strip.x1, strip.y0),
+            ((strip.x0 + strip.x1) / 2.0, strip.y0 - tri),
+        ];
+        sc.shapes.push(Shape::Triangle(pts, c));
+        sc.shapes
+            .push(line(vec![pts[0], pts[2], pts[1]], BLACK, 1.0));
+        sc.texts.push(text(
+            "saturated",
+            (strip.x1 + 0.6 * fs, strip.y0 - tri - 0.1 * fs),
+            fs * 0.8,
+            Align::Left,
+            GREY,
+        ));
+        marks.y0 = strip.y0 - tri - 0.4 * fs;
+    }
+    if b.below {
+        let c = palette::bar_rgb(&b.map, 0.0);
+        let pts = [
+            (strip.x0, strip.y1),
+            (strip.x1, strip.y1),
+            ((strip.x0 + strip.x1) / 2.0, strip.y1 + tri),
+        ];
+        sc.shapes.push(Shape::Triangle(pts, c));
+        sc.shapes
+            .push(line(vec![pts[0], pts[2], pts[1]], BLACK, 1.0));
+        marks.y1 = strip.y1 + tri;
+    }
+    sc.bars.push(Rect {
+        x0: strip.x0,
+        x1,
+        y0: start,
+        y1: marks.y1,
+    });
+    y = marks.y1 + 1.2 * fs;
+    y
+}
+
+/// Key rows from `y` (a swatch, line sample or cross, and its label, wrapped): the y below.
+fn draw_rows(sc: &mut Scene, entries: &[KeyEntry], fs: f64, x0: f64, x1: f64, mut y: f64) -> f64 {
+    let width = x1 - x0;
     let sample = 2.2 * fs;
     let label_w = width - sample - 0.5 * fs;
-    let mut swatch_box: Option<Rect> = None;
     for e in entries {
-        let (label, is_swatch) = match e {
-            KeyEntry::Swatch(_, _, l) => (l, true),
-            KeyEntry::Line(_, l) | KeyEntry::Marker(l) => (l, false),
-        };
-        let (lines, s) = fit(label, fs, label_w, 2);
+        let (lines, s) = fit(entry_label(e), fs, label_w, 2);
         let row_h = (lines.len() as f64 * (font::ABOVE + font::BELOW + 0.05) * s).max(1.4 * fs);
         let mid = y + row_h / 2.0;
         match e {
@@ -1104,31 +1235,8 @@ fn draw_key(
             ly += (font::BELOW + 0.05) * s;
         }
         y += row_h + 0.4 * fs;
-        if is_swatch {
-            swatch_box = Some(Rect {
-                x0,
-                x1,
-                y0: start,
-                y1: y,
-            });
-        }
     }
-    let legend = Rect {
-        x0,
-        x1,
-        y0: start,
-        y1: y,
-    };
-    match swatch_box {
-        // The class key is this layer's colour bar; the rest is the legend.
-        Some(b) => {
-            sc.bars.push(b);
-            if legend.y1 > b.y1 {
-                sc.legends.push(Rect { y0: b.y1, ..legend });
-            }
-        }
-        None => sc.legends.push(legend),
-    }
+    y
 }
 
 fn cross(sc: &mut Scene, (x, y): (f64, f64), fs: f64) {
@@ -1186,7 +1294,8 @@ fn point_rgb(p: &ChartPoint, layer: LayerName, bar: Option<&Bar>) -> (Rgb, bool)
     }
 }
 
-fn draw_chart(sc: &mut Scene, c: &ChartFigure, plot: Rect, bar: Option<&Bar>, fs: f64) {
+fn draw_chart(sc: &mut Scene, c: &ChartFigure, plot: Rect, bars: &[Bar], fs: f64) {
+    let bar = bars.iter().find(|b| b.layer == c.layer);
     let spec = &c.chart.spec;
     let (nx, ny) = (spec.n_delta, spec.n_epsilon);
     let (x0, x1) = spec.delta;
