@@ -625,6 +625,113 @@ fn panels_of_different_layers_get_one_key_per_layer() {
     assert!(joined.contains("0.015"), "(b) keeps its y ticks: {t:?}");
 }
 
+/// The colour drawn at a pixel: the last filled rectangle or polygon under it (lines and
+/// hatching left out).
+fn colour_at(sc: &sleigh_roll::app::figure::Scene, (x, y): (f64, f64)) -> Option<(u8, u8, u8)> {
+    use sleigh_roll::app::figure::scene::Shape;
+    let in_poly = |pts: &[(f64, f64)]| {
+        let mut inside = false;
+        for k in 0..pts.len() {
+            let (a, b) = (pts[k], pts[(k + 1) % pts.len()]);
+            if (a.1 > y) != (b.1 > y) && x < a.0 + (y - a.1) / (b.1 - a.1) * (b.0 - a.0) {
+                inside = !inside;
+            }
+        }
+        inside
+    };
+    sc.shapes.iter().rev().find_map(|s| match s {
+        Shape::Fill(r, c) if x >= r.x0 && x < r.x1 && y >= r.y0 && y < r.y1 => Some(*c),
+        Shape::Polygon(p, c) if p.len() >= 3 && in_poly(p) => Some(*c),
+        _ => None,
+    })
+}
+
+/// Sharp boundaries: fig3a on a coarse 40 x 20 grid (cells of about 20 x 32 px at 1200 x 800)
+/// is refined near its class boundaries, so the drawn edge of the n = 1 tongue (bounded to
+/// unstable-2T) lies within a few pixels of the transition curves traced by continuation (a
+/// different method) at every epsilon scanned; drawn from the coarse grid alone (the refinement
+/// left out) the same edge is off by up to half a cell.
+#[test]
+fn class_boundaries_follow_the_transition_curves_to_a_few_pixels() {
+    use sleigh_roll::app::figure::{self, FigureData, FigureOptions, Kind, Panel};
+    let mut s = sleigh_roll::app::preset::load("fig3a-mathieu").unwrap();
+    s.chart.grid = [40, 20];
+    let data = figure::compute(&s, Kind::Chart).unwrap();
+    let FigureData::Chart(c) = &data else {
+        panic!("a chart")
+    };
+    assert!(!c.refined.is_empty());
+    for r in &c.refined {
+        let (i, j) = r.at;
+        let n = r.n;
+        assert_eq!(r.points.len(), (n + 1) * (n + 1));
+        assert_eq!(r.points[0].class, c.chart.point(i, j).class);
+        assert_eq!(
+            r.points[(n + 1) * (n + 1) - 1].class,
+            c.chart.point(i + 1, j + 1).class
+        );
+        let mid = &r.points[(n / 2) * (n + 1) + n / 2];
+        let (xa, xb) = (c.chart.spec.delta_at(i), c.chart.spec.delta_at(i + 1));
+        assert!((mid.delta - (xa + xb) / 2.0).abs() < 1e-12);
+    }
+    // The n = 1 tongue's two transition curves at epsilon (linear between samples).
+    let curve_delta = |label: &str, eps: f64| -> f64 {
+        let pts = &c.curves.iter().find(|s| s.label == label).unwrap().points;
+        pts.windows(2)
+            .find(|w| (w[0].1 - eps) * (w[1].1 - eps) <= 0.0 && w[0].1 != w[1].1)
+            .map(|w| w[0].0 + (eps - w[0].1) / (w[1].1 - w[0].1) * (w[1].0 - w[0].0))
+            .unwrap()
+    };
+    let (lo, hi) = ("n = 1 lo", "n = 1 hi");
+    let opts = FigureOptions {
+        size: (1200, 800),
+        ..FigureOptions::default()
+    };
+    let worst = |data: &FigureData| -> f64 {
+        let sc = figure::scene(
+            &[Panel {
+                data: data.clone(),
+                title: String::new(),
+            }],
+            &opts,
+        )
+        .unwrap();
+        let p = sc.plots[0];
+        let (d0, d1) = c.chart.spec.delta;
+        let (e0, e1) = c.chart.spec.epsilon;
+        let to_px = |d: f64| p.x0 + (d - d0) / (d1 - d0) * (p.x1 - p.x0);
+        let mut worst: f64 = 0.0;
+        for k in 1..=16 {
+            let eps = 0.1 + 0.8 * k as f64 / 17.0;
+            let y = p.y1 - (eps - e0) / (e1 - e0) * (p.y1 - p.y0);
+            let (a, b) = (curve_delta(lo, eps), curve_delta(hi, eps));
+            let (a, b) = (a.min(b), a.max(b));
+            // The drawn edges: where the colour changes near each curve.
+            let inside = colour_at(&sc, (to_px((a + b) / 2.0), y)).unwrap();
+            for (edge, dir) in [(a, -1.0), (b, 1.0)] {
+                let mut x = to_px((a + b) / 2.0);
+                while colour_at(&sc, (x, y)) == Some(inside) && x > p.x0 && x < p.x1 {
+                    x += dir * 0.25;
+                }
+                worst = worst.max((x - to_px(edge)).abs());
+            }
+        }
+        worst
+    };
+    let refined = worst(&data);
+    let mut coarse = c.clone();
+    coarse.refined.clear();
+    let unrefined = worst(&FigureData::Chart(coarse));
+    eprintln!(
+        "drawn tongue edge off the curves by {refined:.2} px refined, {unrefined:.2} px coarse"
+    );
+    assert!(refined < 3.0, "refined edge off by {refined:.2} px");
+    assert!(
+        unrefined > 2.0 * refined,
+        "coarse {unrefined:.2} px, refined {refined:.2} px"
+    );
+}
+
 /// `figure --preset fig6-linear-response --kind trajectory --log-y`: the homogeneous roll, as
 /// drawn, decays along a straight line (at this point it is overdamped: |psi| decays without
 /// oscillating, and the drawn points fit a line with r^2 > 0.999, going down the page), and

@@ -14,7 +14,7 @@ pub mod scene;
 
 pub use scene::{AMPLITUDE_CAP_RAD, Panel, Scene};
 
-use crate::analysis::chart::{self, Cancelled, Chart};
+use crate::analysis::chart::{self, Cancelled, Chart, ChartPoint};
 use crate::analysis::curves::{self, Side};
 use crate::analysis::response::{self, ResponseModel};
 use crate::app::axes::Plane;
@@ -135,6 +135,99 @@ pub struct ChartFigure {
     pub cursor: Option<(f64, f64)>,
     /// Notes for overlays that cannot be drawn on these axes.
     pub notes: Vec<String>,
+    /// Grid squares refined near class boundaries ([`refine`]); empty when not refined.
+    pub refined: Vec<RefinedSquare>,
+}
+
+/// A grid square between nodes (i, j) and (i + 1, j + 1), evaluated again on an
+/// (n + 1) x (n + 1) sub-grid (its corners included) because its corners differ in category:
+/// the boundary is drawn from the sub-grid, so it has no staircase of the coarse cells.
+#[derive(Debug, Clone)]
+pub struct RefinedSquare {
+    /// The square's lower-left node.
+    pub at: (usize, usize),
+    /// Sub-squares per side.
+    pub n: usize,
+    /// The sub-grid's points, row-major from the lower-left corner ((n + 1)^2 of them).
+    pub points: Vec<ChartPoint>,
+}
+
+/// Sub-squares per side of a refined square: 4 for the reduced model's layers (a 200 x 100 grid
+/// at 1200 x 800 px has cells of about 4 x 6 px, so sub-cells of about one pixel), 2 for the full
+/// model's (milliseconds a point).
+pub fn refine_factor(layer: LayerName) -> usize {
+    if layer.is_full() { 2 } else { 4 }
+}
+
+/// Most sub-grid points a refinement evaluates (beyond that the squares keep the coarse
+/// marching squares).
+pub const MAX_REFINE_POINTS: usize = 400_000;
+
+/// The squares of `chart` whose corners differ in what the figure draws there (the category
+/// of a categorical layer; on a continuous layer, a category such as unreachable against a
+/// value), evaluated again on sub-grids of `n` sub-squares per side, in parallel.
+pub fn refine(
+    chart: &Chart,
+    source: &dyn crate::analysis::source::GridSource,
+    layer: LayerName,
+    n: usize,
+) -> Vec<RefinedSquare> {
+    use rayon::prelude::*;
+    let spec = &chart.spec;
+    let (nx, ny) = (spec.n_delta, spec.n_epsilon);
+    if n < 2 || nx < 2 || ny < 2 || chart.points.len() != nx * ny {
+        return Vec::new();
+    }
+    let categorical = palette::layer_scale(layer).is_none();
+    let key = |p: &ChartPoint| -> Option<&'static str> {
+        match palette::category(p, layer) {
+            Some((l, _)) => Some(l),
+            None if p.class == crate::analysis::floquet::Class::Unreachable => Some("unreachable"),
+            None if categorical => None,
+            None => Some(""),
+        }
+    };
+    let mut squares = Vec::new();
+    for j in 0..ny - 1 {
+        for i in 0..nx - 1 {
+            let k0 = key(chart.point(i, j));
+            if [(i + 1, j), (i, j + 1), (i + 1, j + 1)]
+                .iter()
+                .any(|&(a, b)| key(chart.point(a, b)) != k0)
+            {
+                squares.push((i, j));
+            }
+        }
+    }
+    let per = (n + 1) * (n + 1);
+    if squares.is_empty() || squares.len() * per > MAX_REFINE_POINTS {
+        return Vec::new();
+    }
+    squares
+        .par_iter()
+        .map(|&(i, j)| {
+            let (xa, xb) = (spec.delta_at(i), spec.delta_at(i + 1));
+            let (ya, yb) = (spec.epsilon_at(j), spec.epsilon_at(j + 1));
+            let mut points = Vec::with_capacity(per);
+            for b in 0..=n {
+                for a in 0..=n {
+                    let corner = (a == 0 || a == n) && (b == 0 || b == n);
+                    points.push(if corner {
+                        chart.point(i + a / n, j + b / n).clone()
+                    } else {
+                        let x = xa + (xb - xa) * a as f64 / n as f64;
+                        let y = ya + (yb - ya) * b as f64 / n as f64;
+                        chart::evaluate(source, x, y, spec.layers)
+                    });
+                }
+            }
+            RefinedSquare {
+                at: (i, j),
+                n,
+                points,
+            }
+        })
+        .collect()
 }
 
 /// Everything a line figure (trajectory or figure-8) shows.
@@ -325,7 +418,9 @@ fn chart_figure(s: &Scenario) -> Result<ChartFigure, FigureError> {
         }
         out
     });
-    Ok(chart_figure_of(s, chart, curves_out, plane.cursor()))
+    let mut fig = chart_figure_of(s, chart, curves_out, plane.cursor());
+    fig.refined = refine(&fig.chart, &plane, fig.layer, refine_factor(fig.layer));
+    Ok(fig)
 }
 
 /// The chart figure of results already computed for `s` (the explorer's export draws what it
@@ -370,6 +465,7 @@ pub fn chart_figure_of(
         locus,
         cursor,
         notes,
+        refined: Vec::new(),
     }
 }
 

@@ -1315,14 +1315,88 @@ fn draw_chart(sc: &mut Scene, c: &ChartFigure, plot: Rect, bars: &[Bar], fs: f64
             .collect();
         let at = |i: usize, j: usize| cols[j * nx + i];
         let node = |i: usize, j: usize| to_px(spec.delta_at(i), spec.epsilon_at(j));
+        // Refined squares: their sub-grids' colours, by lower-left node.
+        let refined: std::collections::HashMap<(usize, usize), (usize, Vec<(Rgb, bool)>)> = c
+            .refined
+            .iter()
+            .filter(|r| r.at.0 + 1 < nx && r.at.1 + 1 < ny && r.points.len() == (r.n + 1).pow(2))
+            .map(|r| {
+                let sub = r
+                    .points
+                    .iter()
+                    .map(|p| point_rgb(p, c.layer, bar))
+                    .collect();
+                (r.at, (r.n, sub))
+            })
+            .collect();
+        let sub_node = |(i, j): (usize, usize), n: usize, a: usize, b: usize| {
+            let f = |k: usize| k as f64 / n as f64;
+            let x = spec.delta_at(i) + (spec.delta_at(i + 1) - spec.delta_at(i)) * f(a);
+            let y = spec.epsilon_at(j) + (spec.epsilon_at(j + 1) - spec.epsilon_at(j)) * f(b);
+            to_px(x, y)
+        };
         let categorical = palette::layer_scale(c.layer).is_none();
         if categorical {
-            squares(sc, nx, ny, &at, &node);
+            squares(sc, nx, ny, &at, &node, &|i, j| {
+                refined.contains_key(&(i, j))
+            });
+            for (ij, (n, sub)) in c
+                .refined
+                .iter()
+                .filter_map(|r| refined.get(&r.at).map(|v| (r.at, v)))
+            {
+                let n = *n;
+                squares(
+                    sc,
+                    n + 1,
+                    n + 1,
+                    &|a, b| sub[b * (n + 1) + a],
+                    &|a, b| sub_node(ij, n, a, b),
+                    &|_, _| false,
+                );
+            }
         } else {
             cells(sc, c, nx, ny, &at, &plot, &to_px);
+            // Each sub-node's colour on its sub-cell, inside the square.
+            for (ij, (n, sub)) in c
+                .refined
+                .iter()
+                .filter_map(|r| refined.get(&r.at).map(|v| (r.at, v)))
+            {
+                let n = *n;
+                let (lo, hi) = (sub_node(ij, n, 0, n), sub_node(ij, n, n, 0));
+                for b in 0..=n {
+                    for a in 0..=n {
+                        let (p, q) = (
+                            sub_node(ij, n, a.saturating_sub(1), b + 1),
+                            sub_node(ij, n, (a + 1).min(n), b.saturating_sub(1)),
+                        );
+                        let here = sub_node(ij, n, a, b);
+                        let half = |u: f64, v: f64| (u + v) / 2.0;
+                        let r = Rect {
+                            x0: if a == 0 { here.0 } else { half(p.0, here.0) }.max(lo.0),
+                            x1: if a == n { here.0 } else { half(q.0, here.0) }.min(hi.0) + 0.5,
+                            y0: if b == n { here.1 } else { half(p.1, here.1) }.max(lo.1),
+                            y1: if b == 0 { here.1 } else { half(q.1, here.1) }.min(hi.1) + 0.5,
+                        };
+                        if r.x1 > r.x0 && r.y1 > r.y0 {
+                            sc.shapes.push(Shape::Fill(r, sub[b * (n + 1) + a].0));
+                        }
+                    }
+                }
+            }
         }
-        // Hatching of the hatched categories, sampled along each line.
-        if cols.iter().any(|c| c.1) {
+        // Hatching of the hatched categories, sampled along each line (bilinear on the
+        // sub-grid inside a refined square).
+        let hatch_any =
+            cols.iter().any(|c| c.1) || refined.values().any(|(_, s)| s.iter().any(|c| c.1));
+        if hatch_any {
+            let bilinear = |h: &dyn Fn(usize, usize) -> f64, u: f64, v: f64| {
+                h(0, 0) * (1.0 - u) * (1.0 - v)
+                    + h(1, 0) * u * (1.0 - v)
+                    + h(0, 1) * (1.0 - u) * v
+                    + h(1, 1) * u * v
+            };
             hatch_field(sc, plot, fs, |px, py| {
                 let fx = (px - plot.x0) / plot.w() * (x1 - x0) + x0;
                 let fy = (plot.y1 - py) / plot.h() * (y1 - y0) + y0;
@@ -1333,16 +1407,19 @@ fn draw_chart(sc: &mut Scene, c: &ChartFigure, plot: Rect, bars: &[Bar], fs: f64
                     .clamp(0.0, (ny - 1) as f64);
                 let (i, j) = ((gi as usize).min(nx - 2), (gj as usize).min(ny - 2));
                 let (u, v) = (gi - i as f64, gj - j as f64);
-                let h = |a: usize, b: usize| if at(a, b).1 { 1.0 } else { 0.0 };
-                let val = h(i, j) * (1.0 - u) * (1.0 - v)
-                    + h(i + 1, j) * u * (1.0 - v)
-                    + h(i, j + 1) * (1.0 - u) * v
-                    + h(i + 1, j + 1) * u * v;
-                if categorical {
-                    val >= 0.5
-                } else {
-                    h((gi.round()) as usize, (gj.round()) as usize) > 0.5
+                let on = |c: (Rgb, bool)| if c.1 { 1.0 } else { 0.0 };
+                if !categorical {
+                    return on(at(gi.round() as usize, gj.round() as usize)) > 0.5;
                 }
+                if let Some((n, sub)) = refined.get(&(i, j)) {
+                    let n = *n;
+                    let (su, sv) = (u * n as f64, v * n as f64);
+                    let (a, b) = ((su as usize).min(n - 1), (sv as usize).min(n - 1));
+                    let h = |da: usize, db: usize| on(sub[(b + db) * (n + 1) + a + da]);
+                    return bilinear(&h, su - a as f64, sv - b as f64) >= 0.5;
+                }
+                let h = |da: usize, db: usize| on(at(i + da, j + db));
+                bilinear(&h, u, v) >= 0.5
             });
         }
     }
@@ -1379,6 +1456,7 @@ fn squares(
     ny: usize,
     at: &dyn Fn(usize, usize) -> (Rgb, bool),
     node: &dyn Fn(usize, usize) -> (f64, f64),
+    skip: &dyn Fn(usize, usize) -> bool,
 ) {
     for j in 0..ny - 1 {
         let mut i = 0;
@@ -1401,6 +1479,10 @@ fn squares(
                     c0,
                 ));
                 i = k;
+                continue;
+            }
+            if skip(i, j) {
+                i += 1;
                 continue;
             }
             let pos = [
