@@ -797,6 +797,26 @@ fn fig6_log_y_shows_the_homogeneous_decay_as_a_straight_line() {
         &png,
     );
     assert!(png_border_is_white(&png));
+    // The preset's `figure.log_y = true` draws the log scale without the flag;
+    // `--set figure.log_y=false` draws psi itself.
+    let y_title = |extra: &[&str]| {
+        let svg = dir.join("fig6.svg");
+        figure(
+            &[
+                &["--preset", "fig6-linear-response", "--kind", "trajectory"],
+                extra,
+            ]
+            .concat(),
+            &svg,
+        );
+        let text = std::fs::read_to_string(&svg).unwrap();
+        texts(&roxmltree::Document::parse(&text).unwrap())
+            .into_iter()
+            .filter(|t| t.contains("ψ") && t.contains("rad"))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(y_title(&[]), ["|ψ| (rad, log scale)"]);
+    assert_eq!(y_title(&["--set", "figure.log_y=false"]), ["ψ (rad)"]);
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -4,8 +4,8 @@ use proptest::prelude::*;
 use sleigh_roll::analysis::hill::Forcing;
 use sleigh_roll::app::preset::{self, PresetError};
 use sleigh_roll::app::scenario::{
-    Bookmark, ChartParams, CursorParams, DampingTarget, HillParams, LayerName, Mode, Overlay,
-    Scenario, TrajectoryModel, TrajectoryParams, TrajectoryView,
+    Bookmark, ChartParams, CursorParams, DampingTarget, FigureParams, HillParams, LayerName, Mode,
+    Overlay, Scenario, TrajectoryModel, TrajectoryParams, TrajectoryView,
 };
 use sleigh_roll::model::body::{AddedMass, BodyParams};
 use std::path::PathBuf;
@@ -216,6 +216,7 @@ prop_compose! {
         models in proptest::collection::vec(0..3u8, 0..4),
         psi in proptest::array::uniform2(finite(-1.0, 1.0)),
         view in 0..3u8,
+        log_y in any::<bool>(),
         marks in proptest::collection::vec(("[a-zA-Z]", finite(-10.0, 10.0), finite(0.0, 10.0)), 0..3),
     ) -> Scenario {
         Scenario {
@@ -246,6 +247,7 @@ prop_compose! {
                 psidot0: psi[1],
                 view: [TrajectoryView::Time, TrajectoryView::Phase, TrajectoryView::Figure8][view as usize],
             },
+            figure: FigureParams { log_y },
             bookmarks: marks.into_iter().map(|(name, delta, epsilon)| Bookmark { name, delta, epsilon }).collect(),
         }
     }

@@ -13,4 +13,4 @@ $B figure --preset fig9-response-amplitude --px $PX --out $D/fig9-response-ampli
 $B figure --preset fig2-limit-cycle --kind figure8 --px $PX --out $D/fig2-limit-cycle-figure8.png
 $B figure --preset fig8-nonlinear --kind trajectory --px $PX --out $D/fig8-nonlinear-trajectory.png
 $B figure --preset fig4a-periodic-damping,fig4b-periodic-damping,fig4c-periodic-damping --px 1200x520 --out $D/fig4-periodic-damping.png
-$B figure --preset fig6-linear-response --kind trajectory --log-y --px $PX --out $D/fig6-linear-response-log.png
+$B figure --preset fig6-linear-response --kind trajectory --px $PX --out $D/fig6-linear-response-log.png

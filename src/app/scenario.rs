@@ -351,6 +351,22 @@ pub struct Bookmark {
     pub epsilon: f64,
 }
 
+/// `[figure]`: how `sleigh-roll figure` draws the preset.
+#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FigureParams {
+    /// Trajectory figures: log10 |psi| on the y axis (decay and growth are straight lines), as
+    /// `figure --log-y` does.
+    pub log_y: bool,
+}
+
+impl FigureParams {
+    /// True for the defaults (the table is then not written).
+    pub fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
+}
+
 /// `[trajectory]`: what the roll pane shows.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -413,6 +429,9 @@ pub struct Scenario {
     pub cursor: CursorParams,
     /// Trajectory pane.
     pub trajectory: TrajectoryParams,
+    /// How `sleigh-roll figure` draws the preset (optional; written only when not the default).
+    #[serde(skip_serializing_if = "FigureParams::is_default")]
+    pub figure: FigureParams,
     /// Named chart points (optional; written last, as `[[bookmarks]]`).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub bookmarks: Vec<Bookmark>,
@@ -432,6 +451,7 @@ impl Default for Scenario {
             chart: ChartParams::default(),
             cursor: CursorParams::default(),
             trajectory: TrajectoryParams::default(),
+            figure: FigureParams::default(),
             bookmarks: Vec::new(),
         }
     }

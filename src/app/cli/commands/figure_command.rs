@@ -86,7 +86,8 @@ pub(super) fn run(
         } else {
             String::new()
         },
-        log_y,
+        // The flag, or every preset's `figure.log_y`.
+        log_y: log_y || scenarios.iter().all(|(s, _)| s.figure.log_y),
         layout: layout.map(|l| (l.0, l.1)),
     };
     if one {
