@@ -213,7 +213,7 @@ pub fn refine(
                 for a in 0..=n {
                     let corner = (a == 0 || a == n) && (b == 0 || b == n);
                     points.push(if corner {
-                        chart.point(i + a / n, j + b / n).clone()
+                        *chart.point(i + a / n, j + b / n)
                     } else {
                         let x = xa + (xb - xa) * a as f64 / n as f64;
                         let y = ya + (yb - ya) * b as f64 / n as f64;

@@ -51,6 +51,9 @@ pub(super) fn point_rgb(p: &ChartPoint, layer: LayerName, bar: Option<&Bar>) -> 
     }
 }
 
+/// A refined square's sub-squares per side and its sub-nodes' colours (row-major).
+type SubGrid = (usize, Vec<(Rgb, bool)>);
+
 pub(super) fn draw_chart(sc: &mut Scene, c: &ChartFigure, plot: Rect, bars: &[Bar], fs: f64) {
     let bar = bars.iter().find(|b| b.layer == c.layer);
     let spec = &c.chart.spec;
@@ -73,7 +76,7 @@ pub(super) fn draw_chart(sc: &mut Scene, c: &ChartFigure, plot: Rect, bars: &[Ba
         let at = |i: usize, j: usize| cols[j * nx + i];
         let node = |i: usize, j: usize| to_px(spec.delta_at(i), spec.epsilon_at(j));
         // Refined squares: their sub-grids' colours, by lower-left node.
-        let refined: std::collections::HashMap<(usize, usize), (usize, Vec<(Rgb, bool)>)> = c
+        let refined: std::collections::HashMap<(usize, usize), SubGrid> = c
             .refined
             .iter()
             .filter(|r| r.at.0 + 1 < nx && r.at.1 + 1 < ny && r.points.len() == (r.n + 1).pow(2))
