@@ -18,12 +18,16 @@ const LONG: Duration = Duration::from_secs(60);
 const CHEAP: &[&str] = &["--set", "chart.grid=[60,30]"];
 
 #[track_caller]
-fn expect_text(c: &Client, needle: &str) {
-    assert!(
-        c.wait_for(LONG, |t| t.contains(needle)).is_some(),
-        "{needle:?} not shown: {}",
-        c.contents()
-    );
+fn expect_text(c: &Client, needle: &str) -> String {
+    c.wait_for(LONG, |t| t.contains(needle))
+        .unwrap_or_else(|| panic!("{needle:?} not shown: {}", c.contents()))
+}
+
+/// Wait until `pred` holds for the screen (fails with the screen after `LONG`).
+#[track_caller]
+fn wait_text(c: &Client, what: &str, pred: impl Fn(&str) -> bool) -> String {
+    c.wait_for(LONG, pred)
+        .unwrap_or_else(|| panic!("{what}: not shown: {}", c.contents()))
 }
 
 /// The chart and the trajectory are drawn (export needs both).
@@ -168,20 +172,31 @@ fn explorer(server: &Server, key: &Path) -> Client {
     c
 }
 
+/// Press `key` (`e`) until the screen shows `needle`. `e` needs the chart and trajectory
+/// finished; before that it says "export: ..." and does nothing. Each press's answer is seen
+/// before the next (a second `e` after a slow first one would ask about the files the first
+/// wrote): Esc clears the refusal, and the next press waits for the message to be gone.
 #[track_caller]
-fn press_until(c: &mut Client, key: &[u8], needle: &str) {
-    // `e` needs the chart and trajectory finished: retry until the export message shows.
+fn press_until(c: &mut Client, key: &[u8], needle: &str) -> String {
     let t0 = Instant::now();
     loop {
         c.send(key);
-        if c.wait_for(Duration::from_secs(2), |t| t.contains(needle))
-            .is_some()
-        {
-            return;
+        let answer = c
+            .wait_for(LONG, |t| t.contains(needle) || t.contains("| export: "))
+            .unwrap_or_else(|| panic!("no answer to {key:?}: {}", c.contents()));
+        if answer.contains(needle) {
+            return answer;
         }
         assert!(
             t0.elapsed() < LONG,
             "{needle:?} not shown: {}",
+            c.contents()
+        );
+        std::thread::sleep(Duration::from_millis(200));
+        c.send(b"\x1b");
+        assert!(
+            c.wait_for(LONG, |t| !t.contains("| export: ")).is_some(),
+            "{}",
             c.contents()
         );
     }
@@ -197,13 +212,13 @@ fn an_export_is_fetched_with_sftp_and_scp_by_its_key_and_no_other() {
         bob,
     } = setup();
     let mut a = explorer(&server, &alice);
-    press_until(
+    let said = press_until(
         &mut a,
         b"e",
         "exported default-chart.csv, default-chart.svg",
     );
     // The message names the files, not the server's directories.
-    assert!(!a.contents().contains(&saves.display().to_string()));
+    assert!(!said.contains(&saves.display().to_string()), "{said}");
     let adir = owner_dir(&saves, &alice);
     let svg = adir.join("default-chart.svg");
     assert!(svg.is_file(), "{:?}", names(&saves));
@@ -250,8 +265,8 @@ fn an_export_is_fetched_with_sftp_and_scp_by_its_key_and_no_other() {
     assert!(!local.0.join("bob.svg").exists());
     // Bob exports the same names: not asked about alice's files, written to his directory.
     let mut b = explorer(&server, &bob);
-    press_until(&mut b, b"e", "exported default-chart.csv");
-    assert!(!b.contents().contains("files exist"), "{}", b.contents());
+    let said = press_until(&mut b, b"e", "exported default-chart.csv");
+    assert!(!said.contains("files exist"), "{said}");
     let bdir = owner_dir(&saves, &bob);
     assert!(bdir.join("default-chart.svg").is_file());
     assert_ne!(adir, bdir);
@@ -261,14 +276,12 @@ fn an_export_is_fetched_with_sftp_and_scp_by_its_key_and_no_other() {
     let old_svg = std::fs::read(&svg).unwrap();
     a.send(b"llll");
     press_until(&mut a, b"e", "files exist");
-    assert!(
-        a.contents().contains("default-chart.svg"),
-        "{}",
-        a.contents()
-    );
+    expect_text(&a, "default-chart.svg");
     a.send(b"y");
     // (The result closes any overlay: wait for it before the next dialog.)
-    expect_text(&a, "exported default-chart.csv");
+    wait_text(&a, "the export done, its dialog closed", |t| {
+        t.contains("exported default-chart.csv") && !t.contains("Export: files exist")
+    });
     let t0 = Instant::now();
     while std::fs::read(&svg).unwrap() == old_svg {
         assert!(t0.elapsed() < LONG, "not overwritten: {}", a.contents());
@@ -278,14 +291,14 @@ fn an_export_is_fetched_with_sftp_and_scp_by_its_key_and_no_other() {
     // Saving: the name is asked, the file lands in the key's directory; saving the same name
     // again asks before overwriting, and confirming works.
     a.send(b"s");
-    expect_text(&a, "default-copy.toml");
+    expect_text(&a, "Save scenario");
     a.send(b"\r");
     expect_text(&a, "saved default-copy.toml");
     let saved = adir.join("default-copy.toml");
     let first = std::fs::read_to_string(&saved).unwrap();
     a.send(b"llll");
     a.send(b"s");
-    expect_text(&a, "default-copy.toml");
+    expect_text(&a, "Save scenario");
     a.send(b"\r");
     expect_text(&a, "default-copy.toml exists. Overwrite?");
     a.send(b"y");
@@ -294,8 +307,8 @@ fn an_export_is_fetched_with_sftp_and_scp_by_its_key_and_no_other() {
         assert!(t0.elapsed() < LONG, "not overwritten: {}", a.contents());
         std::thread::sleep(Duration::from_millis(50));
     }
-    expect_text(&a, "saved default-copy.toml");
-    assert!(!a.contents().contains("give a plain file name"));
+    let said = expect_text(&a, "saved default-copy.toml");
+    assert!(!said.contains("give a plain file name"), "{said}");
     let (code, out, err) = sftp(&server, &alice, &local.0, "get default-copy.toml\n");
     assert_eq!(code, Some(0), "{out}{err}");
     assert_eq!(
@@ -394,28 +407,32 @@ fn without_allow_save_s_and_e_say_so_leave_the_hint_bar_and_sftp_is_refused() {
     let server = Server::start_in(dir.clone(), key.clone(), CHEAP);
     let before = names(&dir.0);
     let mut c = Client::spawn(&server.ssh_args(&key), 120, 40);
-    // The first frame can arrive in pieces: wait for the hint bar (the last row) too.
+    // The screen shows whole frames only (support/ssh.rs): the hint bar is read in the same
+    // frame as the chart.
     let screen = c
         .wait_for(LONG, |t| ready(t) && t.contains("p presets"))
-        .map(|_| {
-            // and let the rest of that frame arrive before reading what the bar does not say.
-            std::thread::sleep(Duration::from_millis(500));
-            c.contents()
-        })
         .unwrap_or_else(|| panic!("{}", c.contents()));
     assert!(
-        screen.contains("p presets") && !screen.contains("s save") && !screen.contains("e export"),
+        !screen.contains("s save") && !screen.contains("e export"),
         "{screen}"
     );
     c.send(b"s");
-    expect_text(&c, "saving and export are disabled on this server");
-    // No file-name dialog was opened: the next key is not typed into one.
+    let said = c
+        .wait_for(LONG, |t| {
+            t.contains("saving and export are disabled on this server")
+        })
+        .unwrap_or_else(|| panic!("{}", c.contents()));
+    // No file-name dialog was opened (in the frame that answered `s`).
+    assert!(!said.contains("default-copy.toml"), "{said}");
+    // Esc clears the message (its answer seen before `e`, or the two bytes would be Alt-e).
+    c.send(b"\x1b");
     assert!(
-        !c.contents().contains("default-copy.toml"),
+        c.wait_for(LONG, |t| t.contains("p presets")
+            && !t.contains("disabled on this"))
+            .is_some(),
         "{}",
         c.contents()
     );
-    c.send(b"\x1b");
     c.send(b"e");
     expect_text(&c, "saving and export are disabled on this server");
     let local = TempDir::new("sftp-nosave");

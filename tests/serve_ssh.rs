@@ -172,9 +172,9 @@ fn wrong_key_exec_sftp_and_forwarding_are_refused() {
     );
     let _ = child.kill();
     let _ = child.wait();
-    let log = server.log_text();
-    assert!(log.contains("refused: running a command"), "{log}");
-    assert!(log.contains("refused: sftp"), "{log}");
+    for line in ["refused: running a command", "refused: sftp"] {
+        assert!(server.wait_log(line, LONG), "{}", server.log_text());
+    }
 }
 
 #[test]
@@ -375,11 +375,12 @@ fn signal_closes_every_session(sig: i32, n: usize) {
         .expect("server did not exit on the signal");
     assert_eq!(st.code(), Some(0), "{}", server.log_text());
     for (c, &mark) in clients.iter_mut().zip(&marks) {
-        let text = c
-            .wait_for(LONG, |t| t.contains("shutting down"))
-            .unwrap_or_else(|| panic!("{}", c.contents()));
-        assert!(!text.contains("Stability"), "alternate screen left: {text}");
         assert!(c.wait_exit(LONG).is_some(), "ssh still running");
+        // Everything ssh wrote has been read: the screen is final.
+        assert!(c.wait_closed(LONG), "the pty never closed");
+        let text = c.contents();
+        assert!(text.contains("shutting down"), "{text}");
+        assert!(!text.contains("Stability"), "alternate screen left: {text}");
         assert_restored(c, mark);
     }
     let log = server.log_text();
@@ -425,13 +426,20 @@ fn an_idle_session_is_closed_and_its_terminal_restored() {
     );
     assert!(!server.log_text().contains("without input"));
     // Then silence: closed about 1 s after the last key.
-    let text = c
-        .wait_for(LONG, |t| {
+    assert!(
+        c.wait_for(LONG, |t| {
             t.contains("session closed after 1 s without input")
         })
-        .unwrap_or_else(|| panic!("{}\n{}", c.contents(), server.log_text()));
-    assert!(!text.contains("Stability"), "{text}");
+        .is_some(),
+        "{}\n{}",
+        c.contents(),
+        server.log_text()
+    );
     assert!(c.wait_exit(LONG).is_some(), "ssh still running");
+    // Everything ssh wrote has been read: the screen is final.
+    assert!(c.wait_closed(LONG), "the pty never closed");
+    let text = c.contents();
+    assert!(!text.contains("Stability"), "{text}");
     assert!(
         t0.elapsed() > Duration::from_millis(3000),
         "{:?}",
@@ -501,7 +509,11 @@ fn the_host_key_is_kept_0600_across_restarts_and_open_warns() {
     assert_eq!(mode & 0o777, 0o600, "host key mode {mode:o}");
     // The fingerprint printed at start is the key's, as ssh-keygen computes it.
     assert_eq!(first.fingerprint, keygen_fingerprint(&host_key));
-    assert!(first.log_text().contains("generated a new host key"));
+    assert!(
+        first.wait_log("generated a new host key", LONG),
+        "{}",
+        first.log_text()
+    );
     // The client records the host key (under an alias: the port changes across restarts).
     let known = first.dir.0.join("known_hosts");
     let ssh_opts = |server: &Server, key: &std::path::Path, strict: &str| {
@@ -554,8 +566,7 @@ fn the_host_key_is_kept_0600_across_restarts_and_open_warns() {
     let stranger = keygen(&dir.0, "stranger");
     let open = Server::start_in(dir.clone(), key, &[CHEAP, &["--open"]].concat());
     assert!(
-        open.log_text()
-            .contains("WARNING: --open accepts ANY public key"),
+        open.wait_log("WARNING: --open accepts ANY public key", LONG),
         "{}",
         open.log_text()
     );
@@ -625,6 +636,14 @@ fn served_presets_are_read_only_and_saves_go_only_to_allow_save() {
     assert!(c.wait_for(LONG, |t| !t.contains("course-demo")).is_some());
     c.send(b"s");
     expect_text(&c, "saving and export are disabled on this server");
+    // Esc clears the message before `e` (so `e`'s answer is its own).
+    c.send(b"\x1b");
+    assert!(
+        c.wait_for(LONG, |t| shows_chart(t) && !t.contains("disabled on this"))
+            .is_some(),
+        "{}",
+        c.contents()
+    );
     c.send(b"e");
     expect_text(&c, "saving and export are disabled on this server");
     c.send(b"q");
@@ -648,7 +667,7 @@ fn served_presets_are_read_only_and_saves_go_only_to_allow_save() {
     let mut c = Client::spawn(&server.ssh_args(&key), 100, 30);
     assert!(c.wait_for(LONG, shows_chart).is_some(), "{}", c.contents());
     c.send(b"s");
-    expect_text(&c, "hill-copy.toml");
+    expect_text(&c, "Save scenario");
     c.send(b"\r");
     assert!(
         wait_until(LONG, || files(&saves).len() == 1),
@@ -678,7 +697,7 @@ fn served_presets_are_read_only_and_saves_go_only_to_allow_save() {
     );
     std::fs::remove_file(dir.0.join("reloaded.toml")).unwrap();
     c.send(b"s");
-    expect_text(&c, "hill-copy.toml");
+    expect_text(&c, "Save scenario");
     c.send(b"\x15../escaped.toml\r");
     expect_text(&c, "give a plain file name");
     assert!(!dir.0.join("escaped.toml").exists());
@@ -741,10 +760,10 @@ fn a_terminal_of_65535x65535_draws_at_the_cap_and_the_others_keep_working() {
         rss >> 20
     );
     assert!(rss < RSS_BOUND, "peak RSS {} MB", rss >> 20);
-    let log = server.log_text();
     assert!(
-        log.contains("1000x500 (asked for 65535x65535: capped)"),
-        "{log}"
+        server.wait_log("1000x500 (asked for 65535x65535: capped)", LONG),
+        "{}",
+        server.log_text()
     );
     a.send(b"q");
     assert_eq!(a.wait_exit(LONG).and_then(|s| s.code()), Some(0));
@@ -863,10 +882,17 @@ fn eleven_hundred_sockets_that_never_log_in_do_not_lock_out_a_login() {
     );
     assert!(login < Duration::from_secs(15), "{login:?}");
     assert!(fds < 300, "the server holds {fds} descriptors");
-    let log = server.log_text();
-    assert!(log.contains("too many connections not logged in"), "{log}");
     assert!(
-        log.matches("too many connections not logged in").count() <= 3,
+        server.wait_log("too many connections not logged in", LONG),
+        "{}",
+        server.log_text()
+    );
+    assert!(
+        server
+            .log_text()
+            .matches("too many connections not logged in")
+            .count()
+            <= 3,
         "logged per connection"
     );
     drop(flood);
@@ -987,9 +1013,10 @@ fn a_served_session_refuses_a_huge_grid_and_a_stiff_trajectory_with_a_message() 
         .unwrap_or_else(|| panic!("{}\n{}", c.contents(), server.log_text()));
     assert!(!text.contains("updating"), "{text}");
     assert!(
-        server.log_text().contains(
+        server.wait_log(
             "WARNING: the sessions' starting chart is over this server's budget: chart.grid \
-             2000x2000"
+             2000x2000",
+            LONG
         ),
         "{}",
         server.log_text()

@@ -38,24 +38,30 @@ fn loading_a_preset_with_unsaved_edits_asks_and_undo_restores() {
     t.keys(&["p"]);
     t.wait_for("Presets");
     t.keys(&["Down", "Enter"]);
-    let s = t.wait_for("anyway?");
-    assert!(s.contains("unsaved edits"), "{s}");
+    // Every check waits for all it reads (a frame can reach tmux in pieces).
+    t.wait("the unsaved-edits question", |s| {
+        s.contains("anyway?") && s.contains("unsaved edits")
+    });
     // n keeps the edit.
     t.keys(&["n"]);
-    let s = t.wait("not loaded", |s| status(s).contains("not loaded"));
-    assert!(status(&s).contains("hill [+]"), "{s}");
+    t.wait("not loaded, the edit kept", |s| {
+        status(s).contains("not loaded") && status(s).contains("hill [+]")
+    });
     // Confirmed load, then undo.
     t.keys(&["p"]);
     t.wait_for("Presets");
     t.keys(&["Down", "Enter"]);
     t.wait_for("anyway?");
     t.keys(&["y"]);
-    let s = t.wait("loaded", |s| status(s).contains("loaded preset"));
-    assert!(!status(&s).contains("[+]"), "{s}");
+    // (The status line is drawn left to right: the name and its [+] before the message.)
+    let s = t.wait("loaded, no edits", |s| {
+        status(s).contains("loaded preset") && !status(s).contains("[+]")
+    });
     let loaded = status(&s).split_whitespace().next().unwrap().to_string();
     assert_ne!(loaded, "hill", "{s}");
     t.keys(&["u"]);
-    let s = t.wait("undone", |s| status(s).contains("preset load undone"));
-    assert!(status(&s).contains("hill [+]"), "{s}");
+    t.wait("undone, the edit back", |s| {
+        status(s).contains("preset load undone") && status(s).contains("hill [+]")
+    });
     t.keys(&["Q"]);
 }

@@ -229,7 +229,76 @@ pub struct Screen {
     pub arrivals: Vec<(Instant, usize)>,
     /// Every byte received (up to [`RAW_LIMIT`]).
     pub raw: Vec<u8>,
+    /// Set once the pty reached EOF: every byte ssh wrote has been read and shown.
     pub closed: bool,
+    /// The bytes of a frame still arriving (held back from `parser`).
+    frames: Frames,
+}
+
+/// The emulator shows whole frames only, as a terminal that implements synchronized updates
+/// (the explorer wraps each frame in CSI ? 2026 h ... CSI ? 2026 l): the bytes from a frame's
+/// start marker are held back until its end marker arrives, so a screen read between two
+/// chunks never sees a frame drawn only down to some row. Bytes outside frames (the messages
+/// after the explorer left) are shown as they arrive.
+#[derive(Default)]
+struct Frames {
+    /// Bytes of an unfinished frame, from its start marker.
+    held: Vec<u8>,
+    /// Inside a frame (its start marker seen, not yet its end marker).
+    inside: bool,
+    /// How many bytes of the marker `CSI ? 2026` were matched at the end of the last chunk.
+    matched: usize,
+}
+
+const SYNC: &[u8] = b"\x1b[?2026";
+
+impl Frames {
+    fn feed(&mut self, bytes: &[u8], parser: &mut vt100::Parser) {
+        // `from`: the start of the bytes not yet given to the parser or held.
+        let mut from = 0;
+        for (i, &b) in bytes.iter().enumerate() {
+            if self.matched == SYNC.len() {
+                self.matched = 0;
+                match b {
+                    b'h' if !self.inside => {
+                        // Everything before the marker is shown; the frame is held.
+                        let start = (i + 1).saturating_sub(SYNC.len() + 1).max(from);
+                        parser.process(&bytes[from..start]);
+                        // (A marker split across chunks: its first bytes were shown already,
+                        // which the emulator ignores as an unfinished sequence would be.)
+                        from = start;
+                        self.inside = true;
+                    }
+                    b'l' if self.inside => {
+                        self.held.extend_from_slice(&bytes[from..=i]);
+                        parser.process(&self.held);
+                        self.held.clear();
+                        from = i + 1;
+                        self.inside = false;
+                    }
+                    _ => {}
+                }
+                continue;
+            }
+            if b == SYNC[self.matched] {
+                self.matched += 1;
+            } else {
+                self.matched = usize::from(b == SYNC[0]);
+            }
+        }
+        if self.inside {
+            self.held.extend_from_slice(&bytes[from..]);
+        } else {
+            parser.process(&bytes[from..]);
+        }
+    }
+
+    /// Show what is held (the stream ended inside a frame).
+    fn flush(&mut self, parser: &mut vt100::Parser) {
+        parser.process(&self.held);
+        self.held.clear();
+        self.inside = false;
+    }
 }
 
 /// At most this many received bytes are kept in [`Screen::raw`].
@@ -281,6 +350,7 @@ impl Client {
                 arrivals: Vec::new(),
                 raw: Vec::new(),
                 closed: false,
+                frames: Frames::default(),
             }),
             Condvar::new(),
         ));
@@ -298,7 +368,8 @@ impl Client {
                     Ok(n) => {
                         let (m, cv) = &*screen2;
                         let mut s = m.lock().unwrap();
-                        s.parser.process(&buf[..n]);
+                        let Screen { parser, frames, .. } = &mut *s;
+                        frames.feed(&buf[..n], parser);
                         s.bytes += n;
                         if s.raw.len() < RAW_LIMIT {
                             s.raw.extend_from_slice(&buf[..n]);
@@ -310,7 +381,10 @@ impl Client {
                 }
             }
             let (m, cv) = &*screen2;
-            m.lock().unwrap().closed = true;
+            let mut s = m.lock().unwrap();
+            let Screen { parser, frames, .. } = &mut *s;
+            frames.flush(parser);
+            s.closed = true;
             cv.notify_all();
         });
         Self {
@@ -445,6 +519,21 @@ impl Client {
     pub fn wait_exit(&mut self, timeout: Duration) -> Option<ExitStatus> {
         wait_child(&mut self.child, timeout)
     }
+
+    /// Wait until every byte ssh wrote has been read and shown (its pty reached EOF: ssh has
+    /// exited); false after `timeout`.
+    pub fn wait_closed(&self, timeout: Duration) -> bool {
+        let t0 = Instant::now();
+        let (m, cv) = &*self.screen;
+        let mut s = m.lock().unwrap();
+        while !s.closed {
+            let Some(left) = timeout.checked_sub(t0.elapsed()) else {
+                return false;
+            };
+            s = cv.wait_timeout(s, left).unwrap().0;
+        }
+        true
+    }
 }
 
 impl Drop for Client {
@@ -496,4 +585,38 @@ pub fn ssh_output(args: &[String], timeout: Duration) -> (Option<i32>, String) {
 
 fn nz(v: u16) -> std::num::NonZeroU16 {
     std::num::NonZeroU16::new(v.max(1)).unwrap()
+}
+
+/// The emulator shows a frame only once all of it has arrived, wherever the chunks split it.
+#[test]
+fn frames_are_shown_whole_whatever_the_chunks() {
+    let stream: &[u8] =
+        b"before\r\n\x1b[?2026hFIRST\x1b[?2026l\x1b[?2026h\x1b[3;1HSECOND\x1b[?2026lafter";
+    for a in 0..stream.len() {
+        for b in a..stream.len() {
+            let mut parser = vt100::Parser::new(nz(5), nz(40), 0);
+            let mut f = Frames::default();
+            let mut shown = Vec::new();
+            for chunk in [&stream[..a], &stream[a..b], &stream[b..]] {
+                f.feed(chunk, &mut parser);
+                shown.push(parser.screen().contents());
+            }
+            for text in &shown {
+                // Never the first row's text without the frame's end, nor half a word.
+                assert!(
+                    !text.contains("FIR") || text.contains("FIRST"),
+                    "{a} {b}: {text:?}"
+                );
+                assert!(
+                    !text.contains("SEC") || text.contains("SECOND"),
+                    "{a} {b}: {text:?}"
+                );
+            }
+            assert_eq!(
+                shown.last().unwrap(),
+                "before\nFIRST\nSECONDafter",
+                "{a} {b}"
+            );
+        }
+    }
 }
