@@ -1,6 +1,7 @@
 //! Roll responses: time series of psi(tau) for the homogeneous and forced Hill equation, and the
 //! steady amplitude of the forced response (paper section 3.4, Figs. 6 and 9).
 
+use super::chart::Cancelled;
 use super::floquet::{self, Class, Complex};
 use super::hill::HillEquation;
 use super::integrate::{rk4_forced, rk4_step_bound};
@@ -10,6 +11,7 @@ use crate::model::inverse::PhysicalPoint;
 use crate::model::sleigh::{self, SleighState};
 use crate::numerics::ode::Dopri5Options;
 use std::f64::consts::{PI, TAU};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// A sampled roll trajectory. All three vectors have the same length.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -67,9 +69,32 @@ pub fn simulate(
     periods: u32,
     samples_per_period: usize,
 ) -> Trajectory {
+    let never = AtomicBool::new(false);
+    simulate_cancellable(
+        eq,
+        model,
+        (psi0, psidot0),
+        periods,
+        samples_per_period,
+        &never,
+    )
+    .unwrap_or_default()
+}
+
+/// [`simulate`] from (psi0, psidot0) that returns `Err(Cancelled)` once `cancel` is set: read
+/// every [`CANCEL_CHECK_STEPS`] RK4 steps or so (at least once per sample), well under a
+/// millisecond of work apart.
+pub fn simulate_cancellable(
+    eq: &HillEquation,
+    model: ResponseModel,
+    (psi0, psidot0): (f64, f64),
+    periods: u32,
+    samples_per_period: usize,
+    cancel: &AtomicBool,
+) -> Result<Trajectory, Cancelled> {
     let mut out = Trajectory::default();
     if eq.validate().is_err() || !psi0.is_finite() || !psidot0.is_finite() {
-        return out;
+        return Ok(out);
     }
     let spp = samples_per_period.max(1);
     let n = periods as usize * spp;
@@ -85,7 +110,11 @@ pub fn simulate(
     out.tau.push(0.0);
     out.psi.push(y[0]);
     out.psi_dot.push(y[1]);
+    let check_every = (CANCEL_CHECK_STEPS / sub).max(1);
     for k in 0..n {
+        if k.is_multiple_of(check_every) && cancel.load(Ordering::Relaxed) {
+            return Err(Cancelled);
+        }
         y = rk4_forced(eq, forced, k as f64 * dt, y, h, sub, |_, _| {});
         if !(y[0].is_finite() && y[1].is_finite()) {
             break;
@@ -94,8 +123,11 @@ pub fn simulate(
         out.psi.push(y[0]);
         out.psi_dot.push(y[1]);
     }
-    out
+    Ok(out)
 }
+
+/// [`simulate_cancellable`] reads its flag about once per this many RK4 steps.
+pub const CANCEL_CHECK_STEPS: usize = 1024;
 
 /// The forcing coefficient |C1 / (4 delta - 1)| of `eq:sol_order_e0` (Fig. 7); None at
 /// delta = 1/4 where it diverges, and within [`POLE_TOLERANCE`] of it.
@@ -508,6 +540,28 @@ pub fn nonlinear(
     periods: u32,
     samples_per_period: usize,
 ) -> Result<NonlinearTrajectory, ModelError> {
+    let never = AtomicBool::new(false);
+    nonlinear_cancellable(
+        body,
+        point,
+        (psi0, psidot0),
+        periods,
+        samples_per_period,
+        &never,
+    )
+}
+
+/// [`nonlinear`] from (psi0, psidot0) that stops with
+/// `ModelError::Ode(OdeError::Cancelled)` once `cancel` is set (read every
+/// `numerics::ode::CANCEL_CHECK_STEPS` Dopri5 steps).
+pub fn nonlinear_cancellable(
+    body: &Body,
+    point: &PhysicalPoint,
+    (psi0, psidot0): (f64, f64),
+    periods: u32,
+    samples_per_period: usize,
+    cancel: &AtomicBool,
+) -> Result<NonlinearTrajectory, ModelError> {
     let omega = point.gait.omega;
     let body = body.with_c_psi(point.c_psi);
     let spp = samples_per_period.max(1);
@@ -525,7 +579,8 @@ pub fn nonlinear(
         max_steps: NONLINEAR_MAX_STEPS.saturating_mul((periods as usize).div_ceil(100).max(1)),
         ..sleigh::default_options()
     };
-    let states = sleigh::simulate_with(&body, point.gait, initial, t_end, &samples, &opts)?;
+    let states =
+        sleigh::simulate_cancellable(&body, point.gait, initial, t_end, &samples, &opts, cancel)?;
     let mut out = NonlinearTrajectory::default();
     for (t, s) in samples.iter().zip(&states) {
         out.roll.tau.push(2.0 * omega * t);

@@ -11,8 +11,9 @@
 use super::body::Body;
 use super::limit_cycle::{Gait, LimitCycle};
 use super::{ModelError, check};
-use crate::numerics::ode::{Dopri5Options, dopri5, rk4};
+use crate::numerics::ode::{Dopri5Options, dopri5, dopri5_cancellable, rk4};
 use serde::{Deserialize, Serialize};
+use std::sync::atomic::AtomicBool;
 
 /// The state of the sleigh (SI units; time t in s).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -259,7 +260,39 @@ pub fn simulate_with(
     samples: &[f64],
     opts: &Dopri5Options,
 ) -> Result<Vec<SleighState>, ModelError> {
-    adaptive(rhs_full, body, gait, initial, t_end, samples, opts)
+    simulate_cancellable(
+        body,
+        gait,
+        initial,
+        t_end,
+        samples,
+        opts,
+        &AtomicBool::new(false),
+    )
+}
+
+/// [`simulate_with`] that stops with `ModelError::Ode(OdeError::Cancelled)` soon after
+/// `cancel` is set (a served session's trajectory superseded by a newer one).
+pub fn simulate_cancellable(
+    body: &Body,
+    gait: Gait,
+    initial: SleighState,
+    t_end: f64,
+    samples: &[f64],
+    opts: &Dopri5Options,
+    cancel: &AtomicBool,
+) -> Result<Vec<SleighState>, ModelError> {
+    validate_run(gait, &initial, t_end)?;
+    let ys = dopri5_cancellable(
+        |t, y| rhs_full(body, gait, t, y),
+        0.0,
+        initial.to_array(),
+        t_end,
+        opts,
+        samples,
+        cancel,
+    )?;
+    Ok(ys.iter().map(SleighState::from_array).collect())
 }
 
 /// Validate, then integrate `rhs` adaptively from t = 0 and sample it.

@@ -2,6 +2,8 @@
 //! adaptive Dormand-Prince 5(4) with Hairer's continuous extension (dense output of order 4)
 //! sampled at requested times, and fixed-step classical RK4.
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 /// Why an integration failed.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 pub enum OdeError {
@@ -28,7 +30,17 @@ pub enum OdeError {
         /// Time reached.
         t: f64,
     },
+    /// Stopped by its caller's cancel flag ([`dopri5_cancellable`]).
+    #[error("cancelled at t = {t}")]
+    Cancelled {
+        /// Time reached.
+        t: f64,
+    },
 }
+
+/// [`dopri5_cancellable`] reads its flag once per this many steps (each six evaluations of
+/// the right-hand side: microseconds for the models here).
+pub const CANCEL_CHECK_STEPS: usize = 64;
 
 /// Options of [`dopri5`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -116,12 +128,34 @@ fn finite<const N: usize>(y: &[f64; N]) -> bool {
 /// returning the solution at each of `sample_times` (ascending, inside [t0, t_end]) from the
 /// 4th-order dense output (exact node values where a sample falls on a step end).
 pub fn dopri5<const N: usize, F: FnMut(f64, &[f64; N]) -> [f64; N]>(
+    f: F,
+    t0: f64,
+    y0: [f64; N],
+    t_end: f64,
+    opts: &Dopri5Options,
+    sample_times: &[f64],
+) -> Result<Vec<[f64; N]>, OdeError> {
+    dopri5_cancellable(
+        f,
+        t0,
+        y0,
+        t_end,
+        opts,
+        sample_times,
+        &AtomicBool::new(false),
+    )
+}
+
+/// [`dopri5`] that stops with [`OdeError::Cancelled`] once `cancel` is set (read every
+/// [`CANCEL_CHECK_STEPS`] steps).
+pub fn dopri5_cancellable<const N: usize, F: FnMut(f64, &[f64; N]) -> [f64; N]>(
     mut f: F,
     t0: f64,
     y0: [f64; N],
     t_end: f64,
     opts: &Dopri5Options,
     sample_times: &[f64],
+    cancel: &AtomicBool,
 ) -> Result<Vec<[f64; N]>, OdeError> {
     if !(t0.is_finite() && t_end.is_finite() && t_end > t0) {
         return Err(OdeError::Input("need finite t0 < t_end"));
@@ -179,6 +213,9 @@ pub fn dopri5<const N: usize, F: FnMut(f64, &[f64; N]) -> [f64; N]>(
     let mut fac_old = 1e-4f64;
     while t < t_end {
         steps += 1;
+        if steps.is_multiple_of(CANCEL_CHECK_STEPS) && cancel.load(Ordering::Relaxed) {
+            return Err(OdeError::Cancelled { t });
+        }
         if steps > opts.max_steps {
             return Err(OdeError::TooManySteps {
                 max_steps: opts.max_steps,

@@ -103,6 +103,20 @@ impl Engine for Budgeted {
         }
         self.inner.trajectory(scenario, delta, epsilon)
     }
+
+    fn trajectory_cancellable(
+        &self,
+        scenario: &Scenario,
+        delta: f64,
+        epsilon: f64,
+        cancel: &AtomicBool,
+    ) -> Result<TrajectoryData, JobError> {
+        if let Some(why) = trajectory_refusal(scenario, delta, epsilon) {
+            return Err(JobError::Failed(why));
+        }
+        self.inner
+            .trajectory_cancellable(scenario, delta, epsilon, cancel)
+    }
 }
 
 #[cfg(test)]
@@ -159,5 +173,25 @@ mod tests {
         let long = scenario(&[("trajectory.periods", "5000")]);
         let m = e.trajectory(&long, x, y).unwrap_err();
         assert!(m.contains("periods 5000, at most 400"), "{m}");
+    }
+
+    #[test]
+    fn the_cancel_flag_reaches_the_engine_after_the_budget() {
+        let e = Budgeted::new(Arc::new(AnalysisEngine));
+        let s = scenario(&[]);
+        let (x, y) = (s.cursor.delta, s.cursor.epsilon);
+        let set = AtomicBool::new(true);
+        assert_eq!(
+            e.trajectory_cancellable(&s, x, y, &set).err(),
+            Some(JobError::Cancelled)
+        );
+        let never = AtomicBool::new(false);
+        assert!(e.trajectory_cancellable(&s, x, y, &never).is_ok());
+        // Refused before any work, flag or not.
+        let stiff = scenario(&[("body.c_psi", "1000")]);
+        match e.trajectory_cancellable(&stiff, x, y, &set) {
+            Err(JobError::Failed(m)) => assert!(m.contains("budget"), "{m}"),
+            other => panic!("{:?}", other.map(|_| ())),
+        }
     }
 }

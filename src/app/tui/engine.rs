@@ -223,6 +223,20 @@ pub trait Engine: Send + Sync {
         delta: f64,
         epsilon: f64,
     ) -> Result<TrajectoryData, String>;
+    /// [`Engine::trajectory`] that ends with `Err(JobError::Cancelled)` soon after `cancel` is
+    /// set (a newer trajectory job superseded it, or the session ended). The default does not
+    /// look at the flag.
+    fn trajectory_cancellable(
+        &self,
+        scenario: &Scenario,
+        delta: f64,
+        epsilon: f64,
+        cancel: &AtomicBool,
+    ) -> Result<TrajectoryData, JobError> {
+        let _ = cancel;
+        self.trajectory(scenario, delta, epsilon)
+            .map_err(JobError::Failed)
+    }
 }
 
 /// Every optional column a chart of `scenario` needs: those of [`Scenario::chart_spec`]
@@ -477,34 +491,73 @@ impl Engine for AnalysisEngine {
         delta: f64,
         epsilon: f64,
     ) -> Result<TrajectoryData, String> {
-        use crate::analysis::response::{ResponseModel, nonlinear, simulate};
-        let pe = point_of(scenario, delta, epsilon)?;
+        let never = AtomicBool::new(false);
+        self.trajectory_cancellable(scenario, delta, epsilon, &never)
+            .map_err(|e| match e {
+                JobError::Failed(m) => m,
+                JobError::Cancelled => "cancelled".into(),
+            })
+    }
+
+    fn trajectory_cancellable(
+        &self,
+        scenario: &Scenario,
+        delta: f64,
+        epsilon: f64,
+        cancel: &AtomicBool,
+    ) -> Result<TrajectoryData, JobError> {
+        use crate::analysis::response::{
+            ResponseModel, nonlinear_cancellable, simulate_cancellable,
+        };
+        use crate::model::ModelError;
+        use crate::numerics::ode::OdeError;
+        let pe = point_of(scenario, delta, epsilon).map_err(JobError::Failed)?;
         let t = &scenario.trajectory;
         let run = |m| {
-            simulate(
+            simulate_cancellable(
                 &pe.equation,
                 m,
-                t.psi0,
-                t.psidot0,
+                (t.psi0, t.psidot0),
                 t.periods,
                 SAMPLES_PER_PERIOD,
+                cancel,
             )
+            .map_err(|_| JobError::Cancelled)
         };
+        let homogeneous = run(ResponseModel::Homogeneous)?;
+        let forced = run(ResponseModel::Forced)?;
         // The full nonlinear sleigh at the same physical point (sleigh mode).
-        let nonlinear = pe.physical.as_ref().map(|p| {
-            let body = scenario.body().map_err(|e| e.to_string())?;
-            nonlinear(&body, p, t.psi0, t.psidot0, t.periods, SAMPLES_PER_PERIOD)
-                .map(|n| NonlinearData {
-                    roll: n.roll,
-                    t: n.t,
-                    u: n.u,
-                    theta_dot: n.theta_dot,
+        let nonlinear = match &pe.physical {
+            None => None,
+            Some(p) => {
+                let run = scenario.body().map_err(|e| e.to_string()).map(|body| {
+                    nonlinear_cancellable(
+                        &body,
+                        p,
+                        (t.psi0, t.psidot0),
+                        t.periods,
+                        SAMPLES_PER_PERIOD,
+                        cancel,
+                    )
+                });
+                Some(match run {
+                    Ok(Err(ModelError::Ode(OdeError::Cancelled { .. }))) => {
+                        return Err(JobError::Cancelled);
+                    }
+                    Err(e) => Err(e),
+                    Ok(Err(e)) => Err(e.to_string()),
+                    Ok(Ok(n)) => Ok(NonlinearData {
+                        roll: n.roll,
+                        t: n.t,
+                        u: n.u,
+                        theta_dot: n.theta_dot,
+                    }),
                 })
-                .map_err(|e| e.to_string())
-        });
+            }
+        };
         Ok(TrajectoryData {
-            homogeneous: Some(run(ResponseModel::Homogeneous)),
-            forced: Some(run(ResponseModel::Forced)),
+            homogeneous: Some(homogeneous),
+            forced: Some(forced),
             nonlinear,
         })
     }
