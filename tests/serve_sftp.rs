@@ -400,7 +400,7 @@ fn sftp_refuses_writes_parent_and_absolute_paths_and_symlinks_out() {
 }
 
 #[test]
-fn without_allow_save_s_and_e_say_so_leave_the_hint_bar_and_sftp_is_refused() {
+fn without_allow_save_s_and_e_say_so_leave_the_hint_bar_and_the_help_and_sftp_is_refused() {
     let dir = Arc::new(TempDir::new("serve-nosave"));
     let key = keygen(&dir.0, "client");
     std::fs::copy(key.with_extension("pub"), dir.0.join("authorized_keys")).unwrap();
@@ -435,6 +435,37 @@ fn without_allow_save_s_and_e_say_so_leave_the_hint_bar_and_sftp_is_refused() {
     );
     c.send(b"e");
     expect_text(&c, "saving and export are disabled on this server");
+    // The help (`?`) says so too: s and e are listed as disabled, not by what they would do.
+    c.send(b"\x1b");
+    assert!(
+        c.wait_for(LONG, |t| t.contains("p presets")
+            && !t.contains("disabled on this"))
+            .is_some(),
+        "{}",
+        c.contents()
+    );
+    c.send(b"?");
+    let disabled = "disabled on this server (it was started without --allow-save)";
+    let help = wait_text(&c, "the help", |t| {
+        t.contains(" Keys") && t.matches(disabled).count() == 2
+    });
+    // (A help line is "...┃  KEY   TEXT ┃...": the key is the first word inside the border.)
+    let keys: Vec<&str> = help
+        .lines()
+        .filter(|l| l.contains(disabled))
+        .filter_map(|l| l.split('┃').nth(1)?.split_whitespace().next())
+        .collect();
+    assert_eq!(keys, ["s", "e"], "{help}");
+    assert!(
+        !help.contains("save the scenario") && !help.contains("export chart CSV"),
+        "{help}"
+    );
+    c.send(b"\x1b");
+    assert!(
+        c.wait_for(LONG, |t| !t.contains(" Keys")).is_some(),
+        "{}",
+        c.contents()
+    );
     let local = TempDir::new("sftp-nosave");
     let (code, out, err) = sftp(&server, &key, &local.0, "ls\n");
     assert_ne!(code, Some(0), "{out}{err}");

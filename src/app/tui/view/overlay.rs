@@ -2,7 +2,7 @@
 //! overwrite confirmation.
 
 use super::Theme;
-use crate::app::tui::keymap::{BINDINGS, MU_NOTE, SECTIONS};
+use crate::app::tui::keymap::{Action, BINDINGS, MU_NOTE, SECTIONS};
 use crate::app::tui::layout::inner;
 use crate::app::tui::state::{Overlay, Picker, State};
 use ratatui::buffer::Buffer;
@@ -12,19 +12,32 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Clear, Paragraph, Widget, Wrap};
 
 /// The help's lines: per section a heading, then "keys  what they do" from the key map
-/// ([`BINDINGS`]), and the definition of mu.
-pub fn help_lines() -> Vec<(String, String)> {
+/// ([`BINDINGS`]), and the definition of mu. Where saving is refused (a server without
+/// --allow-save) the save and export keys say so instead of what they would do.
+pub fn help_lines(state: &State) -> Vec<(String, String)> {
     let mut out = Vec::new();
     for sec in SECTIONS {
         out.push((format!("{}:", sec.title()), String::new()));
         for b in BINDINGS.iter().filter(|b| b.section == *sec) {
-            out.push((format!("  {}", b.label), b.help.to_string()));
+            let saves = b
+                .chords
+                .iter()
+                .any(|(_, a)| matches!(a, Action::Save | Action::Export));
+            let help = if saves && state.save_refusal.is_some() {
+                SAVE_DISABLED
+            } else {
+                b.help
+            };
+            out.push((format!("  {}", b.label), help.to_string()));
         }
     }
     out.push((String::new(), String::new()));
     out.push((MU_NOTE.to_string(), String::new()));
     out
 }
+
+/// The help's text for the save and export keys where saving is refused.
+pub const SAVE_DISABLED: &str = "disabled on this server (it was started without --allow-save)";
 
 fn centered(area: Rect, w: u16, h: u16) -> Rect {
     let w = w.min(area.width);
@@ -41,7 +54,7 @@ fn centered(area: Rect, w: u16, h: u16) -> Rect {
 pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
     match &state.overlay {
         Overlay::None => {}
-        Overlay::Help { first } => help(*first, area, buf, th),
+        Overlay::Help { first } => help(state, *first, area, buf, th),
         Overlay::Messages { first } => messages(state, *first, area, buf, th),
         Overlay::Picker(p) => picker(p, area, buf, th),
         Overlay::SavePrompt { text } => {
@@ -163,8 +176,8 @@ fn messages(state: &State, first: usize, area: Rect, buf: &mut Buffer, th: &Them
     Paragraph::new(shown).render(ir, buf);
 }
 
-fn help(first: usize, area: Rect, buf: &mut Buffer, th: &Theme) {
-    let rows = help_lines();
+fn help(state: &State, first: usize, area: Rect, buf: &mut Buffer, th: &Theme) {
+    let rows = help_lines(state);
     let kw = rows
         .iter()
         .filter(|(_, d)| !d.is_empty())
