@@ -154,7 +154,15 @@ pub fn execute(engine: &dyn Engine, cmd: Command, cancel: &AtomicBool, emit: Emi
             delta,
             epsilon,
         } => {
-            let (result, ms) = timed(|| engine.trajectory(&scenario, delta, epsilon));
+            // A newer trajectory job (or the end of the session) sets `cancel`: this one
+            // stops midway and emits nothing (the newer one's result follows).
+            let (result, ms) =
+                timed(|| engine.trajectory_cancellable(&scenario, delta, epsilon, cancel));
+            let result = match result {
+                Err(JobError::Cancelled) => return,
+                Err(JobError::Failed(m)) => Err(m),
+                Ok(t) => Ok(t),
+            };
             emit(Event::TrajectoryDone {
                 generation,
                 result,
