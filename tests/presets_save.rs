@@ -347,3 +347,84 @@ fn a_signal_during_a_write_removes_the_temporary_file() {
         assert_eq!(names(dir.path()), vec!["ready".to_string()], "signal {sig}");
     }
 }
+
+/// `cmd` with a file-size limit of `bytes` (RLIMIT_FSIZE; SIGXFSZ left at its default action,
+/// which the program ignores itself).
+fn with_file_size_limit(cmd: &mut Command, bytes: u64) {
+    use std::os::unix::process::CommandExt;
+    unsafe {
+        cmd.pre_exec(move || {
+            let lim = libc::rlimit {
+                rlim_cur: bytes,
+                rlim_max: bytes,
+            };
+            if libc::setrlimit(libc::RLIMIT_FSIZE, &lim) != 0 {
+                return Err(std::io::Error::last_os_error());
+            }
+            Ok(())
+        });
+    }
+}
+
+#[test]
+fn a_file_size_limit_fails_a_figure_with_efbig_and_leaves_no_temp_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("fig.svg");
+    std::fs::write(&out, "old\n").unwrap();
+    let mut c = Command::new(env!("CARGO_BIN_EXE_sleigh-roll"));
+    c.args([
+        "--preset",
+        "hill",
+        "--set",
+        "chart.grid=[20,10]",
+        "figure",
+        "--out",
+    ])
+    .arg(&out);
+    with_file_size_limit(&mut c, 256);
+    let o = c.output().unwrap();
+    assert_eq!(o.status.code(), Some(1), "{:?} {}", o.status, stderr(&o));
+    assert!(stderr(&o).contains("File too large"), "{}", stderr(&o));
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), "old\n");
+    assert_eq!(names(dir.path()), vec!["fig.svg".to_string()]);
+}
+
+#[test]
+fn a_full_disk_fails_the_write_and_leaves_no_temp_file() {
+    use std::io::Write;
+    // ENOSPC as the file system reports it, after part of the bytes went out.
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x.csv");
+    std::fs::write(&out, "old\n").unwrap();
+    let e = sleigh_roll::app::atomic::write_with(&out, true, |f| {
+        f.write_all(b"partial")?;
+        Err(std::io::Error::from_raw_os_error(libc::ENOSPC))
+    })
+    .unwrap_err();
+    assert!(e.to_string().contains("No space left on device"), "{e}");
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), "old\n");
+    assert_eq!(names(dir.path()), vec!["x.csv".to_string()]);
+}
+
+#[test]
+fn save_to_dev_stdout_with_force_is_refused_when_stdout_is_a_pipe() {
+    // /dev/stdout is a symbolic link (to /proc/self/fd/1): the pipe behind it is named, and
+    // the link is kept (the report: it was replaced by a regular file).
+    let before = std::fs::symlink_metadata("/dev/stdout")
+        .map(|m| m.file_type().is_symlink())
+        .ok();
+    let o = save_cli(Path::new("/dev/stdout"), true);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("/dev/stdout is a symbolic link to a FIFO (named pipe)"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(o.stdout.is_empty());
+    assert_eq!(
+        std::fs::symlink_metadata("/dev/stdout")
+            .map(|m| m.file_type().is_symlink())
+            .ok(),
+        before
+    );
+}
