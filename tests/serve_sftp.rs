@@ -555,3 +555,72 @@ fn a_client_that_floods_requests_without_reading_replies_is_dropped() {
     let (code, out, err) = sftp(&server, &bob, &local.0, "ls\n");
     assert_eq!(code, Some(0), "{out}{err}");
 }
+
+#[test]
+fn an_export_dir_option_in_authorized_keys_names_the_keys_directory() {
+    // Two keys of one user share the directory their authorized_keys lines name; a third key
+    // without the option keeps its fingerprint's.
+    let dir = Arc::new(TempDir::new("serve-named"));
+    let (k1, k2, other) = (
+        keygen(&dir.0, "laptop"),
+        keygen(&dir.0, "desktop"),
+        keygen(&dir.0, "other"),
+    );
+    let line = |k: &Path, extra: &str| {
+        let l = std::fs::read_to_string(k.with_extension("pub")).unwrap();
+        format!("{} {extra}\n", l.trim_end())
+    };
+    let keys = line(&k1, "export-dir=alice") + &line(&k2, "export-dir=alice") + &line(&other, "");
+    std::fs::write(dir.0.join("authorized_keys"), keys).unwrap();
+    let saves = dir.0.join("saves");
+    std::fs::create_dir(&saves).unwrap();
+    let s = saves.display().to_string();
+    let server = Server::start_in(
+        dir.clone(),
+        k1.clone(),
+        &[CHEAP, &["--allow-save", &s]].concat(),
+    );
+    let mut a = explorer(&server, &k1);
+    press_until(&mut a, b"e", "exported default-chart.csv");
+    let named = saves.join("alice");
+    assert!(
+        named.join("default-chart.svg").is_file(),
+        "{:?}",
+        names(&saves)
+    );
+    assert_eq!(
+        names(&saves),
+        ["alice"],
+        "no fingerprint directory for a named key"
+    );
+    // The other key of the same user fetches it; the third key does not see it.
+    let local = TempDir::new("sftp-named");
+    let (code, out, err) = sftp(&server, &k2, &local.0, "get default-chart.svg\n");
+    assert_eq!(code, Some(0), "{out}{err}");
+    assert_eq!(
+        std::fs::read(local.0.join("default-chart.svg")).unwrap(),
+        std::fs::read(named.join("default-chart.svg")).unwrap()
+    );
+    let (code, out, err) = sftp(&server, &other, &local.0, "ls -1\n");
+    assert_eq!(code, Some(0), "{out}{err}");
+    assert!(!out.contains("default-chart"), "{out}");
+    a.send(b"q");
+    let _ = a.wait_exit(LONG);
+    // A bad name is refused at start, naming the line.
+    std::fs::write(dir.0.join("authorized_keys"), line(&k1, "export-dir=../up")).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_sleigh-roll"))
+        .args(["serve", "--listen", "127.0.0.1:0", "--host-key"])
+        .arg(dir.0.join("host_key"))
+        .arg("--authorized-keys")
+        .arg(dir.0.join("authorized_keys"))
+        .args(["--allow-save", &s])
+        .stdin(Stdio::null())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("authorized_keys:1: export-dir=\"../up\": an export directory name is"),
+        "{err}"
+    );
+}

@@ -97,6 +97,53 @@ impl Access {
             Access::Keys(keys) => keys.iter().any(|k| k.key_data() == key.key_data()),
         }
     }
+
+    /// The export directory name of an authenticated key: the [`EXPORT_DIR_OPTION`] of its
+    /// line in authorized_keys (the server's file; the client's own comment is never read),
+    /// else `exports::owner_dir` (its fingerprint).
+    pub fn owner_dir(&self, key: &PublicKey) -> String {
+        let named = match self {
+            Access::Open => None,
+            Access::Keys(keys) => keys
+                .iter()
+                .find(|k| k.key_data() == key.key_data())
+                .and_then(|k| export_dir_option(k.comment().as_str_lossy()).ok()?),
+        };
+        named.unwrap_or_else(|| super::exports::owner_dir(key))
+    }
+}
+
+/// A word `export-dir=NAME` in a key's comment in authorized_keys names that key's export
+/// directory under `--allow-save DIR` (`DIR/NAME` instead of `DIR/SHA256-<fingerprint>`;
+/// several keys of one user may name the same one). NAME: 1 to 64 of `A-Z a-z 0-9 . _ -`,
+/// not starting with `.` nor `SHA256-` (the fingerprint directories).
+pub const EXPORT_DIR_OPTION: &str = "export-dir=";
+
+/// The export directory a key comment names, None when it names none, or why the name is
+/// refused.
+fn export_dir_option(comment: &str) -> Result<Option<String>, String> {
+    let mut found = None;
+    for word in comment.split_whitespace() {
+        let Some(name) = word.strip_prefix(EXPORT_DIR_OPTION) else {
+            continue;
+        };
+        let ok = (1..=64).contains(&name.len())
+            && name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || matches!(c, '.' | '_' | '-'))
+            && !name.starts_with('.')
+            && !name.starts_with("SHA256-");
+        if !ok {
+            return Err(format!(
+                "{EXPORT_DIR_OPTION}{name:?}: an export directory name is 1 to 64 of \
+                 A-Z a-z 0-9 . _ -, not starting with '.' or 'SHA256-'"
+            ));
+        }
+        if found.replace(name.to_string()).is_some() {
+            return Err(format!("more than one {EXPORT_DIR_OPTION} in the comment"));
+        }
+    }
+    Ok(found)
 }
 
 /// The public keys of an OpenSSH `authorized_keys` file (options such as `from=` are not
@@ -141,6 +188,7 @@ fn parse_authorized_keys(text: &str) -> Result<Vec<PublicKey>, (usize, String)> 
                 ),
             ));
         }
+        export_dir_option(entry.public_key().comment().as_str_lossy()).map_err(|e| (i + 1, e))?;
         keys.push(entry.public_key().clone());
     }
     Ok(keys)
@@ -155,6 +203,38 @@ mod tests {
     const ECDSA: &str = "ecdsa-sha2-nistp256 AAAAE2VjZHNhLXNoYTItbmlzdHAyNTYAAAAIbmlzdHAyNTYAAABBBHcaFhTfxLkp5/uhhp2zMv7p4SEYbMQZuH7BOM89LSOKodS9g3IajFoD7AdDcg5RgEf7miMF8v8Ysgl/VYq4xAs= bob@lab";
 
     const RSA: &str = "ssh-rsa AAAAB3NzaC1yc2EAAAADAQABAAABAQCxig5tK+9Vde0lPdlOWJa7JDXHTtTngvrl3Sc0Zk8V1nXRgkznq47yDZ3W4NknhZQ+aDZr7UwAfigHyJ2WUSeIt6LPmadQnQmxCKaIBHGou9WVl7K2Aw8PsF8G933930pEqPmrYQWvRQHsj9ClSbpZ5ZWZKOzTRmWDSYttfqjTKGdQ/OCufm231JNE9pbbz02qGxm252i1Yyz8KEm7AiDao9OxPlMk/XpU7K46emEHE1w40pbpnLjhCpwHFPgspv2+NAJeeIxo6V2n+AxHcC5l9V5ePfO7PW7PFB/weW45Nt4bC6UYykWeC95OSEpzLFRFaj9fb85YtobP3jQGAy0t carol@lab";
+
+    #[test]
+    fn an_export_dir_option_in_the_comment_names_the_directory() {
+        let named = ED.replace("alice@lab", "alice@lab export-dir=alice.k1");
+        let keys = parse_authorized_keys(&format!("{named}\n{RSA}\n")).unwrap();
+        let access = Access::Keys(keys);
+        let alice = PublicKey::from_openssh(ED).unwrap();
+        assert_eq!(access.owner_dir(&alice), "alice.k1");
+        // Without the option: the fingerprint's directory; under --open too.
+        let carol = PublicKey::from_openssh(RSA).unwrap();
+        assert_eq!(
+            access.owner_dir(&carol),
+            crate::app::serve::exports::owner_dir(&carol)
+        );
+        assert!(access.owner_dir(&carol).starts_with("SHA256-"));
+        let offered = PublicKey::from_openssh(&named).unwrap();
+        assert_eq!(
+            Access::Open.owner_dir(&offered),
+            crate::app::serve::exports::owner_dir(&offered)
+        );
+        for bad in ["../x", "", ".hidden", "SHA256-abc", "a/b", &"x".repeat(65)] {
+            let line = ED.replace("alice@lab", &format!("export-dir={bad}"));
+            let (n, e) = parse_authorized_keys(&format!("# c\n{line}\n")).unwrap_err();
+            assert!(
+                n == 2 && e.contains("an export directory name is"),
+                "{bad}: {e}"
+            );
+        }
+        let two = ED.replace("alice@lab", "export-dir=a export-dir=b");
+        let (_, e) = parse_authorized_keys(&two).unwrap_err();
+        assert!(e.contains("more than one"), "{e}");
+    }
 
     #[test]
     fn authorized_keys_lines_comments_and_errors() {

@@ -8,7 +8,7 @@ use super::input::InputParser;
 use super::keys::{Access, fingerprint};
 use super::limits::{INPUT_QUEUE_EVENTS, MAX_CLIENT_STRING, MAX_COLS, MAX_ROWS, terminal_size};
 use super::output::{ChannelWriter, Out, OutQueue};
-use super::{exports, sftp};
+use super::sftp;
 use crate::app::tui::detect::{ColorChoice, Env};
 use crate::app::tui::terminal::{Explorer, Frontend, run_session};
 use crate::app::tui::update::Event;
@@ -191,7 +191,7 @@ pub struct Conn {
     pty: Option<PtyInfo>,
     lang: Option<String>,
     running: Option<Running>,
-    /// The authenticated key's export directory name ([`exports::owner_dir`]).
+    /// The authenticated key's export directory name (`keys::Access::owner_dir`).
     owner: Option<String>,
     /// The session channel's window-aware writer (for the SFTP subsystem's replies).
     writer: Option<ChannelWriteHalf<Msg>>,
@@ -589,7 +589,7 @@ impl russh::server::Handler for Conn {
             self.id,
             quoted(user)
         ));
-        self.owner = Some(exports::owner_dir(key.public_key));
+        self.owner = Some(self.shared.access.owner_dir(key.public_key));
         Ok(Auth::Accept)
     }
 
