@@ -76,7 +76,7 @@ fn start_requests_every_job_once() {
 }
 
 #[test]
-fn arrows_move_the_cursor_by_a_fiftieth_and_shift_is_fine() {
+fn arrows_move_the_cursor_by_a_fiftieth_and_shift_by_ten_of_them() {
     let s = settled(hill());
     let (d0, e0) = s.cursor;
     let w = 2.5 - -0.25;
@@ -88,7 +88,7 @@ fn arrows_move_the_cursor_by_a_fiftieth_and_shift_is_fine() {
     assert_eq!(s.point_gen, 2);
     assert_eq!(s.chart_gen, 1);
     let (s, _) = feed(s, [shift(KeyCode::Left), ch('k')]);
-    assert!((s.cursor.0 - (d0 + 0.9 * w / 50.0)).abs() < 1e-12);
+    assert!((s.cursor.0 - (d0 - 9.0 * w / 50.0)).abs() < 1e-12);
     assert!((s.cursor.1 - (e0 + 1.0 / 25.0)).abs() < 1e-12);
     // The scenario's cursor follows (so saving keeps it).
     assert_eq!(s.scenario.cursor.delta, s.cursor.0);
@@ -498,25 +498,31 @@ fn text(s: &State) -> String {
 }
 
 #[test]
-fn capital_hjkl_step_a_tenth_of_hjkl() {
-    // The case: from (0.7, 0.02) `l` moves +0.055 (2.75 / 50), `L` +0.0055.
+fn capital_hjkl_step_ten_times_hjkl() {
+    // Capitals are the larger step (vim / btop): from (0.7, 0.02) `l` moves +0.055
+    // (2.75 / 50), `L` +0.55; the help says so.
     let s = settled(hill());
     assert_eq!(s.cursor, (0.7, 0.02));
     let (l, _) = feed(s.clone(), [ch('l')]);
     assert!((l.cursor.0 - 0.755).abs() < 1e-12, "{:?}", l.cursor);
     for e in [cap('L'), ch('L'), shift(KeyCode::Right)] {
         let (big, _) = feed(s.clone(), [e]);
-        assert!((big.cursor.0 - 0.7055).abs() < 1e-12, "{:?}", big.cursor);
+        assert!((big.cursor.0 - 1.25).abs() < 1e-12, "{:?}", big.cursor);
     }
     let (k, _) = feed(s.clone(), [cap('K')]);
-    assert!((k.cursor.1 - 0.024).abs() < 1e-12, "{:?}", k.cursor);
+    assert!((k.cursor.1 - 0.42).abs() < 1e-12, "{:?}", k.cursor);
     let (h, _) = feed(s.clone(), [cap('H')]);
-    assert!((h.cursor.0 - 0.6945).abs() < 1e-12);
-    let (j, _) = feed(
-        s,
-        [cap('J'), cap('J'), cap('J'), cap('J'), cap('J'), cap('J')],
-    );
+    assert!((h.cursor.0 - 0.15).abs() < 1e-12, "{:?}", h.cursor);
+    let (j, _) = feed(s, [cap('J')]);
     assert_eq!(j.cursor.1, 0.0, "clamped at the window");
+    let help = sleigh_roll::app::tui::keymap::BINDINGS
+        .iter()
+        .map(|b| b.help);
+    assert!(
+        help.clone()
+            .any(|h| h.starts_with("chart: 10 cursor steps"))
+    );
+    assert!(!help.clone().any(|h| h.contains("1/10")));
 }
 
 #[test]

@@ -50,8 +50,9 @@ pub enum Action {
     Focus,
     /// Chart: move the cursor one step (d delta, d epsilon); parameters: select / nudge.
     Move(i8, i8),
-    /// Chart: a tenth of a step; parameters: select / ten-step nudge.
-    Fine(i8, i8),
+    /// Chart: a large cursor step (ten steps, `[steps] large`); parameters: select /
+    /// ten-step nudge.
+    Large(i8, i8),
     /// Parameters: type a value.
     Edit,
     /// Zoom in (true) or out around the cursor.
@@ -274,16 +275,16 @@ pub const BINDINGS: &[Binding] = &[
     b(
         S::Main,
         "H J K L / Shift+arrows",
-        "chart: 1/10 cursor step; params: select, 10-step nudge",
+        "chart: 10 cursor steps; params: select, 10-step nudge",
         &[
-            (c('H'), A::Fine(-1, 0)),
-            (c('L'), A::Fine(1, 0)),
-            (c('J'), A::Fine(0, -1)),
-            (c('K'), A::Fine(0, 1)),
-            (shift(Left), A::Fine(-1, 0)),
-            (shift(Right), A::Fine(1, 0)),
-            (shift(Down), A::Fine(0, -1)),
-            (shift(Up), A::Fine(0, 1)),
+            (c('H'), A::Large(-1, 0)),
+            (c('L'), A::Large(1, 0)),
+            (c('J'), A::Large(0, -1)),
+            (c('K'), A::Large(0, 1)),
+            (shift(Left), A::Large(-1, 0)),
+            (shift(Right), A::Large(1, 0)),
+            (shift(Down), A::Large(0, -1)),
+            (shift(Up), A::Large(0, 1)),
         ],
     ),
     b(

@@ -16,6 +16,7 @@
 //! - [`detect`]: colour depth, locale and terminal checks from the flags and the environment.
 
 pub mod backend;
+pub mod config;
 pub mod detect;
 pub mod engine;
 pub mod fields;
@@ -64,6 +65,44 @@ impl FromStr for Marker {
             "ascii" => Ok(Marker::Ascii),
             other => Err(format!(
                 "marker must be one of braille, halfblock, ascii (got {other:?})"
+            )),
+        }
+    }
+}
+
+/// The colour theme: which colours the stability classes and the heat maps take.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ThemeName {
+    /// Red / green classes and the viridis heat-map ramp.
+    #[default]
+    Default,
+    /// Okabe and Ito's colour-blind-safe set for the classes (no red / green pair,
+    /// [`crate::app::colormap::class_palette`]) and the cividis ramp for heat maps.
+    OkabeIto,
+}
+
+impl ThemeName {
+    /// The spellings a config file takes: `default`, `okabe-ito`.
+    pub const NAMES: [&'static str; 2] = ["default", "okabe-ito"];
+
+    /// The config-file spelling.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ThemeName::Default => "default",
+            ThemeName::OkabeIto => "okabe-ito",
+        }
+    }
+}
+
+impl FromStr for ThemeName {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.to_ascii_lowercase().as_str() {
+            "default" => Ok(ThemeName::Default),
+            "okabe-ito" | "okabe_ito" | "okabeito" => Ok(ThemeName::OkabeIto),
+            other => Err(format!(
+                "theme must be one of {} (got {other:?})",
+                Self::NAMES.join(", ")
             )),
         }
     }

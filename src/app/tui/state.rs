@@ -389,6 +389,8 @@ pub struct State {
     /// Why this session cannot save or export (`s` and `e` show it and leave the hint bar),
     /// or None: it can.
     pub save_refusal: Option<String>,
+    /// Theme and step sizes (the configuration file's, [`super::config`]).
+    pub settings: super::config::Settings,
 }
 
 impl State {
@@ -434,6 +436,7 @@ impl State {
             timings: Timings::default(),
             quit: false,
             save_refusal: None,
+            settings: Default::default(),
         };
         if s.traj_view == TrajView::Figure8 && s.scenario.mode != crate::app::scenario::Mode::Sleigh
         {

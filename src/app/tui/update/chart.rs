@@ -3,13 +3,15 @@
 
 use super::*;
 
-/// One cursor step: 1/50 of the window in x (delta), 1/25 in y (epsilon); a tenth when `fine`.
-pub(super) fn chart_step(s: &mut State, dx: i8, dy: i8, fine: bool, cmds: &mut Vec<Command>) {
-    let f = if fine { 0.1 } else { 1.0 };
+/// One cursor step: 1/50 of the window in x, 1/25 in y (`[steps] cursor_x`, `cursor_y`); ten
+/// steps (`[steps] large`) when `large`.
+pub(super) fn chart_step(s: &mut State, dx: i8, dy: i8, large: bool, cmds: &mut Vec<Command>) {
+    let st = s.settings.steps;
+    let f = if large { st.large as f64 } else { 1.0 };
     let [d0, d1] = s.scenario.axis_window(0);
     let [e0, e1] = s.scenario.axis_window(1);
-    let step_d = (d1 - d0) / 50.0 * f;
-    let step_e = (e1 - e0) / 25.0 * f;
+    let step_d = (d1 - d0) / st.cursor_x.max(1) as f64 * f;
+    let step_e = (e1 - e0) / st.cursor_y.max(1) as f64 * f;
     move_cursor(
         s,
         (

@@ -15,11 +15,11 @@ pub(super) fn main_action(s: &mut State, action: Action, cmds: &mut Vec<Command>
                 Focus::Params => Focus::Chart,
             }
         }
-        Action::Move(dx, dy) | Action::Fine(dx, dy) => {
-            let fine = matches!(action, Action::Fine(..));
+        Action::Move(dx, dy) | Action::Large(dx, dy) => {
+            let large = matches!(action, Action::Large(..));
             match s.focus {
-                Focus::Chart => chart_step(s, dx, dy, fine, cmds),
-                Focus::Params => params_step(s, dx, dy, fine, cmds),
+                Focus::Chart => chart_step(s, dx, dy, large, cmds),
+                Focus::Params => params_step(s, dx, dy, large, cmds),
             }
         }
         Action::Edit if s.focus == Focus::Params => {
@@ -27,9 +27,13 @@ pub(super) fn main_action(s: &mut State, action: Action, cmds: &mut Vec<Command>
         }
         Action::Zoom(zoom_in) => {
             let c = s.cursor;
-            zoom(s, if zoom_in { 0.5 } else { 2.0 }, c, cmds)
+            let z = s.settings.steps.zoom;
+            zoom(s, if zoom_in { 1.0 / z } else { z }, c, cmds)
         }
-        Action::Pan(dx, dy) => pan(s, 0.25 * dx as f64, 0.25 * dy as f64, cmds),
+        Action::Pan(dx, dy) => {
+            let f = s.settings.steps.pan;
+            pan(s, f * dx as f64, f * dy as f64, cmds)
+        }
         Action::Reset => {
             let next = s.base_window.apply(&s.scenario);
             if next != s.scenario {

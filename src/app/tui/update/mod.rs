@@ -130,6 +130,14 @@ pub enum Event {
     /// A note from the frontend for the status line (a served session's terminal is larger
     /// than the server draws).
     Notice(String),
+    /// The configuration file's theme and step sizes, and its problems (located one-line
+    /// messages, shown as errors and kept in the message log).
+    Configure {
+        /// Theme and step sizes.
+        settings: super::config::Settings,
+        /// What was wrong with the file (the keys involved kept their defaults).
+        problems: Vec<String>,
+    },
 }
 
 /// Work for the runtime.

@@ -136,6 +136,7 @@ pub(super) fn finished(mut s: State, ev: Event) -> (State, Vec<Command>) {
             n.timings = timings;
             n.message_seq = seq;
             n.log = std::mem::take(&mut s.log);
+            n.settings = s.settings;
             // Keep the old pictures visible (marked stale) until the new ones arrive.
             n.chart.value = s.chart.value.take();
             n.curves.value = s.curves.value.take();
@@ -195,6 +196,19 @@ pub(super) fn finished(mut s: State, ev: Event) -> (State, Vec<Command>) {
         Event::Resumed => info(&mut s, "resumed"),
         Event::SuspendRefused => error(&mut s, "Ctrl-Z: this terminal cannot suspend"),
         Event::Notice(text) => info(&mut s, text),
+        Event::Configure { settings, problems } => {
+            s.settings = settings;
+            for p in &problems {
+                error(&mut s, p.clone());
+            }
+            if problems.len() > 1 {
+                let n = problems.len();
+                error(
+                    &mut s,
+                    format!("config: {n} problems, their keys use defaults (! lists them)"),
+                );
+            }
+        }
         Event::Hangup => {
             s.quit = true;
             cmds.push(Command::Quit);

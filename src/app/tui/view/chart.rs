@@ -10,11 +10,11 @@ use super::plot::{self, Fill, Item, Plot};
 use crate::analysis::floquet::Class;
 use crate::analysis::full_floquet::Agreement;
 use crate::app::scenario::{LayerName, Mode, Overlay};
-use crate::app::tui::Marker;
 use crate::app::tui::engine::ChartData;
 use crate::app::tui::fields::{layer_name, num};
 use crate::app::tui::layout::inner;
 use crate::app::tui::state::{Focus, State};
+use crate::app::tui::{Marker, ThemeName};
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::style::Color;
@@ -26,6 +26,7 @@ struct ChartFill<'a> {
     stale: bool,
     marker: Marker,
     layer: LayerName,
+    theme: Theme,
 }
 
 enum Look {
@@ -84,14 +85,30 @@ impl ChartFill<'_> {
         if self.stale {
             return Color::DarkGray;
         }
-        match look {
-            Look::Unstable => Color::Red,
-            Look::Stable => Color::Green,
+        class_color(&self.theme, look)
+    }
+}
+
+/// A class's colour in the theme.
+fn class_color(th: &Theme, look: &Look) -> Color {
+    if th.theme == ThemeName::OkabeIto {
+        use crate::app::colormap::class_palette as cp;
+        return match look {
+            Look::Unstable => th.rgb(cp::UNSTABLE_T, Color::LightRed),
+            Look::Stable => th.rgb(cp::STABLE, Color::LightBlue),
             Look::Unreachable => Color::DarkGray,
-            Look::ReducedOnly => Color::LightBlue,
-            Look::FullOnly => Color::LightMagenta,
-            Look::NoOrbit => Color::Gray,
-        }
+            Look::ReducedOnly => th.rgb(cp::REDUCED_ONLY, Color::Yellow),
+            Look::FullOnly => th.rgb(cp::FULL_ONLY, Color::Green),
+            Look::NoOrbit => th.rgb(cp::NO_ORBIT, Color::Blue),
+        };
+    }
+    match look {
+        Look::Unstable => Color::Red,
+        Look::Stable => Color::Green,
+        Look::Unreachable => Color::DarkGray,
+        Look::ReducedOnly => Color::LightBlue,
+        Look::FullOnly => Color::LightMagenta,
+        Look::NoOrbit => Color::Gray,
     }
 }
 
@@ -204,7 +221,7 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
     let chart = state.chart.ok();
     let heat = spec
         .zip(chart)
-        .and_then(|(sp, c)| sp.map(c).map(|m| (sp, c, m)));
+        .and_then(|(sp, c)| sp.map_in(c, th.heat_palette()).map(|m| (sp, c, m)));
     // A heat map takes a colour bar at the right when the pane is wide enough.
     let bar_w = if spec.is_some() && r.width >= 40 {
         heatmap::BAR_WIDTH
@@ -237,6 +254,7 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
         stale: stale && th.color,
         marker: th.marker,
         layer,
+        theme: *th,
     });
     let heat_fill = heat.as_ref().map(|(sp, c, (m, _))| HeatFill {
         chart: c,
@@ -478,22 +496,22 @@ fn legend(state: &State, chart: Option<&ChartData>, th: &Theme) -> Vec<Span<'sta
                 Marker::Braille => ("\u{2847}", "\u{282d}"),
                 Marker::HalfBlock => ("\u{2588} \u{2588}", "\u{2580}\u{2580}"),
             };
-            key(unst, Color::Red, " both unstable");
-            key(stab, Color::Green, " both stable");
-            key(r, Color::LightBlue, " reduced-only");
-            key(f, Color::LightMagenta, " full-only");
+            key(unst, class_color(th, &Look::Unstable), " both unstable");
+            key(stab, class_color(th, &Look::Stable), " both stable");
+            key(r, class_color(th, &Look::ReducedOnly), " reduced-only");
+            key(f, class_color(th, &Look::FullOnly), " full-only");
             key(unr, Color::DarkGray, " unreachable");
         }
         None => {
             let full = state.scenario.chart.layer == LayerName::Full;
             key(
                 unst,
-                Color::Red,
+                class_color(th, &Look::Unstable),
                 if full { " full unstable" } else { " unstable" },
             );
             key(
                 stab,
-                Color::Green,
+                class_color(th, &Look::Stable),
                 if full { " full stable" } else { " stable" },
             );
             if sleigh {
@@ -501,7 +519,7 @@ fn legend(state: &State, chart: Option<&ChartData>, th: &Theme) -> Vec<Span<'sta
             }
         }
         Some(sp) => {
-            let map = chart.and_then(|c| sp.map(c));
+            let map = chart.and_then(|c| sp.map_in(c, th.heat_palette()));
             let at = chart
                 .and_then(|c| c.nearest(cd, ce))
                 .and_then(|p| sp.value(p));

@@ -59,13 +59,18 @@ impl LayerSpec {
     /// (a divergence saturates instead of flattening the map), min to max on a linear one; and
     /// how many values saturate.
     pub fn map(&self, c: &ChartData) -> Option<(ColorMap, Saturation)> {
+        self.map_in(c, Palette::Viridis)
+    }
+
+    /// [`LayerSpec::map`] in another palette.
+    pub fn map_in(&self, c: &ChartData, palette: Palette) -> Option<(ColorMap, Saturation)> {
         let q = if self.scale == Scale::Log10 {
             0.01
         } else {
             0.0
         };
         let values = || c.points.iter().filter_map(|p| self.value(p));
-        let m = ColorMap::from_values(values(), self.scale, Palette::Viridis, q)?;
+        let m = ColorMap::from_values(values(), self.scale, palette, q)?;
         let sat = m.saturation(values());
         Some((m, sat))
     }

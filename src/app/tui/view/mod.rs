@@ -11,8 +11,8 @@ pub mod trajectory;
 
 use super::layout::{self, MIN_HEIGHT, MIN_WIDTH};
 use super::state::State;
-use super::{ColorDepth, Marker, TuiOptions};
-use crate::app::colormap::{self, ColorMap};
+use super::{ColorDepth, Marker, ThemeName, TuiOptions};
+use crate::app::colormap::{self, ColorMap, Palette, Rgb};
 use ratatui::Frame;
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
@@ -42,6 +42,8 @@ pub struct Theme {
     pub depth: ColorDepth,
     /// Plot marker.
     pub marker: Marker,
+    /// Which colours (the configuration's theme).
+    pub theme: ThemeName,
 }
 
 impl Theme {
@@ -51,6 +53,26 @@ impl Theme {
             color: opts.color.on(),
             depth: opts.color,
             marker: opts.marker,
+            theme: ThemeName::Default,
+        }
+    }
+
+    /// The heat maps' ramp: viridis, or cividis in the Okabe-Ito theme.
+    pub fn heat_palette(&self) -> Palette {
+        match self.theme {
+            ThemeName::Default => Palette::Viridis,
+            ThemeName::OkabeIto => Palette::Cividis,
+        }
+    }
+
+    /// An RGB colour at this depth: itself, the nearest xterm-256 colour, or `ansi16`
+    /// (Reset without colour).
+    pub fn rgb(&self, c: Rgb, ansi16: Color) -> Color {
+        match self.depth {
+            ColorDepth::None => Color::Reset,
+            ColorDepth::TrueColor => Color::Rgb(c.r, c.g, c.b),
+            ColorDepth::Ansi256 => Color::Indexed(colormap::xterm256(c)),
+            ColorDepth::Ansi16 => ansi16,
         }
     }
 
@@ -126,7 +148,10 @@ pub fn view(state: &State, frame: &mut Frame, opts: &TuiOptions) {
 
 /// Draw the whole screen into a buffer (the frame's area is `area`).
 pub fn draw(state: &State, area: Rect, buf: &mut Buffer, opts: &TuiOptions) {
-    let th = Theme::new(opts);
+    let th = Theme {
+        theme: state.settings.theme,
+        ..Theme::new(opts)
+    };
     let params_focused = state.focus == super::state::Focus::Params;
     let Some(p) = layout::panes(area.width, area.height, params_focused) else {
         too_small(area, buf);
