@@ -33,7 +33,8 @@ fn every_chord_is_named_in_its_label_and_bound_once_per_section() {
         for (chord, action) in b.chords {
             let name = chord.name();
             assert!(
-                tokens.contains(&name.as_str()) || (name == "/" && b.label.ends_with("/ /")),
+                tokens.contains(&name.as_str())
+                    || (name == "/" && (b.label.ends_with("/ /") || b.label == "/")),
                 "{name} is bound to {action:?} but the help row says {:?}",
                 b.label
             );

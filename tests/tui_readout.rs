@@ -212,11 +212,13 @@ fn the_typing_hint_keeps_the_range_over_the_timings() {
     s.timings.chart_ms = Some(269.0);
     s.timings.readout_ms = Some(20.0);
     s.timings.trajectory_ms = Some(25.0);
+    // (On the chart: with the Parameters focused the selected field's description takes
+    // the room.)
+    let idle = frame_text(&s, 120, 40, &opts(Marker::Braille));
     let mut s = key(s, KeyCode::Tab);
     while s.selected_field() != FieldId::XiBarTarget {
         s = key(s, KeyCode::Down);
     }
-    let idle = frame_text(&s, 120, 40, &opts(Marker::Braille));
     assert!(
         idle.lines().last().unwrap().contains("chart 269 ms"),
         "timings shown when there is room:\n{}",

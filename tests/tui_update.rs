@@ -1240,3 +1240,83 @@ fn the_message_log_keeps_every_message_in_full_and_long_errors_open_it() {
         "every part of the error is shown ({words} words):\n{t}"
     );
 }
+
+#[test]
+fn parameters_list_jumps_and_pages() {
+    let s = update(settled(hill()), key(KeyCode::Tab)).0;
+    let n = s.fields().len();
+    let (s, _) = feed(s, [ch('G')]);
+    assert_eq!(s.selected, n - 1);
+    let (s, _) = feed(s, [ch('g')]);
+    assert_eq!(s.selected, 0);
+    let (s, _) = feed(s, [key(KeyCode::PageDown)]);
+    assert_eq!(s.selected, 10.min(n - 1));
+    let (s, _) = feed(s, [key(KeyCode::End), key(KeyCode::PageUp)]);
+    assert_eq!(s.selected, n - 11);
+    let (s, _) = feed(s, [key(KeyCode::Home)]);
+    assert_eq!(s.selected, 0);
+    // On the chart, g and G do nothing to the selection or the cursor.
+    let c = settled(hill());
+    let (c2, cmds) = feed(c.clone(), [ch('G'), ch('g')]);
+    assert_eq!((c2.selected, c2.cursor), (c.selected, c.cursor));
+    assert!(work(&cmds).is_empty());
+}
+
+#[test]
+fn slash_finds_a_field_and_esc_returns() {
+    let s = settled(Scenario::default());
+    let (s, _) = feed(s, [ch('/')]);
+    assert_eq!(s.focus, Focus::Params);
+    let from = s.selected;
+    let (s, _) = feed(s, "c_th".chars().map(ch));
+    assert_eq!(s.selected_field(), FieldId::CTheta);
+    // Descriptions match too: "yaw" is C_theta's.
+    let (s, _) = feed(s, [key(KeyCode::Esc)]);
+    assert_eq!((s.selected, s.find.is_none()), (from, true));
+    let (s, _) = feed(s, std::iter::once(ch('/')).chain("yaw".chars().map(ch)));
+    assert_eq!(s.selected_field(), FieldId::CTheta);
+    let (s, _) = feed(s, [key(KeyCode::Enter)]);
+    assert!(s.find.is_none());
+    assert_eq!(s.selected_field(), FieldId::CTheta);
+    // No match: said, selection kept, the search still open.
+    let (s, _) = feed(s, std::iter::once(ch('/')).chain("#%".chars().map(ch)));
+    assert!(
+        s.message
+            .as_ref()
+            .unwrap()
+            .text
+            .contains("no field matches")
+    );
+    assert_eq!(s.selected_field(), FieldId::CTheta);
+    // Typed letters do not act as keys while searching (no quit, no layer change).
+    let (s, cmds) = feed(s, [key(KeyCode::Esc), ch('/'), ch('q'), ch('c')]);
+    assert!(!s.quit && work(&cmds).is_empty());
+}
+
+#[test]
+fn slash_filters_the_help() {
+    use sleigh_roll::app::tui::view::overlay::filtered_help;
+    let s = settled(hill());
+    let (s, _) = feed(s, [ch('?'), ch('/')]);
+    assert!(s.help_filter.typing);
+    let (s, _) = feed(s, "undo".chars().map(ch));
+    assert_eq!(s.help_filter.text, "undo");
+    let rows = filtered_help(&s.help_filter.text);
+    let keys: Vec<&str> = rows
+        .iter()
+        .filter(|(_, d)| !d.is_empty())
+        .map(|(k, _)| k.trim())
+        .collect();
+    assert_eq!(keys, ["u / Ctrl-R"]);
+    assert_eq!(rows[0].0, "Keys:");
+    // Enter keeps the filter and the help open (q typed into the filter did not quit).
+    let (s, _) = feed(s, [key(KeyCode::Enter)]);
+    assert!(matches!(s.overlay, Overlay::Help { .. }) && !s.help_filter.typing);
+    // Any other key closes the help and clears the filter.
+    let (s, _) = feed(s, [ch('x')]);
+    assert_eq!(s.overlay, Overlay::None);
+    assert_eq!(s.help_filter.text, "");
+    let (s, _) = feed(s, [ch('?'), ch('/'), ch('q'), key(KeyCode::Esc)]);
+    assert!(!s.quit && s.help_filter.text.is_empty());
+    assert!(matches!(s.overlay, Overlay::Help { .. }));
+}

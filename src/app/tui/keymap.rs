@@ -103,6 +103,10 @@ pub enum Action {
     Load,
     /// Close the overlay.
     Close,
+    /// Parameters: select the first (`i16::MIN`) / last (`i16::MAX`) field, or move by a page.
+    Select(i16),
+    /// Parameters: find a field by name (`/`); the help: filter its rows.
+    Find,
 }
 
 /// A key with the modifiers that matter (Shift is part of the character for letters and
@@ -292,6 +296,25 @@ pub const BINDINGS: &[Binding] = &[
         "Enter",
         "params: type a value (hint shows the valid range)",
         &[(k(KeyCode::Enter), A::Edit)],
+    ),
+    b(
+        S::Main,
+        "g G / Home End / PageUp PageDown",
+        "params: first / last field, a page up / down",
+        &[
+            (c('g'), A::Select(i16::MIN)),
+            (c('G'), A::Select(i16::MAX)),
+            (k(KeyCode::Home), A::Select(i16::MIN)),
+            (k(KeyCode::End), A::Select(i16::MAX)),
+            (k(KeyCode::PageUp), A::Select(-10)),
+            (k(KeyCode::PageDown), A::Select(10)),
+        ],
+    ),
+    b(
+        S::Main,
+        "/",
+        "params: find a field by name or description (Enter keeps, Esc returns)",
+        &[(c('/'), A::Find)],
     ),
     b(
         S::Main,
@@ -490,6 +513,12 @@ pub const BINDINGS: &[Binding] = &[
             (k(KeyCode::PageDown), A::Scroll(10)),
             (k(KeyCode::PageUp), A::Scroll(-10)),
         ],
+    ),
+    b(
+        S::Help,
+        "/",
+        "help: filter its rows (type; Enter keeps, Esc clears)",
+        &[(c('/'), A::Find)],
     ),
 ];
 

@@ -19,6 +19,7 @@ pub mod backend;
 pub mod config;
 pub mod detect;
 pub mod engine;
+pub mod field_help;
 pub mod fields;
 pub mod keymap;
 pub mod layout;

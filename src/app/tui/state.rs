@@ -303,6 +303,24 @@ pub struct History {
     pub redo: Vec<Step>,
 }
 
+/// The help overlay's filter (`/`): rows whose keys or text contain it (any case).
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct HelpFilter {
+    /// The text.
+    pub text: String,
+    /// Keys type into it (after `/`, until Enter or Esc).
+    pub typing: bool,
+}
+
+/// A Parameters search being typed (`/`): the text, and the selection to return to (Esc).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Find {
+    /// The text.
+    pub text: String,
+    /// The selection before the search.
+    pub from: usize,
+}
+
 /// Most undo steps kept.
 pub const MAX_UNDO: usize = 200;
 
@@ -391,6 +409,10 @@ pub struct State {
     pub save_refusal: Option<String>,
     /// Theme and step sizes (the configuration file's, [`super::config`]).
     pub settings: super::config::Settings,
+    /// The help overlay's filter.
+    pub help_filter: HelpFilter,
+    /// A Parameters search being typed.
+    pub find: Option<Find>,
 }
 
 impl State {
@@ -437,6 +459,8 @@ impl State {
             quit: false,
             save_refusal: None,
             settings: Default::default(),
+            help_filter: HelpFilter::default(),
+            find: None,
         };
         if s.traj_view == TrajView::Figure8 && s.scenario.mode != crate::app::scenario::Mode::Sleigh
         {

@@ -22,6 +22,21 @@ pub(super) fn main_action(s: &mut State, action: Action, cmds: &mut Vec<Command>
                 Focus::Params => params_step(s, dx, dy, large, cmds),
             }
         }
+        Action::Select(n) if s.focus == Focus::Params => {
+            let last = s.fields().len().saturating_sub(1);
+            s.selected = match n {
+                i16::MIN => 0,
+                i16::MAX => last,
+                n => s.selected.saturating_add_signed(n as isize).min(last),
+            };
+        }
+        Action::Find => {
+            s.focus = Focus::Params;
+            s.find = Some(Find {
+                text: String::new(),
+                from: s.selected,
+            });
+        }
         Action::Edit if s.focus == Focus::Params => {
             s.edit = Some(fields::display(&s.scenario, s.selected_field()));
         }
@@ -249,6 +264,34 @@ pub(super) fn params_step(s: &mut State, dx: i8, dy: i8, coarse: bool, cmds: &mu
             && s.message.is_none()
         {
             info(s, n);
+        }
+    }
+}
+
+/// A key while a Parameters search is typed: each edit selects the first field whose name or
+/// description contains the text (any case); Enter keeps the selection, Esc returns to where
+/// the search began.
+pub(super) fn find_key(s: &mut State, k: &KeyEvent) {
+    let Some(mut f) = s.find.take() else { return };
+    match type_into(&mut f.text, k, Section::Typing) {
+        Some(Action::Accept) => {}
+        Some(Action::Cancel) => s.selected = f.from,
+        _ => {
+            let needle = f.text.to_lowercase();
+            let hit = s.fields().iter().position(|id| {
+                fields::label(&s.scenario, *id)
+                    .to_lowercase()
+                    .contains(&needle)
+                    || crate::app::tui::field_help::describe(*id)
+                        .to_lowercase()
+                        .contains(&needle)
+            });
+            match hit {
+                _ if needle.is_empty() => s.selected = f.from,
+                Some(i) => s.selected = i,
+                None => error(s, format!("no field matches {:?} (Esc returns)", f.text)),
+            }
+            s.find = Some(f);
         }
     }
 }

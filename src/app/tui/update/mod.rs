@@ -35,7 +35,7 @@ use super::fields::{self, FieldId};
 use super::keymap::{Action, Section, lookup};
 use super::layout;
 use super::state::{
-    AfterSave, Focus, MAX_UNDO, Message, Overlay, Pending, Picker, PresetEntry, State, Step,
+    AfterSave, Find, Focus, MAX_UNDO, Message, Overlay, Pending, Picker, PresetEntry, State, Step,
     TrajView,
 };
 use crate::app::axes::Axis;
@@ -335,6 +335,9 @@ fn key(s: &mut State, k: KeyEvent, cmds: &mut Vec<Command>) {
     s.message = None;
     if overlay_key(s, &k, cmds) {
         return;
+    }
+    if s.find.is_some() {
+        return find_key(s, &k);
     }
     // Typing a value.
     if let Some(text) = &mut s.edit {

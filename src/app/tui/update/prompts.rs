@@ -16,10 +16,20 @@ pub(super) fn overlay_key(s: &mut State, k: &KeyEvent, cmds: &mut Vec<Command>) 
             }
             _ => s.overlay = Overlay::None,
         },
+        Overlay::Help { first } if s.help_filter.typing => {
+            let f = &mut s.help_filter;
+            match type_into(&mut f.text, k, Section::Typing) {
+                Some(Action::Accept) => f.typing = false,
+                Some(Action::Cancel) => *f = Default::default(),
+                _ => *first = 0,
+            }
+        }
         Overlay::Help { first } => match lookup(Section::Help, k) {
             Some(Action::Scroll(n)) => *first = first.saturating_add_signed(n as isize),
+            Some(Action::Find) => s.help_filter.typing = true,
             _ => {
                 s.overlay = Overlay::None;
+                s.help_filter = Default::default();
                 if lookup(Section::Main, k) == Some(Action::Quit) {
                     request_quit(s, cmds);
                 }

@@ -357,6 +357,33 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
         axes: true,
     };
     plot::draw(buf, plot_r, &p, th);
+    // The cursor's cell in reverse video, and the bookmarks as their letters.
+    let cell_of = |px: f64, py: f64| -> Option<(u16, u16)> {
+        let (rw, rh) = plot::resolution(th.marker, pr);
+        if !(x.0..=x.1).contains(&px) || !(y.0..=y.1).contains(&py) || pr.width == 0 {
+            return None;
+        }
+        let sx = ((px - x.0) / (x.1 - x.0) * (rw.max(2) - 1) as f64).round();
+        let sy = ((y.1 - py) / (y.1 - y.0) * (rh.max(2) - 1) as f64).round();
+        let cx = (sx as usize * pr.width as usize / rw.max(1)).min(pr.width as usize - 1);
+        let cy = (sy as usize * pr.height as usize / rh.max(1)).min(pr.height as usize - 1);
+        Some((pr.x + cx as u16, pr.y + cy as u16))
+    };
+    if state.default_axes() {
+        for b in &sc.bookmarks {
+            if let (Some((cx, cy)), Some(ch)) = (cell_of(b.delta, b.epsilon), b.name.chars().next())
+                && let Some(cell) = buf.cell_mut((cx, cy))
+            {
+                cell.set_char(ch);
+                cell.set_style(th.style(Color::LightYellow).patch(th.bold()));
+            }
+        }
+    }
+    if let Some((cx, cy)) = cell_of(cd, ce)
+        && let Some(cell) = buf.cell_mut((cx, cy))
+    {
+        cell.modifier.insert(ratatui::style::Modifier::REVERSED);
+    }
     if let Some((_, _, (m, sat))) = &heat
         && bar_w > 0
     {

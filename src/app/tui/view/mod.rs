@@ -235,8 +235,60 @@ pub fn ellipsize(text: &str, width: usize, ascii: bool) -> String {
     out
 }
 
-/// The key hints, or while typing a value the keys of the entry and the field's valid range.
+/// The key hints for what has the keys now (longest first; the status line shows the longest
+/// that fits): the open overlay or prompt, a value or search being typed, or the focused pane
+/// (the chart's keys; or the selected field's description and unit and what its keys do).
 fn hints(state: &State) -> Vec<String> {
+    use super::fields::FieldId;
+    use super::state::{Focus, Overlay, Pending};
+    let v = |xs: &[&str]| xs.iter().map(|x| x.to_string()).collect::<Vec<_>>();
+    match &state.overlay {
+        Overlay::None => {}
+        Overlay::Help { .. } if state.help_filter.typing => {
+            return v(&[
+                "| type to filter  Enter keep  Esc clear ",
+                "| Enter keep  Esc clear ",
+            ]);
+        }
+        Overlay::Help { .. } => {
+            return v(&[
+                "| / filter  j k PageUp PageDown scroll  other keys close ",
+                "| / filter  j k scroll ",
+            ]);
+        }
+        Overlay::Messages { .. } => {
+            return v(&[
+                "| j k PageUp PageDown scroll  other keys close ",
+                "| j k scroll ",
+            ]);
+        }
+        Overlay::Picker(p) if p.list_keys => {
+            return v(&[
+                "| j k move  g G first/last  / type  Enter load  Esc close ",
+                "| j k move  Enter load  Esc close ",
+            ]);
+        }
+        Overlay::Picker(_) => {
+            return v(&[
+                "| type to filter  arrows move  Enter load  Esc close  Tab list keys ",
+                "| type to filter  Enter load  Esc close ",
+            ]);
+        }
+        Overlay::SavePrompt { .. } => {
+            return v(&[
+                "| Enter save  Esc cancel  Ctrl-U clear ",
+                "| Enter save  Esc cancel ",
+            ]);
+        }
+        Overlay::ConfirmQuit => return v(&["| y quit  n stay  s save first ", "| y/N "]),
+        Overlay::ConfirmLoad { .. } => {
+            return v(&["| y load  n keep the edits  s save first ", "| y/N "]);
+        }
+        Overlay::ConfirmOverwrite { .. } | Overlay::ConfirmExport { .. } => {
+            return v(&["| y overwrite  n keep the files ", "| y/N "]);
+        }
+    }
+    let field = || super::field_help::hint(&state.scenario, state.selected_field());
     if state.edit.is_some() {
         let id = state.selected_field();
         let label = super::fields::label(&state.scenario, id);
@@ -247,27 +299,59 @@ fn hints(state: &State) -> Vec<String> {
             "| Enter accept  Esc cancel ".into(),
         ];
     }
-    // Tab moves the focus to the other pane (and shows the parameters at narrow widths).
-    let other = match state.focus {
-        super::state::Focus::Chart => "params",
-        super::state::Focus::Params => "chart",
-    };
-    if state.save_refusal.is_some() {
-        // No `s` and `e` where they cannot work (a server without --allow-save).
+    if let Some(f) = &state.find {
         return vec![
-            format!("| ? help  q quit  Tab {other}  p presets  u undo "),
-            format!("| ? help  q quit  Tab {other}  p presets "),
-            format!("| ? help  q quit  Tab {other} "),
-            "| ? help ".to_string(),
+            format!("| find: {}_  Enter keep  Esc return | {} ", f.text, field()),
+            format!("| find: {}_  Enter keep  Esc return ", f.text),
+            format!("| find: {}_ ", f.text),
         ];
     }
-    vec![
-        format!("| ? help  q quit  Tab {other}  p presets  s save  u undo  e export "),
-        format!("| ? help  q quit  Tab {other}  p presets  s save "),
-        format!("| ? help  q quit  Tab {other}  p/s preset "),
-        format!("| ? help  q quit  Tab {other} "),
-        "| ? help ".to_string(),
-    ]
+    match state.pending {
+        Some(Pending::Mark) => {
+            return v(&["| a-z: the mark's letter  other keys cancel ", "| a-z "]);
+        }
+        Some(Pending::Jump) => {
+            return v(&["| a-z: jump to that mark  other keys cancel ", "| a-z "]);
+        }
+        None => {}
+    }
+    let files = if state.save_refusal.is_some() {
+        // No `s` and `e` where they cannot work (a server without --allow-save).
+        ""
+    } else {
+        "  s save  e export"
+    };
+    match state.focus {
+        Focus::Chart => {
+            let layer = super::fields::layer_name(state.scenario.chart.layer);
+            vec![
+                format!(
+                    "| ? help  hjkl move  HJKL x10  +- zoom  [] pan  c layer ({layer})  m/' marks  Tab params  p presets{files}  u undo  q quit "
+                ),
+                format!(
+                    "| ? help  hjkl move  +- zoom  c layer ({layer})  Tab params  p presets  u undo  q quit "
+                ),
+                format!("| ? help  c layer ({layer})  Tab params  q quit "),
+                "| ? help  c layer  Tab params  q quit ".to_string(),
+                "| ? help ".to_string(),
+            ]
+        }
+        Focus::Params => {
+            let id = state.selected_field();
+            let keys = match id {
+                FieldId::XAxis | FieldId::YAxis => "h l next/prev axis",
+                FieldId::Layer => "h l or c: layer",
+                FieldId::Mode | FieldId::AddedMass => "h l switch",
+                FieldId::OverlayCurves | FieldId::OverlayXiZero => "h l on/off",
+                _ => "h l nudge  H L x10  Enter type",
+            };
+            vec![
+                format!("| {}  | {keys}  j k g G / select  Tab chart ", field()),
+                format!("| {}  | {keys}  Tab chart ", field()),
+                format!("| {} ", field()),
+            ]
+        }
+    }
 }
 
 fn status(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
@@ -322,7 +406,7 @@ fn status(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
                 .into_iter()
                 .enumerate()
                 .find(|(i, h)| h.chars().count() <= room_h || *i + 1 == n)
-                .map(|(_, h)| h)
+                .map(|(_, h)| ellipsize(&h, room, ascii))
                 .unwrap_or_default();
             let room_left = room.saturating_sub(h.chars().count());
             spans.push(Span::styled(h, th.dim()));

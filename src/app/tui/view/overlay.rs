@@ -40,8 +40,11 @@ fn centered(area: Rect, w: u16, h: u16) -> Rect {
 /// Draw the open overlay, if any.
 pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
     match &state.overlay {
+        Overlay::None if state.pending == Some(crate::app::tui::state::Pending::Jump) => {
+            marks(state, area, buf, th)
+        }
         Overlay::None => {}
-        Overlay::Help { first } => help(*first, area, buf, th),
+        Overlay::Help { first } => help(state, *first, area, buf, th),
         Overlay::Messages { first } => messages(state, *first, area, buf, th),
         Overlay::Picker(p) => picker(p, area, buf, th),
         Overlay::SavePrompt { text } => {
@@ -163,8 +166,35 @@ fn messages(state: &State, first: usize, area: Rect, buf: &mut Buffer, th: &Them
     Paragraph::new(shown).render(ir, buf);
 }
 
-fn help(first: usize, area: Rect, buf: &mut Buffer, th: &Theme) {
+/// The help's rows that match `filter` (any case; a section heading stays when one of its rows
+/// matches); every row for an empty filter.
+pub fn filtered_help(filter: &str) -> Vec<(String, String)> {
     let rows = help_lines();
+    let needle = filter.to_lowercase();
+    if needle.is_empty() {
+        return rows;
+    }
+    let mut out = Vec::new();
+    let mut heading = None;
+    for (k, d) in rows {
+        if d.is_empty() {
+            heading = Some((k, d));
+            continue;
+        }
+        if format!("{k} {d}").to_lowercase().contains(&needle) {
+            if let Some(h) = heading.take() {
+                out.push(h);
+            }
+            out.push((k, d));
+        }
+    }
+    out
+}
+
+fn help(state: &State, first: usize, area: Rect, buf: &mut Buffer, th: &Theme) {
+    let f = &state.help_filter;
+    let all = help_lines();
+    let rows = filtered_help(&f.text);
     let kw = rows
         .iter()
         .filter(|(_, d)| !d.is_empty())
@@ -172,8 +202,17 @@ fn help(first: usize, area: Rect, buf: &mut Buffer, th: &Theme) {
         .max()
         .unwrap_or(0);
     let dw = rows.iter().map(|k| k.1.chars().count()).max().unwrap_or(0);
+    // The box keeps the whole help's width, so filtering does not make it jump.
+    let kw = kw.max(
+        all.iter()
+            .filter(|(_, d)| !d.is_empty())
+            .map(|k| k.0.chars().count())
+            .max()
+            .unwrap_or(0),
+    );
+    let dw = dw.max(all.iter().map(|k| k.1.chars().count()).max().unwrap_or(0));
     let w = ((kw + 2 + dw + 2) as u16).max(MU_NOTE.len() as u16 + 2);
-    let r = centered(area, w, rows.len() as u16 + 2);
+    let r = centered(area, w, rows.len().max(1) as u16 + 2);
     let visible = r.height.saturating_sub(2) as usize;
     let first = first.min(rows.len().saturating_sub(visible));
     let lines: Vec<Line> = rows
@@ -191,7 +230,15 @@ fn help(first: usize, area: Rect, buf: &mut Buffer, th: &Theme) {
             }
         })
         .collect();
-    let title = if visible < rows.len() {
+    let title = if f.typing || !f.text.is_empty() {
+        let (cursor, keys) = if f.typing {
+            ("_", "Enter keeps, Esc clears")
+        } else {
+            ("", "/ edits, other keys close")
+        };
+        let n = rows.iter().filter(|(_, d)| !d.is_empty()).count();
+        format!(" Keys matching /{}{cursor}: {n} ({keys}) ", f.text)
+    } else if visible < rows.len() {
         format!(
             " Keys {}-{} of {} (j/k scroll, other keys close) ",
             first + 1,
@@ -199,7 +246,7 @@ fn help(first: usize, area: Rect, buf: &mut Buffer, th: &Theme) {
             rows.len()
         )
     } else {
-        " Keys (any key closes) ".to_string()
+        " Keys (/ filters, other keys close) ".to_string()
     };
     Clear.render(r, buf);
     th.block(title, true).render(r, buf);
@@ -289,4 +336,41 @@ fn picker(p: &Picker, area: Rect, buf: &mut Buffer, th: &Theme) {
             .wrap(Wrap { trim: true })
             .render(Rect::new(ir.x, sep_y + 1, ir.width, desc_h), buf);
     }
+}
+
+/// The bookmarks while `'` waits for a letter: each letter with its (delta, epsilon).
+fn marks(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
+    let marks = &state.scenario.bookmarks;
+    if marks.is_empty() {
+        return;
+    }
+    let num = crate::app::tui::fields::num;
+    let rows: Vec<(String, String)> = marks
+        .iter()
+        .map(|b| {
+            let at = format!("  delta {}, epsilon {}", num(b.delta), num(b.epsilon));
+            (b.name.clone(), at)
+        })
+        .collect();
+    let title = " Marks (letter jumps, other keys cancel) ";
+    let w = rows
+        .iter()
+        .map(|(k, at)| k.chars().count() + at.chars().count())
+        .max()
+        .unwrap_or(0)
+        .max(title.len()) as u16
+        + 2;
+    let r = centered(area, w, rows.len() as u16 + 2);
+    Clear.render(r, buf);
+    th.block(title, true).render(r, buf);
+    let lines: Vec<Line> = rows
+        .into_iter()
+        .map(|(k, at)| {
+            Line::from(vec![
+                Span::styled(k, th.style(Color::LightYellow).patch(th.bold())),
+                Span::raw(at),
+            ])
+        })
+        .collect();
+    Paragraph::new(lines).render(inner(r), buf);
 }

@@ -13,7 +13,13 @@ use ratatui::widgets::{Paragraph, Widget, Wrap};
 /// Draw the pane.
 pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
     let focused = state.focus == Focus::Params;
-    th.block(" Parameters ", focused).render(area, buf);
+    // Focused, the title says how to go back (the hint bar shows the selected field).
+    let title = if focused && area.width >= 26 {
+        " Parameters (Tab chart) "
+    } else {
+        " Parameters "
+    };
+    th.block(title, focused).render(area, buf);
     let r = inner(area);
     if r.width == 0 || r.height == 0 {
         return;
