@@ -12,7 +12,7 @@ use sleigh_roll::app::tui::engine::SyntheticEngine;
 use sleigh_roll::app::tui::state::{Overlay, State};
 use sleigh_roll::app::tui::update::{Event, start, update};
 use sleigh_roll::app::tui::view;
-use sleigh_roll::app::tui::worker::run_sync;
+use sleigh_roll::app::tui::jobs::run_sync;
 use sleigh_roll::app::tui::{ColorDepth, Marker, ThemeName, TuiOptions};
 use std::collections::HashSet;
 

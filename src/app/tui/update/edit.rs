@@ -137,7 +137,7 @@ pub(super) fn recompute_chart(s: &mut State, cmds: &mut Vec<Command>) {
         let grid = s.scenario.chart.grid;
         let coarse = s
             .progressive
-            .then(|| crate::app::tui::worker::coarse_grid(grid))
+            .then(|| crate::app::tui::engine::coarse_grid(grid))
             .flatten();
         s.progress = crate::app::tui::state::ChartProgress {
             done: 0,
