@@ -9,10 +9,10 @@ use ratatui::style::Color;
 use sleigh_roll::app::scenario::{LayerName, Mode, Scenario};
 use sleigh_roll::app::tui::config::{self, Settings, Steps};
 use sleigh_roll::app::tui::engine::SyntheticEngine;
+use sleigh_roll::app::tui::jobs::run_sync;
 use sleigh_roll::app::tui::state::{Overlay, State};
 use sleigh_roll::app::tui::update::{Event, start, update};
 use sleigh_roll::app::tui::view;
-use sleigh_roll::app::tui::jobs::run_sync;
 use sleigh_roll::app::tui::{ColorDepth, Marker, ThemeName, TuiOptions};
 use std::collections::HashSet;
 

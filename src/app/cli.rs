@@ -63,6 +63,10 @@ pub struct Cli {
     /// Explorer display options (no subcommand).
     #[command(flatten)]
     pub display: Display,
+    /// The explorer's configuration file [default: $XDG_CONFIG_HOME/sleigh-roll/config.toml,
+    /// ~/.config/sleigh-roll/config.toml]. Flags win over it.
+    #[arg(long, value_name = "PATH")]
+    pub config: Option<std::path::PathBuf>,
     #[command(subcommand)]
     pub command: Option<Command>,
 }

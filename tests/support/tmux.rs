@@ -29,6 +29,10 @@ impl Tmux {
         }
         let socket = format!("sleigh-roll-test-{name}-{}", std::process::id());
         let mut cmd = String::new();
+        // The user's own configuration file stays out of the tests (an empty config home).
+        if !env.iter().any(|(k, _)| *k == "XDG_CONFIG_HOME") {
+            cmd.push_str(&format!("XDG_CONFIG_HOME='{}/.no-config' ", dir.display()));
+        }
         for (k, v) in env {
             cmd.push_str(&format!("{k}='{v}' "));
         }
@@ -61,6 +65,15 @@ impl Tmux {
     pub fn screen(&self) -> String {
         let out = Command::new("tmux")
             .args(["-L", &self.socket, "capture-pane", "-p"])
+            .output()
+            .expect("tmux capture-pane");
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    }
+
+    /// The screen with its colours and attributes as escape sequences (`capture-pane -e`).
+    pub fn screen_escaped(&self) -> String {
+        let out = Command::new("tmux")
+            .args(["-L", &self.socket, "capture-pane", "-p", "-e"])
             .output()
             .expect("tmux capture-pane");
         String::from_utf8_lossy(&out.stdout).into_owned()

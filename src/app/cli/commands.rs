@@ -50,9 +50,10 @@ pub fn dispatch(cli: Cli) -> Result<()> {
         global,
         display,
         command,
+        config,
     } = cli;
     match command {
-        None => explorer(&global, &display),
+        None => explorer(&global, &display, config.as_deref()),
         Some(Command::Presets) => presets(),
         Some(Command::Save { out, force }) => {
             crate::app::atomic::remove_temporaries_on_signals()?;
@@ -259,13 +260,47 @@ fn gait_point(s: &Scenario, amplitude: f64, omega: f64) -> Result<PointEquation>
 
 /// No subcommand: the interactive explorer; refused (one line, nothing on stdout) where it
 /// cannot run: TERM=dumb or no terminal.
-fn explorer(global: &Global, display: &Display) -> Result<()> {
+fn explorer(global: &Global, display: &Display, config: Option<&std::path::Path>) -> Result<()> {
+    use tui::config::{self, ColorSetting};
     let env = Env::from_process();
     if let Some(why) = env.refusal() {
         anyhow::bail!(why);
     }
-    let (s, name) = super::scenario(global)?;
-    tui::run(s, name, tui_options(display, &env, ColorChoice::Auto))
+    // The configuration file: flags win over it; its problems are shown, never fatal.
+    let (cfg, problems) = match config {
+        Some(p) => config::load(p, true),
+        None => match config::default_path() {
+            Some(p) => config::load(&p, false),
+            None => (config::Config::default(), Vec::new()),
+        },
+    };
+    let mut problems: Vec<String> = problems.iter().map(|e| e.to_string()).collect();
+    let from_config = global.preset.is_none() && cfg.preset.is_some();
+    let mut g = global.clone();
+    if from_config {
+        g.preset = cfg.preset.clone();
+    }
+    let (s, name) = match super::scenario(&g) {
+        Ok(v) => v,
+        Err(e) if from_config => {
+            problems.push(format!("config preset: {e}; the default preset is used"));
+            super::scenario(global)?
+        }
+        Err(e) => return Err(e.into()),
+    };
+    let mut opts = tui_options(display, &env, ColorChoice::Auto);
+    if display.marker.is_none()
+        && let Some(m) = cfg.marker
+    {
+        opts.marker = m;
+    }
+    if display.color.is_none()
+        && !display.no_color
+        && let Some(ColorSetting::Depth(d)) = cfg.color
+    {
+        opts.color = d;
+    }
+    tui::run_configured(s, name, opts, cfg.settings, problems)
 }
 
 /// The display flags as choices: the marker given (if any) and the `--color` choice

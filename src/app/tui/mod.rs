@@ -171,3 +171,21 @@ impl TuiOptions {
 pub fn run(scenario: Scenario, preset_name: String, opts: TuiOptions) -> anyhow::Result<()> {
     terminal::run(scenario, preset_name, opts)
 }
+
+/// [`run`] with the configuration file's theme and step sizes, its problems (located one-line
+/// messages) shown in the status line and kept in the message log.
+pub fn run_configured(
+    scenario: Scenario,
+    preset_name: String,
+    opts: TuiOptions,
+    settings: config::Settings,
+    problems: Vec<String>,
+) -> anyhow::Result<()> {
+    terminal::run_with(
+        std::sync::Arc::new(engine::AnalysisEngine),
+        scenario,
+        preset_name,
+        opts,
+        vec![update::Event::Configure { settings, problems }],
+    )
+}

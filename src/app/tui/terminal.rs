@@ -371,20 +371,32 @@ fn install_panic_hook(opts: TuiOptions) {
 
 /// Run the explorer with the analysis engine.
 pub fn run(scenario: Scenario, preset_name: String, opts: TuiOptions) -> anyhow::Result<()> {
-    run_with(Arc::new(AnalysisEngine), scenario, preset_name, opts)
+    run_with(
+        Arc::new(AnalysisEngine),
+        scenario,
+        preset_name,
+        opts,
+        Vec::new(),
+    )
 }
 
-/// Run the explorer in the local terminal with a given engine. SIGHUP, SIGINT, SIGQUIT and
+/// Run the explorer in the local terminal with a given engine, `first` handled before any
+/// input. SIGHUP, SIGINT, SIGQUIT and
 /// SIGTERM end it with the terminal restored, as the error [`super::signals::Interrupted`].
 pub fn run_with(
     engine: Arc<dyn Engine>,
     scenario: Scenario,
     preset_name: String,
     opts: TuiOptions,
+    first: Vec<Event>,
 ) -> anyhow::Result<()> {
     super::fields::check(&scenario).map_err(|e| anyhow::anyhow!(e))?;
     install_panic_hook(opts);
     let (tx, rx) = mpsc::channel::<Event>();
+    // Events the session handles before any input (the configuration's settings).
+    for e in first {
+        let _ = tx.send(e);
+    }
     let explorer = Explorer {
         engine,
         scenario,
