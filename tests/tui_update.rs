@@ -1320,3 +1320,20 @@ fn slash_filters_the_help() {
     assert!(!s.quit && s.help_filter.text.is_empty());
     assert!(matches!(s.overlay, Overlay::Help { .. }));
 }
+
+#[test]
+fn panning_keeps_the_cursor_on_round_values() {
+    // Hill: delta [-0.25, 2.5], epsilon [0, 1], cursor (0.7, 0.02). Panning up a quarter
+    // moves epsilon to [0.25, 1.25]: the cursor goes to 0.26 (a multiple of 0.02, the
+    // largest round step within a cursor step), not to the edge's 0.25 plus noise.
+    let s = settled(hill());
+    let (s, _) = feed(s, [ch('}')]);
+    assert_eq!(s.scenario.chart.epsilon, [0.25, 1.25]);
+    assert_eq!(s.cursor, (0.7, 0.26));
+    // Right twice: delta [1.125, 3.875]; 0.7 left behind goes to 1.15 (step 0.05).
+    let (s, _) = feed(s, [ch(']'), ch(']')]);
+    assert_eq!(s.cursor.0, 1.15);
+    // The cursor inside the window is not moved.
+    let (s2, _) = feed(s.clone(), [ch('{')]);
+    assert_eq!(s2.cursor, s.cursor);
+}

@@ -145,7 +145,32 @@ pub(super) fn pan(s: &mut State, fd: f64, fe: f64, cmds: &mut Vec<Command>) {
     if next == s.scenario {
         return info(s, note.unwrap_or_else(|| "window unchanged".into()));
     }
-    apply(s, FieldId::DeltaMin, next, cmds);
+    let before = s.cursor;
+    if apply(s, FieldId::DeltaMin, next, cmds) {
+        // A cursor the window left behind is kept inside on a round value (a multiple of a
+        // round step no larger than a cursor step), not on the window's unround edge.
+        let st = s.settings.steps;
+        let inward = |v: f64, [a, b]: [f64; 2], n: u32| {
+            if (a..=b).contains(&v) {
+                return v;
+            }
+            let step = nice_step((b - a) / n.max(1) as f64);
+            if step <= 0.0 {
+                return v.clamp(a, b);
+            }
+            let k = if v < a {
+                (a / step - 1e-9).ceil()
+            } else {
+                (b / step + 1e-9).floor()
+            };
+            snap((k * step).clamp(a, b), step)
+        };
+        let to = (
+            inward(before.0, s.scenario.axis_window(0), st.cursor_x),
+            inward(before.1, s.scenario.axis_window(1), st.cursor_y),
+        );
+        move_cursor(s, to, cmds);
+    }
     if let Some(n) = note {
         info(s, n);
     }
