@@ -402,11 +402,16 @@ fn status(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
             } else {
                 room.saturating_sub(timing.chars().count())
             };
-            let h = hs
-                .into_iter()
-                .enumerate()
-                .find(|(i, h)| h.chars().count() <= room_h || *i + 1 == n)
-                .map(|(_, h)| ellipsize(&h, room, ascii))
+            let fits = |w: usize| {
+                hs.iter()
+                    .take(n.saturating_sub(1))
+                    .find(|h| h.chars().count() <= w)
+            };
+            // Beside the timings when a hint with keys fits there; else without them.
+            let h = fits(room_h)
+                .or_else(|| fits(room))
+                .or(hs.last())
+                .map(|h| ellipsize(h, room, ascii))
                 .unwrap_or_default();
             let room_left = room.saturating_sub(h.chars().count());
             spans.push(Span::styled(h, th.dim()));
