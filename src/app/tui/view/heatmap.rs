@@ -55,20 +55,17 @@ impl LayerSpec {
         self.layer.value_at(p)
     }
 
-    /// The colour map over a chart: its values between the 1% and 99% quantiles on a log scale
-    /// (a divergence saturates instead of flattening the map), min to max on a linear one; and
-    /// how many values saturate.
+    /// The colour map over a chart: its values between the 1% and 99% quantiles, linear or log
+    /// (a divergence saturates instead of flattening the map); and how many values saturate.
     pub fn map(&self, c: &ChartData) -> Option<(ColorMap, Saturation)> {
         self.map_in(c, Palette::Viridis)
     }
 
     /// [`LayerSpec::map`] in another palette.
     pub fn map_in(&self, c: &ChartData, palette: Palette) -> Option<(ColorMap, Saturation)> {
-        let q = if self.scale == Scale::Log10 {
-            0.01
-        } else {
-            0.0
-        };
+        // The 1 % .. 99 % quantiles on every scale: a few extreme points (xi_bar near a
+        // resonance) saturate, marked on the bar, instead of flattening the map.
+        let q = 0.01;
         let values = || c.points.iter().filter_map(|p| self.value(p));
         let m = ColorMap::from_values(values(), self.scale, palette, q)?;
         let sat = m.saturation(values());
