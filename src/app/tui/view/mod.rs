@@ -331,8 +331,8 @@ fn hints(state: &State) -> Vec<String> {
                 format!(
                     "| ? help  hjkl move  +- zoom  c layer ({layer})  Tab params  p presets  u undo  q quit "
                 ),
-                format!("| ? help  c layer ({layer})  Tab params  q quit "),
-                "| ? help  c layer  Tab params  q quit ".to_string(),
+                format!("| ? help  c layer ({layer})  Tab params  p presets  q quit "),
+                "| ? help  c layer  Tab params  p presets  q quit ".to_string(),
                 "| ? help ".to_string(),
             ]
         }
