@@ -76,7 +76,7 @@ fn start_requests_every_job_once() {
 }
 
 #[test]
-fn arrows_move_the_cursor_by_a_fiftieth_and_shift_is_fine() {
+fn arrows_move_the_cursor_by_a_fiftieth_and_shift_by_ten_of_them() {
     let s = settled(hill());
     let (d0, e0) = s.cursor;
     let w = 2.5 - -0.25;
@@ -88,7 +88,7 @@ fn arrows_move_the_cursor_by_a_fiftieth_and_shift_is_fine() {
     assert_eq!(s.point_gen, 2);
     assert_eq!(s.chart_gen, 1);
     let (s, _) = feed(s, [shift(KeyCode::Left), ch('k')]);
-    assert!((s.cursor.0 - (d0 + 0.9 * w / 50.0)).abs() < 1e-12);
+    assert!((s.cursor.0 - (d0 - 9.0 * w / 50.0)).abs() < 1e-12);
     assert!((s.cursor.1 - (e0 + 1.0 / 25.0)).abs() < 1e-12);
     // The scenario's cursor follows (so saving keeps it).
     assert_eq!(s.scenario.cursor.delta, s.cursor.0);
@@ -498,25 +498,31 @@ fn text(s: &State) -> String {
 }
 
 #[test]
-fn capital_hjkl_step_a_tenth_of_hjkl() {
-    // The case: from (0.7, 0.02) `l` moves +0.055 (2.75 / 50), `L` +0.0055.
+fn capital_hjkl_step_ten_times_hjkl() {
+    // Capitals are the larger step (vim / btop): from (0.7, 0.02) `l` moves +0.055
+    // (2.75 / 50), `L` +0.55; the help says so.
     let s = settled(hill());
     assert_eq!(s.cursor, (0.7, 0.02));
     let (l, _) = feed(s.clone(), [ch('l')]);
     assert!((l.cursor.0 - 0.755).abs() < 1e-12, "{:?}", l.cursor);
     for e in [cap('L'), ch('L'), shift(KeyCode::Right)] {
         let (big, _) = feed(s.clone(), [e]);
-        assert!((big.cursor.0 - 0.7055).abs() < 1e-12, "{:?}", big.cursor);
+        assert!((big.cursor.0 - 1.25).abs() < 1e-12, "{:?}", big.cursor);
     }
     let (k, _) = feed(s.clone(), [cap('K')]);
-    assert!((k.cursor.1 - 0.024).abs() < 1e-12, "{:?}", k.cursor);
+    assert!((k.cursor.1 - 0.42).abs() < 1e-12, "{:?}", k.cursor);
     let (h, _) = feed(s.clone(), [cap('H')]);
-    assert!((h.cursor.0 - 0.6945).abs() < 1e-12);
-    let (j, _) = feed(
-        s,
-        [cap('J'), cap('J'), cap('J'), cap('J'), cap('J'), cap('J')],
-    );
+    assert!((h.cursor.0 - 0.15).abs() < 1e-12, "{:?}", h.cursor);
+    let (j, _) = feed(s, [cap('J')]);
     assert_eq!(j.cursor.1, 0.0, "clamped at the window");
+    let help = sleigh_roll::app::tui::keymap::BINDINGS
+        .iter()
+        .map(|b| b.help);
+    assert!(
+        help.clone()
+            .any(|h| h.starts_with("chart: 10 cursor steps"))
+    );
+    assert!(!help.clone().any(|h| h.contains("1/10")));
 }
 
 #[test]
@@ -1233,4 +1239,101 @@ fn the_message_log_keeps_every_message_in_full_and_long_errors_open_it() {
         shown >= 4,
         "every part of the error is shown ({words} words):\n{t}"
     );
+}
+
+#[test]
+fn parameters_list_jumps_and_pages() {
+    let s = update(settled(hill()), key(KeyCode::Tab)).0;
+    let n = s.fields().len();
+    let (s, _) = feed(s, [ch('G')]);
+    assert_eq!(s.selected, n - 1);
+    let (s, _) = feed(s, [ch('g')]);
+    assert_eq!(s.selected, 0);
+    let (s, _) = feed(s, [key(KeyCode::PageDown)]);
+    assert_eq!(s.selected, 10.min(n - 1));
+    let (s, _) = feed(s, [key(KeyCode::End), key(KeyCode::PageUp)]);
+    assert_eq!(s.selected, n - 11);
+    let (s, _) = feed(s, [key(KeyCode::Home)]);
+    assert_eq!(s.selected, 0);
+    // On the chart, g and G do nothing to the selection or the cursor.
+    let c = settled(hill());
+    let (c2, cmds) = feed(c.clone(), [ch('G'), ch('g')]);
+    assert_eq!((c2.selected, c2.cursor), (c.selected, c.cursor));
+    assert!(work(&cmds).is_empty());
+}
+
+#[test]
+fn slash_finds_a_field_and_esc_returns() {
+    let s = settled(Scenario::default());
+    let (s, _) = feed(s, [ch('/')]);
+    assert_eq!(s.focus, Focus::Params);
+    let from = s.selected;
+    let (s, _) = feed(s, "c_th".chars().map(ch));
+    assert_eq!(s.selected_field(), FieldId::CTheta);
+    // Descriptions match too: "yaw" is C_theta's.
+    let (s, _) = feed(s, [key(KeyCode::Esc)]);
+    assert_eq!((s.selected, s.find.is_none()), (from, true));
+    let (s, _) = feed(s, std::iter::once(ch('/')).chain("yaw".chars().map(ch)));
+    assert_eq!(s.selected_field(), FieldId::CTheta);
+    let (s, _) = feed(s, [key(KeyCode::Enter)]);
+    assert!(s.find.is_none());
+    assert_eq!(s.selected_field(), FieldId::CTheta);
+    // No match: said, selection kept, the search still open.
+    let (s, _) = feed(s, std::iter::once(ch('/')).chain("#%".chars().map(ch)));
+    assert!(
+        s.message
+            .as_ref()
+            .unwrap()
+            .text
+            .contains("no field matches")
+    );
+    assert_eq!(s.selected_field(), FieldId::CTheta);
+    // Typed letters do not act as keys while searching (no quit, no layer change).
+    let (s, cmds) = feed(s, [key(KeyCode::Esc), ch('/'), ch('q'), ch('c')]);
+    assert!(!s.quit && work(&cmds).is_empty());
+}
+
+#[test]
+fn slash_filters_the_help() {
+    use sleigh_roll::app::tui::view::overlay::filtered_help;
+    let s = settled(hill());
+    let (s, _) = feed(s, [ch('?'), ch('/')]);
+    assert!(s.help_filter.typing);
+    let (s, _) = feed(s, "undo".chars().map(ch));
+    assert_eq!(s.help_filter.text, "undo");
+    let rows = filtered_help(&s, &s.help_filter.text);
+    let keys: Vec<&str> = rows
+        .iter()
+        .filter(|(_, d)| !d.is_empty())
+        .map(|(k, _)| k.trim())
+        .collect();
+    assert_eq!(keys, ["u / Ctrl-R"]);
+    assert_eq!(rows[0].0, "Keys:");
+    // Enter keeps the filter and the help open (q typed into the filter did not quit).
+    let (s, _) = feed(s, [key(KeyCode::Enter)]);
+    assert!(matches!(s.overlay, Overlay::Help { .. }) && !s.help_filter.typing);
+    // Any other key closes the help and clears the filter.
+    let (s, _) = feed(s, [ch('x')]);
+    assert_eq!(s.overlay, Overlay::None);
+    assert_eq!(s.help_filter.text, "");
+    let (s, _) = feed(s, [ch('?'), ch('/'), ch('q'), key(KeyCode::Esc)]);
+    assert!(!s.quit && s.help_filter.text.is_empty());
+    assert!(matches!(s.overlay, Overlay::Help { .. }));
+}
+
+#[test]
+fn panning_keeps_the_cursor_on_round_values() {
+    // Hill: delta [-0.25, 2.5], epsilon [0, 1], cursor (0.7, 0.02). Panning up a quarter
+    // moves epsilon to [0.25, 1.25]: the cursor goes to 0.26 (a multiple of 0.02, the
+    // largest round step within a cursor step), not to the edge's 0.25 plus noise.
+    let s = settled(hill());
+    let (s, _) = feed(s, [ch('}')]);
+    assert_eq!(s.scenario.chart.epsilon, [0.25, 1.25]);
+    assert_eq!(s.cursor, (0.7, 0.26));
+    // Right twice: delta [1.125, 3.875]; 0.7 left behind goes to 1.15 (step 0.05).
+    let (s, _) = feed(s, [ch(']'), ch(']')]);
+    assert_eq!(s.cursor.0, 1.15);
+    // The cursor inside the window is not moved.
+    let (s2, _) = feed(s.clone(), [ch('{')]);
+    assert_eq!(s2.cursor, s.cursor);
 }

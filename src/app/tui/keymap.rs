@@ -50,8 +50,9 @@ pub enum Action {
     Focus,
     /// Chart: move the cursor one step (d delta, d epsilon); parameters: select / nudge.
     Move(i8, i8),
-    /// Chart: a tenth of a step; parameters: select / ten-step nudge.
-    Fine(i8, i8),
+    /// Chart: a large cursor step (ten steps, `[steps] large`); parameters: select /
+    /// ten-step nudge.
+    Large(i8, i8),
     /// Parameters: type a value.
     Edit,
     /// Zoom in (true) or out around the cursor.
@@ -102,6 +103,10 @@ pub enum Action {
     Load,
     /// Close the overlay.
     Close,
+    /// Parameters: select the first (`i16::MIN`) / last (`i16::MAX`) field, or move by a page.
+    Select(i16),
+    /// Parameters: find a field by name (`/`); the help: filter its rows.
+    Find,
 }
 
 /// A key with the modifiers that matter (Shift is part of the character for letters and
@@ -274,16 +279,16 @@ pub const BINDINGS: &[Binding] = &[
     b(
         S::Main,
         "H J K L / Shift+arrows",
-        "chart: 1/10 cursor step; params: select, 10-step nudge",
+        "chart: 10 cursor steps; params: select, 10-step nudge",
         &[
-            (c('H'), A::Fine(-1, 0)),
-            (c('L'), A::Fine(1, 0)),
-            (c('J'), A::Fine(0, -1)),
-            (c('K'), A::Fine(0, 1)),
-            (shift(Left), A::Fine(-1, 0)),
-            (shift(Right), A::Fine(1, 0)),
-            (shift(Down), A::Fine(0, -1)),
-            (shift(Up), A::Fine(0, 1)),
+            (c('H'), A::Large(-1, 0)),
+            (c('L'), A::Large(1, 0)),
+            (c('J'), A::Large(0, -1)),
+            (c('K'), A::Large(0, 1)),
+            (shift(Left), A::Large(-1, 0)),
+            (shift(Right), A::Large(1, 0)),
+            (shift(Down), A::Large(0, -1)),
+            (shift(Up), A::Large(0, 1)),
         ],
     ),
     b(
@@ -291,6 +296,25 @@ pub const BINDINGS: &[Binding] = &[
         "Enter",
         "params: type a value (hint shows the valid range)",
         &[(k(KeyCode::Enter), A::Edit)],
+    ),
+    b(
+        S::Main,
+        "g G / Home End / PageUp PageDown",
+        "params: first / last field, a page up / down",
+        &[
+            (c('g'), A::Select(i16::MIN)),
+            (c('G'), A::Select(i16::MAX)),
+            (k(KeyCode::Home), A::Select(i16::MIN)),
+            (k(KeyCode::End), A::Select(i16::MAX)),
+            (k(KeyCode::PageUp), A::Select(-10)),
+            (k(KeyCode::PageDown), A::Select(10)),
+        ],
+    ),
+    b(
+        S::Main,
+        "/",
+        "params: find a field by name or description (Enter keeps, Esc returns)",
+        &[(c('/'), A::Find)],
     ),
     b(
         S::Main,
@@ -489,6 +513,12 @@ pub const BINDINGS: &[Binding] = &[
             (k(KeyCode::PageDown), A::Scroll(10)),
             (k(KeyCode::PageUp), A::Scroll(-10)),
         ],
+    ),
+    b(
+        S::Help,
+        "/",
+        "help: filter its rows (type; Enter keeps, Esc clears)",
+        &[(c('/'), A::Find)],
     ),
 ];
 

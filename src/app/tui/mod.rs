@@ -17,8 +17,10 @@
 //! - [`detect`]: colour depth, locale and terminal checks from the flags and the environment.
 
 pub mod backend;
+pub mod config;
 pub mod detect;
 pub mod engine;
+pub mod field_help;
 pub mod fields;
 pub mod jobs;
 pub mod keymap;
@@ -68,6 +70,44 @@ impl FromStr for Marker {
             "ascii" => Ok(Marker::Ascii),
             other => Err(format!(
                 "marker must be one of braille, halfblock, ascii (got {other:?})"
+            )),
+        }
+    }
+}
+
+/// The colour theme: which colours the stability classes and the heat maps take.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ThemeName {
+    /// Red / green classes and the viridis heat-map ramp.
+    #[default]
+    Default,
+    /// Okabe and Ito's colour-blind-safe set for the classes (no red / green pair,
+    /// [`crate::app::colormap::class_palette`]) and the cividis ramp for heat maps.
+    OkabeIto,
+}
+
+impl ThemeName {
+    /// The spellings a config file takes: `default`, `okabe-ito`.
+    pub const NAMES: [&'static str; 2] = ["default", "okabe-ito"];
+
+    /// The config-file spelling.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ThemeName::Default => "default",
+            ThemeName::OkabeIto => "okabe-ito",
+        }
+    }
+}
+
+impl FromStr for ThemeName {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.to_ascii_lowercase().as_str() {
+            "default" => Ok(ThemeName::Default),
+            "okabe-ito" | "okabe_ito" | "okabeito" => Ok(ThemeName::OkabeIto),
+            other => Err(format!(
+                "theme must be one of {} (got {other:?})",
+                Self::NAMES.join(", ")
             )),
         }
     }
@@ -130,4 +170,22 @@ impl TuiOptions {
 /// The terminal is restored on every exit path, including a panic.
 pub fn run(scenario: Scenario, preset_name: String, opts: TuiOptions) -> anyhow::Result<()> {
     terminal::run(scenario, preset_name, opts)
+}
+
+/// [`run`] with the configuration file's theme and step sizes, its problems (located one-line
+/// messages) shown in the status line and kept in the message log.
+pub fn run_configured(
+    scenario: Scenario,
+    preset_name: String,
+    opts: TuiOptions,
+    settings: config::Settings,
+    problems: Vec<String>,
+) -> anyhow::Result<()> {
+    terminal::run_with(
+        std::sync::Arc::new(engine::AnalysisEngine),
+        scenario,
+        preset_name,
+        opts,
+        vec![update::Event::Configure { settings, problems }],
+    )
 }

@@ -15,7 +15,7 @@ use crate::app::tui::engine::ChartData;
 use crate::app::tui::fields::{layer_name, num};
 use crate::app::tui::layout::inner;
 use crate::app::tui::state::{Focus, State};
-use crate::app::tui::{ColorDepth, Marker};
+use crate::app::tui::{ColorDepth, Marker, ThemeName};
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::style::Color;
@@ -86,7 +86,22 @@ impl ChartFill<'_> {
         if self.stale {
             return Color::DarkGray;
         }
-        look_color(&self.theme, look)
+        class_color(&self.theme, look)
+    }
+}
+
+/// A class's colour in the theme.
+fn class_color(th: &Theme, look: &Look) -> Color {
+    if th.theme == ThemeName::OkabeIto {
+        return look_color(th, look);
+    }
+    match look {
+        Look::Unstable => Color::Red,
+        Look::Stable => Color::Green,
+        Look::Unreachable => Color::DarkGray,
+        Look::ReducedOnly => Color::LightBlue,
+        Look::FullOnly => Color::LightMagenta,
+        Look::NoOrbit => Color::Gray,
     }
 }
 
@@ -226,7 +241,7 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
     let chart = state.chart.ok();
     let heat = spec
         .zip(chart)
-        .and_then(|(sp, c)| sp.map(c).map(|m| (sp, c, m)));
+        .and_then(|(sp, c)| sp.map_in(c, th.heat_palette()).map(|m| (sp, c, m)));
     // A heat map takes a colour bar at the right when the pane is wide enough.
     let bar_w = if spec.is_some() && r.width >= 40 {
         heatmap::BAR_WIDTH
@@ -362,6 +377,33 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
         axes: true,
     };
     plot::draw(buf, plot_r, &p, th);
+    // The cursor's cell in reverse video, and the bookmarks as their letters.
+    let cell_of = |px: f64, py: f64| -> Option<(u16, u16)> {
+        let (rw, rh) = plot::resolution(th.marker, pr);
+        if !(x.0..=x.1).contains(&px) || !(y.0..=y.1).contains(&py) || pr.width == 0 {
+            return None;
+        }
+        let sx = ((px - x.0) / (x.1 - x.0) * (rw.max(2) - 1) as f64).round();
+        let sy = ((y.1 - py) / (y.1 - y.0) * (rh.max(2) - 1) as f64).round();
+        let cx = (sx as usize * pr.width as usize / rw.max(1)).min(pr.width as usize - 1);
+        let cy = (sy as usize * pr.height as usize / rh.max(1)).min(pr.height as usize - 1);
+        Some((pr.x + cx as u16, pr.y + cy as u16))
+    };
+    if state.default_axes() {
+        for b in &sc.bookmarks {
+            if let (Some((cx, cy)), Some(ch)) = (cell_of(b.delta, b.epsilon), b.name.chars().next())
+                && let Some(cell) = buf.cell_mut((cx, cy))
+            {
+                cell.set_char(ch);
+                cell.set_style(th.style(Color::LightYellow).patch(th.bold()));
+            }
+        }
+    }
+    if let Some((cx, cy)) = cell_of(cd, ce)
+        && let Some(cell) = buf.cell_mut((cx, cy))
+    {
+        cell.modifier.insert(ratatui::style::Modifier::REVERSED);
+    }
     if let Some((_, _, (m, sat))) = &heat
         && bar_w > 0
     {
@@ -501,23 +543,22 @@ fn legend(state: &State, chart: Option<&ChartData>, th: &Theme) -> Vec<Span<'sta
                 Marker::Braille => ("\u{2847}", "\u{282d}"),
                 Marker::HalfBlock => ("\u{2588} \u{2588}", "\u{2580}\u{2580}"),
             };
-            let c = |l: Look| look_color(th, &l);
-            key(unst, c(Look::Unstable), " both unstable");
-            key(stab, c(Look::Stable), " both stable");
-            key(r, c(Look::ReducedOnly), " reduced-only");
-            key(f, c(Look::FullOnly), " full-only");
-            key(unr, c(Look::Unreachable), " unreachable");
+            key(unst, class_color(th, &Look::Unstable), " both unstable");
+            key(stab, class_color(th, &Look::Stable), " both stable");
+            key(r, class_color(th, &Look::ReducedOnly), " reduced-only");
+            key(f, class_color(th, &Look::FullOnly), " full-only");
+            key(unr, Color::DarkGray, " unreachable");
         }
         None => {
             let full = state.scenario.chart.layer == LayerName::Full;
             key(
                 unst,
-                look_color(th, &Look::Unstable),
+                class_color(th, &Look::Unstable),
                 if full { " full unstable" } else { " unstable" },
             );
             key(
                 stab,
-                look_color(th, &Look::Stable),
+                class_color(th, &Look::Stable),
                 if full { " full stable" } else { " stable" },
             );
             if sleigh {
@@ -525,7 +566,7 @@ fn legend(state: &State, chart: Option<&ChartData>, th: &Theme) -> Vec<Span<'sta
             }
         }
         Some(sp) => {
-            let map = chart.and_then(|c| sp.map(c));
+            let map = chart.and_then(|c| sp.map_in(c, th.heat_palette()));
             let at = chart
                 .and_then(|c| c.nearest(cd, ce))
                 .and_then(|p| sp.value(p));
