@@ -135,12 +135,9 @@ fn render_color_always_prints_sgr_colours() {
     let plain = ok(&["render", "--size", "80x24"]);
     assert!(!plain.contains('\x1b'), "{plain:.200}");
     let coloured = ok(&["render", "--size", "80x24", "--color", "always"]);
-    // SGR sequences with foreground colours (24-bit Okabe-Ito vermillion for the unstable
-    // classes, as in the figures; 36 cyan frame).
-    assert!(
-        coloured.contains("\x1b[0;38;2;213;94;0;"),
-        "{coloured:.300}"
-    );
+    // SGR sequences with foreground colours (31 red for the unstable-T heat in the default
+    // theme, 36 cyan frame; theme okabe-ito draws the figures' palette, tests/tui_tmux.rs).
+    assert!(coloured.contains("\x1b[0;31;"), "{coloured:.300}");
     assert!(coloured.contains("\x1b[0;36;"), "{coloured:.300}");
     assert!(coloured.lines().all(|l| l.ends_with("\x1b[0m")));
     let never = ok(&[

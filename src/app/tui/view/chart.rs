@@ -547,7 +547,7 @@ fn legend(state: &State, chart: Option<&ChartData>, th: &Theme) -> Vec<Span<'sta
             key(stab, class_color(th, &Look::Stable), " both stable");
             key(r, class_color(th, &Look::ReducedOnly), " reduced-only");
             key(f, class_color(th, &Look::FullOnly), " full-only");
-            key(unr, Color::DarkGray, " unreachable");
+            key(unr, class_color(th, &Look::Unreachable), " unreachable");
         }
         None => {
             let full = state.scenario.chart.layer == LayerName::Full;
@@ -562,7 +562,7 @@ fn legend(state: &State, chart: Option<&ChartData>, th: &Theme) -> Vec<Span<'sta
                 if full { " full stable" } else { " stable" },
             );
             if sleigh {
-                key(unr, look_color(th, &Look::Unreachable), " unreachable");
+                key(unr, class_color(th, &Look::Unreachable), " unreachable");
             }
         }
         Some(sp) => {
