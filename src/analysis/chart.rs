@@ -185,10 +185,7 @@ impl Chart {
     }
 }
 
-/// The sweep was cancelled through its flag.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
-#[error("chart sweep cancelled")]
-pub struct Cancelled;
+pub use super::cancel::Cancelled;
 
 /// Points per parallel task (and per progress report): their verdicts are integrated together,
 /// grouped by step count, several at a time.

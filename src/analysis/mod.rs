@@ -4,6 +4,7 @@
 //! Pure code: no I/O, no terminal; threads only inside a rayon sweep.
 
 pub mod branch;
+pub mod cancel;
 pub mod chart;
 pub mod curves;
 pub mod floquet;

@@ -1,7 +1,7 @@
 //! Roll responses: time series of psi(tau) for the homogeneous and forced Hill equation, and the
 //! steady amplitude of the forced response (paper section 3.4, Figs. 6 and 9).
 
-use super::chart::Cancelled;
+use super::cancel::Cancelled;
 use super::floquet::{self, Class, Complex};
 use super::hill::HillEquation;
 use super::integrate::{rk4_forced, rk4_step_bound};

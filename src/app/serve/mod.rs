@@ -21,6 +21,7 @@ pub mod exports;
 pub mod input;
 pub mod keys;
 pub mod limits;
+pub mod log;
 pub mod output;
 pub mod priority;
 pub mod session;

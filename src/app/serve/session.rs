@@ -7,6 +7,7 @@ use super::admission::Admission;
 use super::input::InputParser;
 use super::keys::{Access, fingerprint};
 use super::limits::{INPUT_QUEUE_EVENTS, MAX_CLIENT_STRING, MAX_COLS, MAX_ROWS, terminal_size};
+pub use super::log::log;
 use super::output::{ChannelWriter, Out, OutQueue};
 use super::sftp;
 use crate::app::tui::detect::{ColorChoice, Env};
@@ -26,11 +27,6 @@ use std::time::{Duration, Instant};
 use tokio::sync::Notify;
 use tokio::sync::mpsc::UnboundedReceiver;
 use tokio::sync::watch;
-
-/// One log line on stderr.
-pub fn log(line: impl std::fmt::Display) {
-    eprintln!("sleigh-roll serve: {line}");
-}
 
 /// A client's string as the log shows it: quoted, control characters and quotes escaped (no
 /// forged log line, no escape sequence reaches the operator's terminal), at most

@@ -139,7 +139,7 @@ async fn idle_watchdog(id: u64, activity: Weak<Activity>, idle: Duration, kill: 
         let deadline = a.last() + idle;
         drop(a);
         if Instant::now() >= deadline {
-            super::session::log(format_args!(
+            super::log::log(format_args!(
                 "#{id} sftp closed after {} s without traffic",
                 idle.as_secs()
             ));
