@@ -333,6 +333,8 @@ fn hints(state: &State) -> Vec<String> {
                 ),
                 format!("| ? help  c layer ({layer})  Tab params  p presets  q quit "),
                 "| ? help  c layer  Tab params  p presets  q quit ".to_string(),
+                "| ? help  Tab params  p presets  q quit ".to_string(),
+                "| ? help  q quit ".to_string(),
                 "| ? help ".to_string(),
             ]
         }
