@@ -30,32 +30,7 @@ fn lanes(f: impl FnMut(usize) -> f64) -> V {
 /// The series of [`ch_sh`] of degree `deg` (6 or 10) per lane, in its order of operations.
 #[inline(always)]
 fn horner_lanes(q: &V, deg: usize) -> (V, V) {
-    const C: [f64; 11] = [
-        1.0,
-        1.0 / 2.0,
-        1.0 / 24.0,
-        1.0 / 720.0,
-        1.0 / 40320.0,
-        1.0 / 3628800.0,
-        1.0 / 479001600.0,
-        1.0 / 87178291200.0,
-        1.0 / 20922789888000.0,
-        1.0 / 6402373705728000.0,
-        1.0 / 2432902008176640000.0,
-    ];
-    const S: [f64; 11] = [
-        1.0,
-        1.0 / 6.0,
-        1.0 / 120.0,
-        1.0 / 5040.0,
-        1.0 / 362880.0,
-        1.0 / 39916800.0,
-        1.0 / 6227020800.0,
-        1.0 / 1307674368000.0,
-        1.0 / 355687428096000.0,
-        1.0 / 121645100408832000.0,
-        1.0 / 51090942171709440000.0,
-    ];
+    use super::integrate::{CH_COEFFS as C, SH_COEFFS as S};
     let mut c = [C[deg]; LANES];
     let mut s = [S[deg]; LANES];
     for k in (0..deg).rev() {

@@ -11,7 +11,7 @@
 use super::body::Body;
 use super::limit_cycle::{Gait, LimitCycle};
 use super::{ModelError, check};
-use crate::numerics::ode::{Dopri5Options, dopri5, dopri5_cancellable, rk4};
+use crate::numerics::ode::{Dopri5Options, dopri5_cancellable, rk4};
 use serde::{Deserialize, Serialize};
 use std::sync::atomic::AtomicBool;
 
@@ -282,17 +282,7 @@ pub fn simulate_cancellable(
     opts: &Dopri5Options,
     cancel: &AtomicBool,
 ) -> Result<Vec<SleighState>, ModelError> {
-    validate_run(gait, &initial, t_end)?;
-    let ys = dopri5_cancellable(
-        |t, y| rhs_full(body, gait, t, y),
-        0.0,
-        initial.to_array(),
-        t_end,
-        opts,
-        samples,
-        cancel,
-    )?;
-    Ok(ys.iter().map(SleighState::from_array).collect())
+    adaptive_cancellable(rhs_full, body, gait, initial, t_end, samples, opts, cancel)
 }
 
 /// Validate, then integrate `rhs` adaptively from t = 0 and sample it.
@@ -305,14 +295,31 @@ fn adaptive(
     samples: &[f64],
     opts: &Dopri5Options,
 ) -> Result<Vec<SleighState>, ModelError> {
+    let never = AtomicBool::new(false);
+    adaptive_cancellable(rhs, body, gait, initial, t_end, samples, opts, &never)
+}
+
+/// [`adaptive`], stopping soon after `cancel` is set.
+#[allow(clippy::too_many_arguments)]
+fn adaptive_cancellable(
+    rhs: fn(&Body, Gait, f64, &[f64; 7]) -> [f64; 7],
+    body: &Body,
+    gait: Gait,
+    initial: SleighState,
+    t_end: f64,
+    samples: &[f64],
+    opts: &Dopri5Options,
+    cancel: &AtomicBool,
+) -> Result<Vec<SleighState>, ModelError> {
     validate_run(gait, &initial, t_end)?;
-    let ys = dopri5(
+    let ys = dopri5_cancellable(
         |t, y| rhs(body, gait, t, y),
         0.0,
         initial.to_array(),
         t_end,
         opts,
         samples,
+        cancel,
     )?;
     Ok(ys.iter().map(SleighState::from_array).collect())
 }
