@@ -515,3 +515,67 @@ fn chart_full_point_equals_the_single_point_on_a_whole_grid() {
         assert!(reachable >= 180, "{reachable}");
     }
 }
+
+/// The upright branch does not depend on the continuation's steps in s: at the grid points of
+/// the default 20 x 10 window next to folds of the branch (where the branch rolls towards
+/// pi/2 and longer steps, or correctors allowed more iterations, converged to an orbit of
+/// another branch), the default steps give the orbit that steps of 1/128 to 1/32 give, or
+/// both find no branch.
+#[test]
+fn the_upright_branch_does_not_depend_on_the_steps_in_s() {
+    use sleigh_roll::analysis::source::{EquationSource, SleighSource};
+    let fine = branch::Continuation {
+        first_step: 1.0 / 128.0,
+        max_step: 1.0 / 32.0,
+    };
+    let points = grid(20, 10);
+    // (C_psi, delta index, epsilon index) on the 20 x 10 grid.
+    let cases = [
+        (0.01, 2, 1),
+        (0.01, 3, 1),
+        (0.01, 1, 2),
+        (0.01, 1, 1),
+        (0.01, 0, 2),
+        (0.05, 1, 1),
+        (0.05, 0, 1),
+    ];
+    let mut found = 0;
+    for (c_psi, i, j) in cases {
+        let body = Body::new(BodyParams {
+            c_psi,
+            ..BodyParams::default()
+        })
+        .unwrap();
+        let (d, e) = points[j * 20 + i];
+        let source = EquationSource::Sleigh(SleighSource { body, xi_bar: None });
+        let p = source.at(d, e).unwrap();
+        let ph = p.physical.as_ref().unwrap();
+        let body_p = body.with_c_psi(ph.c_psi);
+        let hb = orbit::harmonic_start(ph.gait, &ph.limit_cycle, &p.equation);
+        let opts = OrbitOptions {
+            steps_per_period: orbit::steps_for(&body_p, ph.gait, &[hb], 64),
+            ..OrbitOptions::default()
+        };
+        let coarse = branch::continue_branch(&body_p, ph.gait, &opts);
+        let reference = branch::continue_branch_with(&body_p, ph.gait, &opts, &fine);
+        match (&coarse, &reference) {
+            (Ok(a), Ok(b)) => {
+                found += 1;
+                let d0 = orbit::distance(&a.orbit.y0, &b.orbit.y0, ph.gait.omega, body.params.b);
+                let rel = (a.orbit.max_abs - b.orbit.max_abs).abs() / b.orbit.max_abs;
+                eprintln!(
+                    "C_psi {c_psi} ({d:.4}, {e:.4}): max|mult| {:.6} vs {:.6}, y0 {d0:.1e}",
+                    a.orbit.max_abs, b.orbit.max_abs
+                );
+                assert!(d0 < 1e-6 && rel < 1e-6, "({d}, {e}): {d0:e}, {rel:e}");
+            }
+            (Err(_), Err(_)) => eprintln!("C_psi {c_psi} ({d:.4}, {e:.4}): no branch either way"),
+            _ => panic!(
+                "C_psi {c_psi} ({d}, {e}): default {:?} vs fine {:?}",
+                coarse.as_ref().map(|b| b.orbit.max_abs),
+                reference.as_ref().map(|b| b.orbit.max_abs)
+            ),
+        }
+    }
+    assert!(found >= 5, "{found}");
+}

@@ -15,10 +15,18 @@
 //! - corrector: Newton shooting, at most [`CORRECTOR_NEWTON`] iterations to a residual of
 //!   [`CORRECTOR_TOLERANCE`], accepted only when it
 //!   ends within [`JUMP`] times the predictor's step plus [`JUMP_ABS`] of the prediction (it
-//!   did not jump to another orbit);
-//! - step: 1/4 at first, doubled after an accepted step (at most 1/2), halved when rejected
-//!   or when the prediction moves y(0) by more than [`MAX_PREDICTION`] (nondimensional), down
-//!   to [`MIN_STEP`].
+//!   did not jump to another orbit). Few iterations on purpose: a corrector that needs more
+//!   started far from the branch (the branch bends within the step), and where it bends
+//!   towards a fold a long step can converge to a nearby orbit of another branch that the
+//!   distance test cannot tell apart; the step is halved instead;
+//! - step ([`Continuation`]): 1/4 at first, doubled after an accepted step (at most 1/2),
+//!   halved when rejected or when the prediction moves y(0) by more than [`MAX_PREDICTION`]
+//!   (nondimensional), down to [`MIN_STEP`].
+//!
+//! The result does not depend on the step sizes: on the default 20 x 10 grids of the default
+//! body and of C_psi = 0.05 the orbit is the one a continuation with steps of 1/256 to 1/64
+//! finds, at every point but one (which capsizes either way; a test checks the points next to
+//! folds, where longer steps jumped).
 //!
 //! Where the continuation cannot pass some s < 1 (a fold: a multiplier through +1, a
 //! saddle-node of the branch) there is no upright branch at this gait (the motion continued
@@ -37,7 +45,7 @@ use crate::model::limit_cycle::Gait;
 use nalgebra::{Complex, Matrix4, Vector4};
 
 /// Newton iterations of one corrector.
-pub const CORRECTOR_NEWTON: usize = 8;
+pub const CORRECTOR_NEWTON: usize = 3;
 /// Residual (SI units) at which a corrector before s = 1 stops (the final orbit is refined to
 /// the full tolerance by [`orbit::solve`]).
 pub const CORRECTOR_TOLERANCE: f64 = 1e-6;
@@ -51,7 +59,7 @@ pub const JUMP_ABS: f64 = 0.05;
 /// Largest nondimensional change of y(0) that a predictor step may make.
 pub const MAX_PREDICTION: f64 = 0.5;
 /// Smallest step in s.
-pub const MIN_STEP: f64 = 1.0 / 128.0;
+pub const MIN_STEP: f64 = 1.0 / 1024.0;
 
 /// The tangent dy(0)/dA of the branch at an orbit (variational period `v` from its y0):
 /// (I - Phi) dy0/dA = dy(T)/dA. None where I - Phi is singular (a fold).
@@ -91,6 +99,24 @@ pub fn upright_branch(
     continue_branch(body, gait, opts).map(|b| b.orbit)
 }
 
+/// The steps in s of the continuation (see the module doc).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Continuation {
+    /// The first step from rest.
+    pub first_step: f64,
+    /// The longest step.
+    pub max_step: f64,
+}
+
+impl Default for Continuation {
+    fn default() -> Self {
+        Self {
+            first_step: 0.25,
+            max_step: 0.5,
+        }
+    }
+}
+
 /// The upright branch and the step count its continuation used.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Branch {
@@ -103,6 +129,16 @@ pub struct Branch {
 
 /// [`upright_branch`], with the continuation's step count.
 pub fn continue_branch(body: &Body, gait: Gait, opts: &OrbitOptions) -> Result<Branch, OrbitError> {
+    continue_branch_with(body, gait, opts, &Continuation::default())
+}
+
+/// [`continue_branch`] with other steps in s (the same branch; for tests of that).
+pub fn continue_branch_with(
+    body: &Body,
+    gait: Gait,
+    opts: &OrbitOptions,
+    steps_in_s: &Continuation,
+) -> Result<Branch, OrbitError> {
     orbit::check_inputs(gait, opts)?;
     let (omega, b) = (gait.omega, body.params.b);
     let steps = orbit::steps_for(body, gait, &[], opts.steps_per_period);
@@ -120,7 +156,7 @@ pub fn continue_branch(body: &Body, gait: Gait, opts: &OrbitOptions) -> Result<B
     let mut y: State = [0.0; 4];
     let mut dyda = tangent_at_rest(body, omega).ok_or(fail(0.0, f64::INFINITY))?;
     let mut last_v = None;
-    let mut ds: f64 = 0.25;
+    let mut ds: f64 = steps_in_s.first_step;
     let mut budget = orbit::MAX_PERIODS_INTEGRATED;
     let corrector = OrbitOptions {
         max_newton: CORRECTOR_NEWTON,
@@ -148,7 +184,7 @@ pub fn continue_branch(body: &Body, gait: Gait, opts: &OrbitOptions) -> Result<B
                 None if s >= 1.0 => {}
                 None => return Err(fail(s, run.at.r)),
             }
-            ds = (2.0 * ds).min(0.5);
+            ds = (2.0 * ds).min(steps_in_s.max_step);
         } else {
             if next >= 1.0 {
                 best_r = best_r.min(run.at.r);

@@ -532,7 +532,8 @@ fn newton_from(
             return run(y, v, r, it + 1, ok);
         }
     }
-    let ok = r < ACCEPT_RESIDUAL && monodromy_finite(&v);
+    // The last update's residual counts like the others (below the tolerance: converged).
+    let ok = r < opts.tolerance.max(ACCEPT_RESIDUAL) && monodromy_finite(&v);
     run(y, v, r, opts.max_newton, ok)
 }
 

@@ -8,7 +8,10 @@
 //!
 //! 1. the upright branch (continuation from the small-forcing limit);
 //! 2. the motion settled from the upright gait ([`super::settle`]): its last Poincare iterate
-//!    where it settled (`periodic`) or did not settle (`not-settled`; nothing where it capsized);
+//!    where it settled (`periodic`) or did not settle (`not-settled`); where it capsized,
+//!    where the motion followed on past pi/2 settled ([`super::settle::after_capsize`]; its
+//!    orbit is not `reached`: the body lay on its side on the way), else the iterate y(kT)
+//!    that began the period in which it passed pi/2;
 //! 3. the harmonic-balance gait with the linear forced roll ([`orbit::harmonic_start`]);
 //! 4. the mirror image ([`orbit::mirror`]: psi -> -psi with half a period's shift, a symmetry of
 //!    `eq:full`) of every orbit found by 1-3.
@@ -182,7 +185,7 @@ pub fn collect(
     if let Some(o) = branch {
         set.insert(o.clone(), Start::Branch, omega, b);
     }
-    if let Some(s) = settled.filter(|s| s.class != SettledClass::Capsized) {
+    if let Some(s) = settled {
         let found = if s.same_orbit {
             branch.cloned()
         } else {

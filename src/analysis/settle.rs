@@ -73,8 +73,45 @@ pub struct Settled {
     /// Periods integrated.
     pub periods: usize,
     /// The last Poincare iterate y(kT) (periodic: on the periodic motion; not settled: where
-    /// the motion was after [`MAX_PERIODS`]; capsized: where it passed pi/2).
+    /// the motion was after [`MAX_PERIODS`]; capsized: where the motion followed on settled
+    /// (`after_capsize`), else at the start of the period in which it passed pi/2).
     pub last: State,
+    /// Capsized, and the motion followed on past pi/2 ([`after_capsize`]) settled: `last` is
+    /// on where it went.
+    pub after_capsize: bool,
+}
+
+/// Periods a capsized motion is followed on, while |psi| < pi ([`after_capsize`]).
+pub const AFTER_CAPSIZE_PERIODS: usize = 40;
+/// Scaled |y_k - y_{k-1}| below which the motion followed after a capsize counts as settled
+/// (a start for Newton, which refines it).
+pub const AFTER_CAPSIZE_CONVERGED: f64 = 1e-4;
+
+/// Where a capsized motion goes: whole periods from the Poincare iterate `start` (at t = 0),
+/// at most [`AFTER_CAPSIZE_PERIODS`], while |psi| < pi (the body on its side, not upside
+/// down); the iterate where the map converged to [`AFTER_CAPSIZE_CONVERGED`], if it did. Past
+/// pi/2 `eq:full` still holds (the hull model does not, which is why the motion counts as
+/// capsized), so this only finds a start for the orbit set: an orbit that rolls past pi/2 and
+/// that the motion from the upright gait ends on.
+pub fn after_capsize(body: &Body, gait: Gait, start: State, steps: usize) -> Option<State> {
+    let steps = steps.max(8);
+    let dt = TAU / gait.omega / steps as f64;
+    let mut forcing = full::StageForcing::new(gait.omega, dt);
+    let mut f = |i: usize, t: f64, y: &State| full::field_forced(body, gait, forcing.at(i, t), y);
+    let mut y = start;
+    for _ in 0..AFTER_CAPSIZE_PERIODS {
+        let prev = y;
+        for n in 0..steps {
+            y = rk8_step_staged(&mut f, n as f64 * dt, &y, dt);
+            if !(y[PSI].abs() < std::f64::consts::PI) {
+                return None;
+            }
+        }
+        if distance(&y, &prev, gait.omega, body.params.b) < AFTER_CAPSIZE_CONVERGED {
+            return Some(y);
+        }
+    }
+    None
 }
 
 /// Integrate whole periods from `start` (at t = 0) with `steps` steps per period (the order-8
@@ -108,12 +145,17 @@ pub fn settle(
             let a = y[PSI].abs();
             if a > FRAC_PI_2 || a.is_nan() {
                 // Passed pi/2 (or the motion blew up to non-finite values).
+                let on = a
+                    .is_finite()
+                    .then(|| after_capsize(body, gait, prev, steps));
+                let on = on.flatten();
                 return Settled {
                     class: SettledClass::Capsized,
                     max_abs_psi: if a.is_finite() { a } else { FRAC_PI_2 },
                     same_orbit: false,
                     periods: k,
-                    last: y,
+                    last: on.unwrap_or(prev),
+                    after_capsize: on.is_some(),
                 };
             }
             peak = peak.max(a);
@@ -131,6 +173,7 @@ pub fn settle(
                 same_orbit: true,
                 periods: k,
                 last: y,
+                after_capsize: false,
             };
         }
         if distance(&y, &prev, gait.omega, b) < CONVERGED {
@@ -142,6 +185,7 @@ pub fn settle(
                 same_orbit: orbit.is_some_and(|o| on_orbit(&y, o)),
                 periods: k,
                 last: y,
+                after_capsize: false,
             };
         }
     }
@@ -151,5 +195,6 @@ pub fn settle(
         same_orbit: false,
         periods: MAX_PERIODS,
         last: y,
+        after_capsize: false,
     }
 }
