@@ -103,7 +103,8 @@ pub fn after_capsize(body: &Body, gait: Gait, start: State, steps: usize) -> Opt
         let prev = y;
         for n in 0..steps {
             y = rk8_step_staged(&mut f, n as f64 * dt, &y, dt);
-            if !(y[PSI].abs() < std::f64::consts::PI) {
+            let a = y[PSI].abs();
+            if a >= std::f64::consts::PI || a.is_nan() {
                 return None;
             }
         }
