@@ -1,6 +1,7 @@
 //! `preset::save` is safe: it never writes through a planted temp-file symlink, keeps the
 //! permissions of a file it replaces, replaces nothing but a regular file (`save --out FIFO
-//! --force` and onto a device exit 1 naming the file type), and leaves no temp file behind on
+//! --force` and `--out DEV --force` exit 1 naming the file type, never skipped: a device node of
+//! our own as root, /dev/null otherwise), and leaves no temp file behind on
 //! success, on error (EFBIG under a file-size limit) or when SIGTERM/SIGINT/SIGHUP ends it.
 #![cfg(unix)]
 
@@ -195,43 +196,75 @@ fn save_onto_a_fifo_exits_1_naming_the_file_type_and_keeps_it() {
     );
 }
 
+/// Major/minor numbers of a character device (`st_rdev`); panics unless `p` is one.
+fn char_device_numbers(p: &Path) -> u64 {
+    use std::os::unix::fs::MetadataExt;
+    assert!(
+        is_char_device(p),
+        "{} is not a character device",
+        p.display()
+    );
+    std::fs::symlink_metadata(p).unwrap().rdev()
+}
+
 #[test]
 fn save_onto_a_character_device_is_refused() {
-    // /dev/null itself is only checked, through the library and without --force (so that even
-    // a broken check could not replace it: persist_noclobber never replaces).
+    // /dev/null through the library and without --force (persist_noclobber never replaces).
     let e = preset::save(&Scenario::default(), Path::new("/dev/null"), false).unwrap_err();
     assert!(
         matches!(&e, PresetError::NotRegular { kind, .. } if kind == "a character device"),
         "{e}"
     );
-    assert!(is_char_device(Path::new("/dev/null")));
-    // With --force through the binary: a device node of our own (the null device's numbers)
-    // when this user may make one (root), and a symbolic link to /dev/null (whose check runs
-    // before anything is written: the link is refused, not followed to its target).
+    let null_rdev = char_device_numbers(Path::new("/dev/null"));
+    // `save --out DEV --force` through the binary, never skipped. As root, onto a device node of
+    // our own in a temporary directory (a copy of /dev/null's numbers), so that a broken check
+    // could replace only that node. Unprivileged (or where mknod is refused even to root), onto
+    // /dev/null itself: the refusal comes before anything is written, and a user who may not
+    // write /dev could not replace it anyway.
     let dir = tempfile::tempdir().unwrap();
     let node = dir.path().join("null");
-    let c = std::ffi::CString::new(node.to_str().unwrap()).unwrap();
-    let made = unsafe { libc::mknod(c.as_ptr(), libc::S_IFCHR | 0o666, libc::makedev(1, 3)) } == 0;
-    if made {
-        let o = save_cli(&node, true);
-        assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
-        assert!(
-            stderr(&o).contains("null is a character device, not a regular file"),
-            "{}",
-            stderr(&o)
-        );
-        assert!(is_char_device(&node));
+    let root = unsafe { libc::geteuid() } == 0;
+    let made = root && {
+        let c = std::ffi::CString::new(node.to_str().unwrap()).unwrap();
+        let r = unsafe { libc::mknod(c.as_ptr(), libc::S_IFCHR | 0o666, null_rdev as libc::dev_t) };
+        if r != 0 {
+            eprintln!(
+                "root, but mknod failed ({}): checking --force onto /dev/null",
+                std::io::Error::last_os_error()
+            );
+        }
+        r == 0
+    };
+    let target = if made {
+        node.as_path()
     } else {
-        eprintln!("mknod not permitted here: the device node case is checked via /dev/null only");
-    }
-    let o = save_cli(Path::new("/dev/null"), false);
-    assert_eq!(o.status.code(), Some(1));
-    assert!(
-        stderr(&o).contains("/dev/null is a character device"),
-        "{}",
-        stderr(&o)
+        Path::new("/dev/null")
+    };
+    eprintln!(
+        "save --out {} --force (euid root: {root})",
+        target.display()
     );
-    assert!(is_char_device(Path::new("/dev/null")));
+    for force in [true, false] {
+        let o = save_cli(target, force);
+        assert_eq!(o.status.code(), Some(1), "force {force}: {}", stderr(&o));
+        let want = format!(
+            "{} is a character device, not a regular file",
+            target.display()
+        );
+        assert!(stderr(&o).contains(&want), "force {force}: {}", stderr(&o));
+        assert_eq!(char_device_numbers(target), null_rdev, "force {force}");
+        assert_eq!(char_device_numbers(Path::new("/dev/null")), null_rdev);
+    }
+    // No temporary file left beside the node.
+    let left = names(dir.path());
+    assert_eq!(
+        left,
+        if made {
+            vec!["null".to_string()]
+        } else {
+            vec![]
+        }
+    );
 }
 
 #[test]
