@@ -1037,3 +1037,156 @@ fn cpu_seconds(pid: u32) -> f64 {
     let ticks: f64 = f[11].parse::<f64>().unwrap() + f[12].parse::<f64>().unwrap();
     ticks / 100.0
 }
+
+/// The Roll pane of a screen: its title row and the rows below it, down to its bottom border
+/// (the columns between its corners), or None when it is not shown.
+fn roll_pane(text: &str) -> Option<(String, Vec<String>)> {
+    let lines: Vec<Vec<char>> = text.lines().map(|l| l.chars().collect()).collect();
+    let (top, left) = text.lines().enumerate().find_map(|(i, l)| {
+        let at = l.find("┌ Roll psi(tau)")?;
+        Some((i, l[..at].chars().count()))
+    })?;
+    let row = &lines[top];
+    let right = left + row[left..].iter().position(|&c| c == '┐')?;
+    let cut = |l: &Vec<char>| -> String { l.get(left..=right).unwrap_or(&[]).iter().collect() };
+    let title = cut(row);
+    let mut body = Vec::new();
+    for l in &lines[top + 1..] {
+        let r = cut(l);
+        if r.starts_with('└') {
+            return Some((title, body));
+        }
+        body.push(r);
+    }
+    None
+}
+
+/// The Roll pane's rows when it shows a trajectory that is not being updated (neither
+/// "computing...", nor "(updating)" in its title, nor "no trajectory: ...").
+fn shown_trajectory(text: &str) -> Option<Vec<String>> {
+    let (title, body) = roll_pane(text)?;
+    let busy = body
+        .iter()
+        .any(|l| l.contains("computing...") || l.contains("no trajectory"));
+    (!title.contains("(updating)") && !busy).then_some(body)
+}
+
+/// The selected parameter row shows `value` (after the edit is accepted).
+fn param_shows(text: &str, field: &str, value: &str) -> bool {
+    text.lines().any(|l| {
+        l.split_once(&format!(">{field} "))
+            .is_some_and(|(_, rest)| rest.trim_start().starts_with(value))
+    })
+}
+
+/// The last compute time of the point (readout + trajectory) in the status line, ms.
+fn point_ms(text: &str) -> Option<f64> {
+    let rest = text.lines().last()?.split("point ").last()?;
+    rest.split_whitespace().next()?.parse().ok()
+}
+
+#[test]
+fn a_field_change_interrupts_a_stiff_trajectory_and_the_stale_one_is_never_shown() {
+    // The default preset (sleigh mode, C_psi = 0.01); a small chart, so that the trajectory
+    // is the session's long job. C_psi = 10 makes each trajectory seconds of CPU (within the
+    // server's budget: it is computed, not refused).
+    let (cols, rows) = (160, 45);
+    let server = Server::start(&["--set", "chart.grid=[50,25]"]);
+    let mut c = Client::spawn(&server.ssh_args(&server.key), cols, rows);
+    let settled = |c: &Client, what: &str, pred: &dyn Fn(&str) -> bool| -> String {
+        c.wait_for(LONG, |t| {
+            pred(t) && t.contains("chart done") && shown_trajectory(t).is_some()
+        })
+        .unwrap_or_else(|| panic!("{what}: {}\n{}", c.contents(), server.log_text()))
+    };
+    let first = settled(&c, "first frame", &|t| t.contains("C_psi 0.01 kg m2/s"));
+    let cheap = shown_trajectory(&first).unwrap();
+    // Select C_psi among the parameters.
+    c.send(b"\t/c_psi\r");
+    expect_text(&c, "c_psi (kg m2/s): roll viscous damping");
+    let edit = |c: &mut Client, v: &str| c.send(format!("\r\x15{v}\r").as_bytes());
+    let pid = server.child.id();
+    // Once to the end: the stiff trajectory as it is drawn, and what it costs.
+    let cpu0 = cpu_seconds(pid);
+    edit(&mut c, "10");
+    let stiff_text = settled(&c, "stiff", &|t| {
+        t.contains("C_psi 10 kg m2/s") && param_shows(t, "c_psi", "10 kg")
+    });
+    let stiff = shown_trajectory(&stiff_text).unwrap();
+    let stiff_ms = point_ms(&stiff_text).unwrap_or(f64::NAN);
+    let stiff_cpu = cpu_seconds(pid) - cpu0;
+    assert_ne!(
+        stiff, cheap,
+        "the two trajectories look alike: the test could not tell"
+    );
+    edit(&mut c, "0.01");
+    let back = settled(&c, "back", &|t| param_shows(t, "c_psi", "0.01 kg"));
+    assert_eq!(shown_trajectory(&back).unwrap(), cheap, "{back}");
+    // Now interrupt it: C_psi = 10 again, and while that trajectory runs, back to 0.01.
+    let from = c.bytes();
+    edit(&mut c, "10");
+    c.wait_for(LONG, |t| {
+        param_shows(t, "c_psi", "10 kg")
+            && roll_pane(t).is_some_and(|(title, _)| title.contains("(updating)"))
+    })
+    .unwrap_or_else(|| panic!("no stiff job: {}", c.contents()));
+    std::thread::sleep(Duration::from_millis(300));
+    let sent = Instant::now();
+    let cpu1 = cpu_seconds(pid);
+    edit(&mut c, "0.01");
+    let (answer, at) = c
+        .wait_for_at(LONG, |t| {
+            param_shows(t, "c_psi", "0.01 kg")
+                && t.contains("C_psi 0.01 kg m2/s")
+                && shown_trajectory(t).is_some()
+        })
+        .unwrap_or_else(|| panic!("no new answer: {}", c.contents()));
+    let latency = at.saturating_duration_since(sent);
+    assert_eq!(shown_trajectory(&answer).unwrap(), cheap, "{answer}");
+    // The session keeps answering: back to the chart, a cursor step.
+    let (d0, _) = readout_point(&answer).unwrap();
+    c.send(b"\tl");
+    c.wait_for(LONG, |t| readout_point(t).is_some_and(|p| p.0 > d0))
+        .unwrap_or_else(|| panic!("the cursor did not move: {}", c.contents()));
+    // Let the stiff job's time pass twice over (had it run on, it would have ended by then).
+    let hold = Duration::from_secs_f64((2.0 * stiff_ms / 1e3).clamp(2.0, 30.0));
+    std::thread::sleep(hold);
+    let end = c
+        .wait_for(LONG, |t| shown_trajectory(t).is_some())
+        .unwrap_or_else(|| panic!("{}", c.contents()));
+    assert!(readout_point(&end).is_some_and(|p| p.0 > d0), "{end}");
+    let after_cpu = cpu_seconds(pid) - cpu1;
+    // Every frame since the interrupted edit: the stiff trajectory never drawn, no failure in
+    // the pane (a cancelled job reports nothing), and before the cursor step the cheap one
+    // only (shown as the old value while the stiff job ran, then as the new answer).
+    let all = ssh::frames(&c.raw_since(0), cols, rows);
+    let since: Vec<&(usize, String)> = all.iter().filter(|(end, _)| *end > from).collect();
+    assert!(since.len() > 2, "{} frames", since.len());
+    let mut before_move = 0;
+    for (_, f) in &since {
+        let (title, body) = roll_pane(f).unwrap_or_else(|| panic!("no pane: {f}"));
+        assert_ne!(body, stiff, "a stale trajectory was drawn:\n{f}");
+        let failed =
+            |l: &String| l.contains("no trajectory") || l.to_lowercase().contains("cancel");
+        assert!(!body.iter().any(failed), "{f}");
+        if readout_point(f).is_some_and(|p| p.0 == d0) {
+            before_move += 1;
+            assert_eq!(body, cheap, "{title}\n{f}");
+        }
+    }
+    assert!(before_move > 0);
+    eprintln!(
+        "C_psi 10 -> 0.01 while the C_psi = 10 trajectory ran (it takes {stiff_ms} ms in \
+         full, server CPU {stiff_cpu:.2} s): the new trajectory shown {latency:?} after the \
+         Enter; server CPU from the Enter to the end {after_cpu:.2} s ({hold:?} idle); {} \
+         frames checked; load {}",
+        since.len(),
+        std::fs::read_to_string("/proc/loadavg")
+            .unwrap_or_default()
+            .trim()
+    );
+    c.send(b"q");
+    // Unsaved edits: q asks, q again quits.
+    c.send(b"q");
+    assert_eq!(c.wait_exit(LONG).and_then(|s| s.code()), Some(0));
+}

@@ -301,6 +301,24 @@ impl Frames {
     }
 }
 
+/// Every whole frame in `raw` (a client's bytes from its first): replayed into a fresh
+/// emulator of `cols` x `rows`, the offset just past each frame's end marker and the screen's
+/// text then. A screen read by polling can miss a frame that is soon drawn over; this sees
+/// each one (the emulator's size must be the client's throughout).
+pub fn frames(raw: &[u8], cols: u16, rows: u16) -> Vec<(usize, String)> {
+    const END: &[u8] = b"\x1b[?2026l";
+    let mut parser = vt100::Parser::new(nz(rows), nz(cols), 0);
+    let mut out = Vec::new();
+    let mut from = 0;
+    while let Some(i) = raw[from..].windows(END.len()).position(|w| w == END) {
+        let end = from + i + END.len();
+        parser.process(&raw[from..end]);
+        out.push((end, parser.screen().contents()));
+        from = end;
+    }
+    out
+}
+
 /// At most this many received bytes are kept in [`Screen::raw`].
 pub const RAW_LIMIT: usize = 8 << 20;
 
