@@ -1,5 +1,6 @@
 //! `sleigh-roll serve --allow-save DIR`: exports reach their owner. Over loopback with the
-//! system OpenSSH clients: a session exports (`e`), then `sftp` and `scp` with the same key
+//! system OpenSSH clients: a session exports (`e`), then `sftp host:FILE`, `sftp -b` and `scp`
+//! with the same key
 //! fetch the files; another key sees only its own directory; writes, `..`, absolute paths and
 //! symbolic links out are refused; an overwrite in a served session is asked about and works.
 
@@ -243,7 +244,20 @@ fn an_export_is_fetched_with_sftp_and_scp_by_its_key_and_no_other() {
     assert_eq!(fetched, std::fs::read(&svg).unwrap());
     assert!(String::from_utf8_lossy(&fetched).contains("<svg"));
 
-    // scp (SFTP underneath) as the issue writes it: host:default-chart.svg.
+    // `sftp -P PORT host:default-chart.svg` as a user types it (no batch: sftp fetches the
+    // named file into the working directory and exits 0).
+    let got = TempDir::new("sftp-get");
+    let mut args = opts(&server, &alice);
+    args.push("127.0.0.1:default-chart.svg".into());
+    let (code, out, err) = run("/usr/bin/sftp", &args, &got.0, "");
+    assert_eq!(code, Some(0), "{out}{err}");
+    assert_eq!(names(&got.0), ["default-chart.svg"]);
+    assert_eq!(
+        std::fs::read(got.0.join("default-chart.svg")).unwrap(),
+        std::fs::read(&svg).unwrap()
+    );
+
+    // scp (SFTP underneath): host:default-chart.csv.
     let mut args = opts(&server, &alice);
     args.extend(["127.0.0.1:default-chart.csv".into(), "copy.csv".into()]);
     let (code, out, err) = run("/usr/bin/scp", &args, &local.0, "");
@@ -263,6 +277,12 @@ fn an_export_is_fetched_with_sftp_and_scp_by_its_key_and_no_other() {
     let (code, _, err) = sftp(&server, &bob, &local.0, "get default-chart.svg bob.svg\n");
     assert_eq!(code, Some(1), "{err}");
     assert!(!local.0.join("bob.svg").exists());
+    let mut args = opts(&server, &bob);
+    args.push("127.0.0.1:default-chart.svg".into());
+    let bobs = TempDir::new("sftp-get-bob");
+    let (code, out, err) = run("/usr/bin/sftp", &args, &bobs.0, "");
+    assert_ne!(code, Some(0), "bob fetched alice's file: {out}{err}");
+    assert!(names(&bobs.0).is_empty(), "{:?}", names(&bobs.0));
     // Bob exports the same names: not asked about alice's files, written to his directory.
     let mut b = explorer(&server, &bob);
     let said = press_until(&mut b, b"e", "exported default-chart.csv");
