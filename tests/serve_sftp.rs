@@ -1,8 +1,8 @@
 //! `sleigh-roll serve --allow-save DIR`: exports reach their owner. Over loopback with the
 //! system OpenSSH clients: a session exports (`e`), then `sftp host:FILE`, `sftp -b` and `scp`
-//! with the same key
-//! fetch the files; another key sees only its own directory; writes, `..`, absolute paths and
-//! symbolic links out are refused; an overwrite in a served session is asked about and works.
+//! with the same key fetch the files; another key sees only its own directory; writes, `..`,
+//! absolute paths and symbolic links out are refused; an overwrite in a served session is
+//! asked about and works.
 
 #[path = "support/ssh.rs"]
 mod ssh;
