@@ -2,31 +2,11 @@
 //! against independent references (Mathieu asymptotics, Abel's identity, the library itself for
 //! pass-through), both spellings of negative numbers.
 
+#[path = "support/cli.rs"]
+mod cli;
+
+use cli::{json, num, run};
 use serde_json::Value;
-use std::process::{Command, Output};
-
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sleigh-roll"))
-        .args(args)
-        .output()
-        .expect("run sleigh-roll")
-}
-
-fn json(args: &[&str]) -> Value {
-    let o = run(args);
-    assert!(
-        o.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    serde_json::from_slice(&o.stdout).unwrap_or_else(|e| panic!("{args:?}: {e}"))
-}
-
-fn num(v: &Value, key: &str) -> f64 {
-    v[key]
-        .as_f64()
-        .unwrap_or_else(|| panic!("{key} missing in {v}"))
-}
 
 #[test]
 fn limit_cycle_prints_every_contract_key_and_matches_the_library() {

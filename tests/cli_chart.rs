@@ -1,24 +1,10 @@
 //! `chart --shard K/N --no-header`: the shards, concatenated in order, are the unsharded CSV
 //! byte for byte; bad shards are usage errors.
 
-use std::process::{Command, Output};
+#[path = "support/cli.rs"]
+mod cli;
 
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sleigh-roll"))
-        .args(args)
-        .output()
-        .expect("run sleigh-roll")
-}
-
-fn ok(args: &[&str]) -> Vec<u8> {
-    let o = run(args);
-    assert!(
-        o.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    o.stdout
-}
+use cli::{csv, ok, ok_text, run};
 
 fn concatenated_shards(base: &[&str], n: usize) -> Vec<u8> {
     let mut all = Vec::new();
@@ -101,19 +87,9 @@ fn bad_shards_are_usage_errors() {
     }
 }
 
-fn rows(csv: &[u8]) -> (String, Vec<Vec<String>>) {
-    let text = String::from_utf8(csv.to_vec()).unwrap();
-    let mut lines = text.lines();
-    let header = lines.next().unwrap().to_string();
-    let rows = lines
-        .map(|l| l.split(',').map(str::to_string).collect())
-        .collect();
-    (header, rows)
-}
-
 #[test]
 fn the_gait_plane_chart_agrees_with_floquet_at_every_point() {
-    let csv = ok(&[
+    let text = ok_text(&[
         "chart",
         "--x",
         "amplitude:0.05:1",
@@ -122,7 +98,7 @@ fn the_gait_plane_chart_agrees_with_floquet_at_every_point() {
         "--grid",
         "20x10",
     ]);
-    let (header, rows) = rows(&csv);
+    let (header, rows) = csv(&text);
     assert_eq!(header, "amplitude,omega,max_abs,class");
     assert_eq!(rows.len(), 200);
     let mut classes = std::collections::BTreeSet::new();
@@ -154,7 +130,7 @@ fn the_gait_plane_chart_agrees_with_floquet_at_every_point() {
 #[test]
 fn a_body_field_against_epsilon_matches_the_preset_with_that_field_set() {
     // y = body.c_psi: each row equals floquet at (cursor delta, epsilon) with --set body.c_psi.
-    let csv = ok(&[
+    let text = ok_text(&[
         "chart",
         "--x",
         "epsilon:0:0.6",
@@ -165,7 +141,7 @@ fn a_body_field_against_epsilon_matches_the_preset_with_that_field_set() {
         "--set",
         "cursor.delta=0.25",
     ]);
-    let (header, rows) = rows(&csv);
+    let (header, rows) = csv(&text);
     assert_eq!(header, "epsilon,body.c_psi,max_abs,class");
     assert_eq!(rows.len(), 12);
     for r in &rows {
@@ -185,12 +161,8 @@ fn a_body_field_against_epsilon_matches_the_preset_with_that_field_set() {
         assert!((m - want).abs() <= 1e-9 * want.max(1.0), "{r:?} vs {want}");
     }
     // Default axes: the header is unchanged.
-    let (header, _) = rows_of(&["chart", "--grid", "3x3"]);
+    let (header, _) = csv(&ok_text(&["chart", "--grid", "3x3"]));
     assert_eq!(header, "delta,epsilon,max_abs,class");
-}
-
-fn rows_of(args: &[&str]) -> (String, Vec<Vec<String>>) {
-    rows(&ok(args))
 }
 
 #[test]

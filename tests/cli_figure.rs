@@ -2,15 +2,12 @@
 //! and a colour bar, and a PNG that decodes at the requested size; trajectory and figure-8
 //! figures; the SVG structure of a small chart (snapshot); bad requests.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+#[path = "support/cli.rs"]
+mod cli;
 
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sleigh-roll"))
-        .args(args)
-        .output()
-        .expect("run sleigh-roll")
-}
+use cli::run;
+use std::path::{Path, PathBuf};
+use std::process::Command;
 
 fn tmp_dir(tag: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("sleigh-roll-figure-{tag}-{}", std::process::id()));

@@ -1,5 +1,9 @@
 //! `sleigh-roll floquet --model full`: the JSON contract of issue 11, checked against the library.
 
+#[path = "support/cli.rs"]
+mod cli;
+
+use cli::{json, number, run};
 use sleigh_roll::analysis::full_floquet::{FullOptions, analyse};
 use sleigh_roll::analysis::hill::HillEquation;
 use sleigh_roll::analysis::source::PointEquation;
@@ -7,14 +11,6 @@ use sleigh_roll::model::body::{Body, BodyParams};
 use sleigh_roll::model::full;
 use sleigh_roll::model::inverse;
 use sleigh_roll::model::limit_cycle::Gait;
-use std::process::{Command, Output};
-
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sleigh-roll"))
-        .args(args)
-        .output()
-        .expect("run sleigh-roll")
-}
 
 #[test]
 fn floquet_model_full_prints_the_contract_keys() {
@@ -122,7 +118,7 @@ fn floquet_model_full_lists_coexisting_orbits_and_refuses_a_verdict_past_capsize
         let found = list
             .iter()
             .filter(|o| o["class"] == "stable")
-            .map(|o| num(&o["max_abs"]))
+            .map(|o| number(&o["max_abs"]))
             .any(|m| (m - stable).abs() < 1e-3);
         assert!(
             found,
@@ -143,7 +139,7 @@ fn floquet_model_full_lists_coexisting_orbits_and_refuses_a_verdict_past_capsize
     let (v, list) = orbits("0.18421052631578946", "0.1111111111111111");
     assert!(
         list.iter()
-            .any(|o| o["class"] == "unstable-T" && (num(&o["max_abs"]) - 1.5149).abs() < 1e-3),
+            .any(|o| o["class"] == "unstable-T" && (number(&o["max_abs"]) - 1.5149).abs() < 1e-3),
         "{v}"
     );
     // (-0.25, 0.7778): a tumbling orbit (max |psi| 16.27 rad) is listed, not upright, and the
@@ -152,13 +148,13 @@ fn floquet_model_full_lists_coexisting_orbits_and_refuses_a_verdict_past_capsize
     assert_eq!(v["agreement"], "capsizes", "{v}");
     let tumbling = list
         .iter()
-        .find(|o| (num(&o["max_abs_psi"]) - 16.27).abs() < 0.01)
+        .find(|o| (number(&o["max_abs_psi"]) - 16.27).abs() < 0.01)
         .unwrap_or_else(|| panic!("{v}"));
     assert_eq!(tumbling["upright"], false);
     for o in &list {
         assert_eq!(
             o["upright"],
-            num(&o["max_abs_psi"]) < std::f64::consts::FRAC_PI_2
+            number(&o["max_abs_psi"]) < std::f64::consts::FRAC_PI_2
         );
     }
 }
@@ -179,9 +175,9 @@ fn floquet_model_full_strong_roll_damping_point_is_answered() {
         "1.55",
     ]);
     assert_eq!(v["class"], "stable", "{v}");
-    assert!((num(&v["max_abs"]) - 0.98426).abs() < 1e-5, "{v}");
+    assert!((number(&v["max_abs"]) - 0.98426).abs() < 1e-5, "{v}");
     assert!(
-        (num(&v["orbit"]["max_abs_psi"]) - 0.0682).abs() < 1e-4,
+        (number(&v["orbit"]["max_abs_psi"]) - 0.0682).abs() < 1e-4,
         "{v}"
     );
     let r = json(&[
@@ -195,7 +191,7 @@ fn floquet_model_full_strong_roll_damping_point_is_answered() {
     ]);
     assert_eq!(v["reduced"]["max_abs"], r["max_abs"]);
     assert_eq!(r["class"], "stable");
-    assert!((num(&r["max_abs"]) - 0.99437).abs() < 1e-5, "{r}");
+    assert!((number(&r["max_abs"]) - 0.99437).abs() < 1e-5, "{r}");
     assert_eq!(v["agreement"], "both-stable");
 }
 
@@ -210,20 +206,6 @@ fn floquet_model_full_refuses_hill_mode_and_keeps_the_reduced_default() {
     assert_eq!(reduced.stdout, explicit.stdout);
     let bad = run(&["floquet", "--model", "fulll"]);
     assert_eq!(bad.status.code(), Some(2));
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let o = run(args);
-    assert!(
-        o.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    serde_json::from_slice(&o.stdout).unwrap()
-}
-
-fn num(v: &serde_json::Value) -> f64 {
-    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
 }
 
 /// Classical RK4 on eq:full with `n` steps over [0, T], independent of the library's
@@ -282,11 +264,11 @@ fn floquet_model_full_json_is_a_periodic_orbit_and_obeys_liouville() {
         "--set",
         "body.c_psi=0.002",
     ]);
-    assert_eq!(num(&v["amplitude"]), 0.1);
-    assert_eq!(num(&v["omega"]), 2.5);
-    assert!((num(&v["period"]) - std::f64::consts::TAU / 2.5).abs() < 1e-15);
-    assert!(num(&v["orbit"]["residual"]) < 1e-10);
-    let y0: [f64; 4] = std::array::from_fn(|i| num(&v["orbit"]["y0"][i]));
+    assert_eq!(number(&v["amplitude"]), 0.1);
+    assert_eq!(number(&v["omega"]), 2.5);
+    assert!((number(&v["period"]) - std::f64::consts::TAU / 2.5).abs() < 1e-15);
+    assert!(number(&v["orbit"]["residual"]) < 1e-10);
+    let y0: [f64; 4] = std::array::from_fn(|i| number(&v["orbit"]["y0"][i]));
     let body = Body::new(BodyParams {
         c_theta: 0.003,
         c_psi: 0.002,
@@ -303,13 +285,13 @@ fn floquet_model_full_json_is_a_periodic_orbit_and_obeys_liouville() {
     let back = (0..4).fold(0.0f64, |m, i| m.max((end[i] - y0[i]).abs()));
     eprintln!("|y(T) - y0| with 8192 steps: {back:e}; int tr J = {trace_integral}");
     assert!(back < 1e-6, "{back:e}");
-    assert!((max_psi - num(&v["orbit"]["max_abs_psi"])).abs() < 1e-4);
+    assert!((max_psi - number(&v["orbit"]["max_abs_psi"])).abs() < 1e-4);
     // Liouville: the product of the multipliers is det Phi(T) = exp(int_0^T tr J dt).
     let m = v["multipliers"].as_array().unwrap();
     assert_eq!(m.len(), 4);
     let (mut re, mut im) = (1.0, 0.0);
     for z in m {
-        let (a, b) = (num(&z["re"]), num(&z["im"]));
+        let (a, b) = (number(&z["re"]), number(&z["im"]));
         (re, im) = (re * a - im * b, re * b + im * a);
     }
     let det = trace_integral.exp();
@@ -320,10 +302,10 @@ fn floquet_model_full_json_is_a_periodic_orbit_and_obeys_liouville() {
     // max_abs is the largest modulus, and the list is sorted by modulus.
     let mods: Vec<f64> = m
         .iter()
-        .map(|z| num(&z["re"]).hypot(num(&z["im"])))
+        .map(|z| number(&z["re"]).hypot(number(&z["im"])))
         .collect();
     assert!(mods.windows(2).all(|w| w[0] >= w[1]), "{mods:?}");
-    assert_eq!(num(&v["max_abs"]), mods[0]);
+    assert_eq!(number(&v["max_abs"]), mods[0]);
     let class = v["class"].as_str().unwrap();
     assert_eq!(class.starts_with("unstable"), mods[0] > 1.0, "{class}");
 }
@@ -454,7 +436,7 @@ fn chart_full_layers_match_floquet_model_full() {
         assert_eq!(r[4], f["class"].as_str().unwrap(), "{r:?}");
         // serde_json's float parsing may be 1 ulp off the shortest round-trip text.
         let same = |a: &str, b: &serde_json::Value| {
-            let (a, b) = (a.parse::<f64>().unwrap(), num(b));
+            let (a, b) = (a.parse::<f64>().unwrap(), number(b));
             (a - b).abs() <= 4.0 * f64::EPSILON * a.abs()
         };
         if r[4] != "no-orbit" {

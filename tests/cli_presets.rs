@@ -1,21 +1,9 @@
 //! The binary's `presets`, `save` and `--help`, and how it reports bad input (stderr, exit code).
 
-use std::process::{Command, Output};
+#[path = "support/cli.rs"]
+mod cli;
 
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sleigh-roll"))
-        .args(args)
-        .output()
-        .expect("run sleigh-roll")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8(o.stdout.clone()).unwrap()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8(o.stderr.clone()).unwrap()
-}
+use cli::{run, stderr, stdout};
 
 #[test]
 fn presets_lists_every_builtin_with_a_description() {

@@ -1,24 +1,10 @@
 //! The reduced-model subcommands from outside: negative numbers in every spelling, the
 //! forcing layer at its pole, `render --color always`.
 
-use std::process::{Command, Output};
+#[path = "support/cli.rs"]
+mod cli;
 
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sleigh-roll"))
-        .args(args)
-        .output()
-        .expect("run sleigh-roll")
-}
-
-fn ok(args: &[&str]) -> String {
-    let o = run(args);
-    assert!(
-        o.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    String::from_utf8(o.stdout).unwrap()
-}
+use cli::{fails, ok_text, run};
 
 #[test]
 fn negative_numbers_in_exponent_and_leading_dot_form_are_values() {
@@ -56,15 +42,15 @@ fn negative_numbers_in_exponent_and_leading_dot_form_are_values() {
         ],
     ];
     for args in cases {
-        let spaced = ok(args);
+        let spaced = ok_text(args);
         let n = args.len();
         let joined = format!("{}={}", args[n - 2], args[n - 1]);
         let mut eq: Vec<&str> = args[..n - 2].to_vec();
         eq.push(&joined);
-        assert_eq!(spaced, ok(&eq), "{args:?}");
+        assert_eq!(spaced, ok_text(&eq), "{args:?}");
     }
     // The value really arrived: psi(0) = -0.01 is the first row of the trajectory.
-    let csv = ok(&[
+    let csv = ok_text(&[
         "simulate",
         "--mode",
         "hill",
@@ -76,7 +62,7 @@ fn negative_numbers_in_exponent_and_leading_dot_form_are_values() {
     let first: Vec<&str> = csv.lines().nth(1).unwrap().split(',').collect();
     assert_eq!((first[0], first[1]), ("0", "-0.01"), "{csv:.200}");
     // xi0 = -0.5: det M = exp(pi) by Abel's identity.
-    let j = ok(&[
+    let j = ok_text(&[
         "floquet", "--mode", "hill", "--delta", "1", "--xi0", "-5e-1",
     ]);
     let v: serde_json::Value = serde_json::from_str(&j).unwrap();
@@ -106,7 +92,7 @@ fn negative_numbers_in_exponent_and_leading_dot_form_are_values() {
 fn the_forcing_layer_is_empty_at_the_pole() {
     // Sleigh mode: the inverse map's delta at the grid's 0.25 is a few ulps off 1/4, where
     // |C1 / (4 delta - 1)| printed 2.4e16; the layer is empty there and finite beside it.
-    let csv = ok(&[
+    let csv = ok_text(&[
         "chart",
         "--preset",
         "fig7-forcing-coefficient",
@@ -132,15 +118,15 @@ fn the_forcing_layer_is_empty_at_the_pole() {
 
 #[test]
 fn render_color_always_prints_sgr_colours() {
-    let plain = ok(&["render", "--size", "80x24"]);
+    let plain = ok_text(&["render", "--size", "80x24"]);
     assert!(!plain.contains('\x1b'), "{plain:.200}");
-    let coloured = ok(&["render", "--size", "80x24", "--color", "always"]);
+    let coloured = ok_text(&["render", "--size", "80x24", "--color", "always"]);
     // SGR sequences with foreground colours (31 red for the unstable-T heat in the default
     // theme, 36 cyan frame; theme okabe-ito draws the figures' palette, tests/tui_tmux.rs).
     assert!(coloured.contains("\x1b[0;31;"), "{coloured:.300}");
     assert!(coloured.contains("\x1b[0;36;"), "{coloured:.300}");
     assert!(coloured.lines().all(|l| l.ends_with("\x1b[0m")));
-    let never = ok(&[
+    let never = ok_text(&[
         "render",
         "--size",
         "80x24",
@@ -149,14 +135,6 @@ fn render_color_always_prints_sgr_colours() {
         "--no-color",
     ]);
     assert!(!never.contains('\x1b'));
-}
-
-fn fails(args: &[&str]) -> (Option<i32>, String) {
-    let o = run(args);
-    (
-        o.status.code(),
-        String::from_utf8_lossy(&o.stderr).into_owned(),
-    )
 }
 
 #[test]
@@ -192,7 +170,7 @@ fn over_budget_requests_are_refused_naming_the_knob() {
 fn simulate_prints_tiny_numbers_with_an_exponent() {
     // A roll from psi0 = 1e-300: the plain decimal of such numbers has hundreds of digits
     // (664 MB of output at the row cap); shortest round-trip with an exponent keeps rows short.
-    let csv = ok(&[
+    let csv = ok_text(&[
         "simulate",
         "--mode",
         "hill",

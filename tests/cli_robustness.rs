@@ -2,22 +2,10 @@
 //! non-finite number in any output (class `overflow`), bounded inputs refused with the cap,
 //! located errors.
 
-use std::process::{Command, Output};
+#[path = "support/cli.rs"]
+mod cli;
 
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sleigh-roll"))
-        .args(args)
-        .output()
-        .expect("run sleigh-roll")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
+use cli::{run, stderr, stdout};
 
 /// Exit code of `args`, with its stderr for the failure message.
 fn code(args: &[&str]) -> (i32, String) {

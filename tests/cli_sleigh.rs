@@ -2,50 +2,15 @@
 //! JSON keys and CSV headers of the contract, the inverse/forward round trip, the `unreachable`
 //! message and exit code, and CSV values against the library called directly.
 
-use serde_json::Value;
+#[path = "support/cli.rs"]
+mod cli;
+
+use cli::{csv, json, num, ok_text, run};
 use sleigh_roll::analysis::curves::transition_curves;
 use sleigh_roll::analysis::floquet::floquet;
 use sleigh_roll::analysis::hill::HillEquation;
 use sleigh_roll::analysis::response::{ResponseModel, simulate};
 use sleigh_roll::analysis::source::EquationSource;
-use std::process::{Command, Output};
-
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sleigh-roll"))
-        .args(args)
-        .output()
-        .expect("run sleigh-roll")
-}
-
-fn stdout(args: &[&str]) -> String {
-    let o = run(args);
-    assert!(
-        o.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    String::from_utf8(o.stdout).unwrap()
-}
-
-fn json(args: &[&str]) -> Value {
-    serde_json::from_str(&stdout(args)).unwrap_or_else(|e| panic!("{args:?}: {e}"))
-}
-
-fn num(v: &Value, key: &str) -> f64 {
-    v[key]
-        .as_f64()
-        .unwrap_or_else(|| panic!("{key} missing in {v}"))
-}
-
-/// Header and rows of a CSV text.
-fn csv(text: &str) -> (String, Vec<Vec<String>>) {
-    let mut lines = text.lines();
-    let header = lines.next().expect("a header").to_string();
-    let rows = lines
-        .map(|l| l.split(',').map(str::to_string).collect())
-        .collect();
-    (header, rows)
-}
 
 fn f(s: &str) -> f64 {
     s.parse().unwrap_or_else(|e| panic!("{s:?}: {e}"))
@@ -220,7 +185,7 @@ fn chart_csv_is_row_major_with_layer_columns_and_matches_floquet() {
     ] {
         let mut args = vec!["chart", "--mode", "hill", "--grid", "12x5", "--xi0", "0.05"];
         args.extend_from_slice(window);
-        let (header, rows) = csv(&stdout(&args));
+        let (header, rows) = csv(&ok_text(&args));
         assert_eq!(header, "delta,epsilon,max_abs,class");
         assert_eq!(rows.len(), 60);
         for (idx, r) in rows.iter().enumerate() {
@@ -313,7 +278,7 @@ fn chart_rejects_a_bad_window_with_the_field() {
 
 #[test]
 fn curves_csv_matches_the_library() {
-    let out = stdout(&[
+    let out = ok_text(&[
         "curves",
         "--mode",
         "hill",
@@ -344,7 +309,7 @@ fn curves_csv_matches_the_library() {
     assert!(rows.iter().filter(|r| r[0] == "0").all(|r| r[1] == "hi"));
     // Sleigh mode (the default preset, through the inverse map): the same as the library with
     // the scenario's source; the damped tongues lift off the axis.
-    let out = stdout(&[
+    let out = ok_text(&[
         "curves",
         "--epsilon-max",
         "1",
@@ -375,7 +340,7 @@ fn simulate_linear_models_match_the_library_and_nonlinear_has_its_header() {
         ("homogeneous", ResponseModel::Homogeneous),
         ("forced", ResponseModel::Forced),
     ] {
-        let out = stdout(&[
+        let out = ok_text(&[
             "simulate",
             "--model",
             model,
@@ -415,7 +380,7 @@ fn simulate_linear_models_match_the_library_and_nonlinear_has_its_header() {
             );
         }
     }
-    let out = stdout(&[
+    let out = ok_text(&[
         "simulate",
         "--model",
         "nonlinear",
@@ -449,7 +414,7 @@ fn simulate_linear_models_match_the_library_and_nonlinear_has_its_header() {
         assert!(v[4] > 0.0, "the sleigh moves forward: {r:?}");
     }
     // A gait instead of a point gives the same columns; hill mode refuses the nonlinear model.
-    let (h2, _) = csv(&stdout(&[
+    let (h2, _) = csv(&ok_text(&[
         "simulate",
         "--model",
         "nonlinear",
