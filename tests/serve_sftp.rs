@@ -7,7 +7,7 @@
 #[path = "support/ssh.rs"]
 mod ssh;
 
-use ssh::{Client, Server, TempDir, keygen};
+use ssh::{Client, Server, TempDir, keygen, wait_child, wait_until};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::sync::Arc;
@@ -102,6 +102,19 @@ fn sftp(server: &Server, key: &Path, cwd: &Path, batch: &str) -> (Option<i32>, S
     let mut args = opts(server, key);
     args.extend(["-b".into(), "-".into(), "127.0.0.1".into()]);
     run("/usr/bin/sftp", &args, cwd, batch)
+}
+
+/// `sftp` with `key` gets the server's file `original` by its name into `cwd` (exit 0), byte
+/// for byte.
+#[track_caller]
+fn assert_fetched(server: &Server, key: &Path, cwd: &Path, original: &Path) {
+    let name = original.file_name().unwrap().to_str().unwrap();
+    let (code, out, err) = sftp(server, key, cwd, &format!("get {name}\n"));
+    assert_eq!(code, Some(0), "{out}{err}");
+    assert_eq!(
+        std::fs::read(cwd.join(name)).unwrap(),
+        std::fs::read(original).unwrap()
+    );
 }
 
 fn names(d: &Path) -> Vec<String> {
@@ -302,11 +315,11 @@ fn an_export_is_fetched_with_sftp_and_scp_by_its_key_and_no_other() {
     wait_text(&a, "the export done, its dialog closed", |t| {
         t.contains("exported default-chart.csv") && !t.contains("Export: files exist")
     });
-    let t0 = Instant::now();
-    while std::fs::read(&svg).unwrap() == old_svg {
-        assert!(t0.elapsed() < LONG, "not overwritten: {}", a.contents());
-        std::thread::sleep(Duration::from_millis(50));
-    }
+    assert!(
+        wait_until(LONG, || std::fs::read(&svg).unwrap() != old_svg),
+        "not overwritten: {}",
+        a.contents()
+    );
 
     // Saving: the name is asked, the file lands in the key's directory; saving the same name
     // again asks before overwriting, and confirming works.
@@ -322,19 +335,14 @@ fn an_export_is_fetched_with_sftp_and_scp_by_its_key_and_no_other() {
     a.send(b"\r");
     expect_text(&a, "default-copy.toml exists. Overwrite?");
     a.send(b"y");
-    let t0 = Instant::now();
-    while std::fs::read_to_string(&saved).unwrap() == first {
-        assert!(t0.elapsed() < LONG, "not overwritten: {}", a.contents());
-        std::thread::sleep(Duration::from_millis(50));
-    }
+    assert!(
+        wait_until(LONG, || std::fs::read_to_string(&saved).unwrap() != first),
+        "not overwritten: {}",
+        a.contents()
+    );
     let said = expect_text(&a, "saved default-copy.toml");
     assert!(!said.contains("give a plain file name"), "{said}");
-    let (code, out, err) = sftp(&server, &alice, &local.0, "get default-copy.toml\n");
-    assert_eq!(code, Some(0), "{out}{err}");
-    assert_eq!(
-        std::fs::read(local.0.join("default-copy.toml")).unwrap(),
-        std::fs::read(adir.join("default-copy.toml")).unwrap()
-    );
+    assert_fetched(&server, &alice, &local.0, &adir.join("default-copy.toml"));
     a.send(b"q");
     b.send(b"q");
     let _ = (a.wait_exit(LONG), b.wait_exit(LONG));
@@ -564,11 +572,10 @@ fn a_client_that_floods_requests_without_reading_replies_is_dropped() {
         "{}",
         server.log_text()
     );
-    let t0 = Instant::now();
-    while child.try_wait().unwrap().is_none() {
-        assert!(t0.elapsed() < LONG, "ssh still connected");
-        std::thread::sleep(Duration::from_millis(50));
-    }
+    assert!(
+        wait_child(&mut child, LONG).is_some(),
+        "ssh still connected"
+    );
     drop(writer);
     // The server still serves: another key lists its (empty) directory.
     let local = TempDir::new("sftp-flood");
@@ -615,12 +622,7 @@ fn an_export_dir_option_in_authorized_keys_names_the_keys_directory() {
     );
     // The other key of the same user fetches it; the third key does not see it.
     let local = TempDir::new("sftp-named");
-    let (code, out, err) = sftp(&server, &k2, &local.0, "get default-chart.svg\n");
-    assert_eq!(code, Some(0), "{out}{err}");
-    assert_eq!(
-        std::fs::read(local.0.join("default-chart.svg")).unwrap(),
-        std::fs::read(named.join("default-chart.svg")).unwrap()
-    );
+    assert_fetched(&server, &k2, &local.0, &named.join("default-chart.svg"));
     let (code, out, err) = sftp(&server, &other, &local.0, "ls -1\n");
     assert_eq!(code, Some(0), "{out}{err}");
     assert!(!out.contains("default-chart"), "{out}");

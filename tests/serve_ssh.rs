@@ -5,7 +5,7 @@
 #[path = "support/ssh.rs"]
 mod ssh;
 
-use ssh::{Client, Server, keygen, ssh_output};
+use ssh::{Client, Server, keygen, ssh_output, wait_until};
 use std::time::{Duration, Instant};
 
 const LONG: Duration = Duration::from_secs(60);
@@ -220,17 +220,6 @@ fn sixteen_sessions_work_the_seventeenth_is_refused_and_a_kill_frees_a_slot() {
         "{}",
         again.contents()
     );
-}
-
-fn wait_until(timeout: Duration, f: impl Fn() -> bool) -> bool {
-    let t0 = Instant::now();
-    while t0.elapsed() < timeout {
-        if f() {
-            return true;
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    false
 }
 
 /// Key press -> first frame bytes on `c`, for `n` presses `gap` apart, cycling through `keys`.

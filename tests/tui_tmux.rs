@@ -4,6 +4,7 @@
 
 #[path = "support/tmux.rs"]
 mod tmux;
+use std::path::Path;
 use tmux::Tmux;
 
 const BIN: &str = env!("CARGO_BIN_EXE_sleigh-roll");
@@ -18,23 +19,28 @@ fn status(screen: &str) -> String {
         .to_string()
 }
 
+/// The explorer with `args` in a 120 x 40 tmux session in `dir`, TERM xterm-256color and a
+/// UTF-8 locale plus `env`; None without tmux.
+fn explorer(name: &str, dir: &Path, env: &[(&str, &str)], args: &[&str]) -> Option<Tmux> {
+    let env = [&[("TERM", "xterm-256color"), ("LANG", "C.UTF-8")], env].concat();
+    Tmux::start(name, 120, 40, dir, &env, &[&[BIN], args].concat())
+}
+
+/// Wait until `pred` holds for the status line; the whole screen.
+fn wait_status(t: &Tmux, what: &str, pred: impl Fn(&str) -> bool) -> String {
+    t.wait(what, |s| pred(&status(s)))
+}
+
 #[test]
 fn loading_a_preset_with_unsaved_edits_asks_and_undo_restores() {
     let dir = tempfile::tempdir().unwrap();
-    let Some(t) = Tmux::start(
-        "load",
-        120,
-        40,
-        dir.path(),
-        &[("TERM", "xterm-256color"), ("LANG", "C.UTF-8")],
-        &[BIN, "--preset", "hill"],
-    ) else {
+    let Some(t) = explorer("load", dir.path(), &[], &["--preset", "hill"]) else {
         return;
     };
-    t.wait("chart done", |s| status(s).contains("chart done"));
+    wait_status(&t, "chart done", |l| l.contains("chart done"));
     // An edit: zoom in.
     t.keys(&["+"]);
-    t.wait("[+]", |s| status(s).contains("hill [+]"));
+    wait_status(&t, "[+]", |l| l.contains("hill [+]"));
     // p, Enter (the picker opens on the current preset) asks.
     t.keys(&["p"]);
     t.wait_for("Presets");
@@ -45,8 +51,8 @@ fn loading_a_preset_with_unsaved_edits_asks_and_undo_restores() {
     });
     // n keeps the edit.
     t.keys(&["n"]);
-    t.wait("not loaded, the edit kept", |s| {
-        status(s).contains("not loaded") && status(s).contains("hill [+]")
+    wait_status(&t, "not loaded, the edit kept", |l| {
+        l.contains("not loaded") && l.contains("hill [+]")
     });
     // Confirmed load, then undo.
     t.keys(&["p"]);
@@ -55,14 +61,14 @@ fn loading_a_preset_with_unsaved_edits_asks_and_undo_restores() {
     t.wait_for("anyway?");
     t.keys(&["y"]);
     // (The status line is drawn left to right: the name and its [+] before the message.)
-    let s = t.wait("loaded, no edits", |s| {
-        status(s).contains("loaded preset") && !status(s).contains("[+]")
+    let s = wait_status(&t, "loaded, no edits", |l| {
+        l.contains("loaded preset") && !l.contains("[+]")
     });
     let loaded = status(&s).split_whitespace().next().unwrap().to_string();
     assert_ne!(loaded, "hill", "{s}");
     t.keys(&["u"]);
-    t.wait("undone, the edit back", |s| {
-        status(s).contains("preset load undone") && status(s).contains("hill [+]")
+    wait_status(&t, "undone, the edit back", |l| {
+        l.contains("preset load undone") && l.contains("hill [+]")
     });
     t.keys(&["Q"]);
 }
@@ -81,45 +87,29 @@ fn a_config_theme_changes_the_chart_colours() {
     .unwrap();
     std::fs::write(&cfg, "color = \"truecolor\"\n").unwrap();
     let home_s = home.display().to_string();
-    let env = [
-        ("TERM", "xterm-256color"),
-        ("LANG", "C.UTF-8"),
-        ("XDG_CONFIG_HOME", home_s.as_str()),
-    ];
+    let env = [("XDG_CONFIG_HOME", home_s.as_str())];
     // Okabe-Ito vermillion (unstable) and sky blue (stable) as 24-bit colours.
     let okabe = ["38;2;213;94;0", "38;2;86;180;233"];
-    let Some(t) = Tmux::start(
-        "theme",
-        120,
-        40,
-        dir.path(),
-        &env,
-        &[BIN, "--preset", "hill"],
-    ) else {
+    let Some(t) = explorer("theme", dir.path(), &env, &["--preset", "hill"]) else {
         return;
     };
-    t.wait("chart done", |s| status(s).contains("chart done"));
-    let s = t.wait("okabe-ito colours", |_| {
-        let e = t.screen_escaped();
-        okabe.iter().all(|c| e.contains(c))
-    });
+    let s = wait_status(&t, "chart done", |l| l.contains("chart done"));
     assert!(!status(&s).contains("config"), "{s}");
+    t.wait_escaped("okabe-ito colours", |e| okabe.iter().all(|c| e.contains(c)));
     t.keys(&["Q"]);
     drop(t);
     // The same with --config naming a file without a theme: the default colours.
     let cfg_s = cfg.display().to_string();
-    let Some(t) = Tmux::start(
-        "notheme",
-        120,
-        40,
-        dir.path(),
-        &env,
-        &[BIN, "--preset", "hill", "--config", &cfg_s],
-    ) else {
+    let args = ["--preset", "hill", "--config", &cfg_s];
+    let Some(t) = explorer("notheme", dir.path(), &env, &args) else {
         return;
     };
-    t.wait("chart done", |s| status(s).contains("chart done"));
-    let e = t.screen_escaped();
+    wait_status(&t, "chart done", |l| l.contains("chart done"));
+    // Wait for the default theme's classic class colours (red unstable, green stable) to be
+    // drawn, then look for the Okabe-Ito ones.
+    let e = t.wait_escaped("the classic colours", |e| {
+        e.contains("\x1b[31m") && e.contains("\x1b[32m")
+    });
     assert!(okabe.iter().all(|c| !e.contains(c)), "{e}");
     t.keys(&["Q"]);
 }
@@ -131,23 +121,19 @@ fn a_broken_config_starts_with_defaults_and_a_located_message() {
     std::fs::write(&cfg, "marker = \"ascii\"\ntheme = \"okabe\"\n").unwrap();
     // Relative to the session's directory, so that the status line has room for the message.
     let cfg_s = "bad.toml";
-    let Some(t) = Tmux::start(
+    let Some(t) = explorer(
         "badcfg",
-        120,
-        40,
         dir.path(),
-        &[("TERM", "xterm-256color"), ("LANG", "C.UTF-8")],
-        &[BIN, "--preset", "hill", "--config", cfg_s],
+        &[],
+        &["--preset", "hill", "--config", cfg_s],
     ) else {
         return;
     };
-    let s = t.wait("config message", |s| status(s).contains("theme"));
-    assert!(
-        status(&s).contains("bad.toml:2:9: theme: theme must be one of"),
-        "{s}"
-    );
+    wait_status(&t, "the located config message", |l| {
+        l.contains("bad.toml:2:9: theme: theme must be one of")
+    });
     // The good key is kept (ASCII borders), the explorer runs: the message log holds it.
-    assert!(s.contains("+ Parameters -"), "{s}");
+    t.wait_for("+ Parameters -");
     t.keys(&["!"]);
     let s = t.wait_for("default used");
     assert!(s.contains("okabe"), "{s}");
@@ -155,18 +141,17 @@ fn a_broken_config_starts_with_defaults_and_a_located_message() {
     drop(t);
     // A syntax error: every default (braille, not ASCII), and the line named.
     std::fs::write(&cfg, "marker = \"ascii\"\ntheme = \n").unwrap();
-    let Some(t) = Tmux::start(
+    let Some(t) = explorer(
         "syntax",
-        120,
-        40,
         dir.path(),
-        &[("TERM", "xterm-256color"), ("LANG", "C.UTF-8")],
-        &[BIN, "--preset", "hill", "--config", cfg_s],
+        &[],
+        &["--preset", "hill", "--config", cfg_s],
     ) else {
         return;
     };
-    let s = t.wait("syntax message", |s| status(s).contains("bad.toml:2:"));
-    assert!(status(&s).contains("defaults used"), "{s}");
-    assert!(s.contains("\u{250c} Parameters \u{2500}"), "{s}");
+    wait_status(&t, "the syntax message", |l| {
+        l.contains("bad.toml:2:") && l.contains("defaults used")
+    });
+    t.wait_for("\u{250c} Parameters \u{2500}");
     t.keys(&["Q"]);
 }

@@ -81,9 +81,24 @@ impl Tmux {
 
     /// Wait up to 60 s until `pred` holds for the screen; panics with the screen otherwise.
     pub fn wait(&self, what: &str, pred: impl Fn(&str) -> bool) -> String {
+        self.wait_on(what, || self.screen(), pred)
+    }
+
+    /// [`Tmux::wait`] on the screen with its colours ([`Tmux::screen_escaped`]).
+    pub fn wait_escaped(&self, what: &str, pred: impl Fn(&str) -> bool) -> String {
+        self.wait_on(what, || self.screen_escaped(), pred)
+    }
+
+    /// Capture with `capture` every 100 ms until `pred` holds (60 s at most).
+    fn wait_on(
+        &self,
+        what: &str,
+        capture: impl Fn() -> String,
+        pred: impl Fn(&str) -> bool,
+    ) -> String {
         let t0 = Instant::now();
         loop {
-            let s = self.screen();
+            let s = capture();
             if pred(&s) {
                 return s;
             }
