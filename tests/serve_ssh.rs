@@ -1179,3 +1179,30 @@ fn a_field_change_interrupts_a_stiff_trajectory_and_the_stale_one_is_never_shown
     c.send(b"q");
     assert_eq!(c.wait_exit(LONG).and_then(|s| s.code()), Some(0));
 }
+
+#[test]
+fn strongly_damped_transition_curves_are_refused_in_the_legend_and_cost_no_work() {
+    // C_psi = 1: the curves would cost ~4 s of CPU (an a-priori 1.3e9 Magnus steps); the
+    // chart and the trajectory are within the budget and drawn.
+    let server = Server::start(&["--set", "chart.grid=[50,25]", "--set", "body.c_psi=1"]);
+    let mut c = Client::spawn(&server.ssh_args(&server.key), 160, 45);
+    let text = c
+        .wait_for(LONG, |t| {
+            t.contains("chart done")
+                && t.contains("(curves: over this server's budget:")
+                && t.contains("at most 3e8")
+                && shown_trajectory(t).is_some()
+        })
+        .unwrap_or_else(|| panic!("{}\n{}", c.contents(), server.log_text()));
+    assert!(text.contains("C_psi 1 kg m2/s"), "{text}");
+    let cpu = cpu_seconds(server.child.id());
+    eprintln!("server CPU with the curves refused: {cpu} s");
+    // Back to the default damping: the curves are computed, the note is gone.
+    c.send(b"\t/c_psi\r\r\x150.01\r");
+    c.wait_for(LONG, |t| {
+        t.contains("C_psi 0.01 kg m2/s") && t.contains("chart done") && !t.contains("(curves:")
+    })
+    .unwrap_or_else(|| panic!("{}", c.contents()));
+    c.send(b"Q");
+    assert_eq!(c.wait_exit(LONG).and_then(|s| s.code()), Some(0));
+}

@@ -1,16 +1,21 @@
 //! A served session's work budget: the explorer's [`Engine`] wrapped so that a chart grid
-//! larger than [`SERVED_MAX_GRID_POINTS`] and a trajectory costlier than
-//! [`SERVED_MAX_TRAJECTORY_STEPS`] (or longer than [`SERVED_MAX_PERIODS`]) are refused with
-//! a message naming the limit (shown in the chart or trajectory pane), before any work: one
+//! larger than [`SERVED_MAX_GRID_POINTS`], a trajectory costlier than
+//! [`SERVED_MAX_TRAJECTORY_STEPS`] (or longer than [`SERVED_MAX_PERIODS`]) and transition
+//! curves costlier than [`SERVED_MAX_CURVES_STEPS`] are refused with a message naming the
+//! limit (shown in the chart or trajectory pane, or the chart's legend), before any work: one
 //! session's edits (`chart.grid=[2000,2000]`, `body.c_psi=1000`) cost at most what the
 //! server allows, whatever they are.
 
-use super::limits::{SERVED_MAX_GRID_POINTS, SERVED_MAX_PERIODS, SERVED_MAX_TRAJECTORY_STEPS};
+use super::limits::{
+    SERVED_MAX_CURVES_STEPS, SERVED_MAX_GRID_POINTS, SERVED_MAX_PERIODS,
+    SERVED_MAX_TRAJECTORY_STEPS,
+};
+use crate::analysis::curves::curves_cost;
 use crate::analysis::response::simulate_steps;
 use crate::app::scenario::Scenario;
 use crate::app::tui::engine::{
-    ChartData, ChartRequest, CurveSample, Engine, JobError, Progress, Readout, SAMPLES_PER_PERIOD,
-    TrajectoryData,
+    CURVE_SAMPLES, ChartData, ChartRequest, CurveSample, Engine, JobError, Progress, Readout,
+    SAMPLES_PER_PERIOD, TrajectoryData,
 };
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
@@ -67,6 +72,24 @@ pub fn trajectory_refusal(scenario: &Scenario, x: f64, y: f64) -> Option<String>
     })
 }
 
+/// Why the transition curves of tongues 0 ..= `n_max` are refused, if they are (by their
+/// a-priori cost).
+pub fn curves_refusal(scenario: &Scenario, n_max: u32) -> Option<String> {
+    // An error here is the engine's to report (it finds the same one).
+    let plane = crate::app::axes::Plane::new(scenario).ok()?;
+    let eps_max = scenario.chart.epsilon[1];
+    if eps_max <= 0.0 || !plane.has_curves() {
+        return None;
+    }
+    let cost = curves_cost(plane.source(), eps_max, CURVE_SAMPLES, n_max);
+    (cost > SERVED_MAX_CURVES_STEPS).then(|| {
+        format!(
+            "over this server's budget: {cost:.1e} steps, at most {SERVED_MAX_CURVES_STEPS:.0e} \
+             (lower body.c_psi or the window's epsilon)"
+        )
+    })
+}
+
 impl Engine for Budgeted {
     fn chart(
         &self,
@@ -85,6 +108,9 @@ impl Engine for Budgeted {
     }
 
     fn curves(&self, scenario: &Scenario, n_max: u32) -> Result<Vec<CurveSample>, String> {
+        if let Some(why) = curves_refusal(scenario, n_max) {
+            return Err(why);
+        }
         self.inner.curves(scenario, n_max)
     }
 
@@ -173,6 +199,27 @@ mod tests {
         let long = scenario(&[("trajectory.periods", "5000")]);
         let m = e.trajectory(&long, x, y).unwrap_err();
         assert!(m.contains("periods 5000, at most 400"), "{m}");
+    }
+
+    #[test]
+    fn strongly_damped_curves_are_refused_the_presets_computed() {
+        use crate::app::tui::engine::curves_n_max;
+        let e = Budgeted::new(Arc::new(AnalysisEngine));
+        // Every built-in preset's curves are within the budget (by the same estimate).
+        for name in crate::app::preset::builtin_names() {
+            let s = crate::app::preset::load(name).unwrap();
+            assert_eq!(curves_refusal(&s, curves_n_max(&s)), None, "{name}");
+        }
+        let s = scenario(&[]);
+        assert!(!e.curves(&s, 2).unwrap().is_empty());
+        let stiff = scenario(&[("body.c_psi", "1")]);
+        let m = e.curves(&stiff, curves_n_max(&stiff)).unwrap_err();
+        assert!(
+            m.contains("over this server's budget") && m.contains("at most 3e8"),
+            "{m}"
+        );
+        // The first stage (tongues 0..=2) is refused too: no work at all.
+        assert!(e.curves(&stiff, 2).is_err());
     }
 
     #[test]

@@ -79,6 +79,13 @@ pub const SERVED_MAX_PERIODS: u32 = 400;
 /// to 1e5 steps per sample and is refused with a message instead of costing ~24 s.
 pub const SERVED_MAX_TRAJECTORY_STEPS: u64 = 4_000_000;
 
+/// The most Magnus steps a served session's transition curves may cost, by the a-priori
+/// estimate `analysis::curves::curves_cost` (before any work): four times the costliest
+/// built-in preset's (7.2e7, `fig6-linear-response-cpsi-0.05`), about 2 s of one core. Strong
+/// roll damping (`body.c_psi=1` costs ~4 s of CPU, not cancellable within a stage) is
+/// refused with a message instead.
+pub const SERVED_MAX_CURVES_STEPS: f64 = 3e8;
+
 /// Longest client string (TERM, a locale) kept; the log shows at most this much of it.
 pub const MAX_CLIENT_STRING: usize = 256;
 

@@ -353,6 +353,10 @@ pub fn wanted_layers(scenario: &Scenario) -> (bool, bool, bool) {
 #[derive(Debug, Clone, Copy, Default)]
 pub struct AnalysisEngine;
 
+/// Epsilon values (from 0 to the window's top) at which the explorer traces the transition
+/// curves.
+pub const CURVE_SAMPLES: usize = 48;
+
 /// Samples per period of 2 pi in the trajectory pane.
 pub const SAMPLES_PER_PERIOD: usize = 48;
 
@@ -450,7 +454,8 @@ impl Engine for AnalysisEngine {
         if eps_max <= 0.0 || !plane.has_curves() {
             return Ok(Vec::new());
         }
-        Ok(transition_curves(plane.source(), eps_max, 48, n_max)
+        let points = transition_curves(plane.source(), eps_max, CURVE_SAMPLES, n_max);
+        Ok(points
             .into_iter()
             .filter_map(|c| {
                 let at = plane.from_chart_point(c.delta, c.epsilon)?;

@@ -606,5 +606,10 @@ fn legend(state: &State, chart: Option<&ChartData>, th: &Theme) -> Vec<Span<'sta
         // Traced in (delta, epsilon): drawn on those axes and on the gait plane only.
         out.push(Span::raw("  (curves undefined here)"));
     }
+    if curves.is_some()
+        && let Some(Err(e)) = &state.curves.value
+    {
+        out.push(Span::raw(format!("  (curves: {e})")));
+    }
     out
 }
