@@ -1,12 +1,13 @@
 //! `sleigh-roll serve --allow-save DIR`: exports reach their owner. Over loopback with the
-//! system OpenSSH clients: a session exports (`e`), then `sftp` and `scp` with the same key
-//! fetch the files; another key sees only its own directory; writes, `..`, absolute paths and
-//! symbolic links out are refused; an overwrite in a served session is asked about and works.
+//! system OpenSSH clients: a session exports (`e`), then `sftp host:FILE`, `sftp -b` and `scp`
+//! with the same key fetch the files; another key sees only its own directory; writes, `..`,
+//! absolute paths and symbolic links out are refused; an overwrite in a served session is
+//! asked about and works.
 
 #[path = "support/ssh.rs"]
 mod ssh;
 
-use ssh::{Client, Server, TempDir, keygen};
+use ssh::{Client, Server, TempDir, keygen, wait_child, wait_until};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::sync::Arc;
@@ -101,6 +102,19 @@ fn sftp(server: &Server, key: &Path, cwd: &Path, batch: &str) -> (Option<i32>, S
     let mut args = opts(server, key);
     args.extend(["-b".into(), "-".into(), "127.0.0.1".into()]);
     run("/usr/bin/sftp", &args, cwd, batch)
+}
+
+/// `sftp` with `key` gets the server's file `original` by its name into `cwd` (exit 0), byte
+/// for byte.
+#[track_caller]
+fn assert_fetched(server: &Server, key: &Path, cwd: &Path, original: &Path) {
+    let name = original.file_name().unwrap().to_str().unwrap();
+    let (code, out, err) = sftp(server, key, cwd, &format!("get {name}\n"));
+    assert_eq!(code, Some(0), "{out}{err}");
+    assert_eq!(
+        std::fs::read(cwd.join(name)).unwrap(),
+        std::fs::read(original).unwrap()
+    );
 }
 
 fn names(d: &Path) -> Vec<String> {
@@ -243,7 +257,20 @@ fn an_export_is_fetched_with_sftp_and_scp_by_its_key_and_no_other() {
     assert_eq!(fetched, std::fs::read(&svg).unwrap());
     assert!(String::from_utf8_lossy(&fetched).contains("<svg"));
 
-    // scp (SFTP underneath) as the issue writes it: host:default-chart.svg.
+    // `sftp -P PORT host:default-chart.svg` as a user types it (no batch: sftp fetches the
+    // named file into the working directory and exits 0).
+    let got = TempDir::new("sftp-get");
+    let mut args = opts(&server, &alice);
+    args.push("127.0.0.1:default-chart.svg".into());
+    let (code, out, err) = run("/usr/bin/sftp", &args, &got.0, "");
+    assert_eq!(code, Some(0), "{out}{err}");
+    assert_eq!(names(&got.0), ["default-chart.svg"]);
+    assert_eq!(
+        std::fs::read(got.0.join("default-chart.svg")).unwrap(),
+        std::fs::read(&svg).unwrap()
+    );
+
+    // scp (SFTP underneath): host:default-chart.csv.
     let mut args = opts(&server, &alice);
     args.extend(["127.0.0.1:default-chart.csv".into(), "copy.csv".into()]);
     let (code, out, err) = run("/usr/bin/scp", &args, &local.0, "");
@@ -263,6 +290,12 @@ fn an_export_is_fetched_with_sftp_and_scp_by_its_key_and_no_other() {
     let (code, _, err) = sftp(&server, &bob, &local.0, "get default-chart.svg bob.svg\n");
     assert_eq!(code, Some(1), "{err}");
     assert!(!local.0.join("bob.svg").exists());
+    let mut args = opts(&server, &bob);
+    args.push("127.0.0.1:default-chart.svg".into());
+    let bobs = TempDir::new("sftp-get-bob");
+    let (code, out, err) = run("/usr/bin/sftp", &args, &bobs.0, "");
+    assert_ne!(code, Some(0), "bob fetched alice's file: {out}{err}");
+    assert!(names(&bobs.0).is_empty(), "{:?}", names(&bobs.0));
     // Bob exports the same names: not asked about alice's files, written to his directory.
     let mut b = explorer(&server, &bob);
     let said = press_until(&mut b, b"e", "exported default-chart.csv");
@@ -282,11 +315,11 @@ fn an_export_is_fetched_with_sftp_and_scp_by_its_key_and_no_other() {
     wait_text(&a, "the export done, its dialog closed", |t| {
         t.contains("exported default-chart.csv") && !t.contains("Export: files exist")
     });
-    let t0 = Instant::now();
-    while std::fs::read(&svg).unwrap() == old_svg {
-        assert!(t0.elapsed() < LONG, "not overwritten: {}", a.contents());
-        std::thread::sleep(Duration::from_millis(50));
-    }
+    assert!(
+        wait_until(LONG, || std::fs::read(&svg).unwrap() != old_svg),
+        "not overwritten: {}",
+        a.contents()
+    );
 
     // Saving: the name is asked, the file lands in the key's directory; saving the same name
     // again asks before overwriting, and confirming works.
@@ -302,19 +335,14 @@ fn an_export_is_fetched_with_sftp_and_scp_by_its_key_and_no_other() {
     a.send(b"\r");
     expect_text(&a, "default-copy.toml exists. Overwrite?");
     a.send(b"y");
-    let t0 = Instant::now();
-    while std::fs::read_to_string(&saved).unwrap() == first {
-        assert!(t0.elapsed() < LONG, "not overwritten: {}", a.contents());
-        std::thread::sleep(Duration::from_millis(50));
-    }
+    assert!(
+        wait_until(LONG, || std::fs::read_to_string(&saved).unwrap() != first),
+        "not overwritten: {}",
+        a.contents()
+    );
     let said = expect_text(&a, "saved default-copy.toml");
     assert!(!said.contains("give a plain file name"), "{said}");
-    let (code, out, err) = sftp(&server, &alice, &local.0, "get default-copy.toml\n");
-    assert_eq!(code, Some(0), "{out}{err}");
-    assert_eq!(
-        std::fs::read(local.0.join("default-copy.toml")).unwrap(),
-        std::fs::read(adir.join("default-copy.toml")).unwrap()
-    );
+    assert_fetched(&server, &alice, &local.0, &adir.join("default-copy.toml"));
     a.send(b"q");
     b.send(b"q");
     let _ = (a.wait_exit(LONG), b.wait_exit(LONG));
@@ -544,11 +572,10 @@ fn a_client_that_floods_requests_without_reading_replies_is_dropped() {
         "{}",
         server.log_text()
     );
-    let t0 = Instant::now();
-    while child.try_wait().unwrap().is_none() {
-        assert!(t0.elapsed() < LONG, "ssh still connected");
-        std::thread::sleep(Duration::from_millis(50));
-    }
+    assert!(
+        wait_child(&mut child, LONG).is_some(),
+        "ssh still connected"
+    );
     drop(writer);
     // The server still serves: another key lists its (empty) directory.
     let local = TempDir::new("sftp-flood");
@@ -595,12 +622,7 @@ fn an_export_dir_option_in_authorized_keys_names_the_keys_directory() {
     );
     // The other key of the same user fetches it; the third key does not see it.
     let local = TempDir::new("sftp-named");
-    let (code, out, err) = sftp(&server, &k2, &local.0, "get default-chart.svg\n");
-    assert_eq!(code, Some(0), "{out}{err}");
-    assert_eq!(
-        std::fs::read(local.0.join("default-chart.svg")).unwrap(),
-        std::fs::read(named.join("default-chart.svg")).unwrap()
-    );
+    assert_fetched(&server, &k2, &local.0, &named.join("default-chart.svg"));
     let (code, out, err) = sftp(&server, &other, &local.0, "ls -1\n");
     assert_eq!(code, Some(0), "{out}{err}");
     assert!(!out.contains("default-chart"), "{out}");

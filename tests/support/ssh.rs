@@ -207,7 +207,20 @@ impl Drop for Server {
     }
 }
 
-fn wait_child(child: &mut Child, timeout: Duration) -> Option<ExitStatus> {
+/// Wait until `f()` holds (true) or `timeout` passes (false), looking every 20 ms.
+pub fn wait_until(timeout: Duration, mut f: impl FnMut() -> bool) -> bool {
+    let t0 = Instant::now();
+    while t0.elapsed() < timeout {
+        if f() {
+            return true;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    false
+}
+
+/// Wait for `child` to exit, at most `timeout`.
+pub fn wait_child(child: &mut Child, timeout: Duration) -> Option<ExitStatus> {
     let t0 = Instant::now();
     loop {
         if let Ok(Some(st)) = child.try_wait() {
@@ -299,6 +312,24 @@ impl Frames {
         self.held.clear();
         self.inside = false;
     }
+}
+
+/// Every whole frame in `raw` (a client's bytes from its first): replayed into a fresh
+/// emulator of `cols` x `rows`, the offset just past each frame's end marker and the screen's
+/// text then. A screen read by polling can miss a frame that is soon drawn over; this sees
+/// each one (the emulator's size must be the client's throughout).
+pub fn frames(raw: &[u8], cols: u16, rows: u16) -> Vec<(usize, String)> {
+    const END: &[u8] = b"\x1b[?2026l";
+    let mut parser = vt100::Parser::new(nz(rows), nz(cols), 0);
+    let mut out = Vec::new();
+    let mut from = 0;
+    while let Some(i) = raw[from..].windows(END.len()).position(|w| w == END) {
+        let end = from + i + END.len();
+        parser.process(&raw[from..end]);
+        out.push((end, parser.screen().contents()));
+        from = end;
+    }
+    out
 }
 
 /// At most this many received bytes are kept in [`Screen::raw`].
