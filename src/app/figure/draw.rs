@@ -3,7 +3,7 @@
 
 use super::FigureError;
 use super::font::FAMILY;
-use super::scene::{Align, Scene, Shape};
+use super::scene::{Align, Scene, Shape, TextItem};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -12,6 +12,11 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 const MACRON: char = '\u{304}';
 /// The combining marks the figures use: the macron and U+0307 COMBINING DOT ABOVE.
 const COMBINING: [char; 2] = [MACRON, '\u{307}'];
+
+/// Private-use characters around a subscript in the text handed to the SVG backend (which
+/// escapes markup), replaced by a `<tspan>` in the document it writes.
+const SUB_OPEN: char = '\u{E000}';
+const SUB_CLOSE: char = '\u{E001}';
 
 type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
@@ -27,18 +32,120 @@ pub fn svg(scene: &Scene) -> Result<String, FigureError> {
         paint(&root, scene, true).map_err(draw_err)?;
         root.present().map_err(draw_err)?;
     }
-    Ok(out)
+    Ok(out
+        .replace(SUB_OPEN, r#"<tspan baseline-shift="sub" font-size="70%">"#)
+        .replace(SUB_CLOSE, "</tspan>"))
 }
 
-/// The scene as PNG bytes (8-bit RGB).
+/// Samples per pixel side of a PNG: the scene is painted at this multiple of its size and
+/// each pixel is the mean of its samples (plotters' bitmap backend draws aliased lines and
+/// polygon edges; 3 x 3 samples give edges and lines 10 levels of coverage).
+pub const SUPERSAMPLE: u32 = 3;
+
+/// Most samples a PNG paints (fewer per pixel on a large figure: 36 M samples are 108 MB).
+const MAX_SAMPLES: u64 = 36_000_000;
+
+/// Samples per pixel side for a figure of this size: [`SUPERSAMPLE`], fewer on a large one.
+fn supersample((w, h): (u32, u32)) -> u32 {
+    (1..=SUPERSAMPLE)
+        .rev()
+        .find(|k| w as u64 * h as u64 * (k * k) as u64 <= MAX_SAMPLES)
+        .unwrap_or(1)
+}
+
+/// The scene with every coordinate, width and size multiplied by `k`.
+fn scaled(scene: &Scene, k: f64) -> Scene {
+    use super::scene::Rect;
+    let p = |q: &(f64, f64)| (q.0 * k, q.1 * k);
+    let r = |r: &Rect| Rect {
+        x0: r.x0 * k,
+        y0: r.y0 * k,
+        x1: r.x1 * k,
+        y1: r.y1 * k,
+    };
+    let shapes = scene
+        .shapes
+        .iter()
+        .map(|s| match s {
+            Shape::Fill(a, c) => Shape::Fill(r(a), *c),
+            Shape::Frame(a, c, w) => Shape::Frame(r(a), *c, w * k),
+            Shape::Polygon(v, c) => Shape::Polygon(v.iter().map(p).collect(), *c),
+            Shape::Triangle(v, c) => Shape::Triangle([p(&v[0]), p(&v[1]), p(&v[2])], *c),
+            Shape::Dot(q, rad, c) => Shape::Dot(p(q), rad * k, *c),
+            Shape::Line {
+                points,
+                colour,
+                width,
+                dash,
+                alpha,
+            } => Shape::Line {
+                points: points.iter().map(p).collect(),
+                colour: *colour,
+                width: width * k,
+                dash: dash.map(|(d, g)| (d * k, g * k)),
+                alpha: *alpha,
+            },
+        })
+        .collect();
+    let texts = scene
+        .texts
+        .iter()
+        .map(|t| TextItem {
+            at: p(&t.at),
+            size: t.size * k,
+            ..t.clone()
+        })
+        .collect();
+    Scene {
+        size: (
+            (scene.size.0 as f64 * k) as u32,
+            (scene.size.1 as f64 * k) as u32,
+        ),
+        shapes,
+        texts,
+        ..Scene::default()
+    }
+}
+
+/// The mean of each `k` x `k` block of an RGB image `w * k` wide.
+fn box_filter(big: &[u8], (w, h): (u32, u32), k: u32) -> Vec<u8> {
+    let (w, h, k) = (w as usize, h as usize, k as usize);
+    let bw = w * k;
+    let mut out = vec![0u8; w * h * 3];
+    let n = (k * k) as u32;
+    for y in 0..h {
+        for x in 0..w {
+            let mut sum = [0u32; 3];
+            for dy in 0..k {
+                let row = ((y * k + dy) * bw + x * k) * 3;
+                for px in big[row..row + 3 * k].chunks_exact(3) {
+                    sum[0] += px[0] as u32;
+                    sum[1] += px[1] as u32;
+                    sum[2] += px[2] as u32;
+                }
+            }
+            let o = (y * w + x) * 3;
+            for c in 0..3 {
+                out[o + c] = ((sum[c] + n / 2) / n) as u8;
+            }
+        }
+    }
+    out
+}
+
+/// The scene as PNG bytes (8-bit RGB), antialiased by supersampling ([`SUPERSAMPLE`]).
 pub fn png(scene: &Scene) -> Result<Vec<u8>, FigureError> {
     let (w, h) = scene.size;
-    let mut buf = vec![0u8; w as usize * h as usize * 3];
+    let k = supersample(scene.size);
+    let big_scene = scaled(scene, k as f64);
+    let (bw, bh) = big_scene.size;
+    let mut big = vec![0u8; bw as usize * bh as usize * 3];
     {
-        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-        paint(&root, scene, false).map_err(draw_err)?;
+        let root = BitMapBackend::with_buffer(&mut big, (bw, bh)).into_drawing_area();
+        paint(&root, &big_scene, false).map_err(draw_err)?;
         root.present().map_err(draw_err)?;
     }
+    let buf = box_filter(&big, (w, h), k);
     let mut out = Vec::new();
     let mut enc = png::Encoder::new(&mut out, w, h);
     enc.set_color(png::ColorType::Rgb);
@@ -150,70 +257,145 @@ fn paint<DB: DrawingBackend>(
         }
     }
     for t in &scene.texts {
-        let h = match t.align {
-            Align::Left => HPos::Left,
-            Align::Center => HPos::Center,
-            Align::Right => HPos::Right,
-        };
-        let c = colour(t.colour);
-        let mut style = TextStyle::from((FAMILY, t.size).into_font())
-            .pos(Pos::new(h, VPos::Top))
-            .color(&c);
-        if t.vertical {
-            style = style.transform(FontTransform::Rotate270);
+        if svg {
+            // Subscripts: marked here, made <tspan>s once plotters has written the document.
+            let mut marked = t.clone();
+            marked.text = super::font::runs(&t.text)
+                .into_iter()
+                .map(|r| {
+                    if r.sub {
+                        format!("{SUB_OPEN}{}{SUB_CLOSE}", r.text)
+                    } else {
+                        r.text
+                    }
+                })
+                .collect();
+            draw_text(root, &marked, true)?;
+            continue;
         }
-        // Combining marks (ξ̄, θ̇): the bitmap backend does not place them, so the text is
-        // drawn without them and each mark is drawn over its letter (a bar or a dot). An SVG
-        // viewer composes them itself: the SVG keeps the text as it is.
-        let plain: String = if svg {
-            t.text.clone()
+        for piece in sub_pieces(t) {
+            draw_text(root, &piece, false)?;
+        }
+    }
+    Ok(())
+}
+
+/// A text with subscript markup as pieces the bitmap backend draws one by one: each run
+/// left-aligned at its pen position, a subscript at [`SUB_SCALE`] of the size and lowered
+/// by 0.22 size (its baseline), on a vertical text along the text and to the right.
+fn sub_pieces(t: &TextItem) -> Vec<TextItem> {
+    use super::font::{SUB_SCALE, plain_width, runs, text_width};
+    if !t.text.contains('_') {
+        return vec![t.clone()];
+    }
+    let runs = runs(&t.text);
+    if runs.iter().all(|r| !r.sub) {
+        let mut p = t.clone();
+        p.text = runs.into_iter().map(|r| r.text).collect();
+        return vec![p];
+    }
+    let total = text_width(&t.text, t.size);
+    let mut along = match t.align {
+        Align::Left => 0.0,
+        Align::Center => -total / 2.0,
+        Align::Right => -total,
+    };
+    let mut out = Vec::new();
+    for r in runs {
+        let size = if r.sub { t.size * SUB_SCALE } else { t.size };
+        // The bitmap backend's baseline is 0.5 size below a top anchor.
+        let down = if r.sub {
+            0.5 * t.size + 0.22 * t.size - 0.5 * size
         } else {
-            t.text.chars().filter(|c| !COMBINING.contains(c)).collect()
+            0.0
         };
-        if !svg && plain.len() != t.text.len() {
-            let total = super::font::text_width(&plain, t.size);
-            let start = match t.align {
-                Align::Left => 0.0,
-                Align::Center => -total / 2.0,
-                Align::Right => -total,
-            };
-            // (along the text, above the anchor) to pixels: upwards for a vertical text.
-            let at = |along: f64, up: f64| {
-                if t.vertical {
-                    (t.at.0 - up, t.at.1 - along)
-                } else {
-                    (t.at.0 + along, t.at.1 - up)
-                }
-            };
-            // Over a Greek ascender: 0.25 size above the anchor (the baseline is 0.5 size
-            // below it on the bitmap backend).
-            let up = 0.25 * t.size;
-            let mut before = String::new();
-            for ch in t.text.chars() {
-                if !COMBINING.contains(&ch) {
-                    before.push(ch);
-                    continue;
-                }
-                let pad = 0.08 * t.size;
-                let b = start + super::font::text_width(&before, t.size) - pad;
-                let last = before.chars().last().map(String::from).unwrap_or_default();
-                let a = b - super::font::text_width(&last, t.size) + pad;
-                if ch == MACRON {
-                    root.draw(&PathElement::new(
-                        vec![px(at(a + 0.05 * t.size, up)), px(at(b - 0.05 * t.size, up))],
-                        c.stroke_width((t.size / 14.0).round().max(1.0) as u32),
-                    ))?;
-                } else {
-                    root.draw(&Circle::new(
-                        px(at((a + b) / 2.0, up)),
-                        (t.size / 14.0).round().max(1.0) as i32,
-                        c.filled(),
-                    ))?;
-                }
+        let at = if t.vertical {
+            (t.at.0 + down, t.at.1 - along)
+        } else {
+            (t.at.0 + along, t.at.1 + down)
+        };
+        along += plain_width(&r.text, size) - 0.08 * size;
+        out.push(TextItem {
+            text: r.text,
+            at,
+            size,
+            align: Align::Left,
+            vertical: t.vertical,
+            colour: t.colour,
+        });
+    }
+    out
+}
+
+/// Draw one text (no markup) at its anchor.
+fn draw_text<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    t: &TextItem,
+    svg: bool,
+) -> DrawResult<DB> {
+    let h = match t.align {
+        Align::Left => HPos::Left,
+        Align::Center => HPos::Center,
+        Align::Right => HPos::Right,
+    };
+    let c = colour(t.colour);
+    let mut style = TextStyle::from((FAMILY, t.size).into_font())
+        .pos(Pos::new(h, VPos::Top))
+        .color(&c);
+    if t.vertical {
+        style = style.transform(FontTransform::Rotate270);
+    }
+    // Combining marks (ξ̄, θ̇): the bitmap backend does not place them, so the text is
+    // drawn without them and each mark is drawn over its letter (a bar or a dot). An SVG
+    // viewer composes them itself: the SVG keeps the text as it is.
+    let plain: String = if svg {
+        t.text.clone()
+    } else {
+        t.text.chars().filter(|c| !COMBINING.contains(c)).collect()
+    };
+    if !svg && plain.len() != t.text.len() {
+        let total = super::font::text_width(&plain, t.size);
+        let start = match t.align {
+            Align::Left => 0.0,
+            Align::Center => -total / 2.0,
+            Align::Right => -total,
+        };
+        // (along the text, above the anchor) to pixels: upwards for a vertical text.
+        let at = |along: f64, up: f64| {
+            if t.vertical {
+                (t.at.0 - up, t.at.1 - along)
+            } else {
+                (t.at.0 + along, t.at.1 - up)
+            }
+        };
+        // Over a Greek ascender: 0.25 size above the anchor (the baseline is 0.5 size
+        // below it on the bitmap backend).
+        let up = 0.25 * t.size;
+        let mut before = String::new();
+        for ch in t.text.chars() {
+            if !COMBINING.contains(&ch) {
+                before.push(ch);
+                continue;
+            }
+            let pad = 0.08 * t.size;
+            let b = start + super::font::text_width(&before, t.size) - pad;
+            let last = before.chars().last().map(String::from).unwrap_or_default();
+            let a = b - super::font::text_width(&last, t.size) + pad;
+            if ch == MACRON {
+                root.draw(&PathElement::new(
+                    vec![px(at(a + 0.05 * t.size, up)), px(at(b - 0.05 * t.size, up))],
+                    c.stroke_width((t.size / 14.0).round().max(1.0) as u32),
+                ))?;
+            } else {
+                root.draw(&Circle::new(
+                    px(at((a + b) / 2.0, up)),
+                    (t.size / 14.0).round().max(1.0) as i32,
+                    c.filled(),
+                ))?;
             }
         }
-        root.draw(&Text::new(plain, px(t.at), style))?;
     }
+    root.draw(&Text::new(plain, px(t.at), style))?;
     Ok(())
 }
 

@@ -30,10 +30,94 @@ fn font() -> Option<&'static FontRef<'static>> {
         .as_ref()
 }
 
-/// Width in px of `text` drawn at plotters font size `size`: the advances and kerning at the
-/// bitmap backend's scale (ascent - descent = `size` px), which is the wider of the two
-/// backends (the SVG's em is `size / 1.24`).
+/// Size of a subscript relative to its text.
+pub const SUB_SCALE: f64 = 0.7;
+
+/// A piece of a text: drawn at the text's size, or as a subscript ([`SUB_SCALE`], lowered).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Run {
+    /// The characters.
+    pub text: String,
+    /// A subscript.
+    pub sub: bool,
+}
+
+/// The runs of a text with subscript markup: `_x` sets the one character `x` (a letter, digit
+/// or Greek letter) as a subscript, `_{...}` a group; any other `_` is a literal underscore.
+/// "C_ψ = 0.01" is "C", "ψ" (subscript), " = 0.01".
+pub fn runs(text: &str) -> Vec<Run> {
+    let mut out: Vec<Run> = Vec::new();
+    let push = |c: &str, sub: bool, out: &mut Vec<Run>| match out.last_mut() {
+        Some(r) if r.sub == sub => r.text.push_str(c),
+        _ => out.push(Run {
+            text: c.to_string(),
+            sub,
+        }),
+    };
+    let chars: Vec<char> = text.chars().collect();
+    let mut k = 0;
+    while k < chars.len() {
+        let c = chars[k];
+        let next = chars.get(k + 1).copied();
+        if c == '_' && next == Some('{') {
+            if let Some(end) = chars[k + 2..].iter().position(|&d| d == '}') {
+                let group: String = chars[k + 2..k + 2 + end].iter().collect();
+                if !group.is_empty() {
+                    push(&group, true, &mut out);
+                }
+                k += end + 3;
+                continue;
+            }
+        }
+        if c == '_'
+            && let Some(n) = next
+            && n.is_alphanumeric()
+        {
+            let mut s = n.to_string();
+            // A combining mark stays with its letter.
+            let mut j = k + 2;
+            while let Some(&m) = chars
+                .get(j)
+                .filter(|m| ('\u{300}'..='\u{36f}').contains(*m))
+            {
+                s.push(m);
+                j += 1;
+            }
+            push(&s, true, &mut out);
+            k = j;
+            continue;
+        }
+        push(&c.to_string(), false, &mut out);
+        k += 1;
+    }
+    out
+}
+
+/// The text as read, without the subscript markup ("C_ψ" is "Cψ").
+pub fn plain(text: &str) -> String {
+    runs(text).into_iter().map(|r| r.text).collect()
+}
+
+/// Whether the text has a subscript.
+pub fn has_sub(text: &str) -> bool {
+    runs(text).iter().any(|r| r.sub)
+}
+
+/// Width in px of `text` (subscript markup read, [`runs`]) drawn at plotters font size
+/// `size`: the advances and kerning at the bitmap backend's scale (ascent - descent = `size`
+/// px), which is the wider of the two backends (the SVG's em is `size / 1.24`).
 pub fn text_width(text: &str, size: f64) -> f64 {
+    if !text.contains('_') {
+        return plain_width(text, size);
+    }
+    runs(text)
+        .iter()
+        .map(|r| plain_width(&r.text, if r.sub { size * SUB_SCALE } else { size }))
+        .sum()
+}
+
+/// Width in px of `text` as it is (no markup).
+pub fn plain_width(text: &str, size: f64) -> f64 {
     let Some(f) = font() else {
         return 0.6 * size * text.chars().count() as f64;
     };
@@ -60,6 +144,8 @@ pub const ABOVE: f64 = 0.32;
 /// How far below its anchor a top-anchored text reaches, in units of its size (the SVG's
 /// descent, the lower of the two).
 pub const BELOW: f64 = 0.82;
+/// How much further below a subscript reaches, in units of the text's size.
+pub const SUB_BELOW: f64 = 0.12;
 
 #[cfg(test)]
 mod tests {
@@ -78,5 +164,26 @@ mod tests {
         let w = super::text_width("mm", 100.0) - 8.0;
         assert!((w - 2.0 * 1995.0 / 2384.0 * 100.0).abs() < 0.5, "{w}");
         assert!(super::text_width("wide text", 20.0) > super::text_width("text", 20.0));
+    }
+
+    #[test]
+    fn subscript_markup_is_read() {
+        use super::{Run, plain, runs};
+        let r = |t: &str, sub| Run {
+            text: t.into(),
+            sub,
+        };
+        assert_eq!(
+            runs("C_ψ = 0.01"),
+            vec![r("C", false), r("ψ", true), r(" = 0.01", false)]
+        );
+        assert_eq!(
+            runs("x_{10}y"),
+            vec![r("x", false), r("10", true), r("y", false)]
+        );
+        assert_eq!(plain("a_b and c__ d_"), "ab and c__ d_");
+        assert_eq!(plain("C_ψ (kg m²/s)"), "Cψ (kg m²/s)");
+        // A subscript is narrower than the same text at full size.
+        assert!(super::text_width("C_ψ", 20.0) < super::text_width("Cψ", 20.0));
     }
 }

@@ -36,31 +36,60 @@ pub fn tick_label(v: f64, step: f64) -> String {
     s.replace('-', "−")
 }
 
-/// A decade as a label: 1, 10, 100, 0.1, 0.01, else 10 with a superscript exponent.
-pub(super) fn decade_label(k: i32) -> String {
-    match k {
-        -2..=2 => tick_label(10f64.powi(k), 10f64.powi(k)),
-        _ => {
-            let sup: String = k
-                .to_string()
-                .chars()
-                .map(|c| match c {
-                    '-' => '⁻',
-                    '0' => '⁰',
-                    '1' => '¹',
-                    '2' => '²',
-                    '3' => '³',
-                    '4' => '⁴',
-                    '5' => '⁵',
-                    '6' => '⁶',
-                    '7' => '⁷',
-                    '8' => '⁸',
-                    _ => '⁹',
-                })
-                .collect();
-            format!("10{sup}")
-        }
+/// The labels of the ticks of one log axis, in one style: decimals (0.01, 0.5, 20) when every
+/// value lies in [0.01, 1000), else every label a power of ten (10⁻⁴, 10⁰, 2.5×10⁻³).
+pub(super) fn log_labels(values: &[f64]) -> Vec<String> {
+    let decimal = values.iter().all(|v| (0.01..1000.0).contains(&v.abs()));
+    values
+        .iter()
+        .map(|&v| {
+            if decimal {
+                significant(v)
+            } else {
+                power_label(v)
+            }
+        })
+        .collect()
+}
+
+/// m×10ᵏ with two significant digits in m (10ᵏ alone when m is 1).
+pub(super) fn power_label(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return "0".into();
     }
+    let mut k = v.abs().log10().floor() as i32;
+    let mut m = ((v / 10f64.powi(k)) * 10.0).round() / 10.0;
+    if m.abs() >= 10.0 {
+        m /= 10.0;
+        k += 1;
+    }
+    if (m - 1.0).abs() < 1e-9 {
+        power_of_ten(k)
+    } else {
+        format!("{}×{}", tick_label(m, 0.1), power_of_ten(k))
+    }
+}
+
+/// 10 with a superscript exponent.
+fn power_of_ten(k: i32) -> String {
+    let sup: String = k
+        .to_string()
+        .chars()
+        .map(|c| match c {
+            '-' => '⁻',
+            '0' => '⁰',
+            '1' => '¹',
+            '2' => '²',
+            '3' => '³',
+            '4' => '⁴',
+            '5' => '⁵',
+            '6' => '⁶',
+            '7' => '⁷',
+            '8' => '⁸',
+            _ => '⁹',
+        })
+        .collect();
+    format!("10{sup}")
 }
 
 /// An axis: its window and how values map along it.
@@ -79,9 +108,12 @@ impl Axis {
             let (a, b) = (self.lo.ceil() as i32, self.hi.floor() as i32);
             if b >= a {
                 let every = ((b - a) as usize / n.max(1) + 1) as i32;
-                return (a..=b)
-                    .filter(|k| k.rem_euclid(every) == 0)
-                    .map(|k| (k as f64, decade_label(k)))
+                let ks: Vec<i32> = (a..=b).filter(|k| k.rem_euclid(every) == 0).collect();
+                let values: Vec<f64> = ks.iter().map(|&k| 10f64.powi(k)).collect();
+                return ks
+                    .into_iter()
+                    .map(f64::from)
+                    .zip(log_labels(&values))
                     .collect();
             }
         }
@@ -91,16 +123,11 @@ impl Axis {
         } else {
             self.hi - self.lo
         };
-        vs.into_iter()
-            .map(|v| {
-                let label = if self.log {
-                    tick_label(10f64.powf(v), 10f64.powf(v) * 0.1)
-                } else {
-                    tick_label(v, step)
-                };
-                (v, label)
-            })
-            .collect()
+        if self.log {
+            let values: Vec<f64> = vs.iter().map(|&v| 10f64.powf(v)).collect();
+            return vs.into_iter().zip(log_labels(&values)).collect();
+        }
+        vs.into_iter().map(|v| (v, tick_label(v, step))).collect()
     }
 }
 

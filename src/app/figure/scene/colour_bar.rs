@@ -62,25 +62,27 @@ pub(super) fn shared_bars(panels: &[Panel]) -> Vec<Bar> {
 /// Ticks of a colour bar: the map's ticks plus both ends (labelled with their values unless a
 /// tick is nearer than `sep` along the bar, at least 0.08 of it), as (t in [0, 1], label).
 pub(super) fn bar_ticks(b: &Bar, n: usize, sep: f64) -> Vec<(f64, String)> {
-    let mut t: Vec<(f64, String)> = b
-        .map
-        .ticks(n)
+    let log = b.map.scale() == Scale::Log10;
+    let ticks = b.map.ticks(n);
+    // (t, value, label): a log bar's labels are made below, all in one style.
+    let mut t: Vec<(f64, f64, String)> = ticks
         .into_iter()
-        .map(|k| (k.t, clean_label(&k.label)))
+        .map(|k| (k.t, k.value, clean_label(&k.label)))
         .collect();
     for (end, v) in [(0.0, b.map.lo()), (1.0, b.map.hi())] {
-        if t.iter().all(|(p, _)| (p - end).abs() > sep.max(0.08)) {
-            let label = if b.map.scale() == Scale::Log10 {
-                significant(v)
-            } else {
-                let step = (b.map.hi() - b.map.lo()) / 100.0;
-                tick_label(v, step)
-            };
-            t.push((end, label));
+        if t.iter().all(|(p, _, _)| (p - end).abs() > sep.max(0.08)) {
+            let step = (b.map.hi() - b.map.lo()) / 100.0;
+            t.push((end, v, tick_label(v, step)));
         }
     }
     t.sort_by(|a, b| a.0.total_cmp(&b.0));
-    t
+    if log {
+        let values: Vec<f64> = t.iter().map(|x| x.1).collect();
+        for (x, l) in t.iter_mut().zip(log_labels(&values)) {
+            x.2 = l;
+        }
+    }
+    t.into_iter().map(|(p, _, l)| (p, l)).collect()
 }
 
 /// Two significant digits, no trailing zeros.

@@ -96,7 +96,13 @@ impl TextItem {
     /// The box the text's glyphs lie in, from the font's metrics.
     pub fn extent(&self) -> Rect {
         let w = font::text_width(&self.text, self.size);
-        let (a, b) = (font::ABOVE * self.size, font::BELOW * self.size);
+        let below = font::BELOW
+            + if font::has_sub(&self.text) {
+                font::SUB_BELOW
+            } else {
+                0.0
+            };
+        let (a, b) = (font::ABOVE * self.size, below * self.size);
         let (lo, hi) = match self.align {
             Align::Left => (0.0, w),
             Align::Center => (-w / 2.0, w / 2.0),
@@ -264,11 +270,32 @@ mod tests {
         assert_eq!(tick_label(-0.25, 0.25), "−0.25");
         assert_eq!(tick_label(0.002, 0.001), "0.002");
         assert_eq!(tick_label(2e-5, 1e-5), "2e-5");
-        assert_eq!(decade_label(-3), "10⁻³");
         assert_eq!(significant(0.07632668), "0.076");
         assert_eq!(significant(1234.0), "1200");
-        assert_eq!(decade_label(1), "10");
-        assert_eq!(decade_label(-1), "0.1");
+        assert_eq!(power_label(1e-3), "10⁻³");
+        assert_eq!(power_label(0.0076), "7.6×10⁻³");
+        assert_eq!(power_label(9.96e4), "10⁵");
+    }
+
+    #[test]
+    fn a_log_axis_labels_its_ticks_in_one_style() {
+        // Decimals while every value is in [0.01, 1000) ...
+        assert_eq!(log_labels(&[0.01, 0.1, 1.0, 10.0]), ["0.01", "0.1", "1", "10"]);
+        // ... else powers of ten for all (10⁰, not 1, beside 10⁻⁴).
+        assert_eq!(
+            log_labels(&[1e-4, 1e-2, 1.0]),
+            ["10⁻⁴", "10⁻²", "10⁰"]
+        );
+        assert_eq!(log_labels(&[0.0076, 1.0, 1000.0]), ["7.6×10⁻³", "10⁰", "10³"]);
+        // The axis of log |psi| from 1e-25 to 1: every tick a power of ten.
+        let a = Axis {
+            lo: -25.0,
+            hi: 0.4,
+            log: true,
+        };
+        let labels: Vec<String> = a.ticks(12).into_iter().map(|t| t.1).collect();
+        assert!(labels.iter().all(|l| l.starts_with("10")), "{labels:?}");
+        assert!(labels.contains(&"10⁰".to_string()), "{labels:?}");
     }
 
     #[test]
