@@ -65,7 +65,8 @@ fn every_builtin_preset_gives_a_valid_svg_and_png() {
         let doc = roxmltree::Document::parse(&text).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert_eq!(doc.root_element().tag_name().name(), "svg");
         let t = texts(&doc);
-        for want in [x.label(), y.label()] {
+        let plain = sleigh_roll::app::figure::font::plain;
+        for want in [plain(&x.label()), plain(&y.label())] {
             assert!(
                 t.contains(&want),
                 "{name}: axis label {want:?} missing in {t:?}"
@@ -77,7 +78,7 @@ fn every_builtin_preset_gives_a_valid_svg_and_png() {
             t.join(" ").contains(bar),
             "{name}: colour bar {bar:?} missing in {t:?}"
         );
-        let title = s.title_or(name);
+        let title = plain(&s.title_or(name));
         assert!(
             t.contains(&title),
             "{name}: title {title:?} missing in {t:?}"
@@ -389,13 +390,32 @@ fn no_text_leaves_the_canvas_and_no_key_covers_a_plot() {
                     "{name} {kind}: {t:?} at ({x0:.1}, {y0:.1})-({x1:.1}, {y1:.1})"
                 );
                 assert!(!t.contains("eq:"), "{name} {kind}: {t:?}");
+                // Subscripts are typeset, never spelled with an underscore (C_ψ, x_0).
+                let chars: Vec<char> = t.chars().collect();
+                assert!(
+                    !chars
+                        .windows(2)
+                        .any(|w| w[0] == '_' && (w[1].is_alphanumeric() || w[1] == '{')),
+                    "{name} {kind}: {t:?}"
+                );
                 all.push(t);
             }
             let title = s.title_or(name);
+            let printed = sleigh_roll::app::figure::font::plain(&title);
             assert!(
-                all.join(" ").contains(&title),
-                "{name}: {title:?} in {all:?}"
+                all.join(" ").contains(&printed),
+                "{name}: {printed:?} in {all:?}"
             );
+            // Each subscript of the title is a <tspan> lowered as a subscript.
+            let subs: Vec<String> = doc
+                .descendants()
+                .filter(|n| n.has_tag_name("tspan"))
+                .filter(|n| n.attribute("baseline-shift") == Some("sub"))
+                .filter_map(|n| n.text().map(str::to_string))
+                .collect();
+            if title.contains("C_ψ") {
+                assert!(subs.iter().any(|t| t == "ψ"), "{name} {kind}: {subs:?}");
+            }
             let png = dir.join(format!("{name}-{kind}.png"));
             figure(&[&args[..], &["--px", "600x400"]].concat(), &png);
             assert!(
@@ -881,4 +901,283 @@ fn gallery_images_are_what_the_code_draws() {
         }
     }
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+fn decode_png(bytes: &[u8]) -> ((usize, usize), Vec<u8>) {
+    let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    assert_eq!(info.color_type, png::ColorType::Rgb);
+    ((info.width as usize, info.height as usize), buf)
+}
+
+/// A chart whose verdict is the sign of a linear field, log10 max |λ| = δ − 0.3 − 0.35 ε
+/// (unstable on the right of the line δ = 0.3 + 0.35 ε), on a coarse 12 x 8 grid: cells of
+/// about 70 x 90 px at 1200 x 800.
+fn linear_verdict_chart() -> sleigh_roll::app::figure::FigureData {
+    use sleigh_roll::analysis::chart::{Chart, ChartPoint, ChartSpec, Layers};
+    use sleigh_roll::analysis::floquet::Class;
+    use sleigh_roll::app::figure::{ChartFigure, FigureData};
+    use sleigh_roll::app::scenario::LayerName;
+    let spec = ChartSpec {
+        delta: (0.0, 1.0),
+        epsilon: (0.0, 1.0),
+        n_delta: 12,
+        n_epsilon: 8,
+        layers: Layers::default(),
+    };
+    let mut points = Vec::new();
+    for j in 0..spec.n_epsilon {
+        for i in 0..spec.n_delta {
+            let (d, e) = (spec.delta_at(i), spec.epsilon_at(j));
+            let f = d - 0.3 - 0.35 * e;
+            points.push(ChartPoint {
+                delta: d,
+                epsilon: e,
+                max_abs: Some(10f64.powf(f)),
+                class: if f > 0.0 {
+                    Class::UnstableT
+                } else {
+                    Class::Stable
+                },
+                xi_bar: None,
+                forcing: None,
+                amplitude: None,
+                amplitude_attracting: None,
+                full: None,
+            });
+        }
+    }
+    FigureData::Chart(ChartFigure {
+        chart: Chart {
+            spec,
+            points,
+            elapsed: std::time::Duration::ZERO,
+            threads: 1,
+        },
+        layer: LayerName::Stability,
+        labels: ("δ".into(), "ε".into()),
+        curves: Vec::new(),
+        locus: Vec::new(),
+        cursor: None,
+        notes: Vec::new(),
+        refined: Vec::new(),
+    })
+}
+
+/// The class boundary is drawn where the verdict's indicator (log10 max |λ|) crosses zero,
+/// interpolated along the grid edges, not at the edges' midpoints: on the coarse chart of a
+/// linear field every pixel more than 1.5 px from the exact line δ = 0.3 + 0.35 ε has its
+/// side's colour (midpoints put the edge up to half a cell, 35 px, off), and no hatch stroke
+/// lies on the stable side.
+#[test]
+fn class_boundaries_follow_the_interpolated_zero_of_the_verdict() {
+    use sleigh_roll::app::figure::{self, FigureOptions, Format, Kind, Panel};
+    let data = linear_verdict_chart();
+    let opts = FigureOptions {
+        kind: Kind::Chart,
+        size: (1200, 800),
+        title: "linear verdict".into(),
+        ..FigureOptions::default()
+    };
+    let panel = Panel {
+        data: data.clone(),
+        title: String::new(),
+    };
+    let sc = figure::scene(std::slice::from_ref(&panel), &opts).unwrap();
+    let p = sc.plots[0];
+    let ((w, _), px) = decode_png(&figure::render(&data, &opts, Format::Png).unwrap());
+    let at = |x: usize, y: usize| -> [u8; 3] {
+        let k = (y * w + x) * 3;
+        [px[k], px[k + 1], px[k + 2]]
+    };
+    // Data coordinates and the distance to the line, px, of a pixel centre.
+    let field = |x: usize, y: usize| {
+        let d = (x as f64 + 0.5 - p.x0) / (p.x1 - p.x0);
+        let e = (p.y1 - (y as f64 + 0.5)) / (p.y1 - p.y0);
+        let f = d - 0.3 - 0.35 * e;
+        let grad = ((1.0 / (p.x1 - p.x0)).powi(2) + (0.35 / (p.y1 - p.y0)).powi(2)).sqrt();
+        (f, f.abs() / grad)
+    };
+    // The stable colour: near the top-left corner, far on the stable side.
+    let stable = at(p.x0 as usize + 5, p.y0 as usize + 5);
+    let (mut wrong, mut checked) = (Vec::new(), 0);
+    for y in (p.y0 as usize + 3)..(p.y1 as usize - 3) {
+        for x in (p.x0 as usize + 3)..(p.x1 as usize - 3) {
+            let (f, dist) = field(x, y);
+            if dist <= 1.5 {
+                continue;
+            }
+            checked += 1;
+            let ok = if f < 0.0 {
+                at(x, y) == stable
+            } else {
+                at(x, y) != stable
+            };
+            if !ok && wrong.len() < 10 {
+                wrong.push((x, y, f, dist, at(x, y)));
+            }
+        }
+    }
+    assert!(checked > 500_000, "{checked}");
+    assert!(wrong.is_empty(), "pixels on the wrong side: {wrong:?}");
+}
+
+/// Hatching is clipped to its class exactly: on charts of built-in presets (coarse 40 x 20
+/// grids, so cells are large), the pixels the hatch strokes change (the PNG against the same
+/// scene painted without them) all lie within 1 px of the regions filled with a hatched
+/// class's colour (the scene's fills rasterised here in paint order, 2 x 2 samples a pixel).
+#[test]
+fn hatching_stays_inside_the_hatched_classes() {
+    use sleigh_roll::analysis::floquet::Class;
+    use sleigh_roll::app::colormap::{ClassTheme, class_palette};
+    use sleigh_roll::app::figure::scene::Shape;
+    use sleigh_roll::app::figure::{self, FigureData, FigureOptions, Kind, Panel};
+    let pal = class_palette(ClassTheme::default());
+    let hatched: Vec<(u8, u8, u8)> = [
+        Class::UnstableT,
+        Class::UnstableTwoT,
+        Class::UnstableComplex,
+        Class::Overflow,
+    ]
+    .iter()
+    .map(|&k| {
+        let c = pal.class(k);
+        (c.r, c.g, c.b)
+    })
+    .collect();
+    for name in [
+        "fig3a-mathieu",
+        "fig3b-mathieu-damped",
+        "fig4a-periodic-damping",
+    ] {
+        let mut s = sleigh_roll::app::preset::load(name).unwrap();
+        s.chart.grid = [40, 20];
+        s.chart.overlays.clear();
+        let mut data = figure::compute(&s, Kind::Chart).unwrap();
+        if let FigureData::Chart(c) = &mut data {
+            c.cursor = None;
+        }
+        let opts = FigureOptions {
+            kind: Kind::Chart,
+            size: (1200, 800),
+            title: s.title_or(name),
+            ..FigureOptions::default()
+        };
+        let sc = figure::scene(
+            &[Panel {
+                data,
+                title: String::new(),
+            }],
+            &opts,
+        )
+        .unwrap();
+        let hatch = |sh: &Shape| matches!(sh, Shape::Line { alpha, .. } if *alpha < 1.0);
+        assert!(sc.shapes.iter().any(hatch), "{name}: no hatching");
+        let mut bare = sc.clone();
+        bare.shapes.retain(|sh| !hatch(sh));
+        let ((w, h), with) = decode_png(&figure::png_of_scene(&sc).unwrap());
+        let (_, without) = decode_png(&figure::png_of_scene(&bare).unwrap());
+        // Which pixels a hatched fill covers (any of 2 x 2 samples), the fills in paint order.
+        let (sw, sh_) = (2 * w, 2 * h);
+        let mut sample = vec![false; sw * sh_];
+        for shape in &sc.shapes {
+            let (poly, c) = match shape {
+                Shape::Fill(r, c) => (
+                    vec![(r.x0, r.y0), (r.x1, r.y0), (r.x1, r.y1), (r.x0, r.y1)],
+                    c,
+                ),
+                Shape::Polygon(p, c) => (p.clone(), c),
+                _ => continue,
+            };
+            let on = hatched.contains(c);
+            let (lo_x, hi_x) = poly
+                .iter()
+                .fold((f64::MAX, f64::MIN), |a, p| (a.0.min(p.0), a.1.max(p.0)));
+            let (lo_y, hi_y) = poly
+                .iter()
+                .fold((f64::MAX, f64::MIN), |a, p| (a.0.min(p.1), a.1.max(p.1)));
+            let sx0 = ((2.0 * lo_x).floor().max(0.0)) as usize;
+            let sx1 = ((2.0 * hi_x).ceil() as usize).min(sw);
+            let sy0 = ((2.0 * lo_y).floor().max(0.0)) as usize;
+            let sy1 = ((2.0 * hi_y).ceil() as usize).min(sh_);
+            for sy in sy0..sy1 {
+                let y = (sy as f64 + 0.5) / 2.0;
+                for sx in sx0..sx1 {
+                    let x = (sx as f64 + 0.5) / 2.0;
+                    // Even-odd point in polygon.
+                    let mut inside = false;
+                    for k in 0..poly.len() {
+                        let (a, b) = (poly[k], poly[(k + 1) % poly.len()]);
+                        if (a.1 > y) != (b.1 > y) && x < a.0 + (y - a.1) / (b.1 - a.1) * (b.0 - a.0)
+                        {
+                            inside = !inside;
+                        }
+                    }
+                    if inside {
+                        sample[sy * sw + sx] = on;
+                    }
+                }
+            }
+        }
+        let covered = |x: usize, y: usize| {
+            (0..2).any(|dy| (0..2).any(|dx| sample[(2 * y + dy) * sw + 2 * x + dx]))
+        };
+        let p = sc.plots[0];
+        let (mut stray, mut changed) = (Vec::new(), 0);
+        for y in (p.y0 as usize + 2)..(p.y1 as usize - 2) {
+            for x in (p.x0 as usize + 2)..(p.x1 as usize - 2) {
+                let k = (y * w + x) * 3;
+                if with[k..k + 3] == without[k..k + 3] {
+                    continue;
+                }
+                changed += 1;
+                let near = (y - 1..=y + 1).any(|yy| (x - 1..=x + 1).any(|xx| covered(xx, yy)));
+                if !near && stray.len() < 10 {
+                    stray.push((x, y));
+                }
+            }
+        }
+        assert!(changed > 1000, "{name}: {changed} hatch pixels");
+        assert!(
+            stray.is_empty(),
+            "{name}: hatch outside its class at {stray:?}"
+        );
+    }
+}
+
+/// PNG lines and edges are antialiased: the plot of a trajectory figure holds many blends of
+/// the line colours and the white ground (plotters' bitmap backend alone draws each line in
+/// its one colour: a handful of distinct colours).
+#[test]
+fn png_lines_are_antialiased() {
+    use sleigh_roll::app::figure::{self, FigureOptions, Format, Kind, Panel};
+    let s = sleigh_roll::app::preset::load("fig6-linear-response").unwrap();
+    let data = figure::compute(&s, Kind::Trajectory).unwrap();
+    let opts = FigureOptions {
+        kind: Kind::Trajectory,
+        size: (600, 400),
+        title: s.title_or("fig6"),
+        log_y: true,
+        ..FigureOptions::default()
+    };
+    let sc = figure::scene(
+        &[Panel {
+            data: data.clone(),
+            title: String::new(),
+        }],
+        &opts,
+    )
+    .unwrap();
+    let p = sc.plots[0];
+    let ((w, _), px) = decode_png(&figure::render(&data, &opts, Format::Png).unwrap());
+    let mut colours = std::collections::BTreeSet::new();
+    for y in (p.y0 as usize + 3)..(p.y1 as usize - 3) {
+        for x in (p.x0 as usize + 3)..(p.x1 as usize - 3) {
+            let k = (y * w + x) * 3;
+            colours.insert([px[k], px[k + 1], px[k + 2]]);
+        }
+    }
+    assert!(colours.len() > 100, "{} colours in the plot", colours.len());
 }

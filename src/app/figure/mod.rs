@@ -315,6 +315,13 @@ pub fn render_panels(
     }
 }
 
+/// Paint a laid-out scene as PNG bytes (what [`render_panels`] does after [`scene`]; tests
+/// paint a scene with some shapes left out).
+pub fn png_of_scene(scene: &Scene) -> Result<Vec<u8>, FigureError> {
+    font::register();
+    draw::png(scene)
+}
+
 /// Compute, draw and write a multi-panel figure of `scenarios` (each with its panel title).
 pub fn write_panels(
     scenarios: &[(Scenario, String)],

@@ -280,13 +280,16 @@ mod tests {
     #[test]
     fn a_log_axis_labels_its_ticks_in_one_style() {
         // Decimals while every value is in [0.01, 1000) ...
-        assert_eq!(log_labels(&[0.01, 0.1, 1.0, 10.0]), ["0.01", "0.1", "1", "10"]);
-        // ... else powers of ten for all (10⁰, not 1, beside 10⁻⁴).
         assert_eq!(
-            log_labels(&[1e-4, 1e-2, 1.0]),
-            ["10⁻⁴", "10⁻²", "10⁰"]
+            log_labels(&[0.01, 0.1, 1.0, 10.0]),
+            ["0.01", "0.1", "1", "10"]
         );
-        assert_eq!(log_labels(&[0.0076, 1.0, 1000.0]), ["7.6×10⁻³", "10⁰", "10³"]);
+        // ... else powers of ten for all (10⁰, not 1, beside 10⁻⁴).
+        assert_eq!(log_labels(&[1e-4, 1e-2, 1.0]), ["10⁻⁴", "10⁻²", "10⁰"]);
+        assert_eq!(
+            log_labels(&[0.0076, 1.0, 1000.0]),
+            ["7.6×10⁻³", "10⁰", "10³"]
+        );
         // The axis of log |psi| from 1e-25 to 1: every tick a power of ten.
         let a = Axis {
             lo: -25.0,

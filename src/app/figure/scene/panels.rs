@@ -25,11 +25,17 @@ pub(super) fn hatch_step(fs: f64) -> f64 {
     (0.5 * fs).max(4.0)
 }
 
+/// The stroke width of the hatching, px.
+pub(super) fn hatch_width(fs: f64) -> f64 {
+    (fs / 12.0).max(1.0)
+}
+
+/// A hatch stroke (the only translucent lines of a figure).
 pub(super) fn hatch_line(points: Vec<(f64, f64)>, fs: f64) -> Shape {
     Shape::Line {
         points,
         colour: (0, 0, 0),
-        width: (fs / 12.0).max(1.0),
+        width: hatch_width(fs),
         dash: None,
         alpha: 0.55,
     }
@@ -97,24 +103,40 @@ pub(super) fn draw_chart(sc: &mut Scene, c: &ChartFigure, plot: Rect, bars: &[Ba
         };
         let categorical = palette::layer_scale(c.layer).is_none();
         if categorical {
-            squares(sc, nx, ny, &at, &node, &|i, j| {
-                refined.contains_key(&(i, j))
-            });
-            for (ij, (n, sub)) in c
-                .refined
-                .iter()
-                .filter_map(|r| refined.get(&r.at).map(|v| (r.at, v)))
-            {
-                let n = *n;
+            let mut regions = Vec::new();
+            let pts = &c.chart.points;
+            let edge = |(a, b): (usize, usize), (p, q): (usize, usize)| {
+                crossing(&pts[b * nx + a], &pts[q * nx + p], c.layer)
+            };
+            squares(
+                sc,
+                (nx, ny),
+                &at,
+                &node,
+                &edge,
+                &|i, j| refined.contains_key(&(i, j)),
+                &mut regions,
+            );
+            for r in &c.refined {
+                let Some((n, sub)) = refined.get(&r.at) else {
+                    continue;
+                };
+                let (n, ij) = (*n, r.at);
+                let m = n + 1;
+                let edge = |(a, b): (usize, usize), (p, q): (usize, usize)| {
+                    crossing(&r.points[b * m + a], &r.points[q * m + p], c.layer)
+                };
                 squares(
                     sc,
-                    n + 1,
-                    n + 1,
-                    &|a, b| sub[b * (n + 1) + a],
+                    (m, m),
+                    &|a, b| sub[b * m + a],
                     &|a, b| sub_node(ij, n, a, b),
+                    &edge,
                     &|_, _| false,
+                    &mut regions,
                 );
             }
+            hatch_regions(sc, &regions, fs);
         } else {
             cells(sc, c, nx, ny, &at, &plot, &to_px);
             // Each sub-node's colour on its sub-cell, inside the square.
@@ -150,7 +172,7 @@ pub(super) fn draw_chart(sc: &mut Scene, c: &ChartFigure, plot: Rect, bars: &[Ba
         // sub-grid inside a refined square).
         let hatch_any =
             cols.iter().any(|c| c.1) || refined.values().any(|(_, s)| s.iter().any(|c| c.1));
-        if hatch_any {
+        if hatch_any && !categorical {
             let bilinear = |h: &dyn Fn(usize, usize) -> f64, u: f64, v: f64| {
                 h(0, 0) * (1.0 - u) * (1.0 - v)
                     + h(1, 0) * u * (1.0 - v)
@@ -207,16 +229,61 @@ pub(super) fn draw_chart(sc: &mut Scene, c: &ChartFigure, plot: Rect, bars: &[Ba
     }
 }
 
-/// Categorical fill on the squares between grid nodes: a square whose four corners agree is
-/// one colour (runs along x merged); a square of two colours is split by marching squares at
-/// the edge midpoints, so boundaries run diagonally, not in steps of a cell.
+/// Where a class boundary crosses the grid edge from point `p` to point `q`, as a fraction of
+/// the edge from `p`: the zero of the verdict's continuous indicator, log10 max |λ| (of the
+/// reduced equation, or of the full orbit where that verdict differs), interpolated linearly
+/// between the two points; the midpoint where no indicator changes sign (a boundary of
+/// `unreachable`, `no-orbit`, `capsizes`, or between bounded and unstable, whose indicator is
+/// 0 on the bounded side).
+pub(super) fn crossing(p: &ChartPoint, q: &ChartPoint, layer: LayerName) -> f64 {
+    use crate::analysis::full_floquet::Agreement as A;
+    let lg = |m: Option<f64>| m.filter(|v| *v > 0.0 && v.is_finite()).map(f64::log10);
+    let reduced = (lg(p.max_abs), lg(q.max_abs));
+    let full = (
+        lg(p.full.and_then(|f| f.max_abs)),
+        lg(q.full.and_then(|f| f.max_abs)),
+    );
+    let zero = |(a, b): (Option<f64>, Option<f64>)| match (a, b) {
+        (Some(a), Some(b)) if a.abs() > 1e-7 && b.abs() > 1e-7 && (a > 0.0) != (b > 0.0) => {
+            (a / (a - b)).clamp(0.0, 1.0)
+        }
+        _ => 0.5,
+    };
+    match layer {
+        LayerName::Stability => zero(reduced),
+        LayerName::Full => zero(full),
+        LayerName::Agreement => {
+            let verdicts = |x: &ChartPoint| match x.full.and_then(|f| f.agreement) {
+                Some(A::BothStable) => Some((false, false)),
+                Some(A::BothUnstable) => Some((true, true)),
+                Some(A::ReducedOnlyUnstable) => Some((true, false)),
+                Some(A::FullOnlyUnstable) => Some((false, true)),
+                Some(A::Capsizes) | None => None,
+            };
+            match (verdicts(p), verdicts(q)) {
+                (Some(a), Some(b)) if a.0 != b.0 && a.1 == b.1 => zero(reduced),
+                (Some(a), Some(b)) if a.0 == b.0 && a.1 != b.1 => zero(full),
+                _ => 0.5,
+            }
+        }
+        _ => 0.5,
+    }
+}
+
+/// Categorical fill on the squares between the `nx` x `ny` grid nodes: a square whose four
+/// corners agree is one colour (runs along x merged); a square of two colours is split by
+/// marching squares at the points where the boundary crosses its edges (`cross`, from the
+/// first node of an edge, [`crossing`]), so boundaries run along the interpolated zero of the
+/// verdict, not in steps of a cell. The regions of hatched colours, exactly, are pushed on
+/// `hatched` (polygons in px).
 pub(super) fn squares(
     sc: &mut Scene,
-    nx: usize,
-    ny: usize,
+    (nx, ny): (usize, usize),
     at: &dyn Fn(usize, usize) -> (Rgb, bool),
     node: &dyn Fn(usize, usize) -> (f64, f64),
+    cross: &dyn Fn((usize, usize), (usize, usize)) -> f64,
     skip: &dyn Fn(usize, usize) -> bool,
+    hatched: &mut Vec<Vec<(f64, f64)>>,
 ) {
     for j in 0..ny - 1 {
         let mut i = 0;
@@ -238,6 +305,9 @@ pub(super) fn squares(
                     },
                     c0,
                 ));
+                if corners[0].1 {
+                    hatched.push(vec![a, (b.0, a.1), b, (a.0, b.1)]);
+                }
                 i = k;
                 continue;
             }
@@ -245,15 +315,16 @@ pub(super) fn squares(
                 i += 1;
                 continue;
             }
-            let pos = [
-                node(i, j),
-                node(i + 1, j),
-                node(i + 1, j + 1),
-                node(i, j + 1),
-            ];
-            let mid =
-                |a: usize, b: usize| ((pos[a].0 + pos[b].0) / 2.0, (pos[a].1 + pos[b].1) / 2.0);
-            let centre = mid(0, 2);
+            let idx = [(i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)];
+            let pos = idx.map(|(a, b)| node(a, b));
+            // The boundary's crossing of the edge from corner a to corner b.
+            let edge = |a: usize, b: usize| {
+                let t = cross(idx[a], idx[b]);
+                (
+                    pos[a].0 + t * (pos[b].0 - pos[a].0),
+                    pos[a].1 + t * (pos[b].1 - pos[a].1),
+                )
+            };
             let mut distinct: Vec<Rgb> = corners.iter().map(|c| c.0).collect();
             distinct.dedup();
             if distinct.first() == distinct.last() && distinct.len() > 1 {
@@ -264,32 +335,107 @@ pub(super) fn squares(
             uniq.dedup();
             if uniq.len() == 2 {
                 // The background: corner 0's colour on the whole square, the other's region
-                // on top (corners of it and the midpoints where the colour changes).
-                let bg = corners[0].0;
-                let fg = if uniq[0] == bg { uniq[1] } else { uniq[0] };
-                sc.shapes.push(Shape::Polygon(pos.to_vec(), bg));
-                let mut poly = Vec::new();
-                for k in 0..4 {
-                    let n = (k + 1) % 4;
-                    if corners[k].0 == fg {
-                        poly.push(pos[k]);
+                // on top (corners of it and the crossings where the colour changes).
+                let bg = corners[0];
+                let fg_rgb = if uniq[0] == bg.0 { uniq[1] } else { uniq[0] };
+                let fg = *corners.iter().find(|c| c.0 == fg_rgb).unwrap_or(&bg);
+                sc.shapes.push(Shape::Polygon(pos.to_vec(), bg.0));
+                let walk = |colour: Rgb| {
+                    let mut poly = Vec::new();
+                    for k in 0..4 {
+                        let n = (k + 1) % 4;
+                        if corners[k].0 == colour {
+                            poly.push(pos[k]);
+                        }
+                        if (corners[k].0 == colour) != (corners[n].0 == colour) {
+                            poly.push(edge(k, n));
+                        }
                     }
-                    if (corners[k].0 == fg) != (corners[n].0 == fg) {
-                        poly.push(mid(k, n));
+                    poly
+                };
+                let fg_poly = walk(fg.0);
+                if fg.1 {
+                    hatched.push(fg_poly.clone());
+                }
+                if bg.1 {
+                    // Corner 0's region: the complement of the other's, two corner
+                    // triangles when the colours alternate (the other's region joins them).
+                    if corners[0].0 == corners[2].0 && corners[1].0 == corners[3].0 {
+                        hatched.push(vec![pos[0], edge(0, 1), edge(3, 0)]);
+                        hatched.push(vec![pos[2], edge(2, 3), edge(1, 2)]);
+                    } else {
+                        hatched.push(walk(bg.0));
                     }
                 }
-                sc.shapes.push(Shape::Polygon(poly, fg));
+                sc.shapes.push(Shape::Polygon(fg_poly, fg.0));
             } else {
-                // Three or four colours: each corner's quarter.
+                // Three or four colours: each corner's quarter, up to the crossings on its
+                // edges and the centre.
+                let centre = (
+                    pos.iter().map(|p| p.0).sum::<f64>() / 4.0,
+                    pos.iter().map(|p| p.1).sum::<f64>() / 4.0,
+                );
                 for k in 0..4 {
                     let (p, n) = ((k + 3) % 4, (k + 1) % 4);
-                    sc.shapes.push(Shape::Polygon(
-                        vec![pos[k], mid(k, n), centre, mid(p, k)],
-                        corners[k].0,
-                    ));
+                    let quarter = vec![pos[k], edge(k, n), centre, edge(p, k)];
+                    if corners[k].1 {
+                        hatched.push(quarter.clone());
+                    }
+                    sc.shapes.push(Shape::Polygon(quarter, corners[k].0));
                 }
             }
             i += 1;
+        }
+    }
+}
+
+/// 45-degree hatching clipped to `regions` (polygons in px, the hatched classes' regions):
+/// each hatch line's intersections with every region, merged along the line and shortened
+/// by half the stroke width at each end, so no stroke reaches outside its region.
+pub(super) fn hatch_regions(sc: &mut Scene, regions: &[Vec<(f64, f64)>], fs: f64) {
+    let step = hatch_step(fs);
+    let mut lines: std::collections::BTreeMap<i64, Vec<(f64, f64)>> = Default::default();
+    for poly in regions.iter().filter(|p| p.len() >= 3) {
+        let sums = poly.iter().map(|p| p.0 + p.1);
+        let lo = sums.clone().fold(f64::INFINITY, f64::min);
+        let hi = sums.fold(f64::NEG_INFINITY, f64::max);
+        for m in (lo / step).ceil() as i64..=(hi / step).floor() as i64 {
+            let c = m as f64 * step;
+            // x where the line x + y = c crosses each edge (even-odd pairs).
+            let mut xs: Vec<f64> = Vec::new();
+            for k in 0..poly.len() {
+                let (p, q) = (poly[k], poly[(k + 1) % poly.len()]);
+                let (sp, sq) = (p.0 + p.1 - c, q.0 + q.1 - c);
+                if (sp > 0.0) != (sq > 0.0) {
+                    xs.push(p.0 + (q.0 - p.0) * sp / (sp - sq));
+                }
+            }
+            xs.sort_by(f64::total_cmp);
+            for pair in xs.chunks_exact(2) {
+                if pair[1] > pair[0] {
+                    lines.entry(m).or_default().push((pair[0], pair[1]));
+                }
+            }
+        }
+    }
+    let width = hatch_width(fs);
+    // Half the stroke width along the line (at 45 degrees), in x.
+    let inset = 0.5 * width / std::f64::consts::SQRT_2;
+    for (m, mut spans) in lines {
+        let c = m as f64 * step;
+        spans.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut merged: Vec<(f64, f64)> = Vec::new();
+        for (a, b) in spans {
+            match merged.last_mut() {
+                Some(last) if a <= last.1 + 1e-6 => last.1 = last.1.max(b),
+                _ => merged.push((a, b)),
+            }
+        }
+        for (a, b) in merged {
+            let (a, b) = (a + inset, b - inset);
+            if b > a {
+                sc.shapes.push(hatch_line(vec![(a, c - a), (b, c - b)], fs));
+            }
         }
     }
 }
