@@ -133,8 +133,8 @@ fn box_filter(big: &[u8], (w, h): (u32, u32), k: u32) -> Vec<u8> {
     out
 }
 
-/// The scene as PNG bytes (8-bit RGB), antialiased by supersampling ([`SUPERSAMPLE`]).
-pub fn png(scene: &Scene) -> Result<Vec<u8>, FigureError> {
+/// The scene's pixels (8-bit RGB, row-major), antialiased by supersampling ([`SUPERSAMPLE`]).
+fn pixels(scene: &Scene) -> Result<Vec<u8>, FigureError> {
     let (w, h) = scene.size;
     let k = supersample(scene.size);
     let big_scene = scaled(scene, k as f64);
@@ -145,7 +145,13 @@ pub fn png(scene: &Scene) -> Result<Vec<u8>, FigureError> {
         paint(&root, &big_scene, false).map_err(draw_err)?;
         root.present().map_err(draw_err)?;
     }
-    let buf = box_filter(&big, (w, h), k);
+    Ok(box_filter(&big, (w, h), k))
+}
+
+/// The scene as PNG bytes (8-bit RGB), antialiased by supersampling ([`SUPERSAMPLE`]).
+pub fn png(scene: &Scene) -> Result<Vec<u8>, FigureError> {
+    let (w, h) = scene.size;
+    let buf = pixels(scene)?;
     let mut out = Vec::new();
     let mut enc = png::Encoder::new(&mut out, w, h);
     enc.set_color(png::ColorType::Rgb);
@@ -401,11 +407,65 @@ fn draw_text<DB: DrawingBackend>(
 
 #[cfg(test)]
 mod tests {
+    use super::{Align, Scene, Shape};
+
     #[test]
     fn dashes_alternate_along_the_line() {
         let d = super::dashes(&[(0.0, 0.0), (10.0, 0.0)], 3.0, 2.0);
         assert_eq!(d.len(), 2);
         assert_eq!(d[0], vec![(0.0, 0.0), (3.0, 0.0)]);
         assert_eq!(d[1], vec![(5.0, 0.0), (8.0, 0.0)]);
+    }
+
+    /// The ink box (x0, y0, x1, y1) of a text drawn alone, right of `from` px.
+    fn ink(text: &str, from: usize) -> (usize, usize, usize, usize) {
+        use super::super::scene::{Rect, TextItem};
+        super::super::font::register();
+        let (w, h) = (240u32, 100u32);
+        let scene = Scene {
+            size: (w, h),
+            shapes: vec![Shape::Fill(
+                Rect {
+                    x0: 0.0,
+                    y0: 0.0,
+                    x1: w as f64,
+                    y1: h as f64,
+                },
+                (255, 255, 255),
+            )],
+            texts: vec![TextItem {
+                text: text.into(),
+                at: (10.0, 20.0),
+                size: 40.0,
+                align: Align::Left,
+                vertical: false,
+                colour: (0, 0, 0),
+            }],
+            ..Scene::default()
+        };
+        let px = super::pixels(&scene).unwrap();
+        let mut b = (usize::MAX, usize::MAX, 0, 0);
+        for y in 0..h as usize {
+            for x in from..w as usize {
+                if px[(y * w as usize + x) * 3] < 128 {
+                    b = (b.0.min(x), b.1.min(y), b.2.max(x), b.3.max(y));
+                }
+            }
+        }
+        b
+    }
+
+    #[test]
+    fn a_png_subscript_is_smaller_and_lower() {
+        // ψ after C (10 px + the advance of C at size 40): full size, then as a subscript.
+        let after_c = 10 + (super::super::font::plain_width("C", 40.0) - 3.2) as usize;
+        let full = ink("Cψ", after_c + 1);
+        let sub = ink("C_ψ", after_c + 1);
+        let height = |b: (usize, usize, usize, usize)| (b.3 - b.1) as f64;
+        assert!(height(sub) < 0.8 * height(full), "{sub:?} vs {full:?}");
+        assert!(sub.1 as f64 > full.1 as f64 + 8.0, "top {sub:?} vs {full:?}");
+        assert!(sub.3 > full.3 + 2, "bottom {sub:?} vs {full:?}");
+        // The C itself is where it was.
+        assert_eq!(ink("Cψ", 0).0, ink("C_ψ", 0).0);
     }
 }
