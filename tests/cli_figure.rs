@@ -1181,3 +1181,88 @@ fn png_lines_are_antialiased() {
     }
     assert!(colours.len() > 100, "{} colours in the plot", colours.len());
 }
+
+/// Every log scale labels its ticks in one style: on the y axis of the log-|ψ| trajectory and
+/// on the colour bar of every built-in preset's chart (the reduced ones, 30 x 20), the tick
+/// labels are all decimals or all powers of ten (10⁻⁴, 7.6×10⁻³), never "0.01" beside "10⁻⁴"
+/// or "1e-3".
+#[test]
+fn log_scales_label_every_tick_in_one_style() {
+    use sleigh_roll::app::figure::scene::Align;
+    use sleigh_roll::app::figure::{self, FigureOptions, Kind, Panel, Scene};
+    let numeric = |t: &str| {
+        !t.is_empty()
+            && t.chars()
+                .all(|c| c.is_ascii_digit() || ".−-×e⁰¹²³⁴⁵⁶⁷⁸⁹⁻".contains(c))
+    };
+    let exponent = |t: &str| {
+        t.chars().any(|c| "⁰¹²³⁴⁵⁶⁷⁸⁹".contains(c))
+            || t.char_indices().any(|(k, c)| {
+                c == 'e'
+                    && k > 0
+                    && t[k + 1..].starts_with(|d: char| d.is_ascii_digit() || d == '-' || d == '−')
+            })
+    };
+    let one_style = |name: &str, what: &str, labels: &[String]| {
+        let n = labels.iter().filter(|l| exponent(l)).count();
+        assert!(
+            n == 0 || n == labels.len(),
+            "{name}: {what} labels in two styles: {labels:?}"
+        );
+    };
+    let scene_of = |s: &sleigh_roll::app::scenario::Scenario, kind: Kind, log_y: bool| -> Scene {
+        let data = figure::compute(s, kind).unwrap();
+        let opts = FigureOptions {
+            kind,
+            size: (1200, 800),
+            title: "t".into(),
+            log_y,
+            ..FigureOptions::default()
+        };
+        figure::scene(
+            &[Panel {
+                data,
+                title: String::new(),
+            }],
+            &opts,
+        )
+        .unwrap()
+    };
+    let fig6 = sleigh_roll::app::preset::load("fig6-linear-response").unwrap();
+    let sc = scene_of(&fig6, Kind::Trajectory, true);
+    let p = sc.plots[0];
+    let y_ticks: Vec<String> = sc
+        .texts
+        .iter()
+        .filter(|t| t.align == Align::Right && t.extent().x1 <= p.x0 && numeric(&t.text))
+        .map(|t| t.text.clone())
+        .collect();
+    assert!(y_ticks.len() >= 5, "{y_ticks:?}");
+    one_style("fig6", "y tick", &y_ticks);
+    assert!(y_ticks.iter().all(|l| exponent(l)), "{y_ticks:?}");
+    let mut bars = 0;
+    for name in sleigh_roll::app::preset::builtin_names() {
+        let mut s = sleigh_roll::app::preset::load(name).unwrap();
+        if s.chart.layer.is_full() {
+            continue;
+        }
+        s.chart.grid = [30, 20];
+        for layer in [s.chart.layer, sleigh_roll::app::scenario::LayerName::MaxAbs] {
+            s.chart.layer = layer;
+            let sc = scene_of(&s, Kind::Chart, false);
+            for b in &sc.bars {
+                let labels: Vec<String> = sc
+                    .texts
+                    .iter()
+                    .filter(|t| b.contains(&t.extent()) && numeric(&t.text))
+                    .map(|t| t.text.clone())
+                    .collect();
+                if labels.len() >= 2 {
+                    bars += 1;
+                    one_style(name, "colour bar", &labels);
+                }
+            }
+        }
+    }
+    assert!(bars >= 10, "{bars} colour bars checked");
+}

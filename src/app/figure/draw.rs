@@ -463,7 +463,10 @@ mod tests {
         let sub = ink("C_ψ", after_c + 1);
         let height = |b: (usize, usize, usize, usize)| (b.3 - b.1) as f64;
         assert!(height(sub) < 0.8 * height(full), "{sub:?} vs {full:?}");
-        assert!(sub.1 as f64 > full.1 as f64 + 8.0, "top {sub:?} vs {full:?}");
+        assert!(
+            sub.1 as f64 > full.1 as f64 + 8.0,
+            "top {sub:?} vs {full:?}"
+        );
         assert!(sub.3 > full.3 + 2, "bottom {sub:?} vs {full:?}");
         // The C itself is where it was.
         assert_eq!(ink("Cψ", 0).0, ink("C_ψ", 0).0);
