@@ -59,15 +59,16 @@ pub fn runs(text: &str) -> Vec<Run> {
     while k < chars.len() {
         let c = chars[k];
         let next = chars.get(k + 1).copied();
-        if c == '_' && next == Some('{') {
-            if let Some(end) = chars[k + 2..].iter().position(|&d| d == '}') {
-                let group: String = chars[k + 2..k + 2 + end].iter().collect();
-                if !group.is_empty() {
-                    push(&group, true, &mut out);
-                }
-                k += end + 3;
-                continue;
+        if c == '_'
+            && next == Some('{')
+            && let Some(end) = chars[k + 2..].iter().position(|&d| d == '}')
+        {
+            let group: String = chars[k + 2..k + 2 + end].iter().collect();
+            if !group.is_empty() {
+                push(&group, true, &mut out);
             }
+            k += end + 3;
+            continue;
         }
         if c == '_'
             && let Some(n) = next
