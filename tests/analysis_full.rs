@@ -579,3 +579,36 @@ fn the_upright_branch_does_not_depend_on_the_steps_in_s() {
     }
     assert!(found >= 5, "{found}");
 }
+
+/// A capsized motion is followed on: at (0.1842, 0.1111) (default body, 20 x 10 grid) the
+/// motion from the upright gait passes pi/2 in its first period, then settles on a stable
+/// orbit (max |multiplier| 0.3152) that rolls 1.573 rad; the orbit set lists it from the
+/// settled start, not reached, beside the branch (unstable-T 1.5149, 1.451 rad).
+#[test]
+fn a_capsized_motion_is_followed_to_the_orbit_it_settles_on() {
+    use sleigh_roll::analysis::orbit_set::Start;
+    use sleigh_roll::analysis::source::{EquationSource, SleighSource};
+    let body = body();
+    let source = EquationSource::Sleigh(SleighSource { body, xi_bar: None });
+    let (d, e) = grid(20, 10)[20 + 3];
+    let p = source.at(d, e).unwrap();
+    let a = analyse(&body, &p, &FullOptions::default()).unwrap();
+    let s = a.settled.unwrap();
+    assert_eq!(s.class, SettledClass::Capsized);
+    assert!(s.after_capsize, "{s:?}");
+    let o = a.orbit.as_ref().unwrap();
+    assert!((o.max_abs - 1.5149).abs() < 1e-3 && o.max_abs_psi < std::f64::consts::FRAC_PI_2);
+    let set = a.orbits.unwrap();
+    let found = set
+        .orbits
+        .iter()
+        .find(|f| f.start == Start::Settled)
+        .expect("the orbit the capsized motion settles on");
+    assert!(
+        (found.orbit.max_abs - 0.3152).abs() < 1e-3,
+        "{}",
+        found.orbit.max_abs
+    );
+    assert!(found.orbit.max_abs_psi > std::f64::consts::FRAC_PI_2);
+    assert!(!found.reached && !found.branch && !found.upright);
+}

@@ -25,8 +25,9 @@
 //!
 //! The result does not depend on the step sizes: on the default 20 x 10 grids of the default
 //! body and of C_psi = 0.05 the orbit is the one a continuation with steps of 1/256 to 1/64
-//! finds, at every point but one (which capsizes either way; a test checks the points next to
-//! folds, where longer steps jumped).
+//! finds, at every point but one (which capsizes either way; measured once with the CLI); a
+//! test checks the points next to folds, where longer steps jumped, against steps of 1/128 to
+//! 1/32.
 //!
 //! Where the continuation cannot pass some s < 1 (a fold: a multiplier through +1, a
 //! saddle-node of the branch) there is no upright branch at this gait (the motion continued

@@ -8,6 +8,9 @@
 //! - `not-settled`: neither within [`MAX_PERIODS`] periods (quasi-periodic, period-2T or
 //!   chaotic motion, or a convergence slower than that).
 //!
+//! A capsized motion is followed on past pi/2 ([`after_capsize`], `Settled::after_capsize`):
+//! where it settles is a start for the orbit set ([`super::orbit_set`]), not a verdict.
+//!
 //! Distances use the nondimensional state (u / (2 Omega b), thetadot / (2 Omega),
 //! psidot / (2 Omega), psi), max norm.
 
@@ -88,11 +91,12 @@ pub const AFTER_CAPSIZE_PERIODS: usize = 40;
 pub const AFTER_CAPSIZE_CONVERGED: f64 = 1e-4;
 
 /// Where a capsized motion goes: whole periods from the Poincare iterate `start` (at t = 0),
-/// at most [`AFTER_CAPSIZE_PERIODS`], while |psi| < pi (the body on its side, not upside
-/// down); the iterate where the map converged to [`AFTER_CAPSIZE_CONVERGED`], if it did. Past
-/// pi/2 `eq:full` still holds (the hull model does not, which is why the motion counts as
+/// at most [`AFTER_CAPSIZE_PERIODS`], while |psi| < pi at every step (the body on its side, not
+/// upside down); the iterate where the map converged to [`AFTER_CAPSIZE_CONVERGED`], if it did.
+/// Past pi/2 `eq:full` still holds (the hull model does not, which is why the motion counts as
 /// capsized), so this only finds a start for the orbit set: an orbit that rolls past pi/2 and
-/// that the motion from the upright gait ends on.
+/// that the motion from the upright gait ends on. (The stepping is [`settle`]'s, with the other
+/// stop.)
 pub fn after_capsize(body: &Body, gait: Gait, start: State, steps: usize) -> Option<State> {
     let steps = steps.max(8);
     let dt = TAU / gait.omega / steps as f64;
