@@ -3,6 +3,7 @@
 
 pub use nalgebra::Complex;
 
+use super::determinant::{self, LANES};
 use super::hill::{HillEquation, HillError};
 use super::integrate::{self, Coefficients, ScaledMonodromy};
 
@@ -345,7 +346,10 @@ pub struct ChartStability {
 }
 
 /// [`stability`] with the multipliers (what the chart's amplitude layer needs to tell a
-/// resonance, lambda^2 = 1, without a second, unbudgeted Floquet analysis).
+/// resonance, lambda^2 = 1, without a second, unbudgeted Floquet analysis). Without periodic
+/// damping and within its box ([`determinant::in_box`] of delta - xi0^2/4 and epsilon) the
+/// trace comes from Hill's determinant ([`determinant::half_traces`], no integration);
+/// elsewhere from the integrated fast path [`integrate::spectrum_within`].
 pub fn chart_stability(eq: &HillEquation) -> ChartStability {
     let none = |max_abs: f64, class: Class| ChartStability {
         max_abs,
@@ -355,9 +359,49 @@ pub fn chart_stability(eq: &HillEquation) -> ChartStability {
     if overflows(eq) {
         return none(f64::INFINITY, Class::Overflow);
     }
+    if let Some((a, e)) = mathieu_form(eq) {
+        let (m, p) = determinant::half_traces_lanes(&[a; LANES], &[e; LANES]);
+        return verdict_from_traces(eq, m[0], p[0]);
+    }
     verdict(
         eq,
         integrate::spectrum_within(&Coefficients::of(eq), integrate::CHART_MAX_STEPS),
+    )
+}
+
+/// Where Hill's determinant gives the chart's verdict: no periodic damping, so that
+/// psi = exp(-xi0 tau / 2) phi turns `eq:hom_lin` into the Mathieu equation
+/// phi'' + (a + epsilon cos(tau - gamma)) phi = 0, a = delta - xi0^2 / 4 (the phase only shifts
+/// time), with (a, |epsilon|) inside the determinant's box. Coefficients below 1e-200 count as
+/// zero, as in the integrated path.
+fn mathieu_form(eq: &HillEquation) -> Option<(f64, f64)> {
+    let flush = |x: f64| if x.abs() < 1e-200 { 0.0 } else { x };
+    if flush(eq.xi_cos) != 0.0 || flush(eq.xi_sin) != 0.0 {
+        return None;
+    }
+    let x0 = flush(eq.xi0);
+    let a = flush(eq.delta) - 0.25 * x0 * x0;
+    let e = flush(eq.epsilon).abs();
+    determinant::in_box(a, e).then_some((a, e))
+}
+
+/// The verdict from (1 - h, 1 + h) of the Mathieu equation of [`mathieu_form`]: the multipliers
+/// of psi are exp(-pi xi0) times those of phi, the roots of lambda^2 - 2 h lambda + 1, whose
+/// discriminant h^2 - 1 = -(1 - h)(1 + h) keeps its digits near the transition curves. Formed
+/// as [`verdict`] forms it from a monodromy, with the matrix [[h, 1], [h^2 - 1, h]] (same trace,
+/// discriminant and determinant) in place of M e^(pi xi0).
+fn verdict_from_traces(eq: &HillEquation, one_minus: f64, one_plus: f64) -> ChartStability {
+    let h = 0.5 * (one_plus - one_minus);
+    let disc = -(one_minus * one_plus);
+    if !(h.is_finite() && disc.is_finite()) {
+        return verdict(eq, None);
+    }
+    verdict(
+        eq,
+        Some(ScaledMonodromy {
+            p: [h, 1.0, disc, h],
+            log_scale: -std::f64::consts::PI * eq.xi0,
+        }),
     )
 }
 
@@ -368,20 +412,42 @@ fn overflows(eq: &HillEquation) -> bool {
 }
 
 /// [`chart_stability`] of every equation of `eqs` into `out` (same length), exactly as one by
-/// one, with the monodromies of [`super::lanes::spectrum_batch`] (several points at once).
+/// one: Hill's determinant [`determinant::LANES`] points at a time where it applies, the
+/// monodromies of [`super::lanes::spectrum_batch`] (several points at once) elsewhere.
 pub fn chart_stability_batch(eqs: &[HillEquation], out: &mut [ChartStability]) {
     assert_eq!(eqs.len(), out.len(), "one output per equation");
-    let todo: Vec<usize> = (0..eqs.len()).filter(|&i| !overflows(&eqs[i])).collect();
-    let cs: Vec<Coefficients> = todo.iter().map(|&i| Coefficients::of(&eqs[i])).collect();
-    let mut ms = vec![None; cs.len()];
-    super::lanes::spectrum_batch(&cs, &mut ms);
-    for o in out.iter_mut() {
+    let mut todo = Vec::with_capacity(eqs.len());
+    let mut mathieu = Vec::with_capacity(eqs.len());
+    for (i, (eq, o)) in eqs.iter().zip(out.iter_mut()).enumerate() {
         *o = ChartStability {
             max_abs: f64::INFINITY,
             class: Class::Overflow,
             multipliers: None,
         };
+        if overflows(eq) {
+            continue;
+        }
+        match mathieu_form(eq) {
+            Some(ae) => mathieu.push((i, ae)),
+            None => todo.push(i),
+        }
     }
+    // Hill's determinant, LANES points at a time (a short group repeats its last point).
+    for group in mathieu.chunks(LANES) {
+        let pick = |l: usize| group[l.min(group.len() - 1)].1;
+        let a = std::array::from_fn(|l| pick(l).0);
+        let e = std::array::from_fn(|l| pick(l).1);
+        let (m, p) = determinant::half_traces_lanes(&a, &e);
+        for (l, &(i, _)) in group.iter().enumerate() {
+            out[i] = verdict_from_traces(&eqs[i], m[l], p[l]);
+        }
+    }
+    if todo.is_empty() {
+        return;
+    }
+    let cs: Vec<Coefficients> = todo.iter().map(|&i| Coefficients::of(&eqs[i])).collect();
+    let mut ms = vec![None; cs.len()];
+    super::lanes::spectrum_batch(&cs, &mut ms);
     for (&i, m) in todo.iter().zip(ms) {
         out[i] = verdict(&eqs[i], m);
     }

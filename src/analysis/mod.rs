@@ -7,6 +7,7 @@ pub mod branch;
 pub mod cancel;
 pub mod chart;
 pub mod curves;
+pub mod determinant;
 pub mod floquet;
 pub mod full_floquet;
 pub mod hill;
