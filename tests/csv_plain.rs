@@ -33,6 +33,25 @@ fn random_bit_patterns_print_as_display() {
 }
 
 #[test]
+fn integers_print_as_display() {
+    for x in [
+        1.0,
+        -1.0,
+        7.0,
+        10.0,
+        -100.0,
+        123456789.0,
+        1e15,
+        9007199254740991.0,
+    ] {
+        check(x);
+        check(-x);
+    }
+    check(9007199254740992.0);
+    check(1e16);
+}
+
+#[test]
 fn chart_like_numbers_print_as_display() {
     let specials = [
         0.0,

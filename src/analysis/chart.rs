@@ -201,10 +201,8 @@ pub fn threads() -> usize {
 
 /// Evaluate one point of a chart: the grid point (delta, epsilon) = (x, y) of `source`.
 pub fn evaluate(source: &dyn GridSource, delta: f64, epsilon: f64, layers: Layers) -> ChartPoint {
-    let point = source.point_at(delta, epsilon);
-    let verdict = point
-        .as_ref()
-        .map(|p| (p, floquet::chart_stability(&p.equation)));
+    let eq = source.equation_at(delta, epsilon);
+    let verdict = eq.as_ref().map(|e| (e, floquet::chart_stability(e)));
     finish(source, delta, epsilon, layers, verdict)
 }
 
@@ -215,7 +213,7 @@ fn finish(
     delta: f64,
     epsilon: f64,
     layers: Layers,
-    verdict: Option<(&PointEquation, ChartStability)>,
+    verdict: Option<(&HillEquation, ChartStability)>,
 ) -> ChartPoint {
     let unreachable = ChartPoint {
         delta,
@@ -228,10 +226,9 @@ fn finish(
         amplitude_attracting: None,
         full: None,
     };
-    let Some((point, verdict)) = verdict else {
+    let Some((eq, verdict)) = verdict else {
         return unreachable;
     };
-    let eq = &point.equation;
     let (max_abs, class) = (verdict.max_abs, verdict.class);
     if class == Class::Unresolved {
         return ChartPoint {
@@ -261,8 +258,12 @@ fn finish(
         },
         amplitude: finite(response.map(|r| r.amplitude)),
         amplitude_attracting: response.map(|r| r.attracting),
+        // The full model needs the point behind the equation (sleigh mode: the body and
+        // gait); it costs milliseconds, beside which asking the source again is nothing.
         full: if layers.full {
-            full_point(source, delta, epsilon, point)
+            source
+                .point_at(delta, epsilon)
+                .and_then(|point| full_point(source, delta, epsilon, &point))
         } else {
             None
         },
@@ -335,8 +336,10 @@ pub fn sweep_range(
     let done = AtomicUsize::new(0);
     // A full-model point costs milliseconds: smaller chunks balance the threads.
     let chunk = if spec.layers.full { FULL_CHUNK } else { CHUNK };
-    let mut points = vec![finish(source, 0.0, 0.0, spec.layers, None); total];
-    points
+    // Every slot is written exactly once by its chunk (no initial fill of the ~11 MB of a
+    // 400 x 200 chart).
+    let mut points: Vec<ChartPoint> = Vec::with_capacity(total);
+    points.spare_capacity_mut()[..total]
         .par_chunks_mut(chunk)
         .enumerate()
         .try_for_each(|(c, out)| {
@@ -344,6 +347,7 @@ pub fn sweep_range(
             // The equations of the chunk's reachable points, then their verdicts together (the
             // kernel integrates several points at once), then each point's layers.
             let mut found = Vec::with_capacity(out.len());
+            let mut eqs = Vec::with_capacity(out.len());
             for (k, slot) in out.iter_mut().enumerate() {
                 if cancel.load(Ordering::Relaxed) {
                     return Err(Cancelled);
@@ -351,12 +355,16 @@ pub fn sweep_range(
                 let idx = start + k;
                 let (i, j) = (idx % spec.n_delta, idx / spec.n_delta);
                 let (x, y) = (spec.delta_at(i), spec.epsilon_at(j));
-                match source.point_at(x, y) {
-                    Some(p) => found.push((k, p)),
-                    None => *slot = finish(source, x, y, spec.layers, None),
+                match source.equation_at(x, y) {
+                    Some(e) => {
+                        found.push(k);
+                        eqs.push(e);
+                    }
+                    None => {
+                        slot.write(finish(source, x, y, spec.layers, None));
+                    }
                 }
             }
-            let eqs: Vec<HillEquation> = found.iter().map(|(_, p)| p.equation).collect();
             let mut verdicts = vec![
                 ChartStability {
                     max_abs: f64::NAN,
@@ -366,19 +374,19 @@ pub fn sweep_range(
                 eqs.len()
             ];
             floquet::chart_stability_batch(&eqs, &mut verdicts);
-            for ((k, p), v) in found.iter().zip(verdicts) {
+            for ((k, e), v) in found.iter().zip(&eqs).zip(verdicts) {
                 if cancel.load(Ordering::Relaxed) {
                     return Err(Cancelled);
                 }
                 let idx = start + k;
                 let (i, j) = (idx % spec.n_delta, idx / spec.n_delta);
-                out[*k] = finish(
+                out[*k].write(finish(
                     source,
                     spec.delta_at(i),
                     spec.epsilon_at(j),
                     spec.layers,
-                    Some((p, v)),
-                );
+                    Some((e, v)),
+                ));
             }
             let d = done.fetch_add(out.len(), Ordering::Relaxed) + out.len();
             if let Some(f) = progress {
@@ -386,6 +394,10 @@ pub fn sweep_range(
             }
             Ok(())
         })?;
+    // SAFETY: the capacity is `total`, and every chunk wrote each of its slots (the reachable
+    // ones in the second loop, the others in the first) before returning Ok; ChartPoint is
+    // Copy, so nothing is dropped twice.
+    unsafe { points.set_len(total) };
     Ok(points)
 }
 

@@ -396,6 +396,21 @@ fn verdict_from_traces(eq: &HillEquation, one_minus: f64, one_plus: f64) -> Char
     if !(h.is_finite() && disc.is_finite()) {
         return verdict(eq, None);
     }
+    if eq.xi0 == 0.0 {
+        // Undamped (the hill preset's charts): M e^(pi xi0) = M and det M = 1, so the scale
+        // factors of `verdict` are all 1 and its logarithms are not needed.
+        let (lp, max_p) = roots(h, disc, 1.0);
+        let class = if (max_p - 1.0).abs() < BOUNDED_TOLERANCE {
+            Class::Bounded
+        } else {
+            classify_parts(&lp, max_p.ln(), false)
+        };
+        return ChartStability {
+            max_abs: max_p,
+            class,
+            multipliers: Some(lp),
+        };
+    }
     verdict(
         eq,
         Some(ScaledMonodromy {

@@ -110,6 +110,23 @@ impl HillEquation {
 
     /// Ok when every coefficient is finite; otherwise the first non-finite field.
     pub fn validate(&self) -> Result<(), HillError> {
+        let f = &self.forcing;
+        let values = [
+            self.delta,
+            self.epsilon,
+            self.gamma,
+            self.xi0,
+            self.xi_cos,
+            self.xi_sin,
+            f.c1,
+            f.s1,
+            f.c3,
+            f.s3,
+        ];
+        // The common case without naming a field (the chart asks once per point).
+        if values.iter().all(|x| x.is_finite()) {
+            return Ok(());
+        }
         let fields = [
             ("delta", self.delta),
             ("epsilon", self.epsilon),

@@ -17,6 +17,13 @@ pub trait GridSource: Sync {
     /// The equation at the grid point (x, y).
     fn point_at(&self, x: f64, y: f64) -> Option<PointEquation>;
 
+    /// Only the equation at (x, y): `point_at(x, y)`'s equation (what a chart's verdict and
+    /// every layer but the full model need). Sources whose points carry more override it with
+    /// a cheaper path.
+    fn equation_at(&self, x: f64, y: f64) -> Option<HillEquation> {
+        self.point_at(x, y).map(|p| p.equation)
+    }
+
     /// What the full model `eq:full` needs at (x, y) besides the point: the body (an axis may
     /// vary it) and the settling run's initial roll. None outside sleigh mode.
     fn full_setup(&self, _x: f64, _y: f64) -> Option<FullSetup> {
@@ -46,6 +53,21 @@ impl GridSource for EquationSource {
     /// x = delta, y = epsilon.
     fn point_at(&self, x: f64, y: f64) -> Option<PointEquation> {
         self.at(x, y).ok()
+    }
+
+    /// Hill mode without building the point (as [`EquationSource::at`] checks it).
+    fn equation_at(&self, x: f64, y: f64) -> Option<HillEquation> {
+        match self {
+            EquationSource::Hill(template) => {
+                let equation = HillEquation {
+                    delta: x,
+                    epsilon: y,
+                    ..*template
+                };
+                (x.is_finite() && y.is_finite() && equation.validate().is_ok()).then_some(equation)
+            }
+            EquationSource::Sleigh(_) => self.point_at(x, y).map(|p| p.equation),
+        }
     }
 
     /// Sleigh mode: the source's body, the default initial roll ([`FullSetup::PSI0`],

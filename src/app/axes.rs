@@ -8,6 +8,7 @@
 //! Coordinates that are not axes come from the scenario: the cursor's (delta, epsilon), or
 //! the cursor's gait (its inverse map) when an axis is A or Omega.
 
+use crate::analysis::hill::HillEquation;
 use crate::analysis::source::{EquationSource, FullSetup, GridSource, PointEquation};
 pub use crate::app::scenario::axis::{Axis, FIELDS, FieldInfo, axis_names, check_axes};
 use crate::app::scenario::{DampingTarget, Mode, Scenario, ScenarioError};
@@ -203,6 +204,23 @@ impl Plane {
 impl GridSource for Plane {
     fn point_at(&self, x: f64, y: f64) -> Option<PointEquation> {
         self.equation_at(x, y).ok()
+    }
+
+    /// On the (delta, epsilon) axes (either order) the scenario's own source directly, without
+    /// building the point (a chart sweep's hot path); elsewhere `point_at`'s equation.
+    fn equation_at(&self, x: f64, y: f64) -> Option<HillEquation> {
+        if self.x.is_chart() && self.y.is_chart() {
+            let mut chart = (self.scenario.cursor.delta, self.scenario.cursor.epsilon);
+            for (axis, v) in [(self.x, x), (self.y, y)] {
+                if axis == Axis::Delta {
+                    chart.0 = v;
+                } else {
+                    chart.1 = v;
+                }
+            }
+            return self.source.equation_at(chart.0, chart.1);
+        }
+        self.point_at(x, y).map(|p| p.equation)
     }
 
     /// Sleigh mode: the body at (x, y) (a body field axis changes it) and the scenario's

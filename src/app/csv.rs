@@ -73,6 +73,24 @@ fn num_field(out: &mut Vec<u8>, v: Option<f64>) -> io::Result<()> {
 /// the digits of m 5^k, about 0.30103 bits(m) + 0.69897 k of them, so only short mantissas,
 /// integers and |x| beyond about 2^46 can tie; those go through Display.
 pub fn write_plain(out: &mut Vec<u8>, x: f64) {
+    if x != 0.0 && x.abs() < 9007199254740992.0 && (x as i64) as f64 == x {
+        // An integer below 2^53 (a chart's max |lambda| = 1 on the unit circle): Display
+        // writes its digits without a point.
+        let n = x as i64;
+        if n < 0 {
+            out.push(b'-');
+        }
+        let mut digits = [0u8; 20];
+        let mut m = n.unsigned_abs();
+        let mut i = digits.len();
+        while m > 0 {
+            i -= 1;
+            digits[i] = b'0' + (m % 10) as u8;
+            m /= 10;
+        }
+        out.extend_from_slice(&digits[i..]);
+        return;
+    }
     if x == 0.0 || !x.is_finite() || may_tie(x) {
         let _ = write!(out, "{x}");
         return;
