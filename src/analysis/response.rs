@@ -288,13 +288,25 @@ fn periodic_amplitude_within(eq: &HillEquation, max_harmonic: usize) -> Option<f
     let (s1, c1) = (PI / m as f64).sin_cos();
     let rot = Complex::new(c1, s1);
     let mut z = Complex::new(1.0, 0.0);
-    for j in 0..m {
-        let tau = TAU * j as f64 / m as f64;
-        let v = psi_at_z(located, z).abs();
-        if v > best.0 {
-            best = (v, tau);
+    // SAMPLES samples at a time: their Horner recurrences interleave (each is a chain of
+    // dependent multiply-adds), each with exactly the operations of `psi_at_z`.
+    let mut j0 = 0;
+    while j0 < m {
+        let n = SAMPLES.min(m - j0);
+        let mut zs = [Complex::new(0.0, 0.0); SAMPLES];
+        for zl in zs.iter_mut().take(n) {
+            *zl = z;
+            z *= rot;
         }
-        z *= rot;
+        let values = psi_at_z_samples(located, &zs);
+        for (l, v) in values.iter().enumerate().take(n) {
+            let tau = TAU * (j0 + l) as f64 / m as f64;
+            let v = v.abs();
+            if v > best.0 {
+                best = (v, tau);
+            }
+        }
+        j0 += n;
     }
     if located.len() < a.len() {
         best.0 = psi_at(&a, best.1).abs();
@@ -359,6 +371,22 @@ fn last_above(a: &[Complex<f64>], rel: f64) -> usize {
         let big = a.iter().fold(0.0f64, |m, z| m.max(z.norm()));
         a.iter().rposition(|z| z.norm() > rel * big).unwrap_or(0)
     }
+}
+
+/// Samples of [`psi_at_z`] evaluated together.
+const SAMPLES: usize = 4;
+
+/// [`psi_at_z`] at `SAMPLES` points, bit for bit.
+#[inline]
+fn psi_at_z_samples(a: &[Complex<f64>], z: &[Complex<f64>; SAMPLES]) -> [f64; SAMPLES] {
+    let z2: [Complex<f64>; SAMPLES] = std::array::from_fn(|l| z[l] * z[l]);
+    let mut acc = [Complex::new(0.0, 0.0); SAMPLES];
+    for ak in a.iter().rev() {
+        for l in 0..SAMPLES {
+            acc[l] = acc[l] * z2[l] + ak;
+        }
+    }
+    std::array::from_fn(|l| 2.0 * (acc[l] * z[l]).re)
 }
 
 /// psi(tau) = 2 Re (z sum_j a_j (z^2)^j), z = e^{i tau/2}, by Horner in z^2.
