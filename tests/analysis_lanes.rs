@@ -162,6 +162,13 @@ fn batch_agrees_with_the_precise_floquet_path() {
 fn sweep_equals_point_by_point_evaluation() {
     let body = Body::new(BodyParams::default()).unwrap();
     let sources = [
+        // Undamped and mean damping only: Hill's determinant.
+        EquationSource::Hill(HillEquation::default()),
+        EquationSource::Hill(HillEquation {
+            xi0: 0.3,
+            gamma: 1.1,
+            ..HillEquation::default()
+        }),
         EquationSource::Hill(HillEquation {
             xi0: 0.05,
             xi_cos: 0.1,
