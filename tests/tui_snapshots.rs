@@ -134,14 +134,17 @@ fn preset_picker_80x24() {
         PresetEntry {
             name: "default".into(),
             description: "sleigh mode at the paper's body".into(),
+            problem: None,
         },
         PresetEntry {
             name: "hill".into(),
             description: "nondimensional explorer".into(),
+            problem: None,
         },
         PresetEntry {
             name: "./mine.toml".into(),
             description: "user file".into(),
+            problem: None,
         },
     ];
     let s = key(s, KeyCode::Char('p'));

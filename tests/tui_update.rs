@@ -240,10 +240,12 @@ fn preset_switch_through_the_picker() {
         PresetEntry {
             name: "default".into(),
             description: "a".into(),
+            problem: None,
         },
         PresetEntry {
             name: "fig3a-mathieu".into(),
             description: "b".into(),
+            problem: None,
         },
     ];
     let (s, cmds) = feed(
@@ -562,6 +564,7 @@ fn entries(names: &[&str]) -> Vec<PresetEntry> {
         .map(|n| PresetEntry {
             name: n.to_string(),
             description: format!("about {n}"),
+            problem: None,
         })
         .collect()
 }
@@ -1073,6 +1076,13 @@ fn user_files_in_the_picker_show_their_description() {
             (f.to_string_lossy().into_owned(), e.description.clone())
         })
         .collect();
+    let broken = list[n..]
+        .iter()
+        .find(|e| e.name.ends_with("broken.toml"))
+        .unwrap();
+    // The file that does not load is marked with its located error (file:line:column).
+    let why = broken.problem.clone().expect("broken.toml is marked");
+    assert!(why.contains("broken.toml:1:"), "{why}");
     assert_eq!(
         user,
         [
@@ -1080,12 +1090,51 @@ fn user_files_in_the_picker_show_their_description() {
                 "bare.toml".to_string(),
                 "(user file, no description)".to_string()
             ),
-            (
-                "broken.toml".to_string(),
-                "(user file, not valid TOML)".to_string()
-            ),
+            ("broken.toml".to_string(), format!("cannot load: {why}")),
             ("mine.toml".to_string(), "my own sleigh".to_string()),
         ]
+    );
+    assert!(
+        list.iter()
+            .filter(|e| !e.name.ends_with("broken.toml"))
+            .all(|e| e.problem.is_none()),
+        "{list:?}"
+    );
+    // Drawn: a mark on its row, the reason in the row and under the list.
+    use sleigh_roll::app::tui::{Marker, TuiOptions};
+    let mut s = settled(hill());
+    s.overlay = Overlay::Picker(Picker {
+        entries: list.clone(),
+        filter: "broken".into(),
+        ..Picker::default()
+    });
+    for (marker, glyph) in [(Marker::Braille, '\u{2717}'), (Marker::Ascii, 'x')] {
+        let o = TuiOptions {
+            marker,
+            ..Default::default()
+        };
+        let t = sleigh_roll::app::render::frame_text(&s, 120, 40, &o);
+        let row = t.lines().find(|l| l.contains("broken.toml ")).unwrap();
+        assert!(
+            row.contains(&format!("broken.toml {glyph} cannot load: ")),
+            "{t}"
+        );
+        assert!(t.contains("broken.toml: cannot load: "), "{t}");
+    }
+    // Loading it gives its located error, and the scenario stays.
+    let before = s.scenario.clone();
+    let (s, cmds) = feed(s, [key(KeyCode::Enter)]);
+    assert!(
+        cmds.iter()
+            .any(|c| matches!(c, Command::LoadPreset(n) if n.ends_with("broken.toml"))),
+        "{cmds:?}"
+    );
+    let (s, _) = feed(s, [Event::PresetLoaded(Err(why.clone()))]);
+    assert_eq!(s.scenario, before);
+    assert!(
+        s.log.iter().any(|m| m.error && m.text == why),
+        "{:?}",
+        s.log
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -1121,10 +1170,12 @@ fn picker_on_fig3a(s: State) -> State {
         PresetEntry {
             name: "default".into(),
             description: "a".into(),
+            problem: None,
         },
         PresetEntry {
             name: "fig3a-mathieu".into(),
             description: "b".into(),
+            problem: None,
         },
     ];
     let (s, _) = feed(s, [ch('p'), Event::PresetList(entries), key(KeyCode::Down)]);

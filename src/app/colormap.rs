@@ -495,6 +495,42 @@ pub fn ansi16(t: f64) -> u8 {
     ANSI16_RAMP[i.min(n - 1)]
 }
 
+/// The heat-map ramp of 16-colour terminals, ordered by lightness: ANSI colour indices whose
+/// xterm default colours ([`xterm16`]) rise strictly in relative luminance ([`Rgb::relative_luminance`]),
+/// from blue (0.06) through light blue, green, cyan, yellow, bright green and bright cyan to bright
+/// yellow (0.93): a dark-to-light bar like viridis. No magenta (the explorer draws the
+/// xi_bar = 0 locus over heat maps in bright magenta, which this ramp never uses), no black or
+/// white (a terminal's background).
+pub const ANSI16_LIGHTNESS_RAMP: [u8; 8] = [4, 12, 2, 6, 3, 10, 14, 11];
+
+/// The [`ANSI16_LIGHTNESS_RAMP`] index colour for `t` in [0, 1].
+pub fn ansi16_by_lightness(t: f64) -> u8 {
+    let n = ANSI16_LIGHTNESS_RAMP.len();
+    let i = (t.clamp(0.0, 1.0) * n as f64).floor() as usize;
+    ANSI16_LIGHTNESS_RAMP[i.min(n - 1)]
+}
+
+/// xterm's default RGB for an ANSI colour index (0..=15; larger indices give white).
+pub fn xterm16(index: u8) -> Rgb {
+    XTERM16.get(index as usize).copied().unwrap_or(XTERM16[15])
+}
+
+impl Rgb {
+    /// WCAG relative luminance in [0, 1]: the sRGB channels linearised, then weighted
+    /// 0.2126 / 0.7152 / 0.0722 (what "lighter" means for ordering a ramp).
+    pub fn relative_luminance(self) -> f64 {
+        let lin = |c: u8| {
+            let v = c as f64 / 255.0;
+            if v <= 0.04045 {
+                v / 12.92
+            } else {
+                ((v + 0.055) / 1.055).powf(2.4)
+            }
+        };
+        0.2126 * lin(self.r) + 0.7152 * lin(self.g) + 0.0722 * lin(self.b)
+    }
+}
+
 /// The class palettes a theme can name (`okabe-ito`, the default).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ClassTheme {

@@ -37,6 +37,12 @@ impl Storage {
                     crate::app::preset::builtin_text(&e.name).is_some()
                         || served_file(Path::new(&e.name)).is_ok()
                 });
+                // A served file's problem as a served load words it (never quoting it).
+                for e in entries.iter_mut().filter(|e| e.problem.is_some()) {
+                    let why = load_served(Path::new(&e.name)).err();
+                    e.description = io::cannot_load(why.as_deref().unwrap_or("unknown"));
+                    e.problem = why;
+                }
                 entries
             }
         }
@@ -295,12 +301,26 @@ pub mod io {
                 .filter(|p| p.file_name().is_some_and(|n| n != "Cargo.toml"))
                 .collect();
             files.sort();
-            out.extend(files.into_iter().map(|f| PresetEntry {
-                description: user_description(&f),
-                name: f.display().to_string(),
+            out.extend(files.into_iter().map(|f| {
+                let name = f.display().to_string();
+                // Loaded as `p` Enter would load it: a file that fails says why.
+                let problem = crate::app::preset::load(&name).err().map(|e| e.to_string());
+                PresetEntry {
+                    description: match &problem {
+                        Some(why) => cannot_load(why),
+                        None => user_description(&f),
+                    },
+                    name,
+                    problem,
+                }
             }));
         }
         out
+    }
+
+    /// The picker's description of a file that does not load.
+    pub fn cannot_load(why: &str) -> String {
+        format!("cannot load: {why}")
     }
 
     /// A user file's `description`, or why it has none.

@@ -61,8 +61,10 @@ pub enum Focus {
 pub struct PresetEntry {
     /// Name (built-in) or path (user file) passed to `preset::load`.
     pub name: String,
-    /// One-line description.
+    /// One-line description (for a file that does not load: why).
     pub description: String,
+    /// Why the file does not load (its located error), when it does not: the picker marks it.
+    pub problem: Option<String>,
 }
 
 /// The preset picker: every entry, a filter typed by the user, the selection among the matches.

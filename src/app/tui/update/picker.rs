@@ -70,6 +70,7 @@ pub fn builtin_entries() -> Vec<PresetEntry> {
             .map(|p| PresetEntry {
                 name: p.name,
                 description: p.description,
+                problem: None,
             })
             .collect()
     })

@@ -139,9 +139,16 @@ impl HeatFill<'_> {
     /// The colour of a glyph drawn over the cell colour at `t`: black or white, whichever
     /// contrasts (the terminal default without colour).
     fn ink(&self, t: f64) -> Color {
+        // The cell's colour as the terminal shows it: on 16 colours, the ramp's ANSI colour.
+        let cell = match self.theme.depth {
+            crate::app::tui::ColorDepth::Ansi16 => {
+                colormap::xterm16(colormap::ansi16_by_lightness(t))
+            }
+            _ => self.map.rgb_at(t),
+        };
         if !self.theme.color {
             Color::Reset
-        } else if self.map.rgb_at(t).luminance() > 0.45 {
+        } else if cell.luminance() > 0.45 {
             Color::Black
         } else {
             Color::White
@@ -321,7 +328,7 @@ pub fn legend(
         .map(crate::app::tui::fields::num)
         .unwrap_or_else(|| "undefined".into());
     (
-        format!("{name} = {v}"),
+        format!("{name} = {v} (grid pt)"),
         format!("[{}, {scale}]", spec.units),
     )
 }

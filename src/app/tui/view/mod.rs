@@ -77,7 +77,7 @@ impl Theme {
     }
 
     /// The terminal colour of a colour-map position: 24-bit, the nearest xterm-256 colour, or
-    /// the coarse 16-colour ramp (Reset without colour).
+    /// the 16-colour ramp ordered by lightness (Reset without colour).
     pub fn heat(&self, map: &ColorMap, t: f64) -> Color {
         match self.depth {
             ColorDepth::None => Color::Reset,
@@ -86,7 +86,7 @@ impl Theme {
                 Color::Rgb(c.r, c.g, c.b)
             }
             ColorDepth::Ansi256 => Color::Indexed(colormap::xterm256(map.rgb_at(t))),
-            ColorDepth::Ansi16 => Color::Indexed(colormap::ansi16(t)),
+            ColorDepth::Ansi16 => Color::Indexed(colormap::ansi16_by_lightness(t)),
         }
     }
 

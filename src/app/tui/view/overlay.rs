@@ -307,6 +307,11 @@ fn picker(p: &Picker, area: Rect, buf: &mut Buffer, th: &Theme) {
         .unwrap_or(0)
         .min(40);
     let visible = list_h as usize;
+    let broken = if th.marker == crate::app::tui::Marker::Ascii {
+        "x"
+    } else {
+        "\u{2717}"
+    };
     let selected = p.selected.min(matches.len().saturating_sub(1));
     let first = if selected >= visible {
         selected + 1 - visible
@@ -321,11 +326,15 @@ fn picker(p: &Picker, area: Rect, buf: &mut Buffer, th: &Theme) {
         .map(|(k, &i)| {
             let e = &p.entries[i];
             let mark = if k == selected { '>' } else { ' ' };
-            let text = format!("{mark}{:<nw$}  {}", e.name, e.description);
-            let style = if k == selected && th.color {
-                Style::default().add_modifier(Modifier::REVERSED)
-            } else {
-                Style::default()
+            // A file that does not load: marked, dimmed, its reason as the description.
+            let text = match e.problem {
+                Some(_) => format!("{mark}{:<nw$} {broken} {}", e.name, e.description),
+                None => format!("{mark}{:<nw$}  {}", e.name, e.description),
+            };
+            let style = match (k == selected && th.color, e.problem.is_some()) {
+                (true, _) => Style::default().add_modifier(Modifier::REVERSED),
+                (false, true) => th.dim(),
+                (false, false) => Style::default(),
             };
             Line::from(Span::styled(text, style))
         })

@@ -33,6 +33,10 @@ pub struct Glyphs {
     pub squared: &'static str,
     /// Degrees (after a number).
     pub degrees: &'static str,
+    /// delta (the chart's default x).
+    pub delta: &'static str,
+    /// epsilon (the chart's default y).
+    pub epsilon: &'static str,
 }
 
 impl Glyphs {
@@ -45,6 +49,8 @@ impl Glyphs {
         psi: "\u{3c8}",
         squared: "\u{b2}",
         degrees: "\u{b0}",
+        delta: "\u{3b4}",
+        epsilon: "\u{3b5}",
     };
     /// `l mu pi xi`.
     pub const ASCII: Glyphs = Glyphs {
@@ -55,6 +61,8 @@ impl Glyphs {
         psi: "psi",
         squared: "^2",
         degrees: " deg",
+        delta: "delta",
+        epsilon: "epsilon",
     };
 
     /// The glyphs for a theme (ASCII with `--marker ascii`).
@@ -573,8 +581,10 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
     // fits for any values, else the compact one; beside the inset when the pane is tall
     // enough for the mode's lines.
     let h = r.height as usize;
+    // A heat-map layer keeps a row for its grid-point value.
+    let ht = h.saturating_sub(usize::from(layer_line(state).is_some()));
     let need = full_width(rd.physical.is_some(), &g);
-    let full_fits = full.len() <= h;
+    let full_fits = full.len() <= ht;
     let below = |row: usize| {
         if row >= inset_h as usize {
             r.width as usize
@@ -582,39 +592,50 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
             text_w as usize
         }
     };
-    let compact_inset = inset_fits && h >= if rd.physical.is_some() { 16 } else { 10 };
+    let compact_inset = inset_fits && ht >= if rd.physical.is_some() { 16 } else { 10 };
     let (text, with_inset) = if full_fits && inset_fits && text_w as usize >= need {
         (full, true)
     } else if full_fits && r.width as usize >= need {
         (full, false)
     } else if compact_inset {
         (
-            compact_lines_within(rd, text_w as usize, below, h, &g),
+            compact_lines_within(rd, text_w as usize, below, ht, &g),
             true,
         )
     } else {
         let wd = r.width as usize;
-        (compact_lines_within(rd, wd, |_| wd, h, &g), false)
+        (compact_lines_within(rd, wd, |_| wd, ht, &g), false)
     };
-    // A heat-map layer: its value at the cursor (from the nearest chart point, as the map
-    // draws it) in the first free row, else at the end of the last row when it fits there
-    // (the chart's legend shows it too).
+    // A heat-map layer: its value at the nearest grid point (as the map draws it), labelled
+    // as such (the lines above are computed at the cursor itself): a heading with the grid
+    // point and the value below it where two rows are free, else one labelled row.
     let mut text = text;
     if let Some(l) = layer_line(state) {
         let room = |row: usize| if with_inset { row_w(row) } else { r.width } as usize;
-        let long = format!("{l} (nearest chart point)");
-        if text.len() < h {
-            let room = room(text.len());
-            if w(&long) <= room {
-                text.push(long);
-            } else if w(&l) <= room {
-                text.push(l);
+        let (heading, short) = grid_point_heading(state, &g);
+        let free = h.saturating_sub(text.len());
+        let row = text.len();
+        if free >= 2 && room(row + 1) >= w(&l) + 2 {
+            let head = [
+                heading.clone(),
+                short.clone(),
+                "nearest grid point:".to_string(),
+            ]
+            .into_iter()
+            .find(|t| w(t) <= room(row));
+            if let Some(head) = head {
+                text.push(head);
+                text.push(format!("  {l}"));
             }
-        } else if let Some(last) = text.last_mut()
-            && w(last) + 2 + w(&l) <= room(h - 1)
-        {
-            last.push_str("  ");
-            last.push_str(&l);
+        } else if free >= 1 {
+            let one = [
+                format!("{short} {l}"),
+                format!("nearest grid pt: {l}"),
+                format!("grid pt: {l}"),
+            ];
+            if let Some(t) = one.into_iter().find(|t| w(t) <= room(row)) {
+                text.push(t);
+            }
         }
     }
     let class_style = if rd.floquet.class.is_unstable() {
@@ -647,7 +668,33 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
     }
 }
 
-/// The selected heat-map layer's value at the cursor ("forcing 0.5054", "amplitude 60.52 not
+/// The heading of the heat-map layer's value in the readout: the nearest grid point with its
+/// coordinates named ("nearest grid point (δ, ε) = (0.6985, 0.02):"), and a shorter form
+/// without the names ("nearest grid point (0.6985, 0.02):"). Empty before a chart.
+pub fn grid_point_heading(state: &State, g: &Glyphs) -> (String, String) {
+    let Some(p) = state
+        .chart
+        .ok()
+        .and_then(|c| c.nearest(state.cursor.0, state.cursor.1))
+    else {
+        return (String::new(), String::new());
+    };
+    let names = if state.default_axes() {
+        format!("{}, {}", g.delta, g.epsilon)
+    } else {
+        let (ax, ay) = state.scenario.axes();
+        let leaf =
+            |a: crate::app::axes::Axis| a.name().rsplit('.').next().unwrap_or("").to_string();
+        format!("{}, {}", leaf(ax), leaf(ay))
+    };
+    let at = format!("({}, {})", sig4(p.delta), sig4(p.epsilon));
+    (
+        format!("nearest grid point ({names}) = {at}:"),
+        format!("nearest grid point {at}:"),
+    )
+}
+
+/// The selected heat-map layer's value at the nearest grid point ("forcing 0.5054", "amplitude 60.52 not
 /// attracting", "xi_bar: none here"); None for the stability classes or before a chart.
 pub fn layer_line(state: &State) -> Option<String> {
     use crate::app::scenario::LayerName;
