@@ -1270,7 +1270,7 @@ fn the_message_log_keeps_every_message_in_full_and_long_errors_open_it() {
     assert!(matches!(s.overlay, Overlay::Messages { .. }));
     let t = sleigh_roll::app::render::frame_text(&s, 120, 40, &Default::default());
     assert!(
-        t.contains("nothing to undo") && t.contains("Messages 3 of 3"),
+        t.contains("nothing to undo") && t.contains("Messages (3;"),
         "{t}"
     );
     let (s, _) = feed(s, [ch('k'), ch('x')]);
@@ -1290,6 +1290,82 @@ fn the_message_log_keeps_every_message_in_full_and_long_errors_open_it() {
         shown >= 4,
         "every part of the error is shown ({words} words):\n{t}"
     );
+}
+
+#[test]
+fn a_message_taller_than_the_log_is_wrapped_at_words_and_read_in_full_by_scrolling() {
+    let mut s = settled(hill());
+    s.size = (80, 24);
+    // 300 distinct words (w0 .. w299) and one word longer than a line.
+    let long_word = "x".repeat(150);
+    let words: Vec<String> = (0..300).map(|k| format!("w{k}")).collect();
+    let text = format!("{} {long_word} end", words.join(" "));
+    let (s, _) = feed(s, [Event::PresetLoaded(Err(text.clone()))]);
+    assert!(matches!(s.overlay, Overlay::Messages { .. }));
+    // From the top, page by page to the end: every word once, whole, in order.
+    let mut s = s;
+    s.overlay = Overlay::Messages { first: 0 };
+    let mut by_line = std::collections::BTreeMap::new();
+    let mut last_title = String::new();
+    for _ in 0..100 {
+        let t = sleigh_roll::app::render::frame_text(&s, 80, 24, &Default::default());
+        let title = t
+            .lines()
+            .find(|l| l.contains("Messages, lines"))
+            .unwrap_or_else(|| panic!("{t}"))
+            .to_string();
+        if title == last_title {
+            break;
+        }
+        // The popup's columns: between the corners of its title row.
+        let chars = |l: &str| l.chars().collect::<Vec<char>>();
+        let top = chars(&title);
+        let x0 = top.iter().position(|&c| c == '\u{250f}').unwrap() + 1;
+        let x1 = top.iter().rposition(|&c| c == '\u{2513}').unwrap();
+        let rows: Vec<Vec<char>> = t.lines().map(chars).collect();
+        let y0 = rows.iter().position(|r| *r == top).unwrap() + 1;
+        let from: usize = title
+            .split("lines ")
+            .nth(1)
+            .unwrap()
+            .split('-')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        for (i, r) in rows[y0..]
+            .iter()
+            .take_while(|r| r[x0 - 1] == '\u{2503}')
+            .enumerate()
+        {
+            let inner: String = r[x0..x1].iter().collect();
+            by_line.insert(from + i, inner);
+        }
+        last_title = title;
+        s = feed(s, [key(KeyCode::PageDown)]).0;
+    }
+    let mut seen: Vec<String> = by_line
+        .values()
+        .flat_map(|l| l.split_whitespace().map(str::to_string).collect::<Vec<_>>())
+        .collect();
+    seen.retain(|w| w != "!");
+    assert_eq!(
+        by_line.keys().copied().collect::<Vec<_>>(),
+        (1..=by_line.len()).collect::<Vec<_>>()
+    );
+    let want: Vec<String> = text.split(' ').map(str::to_string).collect();
+    // The long word is split at the line width (its pieces join up); nothing else is split.
+    let joined: Vec<String> = {
+        let mut out: Vec<String> = Vec::new();
+        for w in seen {
+            match out.last_mut() {
+                Some(prev) if prev.starts_with('x') && w.starts_with('x') => prev.push_str(&w),
+                _ => out.push(w),
+            }
+        }
+        out
+    };
+    assert_eq!(joined, want);
 }
 
 #[test]

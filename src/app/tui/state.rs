@@ -159,9 +159,11 @@ pub enum Overlay {
         name: String,
     },
     /// The message log (`!`): every status message and error of the session in full, newest
-    /// last, scrolled by `first` lines; also opened for an error too long for the status line.
+    /// last, wrapped ([`log_lines`]) and scrolled by `first` lines; also opened for an error too
+    /// long for the status line.
     Messages {
-        /// First line shown (`usize::MAX`: the end).
+        /// First line shown (`usize::MAX`: the end, the newest message's last line at the
+        /// bottom).
         first: usize,
     },
     /// Export files exist: overwrite them?
@@ -248,6 +250,62 @@ pub struct Message {
 
 /// Most messages the log keeps (the oldest go first).
 pub const MAX_LOG: usize = 500;
+
+/// The message log's text width in a terminal `cols` wide (its popup is at most 100 columns,
+/// two of border and two of the error mark).
+pub fn log_width(cols: u16) -> usize {
+    (cols.saturating_sub(4).min(100) as usize)
+        .saturating_sub(4)
+        .max(10)
+}
+
+/// One line of the message log as shown: which message, its text, and whether it is the
+/// message's first line.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct LogLine {
+    /// Index of the message in the log.
+    pub message: usize,
+    /// The line's text.
+    pub text: String,
+    /// The message's first line (it carries the error mark).
+    pub first: bool,
+}
+
+/// The log's messages wrapped to `width` columns: at spaces, each line of a multi-line
+/// message on its own; a word longer than a line alone is split at the width (nothing is
+/// ever dropped).
+pub fn log_lines(log: &[Message], width: usize) -> Vec<LogLine> {
+    let width = width.max(1);
+    let mut out = Vec::new();
+    for (k, m) in log.iter().enumerate() {
+        let mut lines: Vec<String> = Vec::new();
+        for para in m.text.split('\n') {
+            let mut cur = String::new();
+            for word in para.split(' ').filter(|w| !w.is_empty()) {
+                let n = cur.chars().count();
+                if n > 0 && n + 1 + word.chars().count() > width {
+                    lines.push(std::mem::take(&mut cur));
+                }
+                if !cur.is_empty() {
+                    cur.push(' ');
+                }
+                cur.push_str(word);
+                while cur.chars().count() > width {
+                    let head: String = cur.chars().take(width).collect();
+                    cur = cur.chars().skip(width).collect();
+                    lines.push(head);
+                }
+            }
+            lines.push(cur);
+        }
+        out.extend(lines.into_iter().enumerate().map(|(i, text)| LogLine {
+            message: k,
+            text,
+            first: i == 0,
+        }));
+    }
+    out
+}
 
 /// Seconds a status message stays (unless a key clears it sooner).
 pub const MESSAGE_SECONDS: u64 = 5;

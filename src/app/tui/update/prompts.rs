@@ -8,7 +8,13 @@ pub(super) fn overlay_key(s: &mut State, k: &KeyEvent, cmds: &mut Vec<Command>) 
         Overlay::None => return false,
         Overlay::Messages { first } => match lookup(Section::Help, k) {
             Some(Action::Scroll(n)) => {
-                let last = s.log.len().saturating_sub(1);
+                // By lines, as the popup wraps them at this terminal's width; the last
+                // position shows the newest line at the bottom.
+                use crate::app::tui::state::{log_lines, log_width};
+                let (cols, rows) = s.size;
+                let lines = log_lines(&s.log, log_width(cols)).len();
+                let visible = (rows.saturating_sub(4) as usize).saturating_sub(2).max(1);
+                let last = lines.saturating_sub(visible);
                 *first = (*first)
                     .min(last)
                     .saturating_add_signed(n as isize)

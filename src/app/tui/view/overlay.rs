@@ -109,72 +109,44 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
     }
 }
 
-/// The message log: each message wrapped to the popup's width, newest at the bottom.
+/// The message log: each message wrapped to the popup's width ([`log_lines`]), newest at the
+/// bottom, scrolled by lines (a message taller than the popup is read in full by scrolling).
 fn messages(state: &State, first: usize, area: Rect, buf: &mut Buffer, th: &Theme) {
+    use crate::app::tui::state::{log_lines, log_width};
     let pw = area.width.saturating_sub(4).min(100);
-    let w = (pw as usize).saturating_sub(4).max(10);
-    // Message k's lines, wrapped at spaces (a word longer than the line is split).
-    let mut lines: Vec<(usize, Line)> = Vec::new();
-    for (k, m) in state.log.iter().enumerate() {
-        let style = th.style(if m.error { Color::Red } else { Color::Green });
-        let mut cur = String::new();
-        let mut out: Vec<String> = Vec::new();
-        for word in m.text.split(' ') {
-            let need = cur.chars().count() + usize::from(!cur.is_empty()) + word.chars().count();
-            if need > w && !cur.is_empty() {
-                out.push(std::mem::take(&mut cur));
-            }
-            if !cur.is_empty() {
-                cur.push(' ');
-            }
-            cur.push_str(word);
-            while cur.chars().count() > w {
-                let head: String = cur.chars().take(w).collect();
-                cur = cur.chars().skip(w).collect();
-                out.push(head);
-            }
-        }
-        out.push(cur);
-        for (i, l) in out.into_iter().enumerate() {
-            let mark = if i == 0 {
-                if m.error { "! " } else { "  " }
-            } else {
-                "  "
-            };
-            lines.push((k, Line::from(Span::styled(format!("{mark}{l}"), style))));
-        }
-    }
-    let n = state.log.len();
+    let all = log_lines(&state.log, log_width(area.width));
+    let n = all.len();
     let r = centered(
         area,
         pw,
-        (lines.len().max(1) as u16 + 2).min(area.height.saturating_sub(4)),
+        (n.max(1) as u16 + 2).min(area.height.saturating_sub(4)),
     );
     Clear.render(r, buf);
     let ir = inner(r);
-    let visible = ir.height as usize;
-    // Scrolled by message: the selected (`first`) message's last line at the bottom.
-    let sel = first.min(n.saturating_sub(1));
-    let end = lines
-        .iter()
-        .rposition(|(k, _)| *k == sel)
-        .map_or(0, |i| i + 1);
-    let start = end.saturating_sub(visible);
-    let title = if n == 0 {
+    let visible = (ir.height as usize).max(1);
+    let start = first.min(n.saturating_sub(visible));
+    let end = (start + visible).min(n);
+    let title = if state.log.is_empty() {
         " Messages (none yet; any key closes) ".to_string()
+    } else if n <= visible {
+        format!(" Messages ({}; other keys close) ", state.log.len())
     } else {
         format!(
-            " Messages {} of {} (j/k scroll, other keys close) ",
-            sel + 1,
+            " Messages, lines {}-{} of {} (j/k PgUp/PgDn scroll, other keys close) ",
+            start + 1,
+            end,
             n
         )
     };
     th.block(title, true).render(r, buf);
-    let shown: Vec<Line> = lines
-        .into_iter()
-        .skip(start)
-        .take(end - start)
-        .map(|(_, l)| l)
+    let shown: Vec<Line> = all[start..end]
+        .iter()
+        .map(|l| {
+            let m = &state.log[l.message];
+            let style = th.style(if m.error { Color::Red } else { Color::Green });
+            let mark = if l.first && m.error { "! " } else { "  " };
+            Line::from(Span::styled(format!("{mark}{}", l.text), style))
+        })
         .collect();
     Paragraph::new(shown).render(ir, buf);
 }

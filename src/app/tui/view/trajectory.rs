@@ -44,6 +44,41 @@ fn decimate(pts: Vec<(f64, f64)>, n: usize) -> Vec<(f64, f64)> {
     out
 }
 
+/// A time series drawn in `columns` columns over `x`: per column the samples' minimum and
+/// maximum, in time order, so an oscillation faster than the columns shows as its envelope
+/// (a band from its low to its high) instead of aliasing into a few samples' bars.
+fn envelope(pts: &[(f64, f64)], (x0, x1): (f64, f64), columns: usize) -> Vec<(f64, f64)> {
+    if columns < 2
+        || pts.len() <= 2 * columns
+        || x1.partial_cmp(&x0) != Some(std::cmp::Ordering::Greater)
+    {
+        return pts.to_vec();
+    }
+    let col = |x: f64| (((x - x0) / (x1 - x0)) * (columns - 1) as f64).round() as i64;
+    let mut out: Vec<(f64, f64)> = Vec::with_capacity(4 * columns);
+    let mut k = 0;
+    while k < pts.len() {
+        let c = col(pts[k].0);
+        let mut end = k;
+        let (mut lo, mut hi) = (k, k);
+        while end < pts.len() && col(pts[end].0) == c {
+            if pts[end].1 < pts[lo].1 {
+                lo = end;
+            }
+            if pts[end].1 > pts[hi].1 {
+                hi = end;
+            }
+            end += 1;
+        }
+        // Enter and leave the column where the series does, touching its extremes between.
+        let mut idx = vec![k, lo.min(hi), lo.max(hi), end - 1];
+        idx.dedup();
+        out.extend(idx.into_iter().map(|i| pts[i]));
+        k = end;
+    }
+    out
+}
+
 fn bounds(pts: &[(f64, f64)], axis: usize, symmetric: bool) -> (f64, f64) {
     let mut lo = f64::INFINITY;
     let mut hi = f64::NEG_INFINITY;
@@ -131,6 +166,12 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
     let plot_r = Rect::new(r.x, r.y, r.width, r.height - 1);
     let legend_r = Rect::new(r.x, r.y + r.height - 1, r.width, 1);
     let max_pts = (plot_r.width as usize * 4).max(16);
+    // The time axis and its subpixel columns (the series' envelope per column).
+    let time_x = (
+        0.0,
+        state.scenario.trajectory.periods.max(1) as f64 * std::f64::consts::TAU,
+    );
+    let columns = plot::resolution(th.marker, crate::app::tui::layout::plot_area(plot_r)).0;
     // Letters mark the curves where a line is one character per cell (ASCII, and half blocks
     // without colour); braille without colour: solid, dotted, dashed.
     let letters = th.marker == Marker::Ascii || (th.marker == Marker::HalfBlock && !th.color);
@@ -180,7 +221,11 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
                         .zip(t.psi_dot.iter().copied())
                         .collect()
                 };
-                let pts = decimate(pts, max_pts);
+                let pts = if view == TrajView::Time {
+                    envelope(&pts, time_x, columns)
+                } else {
+                    decimate(pts, 4 * max_pts)
+                };
                 all.extend_from_slice(&pts);
                 push_series(&mut items, pts, s, patterns);
             }
@@ -243,13 +288,7 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
         }
     }
     let (x, y) = match view {
-        TrajView::Time => {
-            let periods = state.scenario.trajectory.periods.max(1) as f64;
-            (
-                (0.0, periods * std::f64::consts::TAU),
-                bounds(&all, 1, true),
-            )
-        }
+        TrajView::Time => (time_x, bounds(&all, 1, true)),
         TrajView::Phase => (bounds(&all, 0, true), bounds(&all, 1, true)),
         TrajView::Figure8 => (bounds(&all, 0, false), bounds(&all, 1, true)),
     };
@@ -321,4 +360,53 @@ fn densify(pts: &[(f64, f64)], k: usize) -> Vec<(f64, f64)> {
     }
     out.extend(pts.last().copied());
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// 20 periods of a fast oscillation in 70 columns: every column shows the full swing (a
+    /// stride through the samples would catch some columns near a node only).
+    #[test]
+    fn a_fast_oscillation_draws_its_envelope_in_every_column() {
+        let x = (0.0, 20.0 * std::f64::consts::TAU);
+        let n = 20_000;
+        let pts: Vec<(f64, f64)> = (0..=n)
+            .map(|k| {
+                let t = x.1 * k as f64 / n as f64;
+                (t, (5.3 * t).sin())
+            })
+            .collect();
+        let columns = 70;
+        let env = envelope(&pts, x, columns);
+        assert!(env.len() <= 4 * columns, "{}", env.len());
+        let col = |t: f64| ((t - x.0) / (x.1 - x.0) * (columns - 1) as f64).round() as usize;
+        let mut lo = vec![f64::INFINITY; columns];
+        let mut hi = vec![f64::NEG_INFINITY; columns];
+        for &(t, v) in &env {
+            lo[col(t)] = lo[col(t)].min(v);
+            hi[col(t)] = hi[col(t)].max(v);
+        }
+        // Each inner column holds about 1.5 oscillations: its envelope is the full swing.
+        for c in 1..columns - 1 {
+            assert!(
+                lo[c] < -0.99 && hi[c] > 0.99,
+                "column {c}: {} .. {}",
+                lo[c],
+                hi[c]
+            );
+        }
+        // The samples a stride keeps miss it in some columns.
+        let strided = decimate(pts.clone(), 4 * columns);
+        let mut shi = vec![f64::NEG_INFINITY; columns];
+        for &(t, v) in &strided {
+            shi[col(t)] = shi[col(t)].max(v);
+        }
+        assert!((1..columns - 1).any(|c| shi[c] < 0.9));
+        // In time order, starting and ending where the series does.
+        assert!(env.windows(2).all(|w| w[0].0 <= w[1].0));
+        assert_eq!(env.first(), pts.first());
+        assert_eq!(env.last(), pts.last());
+    }
 }
