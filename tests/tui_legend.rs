@@ -66,3 +66,184 @@ fn the_16_colour_ramp_rises_in_lightness_and_the_xi_bar_locus_is_not_on_it() {
     assert!(!steps.contains(&5));
     assert!(xterm_luminance(5) - xterm_luminance(steps[0]) > 0.1);
 }
+
+use ratatui::style::Color;
+use sleigh_roll::app::render::{frame_text, settled_state};
+use sleigh_roll::app::scenario::{Bookmark, LayerName, Scenario};
+use sleigh_roll::app::tui::engine::SyntheticEngine;
+use sleigh_roll::app::tui::state::{State, TrajView};
+use sleigh_roll::app::tui::view::{Theme, chart, heatmap, trajectory};
+use sleigh_roll::app::tui::{ColorDepth, Marker, ThemeName, TuiOptions};
+
+/// The display modes a reader meets: colour depths, NO_COLOR (braille and half blocks) and
+/// ASCII.
+const MODES: [(&str, Marker, ColorDepth); 8] = [
+    ("truecolor", Marker::Braille, ColorDepth::TrueColor),
+    ("256 colours", Marker::Braille, ColorDepth::Ansi256),
+    ("16 colours", Marker::Braille, ColorDepth::Ansi16),
+    (
+        "16 colours, half blocks",
+        Marker::HalfBlock,
+        ColorDepth::Ansi16,
+    ),
+    ("NO_COLOR", Marker::Braille, ColorDepth::None),
+    ("NO_COLOR, half blocks", Marker::HalfBlock, ColorDepth::None),
+    ("ASCII", Marker::Ascii, ColorDepth::None),
+    ("ASCII, colour", Marker::Ascii, ColorDepth::Ansi16),
+];
+
+const LAYERS: [LayerName; 5] = [
+    LayerName::Stability,
+    LayerName::Agreement,
+    LayerName::Full,
+    LayerName::XiBar,
+    LayerName::Roll,
+];
+
+/// A settled sleigh-mode explorer on `layer`, with a bookmark, and on full-model layers a
+/// point where two orbits coexist (so every mark the chart can draw is drawn).
+fn state(layer: LayerName, view: TrajView) -> State {
+    let mut sc = Scenario::default();
+    sc.chart.layer = layer;
+    sc.bookmarks.push(Bookmark {
+        name: "r".into(),
+        delta: 1.2,
+        epsilon: 0.5,
+    });
+    let mut s = settled_state(&SyntheticEngine, &sc, "default", 200, 60, None).unwrap();
+    if layer.is_full()
+        && let Some(Ok(c)) = &mut s.chart.value
+    {
+        let n = c.points.len();
+        for p in c.points[n / 2..n / 2 + 3].iter_mut() {
+            if let Some(f) = &mut p.full {
+                f.orbits = 2;
+            }
+        }
+    }
+    s.traj_view = view;
+    s
+}
+
+/// The 16 named colours as ANSI indices (the ramp's colours are indexed).
+fn ansi(c: Color) -> Option<u8> {
+    use Color::*;
+    Some(match c {
+        Black => 0,
+        Red => 1,
+        Green => 2,
+        Yellow => 3,
+        Blue => 4,
+        Magenta => 5,
+        Cyan => 6,
+        Gray => 7,
+        DarkGray => 8,
+        LightRed => 9,
+        LightGreen => 10,
+        LightYellow => 11,
+        LightBlue => 12,
+        LightMagenta => 13,
+        LightCyan => 14,
+        White => 15,
+        Indexed(i) if i < 16 => i,
+        _ => return None,
+    })
+}
+
+#[test]
+fn every_meaning_of_the_chart_and_roll_panes_has_its_own_glyph_and_colour() {
+    let mut checked = 0;
+    for (mode, marker, depth) in MODES {
+        for theme in [ThemeName::Default, ThemeName::OkabeIto] {
+            let opts = TuiOptions {
+                marker,
+                color: depth,
+                mouse: false,
+            };
+            let th = Theme {
+                theme,
+                ..Theme::new(&opts)
+            };
+            for layer in LAYERS {
+                for view in [TrajView::Time, TrajView::Figure8] {
+                    let s = state(layer, view);
+                    let what = format!("{mode}, {theme:?}, {layer:?}, {view:?}");
+                    let chart_keys = chart::legend_keys(&s, &th);
+                    let traj_keys = trajectory::legend_keys(&s, &th);
+                    // Each chart key is in the drawn legend as glyph and words.
+                    let frame = frame_text(&s, 200, 60, &opts);
+                    for k in &chart_keys {
+                        let shown = format!("{} {}", k.glyph, k.text);
+                        assert!(
+                            frame.contains(&shown),
+                            "{what}: {shown:?} not drawn\n{frame}"
+                        );
+                    }
+                    for k in &traj_keys {
+                        let shown = format!("{}{}", k.glyph, k.text);
+                        assert!(
+                            frame.contains(&shown),
+                            "{what}: {shown:?} not drawn\n{frame}"
+                        );
+                    }
+                    // The bookmark as the chart draws it.
+                    assert!(frame.contains("'r"), "{what}: bookmark\n{frame}");
+                    let mut keys: Vec<(String, Color, String)> = chart_keys
+                        .iter()
+                        .chain(&traj_keys)
+                        .map(|k| (k.glyph.clone(), k.color, k.text.clone()))
+                        .collect();
+                    let bookmark = if th.color {
+                        Color::LightYellow
+                    } else {
+                        Color::Reset
+                    };
+                    keys.push(("'".into(), bookmark, "bookmark".into()));
+                    for (i, a) in keys.iter().enumerate() {
+                        for b in &keys[i + 1..] {
+                            assert!(
+                                (a.0.as_str(), a.1) != (b.0.as_str(), b.1),
+                                "{what}: {a:?} and {b:?} share glyph and colour"
+                            );
+                            if th.color {
+                                // With colour, a colour means one thing (Reset: the
+                                // terminal's own foreground or a contrasting ink).
+                                assert!(
+                                    a.1 == Color::Reset || a.1 != b.1,
+                                    "{what}: {a:?} and {b:?} share a colour"
+                                );
+                            } else {
+                                assert_ne!(a.0, b.0, "{what}: {a:?} and {b:?} share a glyph");
+                            }
+                        }
+                    }
+                    let heat = heatmap::LayerSpec::of(layer).is_some();
+                    if heat && !th.color {
+                        // Without colour the heat map is a density ramp: no key is one of
+                        // its glyphs.
+                        let ramp = heatmap::ramp_glyphs(marker);
+                        for k in &keys {
+                            let mut cs = k.0.chars();
+                            if let (Some(c), None) = (cs.next(), cs.next()) {
+                                assert!(!ramp.contains(&c), "{what}: {k:?} is a ramp glyph");
+                            }
+                        }
+                    }
+                    if heat && depth == ColorDepth::Ansi16 {
+                        // The marks over a heat map are in colours its ramp never uses.
+                        for k in &chart_keys {
+                            if let Some(i) = ansi(k.color) {
+                                assert!(
+                                    !colormap::ANSI16_LIGHTNESS_RAMP.contains(&i),
+                                    "{what}: {k:?} is a ramp colour"
+                                );
+                            }
+                        }
+                    }
+                    checked += keys.len();
+                }
+            }
+        }
+    }
+    assert!(checked > 1000, "{checked}");
+}

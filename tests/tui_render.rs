@@ -192,11 +192,11 @@ fn sleigh_readout_shows_the_physical_point_of_the_inverse_map() {
     );
     // fig2 opens on its figure-8, with the nonlinear sleigh in the legend.
     assert!(t.contains("Limit cycle thetadot vs u"), "{t}");
-    assert!(t.contains("n=nonlinear"), "{t}");
+    assert!(t.contains("N=nonlinear"), "{t}");
     // In psi(tau) the trajectory legend offers the nonlinear model in sleigh mode.
     s.trajectory.view = sleigh_roll::app::scenario::TrajectoryView::Time;
     let t = render_frame(&s, "fig2-limit-cycle", 120, 40, None, &opts(Marker::Ascii)).unwrap();
-    assert!(t.contains("[3]n=nonlin"), "{t}");
+    assert!(t.contains("[3]N=nonlin"), "{t}");
 }
 
 #[test]

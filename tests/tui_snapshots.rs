@@ -245,7 +245,7 @@ fn xi_bar_locus_is_dotted_unlike_the_solid_curves_without_colour() {
     assert!(cells.iter().all(|&ch| dots(ch) <= 2), "{cells:?}\n{l}");
     let curve_cells = differing_plot_cells(&p, &c);
     assert!(curve_cells.iter().any(|&ch| dots(ch) >= 3), "{c}");
-    assert!(l.contains("\u{2805} xi_bar=0 dotted"), "{l}");
+    assert!(l.contains("\u{2802}\u{2802} xi_bar=0 dotted"), "{l}");
     // Half blocks: the locus is a light shade, a glyph nothing else in the chart uses.
     let (p, l, c) = (
         frame(&plain, Marker::HalfBlock),

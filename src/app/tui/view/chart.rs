@@ -25,7 +25,6 @@ use ratatui::widgets::{Paragraph, Widget};
 struct ChartFill<'a> {
     chart: &'a ChartData,
     stale: bool,
-    marker: Marker,
     layer: LayerName,
     theme: Theme,
 }
@@ -111,7 +110,7 @@ fn classes(_th: &Theme) -> ClassPalette {
 }
 
 /// The terminal colour of a look, from the class palette at the theme's colour depth (the
-/// nearest xterm-256 or ANSI colour where the terminal has fewer colours). Unreachable and
+/// nearest xterm-256 colour, or a near ANSI colour of its own on 16 colours). Unreachable and
 /// unresolved points are the palette's mid grey (the figures' near-white would be the brightest
 /// thing on a dark terminal).
 fn look_color(th: &Theme, look: &Look) -> Color {
@@ -128,24 +127,32 @@ fn look_color(th: &Theme, look: &Look) -> Color {
         ColorDepth::None => Color::Reset,
         ColorDepth::TrueColor => Color::Rgb(c.r, c.g, c.b),
         ColorDepth::Ansi256 => Color::Indexed(colormap::xterm256(c)),
-        ColorDepth::Ansi16 => Color::Indexed(colormap::ansi16_nearest(c)),
+        // The nearest ANSI colours would merge bluish green and blue (both cyan): near ones,
+        // each used once, none a colour of the chart's marks or the roll pane's curves.
+        ColorDepth::Ansi16 => match look {
+            Look::Unstable => Color::Red,
+            Look::Stable => Color::LightBlue,
+            Look::Unreachable => Color::DarkGray,
+            Look::ReducedOnly => Color::LightMagenta,
+            Look::FullOnly => Color::Green,
+            Look::NoOrbit => Color::Gray,
+        },
     }
 }
 
 impl Fill for ChartFill<'_> {
     fn sub(&self, x: f64, y: f64, px: usize, py: usize) -> Option<Color> {
         let look = self.look(x, y)?;
-        // Half blocks: stable sparse upper halves on alternate rows, unreachable full columns
-        // on alternate columns, unstable solid (distinct without colour too).
+        // Unstable solid, stable sparse dots, unreachable a diagonal hatch; vertical stripes,
+        // horizontal stripes and an offset sparse grid for the full model's looks: each its
+        // own pattern without colour ([`legend_glyphs`] draws them).
         let on = match look {
             Look::Unstable => true,
             Look::Stable => px.is_multiple_of(2) && py.is_multiple_of(4),
-            Look::Unreachable if self.marker == Marker::HalfBlock => px.is_multiple_of(3),
             Look::Unreachable => (px + py).is_multiple_of(4),
-            // Vertical stripes, horizontal stripes, a sparse grid: distinct without colour.
             Look::ReducedOnly => px.is_multiple_of(2),
             Look::FullOnly => py.is_multiple_of(2),
-            Look::NoOrbit => px.is_multiple_of(4) && py.is_multiple_of(2),
+            Look::NoOrbit => px % 2 == 1 && py % 2 == 1,
         };
         on.then(|| self.color(&look))
     }
@@ -170,8 +177,89 @@ impl Fill for ChartFill<'_> {
     }
 }
 
-/// The colour of the coexisting-orbits marker.
-const COEXIST_COLOR: Color = Color::LightCyan;
+/// The colours of the chart's marks drawn over its classes or heat map, each its own among
+/// everything the chart and the roll pane draw (tests/tui_legend.rs): the transition curves,
+/// the xi_bar = 0 locus, the coexisting-orbits marker, the cursor (the terminal's own
+/// foreground, in reverse video) and the bookmarks. Over a heat map the curves and the marker
+/// take colours its ramp never uses.
+#[derive(Debug, Clone, Copy)]
+struct Marks {
+    curves: Color,
+    locus: Color,
+    coexist: Color,
+    cursor: Color,
+    bookmark: Color,
+}
+
+fn marks(heat: bool) -> Marks {
+    Marks {
+        curves: if heat { Color::LightRed } else { Color::Yellow },
+        locus: Color::Magenta,
+        coexist: if heat { Color::Red } else { Color::LightCyan },
+        cursor: Color::Reset,
+        bookmark: Color::LightYellow,
+    }
+}
+
+/// The glyph of each meaning in the legend, by marker (and, for lines in half blocks, by
+/// colour): what the chart draws for it, each distinct from the others without colour.
+struct Glyphs {
+    unstable: &'static str,
+    stable: &'static str,
+    unreachable: &'static str,
+    reduced_only: &'static str,
+    full_only: &'static str,
+    no_orbit: &'static str,
+    edge: &'static str,
+    curves: &'static str,
+    locus: &'static str,
+    coexist: &'static str,
+}
+
+fn legend_glyphs(th: &Theme) -> Glyphs {
+    match th.marker {
+        Marker::Ascii => Glyphs {
+            unstable: "#",
+            stable: ".",
+            unreachable: "/",
+            reduced_only: "r",
+            full_only: "f",
+            no_orbit: "?",
+            edge: "#",
+            curves: "*",
+            locus: "o",
+            coexist: "h",
+        },
+        Marker::Braille => Glyphs {
+            unstable: "\u{28ff}",
+            stable: "\u{2801}",
+            unreachable: "\u{2811}",
+            reduced_only: "\u{2847}",
+            full_only: "\u{282d}",
+            no_orbit: "\u{2890}",
+            // An outline (the edge is drawn as one), never a cell of the dithered ramp.
+            edge: "\u{284f}\u{28b9}",
+            curves: "\u{2824}\u{2824}",
+            locus: "\u{2802}\u{2802}",
+            coexist: COEXIST_GLYPH,
+        },
+        Marker::HalfBlock => Glyphs {
+            unstable: "\u{2588}",
+            stable: "\u{2580}",
+            unreachable: "\u{2580}  \u{2584}",
+            reduced_only: "\u{2588} \u{2588}",
+            full_only: "\u{2580}\u{2580}",
+            no_orbit: "\u{2584} \u{2584}",
+            edge: "\u{259b}\u{259c}",
+            curves: if th.color { "\u{2588}" } else { "*" },
+            locus: "\u{2591}",
+            coexist: COEXIST_GLYPH,
+        },
+    }
+}
+
+/// The coexisting-orbits marker of braille and half-block charts (ASCII: `h`).
+const COEXIST_GLYPH: &str = "\u{2218}";
 
 /// The chart points with more than one periodic orbit of the full model
 /// ([`crate::app::tui::engine::orbit_count`]).
@@ -272,7 +360,6 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
     let class_fill = chart.filter(|_| spec.is_none()).map(|c| ChartFill {
         chart: c,
         stale: stale && th.color,
-        marker: th.marker,
         layer,
         theme: *th,
     });
@@ -293,12 +380,8 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
         items.push(Item::Fill(f));
         items.push(Item::Background(f));
     }
-    // Over a heat map: colours the viridis map never uses.
-    let (curve_color, cursor_color) = if spec.is_some() {
-        (Color::LightRed, Color::White)
-    } else {
-        (Color::Yellow, Color::Cyan)
-    };
+    let mk = marks(spec.is_some());
+    let (curve_color, cursor_color) = (mk.curves, mk.cursor);
     if sc.chart.overlays.contains(&Overlay::Curves)
         && let Some(curves) = state.curves.ok()
     {
@@ -327,22 +410,16 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
         // Dotted, so that without colour it differs from the solid transition curves.
         items.push(Item::Dotted {
             pts: xi_bar_zero_locus(c),
-            color: Color::Magenta,
+            color: mk.locus,
             ch: 'o',
         });
     }
-    // Full-model layers: where several periodic orbits coexist (hysteresis), dotted.
+    // Full-model layers: where several periodic orbits coexist (hysteresis), a marker in
+    // their cells (drawn after the plot).
     let coexist = chart
         .filter(|_| layer.is_full())
         .map(coexisting)
         .unwrap_or_default();
-    if !coexist.is_empty() {
-        items.push(Item::Dotted {
-            pts: coexist,
-            color: COEXIST_COLOR,
-            ch: 'h',
-        });
-    }
     // Crosshair: short arms around the cursor.
     let (cd, ce) = state.cursor;
     let (cw, ch) = (
@@ -361,7 +438,7 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
     });
     items.push(Item::Points {
         pts: vec![(cd, ce)],
-        color: Color::White,
+        color: cursor_color,
         ch: '+',
     });
     let (x_title, y_title) = (
@@ -389,13 +466,47 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
         let cy = (sy as usize * pr.height as usize / rh.max(1)).min(pr.height as usize - 1);
         Some((pr.x + cx as u16, pr.y + cy as u16))
     };
+    let coexist_glyph = if th.marker == Marker::Ascii {
+        "h"
+    } else {
+        COEXIST_GLYPH
+    };
+    // (Not over the cursor's crosshair: its arms reach 3 columns and 1.5 rows.)
+    let cursor_cell = cell_of(cd, ce);
+    let on_cursor = |cx: u16, cy: u16| {
+        cursor_cell.is_some_and(|(x, y)| {
+            (cy == y && cx.abs_diff(x) <= 3) || (cx == x && cy.abs_diff(y) <= 2)
+        })
+    };
+    for &(px, py) in &coexist {
+        if let Some((cx, cy)) = cell_of(px, py)
+            && !on_cursor(cx, cy)
+            && let Some(cell) = buf.cell_mut((cx, cy))
+        {
+            cell.set_symbol(coexist_glyph);
+            cell.set_fg(th.fg(mk.coexist));
+        }
+    }
+    // Bookmarks as `'` and their letter (the key that jumps there), so that a letter never
+    // reads as one of the chart's own one-letter marks; over a heat map on a dark cell.
     if state.default_axes() {
         for b in &sc.bookmarks {
-            if let (Some((cx, cy)), Some(ch)) = (cell_of(b.delta, b.epsilon), b.name.chars().next())
-                && let Some(cell) = buf.cell_mut((cx, cy))
-            {
-                cell.set_char(ch);
-                cell.set_style(th.style(Color::LightYellow).patch(th.bold()));
+            let Some(((cx, cy), ch)) = cell_of(b.delta, b.epsilon).zip(b.name.chars().next())
+            else {
+                continue;
+            };
+            let mut style = th.style(mk.bookmark).patch(th.bold());
+            if spec.is_some() && th.color {
+                style = style.bg(Color::Black);
+            }
+            for (x, c) in [
+                (cx.checked_sub(1).filter(|&x| x >= pr.x), '\''),
+                (Some(cx), ch),
+            ] {
+                if let Some(cell) = x.and_then(|x| buf.cell_mut((x, cy))) {
+                    cell.set_char(c);
+                    cell.set_style(style);
+                }
             }
         }
     }
@@ -496,73 +607,70 @@ fn legend_layout(
     }
 }
 
-fn legend(state: &State, chart: Option<&ChartData>, th: &Theme) -> Vec<Span<'static>> {
-    let (unst, stab, unr) = match th.marker {
-        Marker::Ascii => ("#", ".", "/"),
-        Marker::Braille => ("\u{28ff}", "\u{2801}", "\u{2811}"),
-        Marker::HalfBlock => ("\u{2588}", "\u{2580}", "\u{2588} \u{2588}"),
-    };
+/// One meaning the chart draws, as its legend names it: the glyph, its colour (Reset where
+/// the glyph takes the terminal's own or a contrasting colour) and the words.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct LegendEntry {
+    /// The glyph as drawn.
+    pub glyph: String,
+    /// Its colour.
+    pub color: Color,
+    /// What it means.
+    pub text: String,
+}
+
+/// The chart's legend keys (every meaning it draws now, in legend order) and the text that
+/// goes with them: a heat map's value and units before the keys, a note after them.
+fn legend_parts(
+    state: &State,
+    chart: Option<&ChartData>,
+    th: &Theme,
+) -> (Vec<String>, Vec<LegendEntry>, Vec<String>) {
+    let g = legend_glyphs(th);
     let (cd, ce) = state.cursor;
     // The cursor names its coordinates (x first), by their last path component.
-    let (ax0, ay0) = state.scenario.axes();
+    let (ax, ay) = state.scenario.axes();
     let leaf = |a: crate::app::axes::Axis| a.name().rsplit('.').next().unwrap_or("").to_string();
-    let cur = format!("+ {} {}, {} {}", leaf(ax0), num(cd), leaf(ay0), num(ce));
+    let cur = format!(" {} {}, {} {}", leaf(ax), num(cd), leaf(ay), num(ce));
     let sleigh = state.scenario.mode == Mode::Sleigh;
     let overlays = &state.scenario.chart.overlays;
-    let spec = LayerSpec::of(state.scenario.chart.layer);
-    // Glyphs as drawn, in their colours: the curves are solid lines, the xi_bar = 0 locus is
-    // dotted; without colour half blocks draw the curves as `*`.
-    let (ax, ay) = state.scenario.axes();
+    let layer = state.scenario.chart.layer;
+    let spec = LayerSpec::of(layer);
+    let mk = marks(spec.is_some());
     let curves_defined = crate::app::axes::curves_defined(ax, ay);
-    let curves =
-        (overlays.contains(&Overlay::Curves) && curves_defined).then_some(match th.marker {
-            Marker::Ascii => "*",
-            Marker::HalfBlock if !th.color => "*",
-            Marker::Braille => "\u{2847}",
-            Marker::HalfBlock => "\u{2588}",
-        });
-    let locus = (sleigh && overlays.contains(&Overlay::XiBarZero)).then_some(match th.marker {
-        Marker::Ascii => ("o", " xi_bar=0"),
-        Marker::Braille => ("\u{2805}", " xi_bar=0 dotted"),
-        Marker::HalfBlock => ("\u{2591}", " xi_bar=0"),
-    });
-    let (curve_color, cursor_color) = if spec.is_some() {
-        (Color::LightRed, Color::White)
-    } else {
-        (Color::Yellow, Color::Cyan)
-    };
-    let mut out: Vec<Span<'static>> = Vec::new();
+    let mut head = Vec::new();
+    let mut keys: Vec<LegendEntry> = Vec::new();
     let mut key = |glyph: &str, color: Color, text: &str| {
-        out.push(Span::styled(glyph.to_string(), th.style(color)));
-        out.push(Span::raw(format!("{text}  ")));
+        keys.push(LegendEntry {
+            glyph: glyph.to_string(),
+            color: th.fg(color),
+            text: text.to_string(),
+        })
     };
+    let class = |look: Look| class_color(th, &look);
     match spec {
-        None if state.scenario.chart.layer == LayerName::Agreement => {
-            let (r, f) = match th.marker {
-                Marker::Ascii => ("r", "f"),
-                Marker::Braille => ("\u{2847}", "\u{282d}"),
-                Marker::HalfBlock => ("\u{2588} \u{2588}", "\u{2580}\u{2580}"),
-            };
-            key(unst, class_color(th, &Look::Unstable), " both unstable");
-            key(stab, class_color(th, &Look::Stable), " both stable");
-            key(r, class_color(th, &Look::ReducedOnly), " reduced-only");
-            key(f, class_color(th, &Look::FullOnly), " full-only");
-            key(unr, class_color(th, &Look::Unreachable), " unreachable");
+        None if layer == LayerName::Agreement => {
+            key(g.unstable, class(Look::Unstable), "both unstable");
+            key(g.stable, class(Look::Stable), "both stable");
+            key(g.reduced_only, class(Look::ReducedOnly), "reduced-only");
+            key(g.full_only, class(Look::FullOnly), "full-only");
+            key(g.no_orbit, class(Look::NoOrbit), "no orbit");
+            key(g.unreachable, class(Look::Unreachable), "unreachable");
         }
         None => {
-            let full = state.scenario.chart.layer == LayerName::Full;
-            key(
-                unst,
-                class_color(th, &Look::Unstable),
-                if full { " full unstable" } else { " unstable" },
-            );
-            key(
-                stab,
-                class_color(th, &Look::Stable),
-                if full { " full stable" } else { " stable" },
-            );
+            let full = layer == LayerName::Full;
+            let (u, st) = if full {
+                ("full unstable", "full stable")
+            } else {
+                ("unstable", "stable")
+            };
+            key(g.unstable, class(Look::Unstable), u);
+            key(g.stable, class(Look::Stable), st);
+            if full {
+                key(g.no_orbit, class(Look::NoOrbit), "no orbit");
+            }
             if sleigh {
-                key(unr, class_color(th, &Look::Unreachable), " unreachable");
+                key(g.unreachable, class(Look::Unreachable), "unreachable");
             }
         }
         Some(sp) => {
@@ -570,41 +678,66 @@ fn legend(state: &State, chart: Option<&ChartData>, th: &Theme) -> Vec<Span<'sta
             let at = chart
                 .and_then(|c| c.nearest(cd, ce))
                 .and_then(|p| sp.value(p));
-            // The cursor's value first: it is what the user looks for.
+            // The value at the cursor's grid point first: it is what the user looks for.
             let (text, units) = heatmap::legend(&sp, map.as_ref().map(|m| &m.0), at);
-            out.push(Span::raw(format!("{text} ")));
+            head.push(text);
             if !units.is_empty() {
-                out.push(Span::raw(format!("{units}  ")));
+                head.push(units);
             }
-            let outline = if th.marker == Marker::Ascii {
-                "#"
-            } else {
-                unst
-            };
-            out.push(Span::raw(format!("{outline} unstable edge  ")));
+            // The edge takes black or white, whichever reads on its cell.
+            key(g.edge, Color::Reset, "unstable edge");
+            if sleigh
+                && chart.is_some_and(|c| c.points.iter().any(|p| p.class == Class::Unreachable))
+            {
+                key(g.unreachable, Color::DarkGray, "unreachable");
+            }
         }
     }
-    if state.scenario.chart.layer.is_full() && chart.is_some_and(|c| !coexisting(c).is_empty()) {
-        let g = match th.marker {
-            Marker::Ascii => "h",
-            Marker::Braille => "\u{2805}",
-            Marker::HalfBlock => "\u{2591}",
-        };
-        out.push(Span::styled(g.to_string(), th.style(COEXIST_COLOR)));
-        out.push(Span::raw(" 2+ orbits  "));
+    if layer.is_full() && chart.is_some_and(|c| !coexisting(c).is_empty()) {
+        key(g.coexist, mk.coexist, "2+ orbits");
     }
-    if let Some(g) = curves {
-        out.push(Span::styled(g.to_string(), th.style(curve_color)));
-        out.push(Span::raw(" curves  "));
+    if overlays.contains(&Overlay::Curves) && curves_defined {
+        key(g.curves, mk.curves, "curves");
     }
-    if let Some((g, text)) = locus {
-        out.push(Span::styled(g.to_string(), th.style(Color::Magenta)));
-        out.push(Span::raw(format!("{text}  ")));
+    if sleigh && overlays.contains(&Overlay::XiBarZero) {
+        key(g.locus, mk.locus, "xi_bar=0 dotted");
     }
-    out.push(Span::styled(cur, th.style(cursor_color)));
+    key("+", mk.cursor, &cur[1..]);
+    let mut tail = Vec::new();
     if overlays.contains(&Overlay::Curves) && !curves_defined {
         // Traced in (delta, epsilon): drawn on those axes and on the gait plane only.
-        out.push(Span::raw("  (curves undefined here)"));
+        tail.push("(curves undefined here)".to_string());
     }
+    (head, keys, tail)
+}
+
+/// The chart's legend keys: every meaning it draws now, with its glyph and colour.
+pub fn legend_keys(state: &State, th: &Theme) -> Vec<LegendEntry> {
+    legend_parts(state, state.chart.ok(), th).1
+}
+
+fn legend(state: &State, chart: Option<&ChartData>, th: &Theme) -> Vec<Span<'static>> {
+    let (head, keys, tail) = legend_parts(state, chart, th);
+    let mut out: Vec<Span<'static>> = Vec::new();
+    if let Some((text, rest)) = head.split_first() {
+        out.push(Span::raw(format!("{text} ")));
+        out.extend(rest.iter().map(|u| Span::raw(format!("{u}  "))));
+    }
+    let n = keys.len();
+    for (i, k) in keys.into_iter().enumerate() {
+        let style = if k.color == Color::Reset {
+            ratatui::style::Style::default()
+        } else {
+            th.style(k.color)
+        };
+        if i + 1 == n {
+            // The cursor: glyph and coordinates as one entry.
+            out.push(Span::styled(format!("{} {}", k.glyph, k.text), style));
+        } else {
+            out.push(Span::styled(k.glyph, style));
+            out.push(Span::raw(format!(" {}  ", k.text)));
+        }
+    }
+    out.extend(tail.into_iter().map(|t| Span::raw(format!("  {t}"))));
     out
 }

@@ -5,7 +5,7 @@
 //! viridis; 24-bit, 256 or 16 colours as the terminal allows); unstable regions are outlined and
 //! lightly hatched in black or white (whichever reads on the cell) so the stability classes stay
 //! readable; unreachable points keep the grey hatch. Without colour the layer is an ordered-dither
-//! density ramp (braille / half blocks) or the ASCII ramp ` .:-=+*#%@`, unstable regions outlined.
+//! density ramp (braille / half blocks) or the ASCII ramp [`TEXT_RAMP`], unstable regions outlined.
 //! The bar draws the same colours or the same ramp, with ticks, units, scale and saturation marks.
 
 use super::Theme;
@@ -190,7 +190,7 @@ impl Fill for HeatFill<'_> {
                 } else if edge {
                     Some(('#', Color::Reset))
                 } else {
-                    Some((colormap::ascii_level(t), Color::Reset))
+                    Some((text_level(t), Color::Reset))
                 }
             }
         }
@@ -216,6 +216,28 @@ impl HeatFill<'_> {
     }
 }
 
+/// The density ramp of ASCII heat maps, from empty to full: none of its characters is one
+/// the chart draws for another meaning (`#` edge, `/` unreachable, `*` curves, `o` locus,
+/// `h` orbits, `+ - |` cursor, `'` bookmarks).
+pub const TEXT_RAMP: &str = " .,:;=%&$@";
+
+/// The character of the [`TEXT_RAMP`] for `t` in [0, 1].
+pub fn text_level(t: f64) -> char {
+    let n = TEXT_RAMP.len() - 1;
+    let i = (t.clamp(0.0, 1.0) * n as f64).round() as usize;
+    TEXT_RAMP.as_bytes()[i.min(n)] as char
+}
+
+/// Every glyph the monochrome ramp draws with a marker (map cells and colour bar alike).
+pub fn ramp_glyphs(marker: Marker) -> std::collections::BTreeSet<char> {
+    (0..=64)
+        .flat_map(|k| {
+            let t = k as f64 / 64.0;
+            (0..4).flat_map(move |cx| (0..4).map(move |cy| ramp_glyph(marker, t, cx, cy)))
+        })
+        .collect()
+}
+
 /// Columns the colour bar takes at the right of the plot.
 pub const BAR_WIDTH: u16 = 9;
 
@@ -223,7 +245,7 @@ pub const BAR_WIDTH: u16 = 9;
 /// dithered like the map, or the ASCII ramp.
 fn ramp_glyph(marker: Marker, t: f64, cx: usize, cy: usize) -> char {
     match marker {
-        Marker::Ascii => colormap::ascii_level(t),
+        Marker::Ascii => text_level(t),
         Marker::HalfBlock => {
             let up = colormap::dither(t, cx, 2 * cy);
             let down = colormap::dither(t, cx, 2 * cy + 1);

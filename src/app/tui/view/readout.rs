@@ -526,8 +526,12 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
     // readout below them.
     let mut r = r;
     if rd.full.is_some() || !rd.orbits.is_empty() {
+        // A disagreement in the agreement layer's colour for it (reduced-only, full-only).
+        use crate::analysis::full_floquet::Agreement;
         let style = match rd.full.as_ref().and_then(|fa| fa.agreement) {
-            Some(a) if !a.agrees() => th.style(Color::Yellow),
+            Some(Agreement::ReducedOnlyUnstable) => th.style(Color::LightBlue),
+            Some(Agreement::FullOnlyUnstable) => th.style(Color::LightMagenta),
+            Some(a) if !a.agrees() => th.style(Color::Gray),
             _ => ratatui::style::Style::default(),
         };
         let wd = r.width as usize;
@@ -539,9 +543,9 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
             .into_iter()
             .map(|l| (l, style))
             .collect();
-        // The orbits below the verdicts, in cyan where several coexist.
+        // The orbits below the verdicts, in the chart's 2+ orbits colour where several coexist.
         let orbit_style = if rd.orbits.len() > 1 {
-            th.style(Color::Cyan)
+            th.style(Color::LightCyan)
         } else {
             ratatui::style::Style::default()
         };

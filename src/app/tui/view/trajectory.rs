@@ -27,6 +27,14 @@ struct Series<'a> {
 }
 
 const SOLID: char = '\u{2500}';
+
+/// The curves' colours: each its own among everything the chart and this pane draw
+/// (tests/tui_legend.rs); without colour, letters (`H F N`, `L` for the limit cycle) or line
+/// patterns tell them apart.
+const HOMOGENEOUS: Color = Color::Cyan;
+const FORCED: Color = Color::LightGreen;
+const NONLINEAR: Color = Color::White;
+const HARMONIC_BALANCE: Color = Color::Blue;
 const DOTTED: char = '\u{2504}';
 const DASHED: char = '\u{254c}';
 
@@ -104,52 +112,117 @@ fn bounds(pts: &[(f64, f64)], axis: usize, symmetric: bool) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// Draw the pane.
-pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
-    let sleigh = state.scenario.mode == Mode::Sleigh;
+/// The three models' curves, with the trajectories computed so far.
+fn all_series(state: &State) -> Vec<Series<'_>> {
     let data = state.trajectory.ok();
-    let series: Vec<Series> = vec![
+    vec![
         Series {
             name: "homogeneous",
             short: "hom",
             key: '1',
-            ch: 'h',
+            ch: 'H',
             pattern: SOLID,
-            color: Color::Cyan,
+            color: HOMOGENEOUS,
             traj: data.and_then(|d| d.homogeneous.as_ref()),
         },
         Series {
             name: "forced",
             short: "forced",
             key: '2',
-            ch: 'f',
+            ch: 'F',
             pattern: DOTTED,
-            color: Color::Yellow,
+            color: FORCED,
             traj: data.and_then(|d| d.forced.as_ref()),
         },
         Series {
             name: "nonlinear",
             short: "nonlin",
             key: '3',
-            ch: 'n',
+            ch: 'N',
             pattern: DASHED,
-            color: Color::Magenta,
+            color: NONLINEAR,
             traj: data.and_then(|d| match &d.nonlinear {
                 Some(Ok(n)) => Some(&n.roll),
                 _ => None,
             }),
         },
-    ];
+    ]
+}
+
+/// How curves are told apart: letters where a line is one character per cell (ASCII, and
+/// half blocks without colour); braille without colour: solid, dotted, dashed.
+fn styles(th: &Theme) -> (bool, bool) {
+    let letters = th.marker == Marker::Ascii || (th.marker == Marker::HalfBlock && !th.color);
+    (letters, !th.color && !letters)
+}
+
+/// A series' legend glyph: its letter, its pattern, or a solid line in its colour.
+fn series_glyph(s: &Series, th: &Theme) -> String {
+    match styles(th) {
+        (true, _) => format!("{}=", s.ch),
+        (_, true) => s.pattern.to_string(),
+        _ => SOLID.to_string(),
+    }
+}
+
+/// The view the pane shows (the figure-8 only in sleigh mode).
+fn shown_view(state: &State) -> TrajView {
+    if state.traj_view == TrajView::Figure8 && state.scenario.mode != Mode::Sleigh {
+        TrajView::Time
+    } else {
+        state.traj_view
+    }
+}
+
+/// The pane's legend keys: every curve it can draw in the current view (on or toggled off),
+/// with its glyph and colour.
+pub fn legend_keys(state: &State, th: &Theme) -> Vec<super::chart::LegendEntry> {
+    let sleigh = state.scenario.mode == Mode::Sleigh;
+    let entry = |glyph: String, color: Color, text: &str| super::chart::LegendEntry {
+        glyph,
+        color: th.fg(color),
+        text: text.to_string(),
+    };
+    let series = all_series(state);
+    match shown_view(state) {
+        TrajView::Figure8 => {
+            let (letters, patterns) = styles(th);
+            let hb = if letters {
+                "L=".to_string()
+            } else {
+                SOLID.to_string()
+            };
+            let nl = if letters {
+                "N=".to_string()
+            } else if patterns {
+                DASHED.to_string()
+            } else {
+                SOLID.to_string()
+            };
+            vec![
+                entry(hb, HARMONIC_BALANCE, "harmonic balance (eq:lc)"),
+                entry(nl, NONLINEAR, "nonlinear"),
+            ]
+        }
+        _ => series
+            .iter()
+            .filter(|s| sleigh || s.key != '3')
+            .map(|s| entry(series_glyph(s, th), s.color, s.name))
+            .collect(),
+    }
+}
+
+/// Draw the pane.
+pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
+    let sleigh = state.scenario.mode == Mode::Sleigh;
+    let data = state.trajectory.ok();
+    let series = all_series(state);
     let models = [
         TrajectoryModel::Homogeneous,
         TrajectoryModel::Forced,
         TrajectoryModel::Nonlinear,
     ];
-    let view = if state.traj_view == TrajView::Figure8 && !sleigh {
-        TrajView::Time
-    } else {
-        state.traj_view
-    };
+    let view = shown_view(state);
     let mut title = match view {
         TrajView::Time => " Roll psi(tau) ".to_string(),
         TrajView::Phase => " Phase portrait psi' vs psi ".to_string(),
@@ -172,10 +245,7 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
         state.scenario.trajectory.periods.max(1) as f64 * std::f64::consts::TAU,
     );
     let columns = plot::resolution(th.marker, crate::app::tui::layout::plot_area(plot_r)).0;
-    // Letters mark the curves where a line is one character per cell (ASCII, and half blocks
-    // without colour); braille without colour: solid, dotted, dashed.
-    let letters = th.marker == Marker::Ascii || (th.marker == Marker::HalfBlock && !th.color);
-    let patterns = !th.color && !letters;
+    let (letters, patterns) = styles(th);
     let mut items: Vec<Item> = Vec::new();
     let mut all: Vec<(f64, f64)> = Vec::new();
     let mut legend: Vec<Span> = Vec::new();
@@ -194,13 +264,7 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
                 }
                 let on = state.shows(m);
                 let mark = if on { s.key.to_string() } else { "-".into() };
-                let glyph = if letters {
-                    format!("{}=", s.ch)
-                } else if patterns {
-                    format!("{}", s.pattern)
-                } else {
-                    "\u{2500}".to_string()
-                };
+                let glyph = series_glyph(s, th);
                 // Entries in their curve's colour.
                 let style = th.style(s.color);
                 for (out, name) in [(&mut legend, s.name), (&mut short_legend, s.short)] {
@@ -251,16 +315,16 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
                 all.extend_from_slice(&pts);
                 items.push(Item::Line {
                     pts,
-                    color: Color::Cyan,
-                    ch: '*',
+                    color: HARMONIC_BALANCE,
+                    ch: 'L',
                 });
                 legend.push(Span::styled(
                     if letters {
-                        "*=harmonic balance (eq:lc) "
+                        "L=harmonic balance (eq:lc) "
                     } else {
                         "\u{2500}harmonic balance (eq:lc) "
                     },
-                    th.style(Color::Cyan),
+                    th.style(HARMONIC_BALANCE),
                 ));
             }
             if let Some(Some(Ok(n))) = data.map(|d| &d.nonlinear) {
@@ -271,18 +335,18 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
                         .collect();
                 let pts = decimate(pts, max_pts);
                 all.extend_from_slice(&pts);
-                items.push(Item::Line {
-                    pts,
-                    color: Color::Magenta,
-                    ch: 'n',
-                });
+                // As in the roll view: dashed without colour (the limit cycle is solid).
+                push_series(&mut items, pts, &series[2], patterns);
+                let glyph = if letters {
+                    "N=".to_string()
+                } else if patterns {
+                    DASHED.to_string()
+                } else {
+                    SOLID.to_string()
+                };
                 legend.push(Span::styled(
-                    if letters {
-                        "n=nonlinear"
-                    } else {
-                        "\u{2500}nonlinear"
-                    },
-                    th.style(Color::Magenta),
+                    format!("{glyph}nonlinear"),
+                    th.style(NONLINEAR),
                 ));
             }
         }
