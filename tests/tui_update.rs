@@ -1464,3 +1464,45 @@ fn panning_keeps_the_cursor_on_round_values() {
     let (s2, _) = feed(s.clone(), [ch('{')]);
     assert_eq!(s2.cursor, s.cursor);
 }
+
+#[test]
+fn the_help_wraps_long_descriptions_at_80_columns_and_scrolls_through_all_of_them() {
+    use sleigh_roll::app::tui::view::overlay::help_lines;
+    let mut s = settled(hill());
+    s.size = (80, 24);
+    let (mut s, _) = feed(s, [ch('?')]);
+    let mut text: Vec<String> = Vec::new();
+    for _ in 0..20 {
+        let t = sleigh_roll::app::render::frame_text(&s, 80, 24, &Default::default());
+        let title = t.lines().next().unwrap().to_string();
+        assert!(title.contains("Keys, lines"), "{t}");
+        // Every row inside the box, without its borders.
+        text.extend(t.lines().skip(1).take(22).map(|l| {
+            let c: Vec<char> = l.chars().collect();
+            c[1..c.len() - 1].iter().collect::<String>()
+        }));
+        if title.contains(" of ") && {
+            let nums: Vec<usize> = title
+                .split(|c: char| !c.is_ascii_digit())
+                .filter_map(|n| n.parse().ok())
+                .collect();
+            nums[1] == nums[2]
+        } {
+            break;
+        }
+        s = feed(s, [key(KeyCode::PageDown)]).0;
+    }
+    let all = text
+        .join(" ")
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
+    for (k, d) in help_lines(&s) {
+        let d = d.split_whitespace().collect::<Vec<_>>().join(" ");
+        assert!(
+            all.contains(&d),
+            "{k}: {d:?} not shown in full:\n{}",
+            text.join("\n")
+        );
+    }
+}

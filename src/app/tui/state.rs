@@ -271,38 +271,47 @@ pub struct LogLine {
     pub first: bool,
 }
 
-/// The log's messages wrapped to `width` columns: at spaces, each line of a multi-line
-/// message on its own; a word longer than a line alone is split at the width (nothing is
-/// ever dropped).
-pub fn log_lines(log: &[Message], width: usize) -> Vec<LogLine> {
+/// `text` wrapped to `width` columns: at spaces, each of its lines on its own; a word longer
+/// than a line alone is split at the width (nothing is ever dropped).
+pub fn wrap_words(text: &str, width: usize) -> Vec<String> {
     let width = width.max(1);
+    let mut lines: Vec<String> = Vec::new();
+    for para in text.split('\n') {
+        let mut cur = String::new();
+        for word in para.split(' ').filter(|w| !w.is_empty()) {
+            let n = cur.chars().count();
+            if n > 0 && n + 1 + word.chars().count() > width {
+                lines.push(std::mem::take(&mut cur));
+            }
+            if !cur.is_empty() {
+                cur.push(' ');
+            }
+            cur.push_str(word);
+            while cur.chars().count() > width {
+                let head: String = cur.chars().take(width).collect();
+                cur = cur.chars().skip(width).collect();
+                lines.push(head);
+            }
+        }
+        lines.push(cur);
+    }
+    lines
+}
+
+/// The log's messages wrapped to `width` columns ([`wrap_words`]).
+pub fn log_lines(log: &[Message], width: usize) -> Vec<LogLine> {
     let mut out = Vec::new();
     for (k, m) in log.iter().enumerate() {
-        let mut lines: Vec<String> = Vec::new();
-        for para in m.text.split('\n') {
-            let mut cur = String::new();
-            for word in para.split(' ').filter(|w| !w.is_empty()) {
-                let n = cur.chars().count();
-                if n > 0 && n + 1 + word.chars().count() > width {
-                    lines.push(std::mem::take(&mut cur));
-                }
-                if !cur.is_empty() {
-                    cur.push(' ');
-                }
-                cur.push_str(word);
-                while cur.chars().count() > width {
-                    let head: String = cur.chars().take(width).collect();
-                    cur = cur.chars().skip(width).collect();
-                    lines.push(head);
-                }
-            }
-            lines.push(cur);
-        }
-        out.extend(lines.into_iter().enumerate().map(|(i, text)| LogLine {
-            message: k,
-            text,
-            first: i == 0,
-        }));
+        out.extend(
+            wrap_words(&m.text, width)
+                .into_iter()
+                .enumerate()
+                .map(|(i, text)| LogLine {
+                    message: k,
+                    text,
+                    first: i == 0,
+                }),
+        );
     }
     out
 }

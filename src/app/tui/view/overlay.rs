@@ -197,24 +197,31 @@ fn help(state: &State, first: usize, area: Rect, buf: &mut Buffer, th: &Theme) {
     );
     let dw = dw.max(all.iter().map(|k| k.1.chars().count()).max().unwrap_or(0));
     let w = ((kw + 2 + dw + 2) as u16).max(MU_NOTE.len() as u16 + 2);
-    let r = centered(area, w, rows.len().max(1) as u16 + 2);
+    // Descriptions wider than the screen wrap under themselves (never cut).
+    let w = w.min(area.width);
+    let dwrap = (w as usize).saturating_sub(kw + 4).max(10);
+    let mut display: Vec<Line> = Vec::new();
+    for (k, d) in &rows {
+        if d.is_empty() {
+            display.push(Line::from(Span::styled(k.clone(), th.bold())));
+            continue;
+        }
+        for (i, part) in crate::app::tui::state::wrap_words(d, dwrap)
+            .into_iter()
+            .enumerate()
+        {
+            let key = if i == 0 { k.as_str() } else { "" };
+            display.push(Line::from(vec![
+                Span::styled(format!("{key:<kw$}  "), th.style(Color::Yellow)),
+                Span::raw(part),
+            ]));
+        }
+    }
+    let r = centered(area, w, display.len().max(1) as u16 + 2);
     let visible = r.height.saturating_sub(2) as usize;
-    let first = first.min(rows.len().saturating_sub(visible));
-    let lines: Vec<Line> = rows
-        .iter()
-        .skip(first)
-        .take(visible)
-        .map(|(k, d)| {
-            if d.is_empty() {
-                Line::from(Span::styled(k.clone(), th.bold()))
-            } else {
-                Line::from(vec![
-                    Span::styled(format!("{k:<kw$}  "), th.style(Color::Yellow)),
-                    Span::raw(d.clone()),
-                ])
-            }
-        })
-        .collect();
+    let total = display.len();
+    let first = first.min(total.saturating_sub(visible));
+    let lines: Vec<Line> = display.into_iter().skip(first).take(visible).collect();
     let title = if f.typing || !f.text.is_empty() {
         let (cursor, keys) = if f.typing {
             ("_", "Enter keeps, Esc clears")
@@ -223,12 +230,12 @@ fn help(state: &State, first: usize, area: Rect, buf: &mut Buffer, th: &Theme) {
         };
         let n = rows.iter().filter(|(_, d)| !d.is_empty()).count();
         format!(" Keys matching /{}{cursor}: {n} ({keys}) ", f.text)
-    } else if visible < rows.len() {
+    } else if visible < total {
         format!(
-            " Keys {}-{} of {} (j/k scroll, other keys close) ",
+            " Keys, lines {}-{} of {} (j/k scroll, other keys close) ",
             first + 1,
-            (first + visible).min(rows.len()),
-            rows.len()
+            (first + visible).min(total),
+            total
         )
     } else {
         " Keys (/ filters, other keys close) ".to_string()
