@@ -240,10 +240,12 @@ fn preset_switch_through_the_picker() {
         PresetEntry {
             name: "default".into(),
             description: "a".into(),
+            problem: None,
         },
         PresetEntry {
             name: "fig3a-mathieu".into(),
             description: "b".into(),
+            problem: None,
         },
     ];
     let (s, cmds) = feed(
@@ -562,6 +564,7 @@ fn entries(names: &[&str]) -> Vec<PresetEntry> {
         .map(|n| PresetEntry {
             name: n.to_string(),
             description: format!("about {n}"),
+            problem: None,
         })
         .collect()
 }
@@ -1073,6 +1076,13 @@ fn user_files_in_the_picker_show_their_description() {
             (f.to_string_lossy().into_owned(), e.description.clone())
         })
         .collect();
+    let broken = list[n..]
+        .iter()
+        .find(|e| e.name.ends_with("broken.toml"))
+        .unwrap();
+    // The file that does not load is marked with its located error (file:line:column).
+    let why = broken.problem.clone().expect("broken.toml is marked");
+    assert!(why.contains("broken.toml:1:"), "{why}");
     assert_eq!(
         user,
         [
@@ -1080,12 +1090,51 @@ fn user_files_in_the_picker_show_their_description() {
                 "bare.toml".to_string(),
                 "(user file, no description)".to_string()
             ),
-            (
-                "broken.toml".to_string(),
-                "(user file, not valid TOML)".to_string()
-            ),
+            ("broken.toml".to_string(), format!("cannot load: {why}")),
             ("mine.toml".to_string(), "my own sleigh".to_string()),
         ]
+    );
+    assert!(
+        list.iter()
+            .filter(|e| !e.name.ends_with("broken.toml"))
+            .all(|e| e.problem.is_none()),
+        "{list:?}"
+    );
+    // Drawn: a mark on its row, the reason in the row and under the list.
+    use sleigh_roll::app::tui::{Marker, TuiOptions};
+    let mut s = settled(hill());
+    s.overlay = Overlay::Picker(Picker {
+        entries: list.clone(),
+        filter: "broken".into(),
+        ..Picker::default()
+    });
+    for (marker, glyph) in [(Marker::Braille, '\u{2717}'), (Marker::Ascii, 'x')] {
+        let o = TuiOptions {
+            marker,
+            ..Default::default()
+        };
+        let t = sleigh_roll::app::render::frame_text(&s, 120, 40, &o);
+        let row = t.lines().find(|l| l.contains("broken.toml ")).unwrap();
+        assert!(
+            row.contains(&format!("broken.toml {glyph} cannot load: ")),
+            "{t}"
+        );
+        assert!(t.contains("broken.toml: cannot load: "), "{t}");
+    }
+    // Loading it gives its located error, and the scenario stays.
+    let before = s.scenario.clone();
+    let (s, cmds) = feed(s, [key(KeyCode::Enter)]);
+    assert!(
+        cmds.iter()
+            .any(|c| matches!(c, Command::LoadPreset(n) if n.ends_with("broken.toml"))),
+        "{cmds:?}"
+    );
+    let (s, _) = feed(s, [Event::PresetLoaded(Err(why.clone()))]);
+    assert_eq!(s.scenario, before);
+    assert!(
+        s.log.iter().any(|m| m.error && m.text == why),
+        "{:?}",
+        s.log
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -1121,10 +1170,12 @@ fn picker_on_fig3a(s: State) -> State {
         PresetEntry {
             name: "default".into(),
             description: "a".into(),
+            problem: None,
         },
         PresetEntry {
             name: "fig3a-mathieu".into(),
             description: "b".into(),
+            problem: None,
         },
     ];
     let (s, _) = feed(s, [ch('p'), Event::PresetList(entries), key(KeyCode::Down)]);
@@ -1219,7 +1270,7 @@ fn the_message_log_keeps_every_message_in_full_and_long_errors_open_it() {
     assert!(matches!(s.overlay, Overlay::Messages { .. }));
     let t = sleigh_roll::app::render::frame_text(&s, 120, 40, &Default::default());
     assert!(
-        t.contains("nothing to undo") && t.contains("Messages 3 of 3"),
+        t.contains("nothing to undo") && t.contains("Messages (3;"),
         "{t}"
     );
     let (s, _) = feed(s, [ch('k'), ch('x')]);
@@ -1239,6 +1290,82 @@ fn the_message_log_keeps_every_message_in_full_and_long_errors_open_it() {
         shown >= 4,
         "every part of the error is shown ({words} words):\n{t}"
     );
+}
+
+#[test]
+fn a_message_taller_than_the_log_is_wrapped_at_words_and_read_in_full_by_scrolling() {
+    let mut s = settled(hill());
+    s.size = (80, 24);
+    // 300 distinct words (w0 .. w299) and one word longer than a line.
+    let long_word = "x".repeat(150);
+    let words: Vec<String> = (0..300).map(|k| format!("w{k}")).collect();
+    let text = format!("{} {long_word} end", words.join(" "));
+    let (s, _) = feed(s, [Event::PresetLoaded(Err(text.clone()))]);
+    assert!(matches!(s.overlay, Overlay::Messages { .. }));
+    // From the top, page by page to the end: every word once, whole, in order.
+    let mut s = s;
+    s.overlay = Overlay::Messages { first: 0 };
+    let mut by_line = std::collections::BTreeMap::new();
+    let mut last_title = String::new();
+    for _ in 0..100 {
+        let t = sleigh_roll::app::render::frame_text(&s, 80, 24, &Default::default());
+        let title = t
+            .lines()
+            .find(|l| l.contains("Messages, lines"))
+            .unwrap_or_else(|| panic!("{t}"))
+            .to_string();
+        if title == last_title {
+            break;
+        }
+        // The popup's columns: between the corners of its title row.
+        let chars = |l: &str| l.chars().collect::<Vec<char>>();
+        let top = chars(&title);
+        let x0 = top.iter().position(|&c| c == '\u{250f}').unwrap() + 1;
+        let x1 = top.iter().rposition(|&c| c == '\u{2513}').unwrap();
+        let rows: Vec<Vec<char>> = t.lines().map(chars).collect();
+        let y0 = rows.iter().position(|r| *r == top).unwrap() + 1;
+        let from: usize = title
+            .split("lines ")
+            .nth(1)
+            .unwrap()
+            .split('-')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        for (i, r) in rows[y0..]
+            .iter()
+            .take_while(|r| r[x0 - 1] == '\u{2503}')
+            .enumerate()
+        {
+            let inner: String = r[x0..x1].iter().collect();
+            by_line.insert(from + i, inner);
+        }
+        last_title = title;
+        s = feed(s, [key(KeyCode::PageDown)]).0;
+    }
+    let mut seen: Vec<String> = by_line
+        .values()
+        .flat_map(|l| l.split_whitespace().map(str::to_string).collect::<Vec<_>>())
+        .collect();
+    seen.retain(|w| w != "!");
+    assert_eq!(
+        by_line.keys().copied().collect::<Vec<_>>(),
+        (1..=by_line.len()).collect::<Vec<_>>()
+    );
+    let want: Vec<String> = text.split(' ').map(str::to_string).collect();
+    // The long word is split at the line width (its pieces join up); nothing else is split.
+    let joined: Vec<String> = {
+        let mut out: Vec<String> = Vec::new();
+        for w in seen {
+            match out.last_mut() {
+                Some(prev) if prev.starts_with('x') && w.starts_with('x') => prev.push_str(&w),
+                _ => out.push(w),
+            }
+        }
+        out
+    };
+    assert_eq!(joined, want);
 }
 
 #[test]
@@ -1336,4 +1463,46 @@ fn panning_keeps_the_cursor_on_round_values() {
     // The cursor inside the window is not moved.
     let (s2, _) = feed(s.clone(), [ch('{')]);
     assert_eq!(s2.cursor, s.cursor);
+}
+
+#[test]
+fn the_help_wraps_long_descriptions_at_80_columns_and_scrolls_through_all_of_them() {
+    use sleigh_roll::app::tui::view::overlay::help_lines;
+    let mut s = settled(hill());
+    s.size = (80, 24);
+    let (mut s, _) = feed(s, [ch('?')]);
+    let mut text: Vec<String> = Vec::new();
+    for _ in 0..20 {
+        let t = sleigh_roll::app::render::frame_text(&s, 80, 24, &Default::default());
+        let title = t.lines().next().unwrap().to_string();
+        assert!(title.contains("Keys, lines"), "{t}");
+        // Every row inside the box, without its borders.
+        text.extend(t.lines().skip(1).take(22).map(|l| {
+            let c: Vec<char> = l.chars().collect();
+            c[1..c.len() - 1].iter().collect::<String>()
+        }));
+        if title.contains(" of ") && {
+            let nums: Vec<usize> = title
+                .split(|c: char| !c.is_ascii_digit())
+                .filter_map(|n| n.parse().ok())
+                .collect();
+            nums[1] == nums[2]
+        } {
+            break;
+        }
+        s = feed(s, [key(KeyCode::PageDown)]).0;
+    }
+    let all = text
+        .join(" ")
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
+    for (k, d) in help_lines(&s) {
+        let d = d.split_whitespace().collect::<Vec<_>>().join(" ");
+        assert!(
+            all.contains(&d),
+            "{k}: {d:?} not shown in full:\n{}",
+            text.join("\n")
+        );
+    }
 }

@@ -109,72 +109,44 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
     }
 }
 
-/// The message log: each message wrapped to the popup's width, newest at the bottom.
+/// The message log: each message wrapped to the popup's width ([`log_lines`]), newest at the
+/// bottom, scrolled by lines (a message taller than the popup is read in full by scrolling).
 fn messages(state: &State, first: usize, area: Rect, buf: &mut Buffer, th: &Theme) {
+    use crate::app::tui::state::{log_lines, log_width};
     let pw = area.width.saturating_sub(4).min(100);
-    let w = (pw as usize).saturating_sub(4).max(10);
-    // Message k's lines, wrapped at spaces (a word longer than the line is split).
-    let mut lines: Vec<(usize, Line)> = Vec::new();
-    for (k, m) in state.log.iter().enumerate() {
-        let style = th.style(if m.error { Color::Red } else { Color::Green });
-        let mut cur = String::new();
-        let mut out: Vec<String> = Vec::new();
-        for word in m.text.split(' ') {
-            let need = cur.chars().count() + usize::from(!cur.is_empty()) + word.chars().count();
-            if need > w && !cur.is_empty() {
-                out.push(std::mem::take(&mut cur));
-            }
-            if !cur.is_empty() {
-                cur.push(' ');
-            }
-            cur.push_str(word);
-            while cur.chars().count() > w {
-                let head: String = cur.chars().take(w).collect();
-                cur = cur.chars().skip(w).collect();
-                out.push(head);
-            }
-        }
-        out.push(cur);
-        for (i, l) in out.into_iter().enumerate() {
-            let mark = if i == 0 {
-                if m.error { "! " } else { "  " }
-            } else {
-                "  "
-            };
-            lines.push((k, Line::from(Span::styled(format!("{mark}{l}"), style))));
-        }
-    }
-    let n = state.log.len();
+    let all = log_lines(&state.log, log_width(area.width));
+    let n = all.len();
     let r = centered(
         area,
         pw,
-        (lines.len().max(1) as u16 + 2).min(area.height.saturating_sub(4)),
+        (n.max(1) as u16 + 2).min(area.height.saturating_sub(4)),
     );
     Clear.render(r, buf);
     let ir = inner(r);
-    let visible = ir.height as usize;
-    // Scrolled by message: the selected (`first`) message's last line at the bottom.
-    let sel = first.min(n.saturating_sub(1));
-    let end = lines
-        .iter()
-        .rposition(|(k, _)| *k == sel)
-        .map_or(0, |i| i + 1);
-    let start = end.saturating_sub(visible);
-    let title = if n == 0 {
+    let visible = (ir.height as usize).max(1);
+    let start = first.min(n.saturating_sub(visible));
+    let end = (start + visible).min(n);
+    let title = if state.log.is_empty() {
         " Messages (none yet; any key closes) ".to_string()
+    } else if n <= visible {
+        format!(" Messages ({}; other keys close) ", state.log.len())
     } else {
         format!(
-            " Messages {} of {} (j/k scroll, other keys close) ",
-            sel + 1,
+            " Messages, lines {}-{} of {} (j/k PgUp/PgDn scroll, other keys close) ",
+            start + 1,
+            end,
             n
         )
     };
     th.block(title, true).render(r, buf);
-    let shown: Vec<Line> = lines
-        .into_iter()
-        .skip(start)
-        .take(end - start)
-        .map(|(_, l)| l)
+    let shown: Vec<Line> = all[start..end]
+        .iter()
+        .map(|l| {
+            let m = &state.log[l.message];
+            let style = th.style(if m.error { Color::Red } else { Color::Green });
+            let mark = if l.first && m.error { "! " } else { "  " };
+            Line::from(Span::styled(format!("{mark}{}", l.text), style))
+        })
         .collect();
     Paragraph::new(shown).render(ir, buf);
 }
@@ -225,24 +197,31 @@ fn help(state: &State, first: usize, area: Rect, buf: &mut Buffer, th: &Theme) {
     );
     let dw = dw.max(all.iter().map(|k| k.1.chars().count()).max().unwrap_or(0));
     let w = ((kw + 2 + dw + 2) as u16).max(MU_NOTE.len() as u16 + 2);
-    let r = centered(area, w, rows.len().max(1) as u16 + 2);
+    // Descriptions wider than the screen wrap under themselves (never cut).
+    let w = w.min(area.width);
+    let dwrap = (w as usize).saturating_sub(kw + 4).max(10);
+    let mut display: Vec<Line> = Vec::new();
+    for (k, d) in &rows {
+        if d.is_empty() {
+            display.push(Line::from(Span::styled(k.clone(), th.bold())));
+            continue;
+        }
+        for (i, part) in crate::app::tui::state::wrap_words(d, dwrap)
+            .into_iter()
+            .enumerate()
+        {
+            let key = if i == 0 { k.as_str() } else { "" };
+            display.push(Line::from(vec![
+                Span::styled(format!("{key:<kw$}  "), th.style(Color::Yellow)),
+                Span::raw(part),
+            ]));
+        }
+    }
+    let r = centered(area, w, display.len().max(1) as u16 + 2);
     let visible = r.height.saturating_sub(2) as usize;
-    let first = first.min(rows.len().saturating_sub(visible));
-    let lines: Vec<Line> = rows
-        .iter()
-        .skip(first)
-        .take(visible)
-        .map(|(k, d)| {
-            if d.is_empty() {
-                Line::from(Span::styled(k.clone(), th.bold()))
-            } else {
-                Line::from(vec![
-                    Span::styled(format!("{k:<kw$}  "), th.style(Color::Yellow)),
-                    Span::raw(d.clone()),
-                ])
-            }
-        })
-        .collect();
+    let total = display.len();
+    let first = first.min(total.saturating_sub(visible));
+    let lines: Vec<Line> = display.into_iter().skip(first).take(visible).collect();
     let title = if f.typing || !f.text.is_empty() {
         let (cursor, keys) = if f.typing {
             ("_", "Enter keeps, Esc clears")
@@ -251,12 +230,12 @@ fn help(state: &State, first: usize, area: Rect, buf: &mut Buffer, th: &Theme) {
         };
         let n = rows.iter().filter(|(_, d)| !d.is_empty()).count();
         format!(" Keys matching /{}{cursor}: {n} ({keys}) ", f.text)
-    } else if visible < rows.len() {
+    } else if visible < total {
         format!(
-            " Keys {}-{} of {} (j/k scroll, other keys close) ",
+            " Keys, lines {}-{} of {} (j/k scroll, other keys close) ",
             first + 1,
-            (first + visible).min(rows.len()),
-            rows.len()
+            (first + visible).min(total),
+            total
         )
     } else {
         " Keys (/ filters, other keys close) ".to_string()
@@ -307,6 +286,11 @@ fn picker(p: &Picker, area: Rect, buf: &mut Buffer, th: &Theme) {
         .unwrap_or(0)
         .min(40);
     let visible = list_h as usize;
+    let broken = if th.marker == crate::app::tui::Marker::Ascii {
+        "x"
+    } else {
+        "\u{2717}"
+    };
     let selected = p.selected.min(matches.len().saturating_sub(1));
     let first = if selected >= visible {
         selected + 1 - visible
@@ -321,11 +305,15 @@ fn picker(p: &Picker, area: Rect, buf: &mut Buffer, th: &Theme) {
         .map(|(k, &i)| {
             let e = &p.entries[i];
             let mark = if k == selected { '>' } else { ' ' };
-            let text = format!("{mark}{:<nw$}  {}", e.name, e.description);
-            let style = if k == selected && th.color {
-                Style::default().add_modifier(Modifier::REVERSED)
-            } else {
-                Style::default()
+            // A file that does not load: marked, dimmed, its reason as the description.
+            let text = match e.problem {
+                Some(_) => format!("{mark}{:<nw$} {broken} {}", e.name, e.description),
+                None => format!("{mark}{:<nw$}  {}", e.name, e.description),
+            };
+            let style = match (k == selected && th.color, e.problem.is_some()) {
+                (true, _) => Style::default().add_modifier(Modifier::REVERSED),
+                (false, true) => th.dim(),
+                (false, false) => Style::default(),
             };
             Line::from(Span::styled(text, style))
         })

@@ -27,6 +27,14 @@ struct Series<'a> {
 }
 
 const SOLID: char = '\u{2500}';
+
+/// The curves' colours: each its own among everything the chart and this pane draw
+/// (tests/tui_legend.rs); without colour, letters (`H F N`, `L` for the limit cycle) or line
+/// patterns tell them apart.
+const HOMOGENEOUS: Color = Color::Cyan;
+const FORCED: Color = Color::LightGreen;
+const NONLINEAR: Color = Color::White;
+const HARMONIC_BALANCE: Color = Color::Blue;
 const DOTTED: char = '\u{2504}';
 const DASHED: char = '\u{254c}';
 
@@ -40,6 +48,41 @@ fn decimate(pts: Vec<(f64, f64)>, n: usize) -> Vec<(f64, f64)> {
     let mut out: Vec<(f64, f64)> = pts.into_iter().step_by(stride).collect();
     if out.last() != Some(&last) {
         out.push(last);
+    }
+    out
+}
+
+/// A time series drawn in `columns` columns over `x`: per column the samples' minimum and
+/// maximum, in time order, so an oscillation faster than the columns shows as its envelope
+/// (a band from its low to its high) instead of aliasing into a few samples' bars.
+fn envelope(pts: &[(f64, f64)], (x0, x1): (f64, f64), columns: usize) -> Vec<(f64, f64)> {
+    if columns < 2
+        || pts.len() <= 2 * columns
+        || x1.partial_cmp(&x0) != Some(std::cmp::Ordering::Greater)
+    {
+        return pts.to_vec();
+    }
+    let col = |x: f64| (((x - x0) / (x1 - x0)) * (columns - 1) as f64).round() as i64;
+    let mut out: Vec<(f64, f64)> = Vec::with_capacity(4 * columns);
+    let mut k = 0;
+    while k < pts.len() {
+        let c = col(pts[k].0);
+        let mut end = k;
+        let (mut lo, mut hi) = (k, k);
+        while end < pts.len() && col(pts[end].0) == c {
+            if pts[end].1 < pts[lo].1 {
+                lo = end;
+            }
+            if pts[end].1 > pts[hi].1 {
+                hi = end;
+            }
+            end += 1;
+        }
+        // Enter and leave the column where the series does, touching its extremes between.
+        let mut idx = vec![k, lo.min(hi), lo.max(hi), end - 1];
+        idx.dedup();
+        out.extend(idx.into_iter().map(|i| pts[i]));
+        k = end;
     }
     out
 }
@@ -69,52 +112,117 @@ fn bounds(pts: &[(f64, f64)], axis: usize, symmetric: bool) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// Draw the pane.
-pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
-    let sleigh = state.scenario.mode == Mode::Sleigh;
+/// The three models' curves, with the trajectories computed so far.
+fn all_series(state: &State) -> Vec<Series<'_>> {
     let data = state.trajectory.ok();
-    let series: Vec<Series> = vec![
+    vec![
         Series {
             name: "homogeneous",
             short: "hom",
             key: '1',
-            ch: 'h',
+            ch: 'H',
             pattern: SOLID,
-            color: Color::Cyan,
+            color: HOMOGENEOUS,
             traj: data.and_then(|d| d.homogeneous.as_ref()),
         },
         Series {
             name: "forced",
             short: "forced",
             key: '2',
-            ch: 'f',
+            ch: 'F',
             pattern: DOTTED,
-            color: Color::Yellow,
+            color: FORCED,
             traj: data.and_then(|d| d.forced.as_ref()),
         },
         Series {
             name: "nonlinear",
             short: "nonlin",
             key: '3',
-            ch: 'n',
+            ch: 'N',
             pattern: DASHED,
-            color: Color::Magenta,
+            color: NONLINEAR,
             traj: data.and_then(|d| match &d.nonlinear {
                 Some(Ok(n)) => Some(&n.roll),
                 _ => None,
             }),
         },
-    ];
+    ]
+}
+
+/// How curves are told apart: letters where a line is one character per cell (ASCII, and
+/// half blocks without colour); braille without colour: solid, dotted, dashed.
+fn styles(th: &Theme) -> (bool, bool) {
+    let letters = th.marker == Marker::Ascii || (th.marker == Marker::HalfBlock && !th.color);
+    (letters, !th.color && !letters)
+}
+
+/// A series' legend glyph: its letter, its pattern, or a solid line in its colour.
+fn series_glyph(s: &Series, th: &Theme) -> String {
+    match styles(th) {
+        (true, _) => format!("{}=", s.ch),
+        (_, true) => s.pattern.to_string(),
+        _ => SOLID.to_string(),
+    }
+}
+
+/// The view the pane shows (the figure-8 only in sleigh mode).
+fn shown_view(state: &State) -> TrajView {
+    if state.traj_view == TrajView::Figure8 && state.scenario.mode != Mode::Sleigh {
+        TrajView::Time
+    } else {
+        state.traj_view
+    }
+}
+
+/// The pane's legend keys: every curve it can draw in the current view (on or toggled off),
+/// with its glyph and colour.
+pub fn legend_keys(state: &State, th: &Theme) -> Vec<super::chart::LegendEntry> {
+    let sleigh = state.scenario.mode == Mode::Sleigh;
+    let entry = |glyph: String, color: Color, text: &str| super::chart::LegendEntry {
+        glyph,
+        color: th.fg(color),
+        text: text.to_string(),
+    };
+    let series = all_series(state);
+    match shown_view(state) {
+        TrajView::Figure8 => {
+            let (letters, patterns) = styles(th);
+            let hb = if letters {
+                "L=".to_string()
+            } else {
+                SOLID.to_string()
+            };
+            let nl = if letters {
+                "N=".to_string()
+            } else if patterns {
+                DASHED.to_string()
+            } else {
+                SOLID.to_string()
+            };
+            vec![
+                entry(hb, HARMONIC_BALANCE, "harmonic balance (eq:lc)"),
+                entry(nl, NONLINEAR, "nonlinear"),
+            ]
+        }
+        _ => series
+            .iter()
+            .filter(|s| sleigh || s.key != '3')
+            .map(|s| entry(series_glyph(s, th), s.color, s.name))
+            .collect(),
+    }
+}
+
+/// Draw the pane.
+pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
+    let sleigh = state.scenario.mode == Mode::Sleigh;
+    let data = state.trajectory.ok();
+    let series = all_series(state);
     let models = [
         TrajectoryModel::Homogeneous,
         TrajectoryModel::Forced,
         TrajectoryModel::Nonlinear,
     ];
-    let view = if state.traj_view == TrajView::Figure8 && !sleigh {
-        TrajView::Time
-    } else {
-        state.traj_view
-    };
+    let view = shown_view(state);
     let mut title = match view {
         TrajView::Time => " Roll psi(tau) ".to_string(),
         TrajView::Phase => " Phase portrait psi' vs psi ".to_string(),
@@ -131,10 +239,13 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
     let plot_r = Rect::new(r.x, r.y, r.width, r.height - 1);
     let legend_r = Rect::new(r.x, r.y + r.height - 1, r.width, 1);
     let max_pts = (plot_r.width as usize * 4).max(16);
-    // Letters mark the curves where a line is one character per cell (ASCII, and half blocks
-    // without colour); braille without colour: solid, dotted, dashed.
-    let letters = th.marker == Marker::Ascii || (th.marker == Marker::HalfBlock && !th.color);
-    let patterns = !th.color && !letters;
+    // The time axis and its subpixel columns (the series' envelope per column).
+    let time_x = (
+        0.0,
+        state.scenario.trajectory.periods.max(1) as f64 * std::f64::consts::TAU,
+    );
+    let columns = plot::resolution(th.marker, crate::app::tui::layout::plot_area(plot_r)).0;
+    let (letters, patterns) = styles(th);
     let mut items: Vec<Item> = Vec::new();
     let mut all: Vec<(f64, f64)> = Vec::new();
     let mut legend: Vec<Span> = Vec::new();
@@ -153,13 +264,7 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
                 }
                 let on = state.shows(m);
                 let mark = if on { s.key.to_string() } else { "-".into() };
-                let glyph = if letters {
-                    format!("{}=", s.ch)
-                } else if patterns {
-                    format!("{}", s.pattern)
-                } else {
-                    "\u{2500}".to_string()
-                };
+                let glyph = series_glyph(s, th);
                 // Entries in their curve's colour.
                 let style = th.style(s.color);
                 for (out, name) in [(&mut legend, s.name), (&mut short_legend, s.short)] {
@@ -180,7 +285,11 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
                         .zip(t.psi_dot.iter().copied())
                         .collect()
                 };
-                let pts = decimate(pts, max_pts);
+                let pts = if view == TrajView::Time {
+                    envelope(&pts, time_x, columns)
+                } else {
+                    decimate(pts, 4 * max_pts)
+                };
                 all.extend_from_slice(&pts);
                 push_series(&mut items, pts, s, patterns);
             }
@@ -206,16 +315,16 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
                 all.extend_from_slice(&pts);
                 items.push(Item::Line {
                     pts,
-                    color: Color::Cyan,
-                    ch: '*',
+                    color: HARMONIC_BALANCE,
+                    ch: 'L',
                 });
                 legend.push(Span::styled(
                     if letters {
-                        "*=harmonic balance (eq:lc) "
+                        "L=harmonic balance (eq:lc) "
                     } else {
                         "\u{2500}harmonic balance (eq:lc) "
                     },
-                    th.style(Color::Cyan),
+                    th.style(HARMONIC_BALANCE),
                 ));
             }
             if let Some(Some(Ok(n))) = data.map(|d| &d.nonlinear) {
@@ -226,30 +335,24 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
                         .collect();
                 let pts = decimate(pts, max_pts);
                 all.extend_from_slice(&pts);
-                items.push(Item::Line {
-                    pts,
-                    color: Color::Magenta,
-                    ch: 'n',
-                });
+                // As in the roll view: dashed without colour (the limit cycle is solid).
+                push_series(&mut items, pts, &series[2], patterns);
+                let glyph = if letters {
+                    "N=".to_string()
+                } else if patterns {
+                    DASHED.to_string()
+                } else {
+                    SOLID.to_string()
+                };
                 legend.push(Span::styled(
-                    if letters {
-                        "n=nonlinear"
-                    } else {
-                        "\u{2500}nonlinear"
-                    },
-                    th.style(Color::Magenta),
+                    format!("{glyph}nonlinear"),
+                    th.style(NONLINEAR),
                 ));
             }
         }
     }
     let (x, y) = match view {
-        TrajView::Time => {
-            let periods = state.scenario.trajectory.periods.max(1) as f64;
-            (
-                (0.0, periods * std::f64::consts::TAU),
-                bounds(&all, 1, true),
-            )
-        }
+        TrajView::Time => (time_x, bounds(&all, 1, true)),
         TrajView::Phase => (bounds(&all, 0, true), bounds(&all, 1, true)),
         TrajView::Figure8 => (bounds(&all, 0, false), bounds(&all, 1, true)),
     };
@@ -321,4 +424,53 @@ fn densify(pts: &[(f64, f64)], k: usize) -> Vec<(f64, f64)> {
     }
     out.extend(pts.last().copied());
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// 20 periods of a fast oscillation in 70 columns: every column shows the full swing (a
+    /// stride through the samples would catch some columns near a node only).
+    #[test]
+    fn a_fast_oscillation_draws_its_envelope_in_every_column() {
+        let x = (0.0, 20.0 * std::f64::consts::TAU);
+        let n = 20_000;
+        let pts: Vec<(f64, f64)> = (0..=n)
+            .map(|k| {
+                let t = x.1 * k as f64 / n as f64;
+                (t, (5.3 * t).sin())
+            })
+            .collect();
+        let columns = 70;
+        let env = envelope(&pts, x, columns);
+        assert!(env.len() <= 4 * columns, "{}", env.len());
+        let col = |t: f64| ((t - x.0) / (x.1 - x.0) * (columns - 1) as f64).round() as usize;
+        let mut lo = vec![f64::INFINITY; columns];
+        let mut hi = vec![f64::NEG_INFINITY; columns];
+        for &(t, v) in &env {
+            lo[col(t)] = lo[col(t)].min(v);
+            hi[col(t)] = hi[col(t)].max(v);
+        }
+        // Each inner column holds about 1.5 oscillations: its envelope is the full swing.
+        for c in 1..columns - 1 {
+            assert!(
+                lo[c] < -0.99 && hi[c] > 0.99,
+                "column {c}: {} .. {}",
+                lo[c],
+                hi[c]
+            );
+        }
+        // The samples a stride keeps miss it in some columns.
+        let strided = decimate(pts.clone(), 4 * columns);
+        let mut shi = vec![f64::NEG_INFINITY; columns];
+        for &(t, v) in &strided {
+            shi[col(t)] = shi[col(t)].max(v);
+        }
+        assert!((1..columns - 1).any(|c| shi[c] < 0.9));
+        // In time order, starting and ending where the series does.
+        assert!(env.windows(2).all(|w| w[0].0 <= w[1].0));
+        assert_eq!(env.first(), pts.first());
+        assert_eq!(env.last(), pts.last());
+    }
 }
