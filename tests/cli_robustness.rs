@@ -328,9 +328,11 @@ fn render_fails_when_its_frame_shows_an_analysis_error() {
 }
 
 #[test]
-fn nonlinear_simulations_run_for_every_accepted_period_count_and_fail_once() {
-    // The largest accepted run (it always failed on a fixed step limit before).
-    let o = run(&[
+fn nonlinear_simulations_are_bounded_a_priori_and_fail_once() {
+    // 10000 periods at the default point: about 1.3e7 Dopri5 steps estimated (5.6e6 counted,
+    // seconds of work), over the run's budget of 1e6: refused before any work, naming the
+    // knobs.
+    let (c, e) = code(&[
         "simulate",
         "--model",
         "nonlinear",
@@ -339,9 +341,25 @@ fn nonlinear_simulations_run_for_every_accepted_period_count_and_fail_once() {
         "--samples-per-period",
         "1",
     ]);
+    assert_eq!(c, 1, "{e}");
+    assert!(
+        e.contains("Dopri5 steps, more than the work budget of 1e6")
+            && e.contains("lower --periods or body.c_psi"),
+        "{e}"
+    );
+    // 500 periods are within it and run to the end.
+    let o = run(&[
+        "simulate",
+        "--model",
+        "nonlinear",
+        "--periods",
+        "500",
+        "--samples-per-period",
+        "1",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let text = stdout(&o);
-    assert_eq!(text.lines().count(), 1 + 10_001, "rows");
+    assert_eq!(text.lines().count(), 1 + 501, "rows");
     assert!(!has_non_finite(&text));
     let last: f64 = text
         .lines()
@@ -353,7 +371,7 @@ fn nonlinear_simulations_run_for_every_accepted_period_count_and_fail_once() {
         .parse()
         .unwrap();
     assert!(
-        (last - 10_000.0 * std::f64::consts::TAU).abs() < 1e-6,
+        (last - 500.0 * std::f64::consts::TAU).abs() < 1e-9,
         "{last}"
     );
     // A run that fails says why once, on one line.

@@ -83,6 +83,25 @@ const MAX_EPS_STEP: f64 = 0.02;
 /// false. The default preset's curves (48 samples, tongues 0..=5) take about 1.1e7.
 pub const CURVES_MAX_STEPS: f64 = 2.5e7;
 
+/// The largest step count of the integrator's shared node tables (`integrate`'s ladder): a
+/// monodromy of more steps builds its own table (three sin/cos per step).
+const SHARED_TABLE_STEPS: usize = 4096;
+
+/// What a monodromy of `steps` Magnus steps (every pass) is charged to a curves budget: the
+/// steps, times `OWN_TABLE_COST` beyond [`SHARED_TABLE_STEPS`] (measured with the release
+/// build: about 25 ns of CPU a step within the shared tables, 60 to 90 ns beyond, where the
+/// default preset at C_psi = 0.3 and 2 spends its steps), so that a budget is a CPU time.
+fn charged_steps(steps: usize) -> f64 {
+    if steps > SHARED_TABLE_STEPS {
+        steps as f64 * OWN_TABLE_COST
+    } else {
+        steps as f64
+    }
+}
+
+/// See [`charged_steps`].
+const OWN_TABLE_COST: f64 = 3.5;
+
 /// The Magnus steps left to a tongue's trace (see [`CURVES_MAX_STEPS`]).
 struct Budget {
     left: std::cell::Cell<f64>,
@@ -101,7 +120,7 @@ impl Budget {
 
     /// Whether `steps` (a-priori) are left; marks the budget exhausted when not.
     fn allows(&self, steps: usize) -> bool {
-        if self.exhausted.get() || steps as f64 > self.left.get() {
+        if self.exhausted.get() || charged_steps(steps) > self.left.get() {
             self.exhausted.set(true);
             return false;
         }
@@ -109,9 +128,9 @@ impl Budget {
     }
 
     /// Charge the steps a monodromy took.
-    fn charge(&self, steps: usize) {
-        self.left.set(self.left.get() - steps as f64);
-        self.spent.set(self.spent.get() + steps as f64);
+    fn charge(&self, steps: f64) {
+        self.left.set(self.left.get() - steps);
+        self.spent.set(self.spent.get() + steps);
     }
 }
 
@@ -137,7 +156,7 @@ fn indicator(
         return None;
     }
     let (m, steps) = integrate::monodromy_counted(&c);
-    budget.charge(steps);
+    budget.charge(charged_steps(steps));
     let v = normalised_indicator(&m, e.xi0, s);
     v.is_finite().then_some(v)
 }
@@ -374,7 +393,7 @@ pub struct Curves {
     /// False when some tongue's share of the budget ran out before its last epsilon (its
     /// rows above the epsilon reached are absent).
     pub complete: bool,
-    /// Magnus steps spent (all tongues).
+    /// Magnus steps spent (all tongues), as charged to the budget (see `charged_steps`).
     pub steps: f64,
 }
 
@@ -520,7 +539,9 @@ pub fn curves_cost(source: &EquationSource, epsilon_max: f64, samples: usize, n_
             .filter_map(|k| {
                 let e = epsilon_max * f64::from(k) / 4.0;
                 let p = source.at(d, e).ok()?;
-                Some(integrate::precise_steps(&Coefficients::of(&p.equation)) as f64)
+                Some(charged_steps(integrate::precise_steps(&Coefficients::of(
+                    &p.equation,
+                ))))
             })
             .fold(4.0f64, f64::max);
         total += (grid.len() as f64 * EVALS_PER_VALUE + EVALS_PER_TONGUE) * worst;

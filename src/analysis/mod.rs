@@ -6,6 +6,7 @@
 pub mod branch;
 pub mod cancel;
 pub mod chart;
+pub mod cost;
 pub mod curves;
 pub mod floquet;
 pub mod full_floquet;

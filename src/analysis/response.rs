@@ -42,8 +42,10 @@ pub enum ResponseModel {
 /// takes periods x samples-per-period x the sub-steps of [`rk4_step_bound`]).
 pub const SIMULATE_MAX_STEPS: f64 = 2e6;
 
-/// Work budget of one [`nonlinear`] run per 100 periods, in accepted and rejected Dopri5 steps
-/// (measured: 1e6 of them took 0.84 s of CPU; the run fails beyond it).
+/// Work budget of one [`nonlinear`] run, in accepted and rejected Dopri5 steps (measured: 1e6
+/// of them took 0.84 s of CPU). Callers refuse a run whose a-priori estimate
+/// ([`nonlinear_steps`]) exceeds it before any work; a run that takes more anyway (the estimate
+/// is low by up to 100 times at a few extreme bodies, see [`NONLINEAR_STEPS_BASE`]) fails at it.
 pub const NONLINEAR_MAX_STEPS: usize = 1_000_000;
 
 /// The RK4 steps [`simulate`] takes for these arguments (a-priori; infinite for non-finite
@@ -54,6 +56,107 @@ pub fn simulate_steps(eq: &HillEquation, periods: u32, samples_per_period: usize
     let sub = (dt / rk4_step_bound(eq)).ceil().clamp(1.0, MAX_RK4_STEPS);
     let n = f64::from(periods) * spp as f64 * sub;
     if n.is_nan() { f64::INFINITY } else { n }
+}
+
+/// The fastest rate of the full sleigh `eq:full` on the limit cycle of `point` in units of tau
+/// (1/rad of tau = 2 Omega t): the spectral radius of the Jacobian of (psi, u, thetadot, psidot)'
+/// (by central differences of `sleigh::eta_dot`; the path x, y, theta does not feed back), the
+/// largest of eight times over a period of the gait, estimated as ||J^64||^(1/64) by repeated
+/// squaring. Strong roll damping C_psi, planar damping or a large b make it large: an explicit
+/// Runge-Kutta step must stay below about 3.3 over it (the stability limit of Dopri5). Infinite
+/// when not finite.
+pub fn nonlinear_rate(body: &Body, point: &PhysicalPoint, psi0: f64) -> f64 {
+    let omega = point.gait.omega;
+    let body = body.with_c_psi(point.c_psi);
+    let lc = &point.limit_cycle;
+    let mut worst = 0.0f64;
+    for k in 0..8 {
+        let t = PI / omega * f64::from(k) / 8.0;
+        let x = [psi0, lc.u(omega, t), lc.theta_dot(omega, t), 0.0];
+        let f = |x: &[f64; 4]| {
+            let e = sleigh::eta_dot(&body, point.gait, t, x[0], [x[1], x[2], x[3]]);
+            [x[3], e[0], e[1], e[2]]
+        };
+        // Central differences, column by column.
+        let mut j = [[0.0f64; 4]; 4];
+        for c in 0..4 {
+            let h = 1e-6 * x[c].abs().max(1e-3);
+            let (mut a, mut b) = (x, x);
+            a[c] += h;
+            b[c] -= h;
+            let (fa, fb) = (f(&a), f(&b));
+            for r in 0..4 {
+                j[r][c] = (fa[r] - fb[r]) / (2.0 * h);
+            }
+        }
+        worst = worst.max(spectral_radius(j));
+    }
+    let rate = worst / (2.0 * omega);
+    if rate.is_finite() {
+        rate
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// ||J^64||^(1/64) (max-entry norm), an estimate of the spectral radius of J from above
+/// within a factor 4^(1/64) (Gelfand's formula), by six squarings with rescaling.
+fn spectral_radius(mut j: [[f64; 4]; 4]) -> f64 {
+    let mut log = 0.0f64;
+    let mut power = 1.0;
+    for _ in 0..6 {
+        let big = j.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+        if big == 0.0 || !big.is_finite() {
+            return if big == 0.0 { 0.0 } else { f64::INFINITY };
+        }
+        for v in j.iter_mut().flatten() {
+            *v /= big;
+        }
+        // J^power = e^log big j now; its square is e^(2 (log + ln big)) j^2.
+        log = 2.0 * (log + big.ln());
+        let mut q = [[0.0f64; 4]; 4];
+        for r in 0..4 {
+            for c in 0..4 {
+                q[r][c] = (0..4).map(|k| j[r][k] * j[k][c]).sum();
+            }
+        }
+        j = q;
+        power *= 2.0;
+    }
+    let big = j.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+    if big == 0.0 {
+        return 0.0;
+    }
+    ((log + big.ln()) / power).exp()
+}
+
+/// Dopri5 steps (accepted and rejected) per period 2 pi of tau of [`nonlinear`] at the
+/// fastest rate r = [`nonlinear_rate`]: `NONLINEAR_STEPS_BASE` + `NONLINEAR_STEPS_SQRT` sqrt r
+/// + `NONLINEAR_STEPS_LINEAR` r, calibrated against counted steps (see
+/// [`nonlinear_steps`]).
+fn nonlinear_steps_per_period(rate: f64) -> f64 {
+    NONLINEAR_STEPS_BASE + NONLINEAR_STEPS_SQRT * rate.sqrt() + NONLINEAR_STEPS_LINEAR * rate
+}
+
+/// Steps per period of a slow point. Calibration (steps counted by bisecting Dopri5's step
+/// limit over 4 periods, the default preset's body with one field changed): estimate / counted
+/// 1.2 to 1.5 from C_psi = 1 to 1000 (rate 240 to 2.3e5), 1.6 to 3.2 at the paper's point and
+/// C_psi = 0, 1.4 at C_theta = 100, 1.0 at gravity 0.01; low at gravity 100 and density 100
+/// (0.6), semi_minor 0.01 (0.7), semi_major 100 (0.13) and b = 100 (0.01: 3e5 steps a period
+/// at rate 42, where the planar path, not the Jacobian's rate, sets the step).
+const NONLINEAR_STEPS_BASE: f64 = 600.0;
+/// Steps per period per sqrt of the rate: the accuracy-limited steps of a moderately fast
+/// roll (C_psi = 1: 3552 counted at rate 233).
+const NONLINEAR_STEPS_SQRT: f64 = 200.0;
+/// Steps per period per unit rate: the stability limit 2 pi / 3.3 of Dopri5 (C_psi = 1000:
+/// 446464 counted at rate 2.3e5).
+const NONLINEAR_STEPS_LINEAR: f64 = 2.0;
+
+/// A-priori Dopri5 steps of [`nonlinear`] over `periods` periods from psi0 (before any work):
+/// periods x the steps per period at the fastest rate of the full sleigh at the point
+/// ([`nonlinear_rate`]). Infinite where the rate is not finite.
+pub fn nonlinear_steps(body: &Body, point: &PhysicalPoint, psi0: f64, periods: u32) -> f64 {
+    f64::from(periods.max(1)) * nonlinear_steps_per_period(nonlinear_rate(body, point, psi0))
 }
 
 /// psi(tau) over `periods` periods 2 pi from (psi0, psidot0) at tau = 0, sampled
@@ -609,11 +712,10 @@ pub fn nonlinear_cancellable(
     let t_end = n as f64 * dt;
     let initial =
         SleighState::on_limit_cycle(&point.limit_cycle, omega, psi0, 2.0 * omega * psidot0);
-    // The step limit scales with the run: NONLINEAR_MAX_STEPS per 100 periods (an accepted
-    // `periods` never fails for want of steps at an ordinary point; a stiff roll, large C_psi,
-    // fails here instead of running for hours).
+    // The run's work budget (callers refuse beforehand what `nonlinear_steps` puts beyond it;
+    // what the estimate misses fails here, within about a second).
     let opts = Dopri5Options {
-        max_steps: NONLINEAR_MAX_STEPS.saturating_mul((periods as usize).div_ceil(100).max(1)),
+        max_steps: NONLINEAR_MAX_STEPS,
         ..sleigh::default_options()
     };
     let states =

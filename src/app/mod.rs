@@ -3,6 +3,7 @@
 
 pub mod atomic;
 pub mod axes;
+pub mod budget;
 pub mod cli;
 pub mod colormap;
 pub mod csv;

@@ -418,6 +418,26 @@ pub fn curves_n_max(scenario: &Scenario) -> u32 {
     ((2.0 * top.max(0.0).sqrt()).ceil() as u32 + 1).min(10)
 }
 
+/// Why the full nonlinear sleigh's trajectory at `p` over `periods` is not run, if it is not:
+/// its a-priori Dopri5 steps ([`crate::analysis::response::nonlinear_steps`]) exceed the run's
+/// work budget. Checked before any work, by the explorer's trajectory job and `render`.
+pub fn nonlinear_refusal(
+    body: &crate::model::body::Body,
+    p: &crate::model::inverse::PhysicalPoint,
+    psi0: f64,
+    periods: u32,
+) -> Option<String> {
+    use crate::analysis::response::{NONLINEAR_MAX_STEPS, nonlinear_steps};
+    let steps = nonlinear_steps(body, p, psi0, periods);
+    (steps > NONLINEAR_MAX_STEPS as f64).then(|| {
+        format!(
+            "the nonlinear run needs about {steps:.1e} steps, more than its budget of \
+             {:.0e}: lower trajectory.periods or body.c_psi",
+            NONLINEAR_MAX_STEPS as f64
+        )
+    })
+}
+
 impl Engine for AnalysisEngine {
     fn chart(
         &self,
@@ -530,7 +550,10 @@ impl Engine for AnalysisEngine {
         let nonlinear = match &pe.physical {
             None => None,
             Some(p) => {
-                let run = scenario.body().map_err(|e| e.to_string()).map(|body| {
+                let run = scenario.body().map_err(|e| e.to_string()).and_then(|body| {
+                    nonlinear_refusal(&body, p, t.psi0, t.periods).map_or(Ok(body), Err)
+                });
+                let run = run.map(|body| {
                     nonlinear_cancellable(
                         &body,
                         p,

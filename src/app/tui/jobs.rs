@@ -196,9 +196,19 @@ pub fn run_sync(engine: &dyn Engine, mut state: State, cmds: Vec<Command>) -> St
             continue;
         }
         let events = Mutex::new(Vec::new());
-        execute(engine, cmd, &never, &|e| {
-            events.lock().expect("event list").push(e)
-        });
+        let emit = |e| events.lock().expect("event list").push(e);
+        match cmd {
+            // One stage: nothing is drawn in between (the first stage would cost ~20% more).
+            Command::Curves {
+                generation,
+                scenario,
+            } => emit(Event::CurvesDone {
+                generation,
+                result: engine.curves(&scenario, super::engine::curves_n_max(&scenario)),
+                partial: false,
+            }),
+            cmd => execute(engine, cmd, &never, &emit),
+        }
         for ev in events.into_inner().expect("event list") {
             let ev = zero_times(ev);
             let (s, more) = update(state, ev);

@@ -33,6 +33,10 @@ pub(super) fn run(
     if let Some(p) = cursor {
         scenario::check_point(p.0, p.1).map_err(usage)?;
     }
+    // Bounded a priori: a frame whose estimated work is over the budget is refused at once.
+    if let Some(why) = crate::app::budget::render_refusal(&s, cursor.map(|p| (p.0, p.1))) {
+        anyhow::bail!(why);
+    }
     let (frame, errors) = crate::app::render::render_report(
         &s,
         &name,

@@ -50,6 +50,20 @@ pub(super) fn run(
             );
         }
     }
+    if model == ModelArg::Nonlinear
+        && let Some(ph) = &point.physical
+    {
+        let steps = response::nonlinear_steps(&s.body()?, ph, psi0, periods);
+        if steps > response::NONLINEAR_MAX_STEPS as f64 {
+            anyhow::bail!(
+                "this run needs about {steps:.2e} Dopri5 steps, more than the work budget of \
+                 {:e} (the full sleigh's fastest rate here is {:.3e} per unit tau: strong \
+                 damping or stiffness needs small steps): lower --periods or body.c_psi",
+                response::NONLINEAR_MAX_STEPS as f64,
+                response::nonlinear_rate(&s.body()?, ph, psi0),
+            );
+        }
+    }
     let mut out = std::io::BufWriter::new(std::io::stdout().lock());
     match model {
         ModelArg::Homogeneous | ModelArg::Forced => {
@@ -89,9 +103,9 @@ pub(super) fn run(
             let tr = response::nonlinear(&body, &ph, psi0, psidot0, periods, samples_per_period)
                 .with_context(|| {
                     format!(
-                        "the nonlinear run failed (its work budget is {} steps per 100 \
-                     periods: a stiff roll needs fewer --periods)",
-                        response::NONLINEAR_MAX_STEPS
+                        "the nonlinear run failed (its work budget is {:e} Dopri5 steps: \
+                         lower --periods or body.c_psi)",
+                        response::NONLINEAR_MAX_STEPS as f64
                     )
                 })?;
             crate::app::csv::write_nonlinear(&mut out, &tr.roll, &tr.t, &tr.u, &tr.theta_dot)?;
