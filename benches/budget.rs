@@ -1,7 +1,9 @@
 //! The work budgets: `cargo bench --bench budget`.
-//! Commands: every built-in preset with any single field set (the values below) runs `curves`,
-//! `render --size 120x40`, `simulate` and `floquet` as a user would (the release binary, whole
-//! process): target 0 accepted requests over 1 s and every refusal under 100 ms. Set
+//! Commands: every built-in preset with any single field set (the values below, and
+//! `chart.grid`, `trajectory.periods` at their extremes) runs `curves`, `render --size 120x40`,
+//! `simulate` and `floquet` as a user would (the release binary, whole process, wall and CPU
+//! time of the child): target 0 accepted requests over 1 s and every refusal under 100 ms.
+//! Renders with the full model's layers (their own budget) only with `BUDGET_FULL=1`. Set
 //! `BUDGET_SCAN=charts` or `commands` for one scan only, `BUDGET_STRIDE=k` to run every k-th
 //! command case only.
 //! Target: every built-in preset with any single field set anywhere in its accepted range
@@ -197,17 +199,33 @@ fn scan() -> Vec<Case> {
 /// The target: a 200 x 100 chart in under 1 s (on 2 cores).
 const TARGET: Duration = Duration::from_secs(1);
 
-/// One command run: (wall time, exit code).
-fn command(args: &[String]) -> (Duration, Option<i32>) {
-    let t = Instant::now();
+/// CPU time (user + system) of the waited-for children so far.
+fn children_cpu() -> Duration {
+    // SAFETY: getrusage writes the rusage it is given.
+    let mut u: libc::rusage = unsafe { std::mem::zeroed() };
+    unsafe { libc::getrusage(libc::RUSAGE_CHILDREN, &mut u) };
+    let tv = |t: libc::timeval| Duration::new(t.tv_sec as u64, t.tv_usec as u32 * 1000);
+    tv(u.ru_utime) + tv(u.ru_stime)
+}
+
+/// One command run: (wall time, CPU time, exit code).
+fn command(args: &[String]) -> (Duration, Duration, Option<i32>) {
+    let (t, c) = (Instant::now(), children_cpu());
     let status = std::process::Command::new(env!("CARGO_BIN_EXE_sleigh-roll"))
         .args(args)
         .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::null())
         .status()
         .expect("run sleigh-roll");
-    (t.elapsed(), status.code())
+    (t.elapsed(), children_cpu().saturating_sub(c), status.code())
 }
+
+/// Fields of every preset the command scan also sets (the chart scan fixes the grid and has
+/// no trajectory): the grid and the trajectory's length at their extremes.
+const COMMAND_FIELDS: &[(&str, &[&str])] = &[
+    ("chart.grid", &["[2, 2]", "[2000, 2000]", "[400, 200]"]),
+    ("trajectory.periods", &["1", "10000"]),
+];
 
 /// The command scan (see the module doc): prints each slow case and a summary per command.
 fn command_scan() {
@@ -222,26 +240,29 @@ fn command_scan() {
         ("simulate", &["simulate"]),
         ("floquet", &["floquet"]),
     ];
+    // Renders with the full model's chart layers (their own budget, benches/full.rs) run
+    // only with BUDGET_FULL=1: tens of seconds each.
+    let full = std::env::var("BUDGET_FULL").is_ok_and(|v| v == "1");
     let load_before = load_average();
     let mut k = 0usize;
-    // Per command: accepted, accepted over 1 s, refused, refused over 100 ms, worst accepted,
-    // worst refusal.
-    let mut stats = [(
-        0usize,
-        0usize,
-        0usize,
-        0usize,
-        Duration::ZERO,
-        Duration::ZERO,
-    ); 4];
+    let mut skipped_full = 0usize;
+    let mut stats: [Stats; 4] = Default::default();
     for name in preset::builtin_names() {
         let base = preset::load(name).unwrap();
-        for (field, values) in fields(base.mode) {
+        let mut all = fields(base.mode);
+        all.extend(COMMAND_FIELDS.iter().copied());
+        for (field, values) in all {
             for value in values {
                 let assignment = format!("{field}={value}");
+                let with_full = preset::apply_set(&base, std::slice::from_ref(&assignment))
+                    .is_ok_and(|s| s.chart.layer.is_full());
                 for (i, (cmd, tail)) in commands.iter().enumerate() {
                     k += 1;
                     if !k.is_multiple_of(stride) {
+                        continue;
+                    }
+                    if *cmd == "render" && with_full && !full {
+                        skipped_full += 1;
                         continue;
                     }
                     let mut args = vec![
@@ -251,26 +272,33 @@ fn command_scan() {
                         assignment.clone(),
                     ];
                     args.extend(tail.iter().map(|s| s.to_string()));
-                    let (wall, code) = command(&args);
+                    let (wall, cpu, code) = command(&args);
                     let st = &mut stats[i];
+                    let case = format!("{name} --set {assignment} {cmd}");
                     if code == Some(0) {
-                        st.0 += 1;
-                        st.4 = st.4.max(wall);
+                        st.accepted += 1;
+                        st.worst_accepted = st.worst_accepted.max((wall, cpu, case.clone()));
+                        st.worst_accepted_cpu = st.worst_accepted_cpu.max(cpu);
                         if wall >= TARGET {
-                            st.1 += 1;
+                            st.accepted_over += 1;
                             eprintln!(
-                                "  accepted over 1 s: {:.3} s  {name} --set {assignment} {cmd}",
-                                wall.as_secs_f64()
+                                "  accepted over 1 s: {:.3} s wall, {:.3} s CPU  {case}",
+                                wall.as_secs_f64(),
+                                cpu.as_secs_f64()
                             );
                         }
+                        if cpu >= TARGET {
+                            st.accepted_cpu_over += 1;
+                        }
                     } else {
-                        st.2 += 1;
-                        st.5 = st.5.max(wall);
+                        st.refused += 1;
+                        st.worst_refused = st.worst_refused.max((wall, cpu, case.clone()));
                         if wall >= REFUSAL {
-                            st.3 += 1;
+                            st.refused_over += 1;
                             eprintln!(
-                                "  refusal over 100 ms: {:.3} s (exit {code:?})  {name} --set {assignment} {cmd}",
-                                wall.as_secs_f64()
+                                "  refusal over 100 ms: {:.3} s wall, {:.3} s CPU (exit {code:?})  {case}",
+                                wall.as_secs_f64(),
+                                cpu.as_secs_f64()
                             );
                         }
                     }
@@ -279,18 +307,43 @@ fn command_scan() {
         }
     }
     for (i, (cmd, _)) in commands.iter().enumerate() {
-        let st = stats[i];
+        let st = &stats[i];
         eprintln!(
-            "command budget {cmd}: {} accepted ({} over 1 s, worst {:.3} s), {} refused ({} over 100 ms, worst {:.3} s); stride {stride}, load average {load_before} -> {}",
-            st.0,
-            st.1,
-            st.4.as_secs_f64(),
-            st.2,
-            st.3,
-            st.5.as_secs_f64(),
+            "command budget {cmd}: {} accepted ({} over 1 s wall, {} over 1 s CPU; worst {:.3} s wall {:.3} s CPU: {}; most CPU {:.3} s), {} refused ({} over 100 ms; worst {:.3} s: {}); stride {stride}, load average {load_before} -> {}",
+            st.accepted,
+            st.accepted_over,
+            st.accepted_cpu_over,
+            st.worst_accepted.0.as_secs_f64(),
+            st.worst_accepted.1.as_secs_f64(),
+            st.worst_accepted.2,
+            st.worst_accepted_cpu.as_secs_f64(),
+            st.refused,
+            st.refused_over,
+            st.worst_refused.0.as_secs_f64(),
+            st.worst_refused.2,
             load_average()
         );
     }
+    if skipped_full > 0 {
+        eprintln!(
+            "command budget: {skipped_full} renders with full-model layers skipped (BUDGET_FULL=1 runs them)"
+        );
+    }
+}
+
+/// One command's counts in the command scan.
+#[derive(Default, Clone)]
+struct Stats {
+    accepted: usize,
+    accepted_over: usize,
+    accepted_cpu_over: usize,
+    refused: usize,
+    refused_over: usize,
+    /// (wall, CPU, case) of the slowest accepted request.
+    worst_accepted: (Duration, Duration, String),
+    worst_accepted_cpu: Duration,
+    /// (wall, CPU, case) of the slowest refusal.
+    worst_refused: (Duration, Duration, String),
 }
 
 /// The refusal target: an over-budget request is refused in under 100 ms.

@@ -48,8 +48,8 @@ const AMPLITUDE_NS: f64 = 300.0;
 const CURVES_STEP_NS: f64 = 25.0;
 
 /// CPU time of one RK4 step of a linear trajectory, with its sample (measured: 1e6 steps and
-/// samples of `simulate` in 0.46 s of CPU, output included).
-const RK4_STEP_NS: f64 = 250.0;
+/// samples of `simulate` in 0.46 s of CPU with the CSV output; the explorer keeps the samples).
+const RK4_STEP_NS: f64 = 150.0;
 
 /// CPU time of one Dopri5 step of the full nonlinear sleigh: 1e6 steps took 0.84 s.
 const DOPRI5_STEP_NS: f64 = 850.0;
