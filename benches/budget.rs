@@ -277,7 +277,9 @@ fn command_scan() {
                     let case = format!("{name} --set {assignment} {cmd}");
                     if code == Some(0) {
                         st.accepted += 1;
-                        st.worst_accepted = st.worst_accepted.max((wall, cpu, case.clone()));
+                        if wall > st.worst_accepted.0 {
+                            st.worst_accepted = (wall, cpu, case.clone());
+                        }
                         st.worst_accepted_cpu = st.worst_accepted_cpu.max(cpu);
                         if wall >= TARGET {
                             st.accepted_over += 1;
@@ -292,7 +294,9 @@ fn command_scan() {
                         }
                     } else {
                         st.refused += 1;
-                        st.worst_refused = st.worst_refused.max((wall, cpu, case.clone()));
+                        if wall > st.worst_refused.0 {
+                            st.worst_refused = (wall, cpu, case.clone());
+                        }
                         if wall >= REFUSAL {
                             st.refused_over += 1;
                             eprintln!(

@@ -156,8 +156,17 @@ const NONLINEAR_STEPS_LINEAR: f64 = 2.0;
 /// periods x the steps per period at the fastest rate of the full sleigh at the point
 /// ([`nonlinear_rate`]). Infinite where the rate is not finite.
 pub fn nonlinear_steps(body: &Body, point: &PhysicalPoint, psi0: f64, periods: u32) -> f64 {
+    if point.roll.xi_bar() < NONLINEAR_RUNAWAY_XI0 {
+        return f64::INFINITY;
+    }
     f64::from(periods.max(1)) * nonlinear_steps_per_period(nonlinear_rate(body, point, psi0))
 }
+
+/// Mean damping below which the full sleigh's roll runs away: the negative damping pumps it
+/// faster than the nonlinear terms bound it, and its rate, hence the step count, grows without
+/// bound (`fig3a-mathieu` and `default` with `damping.xi_bar` held: 20 periods took 0.02 and
+/// 0.08 s of CPU at -3 and -5; at -7, -10 and -100 the run failed at 1e6 steps, 0.7 s).
+const NONLINEAR_RUNAWAY_XI0: f64 = -6.0;
 
 /// psi(tau) over `periods` periods 2 pi from (psi0, psidot0) at tau = 0, sampled
 /// `samples_per_period` times per period (plus the initial point), by classical RK4 with

@@ -18,8 +18,10 @@ use crate::app::tui::engine::{
 };
 
 /// The budget of one `render` frame's reduced-model work, in estimated seconds of wall time on
-/// 2 cores (the chart and the curves in parallel, the trajectory on one core).
-pub const RENDER_SECONDS: f64 = 1.0;
+/// 2 cores (the chart and the curves in parallel, the trajectory on one core): the target of
+/// 1 s with a margin (the estimate was 0.5 to 0.7 times the CPU time measured, i.e. about the
+/// wall time of 2 busy cores).
+pub const RENDER_SECONDS: f64 = 0.8;
 
 /// The budget of a frame's full-model chart layers (`full`, `roll`, `agreement`), estimated
 /// from [`FULL_POINT_MS`]: they have their own, larger one (the `full-vs-reduced` preset's
@@ -44,12 +46,13 @@ const CHART_STEP_NS: f64 = 48.0;
 const AMPLITUDE_NS: f64 = 300.0;
 
 /// CPU time of one Magnus step of the curves, as `curves::charged_steps` counts them: 14 to
-/// 25 ns measured.
-const CURVES_STEP_NS: f64 = 25.0;
+/// 25 ns measured by `transition_curves_within`, 31 ns in `render` (the whole 2.5e7 at
+/// `fig4b-periodic-damping --set body.density=100`: 0.78 s).
+const CURVES_STEP_NS: f64 = 31.0;
 
-/// CPU time of one RK4 step of a linear trajectory, with its sample (measured: 1e6 steps and
-/// samples of `simulate` in 0.46 s of CPU with the CSV output; the explorer keeps the samples).
-const RK4_STEP_NS: f64 = 150.0;
+/// CPU time of one RK4 step of a linear trajectory (measured: the two runs of 2e6 steps each
+/// at `fig3a-mathieu --set body.c_psi=100` took 0.7 s of CPU).
+const RK4_STEP_NS: f64 = 180.0;
 
 /// CPU time of one Dopri5 step of the full nonlinear sleigh: 1e6 steps took 0.84 s.
 const DOPRI5_STEP_NS: f64 = 850.0;

@@ -58,7 +58,8 @@ pub(super) fn run(
             anyhow::bail!(
                 "this run needs about {steps:.2e} Dopri5 steps, more than the work budget of \
                  {:e} (the full sleigh's fastest rate here is {:.3e} per unit tau: strong \
-                 damping or stiffness needs small steps): lower --periods or body.c_psi",
+                 damping or stiffness needs small steps; a mean damping below -6 drives the \
+                 roll without bound): lower --periods or body.c_psi",
                 response::NONLINEAR_MAX_STEPS as f64,
                 response::nonlinear_rate(&s.body()?, ph, psi0),
             );
