@@ -208,16 +208,37 @@ fn children_cpu() -> Duration {
     tv(u.ru_utime) + tv(u.ru_stime)
 }
 
-/// One command run: (wall time, CPU time, exit code).
-fn command(args: &[String]) -> (Duration, Duration, Option<i32>) {
+/// How a command run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Outcome {
+    /// Exit 0.
+    Accepted,
+    /// Refused: a message naming a work budget (before any work, or a run that reached it).
+    Refused,
+    /// Any other failure (an invalid field, an unreachable point, a frame that shows an
+    /// analysis error after all its work): an answer, held to the 1 s target.
+    Failed,
+}
+
+/// One command run: (wall time, CPU time, outcome).
+fn command(args: &[String]) -> (Duration, Duration, Outcome) {
     let (t, c) = (Instant::now(), children_cpu());
-    let status = std::process::Command::new(env!("CARGO_BIN_EXE_sleigh-roll"))
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_sleigh-roll"))
         .args(args)
         .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::null())
-        .status()
+        .stderr(std::process::Stdio::piped())
+        .output()
         .expect("run sleigh-roll");
-    (t.elapsed(), children_cpu().saturating_sub(c), status.code())
+    let (wall, cpu) = (t.elapsed(), children_cpu().saturating_sub(c));
+    let err = String::from_utf8_lossy(&out.stderr);
+    let outcome = if out.status.success() {
+        Outcome::Accepted
+    } else if err.contains("budget") {
+        Outcome::Refused
+    } else {
+        Outcome::Failed
+    };
+    (wall, cpu, outcome)
 }
 
 /// Fields of every preset the command scan also sets (the chart scan fixes the grid and has
@@ -275,7 +296,10 @@ fn command_scan() {
                     let (wall, cpu, code) = command(&args);
                     let st = &mut stats[i];
                     let case = format!("{name} --set {assignment} {cmd}");
-                    if code == Some(0) {
+                    if code != Outcome::Refused {
+                        if code == Outcome::Failed {
+                            st.failed += 1;
+                        }
                         st.accepted += 1;
                         if wall > st.worst_accepted.0 {
                             st.worst_accepted = (wall, cpu, case.clone());
@@ -284,7 +308,7 @@ fn command_scan() {
                         if wall >= TARGET {
                             st.accepted_over += 1;
                             eprintln!(
-                                "  accepted over 1 s: {:.3} s wall, {:.3} s CPU  {case}",
+                                "  {code:?} over 1 s: {:.3} s wall, {:.3} s CPU  {case}",
                                 wall.as_secs_f64(),
                                 cpu.as_secs_f64()
                             );
@@ -300,7 +324,7 @@ fn command_scan() {
                         if wall >= REFUSAL {
                             st.refused_over += 1;
                             eprintln!(
-                                "  refusal over 100 ms: {:.3} s wall, {:.3} s CPU (exit {code:?})  {case}",
+                                "  refusal over 100 ms: {:.3} s wall, {:.3} s CPU  {case}",
                                 wall.as_secs_f64(),
                                 cpu.as_secs_f64()
                             );
@@ -313,8 +337,9 @@ fn command_scan() {
     for (i, (cmd, _)) in commands.iter().enumerate() {
         let st = &stats[i];
         eprintln!(
-            "command budget {cmd}: {} accepted ({} over 1 s wall, {} over 1 s CPU; worst {:.3} s wall {:.3} s CPU: {}; most CPU {:.3} s), {} refused ({} over 100 ms; worst {:.3} s: {}); stride {stride}, load average {load_before} -> {}",
+            "command budget {cmd}: {} answered ({} of them failures; {} over 1 s wall, {} over 1 s CPU; worst {:.3} s wall {:.3} s CPU: {}; most CPU {:.3} s), {} refused by a budget ({} over 100 ms; worst {:.3} s: {}); stride {stride}, load average {load_before} -> {}",
             st.accepted,
+            st.failed,
             st.accepted_over,
             st.accepted_cpu_over,
             st.worst_accepted.0.as_secs_f64(),
@@ -338,7 +363,9 @@ fn command_scan() {
 /// One command's counts in the command scan.
 #[derive(Default, Clone)]
 struct Stats {
+    /// Answered: exit 0, or a failure other than a budget's.
     accepted: usize,
+    failed: usize,
     accepted_over: usize,
     accepted_cpu_over: usize,
     refused: usize,

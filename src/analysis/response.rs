@@ -131,9 +131,9 @@ fn spectral_radius(mut j: [[f64; 4]; 4]) -> f64 {
 }
 
 /// Dopri5 steps (accepted and rejected) per period 2 pi of tau of [`nonlinear`] at the
-/// fastest rate r = [`nonlinear_rate`]: `NONLINEAR_STEPS_BASE` + `NONLINEAR_STEPS_SQRT` sqrt r
-/// + `NONLINEAR_STEPS_LINEAR` r, calibrated against counted steps (see
-/// [`nonlinear_steps`]).
+/// fastest rate r = [`nonlinear_rate`]: the sum of `NONLINEAR_STEPS_BASE`,
+/// `NONLINEAR_STEPS_SQRT` sqrt r and `NONLINEAR_STEPS_LINEAR` r, calibrated against counted
+/// steps (see [`nonlinear_steps`]).
 fn nonlinear_steps_per_period(rate: f64) -> f64 {
     NONLINEAR_STEPS_BASE + NONLINEAR_STEPS_SQRT * rate.sqrt() + NONLINEAR_STEPS_LINEAR * rate
 }
