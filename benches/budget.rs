@@ -3,7 +3,8 @@
 //! `chart.grid`, `trajectory.periods` at their extremes) runs `curves`, `render --size 120x40`,
 //! `simulate` and `floquet` as a user would (the release binary, whole process, wall and CPU
 //! time of the child): target 0 accepted requests over 1 s and every refusal under 100 ms.
-//! Renders with the full model's layers (their own budget) only with `BUDGET_FULL=1`. Set
+//! Renders with the full model's layers (their own budget) only with `BUDGET_FULL=1`;
+//! `BUDGET_ONLY=render` (a command name) scans one command. Set
 //! `BUDGET_SCAN=charts` or `commands` for one scan only, `BUDGET_STRIDE=k` to run every k-th
 //! command case only.
 //! Target: every built-in preset with any single field set anywhere in its accepted range
@@ -264,6 +265,8 @@ fn command_scan() {
     // Renders with the full model's chart layers (their own budget, benches/full.rs) run
     // only with BUDGET_FULL=1: tens of seconds each.
     let full = std::env::var("BUDGET_FULL").is_ok_and(|v| v == "1");
+    // BUDGET_ONLY=render (or curves, simulate, floquet): one command only.
+    let only = std::env::var("BUDGET_ONLY").ok();
     let load_before = load_average();
     let mut k = 0usize;
     let mut skipped_full = 0usize;
@@ -278,6 +281,9 @@ fn command_scan() {
                 let with_full = preset::apply_set(&base, std::slice::from_ref(&assignment))
                     .is_ok_and(|s| s.chart.layer.is_full());
                 for (i, (cmd, tail)) in commands.iter().enumerate() {
+                    if only.as_deref().is_some_and(|o| o != *cmd) {
+                        continue;
+                    }
                     k += 1;
                     if !k.is_multiple_of(stride) {
                         continue;

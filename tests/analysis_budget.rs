@@ -98,7 +98,7 @@ fn the_render_estimate_accepts_every_preset_and_refuses_the_known_offenders() {
         let why = render_refusal(&scenario("default", sets), None).expect("refused");
         assert!(
             why.starts_with("this frame needs about")
-                && why.contains("more than the budget of 0.8 s")
+                && why.contains("more than the budget of 0.65 s")
                 && why.contains(knob),
             "{sets:?}: {why}"
         );

@@ -19,9 +19,11 @@ use crate::app::tui::engine::{
 
 /// The budget of one `render` frame's reduced-model work, in estimated seconds of wall time on
 /// 2 cores (the chart and the curves in parallel, the trajectory on one core): the target of
-/// 1 s with a margin (the estimate was 0.5 to 0.7 times the CPU time measured, i.e. about the
-/// wall time of 2 busy cores).
-pub const RENDER_SECONDS: f64 = 0.8;
+/// 1 s with a margin. The estimate was 0.5 to 0.7 times the CPU time measured; frames
+/// estimated at 0.79 s took 1.2 to 1.3 s of CPU and as much wall time at load 2.7 (the curves'
+/// tongues do not share 2 cores evenly), so the budget stops below them. The built-in presets'
+/// frames are estimated at 0.07 to 0.57 s.
+pub const RENDER_SECONDS: f64 = 0.65;
 
 /// The budget of a frame's full-model chart layers (`full`, `roll`, `agreement`), estimated
 /// from [`FULL_POINT_MS`]: they have their own, larger one (the `full-vs-reduced` preset's
