@@ -17,10 +17,10 @@ pub fn chart_point_steps(c: &Coefficients) -> f64 {
     if first <= integrate::A_PRIORI_MAX {
         return (2.0 * integrate::table_steps(first) as f64).min(budget);
     }
-    // The doubling passes start at 64 steps, at most h sqrt(w + 1) = 30 a step (integrate's
-    // DOUBLING_START and MAX_STEP_SCALE), and need two passes within the budget.
-    let least = length * (w + 1.0).sqrt() / 30.0;
-    if !least.is_finite() || 3.0 * least.max(64.0) > budget {
+    // The doubling passes start at DOUBLING_START steps, at most h sqrt(w + 1) =
+    // MAX_STEP_SCALE a step, and need two passes within the budget.
+    let least = length * (w + 1.0).sqrt() / integrate::MAX_STEP_SCALE;
+    if !least.is_finite() || 3.0 * least.max(integrate::DOUBLING_START as f64) > budget {
         return 0.0;
     }
     budget

@@ -85,7 +85,7 @@ pub const CURVES_MAX_STEPS: f64 = 2.5e7;
 
 /// The largest step count of the integrator's shared node tables (`integrate`'s ladder): a
 /// monodromy of more steps builds its own table (three sin/cos per step).
-const SHARED_TABLE_STEPS: usize = 4096;
+const SHARED_TABLE_STEPS: usize = super::integrate::LARGEST_SHARED_TABLE;
 
 /// What a monodromy of `steps` Magnus steps (every pass) is charged to a curves budget: the
 /// steps, times `OWN_TABLE_COST` beyond [`SHARED_TABLE_STEPS`] (measured with the release

@@ -133,6 +133,9 @@ const LADDER: [usize; 34] = [
     320, 384, 448, 512, 640, 768, 1024, 1536, 2048, 3072, 4096,
 ];
 
+/// The largest step count with a shared table.
+pub(super) const LARGEST_SHARED_TABLE: usize = LADDER[LADDER.len() - 1];
+
 static FULL: [OnceLock<TauTable>; LADDER.len()] = [const { OnceLock::new() }; LADDER.len()];
 static HALF: [OnceLock<TauTable>; LADDER.len()] = [const { OnceLock::new() }; LADDER.len()];
 
@@ -625,11 +628,11 @@ pub const CHART_MAX_STEPS: usize = 1024;
 pub(super) const A_PRIORI_MAX: usize = 256;
 
 /// The first step count of the doubling passes.
-const DOUBLING_START: usize = 64;
+pub(super) const DOUBLING_START: usize = 64;
 
 /// Largest h sqrt(w + 1) of one doubling pass: a step then grows the propagator by at most
 /// e^30, so the 16 steps between renormalisations stay far inside the f64 range.
-const MAX_STEP_SCALE: f64 = 30.0;
+pub(super) const MAX_STEP_SCALE: f64 = 30.0;
 
 /// Predicted relative error of max |lambda| up to which a chart point is still classified when
 /// its last pass within the budget has not reached `TARGET` (a chart, unlike `floquet`, trades
