@@ -1263,3 +1263,75 @@ fn log_scales_label_every_tick_in_one_style() {
     }
     assert!(bars >= 10, "{bars} colour bars checked");
 }
+
+/// The `title` and `caption` lines of a built-in preset replaced by `title` (none if empty).
+fn preset_titled(dir: &Path, file: &str, title: &str) -> PathBuf {
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("presets/fig3a-mathieu.toml"),
+    )
+    .unwrap();
+    let mut out: String = text
+        .lines()
+        .filter(|l| !l.starts_with("title =") && !l.starts_with("caption ="))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    if !title.is_empty() {
+        out = out.replacen("mode =", &format!("title = \"{title}\"\nmode ="), 1);
+    }
+    let p = dir.join(file);
+    std::fs::write(&p, out).unwrap();
+    p
+}
+
+/// The subscript <tspan>s of an SVG document.
+fn subscripts(doc: &roxmltree::Document) -> Vec<String> {
+    doc.descendants()
+        .filter(|n| n.has_tag_name("tspan"))
+        .filter_map(|n| n.text().map(str::to_string))
+        .collect()
+}
+
+#[test]
+fn a_file_name_standing_in_for_a_title_is_printed_as_it_is() {
+    let dir = tmp_dir("stem");
+    let p = preset_titled(&dir, "my_preset.toml", "");
+    let svg = dir.join("stem.svg");
+    figure(&["--preset", p.to_str().unwrap(), "--grid", "6x4"], &svg);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    assert!(
+        texts(&doc).iter().any(|t| t.ends_with("/my_preset.toml")),
+        "{:?}",
+        texts(&doc)
+    );
+    assert_eq!(subscripts(&doc), Vec::<String>::new());
+    // A title the preset writes keeps its markup.
+    let p = preset_titled(&dir, "titled.toml", "x_p and my_preset");
+    figure(&["--preset", p.to_str().unwrap(), "--grid", "6x4"], &svg);
+    let doc_text = std::fs::read_to_string(&svg).unwrap();
+    let doc = roxmltree::Document::parse(&doc_text).unwrap();
+    assert_eq!(subscripts(&doc), vec!["p".to_string(), "p".to_string()]);
+}
+
+#[test]
+fn subscript_marker_characters_in_a_title_leave_a_well_formed_svg() {
+    let dir = tmp_dir("markers");
+    let p = preset_titled(&dir, "markers.toml", "a\u{E000}b_c\u{E001}d \u{E001}e");
+    let svg = dir.join("markers.svg");
+    figure(&["--preset", p.to_str().unwrap(), "--grid", "6x4"], &svg);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let doc = roxmltree::Document::parse(&text).expect("a well-formed SVG");
+    assert_eq!(
+        text.matches("<tspan").count(),
+        text.matches("</tspan>").count()
+    );
+    assert_eq!(subscripts(&doc), vec!["c".to_string()]);
+    assert!(!text.contains('\u{E000}') && !text.contains('\u{E001}'));
+    assert!(
+        texts(&doc)
+            .iter()
+            .any(|t| t.starts_with("ab") && t.ends_with("d e")),
+        "{:?}",
+        texts(&doc)
+    );
+}

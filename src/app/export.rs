@@ -99,7 +99,8 @@ fn chart_svg(req: &ExportRequest) -> Result<Vec<u8>, String> {
     let opts = FigureOptions {
         kind: Kind::Chart,
         size: figure::DEFAULT_SIZE,
-        title: req.scenario.title_or(&title),
+        // The file stem as it is (no subscript markup).
+        title: req.scenario.title_or(&figure::font::escape(&title)),
         subtitle: req.scenario.caption.clone(),
         ..FigureOptions::default()
     };

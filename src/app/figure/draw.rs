@@ -42,7 +42,10 @@ pub fn svg(scene: &Scene) -> Result<String, FigureError> {
 /// polygon edges; 3 x 3 samples give edges and lines 10 levels of coverage).
 pub const SUPERSAMPLE: u32 = 3;
 
-/// Most samples a PNG paints (fewer per pixel on a large figure: 36 M samples are 108 MB).
+/// Most samples the supersampling of a PNG paints: a figure above `MAX_SAMPLES / 9` px gets
+/// fewer samples per pixel, one above `MAX_SAMPLES` px one (36 M samples are 108 MB). What
+/// bounds a figure itself is its size, each side in [`super::SIZE_RANGE`]: at most 8000 x 8000,
+/// 64 M pixels painted once.
 const MAX_SAMPLES: u64 = 36_000_000;
 
 /// Samples per pixel side for a figure of this size: [`SUPERSAMPLE`], fewer on a large one.
@@ -264,9 +267,15 @@ fn paint<DB: DrawingBackend>(
     }
     for t in &scene.texts {
         if svg {
-            // Subscripts: marked here, made <tspan>s once plotters has written the document.
+            // Subscripts: marked here, made <tspan>s once plotters has written the document
+            // (a marker in the text itself would unbalance them: dropped).
             let mut marked = t.clone();
-            marked.text = super::font::runs(&t.text)
+            let text: String = t
+                .text
+                .chars()
+                .filter(|c| *c != SUB_OPEN && *c != SUB_CLOSE)
+                .collect();
+            marked.text = super::font::runs(&text)
                 .into_iter()
                 .map(|r| {
                     if r.sub {
@@ -290,7 +299,7 @@ fn paint<DB: DrawingBackend>(
 /// left-aligned at its pen position, a subscript at [`SUB_SCALE`] of the size and lowered
 /// by 0.22 size (its baseline), on a vertical text along the text and to the right.
 fn sub_pieces(t: &TextItem) -> Vec<TextItem> {
-    use super::font::{SUB_SCALE, plain_width, runs, text_width};
+    use super::font::{SUB_SCALE, run_advance, runs, text_width};
     if !t.text.contains('_') {
         return vec![t.clone()];
     }
@@ -320,7 +329,7 @@ fn sub_pieces(t: &TextItem) -> Vec<TextItem> {
         } else {
             (t.at.0 + along, t.at.1 + down)
         };
-        along += plain_width(&r.text, size) - 0.08 * size;
+        along += run_advance(&r.text, size);
         out.push(TextItem {
             text: r.text,
             at,
@@ -453,6 +462,26 @@ mod tests {
             }
         }
         b
+    }
+
+    #[test]
+    fn the_extent_of_a_text_with_subscripts_ends_where_its_ink_does() {
+        // The same letters with and without a subscript end as far from their extent's right
+        // edge (the last run is the same "m" at full size).
+        let gap = |text: &str| {
+            let e = super::super::scene::TextItem {
+                text: text.into(),
+                at: (10.0, 20.0),
+                size: 40.0,
+                align: Align::Left,
+                vertical: false,
+                colour: (0, 0, 0),
+            }
+            .extent();
+            e.x1 - ink(text, 0).2 as f64
+        };
+        let (plain, sub) = (gap("Cψm"), gap("C_ψm"));
+        assert!((sub - plain).abs() <= 1.5, "{sub} vs {plain}");
     }
 
     #[test]

@@ -43,8 +43,8 @@ pub struct Run {
 }
 
 /// The runs of a text with subscript markup: `_x` sets the one character `x` (a letter, digit
-/// or Greek letter) as a subscript, `_{...}` a group; any other `_` is a literal underscore.
-/// "C_ψ = 0.01" is "C", "ψ" (subscript), " = 0.01".
+/// or Greek letter) as a subscript, `_{...}` a group; `\_` and any other `_` are a literal
+/// underscore ([`escape`]). "C_ψ = 0.01" is "C", "ψ" (subscript), " = 0.01".
 pub fn runs(text: &str) -> Vec<Run> {
     let mut out: Vec<Run> = Vec::new();
     let push = |c: &str, sub: bool, out: &mut Vec<Run>| match out.last_mut() {
@@ -59,6 +59,11 @@ pub fn runs(text: &str) -> Vec<Run> {
     while k < chars.len() {
         let c = chars[k];
         let next = chars.get(k + 1).copied();
+        if c == '\\' && next == Some('_') {
+            push("_", false, &mut out);
+            k += 2;
+            continue;
+        }
         if c == '_'
             && next == Some('{')
             && let Some(end) = chars[k + 2..].iter().position(|&d| d == '}')
@@ -94,6 +99,12 @@ pub fn runs(text: &str) -> Vec<Run> {
     out
 }
 
+/// `text` with its underscores escaped (`\_`): read by [`runs`] as it is, no subscript. For a
+/// name the user chose (a preset's slug, an export's file stem) standing in for a title.
+pub fn escape(text: &str) -> String {
+    text.replace('_', "\\_")
+}
+
 /// The text as read, without the subscript markup ("C_ψ" is "Cψ").
 pub fn plain(text: &str) -> String {
     runs(text).into_iter().map(|r| r.text).collect()
@@ -106,16 +117,30 @@ pub fn has_sub(text: &str) -> bool {
 
 /// Width in px of `text` (subscript markup read, [`runs`]) drawn at plotters font size
 /// `size`: the advances and kerning at the bitmap backend's scale (ascent - descent = `size`
-/// px), which is the wider of the two backends (the SVG's em is `size / 1.24`).
+/// px), which is the wider of the two backends (the SVG's em is `size / 1.24`). Runs follow
+/// each other at their advances ([`run_advance`]); only the last one's overhang is added.
 pub fn text_width(text: &str, size: f64) -> f64 {
     if !text.contains('_') {
         return plain_width(text, size);
     }
-    runs(text)
-        .iter()
-        .map(|r| plain_width(&r.text, if r.sub { size * SUB_SCALE } else { size }))
-        .sum()
+    let mut w = 0.0;
+    let mut overhang = 0.0;
+    for r in runs(text) {
+        let s = if r.sub { size * SUB_SCALE } else { size };
+        w += run_advance(&r.text, s);
+        overhang = OVERHANG * s;
+    }
+    w + overhang
 }
+
+/// How far the pen moves over a run at `size` (its [`plain_width`] without the overhang).
+pub fn run_advance(text: &str, size: f64) -> f64 {
+    plain_width(text, size) - OVERHANG * size
+}
+
+/// What [`plain_width`] adds to the advances, in units of the size: the last glyph's outline
+/// may reach a little past its advance.
+const OVERHANG: f64 = 0.08;
 
 /// Width in px of `text` as it is (no markup).
 pub fn plain_width(text: &str, size: f64) -> f64 {
@@ -135,7 +160,7 @@ pub fn plain_width(text: &str, size: f64) -> f64 {
     }
     // The bitmap backend places each glyph's outline at its pen position (no bearing), so the
     // last glyph may reach a little past its advance.
-    w as f64 + 0.08 * size
+    w as f64 + OVERHANG * size
 }
 
 /// How far above its anchor a top-anchored text reaches, in units of its size: the bitmap
@@ -184,6 +209,13 @@ mod tests {
         );
         assert_eq!(plain("a_b and c__ d_"), "ab and c__ d_");
         assert_eq!(plain("C_ψ (kg m²/s)"), "Cψ (kg m²/s)");
+        // Escaped underscores are literal.
+        assert_eq!(runs(r"my\_preset"), vec![r("my_preset", false)]);
+        assert_eq!(
+            runs(&super::escape("run_2 x_{1}")),
+            vec![r("run_2 x_{1}", false)]
+        );
+        assert_eq!(plain(&super::escape(r"a\_b")), r"a\_b");
         // A subscript is narrower than the same text at full size.
         assert!(super::text_width("C_ψ", 20.0) < super::text_width("Cψ", 20.0));
     }

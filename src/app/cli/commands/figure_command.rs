@@ -53,7 +53,8 @@ pub(super) fn run(
         // Everything here comes from the command line: an invalid scenario is a usage
         // error.
         s.validate().map_err(usage)?;
-        let t = s.title_or(&name);
+        // A name standing in for a title is printed as it is (no subscript markup).
+        let t = s.title_or(&figure::font::escape(&name));
         scenarios.push((s, t));
     }
     if let Some(l) = layout
