@@ -257,3 +257,17 @@ fn xi_bar_locus_is_dotted_unlike_the_solid_curves_without_colour() {
     assert!(!differing_plot_cells(&p, &c).contains(&'\u{2591}'), "{c}");
     assert!(l.contains("\u{2591} xi_bar=0"), "{l}");
 }
+
+#[test]
+fn refused_curves_have_a_note_and_no_key_in_the_legend() {
+    use sleigh_roll::app::scenario::Overlay;
+    let mut sc = scenario(Mode::Sleigh);
+    sc.chart.overlays = vec![Overlay::Curves];
+    let mut s = settled_state(&SyntheticEngine, &sc, "default", 120, 40, None).unwrap();
+    let drawn = frame(&s, Marker::Ascii);
+    assert!(drawn.contains("* curves"), "{drawn}");
+    s.curves.value = Some(Err("over this server's budget: a test".into()));
+    let refused = frame(&s, Marker::Ascii);
+    assert!(refused.contains("(curves: over this server's budget"), "{refused}");
+    assert!(!refused.contains("* curves"), "{refused}");
+}

@@ -593,7 +593,10 @@ fn legend(state: &State, chart: Option<&ChartData>, th: &Theme) -> Vec<Span<'sta
         out.push(Span::styled(g.to_string(), th.style(COEXIST_COLOR)));
         out.push(Span::raw(" 2+ orbits  "));
     }
-    if let Some(g) = curves {
+    // Refused or failed curves: only the note below, no key for lines that are not drawn.
+    if let Some(g) = curves
+        && !matches!(state.curves.value, Some(Err(_)))
+    {
         out.push(Span::styled(g.to_string(), th.style(curve_color)));
         out.push(Span::raw(" curves  "));
     }
