@@ -327,7 +327,7 @@ fn contains(hay: &[u8], needle: &[u8]) -> bool {
 /// session's frames, the emulator is on the main screen with the cursor shown and no mouse
 /// reporting.
 fn assert_restored(c: &Client, since: usize) {
-    let tail = c.raw_since(since);
+    let tail = c.raw_all().split_off(since);
     for seq in RESTORE {
         assert!(
             contains(&tail, seq),
@@ -1068,10 +1068,13 @@ fn param_shows(text: &str, field: &str, value: &str) -> bool {
     })
 }
 
-/// The last compute time of the point (readout + trajectory) in the status line, ms.
-fn point_ms(text: &str) -> Option<f64> {
-    let rest = text.lines().last()?.split("point ").last()?;
-    rest.split_whitespace().next()?.parse().ok()
+/// The last compute time of the point (readout + trajectory) in the status line, ms: the
+/// number after its last "point ".
+fn point_ms(text: &str) -> f64 {
+    let line = text.lines().last().unwrap_or_default();
+    line.rsplit_once("point ")
+        .and_then(|(_, rest)| rest.split_whitespace().next()?.parse().ok())
+        .unwrap_or_else(|| panic!("no \"point <ms>\" in the status line {line:?}:\n{text}"))
 }
 
 #[test]
@@ -1102,7 +1105,7 @@ fn a_field_change_interrupts_a_stiff_trajectory_and_the_stale_one_is_never_shown
         t.contains("C_psi 10 kg m2/s") && param_shows(t, "c_psi", "10 kg")
     });
     let stiff = shown_trajectory(&stiff_text).unwrap();
-    let stiff_ms = point_ms(&stiff_text).unwrap_or(f64::NAN);
+    let stiff_ms = point_ms(&stiff_text);
     let stiff_cpu = cpu_seconds(pid) - cpu0;
     assert_ne!(
         stiff, cheap,
@@ -1148,7 +1151,8 @@ fn a_field_change_interrupts_a_stiff_trajectory_and_the_stale_one_is_never_shown
     // Every frame since the interrupted edit: the stiff trajectory never drawn, no failure in
     // the pane (a cancelled job reports nothing), and before the cursor step the cheap one
     // only (shown as the old value while the stiff job ran, then as the new answer).
-    let all = ssh::frames(&c.raw_since(0), cols, rows);
+    // `from` (a count of bytes) indexes the raw record: it must hold every byte.
+    let all = ssh::frames(&c.raw_all(), cols, rows);
     let since: Vec<&(usize, String)> = all.iter().filter(|(end, _)| *end > from).collect();
     assert!(since.len() > 2, "{} frames", since.len());
     let mut before_move = 0;
@@ -1181,7 +1185,7 @@ fn a_field_change_interrupts_a_stiff_trajectory_and_the_stale_one_is_never_shown
 }
 
 #[test]
-fn strongly_damped_transition_curves_are_refused_in_the_legend_and_cost_no_work() {
+fn strongly_damped_transition_curves_are_refused_in_the_legend() {
     // C_psi = 1: the curves would cost ~4 s of CPU (an a-priori 1.3e9 Magnus steps); the
     // chart and the trajectory are within the budget and drawn.
     let server = Server::start(&["--set", "chart.grid=[50,25]", "--set", "body.c_psi=1"]);

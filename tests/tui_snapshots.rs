@@ -268,6 +268,9 @@ fn refused_curves_have_a_note_and_no_key_in_the_legend() {
     assert!(drawn.contains("* curves"), "{drawn}");
     s.curves.value = Some(Err("over this server's budget: a test".into()));
     let refused = frame(&s, Marker::Ascii);
-    assert!(refused.contains("(curves: over this server's budget"), "{refused}");
+    assert!(
+        refused.contains("(curves: over this server's budget"),
+        "{refused}"
+    );
     assert!(!refused.contains("* curves"), "{refused}");
 }

@@ -478,6 +478,18 @@ impl Client {
         s.raw.get(from..).unwrap_or_default().to_vec()
     }
 
+    /// Every byte received so far, checked under one lock to be all of them (the record
+    /// stops at [`RAW_LIMIT`], [`Client::bytes`] counts on): offsets from `bytes` index it.
+    pub fn raw_all(&self) -> Vec<u8> {
+        let s = self.screen.0.lock().unwrap();
+        assert_eq!(
+            s.raw.len(),
+            s.bytes,
+            "more than {RAW_LIMIT} bytes received: the raw record is cut short"
+        );
+        s.raw.clone()
+    }
+
     /// Total bytes received so far.
     pub fn bytes(&self) -> usize {
         self.screen.0.lock().unwrap().bytes
