@@ -255,10 +255,17 @@ fn save_onto_a_character_device_is_refused() {
         assert_eq!(char_device_numbers(target), null_rdev, "force {force}");
         assert_eq!(char_device_numbers(Path::new("/dev/null")), null_rdev);
     }
-    // No temporary file left beside the node.
-    let left = names(dir.path());
+    // No temporary file left beside the target (in its directory: /dev when unprivileged),
+    // where the atomic write would make it (`.null.*.tmp`); our own directory holds the node
+    // only.
+    let beside = names(target.parent().unwrap());
+    let temps: Vec<&String> = beside
+        .iter()
+        .filter(|n| n.starts_with(".null.") && n.ends_with(".tmp"))
+        .collect();
+    assert!(temps.is_empty(), "{temps:?}");
     assert_eq!(
-        left,
+        names(dir.path()),
         if made {
             vec!["null".to_string()]
         } else {
