@@ -41,12 +41,24 @@ fn texts(doc: &roxmltree::Document) -> Vec<String> {
         .collect()
 }
 
-fn png_size(path: &Path) -> (u32, u32) {
-    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+/// A PNG the program wrote (8-bit RGB): (width, height) and its RGB bytes.
+fn decode_png(bytes: &[u8]) -> ((usize, usize), Vec<u8>) {
+    let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
     let mut reader = decoder.read_info().unwrap();
     let mut buf = vec![0; reader.output_buffer_size()];
     let info = reader.next_frame(&mut buf).unwrap();
-    (info.width, info.height)
+    assert_eq!(info.color_type, png::ColorType::Rgb);
+    buf.truncate(info.buffer_size());
+    ((info.width as usize, info.height as usize), buf)
+}
+
+/// The PNG file at `path`, [`decode_png`].
+fn png_pixels(path: &Path) -> ((usize, usize), Vec<u8>) {
+    decode_png(&std::fs::read(path).unwrap())
+}
+
+fn png_size(path: &Path) -> (usize, usize) {
+    png_pixels(path).0
 }
 
 #[test]
@@ -224,15 +236,6 @@ fn small_chart_svg_structure_snapshot() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
-fn png_pixels(path: &Path) -> ((u32, u32), Vec<u8>) {
-    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
-    let mut reader = decoder.read_info().unwrap();
-    let mut buf = vec![0; reader.output_buffer_size()];
-    let info = reader.next_frame(&mut buf).unwrap();
-    buf.truncate(info.buffer_size());
-    ((info.width, info.height), buf)
-}
-
 /// Without --px the figure is publication size, 1200x800.
 #[test]
 fn the_default_png_is_1200_by_800() {
@@ -295,10 +298,10 @@ fn png_text_uses_the_embedded_font_only() {
     let (_, pc) = png_pixels(&c);
     assert_eq!((w, h), (400, 300));
     let row_differs = |y: usize| {
-        let r = y * w as usize * 3..(y + 1) * w as usize * 3;
+        let r = y * w * 3..(y + 1) * w * 3;
         pa[r.clone()] != pc[r]
     };
-    let differing: Vec<usize> = (0..h as usize).filter(|&y| row_differs(y)).collect();
+    let differing: Vec<usize> = (0..h).filter(|&y| row_differs(y)).collect();
     assert!(!differing.is_empty(), "the title is not drawn");
     // The title is 1.3 x 9 px high at this size: its rows are in the top tenth.
     assert!(differing.iter().all(|&y| y < 30), "{differing:?}");
@@ -346,7 +349,6 @@ fn svg_text_box(n: &roxmltree::Node) -> (f64, f64, f64, f64) {
 
 fn png_border_is_white(path: &Path) -> bool {
     let ((w, h), px) = png_pixels(path);
-    let (w, h) = (w as usize, h as usize);
     let white = |x: usize, y: usize| px[(y * w + x) * 3..(y * w + x) * 3 + 3] == [255, 255, 255];
     (0..w).all(|x| white(x, 0) && white(x, 1) && white(x, h - 1) && white(x, h - 2))
         && (0..h).all(|y| white(0, y) && white(1, y) && white(w - 1, y) && white(w - 2, y))
@@ -749,30 +751,43 @@ fn class_boundaries_follow_the_transition_curves_to_a_few_pixels() {
     );
 }
 
-/// `figure --preset fig6-linear-response --kind trajectory --log-y`: the homogeneous roll, as
-/// drawn, decays along a straight line (at this point it is overdamped: |psi| decays without
-/// oscillating, and the drawn points fit a line with r^2 > 0.999, going down the page), and
-/// the forced roll does not decay.
-#[test]
-fn fig6_log_y_shows_the_homogeneous_decay_as_a_straight_line() {
+/// The fig6-linear-response trajectory figure with a log y axis at `size`: its data, options
+/// and laid-out scene.
+fn fig6_log_trajectory(
+    size: (u32, u32),
+) -> (
+    sleigh_roll::app::figure::FigureData,
+    sleigh_roll::app::figure::FigureOptions,
+    sleigh_roll::app::figure::Scene,
+) {
     use sleigh_roll::app::figure::{self, FigureOptions, Kind, Panel};
     let s = sleigh_roll::app::preset::load("fig6-linear-response").unwrap();
     let data = figure::compute(&s, Kind::Trajectory).unwrap();
     let opts = FigureOptions {
         kind: Kind::Trajectory,
-        size: (1200, 800),
+        size,
         title: s.title_or("fig6"),
         log_y: true,
         ..FigureOptions::default()
     };
     let sc = figure::scene(
         &[Panel {
-            data,
+            data: data.clone(),
             title: String::new(),
         }],
         &opts,
     )
     .unwrap();
+    (data, opts, sc)
+}
+
+/// `figure --preset fig6-linear-response --kind trajectory --log-y`: the homogeneous roll, as
+/// drawn, decays along a straight line (at this point it is overdamped: |psi| decays without
+/// oscillating, and the drawn points fit a line with r^2 > 0.999, going down the page), and
+/// the forced roll does not decay.
+#[test]
+fn fig6_log_y_shows_the_homogeneous_decay_as_a_straight_line() {
+    let (_, _, sc) = fig6_log_trajectory((1200, 800));
     check_scene(&sc, "fig6");
     let fit = |label: &str| {
         let pts = &sc.series.iter().find(|s| s.label == label).unwrap().points;
@@ -898,15 +913,6 @@ fn gallery_images_are_what_the_code_draws() {
         }
     }
     std::fs::remove_dir_all(&dir).unwrap();
-}
-
-fn decode_png(bytes: &[u8]) -> ((usize, usize), Vec<u8>) {
-    let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
-    let mut reader = decoder.read_info().unwrap();
-    let mut buf = vec![0; reader.output_buffer_size()];
-    let info = reader.next_frame(&mut buf).unwrap();
-    assert_eq!(info.color_type, png::ColorType::Rgb);
-    ((info.width as usize, info.height as usize), buf)
 }
 
 /// A chart whose verdict is the sign of a linear field, log10 max |λ| = δ − 0.3 − 0.35 ε
@@ -1149,24 +1155,8 @@ fn hatching_stays_inside_the_hatched_classes() {
 /// its one colour: a handful of distinct colours).
 #[test]
 fn png_lines_are_antialiased() {
-    use sleigh_roll::app::figure::{self, FigureOptions, Format, Kind, Panel};
-    let s = sleigh_roll::app::preset::load("fig6-linear-response").unwrap();
-    let data = figure::compute(&s, Kind::Trajectory).unwrap();
-    let opts = FigureOptions {
-        kind: Kind::Trajectory,
-        size: (600, 400),
-        title: s.title_or("fig6"),
-        log_y: true,
-        ..FigureOptions::default()
-    };
-    let sc = figure::scene(
-        &[Panel {
-            data: data.clone(),
-            title: String::new(),
-        }],
-        &opts,
-    )
-    .unwrap();
+    use sleigh_roll::app::figure::{self, Format};
+    let (data, opts, sc) = fig6_log_trajectory((600, 400));
     let p = sc.plots[0];
     let ((w, _), px) = decode_png(&figure::render(&data, &opts, Format::Png).unwrap());
     let mut colours = std::collections::BTreeSet::new();
