@@ -696,6 +696,7 @@ fn legend_parts(
     if layer.is_full() && chart.is_some_and(|c| !coexisting(c).is_empty()) {
         key(g.coexist, mk.coexist, "2+ orbits");
     }
+    // Refused or failed curves: only the note below, no key for lines that are not drawn.
     let curves_refused = matches!(&state.curves.value, Some(Err(_)));
     if overlays.contains(&Overlay::Curves) && curves_defined && !curves_refused {
         key(g.curves, mk.curves, "curves");
