@@ -188,13 +188,15 @@ fn bench_cancel_latency(c: &mut Criterion) {
     });
 }
 
-criterion_group!(
-    benches,
-    bench_mathieu_chart,
-    bench_preset_targets,
-    bench_sleigh_chart,
-    bench_floquet,
-    bench_curves,
-    bench_cancel_latency
-);
+criterion_group! {
+    name = benches;
+    // No plots: criterion's plotters backend needs system fonts (it panicked without them).
+    config = Criterion::default().without_plots();
+    targets = bench_mathieu_chart,
+        bench_preset_targets,
+        bench_sleigh_chart,
+        bench_floquet,
+        bench_curves,
+        bench_cancel_latency
+}
 criterion_main!(benches);

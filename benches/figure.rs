@@ -53,5 +53,10 @@ fn bench_default_png(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench_default_png);
+criterion_group! {
+    name = benches;
+    // No plots: criterion's plotters backend needs system fonts (it panicked without them).
+    config = Criterion::default().without_plots();
+    targets = bench_default_png
+}
 criterion_main!(benches);

@@ -25,5 +25,10 @@ fn bench_inverse(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench_inverse);
+criterion_group! {
+    name = benches;
+    // No plots: criterion's plotters backend needs system fonts (it panicked without them).
+    config = Criterion::default().without_plots();
+    targets = bench_inverse
+}
 criterion_main!(benches);
