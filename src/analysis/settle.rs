@@ -95,28 +95,44 @@ pub const AFTER_CAPSIZE_CONVERGED: f64 = 1e-4;
 /// upside down); the iterate where the map converged to [`AFTER_CAPSIZE_CONVERGED`], if it did.
 /// Past pi/2 `eq:full` still holds (the hull model does not, which is why the motion counts as
 /// capsized), so this only finds a start for the orbit set: an orbit that rolls past pi/2 and
-/// that the motion from the upright gait ends on. (The stepping is [`settle`]'s, with the other
-/// stop.)
+/// that the motion from the upright gait ends on.
 pub fn after_capsize(body: &Body, gait: Gait, start: State, steps: usize) -> Option<State> {
     let steps = steps.max(8);
-    let dt = TAU / gait.omega / steps as f64;
-    let mut forcing = full::StageForcing::new(gait.omega, dt);
-    let mut f = |i: usize, t: f64, y: &State| full::field_forced(body, gait, forcing.at(i, t), y);
     let mut y = start;
     for _ in 0..AFTER_CAPSIZE_PERIODS {
         let prev = y;
-        for n in 0..steps {
-            y = rk8_step_staged(&mut f, n as f64 * dt, &y, dt);
-            let a = y[PSI].abs();
-            if a >= std::f64::consts::PI || a.is_nan() {
-                return None;
-            }
-        }
+        y = period_while(body, gait, y, steps, |z| {
+            z[PSI].abs() < std::f64::consts::PI
+        })
+        .ok()?;
         if distance(&y, &prev, gait.omega, body.params.b) < AFTER_CAPSIZE_CONVERGED {
             return Some(y);
         }
     }
     None
+}
+
+/// One period T from `y` (t = 0 at its start) in `steps` steps of the order-8 method of
+/// [`super::orbit`], `keep` checked after every step: the state at T, or `Err` with the state
+/// at the first step `keep` refused. The stepping of [`settle`] and [`after_capsize`].
+fn period_while(
+    body: &Body,
+    gait: Gait,
+    y: State,
+    steps: usize,
+    mut keep: impl FnMut(&State) -> bool,
+) -> Result<State, State> {
+    let dt = TAU / gait.omega / steps as f64;
+    let mut forcing = full::StageForcing::new(gait.omega, dt);
+    let mut f = |i: usize, t: f64, y: &State| full::field_forced(body, gait, forcing.at(i, t), y);
+    let mut y = y;
+    for n in 0..steps {
+        y = rk8_step_staged(&mut f, n as f64 * dt, &y, dt);
+        if !keep(&y) {
+            return Err(y);
+        }
+    }
+    Ok(y)
 }
 
 /// Integrate whole periods from `start` (at t = 0) with `steps` steps per period (the order-8
@@ -130,10 +146,7 @@ pub fn settle(
     steps: usize,
 ) -> Settled {
     let steps = steps.max(8);
-    let dt = TAU / gait.omega / steps as f64;
     let b = body.params.b;
-    let mut forcing = full::StageForcing::new(gait.omega, dt);
-    let mut f = |i: usize, t: f64, y: &State| full::field_forced(body, gait, forcing.at(i, t), y);
     let mut y = start;
     let mut maxima = [0.0f64; LAST_PERIODS];
     let recent = |maxima: &[f64; LAST_PERIODS], k: usize| {
@@ -145,11 +158,16 @@ pub fn settle(
     for k in 1..=MAX_PERIODS {
         let prev = y;
         let mut peak = y[PSI].abs();
-        for n in 0..steps {
-            y = rk8_step_staged(&mut f, n as f64 * dt, &y, dt);
-            let a = y[PSI].abs();
-            if a > FRAC_PI_2 || a.is_nan() {
+        let end = period_while(body, gait, y, steps, |z| {
+            let a = z[PSI].abs();
+            peak = peak.max(a);
+            a <= FRAC_PI_2
+        });
+        y = match end {
+            Ok(z) => z,
+            Err(z) => {
                 // Passed pi/2 (or the motion blew up to non-finite values).
+                let a = z[PSI].abs();
                 let on = a
                     .is_finite()
                     .then(|| after_capsize(body, gait, prev, steps));
@@ -163,8 +181,7 @@ pub fn settle(
                     after_capsize: on.is_some(),
                 };
             }
-            peak = peak.max(a);
-        }
+        };
         maxima[(k - 1) % LAST_PERIODS] = peak;
         let on_orbit =
             |y: &State, o: &PeriodicOrbit| distance(y, &o.y0, gait.omega, b) < SAME_ORBIT;

@@ -190,21 +190,3 @@ pub fn frame_text(state: &State, width: u16, height: u16, opts: &TuiOptions) -> 
 pub fn frame_ansi(state: &State, width: u16, height: u16, opts: &TuiOptions) -> String {
     buffer_ansi(&frame_buffer(state, width, height, opts))
 }
-
-/// `render_frame` with an explicit engine.
-pub fn render_with(
-    engine: &dyn Engine,
-    scenario: &Scenario,
-    preset_name: &str,
-    width: u16,
-    height: u16,
-    cursor: Option<(f64, f64)>,
-    opts: &TuiOptions,
-) -> anyhow::Result<String> {
-    let s = settled_state(engine, scenario, preset_name, width, height, cursor)?;
-    Ok(if opts.color.on() {
-        frame_ansi(&s, width, height, opts)
-    } else {
-        frame_text(&s, width, height, opts)
-    })
-}
