@@ -8,25 +8,9 @@ use sleigh_roll::analysis::floquet::{self, ChartStability, Class};
 use sleigh_roll::analysis::hill::HillEquation;
 use sleigh_roll::analysis::integrate::{self, CHART_MAX_STEPS, Coefficients};
 
-fn grid(
-    base: HillEquation,
-    d: (f64, f64),
-    e: (f64, f64),
-    nd: usize,
-    ne: usize,
-) -> Vec<HillEquation> {
-    let mut v = Vec::with_capacity(nd * ne);
-    for j in 0..ne {
-        for i in 0..nd {
-            v.push(HillEquation {
-                delta: d.0 + (d.1 - d.0) * i as f64 / (nd - 1) as f64,
-                epsilon: e.0 + (e.1 - e.0) * j as f64 / (ne - 1) as f64,
-                ..base
-            });
-        }
-    }
-    v
-}
+#[path = "support/hill_grid.rs"]
+mod hill_grid;
+use hill_grid::grid;
 
 fn verdicts(eqs: &[HillEquation]) -> Vec<ChartStability> {
     let mut out = vec![

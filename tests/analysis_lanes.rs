@@ -11,26 +11,9 @@ use sleigh_roll::analysis::source::{EquationSource, SleighSource};
 use sleigh_roll::model::body::{Body, BodyParams};
 use std::sync::atomic::AtomicBool;
 
-/// Equations on an nd x ne grid of (delta, epsilon) with the damping of `base`.
-fn grid(
-    base: HillEquation,
-    d: (f64, f64),
-    e: (f64, f64),
-    nd: usize,
-    ne: usize,
-) -> Vec<HillEquation> {
-    let mut v = Vec::new();
-    for j in 0..ne {
-        for i in 0..nd {
-            v.push(HillEquation {
-                delta: d.0 + (d.1 - d.0) * i as f64 / (nd - 1) as f64,
-                epsilon: e.0 + (e.1 - e.0) * j as f64 / (ne - 1) as f64,
-                ..base
-            });
-        }
-    }
-    v
-}
+#[path = "support/hill_grid.rs"]
+mod hill_grid;
+use hill_grid::grid;
 
 /// Damping cases: undamped, mean, periodic (with phase), strong, negative, tiny, large.
 fn cases() -> Vec<Vec<HillEquation>> {
