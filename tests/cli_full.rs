@@ -368,10 +368,54 @@ fn floquet_model_full_failures_are_readable() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("no periodic orbit of eq:full"), "{err}");
     assert!(!err.contains("inf") && !err.contains("NaN"), "{err}");
+    // It says where the continuation stopped.
+    assert!(err.contains("(a fold)"), "{err}");
     assert!(o.stdout.is_empty());
     // --amplitude without --omega: a usage error.
     let o = run(&["floquet", "--model", "full", "--amplitude", "0.1"]);
     assert_eq!(o.status.code(), Some(2));
+}
+
+/// Where there is no upright branch the JSON says where its continuation stopped: at
+/// (-0.25, 0.2222) (default body) it spends its budget of periods at s = 0.93 (the branch
+/// rolls past 90 degrees and bends so strongly that the steps stay short), at (-0.25, 0.3333)
+/// its step falls below the least step at s = 0.55; the other orbits found are still listed.
+#[test]
+fn floquet_model_full_says_where_the_branch_ends() {
+    for (e, stop, reached) in [
+        ("0.2222222222222222", "budget", 0.931640625),
+        ("0.3333333333333333", "fold", 0.546875),
+    ] {
+        let o = run(&[
+            "floquet",
+            "--model",
+            "full",
+            "--delta=-0.25",
+            "--epsilon",
+            e,
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        assert!(v["orbit"].is_null(), "{v}");
+        assert_eq!(v["class"], "no-orbit");
+        assert_eq!(v["agreement"], "capsizes");
+        assert_eq!(v["no_branch"]["stop"], stop, "{}", v["no_branch"]);
+        let s = number(&v["no_branch"]["reached"]);
+        assert!((s - reached).abs() < 1e-12, "{s}");
+        assert!(!v["orbits"].as_array().unwrap().is_empty());
+    }
+    // Where there is a branch, no `no_branch`.
+    let o = run(&[
+        "floquet",
+        "--model",
+        "full",
+        "--delta",
+        "0.7",
+        "--epsilon",
+        "0.02",
+    ]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v.get("no_branch").is_none(), "{v}");
 }
 
 const FULL_HEADER: &str = "delta,epsilon,max_abs,class,full_class,full_max_abs,orbits,roll_max_abs_psi,settled_class,agreement";

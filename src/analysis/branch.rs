@@ -31,7 +31,12 @@
 //!
 //! Where the continuation cannot pass some s < 1 (a fold: a multiplier through +1, a
 //! saddle-node of the branch) there is no upright branch at this gait (the motion continued
-//! from small forcing jumps elsewhere): an error, reported as no orbit. The orbit reached at
+//! from small forcing jumps elsewhere): an error, reported as no orbit, that says where the
+//! continuation stopped ([`orbit::Stop`]): its step fell below [`MIN_STEP`] (`fold`), I - Phi
+//! became singular (`singular`), or it spent its budget of
+//! [`orbit::MAX_PERIODS_INTEGRATED`] periods first (`budget`: the branch bends so strongly
+//! that the steps stay short; whether it would pass s = 1 with more work is not known, so
+//! such a point has no verdict of its own, not a proven fold). The orbit reached at
 //! s = 1 is refined by [`orbit::solve`] (steps along it, a-posteriori step doubling) from the
 //! continuation's end, and accepted only within 1e-3 (nondimensional) of it.
 //!
@@ -39,7 +44,7 @@
 //! any shard, and the explorer.
 
 use super::orbit::distance;
-use super::orbit::{self, OrbitError, OrbitOptions, PeriodicOrbit};
+use super::orbit::{self, OrbitError, OrbitOptions, PeriodicOrbit, Stop};
 use crate::model::body::Body;
 use crate::model::full::{self, State};
 use crate::model::limit_cycle::Gait;
@@ -147,15 +152,16 @@ pub fn continue_branch_with(
         amplitude: s * gait.amplitude,
         omega,
     };
-    let fail = |s: f64, residual: f64| OrbitError::NoConvergence {
+    let fail = |s: f64, residual: f64, stop: Stop| OrbitError::NoConvergence {
         amplitude: gait.amplitude,
         omega,
         reached: s * gait.amplitude,
         residual,
+        stop,
     };
     let mut s = 0.0;
     let mut y: State = [0.0; 4];
-    let mut dyda = tangent_at_rest(body, omega).ok_or(fail(0.0, f64::INFINITY))?;
+    let mut dyda = tangent_at_rest(body, omega).ok_or(fail(0.0, f64::INFINITY, Stop::Singular))?;
     let mut last_v = None;
     let mut ds: f64 = steps_in_s.first_step;
     let mut budget = orbit::MAX_PERIODS_INTEGRATED;
@@ -183,7 +189,7 @@ pub fn continue_branch_with(
             match tangent(&run.at.v) {
                 Some(t) => dyda = t,
                 None if s >= 1.0 => {}
-                None => return Err(fail(s, run.at.r)),
+                None => return Err(fail(s, run.at.r, Stop::Singular)),
             }
             ds = (2.0 * ds).min(steps_in_s.max_step);
         } else {
@@ -193,8 +199,11 @@ pub fn continue_branch_with(
             // Halve the step actually tried (a step cut at s = 1 is shorter than ds; halving
             // ds alone could retry the same corrector).
             ds = 0.5 * (next - s);
-            if ds < MIN_STEP || budget == 0 {
-                return Err(fail(s, best_r));
+            if budget == 0 {
+                return Err(fail(s, best_r, Stop::Budget));
+            }
+            if ds < MIN_STEP {
+                return Err(fail(s, best_r, Stop::Fold));
             }
         }
     }
@@ -212,7 +221,7 @@ pub fn continue_branch_with(
     )?;
     let moved = distance(&refined.y0, &y, omega, b);
     if moved > 1e-3 {
-        return Err(fail(1.0, refined.residual));
+        return Err(fail(1.0, refined.residual, Stop::Refinement));
     }
     Ok(Branch {
         orbit: PeriodicOrbit {

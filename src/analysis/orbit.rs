@@ -142,8 +142,9 @@ pub enum OrbitError {
     },
     /// Newton shooting (with continuation in A) did not converge.
     #[error(
-        "no periodic orbit of eq:full found at A = {amplitude}, Omega = {omega} (continuation reached A = {reached}, {})",
-        describe_residual(*residual)
+        "no periodic orbit of eq:full found at A = {amplitude}, Omega = {omega} (continuation reached A = {reached}, {}; {})",
+        describe_residual(*residual),
+        stop.describe()
     )]
     NoConvergence {
         /// Torque amplitude A, N m.
@@ -154,7 +155,51 @@ pub enum OrbitError {
         reached: f64,
         /// Best residual at the target A.
         residual: f64,
+        /// Where the search stopped.
+        stop: Stop,
     },
+}
+
+/// Where a search for an orbit stopped without one ([`OrbitError::NoConvergence`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stop {
+    /// Newton shooting from a start did not converge.
+    Newton,
+    /// The continuation in A spent its budget of [`MAX_PERIODS_INTEGRATED`] periods before
+    /// reaching the gait's A (the branch bends so strongly that the steps stay short; whether
+    /// it folds further on is not known).
+    Budget,
+    /// The continuation's step fell below its least step before the gait's A (a fold: the
+    /// branch turns back, or its orbits leave the corrector's reach).
+    Fold,
+    /// I - Phi is singular on the branch before the gait's A (a multiplier at +1: a fold).
+    Singular,
+    /// The orbit the continuation reached moved on refinement (not the same orbit).
+    Refinement,
+}
+
+impl Stop {
+    /// The JSON spelling.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Stop::Newton => "newton",
+            Stop::Budget => "budget",
+            Stop::Fold => "fold",
+            Stop::Singular => "singular",
+            Stop::Refinement => "refinement",
+        }
+    }
+
+    /// In words, for messages.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Stop::Newton => "Newton shooting did not converge",
+            Stop::Budget => "the continuation spent its budget of periods",
+            Stop::Fold => "the continuation's step fell below its least step (a fold)",
+            Stop::Singular => "I - Phi became singular (a multiplier at +1: a fold)",
+            Stop::Refinement => "the orbit moved on refinement",
+        }
+    }
 }
 
 /// The best residual in words (never `inf` or `NaN` in a message).
@@ -603,6 +648,7 @@ fn newton_orbit_seeded(
         omega: gait.omega,
         reached: 0.0,
         residual: run.at.r,
+        stop: Stop::Newton,
     })
 }
 
@@ -690,6 +736,7 @@ pub(crate) fn solve_seeded(
         omega: gait.omega,
         reached: 0.0,
         residual: f64::INFINITY,
+        stop: Stop::Newton,
     })
 }
 

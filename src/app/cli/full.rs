@@ -4,7 +4,7 @@
 
 use super::json::{ComplexJson, print_json};
 use crate::analysis::full_floquet::{FullOptions, analyse};
-use crate::analysis::orbit::PeriodicOrbit;
+use crate::analysis::orbit::{OrbitError, PeriodicOrbit};
 use crate::analysis::orbit_set::FoundOrbit;
 use crate::analysis::source::PointEquation;
 use crate::app::scenario::Scenario;
@@ -106,6 +106,43 @@ struct FullJson {
     reduced: ReducedJson,
     agreement: &'static str,
     orbits: Vec<SetOrbitJson>,
+    /// Why there is no upright branch (only where `orbit` is null).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    no_branch: Option<NoBranchJson>,
+}
+
+/// Where the continuation of the upright branch stopped.
+#[derive(Serialize)]
+struct NoBranchJson {
+    /// The fraction s of the gait's torque amplitude the continuation reached.
+    reached: Option<f64>,
+    /// `budget`, `fold`, `singular`, `refinement` or `newton` ([`crate::analysis::orbit::Stop`]).
+    stop: &'static str,
+    /// The best residual at the gait's amplitude (SI units; null where none was finite).
+    residual: Option<f64>,
+}
+
+impl NoBranchJson {
+    fn of(e: &OrbitError) -> Option<Self> {
+        match e {
+            OrbitError::NoConvergence {
+                amplitude,
+                reached,
+                residual,
+                stop,
+                ..
+            } => Some(Self {
+                reached: num(if *amplitude > 0.0 {
+                    reached / amplitude
+                } else {
+                    0.0
+                }),
+                stop: stop.as_str(),
+                residual: num(*residual),
+            }),
+            OrbitError::Input { .. } => None,
+        }
+    }
 }
 
 /// Analyse the physical point `p` with the full model and print the JSON. A failed request
@@ -124,10 +161,10 @@ pub fn floquet(s: &Scenario, p: &PointEquation) -> Result<()> {
         bail!("--model full needs a physical point");
     };
     let set = a.orbits.unwrap_or_default();
-    let branch = match a.orbit {
-        Ok(o) => Some(o),
+    let (branch, no_branch) = match a.orbit {
+        Ok(o) => (Some(o), None),
         Err(e) if set.is_empty() => return Err(e.into()),
-        Err(_) => None,
+        Err(e) => (None, NoBranchJson::of(&e)),
     };
     let settled = a.settled.expect("settling was requested");
     print_json(&FullJson {
@@ -150,5 +187,6 @@ pub fn floquet(s: &Scenario, p: &PointEquation) -> Result<()> {
         },
         agreement: a.agreement.map(|g| g.as_str()).unwrap_or(""),
         orbits: set.orbits.iter().map(SetOrbitJson::of).collect(),
+        no_branch,
     })
 }
