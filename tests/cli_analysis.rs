@@ -228,6 +228,35 @@ fn closed_stdout_ends_quietly() {
     );
 }
 
+/// The same for the JSON commands (serde_json wraps the write's error): stdout closed before
+/// `floquet --model full` (a tenth of a second of work) writes its JSON.
+#[test]
+fn closed_stdout_ends_json_output_quietly() {
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_sleigh-roll"))
+        .args([
+            "floquet",
+            "--model",
+            "full",
+            "--delta",
+            "0.7",
+            "--epsilon",
+            "0.02",
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
 #[test]
 fn render_prints_exactly_h_lines_of_w_columns() {
     let o = run(&[
