@@ -5,10 +5,14 @@
 //! epsilon [0, 1], default body) on 20 x 10, 100 x 50 and 200 x 100 grids. Targets (issue):
 //! 100 x 50 <= 1 s and 200 x 100 <= 3 s on 2 cores. Filter by name to run one, e.g.
 //! `cargo bench --bench full -- chart_20x10`.
+//! The cost of one period: `variational_period` (state, Phi and d y / d A) and `plain_period`
+//! (the state alone, as settling and the halved Newton steps integrate it) on the upright orbit
+//! at (delta, epsilon) = (0.67, 0.25), at the orbit's own step count.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use sleigh_roll::analysis::chart::{ChartSpec, Layers, sweep};
 use sleigh_roll::analysis::full_floquet::{FullOptions, analyse};
+use sleigh_roll::analysis::orbit::{period_map, variational};
 use sleigh_roll::analysis::source::{EquationSource, SleighSource};
 use sleigh_roll::model::body::{Body, BodyParams};
 use std::hint::black_box;
@@ -30,6 +34,25 @@ fn bench_full_point(c: &mut Criterion) {
         });
     }
     g.finish();
+}
+
+fn bench_full_period(c: &mut Criterion) {
+    let body = Body::new(BodyParams::default()).unwrap();
+    let source = EquationSource::Sleigh(SleighSource { body, xi_bar: None });
+    let p = source.at(0.67, 0.25).unwrap();
+    let a = analyse(&body, &p, &FullOptions::default()).unwrap();
+    let o = a.orbit.unwrap();
+    let body = body.with_c_psi(p.physical.as_ref().unwrap().c_psi);
+    let (gait, y0, steps) = (o.gait, o.y0, o.steps_per_period);
+    let mut g = c.benchmark_group("full");
+    g.bench_function("variational_period", |b| {
+        b.iter(|| variational(&body, gait, 0.0, black_box(&y0), steps))
+    });
+    g.bench_function("plain_period", |b| {
+        b.iter(|| period_map(&body, gait, 0.0, black_box(&y0), steps))
+    });
+    g.finish();
+    eprintln!("full/*_period: {steps} steps per period, y0 = {y0:?}");
 }
 
 fn bench_full_chart(c: &mut Criterion) {
@@ -62,6 +85,6 @@ criterion_group! {
     name = benches;
     // No HTML plots: criterion's plotters backend panics where no system font is found.
     config = Criterion::default().without_plots();
-    targets = bench_full_point, bench_full_chart
+    targets = bench_full_point, bench_full_period, bench_full_chart
 }
 criterion_main!(benches);

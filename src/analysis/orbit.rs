@@ -19,10 +19,10 @@ use super::floquet::{Class, Complex};
 use super::hill::HillEquation;
 use super::response;
 use crate::model::body::Body;
-use crate::model::full::StageForcing;
 use crate::model::full::{self, PSI, PSI_DOT, State, U};
+use crate::model::full::{Field, StageForcing};
 use crate::model::limit_cycle::{Gait, LimitCycle};
-use crate::numerics::rk8::{rk8_step, rk8_step_staged};
+use crate::numerics::rk8::{Stages, rk8_step, rk8_step_with};
 use crate::numerics::roots::brent;
 use nalgebra::{Matrix4, Vector4};
 use std::f64::consts::TAU;
@@ -222,14 +222,58 @@ pub fn period_map(body: &Body, gait: Gait, t0: f64, y0: &State, steps: usize) ->
 
 /// `n` steps of the state from t = t0, with `steps` steps per period.
 pub fn advance(body: &Body, gait: Gait, t0: f64, y0: &State, n: usize, steps: usize) -> State {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2() {
+        // SAFETY: the CPU has AVX2 (checked just above), the only feature the function enables.
+        return unsafe { advance_avx2(body, gait, t0, y0, n, steps) };
+    }
+    advance_generic(body, gait, t0, y0, n, steps)
+}
+
+/// [`advance`] compiled for AVX2 (no FMA: the same arithmetic, to the last bit, as the
+/// generic code; the compiler only has the wider registers for it).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn advance_avx2(body: &Body, gait: Gait, t0: f64, y0: &State, n: usize, steps: usize) -> State {
+    advance_generic(body, gait, t0, y0, n, steps)
+}
+
+#[cfg(target_arch = "x86_64")]
+fn has_avx2() -> bool {
+    std::arch::is_x86_feature_detected!("avx2")
+}
+
+#[inline(always)]
+fn advance_generic(body: &Body, gait: Gait, t0: f64, y0: &State, n: usize, steps: usize) -> State {
     let dt = TAU / gait.omega / steps as f64;
-    let mut forcing = StageForcing::new(gait.omega, dt);
-    let mut f = |i: usize, t: f64, y: &State| full::field_forced(body, gait, forcing.at(i, t), y);
+    let mut f = StateStages::new(body, gait, dt);
     let mut y = *y0;
     for k in 0..n {
-        y = rk8_step_staged(&mut f, t0 + k as f64 * dt, &y, dt);
+        y = rk8_step_with(&mut f, t0 + k as f64 * dt, &y, dt);
     }
     y
+}
+
+/// The stages of `eq:full` for the state alone, with the torque phase of [`StageForcing`].
+struct StateStages {
+    field: Field,
+    forcing: StageForcing,
+}
+
+impl StateStages {
+    fn new(body: &Body, gait: Gait, dt: f64) -> Self {
+        Self {
+            field: Field::new(body, gait),
+            forcing: StageForcing::new(gait.omega, dt),
+        }
+    }
+}
+
+impl Stages<4> for StateStages {
+    #[inline(always)]
+    fn eval(&mut self, stage: usize, t: f64, z: &State, k: &mut State) {
+        *k = self.field.eval(self.forcing.at(stage, t), z);
+    }
 }
 
 /// The mirror image of the orbit through `y0`: `eq:full` is invariant under
@@ -249,14 +293,12 @@ pub fn mirror(body: &Body, gait: Gait, y0: &State, steps: usize) -> State {
 /// differ by less than the sampling error).
 pub fn max_abs_psi(body: &Body, gait: Gait, y0: &State, steps: usize) -> f64 {
     let dt = TAU / gait.omega / steps as f64;
-    let mut forcing = StageForcing::new(gait.omega, dt);
-    let mut staged =
-        |i: usize, t: f64, y: &State| full::field_forced(body, gait, forcing.at(i, t), y);
+    let mut staged = StateStages::new(body, gait, dt);
     let mut ys = Vec::with_capacity(steps + 1);
     let mut y = *y0;
     ys.push(y);
     for k in 0..steps {
-        y = rk8_step_staged(&mut staged, k as f64 * dt, &y, dt);
+        y = rk8_step_with(&mut staged, k as f64 * dt, &y, dt);
         ys.push(y);
     }
     let mut f = |t: f64, y: &State| full::field(body, gait, t, y);
@@ -316,33 +358,27 @@ const AUG: usize = 26;
 /// Phi(t0) = I, with the same stages; also int tr J dt, the mean of u, max |psi| at the steps
 /// and d y(T) / d A.
 pub fn variational(body: &Body, gait: Gait, t0: f64, y0: &State, steps: usize) -> Variational {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2() {
+        // SAFETY: the CPU has AVX2 (checked just above), the only feature the function enables.
+        return unsafe { variational_avx2(body, gait, t0, y0, steps) };
+    }
+    variational_generic(body, gait, t0, y0, steps)
+}
+
+/// [`variational`] compiled for AVX2 (no FMA: the same arithmetic, to the last bit, as the
+/// generic code).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn variational_avx2(body: &Body, gait: Gait, t0: f64, y0: &State, steps: usize) -> Variational {
+    variational_generic(body, gait, t0, y0, steps)
+}
+
+#[inline(always)]
+fn variational_generic(body: &Body, gait: Gait, t0: f64, y0: &State, steps: usize) -> Variational {
     let period = TAU / gait.omega;
     let dt = period / steps as f64;
-    let mut forcing = StageForcing::new(gait.omega, dt);
-    let mut f = |i: usize, t: f64, z: &[f64; AUG]| {
-        let y = [z[0], z[1], z[2], z[3]];
-        let (fy, j, da) =
-            full::field_jacobian_and_amplitude_forced(body, gait, forcing.at(i, t), &y);
-        let mut out = [0.0; AUG];
-        out[..4].copy_from_slice(&fy);
-        // Phi' = J Phi; the last row of J is e_psidot (psi' = psidot), so the last row of
-        // Phi' is the psidot row of Phi.
-        for r in 0..3 {
-            for c in 0..4 {
-                out[4 + 4 * r + c] = (0..4).map(|k| j[r][k] * z[4 + 4 * k + c]).sum();
-            }
-        }
-        for c in 0..4 {
-            out[4 + 4 * PSI + c] = z[4 + 4 * PSI_DOT + c];
-        }
-        out[20] = j[0][0] + j[1][1] + j[2][2] + j[3][3];
-        out[21] = y[U];
-        // (d y / d A)' = J (d y / d A) + d f / d A.
-        for r in 0..4 {
-            out[22 + r] = da[r] + (0..4).map(|k| j[r][k] * z[22 + k]).sum::<f64>();
-        }
-        out
-    };
+    let mut f = VariationalStages(StateStages::new(body, gait, dt));
     let mut z = [0.0; AUG];
     z[..4].copy_from_slice(y0);
     for i in 0..4 {
@@ -351,7 +387,7 @@ pub fn variational(body: &Body, gait: Gait, t0: f64, y0: &State, steps: usize) -
     let mut psi = Vec::with_capacity(steps + 1);
     psi.push(z[PSI]);
     for n in 0..steps {
-        z = rk8_step_staged(&mut f, t0 + n as f64 * dt, &z, dt);
+        z = rk8_step_with(&mut f, t0 + n as f64 * dt, &z, dt);
         psi.push(z[PSI]);
     }
     let mut monodromy = [[0.0; 4]; 4];
@@ -365,6 +401,36 @@ pub fn variational(body: &Body, gait: Gait, t0: f64, y0: &State, steps: usize) -
         mean_u: z[21] / period,
         max_abs_psi: max_abs_periodic(&psi),
         d_amplitude: [z[22], z[23], z[24], z[25]],
+    }
+}
+
+/// The stages of the augmented state of [`variational`].
+struct VariationalStages(StateStages);
+
+impl Stages<AUG> for VariationalStages {
+    #[inline(always)]
+    fn eval(&mut self, stage: usize, t: f64, z: &[f64; AUG], out: &mut [f64; AUG]) {
+        let StateStages { field, forcing } = &mut self.0;
+        let y = [z[0], z[1], z[2], z[3]];
+        let (fy, j, da) = field.eval_jacobian(forcing.at(stage, t), &y);
+        out[..4].copy_from_slice(&fy);
+        let phi = |k: usize| [z[4 + 4 * k], z[5 + 4 * k], z[6 + 4 * k], z[7 + 4 * k]];
+        let p = [phi(0), phi(1), phi(2), phi(3)];
+        let dy_da = [z[22], z[23], z[24], z[25]];
+        // Phi' = J Phi and (d y / d A)' = J (d y / d A) + d f / d A on the first three rows; the
+        // last row of J is e_psidot (psi' = psidot), so the last rows are the psidot rows.
+        for (r, jr) in j.iter().enumerate() {
+            for c in 0..4 {
+                out[4 + 4 * r + c] =
+                    jr[0] * p[0][c] + jr[1] * p[1][c] + jr[2] * p[2][c] + jr[3] * p[3][c];
+            }
+            out[22 + r] =
+                da[r] + (jr[0] * dy_da[0] + jr[1] * dy_da[1] + jr[2] * dy_da[2] + jr[3] * dy_da[3]);
+        }
+        out[4 + 4 * PSI..8 + 4 * PSI].copy_from_slice(&p[PSI_DOT]);
+        out[22 + PSI] = dy_da[PSI_DOT];
+        out[20] = j[0][0] + j[1][1] + j[2][2];
+        out[21] = y[U];
     }
 }
 

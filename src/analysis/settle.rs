@@ -123,8 +123,9 @@ fn period_while(
     mut keep: impl FnMut(&State) -> bool,
 ) -> Result<State, State> {
     let dt = TAU / gait.omega / steps as f64;
+    let field = full::Field::new(body, gait);
     let mut forcing = full::StageForcing::new(gait.omega, dt);
-    let mut f = |i: usize, t: f64, y: &State| full::field_forced(body, gait, forcing.at(i, t), y);
+    let mut f = |i: usize, t: f64, y: &State| field.eval(forcing.at(i, t), y);
     let mut y = y;
     for n in 0..steps {
         y = rk8_step_staged(&mut f, n as f64 * dt, &y, dt);

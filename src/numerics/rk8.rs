@@ -117,25 +117,56 @@ pub fn rk8_step_staged<const N: usize, F: FnMut(usize, f64, &[f64; N]) -> [f64; 
     y: &[f64; N],
     dt: f64,
 ) -> [f64; N] {
+    rk8_step_with(&mut Closure(f), t, y, dt)
+}
+
+/// A field evaluated stage by stage: `eval(i, t + c_i dt, z_i, k_i)` writes f(t + c_i dt, z_i)
+/// into `k_i`, for the stages i = 0..[`STAGES`] of a step in order.
+pub trait Stages<const N: usize> {
+    /// The field at stage `stage`, time `t`, state `z`, into `k`.
+    fn eval(&mut self, stage: usize, t: f64, z: &[f64; N], k: &mut [f64; N]);
+}
+
+struct Closure<'a, F>(&'a mut F);
+
+impl<const N: usize, F: FnMut(usize, f64, &[f64; N]) -> [f64; N]> Stages<N> for Closure<'_, F> {
+    #[inline(always)]
+    fn eval(&mut self, stage: usize, t: f64, z: &[f64; N], k: &mut [f64; N]) {
+        *k = (self.0)(stage, t, z);
+    }
+}
+
+/// One step of size `dt` from (t, y) with the field `s`. Its one call site of the field (the
+/// stage loop) lets the compiler inline a large field, such as the variational equations,
+/// into the step; the sums are formed in the same order as the tableau's (z_i = y + sum over
+/// j of (dt a_ij) k_j, j ascending, zero coefficients skipped).
+#[inline(always)]
+pub fn rk8_step_with<const N: usize, S: Stages<N>>(
+    s: &mut S,
+    t: f64,
+    y: &[f64; N],
+    dt: f64,
+) -> [f64; N] {
     let mut k = [[0.0; N]; STAGES];
-    k[0] = f(0, t, y);
-    for i in 1..STAGES {
+    for i in 0..STAGES {
+        let (done, rest) = k.split_at_mut(i);
         let mut z = *y;
-        for (j, kj) in k.iter().enumerate().take(i) {
-            let a = A[i][j];
-            if a != 0.0 {
+        for (a, kj) in A[i].iter().zip(done.iter()) {
+            if *a != 0.0 {
+                let c = dt * a;
                 for (zn, kn) in z.iter_mut().zip(kj) {
-                    *zn += dt * a * kn;
+                    *zn += c * kn;
                 }
             }
         }
-        k[i] = f(i, t + C[i] * dt, &z);
+        s.eval(i, t + C[i] * dt, &z, &mut rest[0]);
     }
     let mut out = *y;
     for (b, ki) in B.iter().zip(&k) {
         if *b != 0.0 {
+            let c = dt * b;
             for (o, kn) in out.iter_mut().zip(ki) {
-                *o += dt * b * kn;
+                *o += c * kn;
             }
         }
     }
