@@ -22,7 +22,7 @@ use crate::model::body::Body;
 use crate::model::full::{self, PSI, PSI_DOT, State, U};
 use crate::model::full::{Field, StageForcing};
 use crate::model::limit_cycle::{Gait, LimitCycle};
-use crate::numerics::rk8::{Stages, rk8_step, rk8_step_with};
+use crate::numerics::rk8::{STAGES, Stages, rk8_step, rk8_step_with};
 use crate::numerics::roots::brent;
 use nalgebra::{Matrix4, Vector4};
 use std::f64::consts::TAU;
@@ -247,9 +247,10 @@ fn has_avx2() -> bool {
 fn advance_generic(body: &Body, gait: Gait, t0: f64, y0: &State, n: usize, steps: usize) -> State {
     let dt = TAU / gait.omega / steps as f64;
     let mut f = StateStages::new(body, gait, dt);
+    let mut scratch = [[0.0; 4]; STAGES];
     let mut y = *y0;
     for k in 0..n {
-        y = rk8_step_with(&mut f, t0 + k as f64 * dt, &y, dt);
+        y = rk8_step_with(&mut f, t0 + k as f64 * dt, &y, dt, &mut scratch);
     }
     y
 }
@@ -294,11 +295,12 @@ pub fn mirror(body: &Body, gait: Gait, y0: &State, steps: usize) -> State {
 pub fn max_abs_psi(body: &Body, gait: Gait, y0: &State, steps: usize) -> f64 {
     let dt = TAU / gait.omega / steps as f64;
     let mut staged = StateStages::new(body, gait, dt);
+    let mut scratch = [[0.0; 4]; STAGES];
     let mut ys = Vec::with_capacity(steps + 1);
     let mut y = *y0;
     ys.push(y);
     for k in 0..steps {
-        y = rk8_step_with(&mut staged, k as f64 * dt, &y, dt);
+        y = rk8_step_with(&mut staged, k as f64 * dt, &y, dt, &mut scratch);
         ys.push(y);
     }
     let mut f = |t: f64, y: &State| full::field(body, gait, t, y);
@@ -384,10 +386,11 @@ fn variational_generic(body: &Body, gait: Gait, t0: f64, y0: &State, steps: usiz
     for i in 0..4 {
         z[4 + 5 * i] = 1.0;
     }
+    let mut scratch = [[0.0; AUG]; STAGES];
     let mut psi = Vec::with_capacity(steps + 1);
     psi.push(z[PSI]);
     for n in 0..steps {
-        z = rk8_step_with(&mut f, t0 + n as f64 * dt, &z, dt);
+        z = rk8_step_with(&mut f, t0 + n as f64 * dt, &z, dt, &mut scratch);
         psi.push(z[PSI]);
     }
     let mut monodromy = [[0.0; 4]; 4];

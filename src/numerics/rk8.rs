@@ -117,7 +117,7 @@ pub fn rk8_step_staged<const N: usize, F: FnMut(usize, f64, &[f64; N]) -> [f64; 
     y: &[f64; N],
     dt: f64,
 ) -> [f64; N] {
-    rk8_step_with(&mut Closure(f), t, y, dt)
+    rk8_step_with(&mut Closure(f), t, y, dt, &mut [[0.0; N]; STAGES])
 }
 
 /// A field evaluated stage by stage: `eval(i, t + c_i dt, z_i, k_i)` writes f(t + c_i dt, z_i)
@@ -136,18 +136,20 @@ impl<const N: usize, F: FnMut(usize, f64, &[f64; N]) -> [f64; N]> Stages<N> for 
     }
 }
 
-/// One step of size `dt` from (t, y) with the field `s`. Its one call site of the field (the
-/// stage loop) lets the compiler inline a large field, such as the variational equations,
-/// into the step; the sums are formed in the same order as the tableau's (z_i = y + sum over
-/// j of (dt a_ij) k_j, j ascending, zero coefficients skipped).
+/// One step of size `dt` from (t, y) with the field `s`, the stage values k_i kept in `k`
+/// (scratch: every k_i is written before it is read, so a loop passes the same array to every
+/// step instead of clearing one per step). Its one call site of the field (the stage loop)
+/// lets the compiler inline a large field, such as the variational equations, into the step;
+/// the sums are formed in the same order as the tableau's (z_i = y + sum over j of
+/// (dt a_ij) k_j, j ascending, zero coefficients skipped).
 #[inline(always)]
 pub fn rk8_step_with<const N: usize, S: Stages<N>>(
     s: &mut S,
     t: f64,
     y: &[f64; N],
     dt: f64,
+    k: &mut [[f64; N]; STAGES],
 ) -> [f64; N] {
-    let mut k = [[0.0; N]; STAGES];
     for i in 0..STAGES {
         let (done, rest) = k.split_at_mut(i);
         let mut z = *y;
@@ -162,7 +164,7 @@ pub fn rk8_step_with<const N: usize, S: Stages<N>>(
         s.eval(i, t + C[i] * dt, &z, &mut rest[0]);
     }
     let mut out = *y;
-    for (b, ki) in B.iter().zip(&k) {
+    for (b, ki) in B.iter().zip(k.iter()) {
         if *b != 0.0 {
             let c = dt * b;
             for (o, kn) in out.iter_mut().zip(ki) {
