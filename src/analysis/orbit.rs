@@ -881,3 +881,46 @@ pub(crate) fn finish(
         multipliers,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::body::BodyParams;
+
+    /// The AVX2 build of the periods (used where the CPU has it) and the generic one give the
+    /// same bits: no fused multiply-add, the same operations in the same order. Upright and
+    /// tumbling starts (psi up to 20 rad).
+    #[test]
+    fn avx2_and_generic_periods_agree_bit_for_bit() {
+        let body = Body::new(BodyParams::default()).unwrap();
+        let gait = Gait {
+            amplitude: 0.587957013586342,
+            omega: 0.7381217946913252,
+        };
+        let starts = [
+            [0.16885, -0.06759, -0.64139, 0.70765],
+            [0.2, 0.3, 5.0, 20.0],
+            [0.1, -0.05, 1.0, -3.0],
+        ];
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        for y0 in &starts {
+            let a = variational(&body, gait, 0.0, y0, 168);
+            let b = variational_generic(&body, gait, 0.0, y0, 168);
+            assert_eq!(bits(&a.end), bits(&b.end));
+            assert_eq!(
+                bits(a.monodromy.as_flattened()),
+                bits(b.monodromy.as_flattened())
+            );
+            assert_eq!(bits(&a.d_amplitude), bits(&b.d_amplitude));
+            assert_eq!(
+                bits(&[a.trace_integral, a.mean_u, a.max_abs_psi]),
+                bits(&[b.trace_integral, b.mean_u, b.max_abs_psi])
+            );
+            let p = advance(&body, gait, 0.0, y0, 100, 168);
+            let q = advance_generic(&body, gait, 0.0, y0, 100, 168);
+            assert_eq!(bits(&p), bits(&q));
+            // The state part of the augmented step is the state's step.
+            assert_eq!(bits(&a.end), bits(&period_map(&body, gait, 0.0, y0, 168)));
+        }
+    }
+}
