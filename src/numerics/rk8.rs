@@ -109,7 +109,8 @@ pub fn rk8_step<const N: usize, F: FnMut(f64, &[f64; N]) -> [f64; N]>(
 }
 
 /// [`rk8_step`] with the stage index i passed to the field, `f(i, t + c_i dt, z_i)`, stages in
-/// order 0..[`STAGES`] (so a field can reuse per-step work done at stage 0).
+/// order 0..[`STAGES`] (so a field can reuse per-step work done at stage 0). The closure is
+/// inlined at each of the 12 stages of [`rk8_step_with`]: keep it small.
 #[inline(always)]
 pub fn rk8_step_staged<const N: usize, F: FnMut(usize, f64, &[f64; N]) -> [f64; N]>(
     f: &mut F,
@@ -117,25 +118,64 @@ pub fn rk8_step_staged<const N: usize, F: FnMut(usize, f64, &[f64; N]) -> [f64; 
     y: &[f64; N],
     dt: f64,
 ) -> [f64; N] {
-    let mut k = [[0.0; N]; STAGES];
-    k[0] = f(0, t, y);
-    for i in 1..STAGES {
-        let mut z = *y;
-        for (j, kj) in k.iter().enumerate().take(i) {
-            let a = A[i][j];
-            if a != 0.0 {
-                for (zn, kn) in z.iter_mut().zip(kj) {
-                    *zn += dt * a * kn;
+    rk8_step_with(&mut Closure(f), t, y, dt, &mut [[0.0; N]; STAGES])
+}
+
+/// A field evaluated stage by stage: `eval(i, t + c_i dt, z_i, k_i)` writes f(t + c_i dt, z_i)
+/// into `k_i`, for the stages i = 0..[`STAGES`] of a step in order.
+pub trait Stages<const N: usize> {
+    /// The field at stage `stage`, time `t`, state `z`, into `k`.
+    fn eval(&mut self, stage: usize, t: f64, z: &[f64; N], k: &mut [f64; N]);
+}
+
+struct Closure<'a, F>(&'a mut F);
+
+impl<const N: usize, F: FnMut(usize, f64, &[f64; N]) -> [f64; N]> Stages<N> for Closure<'_, F> {
+    #[inline(always)]
+    fn eval(&mut self, stage: usize, t: f64, z: &[f64; N], k: &mut [f64; N]) {
+        *k = (self.0)(stage, t, z);
+    }
+}
+
+/// One step of size `dt` from (t, y) with the field `s`, the stage values k_i kept in `k`
+/// (scratch: every k_i is written before it is read, so a loop passes the same array to every
+/// step instead of clearing one per step). The sums are formed in the tableau's order
+/// (z_i = y + sum over j of (dt a_ij) k_j, j ascending, zero coefficients skipped). The
+/// stages are unrolled: with constant coefficients the zero ones cost nothing and the step
+/// has no branches, so the processor overlaps one stage's roll-angle work (sin psi, the mass
+/// matrix) with the previous stage's (a period of the state alone took 1.6 times as long
+/// with the stage loop), and a large field, such as the variational equations, is inlined.
+#[inline(always)]
+pub fn rk8_step_with<const N: usize, S: Stages<N>>(
+    s: &mut S,
+    t: f64,
+    y: &[f64; N],
+    dt: f64,
+    k: &mut [[f64; N]; STAGES],
+) -> [f64; N] {
+    s.eval(0, t + C[0] * dt, y, &mut k[0]);
+    macro_rules! stage {
+        ($($i:literal)*) => {$({
+            let mut z = *y;
+            for j in 0..$i {
+                let a = A[$i][j];
+                if a != 0.0 {
+                    let c = dt * a;
+                    for (zn, kn) in z.iter_mut().zip(&k[j]) {
+                        *zn += c * kn;
+                    }
                 }
             }
-        }
-        k[i] = f(i, t + C[i] * dt, &z);
+            s.eval($i, t + C[$i] * dt, &z, &mut k[$i]);
+        })*};
     }
+    stage!(1 2 3 4 5 6 7 8 9 10 11);
     let mut out = *y;
-    for (b, ki) in B.iter().zip(&k) {
+    for (b, ki) in B.iter().zip(k.iter()) {
         if *b != 0.0 {
+            let c = dt * b;
             for (o, kn) in out.iter_mut().zip(ki) {
-                *o += dt * b * kn;
+                *o += c * kn;
             }
         }
     }
