@@ -330,15 +330,31 @@ pub fn sweep_range(
     cancel: &AtomicBool,
     progress: Option<&(dyn Fn(usize, usize) + Sync)>,
 ) -> Result<Vec<ChartPoint>, Cancelled> {
+    let mut points = Vec::new();
+    sweep_range_into(spec, source, range, cancel, progress, &mut points)?;
+    Ok(points)
+}
+
+/// [`sweep_range`] into `points` (cleared first, its allocation reused): a caller that sweeps
+/// a large grid block by block (the CLI writes each block's CSV before the next) keeps one
+/// block's points in memory, not the grid's (about 11 MB at 400 x 200).
+pub fn sweep_range_into(
+    spec: &ChartSpec,
+    source: &dyn GridSource,
+    range: Range<usize>,
+    cancel: &AtomicBool,
+    progress: Option<&(dyn Fn(usize, usize) + Sync)>,
+    points: &mut Vec<ChartPoint>,
+) -> Result<(), Cancelled> {
     let end = range.end.min(spec.len());
     let first = range.start.min(end);
     let total = end - first;
     let done = AtomicUsize::new(0);
     // A full-model point costs milliseconds: smaller chunks balance the threads.
     let chunk = if spec.layers.full { FULL_CHUNK } else { CHUNK };
-    // Every slot is written exactly once by its chunk (no initial fill of the ~11 MB of a
-    // 400 x 200 chart).
-    let mut points: Vec<ChartPoint> = Vec::with_capacity(total);
+    // Every slot is written exactly once by its chunk (no initial fill).
+    points.clear();
+    points.reserve(total);
     points.spare_capacity_mut()[..total]
         .par_chunks_mut(chunk)
         .enumerate()
@@ -394,11 +410,11 @@ pub fn sweep_range(
             }
             Ok(())
         })?;
-    // SAFETY: the capacity is `total`, and every chunk wrote each of its slots (the reachable
-    // ones in the second loop, the others in the first) before returning Ok; ChartPoint is
-    // Copy, so nothing is dropped twice.
+    // SAFETY: the length is 0 and the capacity at least `total`, and every chunk wrote each of
+    // its slots (the reachable ones in the second loop, the others in the first) before
+    // returning Ok; ChartPoint is Copy, so nothing is dropped twice.
     unsafe { points.set_len(total) };
-    Ok(points)
+    Ok(())
 }
 
 /// Shard `k` of `n` (k from 0) of `total` points: the contiguous index range

@@ -97,7 +97,8 @@ pub fn write_plain(out: &mut Vec<u8>, x: f64) {
     }
     let mut buf = ryu::Buffer::new();
     let s = buf.format_finite(x).as_bytes();
-    if !s.contains(&b'e') {
+    // An exponent (`e-7`, `e16`, at most `e-324`) is within the last 5 bytes.
+    if !s[s.len().saturating_sub(5)..].contains(&b'e') {
         // Plain decimal with a fractional part: Display's form already.
         out.extend_from_slice(s);
         return;
@@ -224,11 +225,18 @@ pub fn write_chart_axes<W: Write>(
         let parts: Vec<io::Result<Vec<u8>>> = window
             .par_chunks(ROWS_PER_TASK)
             .map(|rows| {
-                let mut buf = Vec::with_capacity(rows.len() * 48);
+                let mut buf = Vec::with_capacity(rows.len() * (80 + 24 * layers.len()));
+                // A row-major grid repeats y along each row: its digits are formed once.
+                let mut y_text = (None, Vec::new());
                 for p in rows {
                     write_plain(&mut buf, p.delta);
                     buf.push(b',');
-                    write_plain(&mut buf, p.epsilon);
+                    if y_text.0 != Some(p.epsilon.to_bits()) {
+                        y_text.1.clear();
+                        write_plain(&mut y_text.1, p.epsilon);
+                        y_text.0 = Some(p.epsilon.to_bits());
+                    }
+                    buf.extend_from_slice(&y_text.1);
                     buf.push(b',');
                     if let Some(m) = p.max_abs {
                         write_plain(&mut buf, m);

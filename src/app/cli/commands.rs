@@ -37,6 +37,7 @@ use crate::model::limit_cycle::Gait;
 use anyhow::{Context, Result};
 use std::io::Write;
 use std::sync::atomic::AtomicBool;
+use std::time::{Duration, Instant};
 
 /// Work budget of the `curves` subcommand, in Magnus steps (see
 /// [`curves::CURVES_MAX_STEPS`], the explorer's): about a second on 2 cores. A request whose
@@ -194,24 +195,49 @@ fn chart(
     let Shard(k, n) = shard.unwrap_or(Shard(0, 1));
     let rows = chart::shard(spec.len(), k, n)
         .ok_or_else(|| anyhow::anyhow!("--shard {k}/{n}: K must be < N"))?;
-    let start = std::time::Instant::now();
     let plane = Plane::new(s)?;
-    let points = chart::sweep_range(&spec, &plane, rows, &cancel, None)?;
-    if stats {
-        eprintln!(
-            "computed {} points in {:.1} ms on {} threads",
-            points.len(),
-            start.elapsed().as_secs_f64() * 1e3,
-            chart::threads()
-        );
-    }
+    // The thread pool is started before the sweep's clock (`--stats` times the sweep).
+    let threads_start = Instant::now();
+    let threads = chart::threads();
+    let threads_start = threads_start.elapsed();
     let mut out = std::io::BufWriter::new(std::io::stdout().lock());
     let names: Vec<LayerName> = layers.iter().map(|l| layer_name(*l)).collect();
     let axes = (plane.x.name(), plane.y.name());
-    crate::app::csv::write_chart_axes(&mut out, axes, &points, &names, header)?;
+    // Block by block: each block's CSV is written before the next is computed, so one block's
+    // points are in memory, not the grid's (11 MB at 400 x 200, most of the process's pages).
+    let (mut sweep_time, mut csv_time) = (Duration::ZERO, Duration::ZERO);
+    let mut points = Vec::new();
+    let mut at = rows.start;
+    let mut first = true;
+    while first || at < rows.end {
+        let end = rows.end.min(at + CHART_BLOCK);
+        let t = Instant::now();
+        chart::sweep_range_into(&spec, &plane, at..end, &cancel, None, &mut points)?;
+        sweep_time += t.elapsed();
+        let t = Instant::now();
+        crate::app::csv::write_chart_axes(&mut out, axes, &points, &names, header && first)?;
+        csv_time += t.elapsed();
+        at = end;
+        first = false;
+    }
+    let t = Instant::now();
     out.flush()?;
+    drop(out);
+    csv_time += t.elapsed();
+    if stats {
+        eprintln!(
+            "computed {} points in {:.1} ms on {threads} threads (the sweep; thread start {:.1} ms, CSV {:.1} ms)",
+            rows.len(),
+            sweep_time.as_secs_f64() * 1e3,
+            threads_start.as_secs_f64() * 1e3,
+            csv_time.as_secs_f64() * 1e3,
+        );
+    }
     Ok(())
 }
+
+/// Points per block of `chart`'s sweep (each block's CSV is written before the next block).
+const CHART_BLOCK: usize = 8192;
 
 fn layer_name(l: LayerArg) -> LayerName {
     match l {
