@@ -216,3 +216,52 @@ fn shards_tile_the_grid_and_match_the_full_sweep() {
     let part = sweep_range(&s, &source, 10..23, &AtomicBool::new(false), None).unwrap();
     assert_eq!(part[..], full.points[10..23]);
 }
+
+#[test]
+fn blocks_swept_into_one_reused_buffer_are_the_full_sweep() {
+    // The CLI sweeps a grid block by block into one buffer (chart::sweep_range_into) and writes
+    // each block before the next: the blocks, whatever their boundaries (mid-row, shorter
+    // than a chunk, longer than the previous, empty), give the points of the whole sweep.
+    use sleigh_roll::analysis::chart::sweep_range_into;
+    use sleigh_roll::analysis::source::SleighSource;
+    use sleigh_roll::model::body::{Body, BodyParams};
+    let body = Body::new(BodyParams::default()).unwrap();
+    let sources = [
+        EquationSource::Hill(HillEquation::default()),
+        EquationSource::Hill(HillEquation {
+            xi0: 0.05,
+            xi_cos: 0.1,
+            xi_sin: -0.05,
+            gamma: 0.4,
+            ..HillEquation::default()
+        }),
+        EquationSource::Sleigh(SleighSource { body, xi_bar: None }),
+    ];
+    let mut s = spec(37, 11);
+    s.layers = Layers {
+        xi_bar: true,
+        forcing: true,
+        amplitude: true,
+        full: false,
+    };
+    let cancel = AtomicBool::new(false);
+    for source in &sources {
+        let full = sweep(&s, source, &cancel, None).unwrap();
+        assert!(
+            full.points.iter().any(|p| p.class.is_unstable())
+                && full.points.iter().any(|p| !p.class.is_unstable()),
+            "both kinds of points"
+        );
+        let mut buffer = Vec::new();
+        let mut joined = Vec::new();
+        for (a, b) in [(0, 5), (5, 5), (5, 200), (200, 203), (203, 407)] {
+            sweep_range_into(&s, source, a..b, &cancel, None, &mut buffer).unwrap();
+            assert_eq!(buffer.len(), b - a);
+            joined.extend_from_slice(&buffer);
+        }
+        assert_eq!(joined, full.points);
+        // A range beyond the grid is clamped, as in sweep_range.
+        sweep_range_into(&s, source, 400..500, &cancel, None, &mut buffer).unwrap();
+        assert_eq!(buffer[..], full.points[400..]);
+    }
+}

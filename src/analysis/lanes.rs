@@ -7,8 +7,8 @@
 //! tables: [`spectrum_batch`] gives bit for bit what [`integrate::spectrum_within`] gives point
 //! by point (tests/analysis_lanes.rs checks this), so the chart's accuracy is that of the
 //! one-point path. Vector instructions round like scalar ones and no multiply-add is fused, so
-//! the AVX-512 and AVX2 builds of the kernel (chosen at run time, the widest the CPU has) give
-//! the same bits as the portable one.
+//! the AVX2 build of the kernel (chosen at run time where the CPU has it) gives the same bits as
+//! the portable one.
 
 use super::integrate::{
     self, A_PRIORI_MAX, BASE_DENSITY, CHART_MAX_STEPS, Coefficients, IDENTITY, Mat2, R3, R12, R15,
@@ -17,8 +17,8 @@ use super::integrate::{
 };
 use std::f64::consts::PI;
 
-/// Points integrated side by side (one AVX-512 register of f64, two AVX2 ones).
-pub const LANES: usize = 8;
+/// Points integrated side by side.
+pub const LANES: usize = 4;
 
 type V = [f64; LANES];
 
@@ -319,18 +319,6 @@ fn general_generic(c: &[Coefficients; LANES], table: &TauTable) -> [(Mat2, f64);
 }
 
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-fn mathieu_avx512(delta: &V, ec: &V, table: &TauTable) -> [(Mat2, f64); LANES] {
-    mathieu_generic(delta, ec, table)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-fn general_avx512(c: &[Coefficients; LANES], table: &TauTable) -> [(Mat2, f64); LANES] {
-    general_generic(c, table)
-}
-
-#[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn mathieu_avx2(delta: &V, ec: &V, table: &TauTable) -> [(Mat2, f64); LANES] {
     mathieu_generic(delta, ec, table)
@@ -347,24 +335,13 @@ fn has_avx2() -> bool {
     std::arch::is_x86_feature_detected!("avx2")
 }
 
-#[cfg(target_arch = "x86_64")]
-fn has_avx512() -> bool {
-    std::arch::is_x86_feature_detected!("avx512f")
-}
-
 /// The half-period propagators e^log p of `LANES` Mathieu equations
 /// psi'' + (delta + ec cos tau) psi = 0 over the table.
 fn mathieu_lanes(delta: &V, ec: &V, table: &TauTable) -> [(Mat2, f64); LANES] {
     #[cfg(target_arch = "x86_64")]
-    {
-        if has_avx512() {
-            // SAFETY: the CPU has AVX-512F (checked just above), the only feature enabled.
-            return unsafe { mathieu_avx512(delta, ec, table) };
-        }
-        if has_avx2() {
-            // SAFETY: the CPU has AVX2 (checked just above), the only feature enabled.
-            return unsafe { mathieu_avx2(delta, ec, table) };
-        }
+    if has_avx2() {
+        // SAFETY: the CPU has AVX2 (checked just above), the only feature the function enables.
+        return unsafe { mathieu_avx2(delta, ec, table) };
     }
     mathieu_generic(delta, ec, table)
 }
@@ -372,15 +349,9 @@ fn mathieu_lanes(delta: &V, ec: &V, table: &TauTable) -> [(Mat2, f64); LANES] {
 /// The full-period propagators e^log p of `LANES` general coefficient sets over the table.
 fn general_lanes(c: &[Coefficients; LANES], table: &TauTable) -> [(Mat2, f64); LANES] {
     #[cfg(target_arch = "x86_64")]
-    {
-        if has_avx512() {
-            // SAFETY: the CPU has AVX-512F (checked just above), the only feature enabled.
-            return unsafe { general_avx512(c, table) };
-        }
-        if has_avx2() {
-            // SAFETY: the CPU has AVX2 (checked just above), the only feature enabled.
-            return unsafe { general_avx2(c, table) };
-        }
+    if has_avx2() {
+        // SAFETY: the CPU has AVX2 (checked just above), the only feature the function enables.
+        return unsafe { general_avx2(c, table) };
     }
     general_generic(c, table)
 }
