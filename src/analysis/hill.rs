@@ -123,8 +123,9 @@ impl HillEquation {
             f.c3,
             f.s3,
         ];
-        // The common case without naming a field (the chart asks once per point).
-        if values.iter().all(|x| x.is_finite()) {
+        // The common case without naming a field (the chart asks once per point), without a
+        // branch per value.
+        if values.iter().fold(true, |ok, x| ok & x.is_finite()) {
             return Ok(());
         }
         let fields = [

@@ -95,14 +95,25 @@ pub fn write_plain(out: &mut Vec<u8>, x: f64) {
         let _ = write!(out, "{x}");
         return;
     }
-    let mut buf = ryu::Buffer::new();
-    let s = buf.format_finite(x).as_bytes();
+    // ryu's digits straight into `out` (at most 24 bytes).
+    let at = out.len();
+    out.reserve(24);
+    // SAFETY: x is finite (checked above) and `out` has 24 bytes of spare capacity from `at`,
+    // the most ryu writes; the `n` bytes it wrote are initialised when the length covers them.
+    let n = unsafe {
+        let n = ryu::raw::format64(x, out.as_mut_ptr().add(at));
+        out.set_len(at + n);
+        n
+    };
     // An exponent (`e-7`, `e16`, at most `e-324`) is within the last 5 bytes.
-    if !s[s.len().saturating_sub(5)..].contains(&b'e') {
+    if !out[at + n.saturating_sub(5)..].contains(&b'e') {
         // Plain decimal with a fractional part: Display's form already.
-        out.extend_from_slice(s);
         return;
     }
+    let mut text = [0u8; 24];
+    text[..n].copy_from_slice(&out[at..]);
+    out.truncate(at);
+    let s = &text[..n];
     let (neg, s) = match s.split_first() {
         Some((b'-', rest)) => (true, rest),
         _ => (false, s),
