@@ -4,9 +4,11 @@
 //! (`chart/mathieu_400x200`); the sleigh default 200 x 100 (`chart --preset default`) <= 20 ms
 //! (`chart/sleigh_default_200x100`); the amplitude layer of fig9 at 400 x 200 <= 150 ms
 //! (`chart/fig9_amplitude_400x200`); a cancelled sweep returns within 10 ms.
+//! `chart/mathieu_400x200_csv` is the `chart` command's work after start-up: the grid swept
+//! block by block into one buffer, each block's CSV formatted (into a sink).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use sleigh_roll::analysis::chart::{ChartSpec, Layers, sweep};
+use sleigh_roll::analysis::chart::{ChartSpec, Layers, sweep, sweep_range_into};
 use sleigh_roll::analysis::curves::transition_curves;
 use sleigh_roll::analysis::floquet::floquet;
 use sleigh_roll::analysis::hill::HillEquation;
@@ -41,6 +43,18 @@ fn bench_mathieu_chart(c: &mut Criterion) {
         xi_sin: -0.05,
         gamma: 0.4,
         ..HillEquation::default()
+    });
+    g.bench_function("mathieu_400x200_csv", |b| {
+        let mut points = Vec::new();
+        b.iter(|| {
+            let mut out = std::io::sink();
+            // The `chart` command's blocks of 8192 points.
+            for at in (0..spec.len()).step_by(8192) {
+                let end = spec.len().min(at + 8192);
+                sweep_range_into(&spec, &source, at..end, &cancel, None, &mut points).unwrap();
+                sleigh_roll::app::csv::write_chart(&mut out, &points, &[], at == 0).unwrap();
+            }
+        })
     });
     g.bench_function("periodic_damping_400x200", |b| {
         b.iter(|| sweep(black_box(&spec), &damped, &cancel, None).unwrap())
