@@ -141,7 +141,8 @@ fn progress_reaches_total() {
     )
     .unwrap();
     assert_eq!(last.load(Ordering::Relaxed), 1200);
-    assert!(calls.load(Ordering::Relaxed) >= 1200 / 64);
+    // One report per chunk of the sweep (256 points without the full model).
+    assert!(calls.load(Ordering::Relaxed) >= 1200 / 256);
 }
 
 #[test]

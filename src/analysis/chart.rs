@@ -188,8 +188,9 @@ impl Chart {
 pub use super::cancel::Cancelled;
 
 /// Points per parallel task (and per progress report): their verdicts are integrated together,
-/// grouped by step count, several at a time.
-const CHUNK: usize = 64;
+/// grouped by step count, several at a time (256 rather than 64: the refinement passes' step
+/// counts spread over the ladder, and fewer groups are then padded).
+const CHUNK: usize = 256;
 
 /// Points per parallel work item with the full model.
 const FULL_CHUNK: usize = 4;
