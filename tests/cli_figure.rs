@@ -405,13 +405,12 @@ fn no_text_leaves_the_canvas_and_no_key_covers_a_plot() {
                 all.join(" ").contains(&printed),
                 "{name}: {printed:?} in {all:?}"
             );
-            // Each subscript of the title is a <tspan> lowered as a subscript.
-            let subs: Vec<String> = doc
-                .descendants()
-                .filter(|n| n.has_tag_name("tspan"))
-                .filter(|n| n.attribute("baseline-shift") == Some("sub"))
-                .filter_map(|n| n.text().map(str::to_string))
-                .collect();
+            // Each subscript of the title is a <tspan> lowered by dy (not baseline-shift,
+            // which Firefox ignores), the text after it back on the baseline.
+            assert!(!text.contains("baseline-shift"), "{name} {kind}");
+            let subs = subscripts(&doc);
+            let lowered = subscripts_are_lowered_and_reset(&doc, &format!("{name} {kind}"));
+            assert_eq!(lowered, subs.len(), "{name} {kind}");
             if title.contains("C_ψ") {
                 assert!(subs.iter().any(|t| t == "ψ"), "{name} {kind}: {subs:?}");
             }
@@ -751,6 +750,221 @@ fn class_boundaries_follow_the_transition_curves_to_a_few_pixels() {
     );
 }
 
+/// The drawn class boundaries of a chart figure at 1200 x 800 against crossings located
+/// independently, by bisection with the model itself: along scan lines every `stride` px
+/// (rows and columns of the plot), each drawn change between two colours whose points have no
+/// continuous indicator there (`boundary::indicator_crossing` None: unreachable, bounded,
+/// capsizes, no-orbit, between two unstable classes) is found on the scene to 0.01 px, the
+/// model evaluated 5 px either side, and where those are the two drawn categories the true
+/// crossing bisected between them to 0.001 px. Returns the distances (px) for the figure as
+/// drawn and for the same figure with its located crossings left out (the edges' midpoints),
+/// at most `most` of each.
+fn boundary_errors(
+    s: &sleigh_roll::app::scenario::Scenario,
+    stride: f64,
+    most: usize,
+) -> (Vec<f64>, Vec<f64>) {
+    use sleigh_roll::analysis::chart::{self, Layers};
+    use sleigh_roll::app::figure::{self, FigureData, FigureOptions, Kind, Panel, boundary};
+    let size = (1200, 800);
+    let data = figure::compute_at(s, Kind::Chart, size).unwrap();
+    let FigureData::Chart(c) = &data else {
+        panic!("a chart")
+    };
+    let plane = sleigh_roll::app::axes::Plane::new(s).unwrap();
+    let layer = c.layer;
+    let layers = Layers {
+        full: layer.is_full(),
+        ..Layers::default()
+    };
+    let opts = FigureOptions {
+        size,
+        ..FigureOptions::default()
+    };
+    let scene_of = |d: FigureData| {
+        figure::scene(
+            &[Panel {
+                data: d,
+                title: String::new(),
+            }],
+            &opts,
+        )
+        .unwrap()
+    };
+    let mut midpoints = c.clone();
+    midpoints.crossings = Default::default();
+    let (d0, d1) = c.chart.spec.delta;
+    let (e0, e1) = c.chart.spec.epsilon;
+    let mut out = Vec::new();
+    for (pass, sc) in [
+        scene_of(data.clone()),
+        scene_of(FigureData::Chart(midpoints)),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let p = sc.plots[0];
+        let plane_at = |(x, y): (f64, f64)| {
+            (
+                d0 + (x - p.x0) / (p.x1 - p.x0) * (d1 - d0),
+                e0 + (p.y1 - y) / (p.y1 - p.y0) * (e1 - e0),
+            )
+        };
+        let model = |q: (f64, f64)| {
+            let (x, y) = plane_at(q);
+            chart::evaluate(&plane, x, y, layers)
+        };
+        let mut errors = Vec::new();
+        let mut lines = Vec::new();
+        let mut y = p.y0 + stride / 2.0;
+        while y < p.y1 - 6.0 {
+            lines.push(((p.x0 + 6.0, y), (1.0, 0.0), p.x1 - p.x0 - 12.0));
+            y += stride;
+        }
+        let mut x = p.x0 + stride / 2.0;
+        while x < p.x1 - 6.0 {
+            lines.push(((x, p.y0 + 6.0), (0.0, 1.0), p.y1 - p.y0 - 12.0));
+            x += stride;
+        }
+        'lines: for (start, dir, len) in lines {
+            // The drawn change from colour a to another along the line through `from`, first
+            // after s0 and before s1, to 0.01 px.
+            let change = |from: (f64, f64), s0: f64, s1: f64| {
+                let at = |s: f64| (from.0 + s * dir.0, from.1 + s * dir.1);
+                let a = colour_at(&sc, at(s0));
+                let mut s = s0;
+                while s + 1.0 <= s1 {
+                    let b = colour_at(&sc, at(s + 1.0));
+                    if b != a {
+                        let (mut lo, mut hi) = (s, s + 1.0);
+                        while hi - lo > 0.01 {
+                            let m = 0.5 * (lo + hi);
+                            if colour_at(&sc, at(m)) == a {
+                                lo = m;
+                            } else {
+                                hi = m;
+                            }
+                        }
+                        return Some((0.5 * (lo + hi), a, b));
+                    }
+                    s += 1.0;
+                }
+                None
+            };
+            let at = |s: f64| (start.0 + s * dir.0, start.1 + s * dir.1);
+            let mut s0 = 0.0;
+            while let Some((drawn, a, b)) = change(start, s0, len) {
+                s0 = drawn + 0.25;
+                let (pa, pb) = (model(at(drawn - 5.0)), model(at(drawn + 5.0)));
+                let colour = |q: &sleigh_roll::analysis::chart::ChartPoint| {
+                    figure::category(q, layer).map(|k| k.1)
+                };
+                if (colour(&pa), colour(&pb)) != (a, b)
+                    || boundary::indicator_crossing(&pa, &pb, layer).is_some()
+                {
+                    continue;
+                }
+                // The drawn boundary's slope from its crossings of the lines 1 px to either
+                // side: the distance along the line times the sine of the crossing angle is
+                // the distance from the boundary.
+                let side = |k: f64| {
+                    let o = (start.0 + k * dir.1, start.1 + k * dir.0);
+                    change(o, drawn - 8.0, drawn + 8.0)
+                        .filter(|c| (c.1, c.2) == (a, b))
+                        .map(|c| c.0)
+                };
+                let (Some(minus), Some(plus)) = (side(-1.0), side(1.0)) else {
+                    continue;
+                };
+                let sine = 1.0 / (1.0 + (0.5 * (plus - minus)).powi(2)).sqrt();
+                let (mut lo, mut hi) = (drawn - 5.0, drawn + 5.0);
+                while hi - lo > 0.001 {
+                    let m = 0.5 * (lo + hi);
+                    if colour(&model(at(m))) == a {
+                        lo = m;
+                    } else {
+                        hi = m;
+                    }
+                }
+                let error = (drawn - 0.5 * (lo + hi)).abs() * sine;
+                if pass == 0 && error > 1.0 {
+                    eprintln!(
+                        "off by {error:.2} px at {:?}: {} to {}",
+                        plane_at(at(drawn)),
+                        pa.class,
+                        pb.class
+                    );
+                }
+                errors.push(error);
+                if errors.len() >= most {
+                    break 'lines;
+                }
+            }
+        }
+        out.push(errors);
+    }
+    let midpoints = out.pop().unwrap();
+    (out.pop().unwrap(), midpoints)
+}
+
+/// Sharp boundaries where no indicator is continuous: the bounded edge of the undamped
+/// Mathieu chart (fig3a), the unreachable corner of the sleigh's chart (default), both on a
+/// coarse 40 x 20 grid (cells of about 20 x 30 px at 1200 x 800, refined squares' sub-cells of
+/// 5 x 8 px), and the full model's `capsizes` and `unreachable` edges (full-vs-reduced's
+/// agreement layer on a small window). The drawn boundary lies within 1 px of the crossing
+/// the model gives at every scanned point (so no staircase of cells or sub-cells remains);
+/// drawn through the edges' midpoints instead it is off by more than 1.5 px somewhere.
+#[test]
+fn boundaries_without_an_indicator_are_located_to_a_pixel() {
+    let load = |name: &str| sleigh_roll::app::preset::load(name).unwrap();
+    let mut mathieu = load("fig3a-mathieu");
+    mathieu.chart.grid = [40, 20];
+    let mut sleigh = load("default");
+    sleigh.chart.grid = [40, 20];
+    sleigh.chart.delta = [-0.25, 0.5];
+    sleigh.chart.epsilon = [0.0, 0.4];
+    // The full model on two small windows of full-vs-reduced's agreement layer: the edge of
+    // `capsizes` against `reduced-only-unstable`, and the unreachable corner against
+    // `capsizes`.
+    let window = |delta: [f64; 2], epsilon: [f64; 2], grid: [usize; 2]| {
+        let mut s = load("full-vs-reduced");
+        s.chart.delta = delta;
+        s.chart.epsilon = epsilon;
+        s.chart.grid = grid;
+        s.chart.overlays.clear();
+        s
+    };
+    let capsizes = window([-0.1, 0.1], [0.4, 0.7], [14, 10]);
+    let unreachable = window([-0.25, -0.1], [0.0, 0.08], [8, 6]);
+    for (name, s, stride, most) in [
+        ("fig3a", &mathieu, 6.0, 400),
+        ("default", &sleigh, 6.0, 400),
+        ("full-vs-reduced capsizes", &capsizes, 24.0, 30),
+        ("full-vs-reduced unreachable", &unreachable, 24.0, 30),
+    ] {
+        let (located, midpoints) = boundary_errors(s, stride, most);
+        let worst = |e: &[f64]| e.iter().cloned().fold(0.0f64, f64::max);
+        eprintln!(
+            "{name}: {} crossings, drawn within {:.2} px (midpoints: {} within {:.2} px)",
+            located.len(),
+            worst(&located),
+            midpoints.len(),
+            worst(&midpoints)
+        );
+        assert!(
+            located.len() >= 10,
+            "{name}: {} crossings checked",
+            located.len()
+        );
+        assert!(worst(&located) <= 1.0, "{name}: {:.2} px", worst(&located));
+        assert!(
+            worst(&midpoints) > 1.5,
+            "{name}: midpoints {:.2} px",
+            worst(&midpoints)
+        );
+    }
+}
+
 /// The fig6-linear-response trajectory figure with a log y axis at `size`: its data, options
 /// and laid-out scene.
 fn fig6_log_trajectory(
@@ -966,6 +1180,7 @@ fn linear_verdict_chart() -> sleigh_roll::app::figure::FigureData {
         cursor: None,
         notes: Vec::new(),
         refined: Vec::new(),
+        crossings: Default::default(),
     })
 }
 
@@ -1273,12 +1488,43 @@ fn preset_titled(dir: &Path, file: &str, title: &str) -> PathBuf {
     p
 }
 
-/// The subscript <tspan>s of an SVG document.
+/// The subscript <tspan>s of an SVG document (smaller than their text).
 fn subscripts(doc: &roxmltree::Document) -> Vec<String> {
     doc.descendants()
-        .filter(|n| n.has_tag_name("tspan"))
+        .filter(|n| n.has_tag_name("tspan") && n.attribute("font-size").is_some())
         .filter_map(|n| n.text().map(str::to_string))
         .collect()
+}
+
+/// Every <text> with <tspan>s, read as a viewer that honours only `x`, `y` and `dy` (Firefox):
+/// each subscript (a 70% tspan) lies 0.22 font sizes below the text's baseline, each run at the
+/// text's size after it back on the baseline, and no tspan relies on `baseline-shift`.
+fn subscripts_are_lowered_and_reset(doc: &roxmltree::Document, what: &str) -> usize {
+    let mut seen = 0;
+    for text in doc.descendants().filter(|n| n.has_tag_name("text")) {
+        let size: f64 = text.attribute("font-size").unwrap().parse().unwrap();
+        let mut shift = 0.0;
+        for span in text.children().filter(|n| n.has_tag_name("tspan")) {
+            assert_eq!(span.attribute("baseline-shift"), None, "{what}");
+            let dy: f64 = span.attribute("dy").expect("a dy").parse().unwrap();
+            shift += dy;
+            let content = span.text().unwrap_or("");
+            if span.attribute("font-size") == Some("70%") {
+                assert!(
+                    (shift - 0.22 * size).abs() < 0.01,
+                    "{what}: subscript {content:?} {shift} px below, size {size}"
+                );
+                seen += 1;
+            } else {
+                assert_eq!(span.attribute("font-size"), None, "{what}");
+                assert!(
+                    shift.abs() < 1e-9,
+                    "{what}: {content:?} {shift} px off the baseline"
+                );
+            }
+        }
+    }
+    seen
 }
 
 #[test]
@@ -1306,7 +1552,11 @@ fn a_file_name_standing_in_for_a_title_is_printed_as_it_is() {
 #[test]
 fn subscript_marker_characters_in_a_title_leave_a_well_formed_svg() {
     let dir = tmp_dir("markers");
-    let p = preset_titled(&dir, "markers.toml", "a\u{E000}b_c\u{E001}d \u{E001}e");
+    let p = preset_titled(
+        &dir,
+        "markers.toml",
+        "a\u{E000}b_c\u{E001}d \u{E002}\u{E003}\u{E001}e",
+    );
     let svg = dir.join("markers.svg");
     figure(&["--preset", p.to_str().unwrap(), "--grid", "6x4"], &svg);
     let text = std::fs::read_to_string(&svg).unwrap();
@@ -1316,7 +1566,8 @@ fn subscript_marker_characters_in_a_title_leave_a_well_formed_svg() {
         text.matches("</tspan>").count()
     );
     assert_eq!(subscripts(&doc), vec!["c".to_string()]);
-    assert!(!text.contains('\u{E000}') && !text.contains('\u{E001}'));
+    assert_eq!(subscripts_are_lowered_and_reset(&doc, "markers"), 1);
+    assert!(!text.contains(['\u{E000}', '\u{E001}', '\u{E002}', '\u{E003}']));
     assert!(
         texts(&doc)
             .iter()

@@ -2,7 +2,7 @@
 //! encoded as PNG: the same shapes and texts, in pixels, on both.
 
 use super::FigureError;
-use super::font::FAMILY;
+use super::font::{FAMILY, SUB_SCALE};
 use super::scene::{Align, Scene, Shape, TextItem};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -13,10 +13,19 @@ const MACRON: char = '\u{304}';
 /// The combining marks the figures use: the macron and U+0307 COMBINING DOT ABOVE.
 const COMBINING: [char; 2] = [MACRON, '\u{307}'];
 
-/// Private-use characters around a subscript in the text handed to the SVG backend (which
-/// escapes markup), replaced by a `<tspan>` in the document it writes.
+/// Private-use characters around a shifted run in the text handed to the SVG backend (which
+/// escapes markup), replaced by a `<tspan>` in the document it writes: `SUB_OPEN dy SUB_MID
+/// text SUB_CLOSE` is a subscript run lowered by dy px, `SHIFT_OPEN dy SUB_MID text
+/// SUB_CLOSE` a run at the text's size moved by dy px (back up after a subscript).
 const SUB_OPEN: char = '\u{E000}';
 const SUB_CLOSE: char = '\u{E001}';
+const SUB_MID: char = '\u{E002}';
+const SHIFT_OPEN: char = '\u{E003}';
+/// The markers, dropped from a text before it is marked (so they cannot unbalance it).
+const MARKERS: [char; 4] = [SUB_OPEN, SUB_CLOSE, SUB_MID, SHIFT_OPEN];
+
+/// How far a subscript's baseline lies below the text's, in text sizes (both backends).
+const SUB_DROP: f64 = 0.22;
 
 type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
@@ -32,9 +41,28 @@ pub fn svg(scene: &Scene) -> Result<String, FigureError> {
         paint(&root, scene, true).map_err(draw_err)?;
         root.present().map_err(draw_err)?;
     }
-    Ok(out
-        .replace(SUB_OPEN, r#"<tspan baseline-shift="sub" font-size="70%">"#)
-        .replace(SUB_CLOSE, "</tspan>"))
+    Ok(tspans(&out))
+}
+
+/// The document with each marked run ([`SUB_OPEN`], [`SHIFT_OPEN`]) as a `<tspan>` moved by
+/// `dy` (every viewer honours `dy`; Firefox ignores `baseline-shift`).
+fn tspans(doc: &str) -> String {
+    let mut out = String::with_capacity(doc.len() + 256);
+    let mut rest = doc;
+    while let Some(k) = rest.find([SUB_OPEN, SHIFT_OPEN]) {
+        out.push_str(&rest[..k]);
+        let sub = rest[k..].starts_with(SUB_OPEN);
+        let after = &rest[k + SUB_OPEN.len_utf8()..];
+        let (dy, tail) = after.split_once(SUB_MID).unwrap_or(("0", after));
+        out.push_str(&format!(r#"<tspan dy="{dy}""#));
+        if sub {
+            out.push_str(&format!(r#" font-size="{:.0}%""#, 100.0 * SUB_SCALE));
+        }
+        out.push('>');
+        rest = tail;
+    }
+    out.push_str(rest);
+    out.replace(SUB_CLOSE, "</tspan>")
 }
 
 /// Samples per pixel side of a PNG: the scene is painted at this multiple of its size and
@@ -270,18 +298,20 @@ fn paint<DB: DrawingBackend>(
             // Subscripts: marked here, made <tspan>s once plotters has written the document
             // (a marker in the text itself would unbalance them: dropped).
             let mut marked = t.clone();
-            let text: String = t
-                .text
-                .chars()
-                .filter(|c| *c != SUB_OPEN && *c != SUB_CLOSE)
-                .collect();
+            let text: String = t.text.chars().filter(|c| !MARKERS.contains(c)).collect();
+            let drop = format!("{:.2}", SUB_DROP * t.size);
+            let mut lowered = false;
             marked.text = super::font::runs(&text)
                 .into_iter()
                 .map(|r| {
-                    if r.sub {
-                        format!("{SUB_OPEN}{}{SUB_CLOSE}", r.text)
-                    } else {
-                        r.text
+                    let was = std::mem::replace(&mut lowered, r.sub);
+                    match (r.sub, was) {
+                        (true, _) => format!("{SUB_OPEN}{drop}{SUB_MID}{}{SUB_CLOSE}", r.text),
+                        // Back on the text's baseline after a subscript.
+                        (false, true) => {
+                            format!("{SHIFT_OPEN}-{drop}{SUB_MID}{}{SUB_CLOSE}", r.text)
+                        }
+                        (false, false) => r.text,
                     }
                 })
                 .collect();
@@ -299,7 +329,7 @@ fn paint<DB: DrawingBackend>(
 /// left-aligned at its pen position, a subscript at [`SUB_SCALE`] of the size and lowered
 /// by 0.22 size (its baseline), on a vertical text along the text and to the right.
 fn sub_pieces(t: &TextItem) -> Vec<TextItem> {
-    use super::font::{SUB_SCALE, run_advance, runs, text_width};
+    use super::font::{run_advance, runs, text_width};
     if !t.text.contains('_') {
         return vec![t.clone()];
     }
@@ -320,7 +350,7 @@ fn sub_pieces(t: &TextItem) -> Vec<TextItem> {
         let size = if r.sub { t.size * SUB_SCALE } else { t.size };
         // The bitmap backend's baseline is 0.5 size below a top anchor.
         let down = if r.sub {
-            0.5 * t.size + 0.22 * t.size - 0.5 * size
+            0.5 * t.size + SUB_DROP * t.size - 0.5 * size
         } else {
             0.0
         };

@@ -6,6 +6,7 @@
 //! This module computes what a figure shows ([`FigureData`]); `draw` turns it into pixels or
 //! SVG with the embedded DejaVu Sans font (`font`), so a PNG looks the same on every machine.
 
+pub mod boundary;
 mod contour;
 mod draw;
 pub mod font;
@@ -137,6 +138,8 @@ pub struct ChartFigure {
     pub notes: Vec<String>,
     /// Grid squares refined near class boundaries ([`refine`]); empty when not refined.
     pub refined: Vec<RefinedSquare>,
+    /// Boundary crossings located by bisection on the drawn lattice ([`boundary::locate`]).
+    pub crossings: boundary::Crossings,
 }
 
 /// A grid square between nodes (i, j) and (i + 1, j + 1), evaluated again on an
@@ -250,11 +253,22 @@ pub enum FigureData {
     Lines(LineFigure),
 }
 
-/// Compute the figure of `scenario` (the chart sweep runs in parallel).
+/// Compute the figure of `scenario` (the chart sweep runs in parallel) to be drawn at
+/// [`DEFAULT_SIZE`].
 pub fn compute(scenario: &Scenario, kind: Kind) -> Result<FigureData, FigureError> {
+    compute_at(scenario, kind, DEFAULT_SIZE)
+}
+
+/// Compute the figure of `scenario` to be drawn at `size` px (class boundaries are located to
+/// a fraction of a pixel at that size, [`boundary`]).
+pub fn compute_at(
+    scenario: &Scenario,
+    kind: Kind,
+    size: (u32, u32),
+) -> Result<FigureData, FigureError> {
     scenario.validate()?;
     Ok(match kind {
-        Kind::Chart => FigureData::Chart(chart_figure(scenario)?),
+        Kind::Chart => FigureData::Chart(chart_figure(scenario, size)?),
         Kind::Trajectory => FigureData::Lines(trajectory_figure(scenario)?),
         Kind::Figure8 => FigureData::Lines(figure8(scenario)?),
     })
@@ -337,7 +351,7 @@ pub fn write_panels(
     let mut panels = Vec::new();
     for (s, title) in scenarios {
         panels.push(Panel {
-            data: compute(s, opts.kind)?,
+            data: compute_at(s, opts.kind, opts.size)?,
             title: title.clone(),
         });
     }
@@ -354,7 +368,7 @@ pub fn write(scenario: &Scenario, opts: &FigureOptions, path: &Path) -> Result<(
             path.display()
         ))
     })?;
-    let data = compute(scenario, opts.kind)?;
+    let data = compute_at(scenario, opts.kind, opts.size)?;
     let bytes = render(&data, opts, format)?;
     write_atomic(path, &bytes)
 }
@@ -384,7 +398,7 @@ fn curve_samples(eps_max: f64) -> usize {
     ((eps_max.max(0.0) / 0.0195).ceil() as usize + 1).clamp(48, 400)
 }
 
-fn chart_figure(s: &Scenario) -> Result<ChartFigure, FigureError> {
+fn chart_figure(s: &Scenario, size: (u32, u32)) -> Result<ChartFigure, FigureError> {
     let plane = Plane::new(s)?;
     let spec = s.chart_spec();
     let want_curves = s.chart.overlays.contains(&Overlay::Curves);
@@ -427,6 +441,15 @@ fn chart_figure(s: &Scenario) -> Result<ChartFigure, FigureError> {
     });
     let mut fig = chart_figure_of(s, chart, curves_out, plane.cursor());
     fig.refined = refine(&fig.chart, &plane, fig.layer, refine_factor(fig.layer));
+    fig.crossings = boundary::locate(&fig.chart, &fig.refined, &plane, fig.layer, size);
+    if fig.crossings.unlocated > 0 {
+        fig.notes.push(format!(
+            "{} class-boundary crossings drawn at the middle of their cell edges: locating \
+             them would take more than {} further full-model points",
+            fig.crossings.unlocated,
+            boundary::full_cap(fig.chart.points.len())
+        ));
+    }
     Ok(fig)
 }
 
@@ -473,6 +496,7 @@ pub fn chart_figure_of(
         cursor,
         notes,
         refined: Vec::new(),
+        crossings: boundary::Crossings::default(),
     }
 }
 
@@ -607,6 +631,12 @@ fn figure8(s: &Scenario) -> Result<LineFigure, FigureError> {
         series,
         notes,
     })
+}
+
+/// The category a categorical layer draws at a point, with its colour (None on a continuous
+/// layer, except a capsized point on the roll layer).
+pub fn category(p: &ChartPoint, layer: LayerName) -> Option<(&'static str, (u8, u8, u8))> {
+    palette::category(p, layer)
 }
 
 /// The axis label of a layer's colour bar, with units.

@@ -105,8 +105,12 @@ pub(super) fn draw_chart(sc: &mut Scene, c: &ChartFigure, plot: Rect, bars: &[Ba
         if categorical {
             let mut regions = Vec::new();
             let pts = &c.chart.points;
+            let located = &c.crossings;
+            let u = located.n;
             let edge = |(a, b): (usize, usize), (p, q): (usize, usize)| {
-                crossing(&pts[b * nx + a], &pts[q * nx + p], c.layer)
+                located
+                    .get((a * u, b * u), (p * u, q * u))
+                    .unwrap_or_else(|| crossing(&pts[b * nx + a], &pts[q * nx + p], c.layer))
             };
             squares(
                 sc,
@@ -123,8 +127,14 @@ pub(super) fn draw_chart(sc: &mut Scene, c: &ChartFigure, plot: Rect, bars: &[Ba
                 };
                 let (n, ij) = (*n, r.at);
                 let m = n + 1;
+                let node = |a: usize, b: usize| (ij.0 * n + a, ij.1 * n + b);
                 let edge = |(a, b): (usize, usize), (p, q): (usize, usize)| {
-                    crossing(&r.points[b * m + a], &r.points[q * m + p], c.layer)
+                    located
+                        .get(node(a, b), node(p, q))
+                        .filter(|_| located.n == n)
+                        .unwrap_or_else(|| {
+                            crossing(&r.points[b * m + a], &r.points[q * m + p], c.layer)
+                        })
                 };
                 squares(
                     sc,
@@ -230,44 +240,11 @@ pub(super) fn draw_chart(sc: &mut Scene, c: &ChartFigure, plot: Rect, bars: &[Ba
 }
 
 /// Where a class boundary crosses the grid edge from point `p` to point `q`, as a fraction of
-/// the edge from `p`: the zero of the verdict's continuous indicator, log10 max |λ| (of the
-/// reduced equation, or of the full orbit where that verdict differs), interpolated linearly
-/// between the two points; the midpoint where no indicator changes sign (a boundary of
-/// `unreachable`, `no-orbit`, `capsizes`, or between bounded and unstable, whose indicator is
-/// 0 on the bounded side).
+/// the edge from `p`: the zero of the verdict's continuous indicator
+/// ([`boundary::indicator_crossing`]), the midpoint where none changes sign (a crossing
+/// located by bisection, [`boundary::Crossings`], takes precedence when drawing).
 pub(super) fn crossing(p: &ChartPoint, q: &ChartPoint, layer: LayerName) -> f64 {
-    use crate::analysis::full_floquet::Agreement as A;
-    let lg = |m: Option<f64>| m.filter(|v| *v > 0.0 && v.is_finite()).map(f64::log10);
-    let reduced = (lg(p.max_abs), lg(q.max_abs));
-    let full = (
-        lg(p.full.and_then(|f| f.max_abs)),
-        lg(q.full.and_then(|f| f.max_abs)),
-    );
-    let zero = |(a, b): (Option<f64>, Option<f64>)| match (a, b) {
-        (Some(a), Some(b)) if a.abs() > 1e-7 && b.abs() > 1e-7 && (a > 0.0) != (b > 0.0) => {
-            (a / (a - b)).clamp(0.0, 1.0)
-        }
-        _ => 0.5,
-    };
-    match layer {
-        LayerName::Stability => zero(reduced),
-        LayerName::Full => zero(full),
-        LayerName::Agreement => {
-            let verdicts = |x: &ChartPoint| match x.full.and_then(|f| f.agreement) {
-                Some(A::BothStable) => Some((false, false)),
-                Some(A::BothUnstable) => Some((true, true)),
-                Some(A::ReducedOnlyUnstable) => Some((true, false)),
-                Some(A::FullOnlyUnstable) => Some((false, true)),
-                Some(A::Capsizes) | None => None,
-            };
-            match (verdicts(p), verdicts(q)) {
-                (Some(a), Some(b)) if a.0 != b.0 && a.1 == b.1 => zero(reduced),
-                (Some(a), Some(b)) if a.0 == b.0 && a.1 != b.1 => zero(full),
-                _ => 0.5,
-            }
-        }
-        _ => 0.5,
-    }
+    super::super::boundary::indicator_crossing(p, q, layer).unwrap_or(0.5)
 }
 
 /// Categorical fill on the squares between the `nx` x `ny` grid nodes: a square whose four
