@@ -138,8 +138,9 @@ pub struct ChartFigure {
     pub notes: Vec<String>,
     /// Grid squares refined near class boundaries ([`refine`]); empty when not refined.
     pub refined: Vec<RefinedSquare>,
-    /// Boundary crossings located by bisection on the drawn lattice ([`boundary::locate`]).
-    pub crossings: boundary::Crossings,
+    /// Boundary crossings located by bisection on the drawn lattice ([`boundary::locate`];
+    /// boxed: a chart figure is passed by value).
+    pub crossings: Box<boundary::Crossings>,
 }
 
 /// A grid square between nodes (i, j) and (i + 1, j + 1), evaluated again on an
@@ -441,7 +442,13 @@ fn chart_figure(s: &Scenario, size: (u32, u32)) -> Result<ChartFigure, FigureErr
     });
     let mut fig = chart_figure_of(s, chart, curves_out, plane.cursor());
     fig.refined = refine(&fig.chart, &plane, fig.layer, refine_factor(fig.layer));
-    fig.crossings = boundary::locate(&fig.chart, &fig.refined, &plane, fig.layer, size);
+    fig.crossings = Box::new(boundary::locate(
+        &fig.chart,
+        &fig.refined,
+        &plane,
+        fig.layer,
+        size,
+    ));
     if fig.crossings.unlocated > 0 {
         fig.notes.push(format!(
             "{} class-boundary crossings drawn at the middle of their cell edges: locating \
@@ -496,7 +503,7 @@ pub fn chart_figure_of(
         cursor,
         notes,
         refined: Vec::new(),
-        crossings: boundary::Crossings::default(),
+        crossings: Box::default(),
     }
 }
 
