@@ -33,12 +33,17 @@ pub const FULL_TOLERANCE_PX: f64 = 0.5;
 /// Most reduced-model points the bisection evaluates (a few microseconds each).
 pub const MAX_REDUCED_POINTS: usize = 400_000;
 
-/// Most full-model points the bisection evaluates for a chart of `n_points` grid points: as
-/// many as the chart itself, so locating the boundaries at most doubles the figure's
-/// full-model work (the a-priori estimate of `render`'s full-model chart, twice).
+/// Most full-model points the bisection evaluates for a chart of `n_points` grid points, and
+/// most new points the refined squares' sub-grids evaluate on a full-model layer
+/// ([`super::refine`]): as many as the chart itself (at least [`MIN_FULL_CAP`]), so a
+/// full-model figure evaluates at most three times the points of its chart (the a-priori
+/// estimate of `render`'s full-model chart, three times) or 2 x [`MIN_FULL_CAP`] more.
 pub fn full_cap(n_points: usize) -> usize {
-    n_points
+    n_points.max(MIN_FULL_CAP)
 }
+
+/// The full-model cap of a small chart: 1000 points, about 5 s of CPU.
+pub const MIN_FULL_CAP: usize = 1000;
 
 /// The located crossings of a chart figure.
 #[derive(Debug, Clone, Default)]
@@ -135,6 +140,18 @@ fn steps_for(len_px: f64, tol: f64) -> u32 {
         return 0;
     }
     ((len_px / (2.0 * tol)).log2().ceil() as u32).min(30)
+}
+
+/// Bisection steps of edges capped to `max` points in all: where they would take more, every
+/// edge gets at most `max / edges` (none when that is 0: those crossings stay midpoints).
+fn capped(steps: &mut [&mut u32], max: usize) {
+    let want: usize = steps.iter().map(|s| **s as usize).sum();
+    if want > max {
+        let per = (max / steps.len().max(1)) as u32;
+        for s in steps.iter_mut() {
+            **s = (**s).min(per);
+        }
+    }
 }
 
 /// Locate the crossings of the boundaries without a continuous indicator on the drawn
@@ -234,14 +251,12 @@ pub fn locate(
     edges.sort_by_key(|e| e.nodes);
     // The caps: fewer steps on every edge of a kind when its points would exceed them.
     let cap = |probe: Probe, max: usize, edges: &mut Vec<Edge>| {
-        let mine: Vec<&mut Edge> = edges.iter_mut().filter(|e| e.probe == probe).collect();
-        let want: usize = mine.iter().map(|e| e.steps as usize).sum();
-        if want > max {
-            let per = (max / mine.len().max(1)) as u32;
-            for e in mine {
-                e.steps = e.steps.min(per);
-            }
-        }
+        let mut mine: Vec<&mut u32> = edges
+            .iter_mut()
+            .filter(|e| e.probe == probe)
+            .map(|e| &mut e.steps)
+            .collect();
+        capped(&mut mine, max);
     };
     cap(Probe::Full, full_cap(nx * ny), &mut edges);
     for probe in [Probe::Reach, Probe::Reduced] {
@@ -300,7 +315,28 @@ pub fn locate(
 
 #[cfg(test)]
 mod tests {
-    use super::steps_for;
+    use super::{capped, steps_for};
+
+    #[test]
+    fn the_cap_bounds_the_points_evaluated() {
+        let total = |v: &[u32]| v.iter().map(|s| *s as usize).sum::<usize>();
+        for (steps, max) in [
+            (vec![5u32; 100], 1000),
+            (vec![5; 100], 250),
+            (vec![5; 100], 99),
+        ] {
+            let mut v = steps.clone();
+            let mut refs: Vec<&mut u32> = v.iter_mut().collect();
+            capped(&mut refs, max);
+            assert!(total(&v) <= max, "{} > {max}", total(&v));
+            // Under the cap nothing changes; over it every edge gets the same share.
+            if total(&steps) <= max {
+                assert_eq!(v, steps);
+            } else {
+                assert!(v.iter().all(|s| *s as usize == max / steps.len()));
+            }
+        }
+    }
 
     #[test]
     fn bisection_steps_reach_the_tolerance() {

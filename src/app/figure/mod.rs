@@ -164,7 +164,8 @@ pub fn refine_factor(layer: LayerName) -> usize {
 }
 
 /// Most sub-grid points a refinement evaluates (beyond that the squares keep the coarse
-/// marching squares).
+/// marching squares, their crossings located by [`boundary::locate`]). On the full model's
+/// layers the new points are at most [`boundary::full_cap`] of the grid (one a grid point).
 pub const MAX_REFINE_POINTS: usize = 400_000;
 
 /// The squares of `chart` whose corners differ in what the figure draws there (the category
@@ -204,7 +205,8 @@ pub fn refine(
         }
     }
     let per = (n + 1) * (n + 1);
-    if squares.is_empty() || squares.len() * per > MAX_REFINE_POINTS {
+    let full_cap = layer.is_full() && squares.len() * (per - 4) > boundary::full_cap(nx * ny);
+    if squares.is_empty() || squares.len() * per > MAX_REFINE_POINTS || full_cap {
         return Vec::new();
     }
     squares
