@@ -1,10 +1,12 @@
 //! The work budgets: `cargo bench --bench budget`.
 //! Commands: every built-in preset with any single field set (the values below, and
 //! `chart.grid`, `trajectory.periods` at their extremes) runs `curves`, `render --size 120x40`,
-//! `simulate` and `floquet` as a user would (the release binary, whole process, wall and CPU
-//! time of the child): target 0 accepted requests over 1 s and every refusal under 100 ms.
-//! Renders with the full model's layers (their own budget) only with `BUDGET_FULL=1`;
-//! `BUDGET_ONLY=render` (a command name) scans one command. Set
+//! `simulate`, `floquet` and (sleigh presets) `floquet --model full` as a user would (the
+//! release binary, or `BUDGET_BIN`, whole process, wall and CPU time of the child): target 0
+//! accepted requests over 1 s and every refusal under 100 ms; the last line counts both over
+//! all commands. Renders with the full model's layers are included (`BUDGET_FULL=0` skips
+//! them); `BUDGET_ONLY=render` (a command name, `floquet-full` for the full model) scans one
+//! command. Set
 //! `BUDGET_SCAN=charts` or `commands` for one scan only, `BUDGET_STRIDE=k` to run every k-th
 //! command case only.
 //! Target: every built-in preset with any single field set anywhere in its accepted range
@@ -224,7 +226,9 @@ enum Outcome {
 /// One command run: (wall time, CPU time, outcome).
 fn command(args: &[String]) -> (Duration, Duration, Outcome) {
     let (t, c) = (Instant::now(), children_cpu());
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_sleigh-roll"))
+    let bin =
+        std::env::var("BUDGET_BIN").unwrap_or_else(|_| env!("CARGO_BIN_EXE_sleigh-roll").into());
+    let out = std::process::Command::new(bin)
         .args(args)
         .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::piped())
@@ -256,21 +260,21 @@ fn command_scan() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(1)
         .max(1);
-    let commands: [(&str, &[&str]); 4] = [
+    let commands: [(&str, &[&str]); 5] = [
         ("curves", &["curves"]),
         ("render", &["render", "--size", "120x40"]),
         ("simulate", &["simulate"]),
         ("floquet", &["floquet"]),
+        ("floquet-full", &["floquet", "--model", "full"]),
     ];
-    // Renders with the full model's chart layers (their own budget, benches/full.rs) run
-    // only with BUDGET_FULL=1: tens of seconds each.
-    let full = std::env::var("BUDGET_FULL").is_ok_and(|v| v == "1");
+    // Renders with the full model's chart layers are scanned too; BUDGET_FULL=0 skips them.
+    let full = std::env::var("BUDGET_FULL").map_or(true, |v| v != "0");
     // BUDGET_ONLY=render (or curves, simulate, floquet): one command only.
     let only = std::env::var("BUDGET_ONLY").ok();
     let load_before = load_average();
     let mut k = 0usize;
     let mut skipped_full = 0usize;
-    let mut stats: [Stats; 4] = Default::default();
+    let mut stats: [Stats; 5] = Default::default();
     for name in preset::builtin_names() {
         let base = preset::load(name).unwrap();
         let mut all = fields(base.mode);
@@ -282,6 +286,10 @@ fn command_scan() {
                     .is_ok_and(|s| s.chart.layer.is_full());
                 for (i, (cmd, tail)) in commands.iter().enumerate() {
                     if only.as_deref().is_some_and(|o| o != *cmd) {
+                        continue;
+                    }
+                    // The full model analyses the physical sleigh only.
+                    if *cmd == "floquet-full" && base.mode != Mode::Sleigh {
                         continue;
                     }
                     k += 1;
@@ -313,6 +321,8 @@ fn command_scan() {
                         st.worst_accepted_cpu = st.worst_accepted_cpu.max(cpu);
                         if wall >= TARGET {
                             st.accepted_over += 1;
+                        }
+                        if wall >= TARGET || cpu >= TARGET {
                             eprintln!(
                                 "  {code:?} over 1 s: {:.3} s wall, {:.3} s CPU  {case}",
                                 wall.as_secs_f64(),
@@ -361,9 +371,18 @@ fn command_scan() {
     }
     if skipped_full > 0 {
         eprintln!(
-            "command budget: {skipped_full} renders with full-model layers skipped (BUDGET_FULL=1 runs them)"
+            "command budget: {skipped_full} renders with full-model layers skipped (BUDGET_FULL=0)"
         );
     }
+    let accepted: usize = stats.iter().map(|s| s.accepted).sum();
+    let refused: usize = stats.iter().map(|s| s.refused).sum();
+    eprintln!(
+        "command budget counts: {} accepted over 1 s wall ({} over 1 s CPU) of {accepted} answered, {} refusals over 100 ms of {refused}; stride {stride}, load average {load_before} -> {}",
+        stats.iter().map(|s| s.accepted_over).sum::<usize>(),
+        stats.iter().map(|s| s.accepted_cpu_over).sum::<usize>(),
+        stats.iter().map(|s| s.refused_over).sum::<usize>(),
+        load_average()
+    );
 }
 
 /// One command's counts in the command scan.

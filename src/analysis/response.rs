@@ -143,7 +143,8 @@ fn nonlinear_steps_per_period(rate: f64) -> f64 {
 /// 1.2 to 1.5 from C_psi = 1 to 1000 (rate 240 to 2.3e5), 1.6 to 3.2 at the paper's point and
 /// C_psi = 0, 1.4 at C_theta = 100, 1.0 at gravity 0.01; low at gravity 100 and density 100
 /// (0.6), semi_minor 0.01 (0.7), semi_major 100 (0.13) and b = 100 (0.01: 3e5 steps a period
-/// at rate 42, where the planar path, not the Jacobian's rate, sets the step).
+/// at rate 42, where the capsized body's spin, not the Jacobian's rate, sets the step: the
+/// term of [`NONLINEAR_STEPS_PER_RADIAN`]).
 const NONLINEAR_STEPS_BASE: f64 = 600.0;
 /// Steps per period per sqrt of the rate: the accuracy-limited steps of a moderately fast
 /// roll (C_psi = 1: 3552 counted at rate 233).
@@ -154,13 +155,41 @@ const NONLINEAR_STEPS_LINEAR: f64 = 2.0;
 
 /// A-priori Dopri5 steps of [`nonlinear`] over `periods` periods from psi0 (before any work):
 /// periods x the steps per period at the fastest rate of the full sleigh at the point
-/// ([`nonlinear_rate`]). Infinite where the rate is not finite.
+/// ([`nonlinear_rate`]) and for the roll angle a capsized body could sweep
+/// ([`nonlinear_spin`]). Infinite where the rate is not finite.
 pub fn nonlinear_steps(body: &Body, point: &PhysicalPoint, psi0: f64, periods: u32) -> f64 {
     if point.roll.xi_bar() < NONLINEAR_RUNAWAY_XI0 {
         return f64::INFINITY;
     }
-    f64::from(periods.max(1)) * nonlinear_steps_per_period(nonlinear_rate(body, point, psi0))
+    let per_period = nonlinear_steps_per_period(nonlinear_rate(body, point, psi0))
+        + NONLINEAR_STEPS_PER_RADIAN * nonlinear_spin(body, point, psi0);
+    let n = f64::from(periods.max(1)) * per_period;
+    if n.is_nan() { f64::INFINITY } else { n }
 }
+
+/// Roll angle (rad) a capsized sleigh could sweep in one period pi / Omega of its gait: the
+/// roll rate sqrt(2 E / I) it reaches where the roll takes all the energy of the start on the
+/// limit cycle (its kinetic energy and the range 2 |(m - rho_w V) g h| of the potential;
+/// I = I_x + m44 + (m + m22) h^2, the roll entry of M), times the period. The Jacobian's rate
+/// at the start does not see this: at `fig4a-periodic-damping --set body.b=100` (u_c = 270 m/s,
+/// 64 kJ) the body capsizes in the first period and spins at ~1000 rad/s, and Dopri5 took
+/// 1.7e5 steps a period (rate 25 gives 1.6e3).
+fn nonlinear_spin(body: &Body, point: &PhysicalPoint, psi0: f64) -> f64 {
+    let omega = point.gait.omega;
+    let body = body.with_c_psi(point.c_psi);
+    let start = SleighState::on_limit_cycle(&point.limit_cycle, omega, psi0, 0.0);
+    let m = sleigh::mass_matrix(&body, 0.0);
+    let potential = body.net_mass() * body.params.gravity * body.params.h;
+    let kinetic = start.energy(&body) - potential * psi0.cos();
+    let rate = (2.0 * (kinetic.max(0.0) + 2.0 * potential.abs()) / -m[2][2]).sqrt();
+    rate * PI / omega
+}
+
+/// Dopri5 steps per radian of roll swept ([`nonlinear_spin`]): counted 13.5 at
+/// `fig4a-periodic-damping --set body.b=100` (1.67e5 a period over the 1.24e4 rad bound),
+/// 7.4 at `default --set body.b=100`; below the rate's steps at the presets (the default
+/// body at b = 1 sweeps at most 24 rad a period: 350 steps).
+const NONLINEAR_STEPS_PER_RADIAN: f64 = 15.0;
 
 /// Mean damping below which the full sleigh's roll runs away: the negative damping pumps it
 /// faster than the nonlinear terms bound it, and its rate, hence the step count, grows without

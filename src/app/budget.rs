@@ -1,21 +1,23 @@
-//! A-priori cost of a `render` frame (before any work): the explorer's jobs for the scenario,
-//! each estimated from the quantities that drive it (chart grid x the Magnus steps a point
-//! takes, the transition curves' estimate, the trajectory's RK4 and Dopri5 steps) and turned
-//! into seconds with costs per step measured on the 2-core development machine (release
-//! build). `render` refuses a frame whose estimate exceeds [`RENDER_SECONDS`], naming the
-//! field to lower, instead of working for seconds.
+//! A-priori cost of a `render` frame and of `floquet --model full` (before any work): the
+//! explorer's jobs for the scenario, each estimated from the quantities that drive it (chart
+//! grid x the Magnus steps a point takes, the transition curves' estimate, the trajectory's
+//! RK4 and Dopri5 steps; for the full model, points x RK8 steps a period x periods a point)
+//! and turned into seconds with costs per step measured on the 2-core development machine
+//! (release build). `render` refuses a frame whose estimate exceeds [`RENDER_SECONDS`], and
+//! `floquet --model full` a point over [`FULL_POINT_SECONDS`], naming the field to lower,
+//! instead of working for seconds.
 
 use crate::analysis::cost::chart_point_steps;
 use crate::analysis::curves::{CURVES_MAX_STEPS, curves_cost};
 use crate::analysis::integrate::Coefficients;
+use crate::analysis::orbit::{self, OrbitOptions};
 use crate::analysis::response::{
     NONLINEAR_MAX_STEPS, SIMULATE_MAX_STEPS, nonlinear_steps, simulate_steps,
 };
+use crate::analysis::source::PointEquation;
 use crate::app::axes::Plane;
 use crate::app::scenario::{Overlay, Scenario};
-use crate::app::tui::engine::{
-    FULL_POINT_MS, SAMPLES_PER_PERIOD, chart_layers, coarse_grid, curves_n_max,
-};
+use crate::app::tui::engine::{SAMPLES_PER_PERIOD, chart_layers, coarse_grid, curves_n_max};
 
 /// The budget of one `render` frame's reduced-model work, in estimated seconds of wall time on
 /// 2 cores (the chart and the curves in parallel, the trajectory on one core): the target of
@@ -25,10 +27,30 @@ use crate::app::tui::engine::{
 /// frames are estimated at 0.07 to 0.57 s.
 pub const RENDER_SECONDS: f64 = 0.65;
 
-/// The budget of a frame's full-model chart layers (`full`, `roll`, `agreement`), estimated
-/// from [`FULL_POINT_MS`]: they have their own, larger one (the `full-vs-reduced` preset's
-/// 100 x 50 chart is estimated at 32 s).
-pub const FULL_RENDER_SECONDS: f64 = 120.0;
+/// The budget of one `floquet --model full` point, in estimated seconds of CPU on one core
+/// ([`full_point_seconds`] with [`FULL_PERIODS_MAX`]): the 1 s target with the margin of
+/// [`RENDER_SECONDS`].
+pub const FULL_POINT_SECONDS: f64 = 0.65;
+
+/// CPU time of one RK8 step of the full model's state over a period (`orbit::period_map`,
+/// the unit of the full model's work), ns: 450 to 680 measured at load 13 (the
+/// `full-vs-reduced` window on 10 x 5 points, 64 to 104 steps a period; `fig3a-mathieu` with
+/// `body.c_theta=100`, `body.h=100`, `body.c_psi=100`, `body.density=0.01`, 920 to 16384).
+/// A faster period of the full model only needs this constant updated.
+pub const FULL_STEP_NS: f64 = 600.0;
+
+/// Mean work of a full-model chart point (`analysis::full_floquet::analyse`: continuation in
+/// A, Newton with the variational equations, the settling run, the orbit set), in periods of
+/// the state alone at the point's steps per period: the `full-vs-reduced` window on 10 x 5
+/// points took 129 on average (24 to 35 on epsilon = 0, 85 to 130 above it, 480 to 740 at
+/// delta = -0.25 where the upright motion capsizes). Fewer periods per point only need this
+/// constant updated.
+pub const FULL_PERIODS_PER_POINT: f64 = 200.0;
+
+/// Most work of one full-model point, in the same periods: 740 measured at the capsizing
+/// edge of `full-vs-reduced` (delta = -0.25, epsilon = 0.25), 321 at `fig3a-mathieu --set
+/// body.c_theta=100`; the settling run alone may take 300 (`settle::MAX_PERIODS`).
+pub const FULL_PERIODS_MAX: f64 = 1000.0;
 
 /// Cores the estimate assumes (the target machine's; fixed, so a refusal does not depend on
 /// the machine it runs on).
@@ -68,7 +90,7 @@ pub struct Part {
     pub seconds: f64,
     /// The fields that lower it.
     pub knob: &'static str,
-    /// A full-model part (its own budget, [`FULL_RENDER_SECONDS`]).
+    /// A full-model part (named in the refusal where it is the largest).
     pub full: bool,
 }
 
@@ -94,10 +116,12 @@ pub fn render_parts(scenario: &Scenario, cursor: Option<(f64, f64)>) -> Vec<Part
         full: false,
     });
     if layers.full {
+        let steps = full_chart_steps(scenario, &plane);
         parts.push(Part {
             what: format!("full-model chart {nd}x{ne}"),
-            seconds: points * FULL_POINT_MS * 1e-3,
-            knob: "chart.grid",
+            seconds: points * steps * FULL_PERIODS_PER_POINT * FULL_STEP_NS * 1e-9 / CORES,
+            knob: "chart.grid (a full-model point costs more with stiff bodies: body.c_psi, \
+                   body.c_theta, body.h)",
             full: true,
         });
     }
@@ -119,6 +143,19 @@ pub fn render_parts(scenario: &Scenario, cursor: Option<(f64, f64)>) -> Vec<Part
     state.clamp_cursor();
     let (x, y) = state.cursor;
     if let Ok(pe) = plane.equation_at(x, y) {
+        // The readout analyses the cursor's point with the full model where a full-model
+        // layer is shown.
+        if layers.full
+            && let Some(steps) = full_point_steps(scenario, &pe)
+        {
+            parts.push(Part {
+                what: "full-model readout".into(),
+                seconds: full_point_seconds(steps),
+                knob: "body.c_psi, body.c_theta or body.h (a stiff body needs many steps a \
+                       period), or a reduced chart.layer",
+                full: true,
+            });
+        }
         let t = &scenario.trajectory;
         // Homogeneous and forced, each ending at its work budget.
         let linear = 2.0
@@ -139,6 +176,57 @@ pub fn render_parts(scenario: &Scenario, cursor: Option<(f64, f64)>) -> Vec<Part
         });
     }
     parts
+}
+
+/// RK8 steps per period the full model takes at the point `pe` of `scenario`
+/// (`orbit::steps_for` at the harmonic-balance start, as `full_floquet::analyse` chooses them;
+/// its Newton may double them where they do not suffice). None outside sleigh mode.
+pub fn full_point_steps(scenario: &Scenario, pe: &PointEquation) -> Option<f64> {
+    let ph = pe.physical.as_ref()?;
+    let body = scenario.body().ok()?.with_c_psi(ph.c_psi);
+    let hb = orbit::harmonic_start(ph.gait, &ph.limit_cycle, &pe.equation);
+    let min = OrbitOptions::default().steps_per_period;
+    Some(orbit::steps_for(&body, ph.gait, &[hb], min) as f64)
+}
+
+/// Estimated CPU seconds (one core) of the full model at one point that takes `steps` steps a
+/// period, at its most periods ([`FULL_PERIODS_MAX`]).
+pub fn full_point_seconds(steps: f64) -> f64 {
+    steps * FULL_PERIODS_MAX * FULL_STEP_NS * 1e-9
+}
+
+/// Why `floquet --model full` at the point `pe` of `scenario` is refused before any work, if
+/// it is: its estimate ([`full_point_seconds`]) over [`FULL_POINT_SECONDS`].
+pub fn full_point_refusal(scenario: &Scenario, pe: &PointEquation) -> Option<String> {
+    let steps = full_point_steps(scenario, pe)?;
+    let seconds = full_point_seconds(steps);
+    (seconds > FULL_POINT_SECONDS).then(|| {
+        format!(
+            "the full model at this point needs about {seconds:.2} s of work ({steps:.0} RK8 \
+             steps a period, up to {FULL_PERIODS_MAX} periods), more than the budget of \
+             {FULL_POINT_SECONDS} s: lower body.c_psi, body.c_theta or body.h (a stiff body \
+             needs many steps a period), or use --model reduced"
+        )
+    })
+}
+
+/// Mean RK8 steps per period of the full model over the window of `scenario`
+/// ([`full_point_steps`] at 8 x 4 cell centres; unreachable ones cost nothing).
+fn full_chart_steps(scenario: &Scenario, plane: &Plane) -> f64 {
+    let spec = scenario.chart_spec();
+    let (nd, ne) = (8, 4);
+    let mut total = 0.0;
+    for j in 0..ne {
+        for i in 0..nd {
+            let x = spec.delta.0 + (spec.delta.1 - spec.delta.0) * (i as f64 + 0.5) / nd as f64;
+            let y =
+                spec.epsilon.0 + (spec.epsilon.1 - spec.epsilon.0) * (j as f64 + 0.5) / ne as f64;
+            if let Ok(pe) = plane.equation_at(x, y) {
+                total += full_point_steps(scenario, &pe).unwrap_or(0.0);
+            }
+        }
+    }
+    total / (nd * ne) as f64
 }
 
 /// Mean CPU time of a chart point of `scenario`, ns: the a-priori Magnus steps
@@ -176,36 +264,32 @@ fn chart_point_ns(scenario: &Scenario, plane: &Plane, amplitude: bool) -> f64 {
     }
 }
 
-/// Why a `render` of `scenario` is refused before any work, if it is: the reduced-model jobs'
-/// estimate over [`RENDER_SECONDS`], or the full-model layers' over [`FULL_RENDER_SECONDS`],
-/// naming the largest part and the fields that lower it.
+/// Why a `render` of `scenario` is refused before any work, if it is: the jobs' estimate (the
+/// reduced model's and the full model's parts together) over [`RENDER_SECONDS`], naming the
+/// largest part and the fields that lower it.
 pub fn render_refusal(scenario: &Scenario, cursor: Option<(f64, f64)>) -> Option<String> {
     let parts = render_parts(scenario, cursor);
-    for full in [false, true] {
-        let mine: Vec<&Part> = parts.iter().filter(|p| p.full == full).collect();
-        let total: f64 = mine.iter().map(|p| p.seconds).sum();
-        let budget = if full {
-            FULL_RENDER_SECONDS
-        } else {
-            RENDER_SECONDS
-        };
-        if total > budget {
-            let worst = mine
-                .iter()
-                .max_by(|a, b| a.seconds.total_cmp(&b.seconds))
-                .expect("a part over the budget");
-            let list: Vec<String> = mine
-                .iter()
-                .map(|p| format!("{} {:.2} s", p.what, p.seconds))
-                .collect();
-            return Some(format!(
-                "this frame needs about {total:.2} s of work ({}), more than the budget of \
-                 {budget} s{}: lower {}",
-                list.join(", "),
-                if full { " for the full model" } else { "" },
-                worst.knob
-            ));
-        }
+    let total: f64 = parts.iter().map(|p| p.seconds).sum();
+    if total.is_nan() || total > RENDER_SECONDS {
+        let worst = parts
+            .iter()
+            .max_by(|a, b| a.seconds.total_cmp(&b.seconds))
+            .expect("a part over the budget");
+        let list: Vec<String> = parts
+            .iter()
+            .map(|p| format!("{} {:.2} s", p.what, p.seconds))
+            .collect();
+        return Some(format!(
+            "this frame needs about {total:.2} s of work ({}), more than the budget of \
+             {RENDER_SECONDS} s{}: lower {}",
+            list.join(", "),
+            if worst.full {
+                " (the full model's part is the largest)"
+            } else {
+                ""
+            },
+            worst.knob
+        ));
     }
     None
 }

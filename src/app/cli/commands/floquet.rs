@@ -17,6 +17,10 @@ pub(super) fn run(
     equation.apply(&mut s)?;
     let p = resolve_point(&s, delta, epsilon, amplitude, omega)?;
     if model == super::super::FloquetModel::Full {
+        // Bounded a priori: a point whose estimated work is over the budget is refused at once.
+        if let Some(why) = crate::app::budget::full_point_refusal(&s, &p) {
+            anyhow::bail!(why);
+        }
         return super::super::full::floquet(&s, &p);
     }
     let eq = p.equation;
