@@ -85,8 +85,11 @@ fn the_render_estimate_accepts_every_preset_and_refuses_the_known_offenders() {
     use sleigh_roll::app::preset;
     for name in preset::builtin_names() {
         let s = preset::load(name).unwrap();
-        assert_eq!(render_refusal(&s, None), None, "{name}");
         assert!(!render_parts(&s, None).is_empty(), "{name}");
+        if s.chart.layer.is_full() {
+            continue;
+        }
+        assert_eq!(render_refusal(&s, None), None, "{name}");
     }
     // `render --set body.c_psi=2` took 5.6-6.8 s (1024 Magnus steps at every chart point, the
     // curves' whole budget); a 2000 x 2000 grid is 200 default charts.
@@ -103,15 +106,109 @@ fn the_render_estimate_accepts_every_preset_and_refuses_the_known_offenders() {
             "{sets:?}: {why}"
         );
     }
-    let why = render_refusal(
-        &scenario("full-vs-reduced", &["chart.grid=[400, 200]"]),
-        None,
-    )
-    .expect("refused");
+    // The full model's layers count in the same budget, in RK8 steps: the `full-vs-reduced`
+    // preset's 100 x 50 chart took 27 s of CPU (estimated 25 s), and is refused; on 10 x 5
+    // points it is accepted (0.55 s of CPU at load 12).
+    for grid in ["[100, 50]", "[400, 200]"] {
+        let s = scenario("full-vs-reduced", &[&format!("chart.grid={grid}")]);
+        let why = render_refusal(&s, None).expect("refused");
+        assert!(
+            why.contains("full-model chart")
+                && why.contains("(the full model's part is the largest): lower chart.grid"),
+            "{grid}: {why}"
+        );
+    }
+    let s = scenario("full-vs-reduced", &["chart.grid=[10, 5]"]);
+    assert_eq!(render_refusal(&s, None), None);
+    let parts = render_parts(&s, None);
     assert!(
-        why.contains("for the full model: lower chart.grid"),
+        parts
+            .iter()
+            .any(|p| p.full && p.what == "full-model readout")
+            && parts
+                .iter()
+                .any(|p| p.full && p.what == "full-model chart 10x5"),
+        "{parts:?}"
+    );
+}
+
+/// `render --preset fig4a-periodic-damping --set body.b=100` took 1.2 s of CPU: the body
+/// capsizes in the first period and spins at ~1000 rad/s, and the nonlinear run took 3.3e6
+/// Dopri5 steps (it failed at its 1e6) where the Jacobian's rate at the start gave 3.3e4. The
+/// estimate now sees the spin: the run is refused before any work, so the frame is within the
+/// budget; at the default preset (2e3 rad a period, 3.4e5 steps counted) the trajectory is the
+/// frame's largest part and `render` is refused naming it.
+#[test]
+fn a_capsizing_spin_counts_in_the_nonlinear_estimate() {
+    use sleigh_roll::analysis::response::{NONLINEAR_MAX_STEPS, nonlinear_steps};
+    use sleigh_roll::app::budget::render_refusal;
+    let steps = |preset: &str| {
+        let s = scenario(preset, &["body.b=100"]);
+        let p = s
+            .source()
+            .unwrap()
+            .at(s.cursor.delta, s.cursor.epsilon)
+            .unwrap();
+        let t = &s.trajectory;
+        nonlinear_steps(&s.body().unwrap(), &p.physical.unwrap(), t.psi0, t.periods)
+    };
+    let fig4a = steps("fig4a-periodic-damping");
+    assert!(
+        fig4a > 3.3e6 && fig4a > NONLINEAR_MAX_STEPS as f64,
+        "{fig4a}"
+    );
+    assert_eq!(
+        render_refusal(&scenario("fig4a-periodic-damping", &["body.b=100"]), None),
+        None
+    );
+    let default = steps("default");
+    assert!(default > 3.4e5, "{default}");
+    let why = render_refusal(&scenario("default", &["body.b=100"]), None).expect("refused");
+    assert!(
+        why.contains("trajectory of 20 periods")
+            && why.ends_with("lower trajectory.periods (or body.c_psi)"),
         "{why}"
     );
+}
+
+/// `floquet --model full` is estimated before any work from its RK8 steps a period at the
+/// point: `fig3a-mathieu --set body.c_theta=100` (13168 steps a period) took 2.8 s of CPU and
+/// is refused naming the fields; the presets' cursors are accepted.
+#[test]
+fn the_full_model_point_estimate_refuses_stiff_bodies_and_accepts_the_presets() {
+    use sleigh_roll::app::budget::{full_point_refusal, full_point_steps};
+    use sleigh_roll::app::preset;
+    for name in preset::builtin_names() {
+        let s = preset::load(name).unwrap();
+        let Ok(p) = s.source().unwrap().at(s.cursor.delta, s.cursor.epsilon) else {
+            continue;
+        };
+        assert_eq!(full_point_refusal(&s, &p), None, "{name}");
+    }
+    let s = scenario("fig3a-mathieu", &["body.c_theta=100"]);
+    let p = s
+        .source()
+        .unwrap()
+        .at(s.cursor.delta, s.cursor.epsilon)
+        .unwrap();
+    assert_eq!(full_point_steps(&s, &p), Some(13168.0));
+    let why = full_point_refusal(&s, &p).expect("refused");
+    assert!(
+        why.starts_with("the full model at this point needs about")
+            && why.contains("13168 RK8 steps a period")
+            && why.contains(
+                "more than the budget of 0.65 s: lower body.c_psi, body.c_theta or body.h"
+            ),
+        "{why}"
+    );
+    // Hill mode has no full model: nothing to estimate (the command refuses it as a usage).
+    let s = scenario("hill", &[]);
+    let p = s
+        .source()
+        .unwrap()
+        .at(s.cursor.delta, s.cursor.epsilon)
+        .unwrap();
+    assert_eq!(full_point_steps(&s, &p), None);
 }
 
 #[test]
