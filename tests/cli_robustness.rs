@@ -379,3 +379,46 @@ fn nonlinear_simulations_are_bounded_a_priori_and_fail_once() {
     let first = e.split(": ").nth(1).unwrap_or("");
     assert_eq!(e.matches(first).count(), 1, "repeated message: {e}");
 }
+
+/// Every `chart` is estimated before any work (`app::budget::chart_seconds`): a 2000 x 2000
+/// chart with strong roll damping (1024 Magnus steps at every point, ~100 s) and a 400 x 200
+/// full-model chart (~6 min) are refused at once with exit 1 naming `--grid` and `--shard`;
+/// one twentieth of the full-model chart is within the budget.
+#[test]
+fn charts_over_the_work_budget_are_refused_before_any_work() {
+    for args in [
+        &["chart", "--grid", "2000x2000", "--set", "body.c_psi=2"][..],
+        &[
+            "chart",
+            "--preset",
+            "full-vs-reduced",
+            "--layer",
+            "full",
+            "--grid",
+            "400x200",
+        ][..],
+    ] {
+        let (c, err) = code(args);
+        assert_eq!(c, 1, "{args:?}: {err}");
+        assert!(
+            err.contains("this chart needs about")
+                && err.contains("more than the budget of 60 s: lower --grid, or compute it in parts with --shard K/N"),
+            "{args:?}: {err}"
+        );
+    }
+    use sleigh_roll::analysis::chart::Layers;
+    use sleigh_roll::app::budget::chart_refusal;
+    let s = sleigh_roll::app::preset::load("full-vs-reduced").unwrap();
+    let full = Layers {
+        full: true,
+        ..Layers::default()
+    };
+    assert!(
+        chart_refusal(&s, full, 80_000)
+            .unwrap()
+            .contains("80000 points with the full model")
+    );
+    assert_eq!(chart_refusal(&s, full, 4_000), None);
+    let s = sleigh_roll::app::preset::load("default").unwrap();
+    assert_eq!(chart_refusal(&s, Layers::default(), 4_000_000), None);
+}

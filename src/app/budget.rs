@@ -7,6 +7,7 @@
 //! `floquet --model full` a point over [`FULL_POINT_SECONDS`], naming the field to lower,
 //! instead of working for seconds.
 
+use crate::analysis::chart::Layers;
 use crate::analysis::cost::chart_point_steps;
 use crate::analysis::curves::{CURVES_MAX_STEPS, curves_cost};
 use crate::analysis::integrate::Coefficients;
@@ -176,6 +177,44 @@ pub fn render_parts(scenario: &Scenario, cursor: Option<(f64, f64)>) -> Vec<Part
         });
     }
     parts
+}
+
+/// The budget of one `chart` command (or one shard of it), in estimated seconds of wall time
+/// on 2 cores: a batch job, so far more than a frame's, but a preset's grid of up to
+/// 2000 x 2000 points (4e6 full-model points: hours) is refused at once, naming `--grid` and
+/// `--shard`.
+pub const CHART_SECONDS: f64 = 60.0;
+
+/// Estimated seconds (2 cores) of `points` chart points of `scenario` with these layers: the
+/// reduced model's as `render`'s chart part, the full model's as its full-model part.
+pub fn chart_seconds(scenario: &Scenario, layers: Layers, points: usize) -> f64 {
+    let Ok(plane) = Plane::new(scenario) else {
+        return 0.0;
+    };
+    let n = points as f64;
+    let mut seconds = n * chart_point_ns(scenario, &plane, layers.amplitude) * 1e-9 / CORES;
+    if layers.full {
+        let steps = full_chart_steps(scenario, &plane);
+        seconds += n * steps * FULL_PERIODS_PER_POINT * FULL_STEP_NS * 1e-9 / CORES;
+    }
+    seconds
+}
+
+/// Why a `chart` of `points` points (a shard's) of `scenario` is refused before any work, if
+/// it is: [`chart_seconds`] over [`CHART_SECONDS`].
+pub fn chart_refusal(scenario: &Scenario, layers: Layers, points: usize) -> Option<String> {
+    let seconds = chart_seconds(scenario, layers, points);
+    (seconds.is_nan() || seconds > CHART_SECONDS).then(|| {
+        format!(
+            "this chart needs about {seconds:.0} s of work ({points} points{}), more than the \
+             budget of {CHART_SECONDS} s: lower --grid, or compute it in parts with --shard K/N",
+            if layers.full {
+                " with the full model"
+            } else {
+                ""
+            }
+        )
+    })
 }
 
 /// RK8 steps per period the full model takes at the point `pe` of `scenario`

@@ -194,6 +194,11 @@ fn chart(
     let Shard(k, n) = shard.unwrap_or(Shard(0, 1));
     let rows = chart::shard(spec.len(), k, n)
         .ok_or_else(|| anyhow::anyhow!("--shard {k}/{n}: K must be < N"))?;
+    // Bounded a priori: a chart (or shard) whose estimated work is over the budget is
+    // refused at once.
+    if let Some(why) = crate::app::budget::chart_refusal(s, spec.layers, rows.len()) {
+        anyhow::bail!(why);
+    }
     let start = std::time::Instant::now();
     let plane = Plane::new(s)?;
     let points = chart::sweep_range(&spec, &plane, rows, &cancel, None)?;
