@@ -118,6 +118,11 @@ fn the_render_estimate_accepts_every_preset_and_refuses_the_known_offenders() {
             "{grid}: {why}"
         );
     }
+    // With gravity 1e300 only 90 points are reachable, all on the window's edge epsilon = 0,
+    // and they took 3 s of CPU: the estimate samples the edges too.
+    let s = scenario("full-vs-reduced", &["body.gravity=1e300"]);
+    let why = render_refusal(&s, None).expect("refused");
+    assert!(why.contains("full-model chart 100x50"), "{why}");
     let s = scenario("full-vs-reduced", &["chart.grid=[10, 5]"]);
     assert_eq!(render_refusal(&s, None), None);
     let parts = render_parts(&s, None);

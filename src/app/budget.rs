@@ -50,8 +50,9 @@ pub const FULL_PERIODS_PER_POINT: f64 = 200.0;
 
 /// Most work of one full-model point, in the same periods: 740 measured at the capsizing
 /// edge of `full-vs-reduced` (delta = -0.25, epsilon = 0.25), 321 at `fig3a-mathieu --set
-/// body.c_theta=100`; the settling run alone may take 300 (`settle::MAX_PERIODS`).
-pub const FULL_PERIODS_MAX: f64 = 1000.0;
+/// body.c_theta=100`, 1200 to 1700 at the few reachable points of `full-vs-reduced --set
+/// body.gravity=1e300`; the settling run alone may take 300 (`settle::MAX_PERIODS`).
+pub const FULL_PERIODS_MAX: f64 = 2000.0;
 
 /// Cores the estimate assumes (the target machine's; fixed, so a refusal does not depend on
 /// the machine it runs on).
@@ -250,16 +251,18 @@ pub fn full_point_refusal(scenario: &Scenario, pe: &PointEquation) -> Option<Str
 }
 
 /// Mean RK8 steps per period of the full model over the window of `scenario`
-/// ([`full_point_steps`] at 8 x 4 cell centres; unreachable ones cost nothing).
+/// ([`full_point_steps`] at 9 x 5 points of the window, its edges included as the chart's
+/// grid includes them; unreachable ones cost nothing). The edges matter: at
+/// `full-vs-reduced --set body.gravity=1e300` only 90 of the 100 x 50 points are reachable,
+/// all at epsilon = 0, and they took 3 s of CPU (35 ms, 1200 to 1700 periods a point).
 fn full_chart_steps(scenario: &Scenario, plane: &Plane) -> f64 {
     let spec = scenario.chart_spec();
-    let (nd, ne) = (8, 4);
+    let (nd, ne) = (9, 5);
     let mut total = 0.0;
     for j in 0..ne {
         for i in 0..nd {
-            let x = spec.delta.0 + (spec.delta.1 - spec.delta.0) * (i as f64 + 0.5) / nd as f64;
-            let y =
-                spec.epsilon.0 + (spec.epsilon.1 - spec.epsilon.0) * (j as f64 + 0.5) / ne as f64;
+            let x = spec.delta.0 + (spec.delta.1 - spec.delta.0) * i as f64 / (nd - 1) as f64;
+            let y = spec.epsilon.0 + (spec.epsilon.1 - spec.epsilon.0) * j as f64 / (ne - 1) as f64;
             if let Ok(pe) = plane.equation_at(x, y) {
                 total += full_point_steps(scenario, &pe).unwrap_or(0.0);
             }
