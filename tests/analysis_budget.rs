@@ -201,9 +201,8 @@ fn the_full_model_point_estimate_refuses_stiff_bodies_and_accepts_the_presets() 
     assert!(
         why.starts_with("the full model at this point needs about")
             && why.contains("13168 RK8 steps a period")
-            && why.contains(
-                "more than the budget of 0.65 s: lower body.c_psi, body.c_theta or body.h"
-            ),
+            && why
+                .contains("more than the budget of 10 s: lower body.c_psi, body.c_theta or body.h"),
         "{why}"
     );
     // Hill mode has no full model: nothing to estimate (the command refuses it as a usage).

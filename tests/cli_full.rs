@@ -159,13 +159,11 @@ fn floquet_model_full_lists_coexisting_orbits_and_refuses_a_verdict_past_capsize
     }
 }
 
-/// A stable orbit near multiplier 1 with strong roll damping (C_psi = 3), and the reduced
-/// verdict from the precise Floquet path. The point takes 5624 RK8 steps a period (1.2 s of
-/// CPU at load 12): `floquet --model full` refuses it before any work (exit 1, naming
-/// body.c_psi); the analysis it would print is checked through the library.
+/// A stable orbit near multiplier 1 with strong roll damping (C_psi = 3): exit 0, and the
+/// reduced verdict from the precise Floquet path.
 #[test]
 fn floquet_model_full_strong_roll_damping_point_is_answered() {
-    let args = [
+    let v = json(&[
         "floquet",
         "--model",
         "full",
@@ -175,36 +173,12 @@ fn floquet_model_full_strong_roll_damping_point_is_answered() {
         "1.583",
         "--epsilon",
         "1.55",
-    ];
-    let o = run(&args);
-    assert_eq!(o.status.code(), Some(1));
-    let err = String::from_utf8_lossy(&o.stderr);
+    ]);
+    assert_eq!(v["class"], "stable", "{v}");
+    assert!((number(&v["max_abs"]) - 0.98426).abs() < 1e-5, "{v}");
     assert!(
-        err.contains("5624 RK8 steps a period")
-            && err.contains("budget")
-            && err.contains("lower body.c_psi"),
-        "{err}"
-    );
-    assert!(o.stdout.is_empty());
-    let s = sleigh_roll::app::preset::apply_set(
-        &sleigh_roll::app::preset::load("default").unwrap(),
-        &["body.c_psi=3".to_string()],
-    )
-    .unwrap();
-    let p = s.source().unwrap().at(1.583, 1.55).unwrap();
-    let opts = FullOptions {
-        psi0: s.trajectory.psi0,
-        psidot0: s.trajectory.psidot0,
-        ..FullOptions::default()
-    };
-    let a = analyse(&s.body().unwrap(), &p, &opts).unwrap();
-    let orbit = a.orbit.unwrap();
-    assert_eq!(orbit.class.as_str(), "stable");
-    assert!((orbit.max_abs - 0.98426).abs() < 1e-5, "{}", orbit.max_abs);
-    assert!(
-        (orbit.max_abs_psi - 0.0682).abs() < 1e-4,
-        "{}",
-        orbit.max_abs_psi
+        (number(&v["orbit"]["max_abs_psi"]) - 0.0682).abs() < 1e-4,
+        "{v}"
     );
     let r = json(&[
         "floquet",
@@ -215,10 +189,10 @@ fn floquet_model_full_strong_roll_damping_point_is_answered() {
         "--epsilon",
         "1.55",
     ]);
-    assert_eq!(a.reduced.max_abs, number(&r["max_abs"]));
+    assert_eq!(v["reduced"]["max_abs"], r["max_abs"]);
     assert_eq!(r["class"], "stable");
     assert!((number(&r["max_abs"]) - 0.99437).abs() < 1e-5, "{r}");
-    assert_eq!(a.agreement.unwrap().as_str(), "both-stable");
+    assert_eq!(v["agreement"], "both-stable");
 }
 
 #[test]

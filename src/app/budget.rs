@@ -29,9 +29,12 @@ use crate::app::tui::engine::{SAMPLES_PER_PERIOD, chart_layers, coarse_grid, cur
 pub const RENDER_SECONDS: f64 = 0.65;
 
 /// The budget of one `floquet --model full` point, in estimated seconds of CPU on one core
-/// ([`full_point_seconds`] with [`FULL_PERIODS_MAX`]): the 1 s target with the margin of
-/// [`RENDER_SECONDS`].
-pub const FULL_POINT_SECONDS: f64 = 0.65;
+/// ([`full_point_seconds`] with [`FULL_PERIODS_MAX`], an upper bound: the strong roll damping
+/// point `--set body.c_psi=3 --delta 1.583 --epsilon 1.55`, 5624 steps a period, is estimated
+/// at 6.7 s and took 1.2 s of CPU). One point asked for is worth seconds (the 1 s target is
+/// for `render` and `curves`, which an explorer redraws); what would take longer (stiffer
+/// bodies, thousands of steps a period more) is refused before any work.
+pub const FULL_POINT_SECONDS: f64 = 10.0;
 
 /// CPU time of one RK8 step of the full model's state over a period (`orbit::period_map`,
 /// the unit of the full model's work), ns: 450 to 680 measured at load 13 (the
