@@ -1,4 +1,4 @@
-//! The work budgets: `cargo bench --bench budget`.
+//! The work budgets: `cargo bench --features bench --bench budget`.
 //! Commands: every built-in preset with any single field set (the values below, and
 //! `chart.grid`, `trajectory.periods` at their extremes) runs `curves`, `render --size 120x40`,
 //! `simulate` and `floquet` as a user would (the release binary, whole process, wall and CPU

@@ -1,4 +1,4 @@
-//! Chart sweep and Floquet benchmarks: `cargo bench --bench chart`.
+//! Chart sweep and Floquet benchmarks: `cargo bench --features bench --bench chart`.
 //! Targets of the chart kernel (2 cores, quiet machine): undamped Mathieu 400 x 200 over delta
 //! [-0.25, 2.5], epsilon [0, 1] (`chart --preset hill --grid 400x200`) <= 10 ms
 //! (`chart/mathieu_400x200`); the sleigh default 200 x 100 (`chart --preset default`) <= 20 ms

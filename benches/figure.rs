@@ -1,4 +1,4 @@
-//! Figure benchmark: `cargo bench --bench figure`.
+//! Figure benchmark: `cargo bench --features bench --bench figure`.
 //! Target (issue 12): a 1200x800 PNG of the default preset (its 200 x 100 sleigh-mode chart, the
 //! transition curves, the xi_bar = 0 locus, the cursor) in under 1 s, chart included.
 

@@ -1,10 +1,10 @@
-//! The full model `eq:full`: `cargo bench --bench full`.
+//! The full model `eq:full`: `cargo bench --features bench --bench full`.
 //! One `floquet --model full` point (upright branch by continuation in A, settling run, orbit
 //! set, reduced verdict), and the full-model chart (all full-model columns: one sweep gives
 //! `full`, `roll`, `agreement` and `orbits`) over the default window (delta [-0.25, 2.5],
 //! epsilon [0, 1], default body) on 20 x 10, 100 x 50 and 200 x 100 grids. Targets (issue):
 //! 100 x 50 <= 1 s and 200 x 100 <= 3 s on 2 cores. Filter by name to run one, e.g.
-//! `cargo bench --bench full -- chart_20x10`.
+//! `cargo bench --features bench --bench full -- chart_20x10`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use sleigh_roll::analysis::chart::{ChartSpec, Layers, sweep};

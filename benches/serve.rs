@@ -13,7 +13,7 @@
 //! Prints p50 / p99 / max of each (the client terminals, the ssh processes and the server
 //! share the machine's cores, as on a real loopback test).
 //!
-//!     cargo bench --bench serve     (SERVE_BENCH_SECONDS=N: the 6 s run; SERVE_BENCH_SESSIONS=N: 16)
+//!     cargo bench --features bench --bench serve     (SERVE_BENCH_SECONDS=N: the 6 s run; SERVE_BENCH_SESSIONS=N: 16)
 //!
 //! The server binary is the bench profile's (`target/release/sleigh-roll`). A custom harness,
 //! not criterion: the result is a latency distribution over concurrent sessions, not the

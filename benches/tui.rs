@@ -2,7 +2,7 @@
 //! at 120x40 and 80x24), and the readout + trajectory jobs for a new cursor point in hill and
 //! sleigh mode (in sleigh mode also each job alone).
 //!
-//! Run: `cargo bench --bench tui`
+//! Run: `cargo bench --features bench --bench tui`
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};

@@ -355,14 +355,16 @@ fn a_signal_during_a_write_removes_the_temporary_file() {
     if let Some(dir) = std::env::var_os("SIGNAL_CHILD_DIR") {
         return signal_child(Path::new(&dir));
     }
+    // This test's name as its binary lists it: the module path without the crate's name.
+    let path = concat!(
+        module_path!(),
+        "::a_signal_during_a_write_removes_the_temporary_file"
+    );
+    let name = path.split_once("::").map_or(path, |(_, rest)| rest);
     for sig in [libc::SIGTERM, libc::SIGINT, libc::SIGHUP] {
         let dir = tempfile::tempdir().unwrap();
         let mut child = Command::new(std::env::current_exe().unwrap())
-            .args([
-                "a_signal_during_a_write_removes_the_temporary_file",
-                "--exact",
-                "--test-threads=1",
-            ])
+            .args([name, "--exact", "--test-threads=1"])
             .env("SIGNAL_CHILD_DIR", dir.path())
             .stdout(std::process::Stdio::null())
             .spawn()

@@ -2,8 +2,8 @@
 //! without pipes, redirections or quotes, followed by its output) and every fenced block
 //! marked `<!-- readme-test: sleigh-roll ARGS -->` is run with the binary and compared with
 //! the README text, character for character (numbers to the digits shown). A stale sample
-//! fails with the command and both texts. `README_UPDATE=1 cargo test --release --test readme`
-//! rewrites the samples from the current binary (review the diff before committing).
+//! fails with the command and both texts. `README_UPDATE=1 cargo test --release --test cli
+//! readme::` rewrites the samples from the current binary (review the diff before committing).
 //! The negative case edits one digit of a sample and checks that the comparison sees it.
 
 use std::collections::HashMap;
@@ -191,7 +191,7 @@ fn every_readme_sample_matches_the_program_and_an_edited_one_is_caught() {
         .collect();
     assert!(
         bad.is_empty(),
-        "{} stale README sample(s) (README_UPDATE=1 cargo test --release --test readme rewrites them):\n{}",
+        "{} stale README sample(s) (README_UPDATE=1 cargo test --release --test cli readme:: rewrites them):\n{}",
         bad.len(),
         report.join("\n")
     );

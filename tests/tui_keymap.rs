@@ -197,6 +197,6 @@ fn readme_key_table_is_generated_from_the_key_map() {
     assert_eq!(
         &readme[a..b],
         want,
-        "README key table is stale: run UPDATE_README=1 cargo test --test tui_keymap"
+        "README key table is stale: run UPDATE_README=1 cargo test --release --test tui tui_keymap::"
     );
 }

@@ -479,7 +479,7 @@ impl Frontend for Remote {
 }
 
 /// How long a served session's frame after an input waits for the readout and trajectory at
-/// the new cursor: not at all. Measured with `cargo bench --bench serve` and one session in
+/// the new cursor: not at all. Measured with `cargo bench --features bench --bench serve` and one session in
 /// sleigh mode (~12 ms of point jobs per move), key press -> new cursor on the client went
 /// from p50 11 ms with an 8 ms wait (and more with the local explorer's 120 ms) to 3 ms.
 pub const SERVED_COALESCE: Duration = Duration::from_millis(0);

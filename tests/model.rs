@@ -1,0 +1,10 @@
+//! Test binary `model`: the model layer (body, sleigh, roll, limit cycle, full model, inverse
+//! problems, robustness). Each module is one file of tests/ (see tests/layout.rs).
+
+mod model_body;
+mod model_full;
+mod model_inverse;
+mod model_limit_cycle;
+mod model_robustness;
+mod model_roll;
+mod model_sleigh;
