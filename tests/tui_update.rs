@@ -1465,6 +1465,44 @@ fn panning_keeps_the_cursor_on_round_values() {
     assert_eq!(s2.cursor, s.cursor);
 }
 
+/// The help's title numbers at this state, drawn at 80x24: first row, last row, rows in all.
+fn help_title_rows(s: &State) -> [usize; 3] {
+    let t = sleigh_roll::app::render::frame_text(s, 80, 24, &Default::default());
+    let title = t.lines().next().unwrap();
+    assert!(title.contains("Keys, lines"), "{t}");
+    let nums: Vec<usize> = title
+        .split(|c: char| !c.is_ascii_digit())
+        .filter_map(|n| n.parse().ok())
+        .collect();
+    [nums[0], nums[1], nums[2]]
+}
+
+#[test]
+fn the_help_scrolls_no_further_than_its_last_row_so_one_key_up_moves_it() {
+    let mut s = settled(hill());
+    s.size = (80, 24);
+    let (s, _) = feed(s, [ch('?')]);
+    let [top, bottom, total] = help_title_rows(&s);
+    assert_eq!(top, 1);
+    assert!(
+        bottom < total,
+        "the help must scroll at 80x24: {bottom} of {total}"
+    );
+    let last = total - (bottom - top + 1);
+    // Far more PageDowns than the help has pages: it stops with its last row at the bottom.
+    let (s, _) = feed(s, std::iter::repeat_n(key(KeyCode::PageDown), 3 * total));
+    assert_eq!(s.overlay, Overlay::Help { first: last });
+    assert_eq!(help_title_rows(&s), [last + 1, total, total]);
+    // One row up shows at once (the scroll did not run on past the end unseen).
+    let (s, _) = feed(s, [key(KeyCode::Up)]);
+    assert_eq!(s.overlay, Overlay::Help { first: last - 1 });
+    assert_eq!(help_title_rows(&s), [last, total - 1, total]);
+    // And back to the top, never below row 1.
+    let (s, _) = feed(s, std::iter::repeat_n(ch('k'), 3 * total));
+    assert_eq!(s.overlay, Overlay::Help { first: 0 });
+    assert_eq!(help_title_rows(&s)[0], 1);
+}
+
 #[test]
 fn the_help_wraps_long_descriptions_at_80_columns_and_scrolls_through_all_of_them() {
     use sleigh_roll::app::tui::view::overlay::help_lines;

@@ -4,6 +4,15 @@ use super::*;
 
 /// Keys for an open overlay; false when none is open.
 pub(super) fn overlay_key(s: &mut State, k: &KeyEvent, cmds: &mut Vec<Command>) -> bool {
+    // How far the help scrolls in this frame (it depends on the filter, not on the overlay).
+    let last = match s.overlay {
+        Overlay::Help { .. } => {
+            let (cols, rows) = s.size;
+            let area = ratatui::layout::Rect::new(0, 0, cols, rows);
+            crate::app::tui::view::overlay::help_last_first(s, area)
+        }
+        _ => 0,
+    };
     match &mut s.overlay {
         Overlay::None => return false,
         Overlay::Messages { first } => match lookup(Section::Help, k) {
@@ -31,7 +40,14 @@ pub(super) fn overlay_key(s: &mut State, k: &KeyEvent, cmds: &mut Vec<Command>) 
             }
         }
         Overlay::Help { first } => match lookup(Section::Help, k) {
-            Some(Action::Scroll(n)) => *first = first.saturating_add_signed(n as isize),
+            Some(Action::Scroll(n)) => {
+                // Never past the help's end (its last row at the bottom of the box), so that
+                // scrolling back up moves at once.
+                *first = (*first)
+                    .min(last)
+                    .saturating_add_signed(n as isize)
+                    .min(last)
+            }
             Some(Action::Find) => s.help_filter.typing = true,
             _ => {
                 s.overlay = Overlay::None;

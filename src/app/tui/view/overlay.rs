@@ -176,7 +176,10 @@ pub fn filtered_help(state: &State, filter: &str) -> Vec<(String, String)> {
     out
 }
 
-fn help(state: &State, first: usize, area: Rect, buf: &mut Buffer, th: &Theme) {
+/// The help as drawn in a frame of `area`: its box and its rows, each a key (empty on a
+/// description's continuation) and a text; `None` marks a section heading (the key column
+/// holds the heading). Descriptions wider than the screen wrap under themselves (never cut).
+fn help_rows(state: &State, area: Rect) -> (Rect, usize, Vec<(String, Option<String>)>) {
     let f = &state.help_filter;
     let all = help_lines(state);
     let rows = filtered_help(state, &f.text);
@@ -200,10 +203,10 @@ fn help(state: &State, first: usize, area: Rect, buf: &mut Buffer, th: &Theme) {
     // Descriptions wider than the screen wrap under themselves (never cut).
     let w = w.min(area.width);
     let dwrap = (w as usize).saturating_sub(kw + 4).max(10);
-    let mut display: Vec<Line> = Vec::new();
+    let mut display = Vec::new();
     for (k, d) in &rows {
         if d.is_empty() {
-            display.push(Line::from(Span::styled(k.clone(), th.bold())));
+            display.push((k.clone(), None));
             continue;
         }
         for (i, part) in crate::app::tui::state::wrap_words(d, dwrap)
@@ -211,17 +214,41 @@ fn help(state: &State, first: usize, area: Rect, buf: &mut Buffer, th: &Theme) {
             .enumerate()
         {
             let key = if i == 0 { k.as_str() } else { "" };
-            display.push(Line::from(vec![
-                Span::styled(format!("{key:<kw$}  "), th.style(Color::Yellow)),
-                Span::raw(part),
-            ]));
+            display.push((key.to_string(), Some(part)));
         }
     }
     let r = centered(area, w, display.len().max(1) as u16 + 2);
+    (r, kw, display)
+}
+
+/// The last first row the help can scroll to in a frame of `area` (its last row then at the
+/// bottom of the box); 0 when it fits.
+pub fn help_last_first(state: &State, area: Rect) -> usize {
+    let (r, _, display) = help_rows(state, area);
+    display
+        .len()
+        .saturating_sub(r.height.saturating_sub(2) as usize)
+}
+
+fn help(state: &State, first: usize, area: Rect, buf: &mut Buffer, th: &Theme) {
+    let f = &state.help_filter;
+    let rows = filtered_help(state, &f.text);
+    let (r, kw, display) = help_rows(state, area);
     let visible = r.height.saturating_sub(2) as usize;
     let total = display.len();
     let first = first.min(total.saturating_sub(visible));
-    let lines: Vec<Line> = display.into_iter().skip(first).take(visible).collect();
+    let lines: Vec<Line> = display
+        .into_iter()
+        .skip(first)
+        .take(visible)
+        .map(|(k, part)| match part {
+            None => Line::from(Span::styled(k, th.bold())),
+            Some(part) => Line::from(vec![
+                Span::styled(format!("{k:<kw$}  "), th.style(Color::Yellow)),
+                Span::raw(part),
+            ]),
+        })
+        .collect();
     let title = if f.typing || !f.text.is_empty() {
         let (cursor, keys) = if f.typing {
             ("_", "Enter keeps, Esc clears")
