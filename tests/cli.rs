@@ -2,6 +2,10 @@
 //! CSV and figures checked; the README's samples; the layout of tests/ itself. Each module is
 //! one file of tests/ (see tests/layout.rs).
 
+// Each file keeps its own `#[path = "support/..."] mod` of the helpers it uses, so a helper
+// used by two files is compiled twice here: on purpose (the files stay as they were).
+#![allow(clippy::duplicate_mod)]
+
 mod cli_analysis;
 mod cli_chart;
 mod cli_figure;

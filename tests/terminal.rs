@@ -3,5 +3,9 @@
 //! processes are no company for tests that watch a pty's bytes. Each module is one file of
 //! tests/ (see tests/layout.rs).
 
+// Each file keeps its own `#[path = "support/..."] mod` of the helpers it uses, so a helper
+// used by two files is compiled twice here: on purpose (the files stay as they were).
+#![allow(clippy::duplicate_mod)]
+
 mod tui_signals;
 mod tui_tmux;

@@ -2,6 +2,10 @@
 //! ratatui's TestBackend and insta snapshots, workers, the crossterm backend into a recorder).
 //! Each module is one file of tests/ (see tests/layout.rs).
 
+// Each file keeps its own `#[path = "support/..."] mod` of the helpers it uses, so a helper
+// used by two files is compiled twice here: on purpose (the files stay as they were).
+#![allow(clippy::duplicate_mod)]
+
 mod tui_axes;
 mod tui_backend;
 mod tui_config;
