@@ -422,3 +422,43 @@ fn charts_over_the_work_budget_are_refused_before_any_work() {
     let s = sleigh_roll::app::preset::load("default").unwrap();
     assert_eq!(chart_refusal(&s, Layers::default(), 4_000_000), None);
 }
+
+/// A chart figure is bounded the same way before any work (its chart and the sharp
+/// boundaries' extra points, at most three times the chart's on a full-model layer): the
+/// full-vs-reduced figure on 200 x 100 is refused at once and writes nothing; the preset's
+/// own 100 x 50 and the default figure are accepted by the estimate.
+#[test]
+fn figures_over_the_work_budget_are_refused_before_any_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("f.svg");
+    let out_s = out.to_str().unwrap();
+    let (c, err) = code(&[
+        "figure",
+        "--preset",
+        "full-vs-reduced",
+        "--grid",
+        "200x100",
+        "--out",
+        out_s,
+    ]);
+    assert_eq!(c, 1, "{err}");
+    assert!(
+        err.contains("this figure needs about")
+            && err.contains("more than the budget of 180 s: lower --grid"),
+        "{err}"
+    );
+    assert!(!out.exists());
+    use sleigh_roll::app::budget::figure_refusal;
+    let load = |n: &str| sleigh_roll::app::preset::load(n).unwrap();
+    assert_eq!(figure_refusal([&load("full-vs-reduced")]), None);
+    assert_eq!(figure_refusal([&load("default")]), None);
+    let fig4: Vec<_> = [
+        "fig4a-periodic-damping",
+        "fig4b-periodic-damping",
+        "fig4c-periodic-damping",
+    ]
+    .into_iter()
+    .map(load)
+    .collect();
+    assert_eq!(figure_refusal(fig4.iter()), None);
+}

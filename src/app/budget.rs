@@ -4,8 +4,8 @@
 //! RK4 and Dopri5 steps; for the full model, points x RK8 steps a period x periods a point)
 //! and turned into seconds with costs per step measured on the 2-core development machine
 //! (release build). `render` refuses a frame whose estimate exceeds [`RENDER_SECONDS`], and
-//! `floquet --model full` a point over [`FULL_POINT_SECONDS`], naming the field to lower,
-//! instead of working for seconds.
+//! `floquet --model full` a point over [`FULL_POINT_SECONDS`], `chart` over [`CHART_SECONDS`] and a chart
+//! `figure` over [`FIGURE_SECONDS`], naming the field to lower, instead of working for seconds.
 
 use crate::analysis::chart::Layers;
 use crate::analysis::cost::chart_point_steps;
@@ -217,6 +217,43 @@ pub fn chart_refusal(scenario: &Scenario, layers: Layers, points: usize) -> Opti
             } else {
                 ""
             }
+        )
+    })
+}
+
+/// Estimated seconds (2 cores) of a chart figure of `scenario` (`figure`, kind chart): its
+/// chart, then the sharp boundaries' extra points (`figure::refine`, `figure::boundary`): on a
+/// full-model layer at most as many again for the sub-grids and as many for the bisection
+/// (`boundary::full_cap`, at least 1000 each), on the reduced model's layers the sub-grids'
+/// at most `figure::MAX_REFINE_POINTS` (or 16 a grid point) and about one a grid point for the
+/// bisection.
+pub fn figure_seconds(scenario: &Scenario) -> f64 {
+    use crate::app::figure::{MAX_REFINE_POINTS, boundary};
+    let [nd, ne] = scenario.chart.grid;
+    let points = nd * ne;
+    let layers = chart_layers(scenario);
+    let extra = if layers.full {
+        2 * boundary::full_cap(points)
+    } else {
+        MAX_REFINE_POINTS.min(16 * points) + points
+    };
+    chart_seconds(scenario, layers, points + extra)
+}
+
+/// The budget of one chart `figure`, in estimated seconds of wall time on 2 cores: three times
+/// a `chart` command's, as the figure's boundaries may cost twice its chart again (the estimate
+/// counts them at their cap; the `full-vs-reduced` figure at its 100 x 50 grid is estimated at
+/// about 70 s, its chart alone at 23 s, and took 56 s of CPU at load 13).
+pub const FIGURE_SECONDS: f64 = 3.0 * CHART_SECONDS;
+
+/// Why a chart figure of `scenarios` (one a panel) is refused before any work, if it is: the
+/// panels' [`figure_seconds`] together over [`FIGURE_SECONDS`].
+pub fn figure_refusal<'a>(scenarios: impl IntoIterator<Item = &'a Scenario>) -> Option<String> {
+    let seconds: f64 = scenarios.into_iter().map(figure_seconds).sum();
+    (seconds.is_nan() || seconds > FIGURE_SECONDS).then(|| {
+        format!(
+            "this figure needs about {seconds:.0} s of work (its charts and their sharp \
+             boundaries), more than the budget of {FIGURE_SECONDS} s: lower --grid"
         )
     })
 }

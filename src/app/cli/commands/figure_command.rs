@@ -73,6 +73,13 @@ pub(super) fn run(
         FigureKindArg::Trajectory => Kind::Trajectory,
         FigureKindArg::Figure8 => Kind::Figure8,
     };
+    // Bounded a priori: a chart figure whose estimated work is over the budget is refused at
+    // once (nothing written).
+    if kind == Kind::Chart
+        && let Some(why) = crate::app::budget::figure_refusal(scenarios.iter().map(|(s, _)| s))
+    {
+        anyhow::bail!(why);
+    }
     let one = scenarios.len() == 1;
     let opts = FigureOptions {
         kind,
