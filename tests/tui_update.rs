@@ -1544,3 +1544,50 @@ fn the_help_wraps_long_descriptions_at_80_columns_and_scrolls_through_all_of_the
         );
     }
 }
+
+/// The explorer's export of a reduced-model chart draws the same sharp class boundaries as
+/// `sleigh-roll figure` (the squares near a boundary evaluated again, the crossings without an
+/// indicator bisected): with the real engine and no transition curves (the export draws the
+/// explorer's traced curves, the command its own), the two SVGs are the same bytes. Before the
+/// export sharpened its boundaries they differed in every boundary path.
+#[test]
+fn the_exported_chart_figure_has_the_sharp_boundaries_of_the_figure_command() {
+    use sleigh_roll::app::export;
+    use sleigh_roll::app::figure::{self, FigureOptions, Kind};
+    use sleigh_roll::app::scenario::Overlay as ChartOverlay;
+    use sleigh_roll::app::tui::engine::AnalysisEngine;
+    let dir = tempfile::tempdir().unwrap();
+    let mut sc = sleigh_roll::app::preset::load("default").unwrap();
+    sc.chart.grid = [16, 8];
+    sc.chart.overlays = vec![ChartOverlay::XiBarZero];
+    let (st, cmds) = start(State::new(sc.clone(), "test", (120, 40)));
+    let st = run_sync(&AnalysisEngine, st, cmds);
+    let (_, cmds) = feed(st, [ch('e')]);
+    let mut req = match &cmds[..] {
+        [Command::Export(r)] => r.as_ref().clone(),
+        c => panic!("{c:?}"),
+    };
+    req.stem = dir.path().join("t").display().to_string();
+    let files = export::export_files(&req).unwrap();
+    let exported = &files
+        .iter()
+        .find(|(n, _)| n.ends_with("-chart.svg"))
+        .expect("a chart figure")
+        .1;
+    let path = dir.path().join("f.svg");
+    let opts = FigureOptions {
+        kind: Kind::Chart,
+        size: figure::DEFAULT_SIZE,
+        title: sc.title_or("t"),
+        subtitle: sc.caption.clone(),
+        ..FigureOptions::default()
+    };
+    figure::write(&sc, &opts, &path).unwrap();
+    let drawn = std::fs::read(&path).unwrap();
+    assert!(
+        exported == &drawn,
+        "the export's SVG ({} bytes) differs from the figure's ({} bytes)",
+        exported.len(),
+        drawn.len()
+    );
+}

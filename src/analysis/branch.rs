@@ -218,7 +218,12 @@ pub fn continue_branch_with(
             steps_per_period: steps,
             ..*opts
         },
-    )?;
+    )
+    .map_err(|e| match e {
+        // The branch was followed to s = 1; its refinement did not converge.
+        OrbitError::NoConvergence { residual, .. } => fail(1.0, residual, Stop::Refinement),
+        e => e,
+    })?;
     let moved = distance(&refined.y0, &y, omega, b);
     if moved > 1e-3 {
         return Err(fail(1.0, refined.residual, Stop::Refinement));

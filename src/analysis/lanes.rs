@@ -331,9 +331,7 @@ fn general_avx2(c: &[Coefficients; LANES], table: &TauTable) -> [(Mat2, f64); LA
 }
 
 #[cfg(target_arch = "x86_64")]
-fn has_avx2() -> bool {
-    std::arch::is_x86_feature_detected!("avx2")
-}
+use crate::numerics::has_avx2;
 
 /// The half-period propagators e^log p of `LANES` Mathieu equations
 /// psi'' + (delta + ec cos tau) psi = 0 over the table.

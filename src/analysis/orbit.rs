@@ -174,7 +174,8 @@ pub enum Stop {
     Fold,
     /// I - Phi is singular on the branch before the gait's A (a multiplier at +1: a fold).
     Singular,
-    /// The orbit the continuation reached moved on refinement (not the same orbit).
+    /// The continuation reached the gait's A, but the refinement of its orbit did not converge
+    /// or moved it (not the same orbit).
     Refinement,
 }
 
@@ -197,7 +198,7 @@ impl Stop {
             Stop::Budget => "the continuation spent its budget of periods",
             Stop::Fold => "the continuation's step fell below its least step (a fold)",
             Stop::Singular => "I - Phi became singular (a multiplier at +1: a fold)",
-            Stop::Refinement => "the orbit moved on refinement",
+            Stop::Refinement => "the refinement of the orbit reached failed or moved it",
         }
     }
 }
@@ -284,9 +285,7 @@ fn advance_avx2(body: &Body, gait: Gait, t0: f64, y0: &State, n: usize, steps: u
 }
 
 #[cfg(target_arch = "x86_64")]
-fn has_avx2() -> bool {
-    std::arch::is_x86_feature_detected!("avx2")
-}
+use crate::numerics::has_avx2;
 
 #[inline(always)]
 fn advance_generic(body: &Body, gait: Gait, t0: f64, y0: &State, n: usize, steps: usize) -> State {
@@ -939,6 +938,10 @@ mod tests {
     /// tumbling starts (psi up to 20 rad).
     #[test]
     fn avx2_and_generic_periods_agree_bit_for_bit() {
+        #[cfg(target_arch = "x86_64")]
+        if !crate::numerics::has_avx2() {
+            eprintln!("no AVX2 here: the AVX2 and generic periods are the same code");
+        }
         let body = Body::new(BodyParams::default()).unwrap();
         let gait = Gait {
             amplitude: 0.587957013586342,

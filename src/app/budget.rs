@@ -25,7 +25,8 @@ use crate::app::tui::engine::{SAMPLES_PER_PERIOD, chart_layers, coarse_grid, cur
 /// 1 s with a margin. The estimate was 0.5 to 0.7 times the CPU time measured; frames
 /// estimated at 0.79 s took 1.2 to 1.3 s of CPU and as much wall time at load 2.7 (the curves'
 /// tongues do not share 2 cores evenly), so the budget stops below them. The built-in presets'
-/// frames are estimated at 0.07 to 0.57 s.
+/// frames are estimated at 0.07 to 0.57 s, except `full-vs-reduced`'s (its full-model layer
+/// on 100 x 50 points: 25 s, refused, naming `chart.grid`).
 pub const RENDER_SECONDS: f64 = 0.65;
 
 /// The budget of one `floquet --model full` point, in estimated seconds of CPU on one core
@@ -226,7 +227,7 @@ pub fn chart_refusal(scenario: &Scenario, layers: Layers, points: usize) -> Opti
 /// full-model layer at most as many again for the sub-grids and as many for the bisection
 /// (`boundary::full_cap`, at least 1000 each), on the reduced model's layers the sub-grids'
 /// at most `figure::MAX_REFINE_POINTS` (or 16 a grid point) and about one a grid point for the
-/// bisection.
+/// bisection (an estimate; its cap is far larger, and its reduced points cost under a second).
 pub fn figure_seconds(scenario: &Scenario) -> f64 {
     use crate::app::figure::{MAX_REFINE_POINTS, boundary};
     let [nd, ne] = scenario.chart.grid;

@@ -86,12 +86,21 @@ fn chart_svg(req: &ExportRequest) -> Result<Vec<u8>, String> {
             })
             .collect()
     });
-    let data = FigureData::Chart(figure::chart_figure_of(
-        &req.scenario,
-        chart,
-        curves,
-        Some(req.cursor),
-    ));
+    let mut fig = figure::chart_figure_of(&req.scenario, chart, curves, Some(req.cursor));
+    // Sharp boundaries where that is cheap: the reduced model's layers are evaluated again
+    // near their boundaries, as `figure` does (a fraction of a second); on the full model's
+    // layers, which would cost up to twice the chart's full-model points again, the
+    // boundaries stay at the middle of the cell edges and the figure says so.
+    if fig.layer.is_full() {
+        fig.notes.push(
+            "class boundaries drawn at the middle of the cell edges (sleigh-roll figure \
+             locates them)"
+                .into(),
+        );
+    } else if let Ok(plane) = crate::app::axes::Plane::new(&req.scenario) {
+        figure::sharpen(&mut fig, &plane, figure::DEFAULT_SIZE);
+    }
+    let data = FigureData::Chart(fig);
     let title = std::path::Path::new(&req.stem)
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())

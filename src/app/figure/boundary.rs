@@ -131,6 +131,9 @@ struct Edge {
     q: ChartPoint,
     probe: Probe,
     steps: u32,
+    /// The steps the edge needs for the tolerance (before the caps): 0 where its midpoint is
+    /// within the tolerance already.
+    wanted: u32,
 }
 
 /// Bisection steps that bring an edge of `len_px` px to `tol` px (the midpoint of the last
@@ -216,6 +219,7 @@ pub fn locate(
             q,
             probe,
             steps: steps_for(len, tol),
+            wanted: steps_for(len, tol),
         });
     };
     if refined.is_empty() {
@@ -306,7 +310,8 @@ pub fn locate(
                     out.reduced_points += e.steps as usize;
                 }
             }
-            (None, Probe::Full) => out.unlocated += 1,
+            // Unlocated: left at the midpoint by the cap (not an edge short enough for it).
+            (None, Probe::Full) if e.wanted > 0 => out.unlocated += 1,
             (None, _) => {}
         }
     }

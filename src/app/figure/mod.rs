@@ -443,14 +443,7 @@ fn chart_figure(s: &Scenario, size: (u32, u32)) -> Result<ChartFigure, FigureErr
         out
     });
     let mut fig = chart_figure_of(s, chart, curves_out, plane.cursor());
-    fig.refined = refine(&fig.chart, &plane, fig.layer, refine_factor(fig.layer));
-    fig.crossings = Box::new(boundary::locate(
-        &fig.chart,
-        &fig.refined,
-        &plane,
-        fig.layer,
-        size,
-    ));
+    sharpen(&mut fig, &plane, size);
     if fig.crossings.unlocated > 0 {
         fig.notes.push(format!(
             "{} class-boundary crossings drawn at the middle of their cell edges: locating \
@@ -460,6 +453,14 @@ fn chart_figure(s: &Scenario, size: (u32, u32)) -> Result<ChartFigure, FigureErr
         ));
     }
     Ok(fig)
+}
+
+/// Sharp class boundaries for `fig` at `size` px: the squares whose corners differ evaluated
+/// again on sub-grids ([`refine`]) and the crossings without an indicator located by bisection
+/// ([`boundary::locate`]), with the model behind `plane`.
+pub fn sharpen(fig: &mut ChartFigure, plane: &Plane, size: (u32, u32)) {
+    fig.refined = refine(&fig.chart, plane, fig.layer, refine_factor(fig.layer));
+    *fig.crossings = boundary::locate(&fig.chart, &fig.refined, plane, fig.layer, size);
 }
 
 /// The chart figure of results already computed for `s` (the explorer's export draws what it
