@@ -165,6 +165,16 @@ fn series_glyph(s: &Series, th: &Theme) -> String {
     }
 }
 
+/// The figure-8's legend glyphs (harmonic balance, nonlinear): letters, or a solid line and,
+/// without colour, a dashed one for the nonlinear motion.
+fn figure8_glyphs(th: &Theme) -> (String, String) {
+    match styles(th) {
+        (true, _) => ("L=".into(), "N=".into()),
+        (_, true) => (SOLID.to_string(), DASHED.to_string()),
+        _ => (SOLID.to_string(), SOLID.to_string()),
+    }
+}
+
 /// The view the pane shows (the figure-8 only in sleigh mode).
 fn shown_view(state: &State) -> TrajView {
     if state.traj_view == TrajView::Figure8 && state.scenario.mode != Mode::Sleigh {
@@ -186,19 +196,7 @@ pub fn legend_keys(state: &State, th: &Theme) -> Vec<super::chart::LegendEntry> 
     let series = all_series(state);
     match shown_view(state) {
         TrajView::Figure8 => {
-            let (letters, patterns) = styles(th);
-            let hb = if letters {
-                "L=".to_string()
-            } else {
-                SOLID.to_string()
-            };
-            let nl = if letters {
-                "N=".to_string()
-            } else if patterns {
-                DASHED.to_string()
-            } else {
-                SOLID.to_string()
-            };
+            let (hb, nl) = figure8_glyphs(th);
             vec![
                 entry(hb, HARMONIC_BALANCE, "harmonic balance (eq:lc)"),
                 entry(nl, NONLINEAR, "nonlinear"),
@@ -245,7 +243,8 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
         state.scenario.trajectory.periods.max(1) as f64 * std::f64::consts::TAU,
     );
     let columns = plot::resolution(th.marker, crate::app::tui::layout::plot_area(plot_r)).0;
-    let (letters, patterns) = styles(th);
+    let (_, patterns) = styles(th);
+    let (hb_glyph, nl_glyph) = figure8_glyphs(th);
     let mut items: Vec<Item> = Vec::new();
     let mut all: Vec<(f64, f64)> = Vec::new();
     let mut legend: Vec<Span> = Vec::new();
@@ -319,11 +318,7 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
                     ch: 'L',
                 });
                 legend.push(Span::styled(
-                    if letters {
-                        "L=harmonic balance (eq:lc) "
-                    } else {
-                        "\u{2500}harmonic balance (eq:lc) "
-                    },
+                    format!("{hb_glyph}harmonic balance (eq:lc) "),
                     th.style(HARMONIC_BALANCE),
                 ));
             }
@@ -337,15 +332,8 @@ pub fn draw(state: &State, area: Rect, buf: &mut Buffer, th: &Theme) {
                 all.extend_from_slice(&pts);
                 // As in the roll view: dashed without colour (the limit cycle is solid).
                 push_series(&mut items, pts, &series[2], patterns);
-                let glyph = if letters {
-                    "N=".to_string()
-                } else if patterns {
-                    DASHED.to_string()
-                } else {
-                    SOLID.to_string()
-                };
                 legend.push(Span::styled(
-                    format!("{glyph}nonlinear"),
+                    format!("{nl_glyph}nonlinear"),
                     th.style(NONLINEAR),
                 ));
             }
