@@ -14,7 +14,10 @@
 //! When D0 > 0 (lighter than water), c + sigma_3 > 0 and 2 sigma_3 + c > 0 (true for the
 //! default body with either added-mass model), H is strictly decreasing in y, from +inf at
 //! y = 0 to -(epsilon R_inf + delta) at y = inf, R_inf = (c + sigma_3)/|sigma_3|: one root
-//! exactly when delta > -epsilon R_inf, found by Brent in ln y inside explicit bounds. As delta
+//! exactly when delta > -epsilon R_inf, found by Newton's method in v = 1/y^2 (as a function of v,
+//! H is increasing and concave, so Newton converges monotonically from the left end of an explicit
+//! bracket; no exp or ln per evaluation), with Brent in ln y inside explicit bounds as the
+//! fallback where Newton has not converged to rounding. As delta
 //! approaches -epsilon R_inf from above, Omega, s and A grow without bound (the edge of the
 //! reachable region). Any other body falls back to a bounded scan in ln y (smallest-A root).
 //! Then s = 8 Omega^2 sigma_1 epsilon / E, A = sqrt(s |Z(s)|^2) and the limit cycle follow
@@ -209,6 +212,97 @@ impl Map {
         self.a0 / (y * y) - epsilon * self.num / self.e(y) - delta
     }
 
+    /// G(v) = H(1/sqrt v) and its derivative G'(v): with x = 1/(1 + y^2) = v/(1 + v) and
+    /// R = (c + sigma_3)/E, G(v) = a0 v - epsilon R(v) - delta and
+    /// G'(v) = a0 + epsilon R beta / (2 E^2 (1 + v)^2).
+    #[inline]
+    fn g(&self, v: f64, delta: f64, epsilon: f64) -> (f64, f64) {
+        let w = 1.0 + v;
+        let e2 = self.e0 + self.beta * (v / w);
+        let r = self.num / e2.sqrt();
+        (
+            self.a0 * v - epsilon * r - delta,
+            self.a0 + epsilon * r * self.beta / (2.0 * e2 * w * w),
+        )
+    }
+
+    /// The root of H for a monotone body as v = 1/y^2, by Newton's method on G(v) = H(1/sqrt v)
+    /// inside its bracket (None if it has not converged to rounding; the caller then brackets
+    /// and runs Brent). G is increasing (a0 > 0, R decreasing) and concave (E^2 is concave in v,
+    /// R = (c + sigma_3) / E convex decreasing), and 1 <= R <= R_inf (R = 1 at y = 0), so the
+    /// root lies in [max(0, delta + epsilon), delta + epsilon R_inf] / a0 and Newton's iterates
+    /// from the left end of that bracket increase monotonically to it: no exp or ln per
+    /// evaluation, typically 3 to 5 evaluations where Brent in ln y took about 15 with an exp
+    /// each. A step that leaves the bracket (only rounding can make one) is replaced by
+    /// bisection.
+    /// Also returns the number of evaluations of G.
+    fn newton(&self, delta: f64, epsilon: f64, edge: f64) -> Option<(f64, usize)> {
+        let mut lo = (delta + epsilon).max(0.0) / self.a0;
+        let mut hi = edge / self.a0;
+        let mut v = lo;
+        for n in 1..=64 {
+            let (g, dg) = self.g(v, delta, epsilon);
+            if !(g.is_finite() && dg > 0.0 && dg.is_finite()) {
+                return None;
+            }
+            if g < 0.0 {
+                lo = v;
+            } else if g > 0.0 {
+                hi = v;
+            } else {
+                return (v > 0.0).then_some((v, n));
+            }
+            let step = g / dg;
+            // Converged: a step at the rounding of v, or a residual at the rounding of G's
+            // terms (near the edge, where a0 v and epsilon R + delta cancel, the root is
+            // defined only to that).
+            // (epsilon R = a0 v - delta - G is at most a0 v + |delta| + |G|.)
+            let noise = 4.0 * f64::EPSILON * (2.0 * (self.a0 * v + delta.abs()) + g.abs());
+            if step.abs() <= 4.0 * f64::EPSILON * v || g.abs() <= noise {
+                let root = v - step;
+                return (root > 0.0 && root.is_finite()).then_some((root, n));
+            }
+            let next = v - step;
+            v = if next > lo && next < hi {
+                next
+            } else {
+                0.5 * (lo + hi)
+            };
+        }
+        None
+    }
+
+    /// The root of H for a monotone body by Brent's method in ln y inside explicit bounds
+    /// (where [`Map::newton`] has not converged): `edge` = epsilon R_inf + delta > 0.
+    fn bracketed(&self, delta: f64, epsilon: f64, edge: f64) -> Result<f64, String> {
+        let h = |t: f64| self.h(t.exp(), delta, epsilon);
+        let r_inf = self.num / self.abs_s3;
+        // H(y) >= a0/y^2 - edge, so H > 0 below y_lo.
+        let mut t_lo = (0.5 * (self.a0 / edge).sqrt()).ln();
+        // H(y) <= a0/y^2 - epsilon - delta; otherwise use the y -> inf expansion and double.
+        let mut t_hi = if delta + epsilon > 0.0 {
+            (2.0 * (self.a0 / (delta + epsilon)).sqrt()).ln()
+        } else {
+            let k = self.a0 + epsilon * r_inf * self.beta / (2.0 * self.e0);
+            (2.0 * (k / edge).sqrt()).ln()
+        };
+        let mut n = 0;
+        while h(t_lo) <= 0.0 && n < 60 {
+            t_lo -= 1.0;
+            n += 1;
+        }
+        while h(t_hi) >= 0.0 && n < 120 {
+            t_hi += 1.0;
+            n += 1;
+        }
+        if !(h(t_lo) > 0.0 && h(t_hi) < 0.0) {
+            return Err("too close to the edge of the reachable region".into());
+        }
+        brent(h, t_lo, t_hi, 1e-15)
+            .map(f64::exp)
+            .map_err(|e| format!("root finding failed: {e}"))
+    }
+
     /// The root y of H, or why there is none.
     fn solve(&self, delta: f64, epsilon: f64) -> Result<f64, String> {
         let h = |t: f64| self.h(t.exp(), delta, epsilon);
@@ -222,30 +316,10 @@ impl Map {
                     "delta must exceed {bound} here (the edge delta = -{r_inf:.6} x epsilon, where A grows without bound)"
                 ));
             }
-            // H(y) >= a0/y^2 - edge, so H > 0 below y_lo.
-            let mut t_lo = (0.5 * (self.a0 / edge).sqrt()).ln();
-            // H(y) <= a0/y^2 - epsilon - delta; otherwise use the y -> inf expansion and double.
-            let mut t_hi = if delta + epsilon > 0.0 {
-                (2.0 * (self.a0 / (delta + epsilon)).sqrt()).ln()
-            } else {
-                let k = self.a0 + epsilon * r_inf * self.beta / (2.0 * self.e0);
-                (2.0 * (k / edge).sqrt()).ln()
-            };
-            let mut n = 0;
-            while h(t_lo) <= 0.0 && n < 60 {
-                t_lo -= 1.0;
-                n += 1;
+            if let Some((v, _)) = self.newton(delta, epsilon, edge) {
+                return Ok(1.0 / v.sqrt());
             }
-            while h(t_hi) >= 0.0 && n < 120 {
-                t_hi += 1.0;
-                n += 1;
-            }
-            if !(h(t_lo) > 0.0 && h(t_hi) < 0.0) {
-                return Err("too close to the edge of the reachable region".into());
-            }
-            brent(h, t_lo, t_hi, 1e-15)
-                .map(f64::exp)
-                .map_err(|e| format!("root finding failed: {e}"))
+            self.bracketed(delta, epsilon, edge)
         } else {
             // General body: bounded scan of ln y in [-25, 25]; a pair of roots inside one cell
             // is caught by refining every local extremum of H that does not cross zero at the
@@ -309,6 +383,74 @@ impl Map {
                 "no Omega in [1e-11, 1e11] C_u/(2(m+m11)) rad/s solves eq:delta and eq:epsilon"
                     .into()
             })
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::body::{AddedMass, BodyParams};
+
+    /// Newton in v = 1/y^2 against the bracketed Brent in ln y (the previous method): the same
+    /// Omega to 1e-14 relative over a grid of the default window and beyond, at delta = 1/4 and
+    /// with epsilon = 0, and near the edge delta = -epsilon R_inf to 1e-14 times the condition
+    /// of edge = epsilon R_inf + delta; and few evaluations.
+    #[test]
+    fn newton_agrees_with_brent() {
+        for am in [AddedMass::Lamb, AddedMass::None] {
+            let body = Body::new(BodyParams {
+                added_mass: am,
+                ..BodyParams::default()
+            })
+            .unwrap();
+            let map = Map::new(&body);
+            assert!(map.monotone);
+            let r_inf = map.num / map.abs_s3;
+            let (mut worst, mut most, mut count, mut total) = (0.0f64, 0, 0, 0);
+            let mut check = |delta: f64, epsilon: f64| {
+                let edge = epsilon * r_inf + delta;
+                if edge <= 0.0 {
+                    return;
+                }
+                let brent = map.bracketed(delta, epsilon, edge);
+                let (v, n) = map
+                    .newton(delta, epsilon, edge)
+                    .unwrap_or_else(|| panic!("({delta}, {epsilon}): Newton did not converge"));
+                let y = 1.0 / v.sqrt();
+                let yb = brent.unwrap_or_else(|e| panic!("({delta}, {epsilon}): {e}"));
+                // Near the edge, edge = epsilon R_inf + delta cancels: the root is only defined
+                // to the rounding of edge, amplified by (|delta| + epsilon R_inf) / edge.
+                let cond = (delta.abs() + epsilon * r_inf) / edge;
+                let rel = (map.omega(y) - map.omega(yb)).abs() / map.omega(yb);
+                assert!(
+                    rel <= 1e-14 * cond,
+                    "({delta}, {epsilon}): Omega off by {rel:e} (condition {cond:e})"
+                );
+                worst = worst.max(rel / cond);
+                most = most.max(n);
+                total += n;
+                count += 1;
+            };
+            for i in 0..=80 {
+                for j in 0..=40 {
+                    check(-0.5 + 4.0 * i as f64 / 80.0, 2.0 * j as f64 / 40.0);
+                }
+            }
+            for &epsilon in &[1e-12, 1e-6, 0.01, 0.3, 1.0, 5.0] {
+                check(0.25, epsilon);
+                for &off in &[1e-9, 1e-6, 1e-3, 0.1] {
+                    check(-epsilon * r_inf * (1.0 - off), epsilon);
+                }
+            }
+            for &delta in &[1e-8, 0.25, 1.0, 100.0] {
+                check(delta, 0.0);
+            }
+            assert!(
+                total <= 6 * count && most <= 12,
+                "{am:?}: {total} evaluations for {count} roots (at most {most}), worst {worst:e}"
+            );
+            eprintln!("{am:?}: {total} evaluations for {count} roots (at most {most}), worst {worst:e}");
         }
     }
 }
