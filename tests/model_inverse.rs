@@ -167,3 +167,71 @@ fn general_bodies_use_the_bounded_scan() {
         }
     }
 }
+
+/// The inverse map against the forward map (an independent computation: the limit cycle and
+/// the closed forms `eq:delta`, `eq:epsilon` from the solved gait): forward(inverse(delta,
+/// epsilon)) gives back delta and epsilon to 1e-13 relative to |delta| + epsilon, over a grid
+/// of the charts' window and beyond, along delta = 1/4, with epsilon = 0, and approaching the
+/// edge delta = -R_inf epsilon of the reachable region (where the edge's own rounding,
+/// |delta| / (delta + R_inf epsilon) times 1e-16, is allowed on top).
+#[test]
+fn forward_of_inverse_reproduces_delta_and_epsilon() {
+    for am in [AddedMass::Lamb, AddedMass::None] {
+        let b = body(am);
+        // R_inf from the edge itself: the last reachable delta at epsilon = 1 (bisection).
+        let (mut lo, mut hi) = (-10.0, 0.5);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if inverse(&b, mid, 1.0).is_ok() {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        let r_inf = -hi;
+        let mut points = vec![];
+        for i in 0..=60 {
+            for j in 0..=30 {
+                points.push((-0.5 + 4.0 * i as f64 / 60.0, 2.5 * j as f64 / 30.0));
+            }
+        }
+        for &epsilon in &[1e-9, 1e-3, 0.02, 0.3, 1.0, 2.5] {
+            points.push((0.25, epsilon));
+            for &off in &[1e-6, 1e-4, 1e-2, 0.1, 0.5] {
+                points.push((-r_inf * epsilon * (1.0 - off), epsilon));
+            }
+        }
+        for &delta in &[1e-6, 0.25, 0.7, 3.0] {
+            points.push((delta, 0.0));
+        }
+        let (mut checked, mut worst) = (0, 0.0f64);
+        for (delta, epsilon) in points {
+            let Ok(p) = inverse(&b, delta, epsilon) else {
+                // Only beyond (or within rounding of) the edge.
+                assert!(
+                    delta <= -r_inf * epsilon * (1.0 - 1e-5),
+                    "({delta}, {epsilon}) refused"
+                );
+                continue;
+            };
+            let q = forward(&b, p.gait).unwrap();
+            let scale = delta.abs() + epsilon;
+            let edge = (delta + r_inf * epsilon).max(1e-300);
+            let tol = 1e-13 + 1e-16 * (delta.abs() / edge);
+            let err = (q.roll.delta - delta)
+                .abs()
+                .max((q.roll.epsilon - epsilon).abs())
+                / scale;
+            assert!(
+                err <= tol,
+                "{am:?} ({delta}, {epsilon}): forward gives ({}, {}), error {err:e}",
+                q.roll.delta,
+                q.roll.epsilon
+            );
+            worst = worst.max(err);
+            checked += 1;
+        }
+        assert!(checked > 1800, "{am:?}: {checked} points");
+        eprintln!("{am:?}: {checked} points, worst {worst:e}");
+    }
+}

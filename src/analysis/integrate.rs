@@ -66,8 +66,10 @@ impl Coefficients {
     /// step count.
     pub(super) fn frequency_scale(&self) -> f64 {
         let eps = self.ec.hypot(self.es);
-        let xi = self.x0.abs() + self.xc.hypot(self.xs);
-        self.delta.abs() + eps + 0.25 * xi * xi + self.xc.hypot(self.xs)
+        // One libm call for |xi_periodic| (used twice; the compiler cannot merge the calls).
+        let periodic = self.xc.hypot(self.xs);
+        let xi = self.x0.abs() + periodic;
+        self.delta.abs() + eps + 0.25 * xi * xi + periodic
     }
 }
 
