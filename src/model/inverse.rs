@@ -450,7 +450,9 @@ mod tests {
                 total <= 6 * count && most <= 12,
                 "{am:?}: {total} evaluations for {count} roots (at most {most}), worst {worst:e}"
             );
-            eprintln!("{am:?}: {total} evaluations for {count} roots (at most {most}), worst {worst:e}");
+            eprintln!(
+                "{am:?}: {total} evaluations for {count} roots (at most {most}), worst {worst:e}"
+            );
         }
     }
 }
