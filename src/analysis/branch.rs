@@ -48,6 +48,7 @@ use super::orbit::{self, OrbitError, OrbitOptions, PeriodicOrbit, Stop};
 use crate::model::body::Body;
 use crate::model::full::{self, State};
 use crate::model::limit_cycle::Gait;
+use crate::numerics::count;
 use nalgebra::{Complex, Matrix4, Vector4};
 
 /// Newton iterations of one corrector.
@@ -171,26 +172,35 @@ pub fn continue_branch_with(
         steps_per_period: steps,
     };
     let mut best_r = f64::INFINITY;
+    let _continuation = count::phase(count::Phase::Continuation);
     while s < 1.0 {
         let next = (s + ds).min(1.0);
         let da = (next - s) * gait.amplitude;
         let pred: State = std::array::from_fn(|i| y[i] + da * dyda[i]);
         let step = distance(&pred, &y, omega, b);
         if step > MAX_PREDICTION && ds > MIN_STEP {
+            count::event(count::Event::PredictionHalved);
             ds *= 0.5;
             continue;
         }
         let run = orbit::newton(body, at(next), pred, &corrector, &mut budget);
         let jumped = distance(&run.at.y, &pred, omega, b) > JUMP * step + JUMP_ABS;
+        count::event(count::Event::Corrector);
+        count::event(match (run.ok, jumped) {
+            (true, false) => count::Event::Accepted,
+            (_, true) => count::Event::Jumped,
+            _ => count::Event::NotConverged,
+        });
+        (0..run.iterations).for_each(|_| count::event(count::Event::CorrectorIteration));
         if run.ok && !jumped {
             s = next;
             y = run.at.y;
-            last_v = Some(run.at.v);
             match tangent(&run.at.v) {
                 Some(t) => dyda = t,
                 None if s >= 1.0 => {}
                 None => return Err(fail(s, run.at.r, Stop::Singular)),
             }
+            last_v = Some(run.at.v);
             ds = (2.0 * ds).min(steps_in_s.max_step);
         } else {
             if next >= 1.0 {
@@ -207,6 +217,7 @@ pub fn continue_branch_with(
             }
         }
     }
+    let _refinement = count::phase(count::Phase::Refinement);
     // The last corrector's variational period (at s = 1, from y, with `steps` steps) starts
     // the refinement.
     let refined = orbit::solve_seeded(

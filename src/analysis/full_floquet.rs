@@ -17,6 +17,7 @@ use super::orbit_set::{self, OrbitSet};
 use super::settle::{self, Settled};
 use super::source::{FullSetup, PointEquation};
 use crate::model::body::Body;
+use crate::numerics::count;
 
 /// The verdict of the two models on the stability of the roll at one gait.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -152,6 +153,7 @@ pub fn analyse(body: &Body, point: &PointEquation, opts: &FullOptions) -> Option
     let steps = found.as_ref().map_or(steps, |o| o.steps_per_period);
     let settled = opts.settle.then(|| {
         let start = [hb[0], hb[1], 2.0 * gait.omega * opts.psidot0, opts.psi0];
+        let _phase = count::phase(count::Phase::Settle);
         settle::settle(&body, gait, start, found.as_ref().ok(), steps)
     });
     let orbits = opts.orbits.then(|| {

@@ -50,6 +50,7 @@ impl Default for OrbitOptions {
 
 /// The spectral radius of the Jacobian of `eq:full` at (t, y).
 pub fn jacobian_radius(body: &Body, gait: Gait, t: f64, y: &State) -> f64 {
+    crate::numerics::count::jacobian();
     let (_, j) = full::field_and_jacobian(body, gait, t, y);
     if !j.iter().flatten().all(|v| v.is_finite()) {
         return f64::INFINITY;
@@ -102,18 +103,37 @@ fn steps_for_radius(gait: Gait, rho: f64, min_steps: usize) -> usize {
 /// The steps per period that the orbit through `y0` needs (as [`steps_for`], with rho(J) at
 /// 16 points along one period integrated with `steps` steps), at least `steps`.
 pub fn steps_along(body: &Body, gait: Gait, y0: &State, steps: usize) -> usize {
+    steps_along_states(body, gait, &trajectory(body, gait, y0, steps), steps)
+}
+
+/// [`steps_along`] from the states at the `steps + 1` steps of the period (`ys[k]` at
+/// t = k T / steps): rho(J) at every ceil(steps / 16)-th step and at the end.
+fn steps_along_states(body: &Body, gait: Gait, ys: &[State], steps: usize) -> usize {
     let dt = TAU / gait.omega / steps as f64;
     let per = steps.div_ceil(16).max(1);
-    let mut y = *y0;
-    let mut rho = jacobian_radius(body, gait, 0.0, &y);
+    let mut rho = jacobian_radius(body, gait, 0.0, &ys[0]);
     let mut k = 0;
     while k < steps {
-        let n = per.min(steps - k);
-        y = advance(body, gait, k as f64 * dt, &y, n, steps);
-        k += n;
-        rho = rho.max(jacobian_radius(body, gait, k as f64 * dt, &y));
+        k += per.min(steps - k);
+        rho = rho.max(jacobian_radius(body, gait, k as f64 * dt, &ys[k]));
     }
     steps_for_radius(gait, rho, steps)
+}
+
+/// The state at each of the `steps + 1` steps of one period from `y0` (t = 0), the state alone.
+fn trajectory(body: &Body, gait: Gait, y0: &State, steps: usize) -> Vec<State> {
+    crate::numerics::count::plain(steps);
+    let dt = TAU / gait.omega / steps as f64;
+    let mut staged = StateStages::new(body, gait, dt);
+    let mut scratch = [[0.0; 4]; STAGES];
+    let mut ys = Vec::with_capacity(steps + 1);
+    let mut y = *y0;
+    ys.push(y);
+    for k in 0..steps {
+        y = rk8_step_with(&mut staged, k as f64 * dt, &y, dt, &mut scratch);
+        ys.push(y);
+    }
+    ys
 }
 
 /// The residual below which an orbit counts as found (the 1e-10).
@@ -248,9 +268,19 @@ pub struct PeriodicOrbit {
     /// The a-posteriori check of [`solve`]: the nondimensional change of y(0) under the
     /// period map with twice the steps (NaN where not checked).
     pub step_check: f64,
+    /// y(T/2) along the orbit (at step `steps_per_period / 2`): where its mirror image starts
+    /// ([`mirror`], [`PeriodicOrbit::mirror_start`]).
+    pub half_period: State,
 }
 
 impl PeriodicOrbit {
+    /// The start of the mirror image of the orbit, S y(T/2) ([`mirror`] without integrating
+    /// again: the same numbers).
+    pub fn mirror_start(&self) -> State {
+        let h = self.half_period;
+        [h[0], -h[1], -h[2], -h[3]]
+    }
+
     /// max |multiplier| of the roll pair (compare with |lambda_reduced|^2: the Hill equation's
     /// period is T/2).
     pub fn roll_max_abs(&self) -> f64 {
@@ -289,6 +319,7 @@ use crate::numerics::has_avx2;
 
 #[inline(always)]
 fn advance_generic(body: &Body, gait: Gait, t0: f64, y0: &State, n: usize, steps: usize) -> State {
+    crate::numerics::count::plain(n);
     let dt = TAU / gait.omega / steps as f64;
     let mut f = StateStages::new(body, gait, dt);
     let mut scratch = [[0.0; 4]; STAGES];
@@ -337,16 +368,14 @@ pub fn mirror(body: &Body, gait: Gait, y0: &State, steps: usize) -> State {
 /// from the earlier one), and the largest refined value is returned (two lobes of |psi| may
 /// differ by less than the sampling error).
 pub fn max_abs_psi(body: &Body, gait: Gait, y0: &State, steps: usize) -> f64 {
+    let ys = trajectory(body, gait, y0, steps);
+    max_abs_psi_states(body, gait, &ys, steps)
+}
+
+/// [`max_abs_psi`] from the states at the `steps + 1` steps of the period (`ys[k]` at
+/// t = k T / steps, as [`variational`] integrates them).
+fn max_abs_psi_states(body: &Body, gait: Gait, ys: &[State], steps: usize) -> f64 {
     let dt = TAU / gait.omega / steps as f64;
-    let mut staged = StateStages::new(body, gait, dt);
-    let mut scratch = [[0.0; 4]; STAGES];
-    let mut ys = Vec::with_capacity(steps + 1);
-    let mut y = *y0;
-    ys.push(y);
-    for k in 0..steps {
-        y = rk8_step_with(&mut staged, k as f64 * dt, &y, dt, &mut scratch);
-        ys.push(y);
-    }
     let mut f = |t: f64, y: &State| full::field(body, gait, t, y);
     let a = |k: usize| ys[k % steps][PSI].abs();
     let m = (0..steps).map(a).fold(0.0f64, f64::max);
@@ -381,7 +410,7 @@ pub fn max_abs_psi(body: &Body, gait: Gait, y0: &State, steps: usize) -> f64 {
 }
 
 /// What one period with the variational equations gives.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Variational {
     /// y(T).
     pub end: State,
@@ -395,6 +424,10 @@ pub struct Variational {
     pub max_abs_psi: f64,
     /// d y(T) / d A at fixed y(0) (the torque amplitude's derivative of the period map).
     pub d_amplitude: State,
+    /// The state at each of the `steps + 1` steps (`states[k]` at t0 + k T / steps): the same
+    /// numbers as the state alone integrated with [`advance`] from y(0) (the state part of the
+    /// augmented step is the same arithmetic).
+    pub states: Vec<State>,
 }
 
 /// Augmented state: y (4), Phi row-major (16), int tr J, int u, d y / d A (4).
@@ -422,6 +455,7 @@ fn variational_avx2(body: &Body, gait: Gait, t0: f64, y0: &State, steps: usize) 
 
 #[inline(always)]
 fn variational_generic(body: &Body, gait: Gait, t0: f64, y0: &State, steps: usize) -> Variational {
+    crate::numerics::count::variational(steps);
     let period = TAU / gait.omega;
     let dt = period / steps as f64;
     let mut f = VariationalStages(StateStages::new(body, gait, dt));
@@ -431,12 +465,13 @@ fn variational_generic(body: &Body, gait: Gait, t0: f64, y0: &State, steps: usiz
         z[4 + 5 * i] = 1.0;
     }
     let mut scratch = [[0.0; AUG]; STAGES];
-    let mut psi = Vec::with_capacity(steps + 1);
-    psi.push(z[PSI]);
+    let mut states = Vec::with_capacity(steps + 1);
+    states.push(*y0);
     for n in 0..steps {
         z = rk8_step_with(&mut f, t0 + n as f64 * dt, &z, dt, &mut scratch);
-        psi.push(z[PSI]);
+        states.push([z[0], z[1], z[2], z[3]]);
     }
+    let psi: Vec<f64> = states.iter().map(|y| y[PSI]).collect();
     let mut monodromy = [[0.0; 4]; 4];
     for (r, row) in monodromy.iter_mut().enumerate() {
         row.copy_from_slice(&z[4 + 4 * r..8 + 4 * r]);
@@ -448,6 +483,7 @@ fn variational_generic(body: &Body, gait: Gait, t0: f64, y0: &State, steps: usiz
         mean_u: z[21] / period,
         max_abs_psi: max_abs_periodic(&psi),
         d_amplitude: [z[22], z[23], z[24], z[25]],
+        states,
     }
 }
 
@@ -540,7 +576,7 @@ pub fn harmonic_start(gait: Gait, lc: &LimitCycle, hill: &HillEquation) -> State
 }
 
 /// A Newton iterate: y(0), its variational period and residual.
-#[derive(Clone, Copy)]
+#[derive(Clone)]
 pub(crate) struct Iterate {
     pub(crate) y: State,
     pub(crate) v: Variational,
@@ -600,7 +636,8 @@ fn newton_from(
             return run(y, v, r, it, false);
         }
         if r < opts.tolerance {
-            return run(y, v, r, it, monodromy_finite(&v));
+            let ok = monodromy_finite(&v);
+            return run(y, v, r, it, ok);
         }
         if *budget == 0 {
             let ok = r < ACCEPT_RESIDUAL && monodromy_finite(&v);
@@ -674,18 +711,18 @@ pub fn newton_orbit(
     start: State,
     opts: &OrbitOptions,
 ) -> Result<PeriodicOrbit, OrbitError> {
-    newton_orbit_seeded(body, gait, start, None, opts)
+    newton_orbit_seeded(body, gait, start, None, opts).map(|(o, _)| o)
 }
 
 /// [`newton_orbit`], with the variational period at `start` already integrated (`seed`, with
-/// `opts.steps_per_period` steps) when given.
+/// `opts.steps_per_period` steps) when given; also the orbit's own variational period.
 fn newton_orbit_seeded(
     body: &Body,
     gait: Gait,
     start: State,
     seed: Option<Variational>,
     opts: &OrbitOptions,
-) -> Result<PeriodicOrbit, OrbitError> {
+) -> Result<(PeriodicOrbit, Variational), OrbitError> {
     check_inputs(gait, opts)?;
     let mut budget = MAX_PERIODS_INTEGRATED;
     let run = match seed {
@@ -701,15 +738,16 @@ fn newton_orbit_seeded(
     };
     if run.ok {
         let Iterate { y, v, .. } = run.at;
-        return Ok(finish(
+        let o = finish(
             body,
             gait,
             y,
-            v,
+            &v,
             run.iterations,
             false,
             opts.steps_per_period,
-        ));
+        );
+        return Ok((o, v));
     }
     Err(OrbitError::NoConvergence {
         amplitude: gait.amplitude,
@@ -766,6 +804,7 @@ pub(crate) fn solve_seeded(
         let fine = period_map(body, gait, 0.0, &start, 2 * steps);
         let e = distance(&fine, &v.end, gait.omega, body.params.b);
         if e > STEP_CHECK && 2 * steps <= MAX_STEPS {
+            crate::numerics::count::event(crate::numerics::count::Event::StartCheckFailed);
             steps = refined_steps(steps, e);
             seed = None;
         }
@@ -773,7 +812,7 @@ pub(crate) fn solve_seeded(
     let mut y = start;
     let mut last = None;
     for _ in 0..6 {
-        let o = newton_orbit_seeded(
+        let (o, v) = newton_orbit_seeded(
             body,
             gait,
             y,
@@ -783,8 +822,9 @@ pub(crate) fn solve_seeded(
                 ..*opts
             },
         )?;
-        let need = steps_along(body, gait, &o.y0, steps);
+        let need = steps_along_states(body, gait, &v.states, steps);
         if need > steps {
+            crate::numerics::count::event(crate::numerics::count::Event::StepsRaised);
             steps = need;
             y = o.y0;
             last = Some(o);
@@ -795,6 +835,7 @@ pub(crate) fn solve_seeded(
         if e <= STEP_CHECK || 2 * steps > MAX_STEPS {
             return Ok(PeriodicOrbit { step_check: e, ..o });
         }
+        crate::numerics::count::event(crate::numerics::count::Event::StepsRaised);
         steps = refined_steps(steps, e);
         y = o.y0;
         last = Some(o);
@@ -902,7 +943,7 @@ pub(crate) fn finish(
     body: &Body,
     gait: Gait,
     y0: State,
-    v: Variational,
+    v: &Variational,
     iterations: usize,
     continued: bool,
     steps_per_period: usize,
@@ -917,7 +958,8 @@ pub(crate) fn finish(
         roll_pair: roll_pair(&v.monodromy, &multipliers, gait.omega, body.params.b),
         max_abs: multipliers[0].norm(),
         class: classify(&multipliers),
-        max_abs_psi: max_abs_psi(body, gait, &y0, steps_per_period),
+        max_abs_psi: max_abs_psi_states(body, gait, &v.states, steps_per_period),
+        half_period: v.states[steps_per_period / 2],
         mean_u: v.mean_u,
         trace_integral: v.trace_integral,
         iterations,
@@ -971,6 +1013,46 @@ mod tests {
             assert_eq!(bits(&p), bits(&q));
             // The state part of the augmented step is the state's step.
             assert_eq!(bits(&a.end), bits(&period_map(&body, gait, 0.0, y0, 168)));
+        }
+    }
+
+    /// What the orbit reuses from its variational period is what integrating the state alone
+    /// again gives, to the last bit: the states at the steps, max |psi| over the period, the
+    /// start of the mirror image, the steps needed along the orbit (upright and tumbling
+    /// starts).
+    #[test]
+    fn the_variational_period_gives_the_state_alones_numbers_bit_for_bit() {
+        let body = Body::new(BodyParams::default()).unwrap();
+        let gait = Gait {
+            amplitude: 0.587957013586342,
+            omega: 0.7381217946913252,
+        };
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        for (y0, steps) in [
+            ([0.16885, -0.06759, -0.64139, 0.70765], 168),
+            ([0.2, 0.3, 5.0, 20.0], 256),
+            ([0.1, -0.05, 1.0, -3.0], 96),
+        ] {
+            let v = variational(&body, gait, 0.0, &y0, steps);
+            let ys = trajectory(&body, gait, &y0, steps);
+            assert_eq!(bits(v.states.as_flattened()), bits(ys.as_flattened()));
+            for k in [1, steps / 3, steps - 1] {
+                let p = advance(&body, gait, 0.0, &y0, k, steps);
+                assert_eq!(bits(&v.states[k]), bits(&p));
+            }
+            let o = finish(&body, gait, y0, &v, 0, false, steps);
+            assert_eq!(
+                o.max_abs_psi.to_bits(),
+                max_abs_psi(&body, gait, &y0, steps).to_bits()
+            );
+            assert_eq!(
+                bits(&o.mirror_start()),
+                bits(&mirror(&body, gait, &y0, steps))
+            );
+            assert_eq!(
+                steps_along_states(&body, gait, &v.states, steps),
+                steps_along(&body, gait, &y0, steps)
+            );
         }
     }
 }

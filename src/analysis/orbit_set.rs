@@ -24,6 +24,7 @@ use super::settle::{Settled, SettledClass, distance};
 use crate::model::body::Body;
 use crate::model::full::State;
 use crate::model::limit_cycle::Gait;
+use crate::numerics::count;
 use std::f64::consts::FRAC_PI_2;
 
 /// Newton iterations from each start but the branch.
@@ -176,10 +177,13 @@ pub fn collect(
         max_newton: SET_NEWTON,
         ..*opts
     };
-    let find = |start: State| match coarse {
-        Some(c) => locate(body, gait, start, branch, c, &newton)
-            .and_then(|o| o.or_else(|| branch.cloned())),
-        None => orbit::solve(body, gait, start, &newton).ok(),
+    let find = |start: State| {
+        let _phase = count::phase(count::Phase::SetStarts);
+        match coarse {
+            Some(c) => locate(body, gait, start, branch, c, &newton)
+                .and_then(|o| o.or_else(|| branch.cloned())),
+            None => orbit::solve(body, gait, start, &newton).ok(),
+        }
     };
     let mut set = OrbitSet::default();
     if let Some(o) = branch {
@@ -202,9 +206,10 @@ pub fn collect(
         set.insert(o, Start::Harmonic, omega, b);
     }
     let found = set.orbits.len();
+    let _phase = count::phase(count::Phase::Mirror);
     for k in 0..found {
         let o = &set.orbits[k].orbit;
-        let m = orbit::mirror(body, gait, &o.y0, o.steps_per_period);
+        let m = o.mirror_start();
         if set.index_of(&m, omega, b).is_some() {
             continue;
         }

@@ -122,6 +122,7 @@ fn period_while(
     steps: usize,
     mut keep: impl FnMut(&State) -> bool,
 ) -> Result<State, State> {
+    crate::numerics::count::plain(steps);
     let dt = TAU / gait.omega / steps as f64;
     let field = full::Field::new(body, gait);
     let mut forcing = full::StageForcing::new(gait.omega, dt);

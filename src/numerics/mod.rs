@@ -2,6 +2,7 @@
 //! RK4 and order 8) and bracketed root finding.
 //! Nothing here knows about sleighs or Hill equations.
 
+pub mod count;
 pub mod ode;
 pub mod rk8;
 pub mod roots;
