@@ -10,8 +10,10 @@
 //! natural-parameter continuation:
 //!
 //! - predictor: the tangent dy(0)/ds = A (I - Phi)^-1 dy(T)/dA, from the variational equations
-//!   at the last orbit; at rest, the linear response to the torque itself (the first step
-//!   leaves rest along it);
+//!   at the last orbit; at rest, the linear response to the torque itself plus the part of the
+//!   orbit quadratic in s (the curvature at rest, above all the mean forward speed, which the
+//!   tangent misses: without it the first step was rejected as a jump at most points; the same
+//!   orbits, measured on whole grids with the CLI, and a quarter fewer variational periods);
 //! - corrector: Newton shooting, at most [`CORRECTOR_NEWTON`] iterations to a residual of
 //!   [`CORRECTOR_TOLERANCE`], accepted only when it
 //!   ends within [`JUMP`] times the predictor's step plus [`JUMP_ABS`] of the prediction (it
@@ -59,9 +61,9 @@ pub const CORRECTOR_TOLERANCE: f64 = 1e-6;
 /// The corrector may end at most this fraction of the predictor's step (nondimensional) from
 /// the prediction (plus 1e-6 for rounding).
 pub const JUMP: f64 = 0.5;
-/// Allowed on top of [`JUMP`] times the step (nondimensional): the tangent at rest misses the
-/// parts of the orbit quadratic in A (the mean forward speed), so near s = 0 the corrector
-/// moves by more than the linear prediction; coexisting orbits differ by far more.
+/// Allowed on top of [`JUMP`] times the step (nondimensional): a tangent misses the parts of
+/// the orbit quadratic in A (the mean forward speed), so the corrector moves by more than the
+/// linear prediction; coexisting orbits differ by far more.
 pub const JUMP_ABS: f64 = 0.05;
 /// Largest nondimensional change of y(0) that a predictor step may make.
 pub const MAX_PREDICTION: f64 = 0.5;
@@ -93,6 +95,39 @@ fn tangent_at_rest(body: &Body, omega: f64) -> Option<State> {
     let x = m.lu().solve(&rhs)?;
     let t: State = std::array::from_fn(|i| x[i].im);
     t.iter().all(|v| v.is_finite()).then_some(t)
+}
+
+/// The curvature of the branch at rest, d^2 y(0) / dA^2 at A = 0 (the part of the orbit
+/// quadratic in A, above all the mean forward speed, which the tangent at rest misses): with
+/// the period map P(y, A) and the tangent t at rest, F(e) = P(e t, e) - e t has F(0) = F'(0) = 0
+/// and F''(0) = P_yy[t, t] + 2 P_yA t + P_AA = (I - Phi) y'', Phi = exp(L T) the monodromy at
+/// rest. F''(0) by the central difference (F(e) + F(-e)) / e^2 (odd terms cancel; two periods
+/// of the state alone at `steps` steps), e = A / 64. A predictor only: None where A = 0 or
+/// I - Phi is singular.
+fn curvature_at_rest(body: &Body, gait: Gait, t: &State, steps: usize) -> Option<State> {
+    let e = gait.amplitude / 64.0;
+    if !(e > 0.0) {
+        return None;
+    }
+    let f = |e: f64| {
+        let g = Gait {
+            amplitude: e,
+            omega: gait.omega,
+        };
+        let y: State = std::array::from_fn(|i| e * t[i]);
+        let end = orbit::period_map(body, g, 0.0, &y, steps);
+        Vector4::from_fn(|i, _| end[i] - y[i])
+    };
+    let f2 = (f(e) + f(-e)) / (e * e);
+    let rest = Gait {
+        amplitude: 0.0,
+        omega: gait.omega,
+    };
+    let (_, l, _) = full::field_jacobian_and_amplitude_forced(body, rest, 1.0, &[0.0; 4]);
+    let phi = (Matrix4::from_fn(|i, k| l[i][k]) * (std::f64::consts::TAU / gait.omega)).exp();
+    let x = (Matrix4::identity() - phi).lu().solve(&f2)?;
+    let c: State = std::array::from_fn(|i| x[i]);
+    c.iter().all(|v| v.is_finite()).then_some(c)
 }
 
 /// The upright branch at `gait` (see the module doc). `opts.steps_per_period`: the least step
@@ -162,7 +197,10 @@ pub fn continue_branch_with(
     };
     let mut s = 0.0;
     let mut y: State = [0.0; 4];
+    let _continuation = count::phase(count::Phase::Continuation);
     let mut dyda = tangent_at_rest(body, omega).ok_or(fail(0.0, f64::INFINITY, Stop::Singular))?;
+    // d^2 y / dA^2, at rest only (dropped after the first step).
+    let mut curvature = curvature_at_rest(body, gait, &dyda, steps);
     let mut last_v = None;
     let mut ds: f64 = steps_in_s.first_step;
     let mut budget = orbit::MAX_PERIODS_INTEGRATED;
@@ -172,11 +210,13 @@ pub fn continue_branch_with(
         steps_per_period: steps,
     };
     let mut best_r = f64::INFINITY;
-    let _continuation = count::phase(count::Phase::Continuation);
     while s < 1.0 {
         let next = (s + ds).min(1.0);
         let da = (next - s) * gait.amplitude;
-        let pred: State = std::array::from_fn(|i| y[i] + da * dyda[i]);
+        let pred: State = std::array::from_fn(|i| match curvature {
+            Some(c) => y[i] + da * dyda[i] + 0.5 * da * da * c[i],
+            None => y[i] + da * dyda[i],
+        });
         let step = distance(&pred, &y, omega, b);
         if step > MAX_PREDICTION && ds > MIN_STEP {
             count::event(count::Event::PredictionHalved);
@@ -195,6 +235,7 @@ pub fn continue_branch_with(
         if run.ok && !jumped {
             s = next;
             y = run.at.y;
+            curvature = None;
             match tangent(&run.at.v) {
                 Some(t) => dyda = t,
                 None if s >= 1.0 => {}
@@ -257,4 +298,65 @@ pub fn find(
     opts: &OrbitOptions,
 ) -> Result<PeriodicOrbit, OrbitError> {
     orbit::solve(body, gait, start, opts).or_else(|_| upright_branch(body, gait, opts))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::body::BodyParams;
+
+    /// The curvature at rest is the second derivative of the orbits found by Newton at small
+    /// torques: with y0(0) = 0, (y0(2h) - 2 y0(h)) / h^2 = y'' + h y''' + O(h^2), so the
+    /// Richardson limit 2 D(h/2) - D(h) is y''. The u component (the mean forward speed, even in
+    /// A; the tangent at rest is 0 there) is what the first step needs; the others are 0 (odd
+    /// in A: the symmetry (thetadot, psidot, psi, A) -> -(thetadot, psidot, psi, A)). The
+    /// central difference's own error is O(e^2) (e = A / 64): a small A here.
+    #[test]
+    fn the_curvature_at_rest_is_the_second_derivative_of_the_small_torque_orbits() {
+        let body = Body::new(BodyParams::default()).unwrap();
+        let omega = 0.7381217946913252;
+        let steps = 168;
+        let t = tangent_at_rest(&body, omega).unwrap();
+        let c = curvature_at_rest(
+            &body,
+            Gait {
+                amplitude: 1.0 / 64.0,
+                omega,
+            },
+            &t,
+            steps,
+        )
+        .unwrap();
+        let h = 1e-3;
+        let opts = OrbitOptions {
+            steps_per_period: steps,
+            ..OrbitOptions::default()
+        };
+        let y0 = |a: f64| {
+            let g = Gait {
+                amplitude: a,
+                omega,
+            };
+            let start: State = std::array::from_fn(|i| a * t[i]);
+            orbit::newton_orbit(&body, g, start, &opts).unwrap().y0
+        };
+        let d = |h: f64| -> State {
+            let (y1, y2) = (y0(h), y0(2.0 * h));
+            std::array::from_fn(|i| (y2[i] - 2.0 * y1[i]) / (h * h))
+        };
+        let (coarse, fine) = (d(h), d(0.5 * h));
+        let second: State = std::array::from_fn(|i| 2.0 * fine[i] - coarse[i]);
+        assert!(t[0].abs() < 1e-12, "{t:?}");
+        assert!(
+            c[0].abs() > 1.0 && c[1..].iter().all(|v| *v == 0.0),
+            "{c:?}"
+        );
+        let scale = c[0].abs();
+        for i in 0..4 {
+            assert!(
+                (second[i] - c[i]).abs() < 1e-4 * scale,
+                "{i}: {second:?} vs {c:?}"
+            );
+        }
+    }
 }
