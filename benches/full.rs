@@ -8,6 +8,9 @@
 //! The cost of one period: `variational_period` (state, Phi and d y / d A) and `plain_period`
 //! (the state alone, as settling and the halved Newton steps integrate it) on the upright orbit
 //! at (delta, epsilon) = (0.67, 0.25), at the orbit's own step count.
+//! The work behind a sweep, RK8 steps per phase of a point (continuation, refinement, settling,
+//! orbit set): `SR_COUNT=1 cargo run --release --features counters -- chart --layer full ...`
+//! ([`sleigh_roll::numerics::count`]).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use sleigh_roll::analysis::chart::{ChartSpec, Layers, sweep};

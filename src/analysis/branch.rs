@@ -106,7 +106,7 @@ fn tangent_at_rest(body: &Body, omega: f64) -> Option<State> {
 /// I - Phi is singular.
 fn curvature_at_rest(body: &Body, gait: Gait, t: &State, steps: usize) -> Option<State> {
     let e = gait.amplitude / 64.0;
-    if !(e > 0.0) {
+    if e.is_nan() || e <= 0.0 {
         return None;
     }
     let f = |e: f64| {
