@@ -20,7 +20,7 @@ use super::hill::HillEquation;
 use super::response;
 use crate::model::body::Body;
 use crate::model::full::{self, PSI, PSI_DOT, State, U};
-use crate::model::full::{Field, StageForcing};
+use crate::model::full::{Field, StageForcing, StageRoll};
 use crate::model::limit_cycle::{Gait, LimitCycle};
 use crate::numerics::rk8::{STAGES, Stages, rk8_step, rk8_step_with};
 use crate::numerics::roots::brent;
@@ -334,6 +334,7 @@ fn advance_generic(body: &Body, gait: Gait, t0: f64, y0: &State, n: usize, steps
 struct StateStages {
     field: Field,
     forcing: StageForcing,
+    roll: StageRoll,
 }
 
 impl StateStages {
@@ -341,6 +342,7 @@ impl StateStages {
         Self {
             field: Field::new(body, gait),
             forcing: StageForcing::new(gait.omega, dt),
+            roll: StageRoll::new(),
         }
     }
 }
@@ -348,7 +350,8 @@ impl StateStages {
 impl Stages<4> for StateStages {
     #[inline(always)]
     fn eval(&mut self, stage: usize, t: f64, z: &State, k: &mut State) {
-        *k = self.field.eval(self.forcing.at(stage, t), z);
+        let roll = self.roll.at(stage, z[PSI]);
+        *k = self.field.eval_rolled(self.forcing.at(stage, t), roll, z);
     }
 }
 
@@ -493,9 +496,14 @@ struct VariationalStages(StateStages);
 impl Stages<AUG> for VariationalStages {
     #[inline(always)]
     fn eval(&mut self, stage: usize, t: f64, z: &[f64; AUG], out: &mut [f64; AUG]) {
-        let StateStages { field, forcing } = &mut self.0;
+        let StateStages {
+            field,
+            forcing,
+            roll,
+        } = &mut self.0;
         let y = [z[0], z[1], z[2], z[3]];
-        let (fy, j, da) = field.eval_jacobian(forcing.at(stage, t), &y);
+        let sc = roll.at(stage, y[PSI]);
+        let (fy, j, da) = field.eval_jacobian_rolled(forcing.at(stage, t), sc, &y);
         out[..4].copy_from_slice(&fy);
         let phi = |k: usize| [z[4 + 4 * k], z[5 + 4 * k], z[6 + 4 * k], z[7 + 4 * k]];
         let p = [phi(0), phi(1), phi(2), phi(3)];

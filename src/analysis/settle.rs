@@ -126,7 +126,11 @@ fn period_while(
     let dt = TAU / gait.omega / steps as f64;
     let field = full::Field::new(body, gait);
     let mut forcing = full::StageForcing::new(gait.omega, dt);
-    let mut f = |i: usize, t: f64, y: &State| field.eval(forcing.at(i, t), y);
+    let mut roll = full::StageRoll::new();
+    let mut f = |i: usize, t: f64, y: &State| {
+        let sc = roll.at(i, y[PSI]);
+        field.eval_rolled(forcing.at(i, t), sc, y)
+    };
     let mut y = y;
     for n in 0..steps {
         y = rk8_step_staged(&mut f, n as f64 * dt, &y, dt);

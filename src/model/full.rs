@@ -124,9 +124,9 @@ impl Field {
     /// six cofactors without their products with those zeros, six divisions), C(psi, psidot,
     /// thetadot) and etadot = M^-1 (Gamma - C eta - G), `forcing` = sin(Omega t).
     #[inline(always)]
-    fn terms(&self, forcing: f64, y: &State) -> Terms {
+    fn terms(&self, forcing: f64, roll: (f64, f64), y: &State) -> Terms {
         let f = self;
-        let (s, co) = y[PSI].sin_cos();
+        let (s, co) = roll;
         let (u, thd, psd) = (y[U], y[THETA_DOT], y[PSI_DOT]);
         let a = f.m11_entry;
         let b = f.mm1_h * s;
@@ -173,7 +173,13 @@ impl Field {
     /// y' = f(t, y) of `eq:full`, `forcing` = sin(Omega t).
     #[inline(always)]
     pub fn eval(&self, forcing: f64, y: &State) -> State {
-        let e = self.terms(forcing, y).eta_dot;
+        self.eval_rolled(forcing, y[PSI].sin_cos(), y)
+    }
+
+    /// [`Field::eval`] with `roll` = (sin psi, cos psi) given (e.g. by [`StageRoll`]).
+    #[inline(always)]
+    pub fn eval_rolled(&self, forcing: f64, roll: (f64, f64), y: &State) -> State {
+        let e = self.terms(forcing, roll, y).eta_dot;
         [e[0], e[1], e[2], y[PSI_DOT]]
     }
 
@@ -181,6 +187,17 @@ impl Field {
     /// and the first three components of d f / d A (the last is 0), `forcing` = sin(Omega t).
     #[inline(always)]
     pub fn eval_jacobian(&self, forcing: f64, y: &State) -> (State, [[f64; 4]; 3], [f64; 3]) {
+        self.eval_jacobian_rolled(forcing, y[PSI].sin_cos(), y)
+    }
+
+    /// [`Field::eval_jacobian`] with `roll` = (sin psi, cos psi) given (e.g. by [`StageRoll`]).
+    #[inline(always)]
+    pub fn eval_jacobian_rolled(
+        &self,
+        forcing: f64,
+        roll: (f64, f64),
+        y: &State,
+    ) -> (State, [[f64; 4]; 3], [f64; 3]) {
         let f = self;
         let Terms {
             m_inv,
@@ -188,7 +205,7 @@ impl Field {
             eta_dot,
             s,
             co,
-        } = self.terms(forcing, y);
+        } = self.terms(forcing, roll, y);
         let eta = [y[U], y[THETA_DOT], y[PSI_DOT]];
         let x = f.x;
         let (s2, c2) = (2.0 * s * co, co * co - s * s);
@@ -309,6 +326,69 @@ impl StageForcing {
     }
 }
 
+/// sin psi and cos psi at the stages of a fixed-step order-8 integration: at stage 0 of a step
+/// `f64::sin_cos` of psi_0, at the other stages, where psi = psi_0 + d moved by at most
+/// [`StageRoll::ROTATE`] rad, the angle-addition formula with sin d and cos d - 1 from their
+/// Taylor series (to d^11 and d^12: the truncation below 1e-17 relative for |d| <= 0.25), and
+/// `f64::sin_cos` beyond. Within about an ulp of `sin_cos` (not the same last bits), at a
+/// fraction of its cost: the sine and cosine of the roll were a third of the time of the
+/// full model's periods.
+#[derive(Debug, Clone, Copy)]
+pub struct StageRoll {
+    psi: f64,
+    s: f64,
+    c: f64,
+}
+
+impl Default for StageRoll {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl StageRoll {
+    /// Largest |psi - psi_0| at which the rotation is used, rad.
+    pub const ROTATE: f64 = 0.25;
+
+    /// Before the first step.
+    pub fn new() -> Self {
+        Self {
+            psi: f64::NAN,
+            s: f64::NAN,
+            c: f64::NAN,
+        }
+    }
+
+    /// (sin psi, cos psi) at stage `stage` of the step whose stage 0 came last.
+    #[inline(always)]
+    pub fn at(&mut self, stage: usize, psi: f64) -> (f64, f64) {
+        if stage == 0 {
+            let (s, c) = psi.sin_cos();
+            *self = Self { psi, s, c };
+            return (s, c);
+        }
+        let d = psi - self.psi;
+        if !(d.abs() <= Self::ROTATE) {
+            return psi.sin_cos();
+        }
+        let d2 = d * d;
+        let sd = d
+            * (1.0
+                + d2 * (-1.0 / 6.0
+                    + d2 * (1.0 / 120.0
+                        + d2 * (-1.0 / 5040.0
+                            + d2 * (1.0 / 362880.0 + d2 * (-1.0 / 39916800.0))))));
+        let cm1 = d2
+            * (-0.5
+                + d2 * (1.0 / 24.0
+                    + d2 * (-1.0 / 720.0
+                        + d2 * (1.0 / 40320.0
+                            + d2 * (-1.0 / 3628800.0 + d2 * (1.0 / 479001600.0))))));
+        let (s, c) = (self.s, self.c);
+        (s + (s * cm1 + c * sd), c + (c * cm1 - s * sd))
+    }
+}
+
 /// The field and its Jacobian J[i][j] = d f_i / d y_j at (t, y).
 pub fn field_and_jacobian(body: &Body, gait: Gait, t: f64, y: &State) -> (State, [[f64; 4]; 4]) {
     let (f, j, _) = field_jacobian_and_amplitude(body, gait, t, y);
@@ -369,6 +449,40 @@ mod tests {
         let torque = -gait.amplitude * forcing * co;
         let ce = mul3(&cm, &eta);
         mul3(&m_inv, &[-ce[0], torque - ce[1], -g - ce[2]])
+    }
+
+    /// The stage roll is `sin_cos` at stage 0 to the last bit, within 2.5e-16 (about an ulp of
+    /// values up to 1) of it at the other stages where psi moved by up to 0.25 rad, and
+    /// `sin_cos` again beyond (psi up to 40 rad, moves up to 1 rad).
+    #[test]
+    fn the_stage_roll_is_sin_cos_within_an_ulp() {
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let mut roll = StageRoll::new();
+        let mut worst = 0.0f64;
+        for _ in 0..20000 {
+            let psi0 = 40.0 * next();
+            let (s0, c0) = roll.at(0, psi0);
+            assert_eq!((s0.to_bits(), c0.to_bits()), {
+                let (s, c) = psi0.sin_cos();
+                (s.to_bits(), c.to_bits())
+            });
+            for stage in 1..STAGES {
+                let psi = psi0 + next() * if stage % 3 == 0 { 1.0 } else { 0.25 };
+                let (s, c) = roll.at(stage, psi);
+                let (ws, wc) = psi.sin_cos();
+                if (psi - psi0).abs() > StageRoll::ROTATE {
+                    assert_eq!((s.to_bits(), c.to_bits()), (ws.to_bits(), wc.to_bits()));
+                }
+                worst = worst.max((s - ws).abs()).max((c - wc).abs());
+            }
+        }
+        assert!(worst < 2.5e-16, "{worst:e}");
     }
 
     /// The field from the held constants is the sleigh's, to the last bit, on states from
