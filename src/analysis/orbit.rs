@@ -330,6 +330,59 @@ fn advance_generic(body: &Body, gait: Gait, t0: f64, y0: &State, n: usize, steps
     y
 }
 
+/// One period T of the state alone from `y0` (t = 0 at its start) in `steps` steps, `keep`
+/// checked after every step: the state at T, or `Err` with the state at the first step `keep`
+/// refused (the same steps as [`advance`]).
+pub fn period_while(
+    body: &Body,
+    gait: Gait,
+    y0: &State,
+    steps: usize,
+    keep: impl FnMut(&State) -> bool,
+) -> Result<State, State> {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2() {
+        // SAFETY: the CPU has AVX2 (checked just above), the only feature the function enables.
+        return unsafe { period_while_avx2(body, gait, y0, steps, keep) };
+    }
+    period_while_generic(body, gait, y0, steps, keep)
+}
+
+/// [`period_while`] compiled for AVX2 (no FMA: the same arithmetic as the generic code).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn period_while_avx2(
+    body: &Body,
+    gait: Gait,
+    y0: &State,
+    steps: usize,
+    keep: impl FnMut(&State) -> bool,
+) -> Result<State, State> {
+    period_while_generic(body, gait, y0, steps, keep)
+}
+
+#[inline(always)]
+fn period_while_generic(
+    body: &Body,
+    gait: Gait,
+    y0: &State,
+    steps: usize,
+    mut keep: impl FnMut(&State) -> bool,
+) -> Result<State, State> {
+    crate::numerics::count::plain(steps);
+    let dt = TAU / gait.omega / steps as f64;
+    let mut f = StateStages::new(body, gait, dt);
+    let mut scratch = [[0.0; 4]; STAGES];
+    let mut y = *y0;
+    for k in 0..steps {
+        y = rk8_step_with(&mut f, k as f64 * dt, &y, dt, &mut scratch);
+        if !keep(&y) {
+            return Err(y);
+        }
+    }
+    Ok(y)
+}
+
 /// The stages of `eq:full` for the state alone, with the torque phase of [`StageForcing`].
 struct StateStages {
     field: Field,
@@ -1019,6 +1072,10 @@ mod tests {
             let p = advance(&body, gait, 0.0, y0, 100, 168);
             let q = advance_generic(&body, gait, 0.0, y0, 100, 168);
             assert_eq!(bits(&p), bits(&q));
+            let w = period_while(&body, gait, y0, 168, |_| true).unwrap();
+            let g = period_while_generic(&body, gait, y0, 168, |_| true).unwrap();
+            assert_eq!(bits(&w), bits(&period_map(&body, gait, 0.0, y0, 168)));
+            assert_eq!(bits(&w), bits(&g));
             // The state part of the augmented step is the state's step.
             assert_eq!(bits(&a.end), bits(&period_map(&body, gait, 0.0, y0, 168)));
         }

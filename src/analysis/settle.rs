@@ -18,10 +18,9 @@ use super::orbit::PeriodicOrbit;
 pub use super::orbit::distance;
 use crate::analysis::floquet::Class;
 use crate::model::body::Body;
-use crate::model::full::{self, PSI, State};
+use crate::model::full::{PSI, State};
 use crate::model::limit_cycle::Gait;
-use crate::numerics::rk8::rk8_step_staged;
-use std::f64::consts::{FRAC_PI_2, TAU};
+use std::f64::consts::FRAC_PI_2;
 
 /// Periods integrated before a motion counts as not settled.
 pub const MAX_PERIODS: usize = 300;
@@ -112,33 +111,16 @@ pub fn after_capsize(body: &Body, gait: Gait, start: State, steps: usize) -> Opt
     None
 }
 
-/// One period T from `y` (t = 0 at its start) in `steps` steps of the order-8 method of
-/// [`super::orbit`], `keep` checked after every step: the state at T, or `Err` with the state
-/// at the first step `keep` refused. The stepping of [`settle`] and [`after_capsize`].
+/// One period T from `y` (t = 0 at its start), `keep` checked after every step
+/// ([`super::orbit::period_while`]): the stepping of [`settle`] and [`after_capsize`].
 fn period_while(
     body: &Body,
     gait: Gait,
     y: State,
     steps: usize,
-    mut keep: impl FnMut(&State) -> bool,
+    keep: impl FnMut(&State) -> bool,
 ) -> Result<State, State> {
-    crate::numerics::count::plain(steps);
-    let dt = TAU / gait.omega / steps as f64;
-    let field = full::Field::new(body, gait);
-    let mut forcing = full::StageForcing::new(gait.omega, dt);
-    let mut roll = full::StageRoll::new();
-    let mut f = |i: usize, t: f64, y: &State| {
-        let sc = roll.at(i, y[PSI]);
-        field.eval_rolled(forcing.at(i, t), sc, y)
-    };
-    let mut y = y;
-    for n in 0..steps {
-        y = rk8_step_staged(&mut f, n as f64 * dt, &y, dt);
-        if !keep(&y) {
-            return Err(y);
-        }
-    }
-    Ok(y)
+    super::orbit::period_while(body, gait, &y, steps, keep)
 }
 
 /// Integrate whole periods from `start` (at t = 0) with `steps` steps per period (the order-8
