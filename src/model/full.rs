@@ -368,7 +368,7 @@ impl StageRoll {
             return (s, c);
         }
         let d = psi - self.psi;
-        if !(d.abs() <= Self::ROTATE) {
+        if d.is_nan() || d.abs() > Self::ROTATE {
             return psi.sin_cos();
         }
         let d2 = d * d;
