@@ -149,3 +149,203 @@ fn one_lane_equals_the_batch() {
     assert!(determinant::half_traces(0.0, EPSILON_MAX * 1.01).is_none());
     assert!(determinant::half_traces(f64::NAN, 0.0).is_none());
 }
+
+#[test]
+fn the_general_determinant_matches_the_precise_floquet_path_on_sleigh_grids() {
+    // Periodic damping: the chart's verdict from the general Hill determinant
+    // (analysis::hill_determinant, eq:hom_lin as w'' + q w = 0) against floquet::floquet (the
+    // integrated monodromy) over whole sleigh grids: the default body, fig4a's C_psi = 7e-3
+    // with epsilon up to 2.5, C_psi = 0.05 and 0.5. Classes equal everywhere, max |lambda|
+    // within 1e-10 relative.
+    use sleigh_roll::analysis::hill_determinant::Thetas;
+    use sleigh_roll::analysis::source::{EquationSource, GridSource, SleighSource};
+    use sleigh_roll::model::body::{Body, BodyParams};
+    let (mut general, mut total, mut worst) = (0, 0, 0.0f64);
+    let mut near_transition = 0;
+    for (c_psi, e_max) in [(0.01, 1.0), (0.007, 2.5), (0.05, 1.0), (0.5, 1.0)] {
+        let body = Body::new(BodyParams {
+            c_psi,
+            ..BodyParams::default()
+        })
+        .unwrap();
+        let source = EquationSource::Sleigh(SleighSource { body, xi_bar: None });
+        let (nd, ne) = (120, 60);
+        let mut eqs = Vec::new();
+        for j in 0..ne {
+            for i in 0..nd {
+                let d = -0.25 + 2.75 * i as f64 / (nd - 1) as f64;
+                let e = e_max * j as f64 / (ne - 1) as f64;
+                eqs.extend(source.equation_at(d, e));
+            }
+        }
+        let mut worst_here = 0.0f64;
+        for (eq, v) in eqs.iter().zip(verdicts(&eqs)) {
+            let c = Coefficients::of(eq);
+            let th = Thetas::of(c.delta, c.ec, c.es, c.x0, c.xc, c.xs);
+            if eq.xi_cos == 0.0 && eq.xi_sin == 0.0 || !th.in_box() {
+                continue;
+            }
+            general += 1;
+            let r = floquet::floquet(eq);
+            assert_eq!(
+                v.class, r.class,
+                "at {eq:?}: {} vs {}",
+                v.max_abs, r.max_abs
+            );
+            let rel = ((v.max_abs - r.max_abs) / r.max_abs).abs();
+            worst_here = worst_here.max(rel);
+            // h = +-1 within 1e-3: next to a transition curve.
+            let h = 0.5 * r.trace * (std::f64::consts::PI * eq.xi0).exp();
+            if (h.abs() - 1.0).abs() < 1e-3 {
+                near_transition += 1;
+            }
+        }
+        eprintln!(
+            "C_psi {c_psi}: {} points, worst relative error {worst_here:.2e}",
+            eqs.len()
+        );
+        worst = worst.max(worst_here);
+        total += eqs.len();
+    }
+    eprintln!(
+        "{general} of {total} grid points by the general determinant ({near_transition} within 1e-3 of h = +-1), worst {worst:.2e}"
+    );
+    assert!(general > 5000, "{general}");
+    assert!(worst < 1e-10, "{worst:e}");
+}
+
+#[test]
+fn the_general_determinant_keeps_its_digits_next_to_the_transition_curves() {
+    // Along rows of the default sleigh's and fig4a's grids: where the precise path's
+    // multipliers turn from complex to real (h = +-1) or its class changes, the edge is found
+    // by bisection in delta (60 steps, floquet::floquet) and the chart's verdict at 1e-9 ..
+    // 1e-5 from it must have the class of the precise path (unless |lambda| is within 1e-9 of
+    // 1) and max |lambda| within 1e-10 relative.
+    use sleigh_roll::analysis::hill_determinant::Thetas;
+    use sleigh_roll::analysis::source::{EquationSource, GridSource, SleighSource};
+    use sleigh_roll::model::body::{Body, BodyParams};
+    let (mut checked, mut edges, mut worst) = (0, 0, 0.0f64);
+    for (c_psi, e_max) in [(0.01, 1.0), (0.007, 2.5)] {
+        let body = Body::new(BodyParams {
+            c_psi,
+            ..BodyParams::default()
+        })
+        .unwrap();
+        let source = EquationSource::Sleigh(SleighSource { body, xi_bar: None });
+        let general = |d: f64, e: f64| {
+            source.equation_at(d, e).filter(|eq| {
+                let c = Coefficients::of(eq);
+                (eq.xi_cos != 0.0 || eq.xi_sin != 0.0)
+                    && Thetas::of(c.delta, c.ec, c.es, c.x0, c.xc, c.xs).in_box()
+            })
+        };
+        let key = |eq: &HillEquation| {
+            let r = floquet::floquet(eq);
+            (r.multipliers[0].im == 0.0, r.class)
+        };
+        let nd = 200;
+        for j in 1..12 {
+            let e = e_max * j as f64 / 12.0;
+            let ds: Vec<f64> = (0..nd)
+                .map(|i| -0.25 + 2.75 * i as f64 / (nd - 1) as f64)
+                .collect();
+            for w in ds.windows(2) {
+                let (Some(a), Some(b)) = (general(w[0], e), general(w[1], e)) else {
+                    continue;
+                };
+                let ka = key(&a);
+                if ka == key(&b) {
+                    continue;
+                }
+                let (mut lo, mut hi) = (w[0], w[1]);
+                for _ in 0..60 {
+                    let m = 0.5 * (lo + hi);
+                    match general(m, e) {
+                        Some(eq) if key(&eq) == ka => lo = m,
+                        Some(_) => hi = m,
+                        None => break,
+                    }
+                }
+                edges += 1;
+                let edge = 0.5 * (lo + hi);
+                for off in [-1e-5, -1e-7, -1e-9, 1e-9, 1e-7, 1e-5] {
+                    let Some(eq) = general(edge + off, e) else {
+                        continue;
+                    };
+                    let v = floquet::chart_stability(&eq);
+                    let r = floquet::floquet(&eq);
+                    if (r.max_abs - 1.0).abs() > 1e-9 {
+                        assert_eq!(
+                            v.class, r.class,
+                            "at {eq:?}: {} vs {}",
+                            v.max_abs, r.max_abs
+                        );
+                    }
+                    let rel = ((v.max_abs - r.max_abs) / r.max_abs).abs();
+                    // Next to h = +-1 an absolute error of h moves max |lambda| by about
+                    // that error / sqrt|h^2 - 1|: the integrated path's h is good to about
+                    // 1e-11 there (the mpmath points below, where it is the path that is off),
+                    // so twice that is allowed.
+                    let h = 0.5 * r.trace * (std::f64::consts::PI * eq.xi0).exp();
+                    let allowed = 1e-10 + 2e-11 / (h * h - 1.0).abs().sqrt();
+                    worst = worst.max(rel / allowed);
+                    checked += 1;
+                }
+            }
+        }
+    }
+    eprintln!("{edges} edges, {checked} points, worst error / allowed {worst:.2e}");
+    assert!(edges > 40 && checked > 200, "{edges} {checked}");
+    assert!(worst < 1.0, "{worst:e}");
+}
+
+#[test]
+fn next_to_the_transition_curves_the_general_determinant_matches_mpmath() {
+    // Two of fig4a's (C_psi = 7e-3) points within 1e-9 in delta of a change of the precise
+    // path's multipliers from complex to real (h = -1, h = +1), with max |lambda| by mpmath's
+    // Taylor integrator at 30 digits of `eq:hom_lin` itself (mp.odefun, tol 1e-25, degree 30;
+    // its det M matched exp(-2 pi xi0) to 20 digits). The determinant is within 1e-10 of them
+    // (measured 2.6e-11 and 1.0e-11); floquet::floquet is 7.2e-9 and 6.9e-10 off.
+    let point = |delta, epsilon, gamma, xi0, xi_cos, xi_sin| HillEquation {
+        delta,
+        epsilon,
+        gamma,
+        xi0,
+        xi_cos,
+        xi_sin,
+        ..HillEquation::default()
+    };
+    let cases = [
+        (
+            point(
+                1.217180648727823,
+                1.6666666666666667,
+                1.7057180042800186,
+                -1.6307062861305845,
+                1.0184869115382273,
+                1.9691760308113926,
+            ),
+            167.946_519_893_740_82,
+            Class::UnstableTwoT,
+        ),
+        (
+            point(
+                0.02334565679680651,
+                1.0416666666666663,
+                1.974726509081399,
+                -2.607307344521813,
+                0.5822169143313215,
+                1.5583550619839863,
+            ),
+            3_722.081_103_363_51,
+            Class::UnstableT,
+        ),
+    ];
+    for (eq, reference, class) in cases {
+        let v = floquet::chart_stability(&eq);
+        let rel = ((v.max_abs - reference) / reference).abs();
+        eprintln!("determinant {} vs mpmath {reference}: {rel:.1e}", v.max_abs);
+        assert!(rel < 1e-10, "{rel:e}");
+        assert_eq!(v.class, class);
+    }
+}

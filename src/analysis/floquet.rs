@@ -5,6 +5,7 @@ pub use nalgebra::Complex;
 
 use super::determinant::{self, LANES};
 use super::hill::{HillEquation, HillError};
+use super::hill_determinant::{self, Thetas};
 use super::integrate::{self, Coefficients, ScaledMonodromy};
 
 /// Stability class of the upright roll at one point.
@@ -348,8 +349,10 @@ pub struct ChartStability {
 /// [`stability`] with the multipliers (what the chart's amplitude layer needs to tell a
 /// resonance, lambda^2 = 1, without a second, unbudgeted Floquet analysis). Without periodic
 /// damping and within its box ([`determinant::in_box`] of delta - xi0^2/4 and epsilon) the
-/// trace comes from Hill's determinant ([`determinant::half_traces`], no integration);
-/// elsewhere from the integrated fast path [`integrate::spectrum_within`].
+/// trace comes from Hill's determinant ([`determinant::half_traces`], no integration); with
+/// periodic damping (or outside that box) within the box of [`Thetas::in_box`] from the general
+/// Hill determinant ([`hill_determinant::half_traces`]); elsewhere from the integrated fast
+/// path [`integrate::spectrum_within`].
 pub fn chart_stability(eq: &HillEquation) -> ChartStability {
     let none = |max_abs: f64, class: Class| ChartStability {
         max_abs,
@@ -361,6 +364,10 @@ pub fn chart_stability(eq: &HillEquation) -> ChartStability {
     }
     if let Some((a, e)) = mathieu_form(eq) {
         let (m, p) = determinant::half_traces_lanes(&[a; LANES], &[e; LANES]);
+        return verdict_from_traces(eq, m[0], p[0]);
+    }
+    if let Some(th) = hill_form(eq) {
+        let (m, p) = hill_determinant::half_traces_lanes(&[th; LANES]);
         return verdict_from_traces(eq, m[0], p[0]);
     }
     verdict(
@@ -385,8 +392,26 @@ fn mathieu_form(eq: &HillEquation) -> Option<(f64, f64)> {
     determinant::in_box(a, e).then_some((a, e))
 }
 
-/// The verdict from (1 - h, 1 + h) of the Mathieu equation of [`mathieu_form`]: the multipliers
-/// of psi are exp(-pi xi0) times those of phi, the roots of lambda^2 - 2 h lambda + 1, whose
+/// Where the general Hill determinant gives the chart's verdict: periodic damping (the
+/// equations [`mathieu_form`] leaves), with psi = exp(-1/2 int xi) w turning `eq:hom_lin` into
+/// w'' + q w = 0 ([`Thetas::of`]) inside the determinant's box ([`Thetas::in_box`]).
+/// Coefficients below 1e-200 count as zero, as in [`mathieu_form`].
+fn hill_form(eq: &HillEquation) -> Option<Thetas> {
+    let flush = |x: f64| if x.abs() < 1e-200 { 0.0 } else { x };
+    let c = Coefficients::of(eq);
+    let th = Thetas::of(
+        flush(c.delta),
+        flush(c.ec),
+        flush(c.es),
+        flush(c.x0),
+        flush(c.xc),
+        flush(c.xs),
+    );
+    th.in_box().then_some(th)
+}
+
+/// The verdict from (1 - h, 1 + h) of the Mathieu equation of [`mathieu_form`] or the Hill
+/// equation of [`hill_form`]: the multipliers of psi are exp(-pi xi0) times those of phi, the roots of lambda^2 - 2 h lambda + 1, whose
 /// discriminant h^2 - 1 = -(1 - h)(1 + h) keeps its digits near the transition curves. Formed
 /// as [`verdict`] forms it from a monodromy, with the matrix [[h, 1], [h^2 - 1, h]] (same trace,
 /// discriminant and determinant) in place of M e^(pi xi0).
@@ -427,12 +452,13 @@ fn overflows(eq: &HillEquation) -> bool {
 }
 
 /// [`chart_stability`] of every equation of `eqs` into `out` (same length), exactly as one by
-/// one: Hill's determinant [`determinant::LANES`] points at a time where it applies, the
+/// one: Hill's determinants [`determinant::LANES`] points at a time where they apply, the
 /// monodromies of [`super::lanes::spectrum_batch`] (several points at once) elsewhere.
 pub fn chart_stability_batch(eqs: &[HillEquation], out: &mut [ChartStability]) {
     assert_eq!(eqs.len(), out.len(), "one output per equation");
     let mut todo = Vec::with_capacity(eqs.len());
     let mut mathieu = Vec::with_capacity(eqs.len());
+    let mut general = Vec::with_capacity(eqs.len());
     for (i, (eq, o)) in eqs.iter().zip(out.iter_mut()).enumerate() {
         *o = ChartStability {
             max_abs: f64::INFINITY,
@@ -444,7 +470,10 @@ pub fn chart_stability_batch(eqs: &[HillEquation], out: &mut [ChartStability]) {
         }
         match mathieu_form(eq) {
             Some(ae) => mathieu.push((i, ae)),
-            None => todo.push(i),
+            None => match hill_form(eq) {
+                Some(th) => general.push((i, th)),
+                None => todo.push(i),
+            },
         }
     }
     // Hill's determinant, LANES points at a time (a short group repeats its last point).
@@ -453,6 +482,14 @@ pub fn chart_stability_batch(eqs: &[HillEquation], out: &mut [ChartStability]) {
         let a = std::array::from_fn(|l| pick(l).0);
         let e = std::array::from_fn(|l| pick(l).1);
         let (m, p) = determinant::half_traces_lanes(&a, &e);
+        for (l, &(i, _)) in group.iter().enumerate() {
+            out[i] = verdict_from_traces(&eqs[i], m[l], p[l]);
+        }
+    }
+    // The general Hill determinant (periodic damping), the same way.
+    for group in general.chunks(LANES) {
+        let th = std::array::from_fn(|l| group[l.min(group.len() - 1)].1);
+        let (m, p) = hill_determinant::half_traces_lanes(&th);
         for (l, &(i, _)) in group.iter().enumerate() {
             out[i] = verdict_from_traces(&eqs[i], m[l], p[l]);
         }

@@ -12,6 +12,7 @@ pub mod determinant;
 pub mod floquet;
 pub mod full_floquet;
 pub mod hill;
+pub mod hill_determinant;
 pub mod integrate;
 pub mod lanes;
 pub mod orbit;
