@@ -366,9 +366,8 @@ pub fn chart_stability(eq: &HillEquation) -> ChartStability {
         let (m, p) = determinant::half_traces_lanes(&[a; LANES], &[e; LANES]);
         return verdict_from_traces(eq, m[0], p[0]);
     }
-    if let Some(th) = hill_form(eq) {
-        let (m, p) = hill_determinant::half_traces_lanes(&[th; LANES]);
-        return verdict_from_traces(eq, m[0], p[0]);
+    if let Some((m, p)) = hill_form(eq).and_then(|th| hill_determinant::half_traces(&th)) {
+        return verdict_from_traces(eq, m, p);
     }
     verdict(
         eq,

@@ -319,9 +319,10 @@ struct Lanes {
     t2c: Z,
 }
 
-/// Determinant of the family `f` per lane (real by the mirror symmetry).
+/// Determinant of the family `f` per lane (real by the mirror symmetry); the centre (scalar
+/// per lane) only for the first `used` lanes, the others 0.
 #[inline(always)]
-fn family_det(f: &Family, c: &Lanes) -> V {
+fn family_det(f: &Family, c: &Lanes, used: usize) -> V {
     let x = &f.x;
     let one_minus = |xk: f64| Z {
         re: lanes(|l| 1.0 - c.t0[l] * xk),
@@ -368,6 +369,9 @@ fn family_det(f: &Family, c: &Lanes) -> V {
         2.0 * (a[l] * ld[l] - n1 * s1[l] - n2 * s2[l] - 2.0 * cyc.re[l] * s3[l] - n1 * n1 * w1[l])
     });
     lanes(|l| {
+        if l >= used {
+            return 0.0;
+        }
         let p = piv.at(l);
         let centre = centre_det(f, hi, c, l, [s00.at(l), s01.at(l), s10.at(l), s11.at(l)]);
         (p.norm_sqr() * centre * ln[l].exp()).re
@@ -377,33 +381,45 @@ fn family_det(f: &Family, c: &Lanes) -> V {
 /// det of the centre block (|m| <= 2), the rows next to the eliminated ones corrected by
 /// `s` (top, and its mirror at the bottom), by LU with partial pivoting.
 fn centre_det(f: &Family, hi: usize, c: &Lanes, l: usize, s: [Complex<f64>; 4]) -> Complex<f64> {
-    let n = if hi == 2 { 5 } else { 4 };
-    let t0 = c.t0[l];
-    let th = |d: i64| -> Complex<f64> {
-        match d {
-            0 => Complex::new(t0, 0.0),
-            1 => c.t1.at(l),
-            -1 => c.t1c.at(l),
-            2 => c.t2.at(l),
-            -2 => c.t2c.at(l),
-            _ => Complex::new(0.0, 0.0),
-        }
-    };
-    // Row i <-> k = i - 2 (m = k + offset).
-    let mut a = [[Complex::new(0.0, 0.0); 5]; 5];
-    for (i, row) in a.iter_mut().enumerate().take(n) {
-        let k = i as i64 - 2;
-        let m = k as f64 + f.offset;
+    if hi == 2 {
+        centre_lu::<5>(f.offset, c, l, s)
+    } else {
+        centre_lu::<4>(f.offset, c, l, s)
+    }
+}
+
+/// [`centre_det`] of the N x N centre (rows k = -2..N-3, m = k + offset).
+#[inline(always)]
+fn centre_lu<const N: usize>(
+    offset: f64,
+    c: &Lanes,
+    l: usize,
+    s: [Complex<f64>; 4],
+) -> Complex<f64> {
+    let zero = Complex::new(0.0, 0.0);
+    // theta_{i-j} for i - j = -2..=2.
+    let th = [
+        c.t2c.at(l),
+        c.t1c.at(l),
+        Complex::new(c.t0[l], 0.0),
+        c.t1.at(l),
+        c.t2.at(l),
+    ];
+    let mut a = [[zero; N]; N];
+    for (i, row) in a.iter_mut().enumerate() {
+        let m = i as f64 - 2.0 + offset;
         let scale = if m == 0.0 { 1.0 } else { -1.0 / (m * m) };
-        for (j, v) in row.iter_mut().enumerate().take(n) {
-            let mut e = th(i as i64 - j as i64) * scale;
-            if i == j && m != 0.0 {
-                e += 1.0;
+        for (j, v) in row.iter_mut().enumerate() {
+            let d = i as i64 - j as i64;
+            if d.abs() <= 2 {
+                *v = th[(d + 2) as usize] * scale;
             }
-            *v = e;
+        }
+        if m != 0.0 {
+            row[i] += 1.0;
         }
     }
-    let (top, next) = (n - 1, n - 2);
+    let (top, next) = (N - 1, N - 2);
     a[top][top] = s[0];
     a[top][next] = s[1];
     a[next][top] = s[2];
@@ -413,9 +429,9 @@ fn centre_det(f: &Family, hi: usize, c: &Lanes, l: usize, s: [Complex<f64>; 4]) 
     a[1][0] = s[2].conj();
     a[1][1] = s[3].conj();
     let mut det = Complex::new(1.0, 0.0);
-    for k in 0..n {
+    for k in 0..N {
         let mut p = k;
-        for i in k + 1..n {
+        for i in k + 1..N {
             if a[i][k].norm_sqr() > a[p][k].norm_sqr() {
                 p = i;
             }
@@ -427,13 +443,13 @@ fn centre_det(f: &Family, hi: usize, c: &Lanes, l: usize, s: [Complex<f64>; 4]) 
         let pv = a[k][k];
         det *= pv;
         if pv.norm_sqr() == 0.0 {
-            return Complex::new(0.0, 0.0);
+            return zero;
         }
         let inv = pv.inv();
         let pivot_row = a[k];
-        for row in a.iter_mut().take(n).skip(k + 1) {
+        for row in a.iter_mut().skip(k + 1) {
             let g = row[k] * inv;
-            for (x, t) in row.iter_mut().zip(&pivot_row).take(n).skip(k) {
+            for (x, t) in row.iter_mut().zip(&pivot_row).skip(k) {
                 *x -= g * t;
             }
         }
@@ -442,7 +458,7 @@ fn centre_det(f: &Family, hi: usize, c: &Lanes, l: usize, s: [Complex<f64>; 4]) 
 }
 
 #[inline(always)]
-fn traces_generic(th: &[Thetas; LANES]) -> (V, V) {
+fn traces_generic(th: &[Thetas; LANES], used: usize) -> (V, V) {
     let (p, q) = families();
     let t1 = Z {
         re: lanes(|l| th[l].t1.re),
@@ -465,39 +481,45 @@ fn traces_generic(th: &[Thetas; LANES]) -> (V, V) {
             im: lanes(|l| -t2.im[l]),
         },
     };
-    let d0 = family_det(p, &c);
-    let dh = family_det(q, &c);
+    let d0 = family_det(p, &c, used);
+    let dh = family_det(q, &c, used);
     let pi2 = std::f64::consts::PI * std::f64::consts::PI;
     (lanes(|l| 2.0 * pi2 * d0[l]), lanes(|l| 2.0 * dh[l]))
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn traces_avx2(th: &[Thetas; LANES]) -> (V, V) {
-    traces_generic(th)
+fn traces_avx2(th: &[Thetas; LANES], used: usize) -> (V, V) {
+    traces_generic(th, used)
+}
+
+/// [`half_traces_lanes`] of the first `used` lanes (the others 0).
+fn traces(th: &[Thetas; LANES], used: usize) -> (V, V) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked just above), the only feature enabled.
+            return unsafe { traces_avx2(th, used) };
+        }
+    }
+    traces_generic(th, used)
 }
 
 /// (1 - h, 1 + h) of w'' + q w = 0 per lane (every lane inside the box of
 /// [`Thetas::in_box`]), with AVX2 where the CPU has it. Plain arithmetic without fused
 /// multiply-adds: every build gives the same bits.
 pub fn half_traces_lanes(th: &[Thetas; LANES]) -> (V, V) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU has AVX2 (checked just above), the only feature enabled.
-            return unsafe { traces_avx2(th) };
-        }
-    }
-    traces_generic(th)
+    traces(th, LANES)
 }
 
-/// (1 - h, 1 + h) of one equation (None outside the box or for non-finite input): one lane of
-/// [`half_traces_lanes`].
+/// (1 - h, 1 + h) of one equation (None outside the box or for non-finite input): bit for bit
+/// one lane of [`half_traces_lanes`] (the lanes are independent; the others' centres are
+/// skipped).
 pub fn half_traces(th: &Thetas) -> Option<(f64, f64)> {
     if !th.in_box() {
         return None;
     }
-    let (m, p) = half_traces_lanes(&[*th; LANES]);
+    let (m, p) = traces(&[*th; LANES], 1);
     Some((m[0], p[0]))
 }
 
@@ -530,5 +552,23 @@ mod tests {
         }
         eprintln!("worst {worst:e}");
         assert!(worst < 1e-11, "{worst:e}");
+    }
+
+    #[test]
+    fn one_lane_equals_the_batch() {
+        // half_traces (the centre of one lane) is bit for bit lane l of half_traces_lanes.
+        let th: [Thetas; LANES] = std::array::from_fn(|l| Thetas {
+            t0: -3.0 + 0.9 * l as f64,
+            t1: Complex::new(0.2 * l as f64, -0.1),
+            t2: Complex::new(0.05, 0.03 * l as f64),
+        });
+        let (m, p) = half_traces_lanes(&th);
+        for l in 0..LANES {
+            let (m1, p1) = half_traces(&th[l]).unwrap();
+            assert_eq!(
+                (m1.to_bits(), p1.to_bits()),
+                (m[l].to_bits(), p[l].to_bits())
+            );
+        }
     }
 }
