@@ -211,7 +211,86 @@ fn the_general_determinant_matches_the_precise_floquet_path_on_sleigh_grids() {
         "{general} of {total} grid points by the general determinant ({near_transition} within 1e-3 of h = +-1), worst {worst:.2e}"
     );
     assert!(general > 5000, "{general}");
+    assert!(
+        near_transition > 0,
+        "no grid point next to a transition curve"
+    );
     assert!(worst < 1e-10, "{worst:e}");
+}
+
+#[test]
+fn the_general_determinant_holds_at_the_corners_of_its_box() {
+    // The box of the general determinant (theta0 in [-70, 4], |theta1| <= 2, |theta2| <= 0.5)
+    // swept to its extremes, which the sleigh grids do not reach: strong periodic damping
+    // (|theta2| up to 0.5), large epsilon (|theta1| up to 2), theta0 down to -70, negative
+    // damping, and undamped equations beyond the Mathieu box (a < -20, epsilon > 3), which the
+    // general determinant takes too. Against floquet::floquet (the integrated monodromy): the
+    // same class, max |lambda| within 1e-10 relative, at every point inside the box.
+    use sleigh_roll::analysis::hill_determinant::Thetas;
+    let (mut n, mut worst) = (0, 0.0f64);
+    let (mut deep, mut strong1, mut strong2, mut undamped) = (0, 0, 0, 0);
+    let mut on_curve = 0;
+    for (xi0, xc, xs, gamma) in [
+        (0.5, 2.8, 0.0, 0.0),
+        (0.0, 2.0, 1.5, 0.7),
+        (3.0, 0.5, 0.0, 1.3),
+        (0.0, 2.8, 0.0, 0.0),
+        (0.0, 0.0, 0.0, 0.0),
+        (-0.3, 1.0, -2.0, 2.5),
+    ] {
+        for i in 0..=38 {
+            for j in 0..=16 {
+                let eq = HillEquation {
+                    delta: -70.0 + 76.0 * i as f64 / 38.0,
+                    epsilon: 4.0 * j as f64 / 16.0,
+                    gamma,
+                    xi0,
+                    xi_cos: xc,
+                    xi_sin: xs,
+                    ..HillEquation::default()
+                };
+                let c = Coefficients::of(&eq);
+                let th = Thetas::of(c.delta, c.ec, c.es, c.x0, c.xc, c.xs);
+                if !th.in_box() {
+                    continue;
+                }
+                n += 1;
+                deep += usize::from(th.t0 < -60.0);
+                strong1 += usize::from(th.t1.norm() > 1.8);
+                strong2 += usize::from(th.t2.norm() > 0.45);
+                undamped += usize::from(xi0 == 0.0 && xc == 0.0 && c.delta < -20.0);
+                let v = floquet::chart_stability(&eq);
+                let r = floquet::floquet(&eq);
+                // On a transition curve (h = tr M e^(pi xi0) / 2 = +-1, or with damping a
+                // multiplier of modulus 1: delta = 0 at epsilon = 0, psi = const) the class is decided by rounding, and where the
+                // multiplier is double (zero mean damping) it is known to sqrt(rounding) only.
+                let h = 0.5 * r.trace * (std::f64::consts::PI * eq.xi0).exp();
+                let unit = eq.xi0 != 0.0 && (r.max_abs - 1.0).abs() <= 1e-9;
+                if (h.abs() - 1.0).abs() <= 1e-9 || unit {
+                    on_curve += 1;
+                    continue;
+                }
+                assert_eq!(
+                    v.class, r.class,
+                    "at {eq:?}: {} vs {}",
+                    v.max_abs, r.max_abs
+                );
+                let rel = ((v.max_abs - r.max_abs) / r.max_abs).abs();
+                assert!(
+                    rel < 1e-10,
+                    "at {eq:?}: {} vs {} ({rel:e})",
+                    v.max_abs,
+                    r.max_abs
+                );
+                worst = worst.max(rel);
+            }
+        }
+    }
+    eprintln!(
+        "{n} points in the box (theta0 < -60: {deep}, |theta1| > 1.8: {strong1}, |theta2| > 0.45: {strong2}, undamped a < -20: {undamped}; {on_curve} on a transition curve), worst {worst:.2e}"
+    );
+    assert!(on_curve < 20, "{on_curve}");
+    assert!(deep > 0 && strong1 > 0 && strong2 > 0 && undamped > 0);
 }
 
 #[test]

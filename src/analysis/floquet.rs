@@ -391,8 +391,8 @@ fn mathieu_form(eq: &HillEquation) -> Option<(f64, f64)> {
     determinant::in_box(a, e).then_some((a, e))
 }
 
-/// Where the general Hill determinant gives the chart's verdict: periodic damping (the
-/// equations [`mathieu_form`] leaves), with psi = exp(-1/2 int xi) w turning `eq:hom_lin` into
+/// Where the general Hill determinant gives the chart's verdict: the equations
+/// [`mathieu_form`] leaves (periodic damping, and constant damping beyond the Mathieu box), with psi = exp(-1/2 int xi) w turning `eq:hom_lin` into
 /// w'' + q w = 0 ([`Thetas::of`]) inside the determinant's box ([`Thetas::in_box`]).
 /// Coefficients below 1e-200 count as zero, as in [`mathieu_form`].
 fn hill_form(eq: &HillEquation) -> Option<Thetas> {

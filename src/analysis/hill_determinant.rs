@@ -353,7 +353,8 @@ fn family_det(f: &Family, c: &Lanes, used: usize) -> V {
         let n11 = cc.sub_mul_from(&one_minus(x2), &t2);
         (s00, s01, s10, s11) = (n00, n01, n10, n11);
     }
-    // Tail: 2 (Ld - |theta_1|^2 S_1 - |theta_2|^2 S_2 - 2 Re(conj(theta_1)^2 theta_2) S_3).
+    // Tail: 2 (Ld - |theta_1|^2 S_1 - |theta_2|^2 S_2 - 2 Re(conj(theta_1)^2 theta_2) S_3
+    // - |theta_1|^4 W_1).
     let a = &c.t0;
     let (ld, s1, s2, s3) = (
         poly(&f.ld, a),
@@ -509,6 +510,7 @@ fn traces(th: &[Thetas; LANES], used: usize) -> (V, V) {
 /// [`Thetas::in_box`]), with AVX2 where the CPU has it. Plain arithmetic without fused
 /// multiply-adds: every build gives the same bits.
 pub fn half_traces_lanes(th: &[Thetas; LANES]) -> (V, V) {
+    debug_assert!(th.iter().all(Thetas::in_box), "every lane inside the box");
     traces(th, LANES)
 }
 

@@ -369,7 +369,6 @@ fn period_while_generic(
     steps: usize,
     mut keep: impl FnMut(&State) -> bool,
 ) -> Result<State, State> {
-    crate::numerics::count::plain(steps);
     let dt = TAU / gait.omega / steps as f64;
     let mut f = StateStages::new(body, gait, dt);
     let mut scratch = [[0.0; 4]; STAGES];
@@ -377,9 +376,11 @@ fn period_while_generic(
     for k in 0..steps {
         y = rk8_step_with(&mut f, k as f64 * dt, &y, dt, &mut scratch);
         if !keep(&y) {
+            crate::numerics::count::plain(k + 1);
             return Err(y);
         }
     }
+    crate::numerics::count::plain(steps);
     Ok(y)
 }
 
@@ -1019,7 +1020,10 @@ pub(crate) fn finish(
         roll_pair: roll_pair(&v.monodromy, &multipliers, gait.omega, body.params.b),
         max_abs: multipliers[0].norm(),
         class: classify(&multipliers),
-        max_abs_psi: max_abs_psi_states(body, gait, &v.states, steps_per_period),
+        max_abs_psi: {
+            debug_assert_eq!(v.states.len(), steps_per_period + 1, "one state a step");
+            max_abs_psi_states(body, gait, &v.states, steps_per_period)
+        },
         half_period: v.states[steps_per_period / 2],
         mean_u: v.mean_u,
         trace_integral: v.trace_integral,

@@ -99,10 +99,12 @@ pub fn event(_e: Event) {
     imp::EV[_e as usize].fetch_add(1, std::sync::atomic::Ordering::Relaxed);
 }
 
-/// Counts the work of this thread in `phase` until dropped (then the phase before).
+/// Counts the work of this thread in `phase` until dropped (then the phase before). Not
+/// `Send`: the phase is the thread's, so the guard is dropped where it was made.
 pub struct PhaseGuard {
     #[cfg(feature = "counters")]
     before: usize,
+    _thread: std::marker::PhantomData<*const ()>,
 }
 
 /// Enter `phase` (see [`PhaseGuard`]).
@@ -112,6 +114,7 @@ pub fn phase(_phase: Phase) -> PhaseGuard {
     PhaseGuard {
         #[cfg(feature = "counters")]
         before: imp::swap(_phase),
+        _thread: std::marker::PhantomData,
     }
 }
 
