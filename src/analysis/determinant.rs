@@ -134,10 +134,12 @@ impl Family {
 /// of every lane).
 pub const LANES: usize = 8;
 
-type V = [f64; LANES];
+/// One value per lane.
+pub(super) type V = [f64; LANES];
 
+/// A value per lane from its index.
 #[inline(always)]
-fn lanes(f: impl FnMut(usize) -> f64) -> V {
+pub(super) fn lanes(f: impl FnMut(usize) -> f64) -> V {
     std::array::from_fn(f)
 }
 
@@ -173,7 +175,7 @@ fn families() -> &'static (Family, Family) {
 
 /// Horner per lane.
 #[inline(always)]
-fn poly(c: &[f64], a: &V) -> V {
+pub(super) fn poly(c: &[f64], a: &V) -> V {
     let mut s = [0.0; LANES];
     for &x in c.iter().rev() {
         s = lanes(|l| s[l] * a[l] + x);

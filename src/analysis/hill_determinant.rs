@@ -27,7 +27,7 @@ use std::sync::OnceLock;
 
 use nalgebra::Complex;
 
-use super::determinant::LANES;
+use super::determinant::{LANES, V, lanes, poly};
 
 /// The exact block: |n + sigma| <= T.
 const T: usize = 40;
@@ -247,23 +247,6 @@ fn gauss_legendre_01() -> impl Iterator<Item = (f64, f64)> {
 fn families() -> &'static (Family, Family) {
     static F: OnceLock<(Family, Family)> = OnceLock::new();
     F.get_or_init(|| (Family::new(0.0), Family::new(0.5)))
-}
-
-type V = [f64; LANES];
-
-#[inline(always)]
-fn lanes(f: impl FnMut(usize) -> f64) -> V {
-    std::array::from_fn(f)
-}
-
-/// Horner per lane.
-#[inline(always)]
-fn poly(c: &[f64], a: &V) -> V {
-    let mut s = [0.0; LANES];
-    for &x in c.iter().rev() {
-        s = lanes(|l| s[l] * a[l] + x);
-    }
-    s
 }
 
 /// A complex number per lane.
