@@ -122,17 +122,12 @@ fn steps_along_states(body: &Body, gait: Gait, ys: &[State], steps: usize) -> us
 
 /// The state at each of the `steps + 1` steps of one period from `y0` (t = 0), the state alone.
 fn trajectory(body: &Body, gait: Gait, y0: &State, steps: usize) -> Vec<State> {
-    crate::numerics::count::plain(steps);
-    let dt = TAU / gait.omega / steps as f64;
-    let mut staged = StateStages::new(body, gait, dt);
-    let mut scratch = [[0.0; 4]; STAGES];
     let mut ys = Vec::with_capacity(steps + 1);
-    let mut y = *y0;
-    ys.push(y);
-    for k in 0..steps {
-        y = rk8_step_with(&mut staged, k as f64 * dt, &y, dt, &mut scratch);
-        ys.push(y);
-    }
+    ys.push(*y0);
+    let _ = steps_while(body, gait, 0.0, y0, steps, steps, |y| {
+        ys.push(*y);
+        true
+    });
     ys
 }
 
@@ -298,36 +293,9 @@ pub fn period_map(body: &Body, gait: Gait, t0: f64, y0: &State, steps: usize) ->
 
 /// `n` steps of the state from t = t0, with `steps` steps per period.
 pub fn advance(body: &Body, gait: Gait, t0: f64, y0: &State, n: usize, steps: usize) -> State {
-    #[cfg(target_arch = "x86_64")]
-    if has_avx2() {
-        // SAFETY: the CPU has AVX2 (checked just above), the only feature the function enables.
-        return unsafe { advance_avx2(body, gait, t0, y0, n, steps) };
+    match steps_while(body, gait, t0, y0, n, steps, |_| true) {
+        Ok(y) | Err(y) => y,
     }
-    advance_generic(body, gait, t0, y0, n, steps)
-}
-
-/// [`advance`] compiled for AVX2 (no FMA: the same arithmetic, to the last bit, as the
-/// generic code; the compiler only has the wider registers for it).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn advance_avx2(body: &Body, gait: Gait, t0: f64, y0: &State, n: usize, steps: usize) -> State {
-    advance_generic(body, gait, t0, y0, n, steps)
-}
-
-#[cfg(target_arch = "x86_64")]
-use crate::numerics::has_avx2;
-
-#[inline(always)]
-fn advance_generic(body: &Body, gait: Gait, t0: f64, y0: &State, n: usize, steps: usize) -> State {
-    crate::numerics::count::plain(n);
-    let dt = TAU / gait.omega / steps as f64;
-    let mut f = StateStages::new(body, gait, dt);
-    let mut scratch = [[0.0; 4]; STAGES];
-    let mut y = *y0;
-    for k in 0..n {
-        y = rk8_step_with(&mut f, t0 + k as f64 * dt, &y, dt, &mut scratch);
-    }
-    y
 }
 
 /// One period T of the state alone from `y0` (t = 0 at its start) in `steps` steps, `keep`
@@ -340,32 +308,55 @@ pub fn period_while(
     steps: usize,
     keep: impl FnMut(&State) -> bool,
 ) -> Result<State, State> {
-    #[cfg(target_arch = "x86_64")]
-    if has_avx2() {
-        // SAFETY: the CPU has AVX2 (checked just above), the only feature the function enables.
-        return unsafe { period_while_avx2(body, gait, y0, steps, keep) };
-    }
-    period_while_generic(body, gait, y0, steps, keep)
+    steps_while(body, gait, 0.0, y0, steps, steps, keep)
 }
 
-/// [`period_while`] compiled for AVX2 (no FMA: the same arithmetic as the generic code).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn period_while_avx2(
+/// The stepping of the state alone, behind [`advance`], [`period_while`] and the states of a
+/// period: `n` steps from t = t0 with `steps` steps per period, `keep` checked after every
+/// step (`Err` with the state at the first step it refused).
+fn steps_while(
     body: &Body,
     gait: Gait,
+    t0: f64,
     y0: &State,
+    n: usize,
     steps: usize,
     keep: impl FnMut(&State) -> bool,
 ) -> Result<State, State> {
-    period_while_generic(body, gait, y0, steps, keep)
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2() {
+        // SAFETY: the CPU has AVX2 (checked just above), the only feature the function enables.
+        return unsafe { steps_while_avx2(body, gait, t0, y0, n, steps, keep) };
+    }
+    steps_while_generic(body, gait, t0, y0, n, steps, keep)
 }
 
-#[inline(always)]
-fn period_while_generic(
+/// [`steps_while`] compiled for AVX2 (no FMA: the same arithmetic, to the last bit, as the
+/// generic code; the compiler only has the wider registers for it).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn steps_while_avx2(
     body: &Body,
     gait: Gait,
+    t0: f64,
     y0: &State,
+    n: usize,
+    steps: usize,
+    keep: impl FnMut(&State) -> bool,
+) -> Result<State, State> {
+    steps_while_generic(body, gait, t0, y0, n, steps, keep)
+}
+
+#[cfg(target_arch = "x86_64")]
+use crate::numerics::has_avx2;
+
+#[inline(always)]
+fn steps_while_generic(
+    body: &Body,
+    gait: Gait,
+    t0: f64,
+    y0: &State,
+    n: usize,
     steps: usize,
     mut keep: impl FnMut(&State) -> bool,
 ) -> Result<State, State> {
@@ -373,14 +364,14 @@ fn period_while_generic(
     let mut f = StateStages::new(body, gait, dt);
     let mut scratch = [[0.0; 4]; STAGES];
     let mut y = *y0;
-    for k in 0..steps {
-        y = rk8_step_with(&mut f, k as f64 * dt, &y, dt, &mut scratch);
+    for k in 0..n {
+        y = rk8_step_with(&mut f, t0 + k as f64 * dt, &y, dt, &mut scratch);
         if !keep(&y) {
             crate::numerics::count::plain(k + 1);
             return Err(y);
         }
     }
-    crate::numerics::count::plain(steps);
+    crate::numerics::count::plain(n);
     Ok(y)
 }
 
@@ -1074,10 +1065,10 @@ mod tests {
                 bits(&[b.trace_integral, b.mean_u, b.max_abs_psi])
             );
             let p = advance(&body, gait, 0.0, y0, 100, 168);
-            let q = advance_generic(&body, gait, 0.0, y0, 100, 168);
+            let q = steps_while_generic(&body, gait, 0.0, y0, 100, 168, |_| true).unwrap();
             assert_eq!(bits(&p), bits(&q));
             let w = period_while(&body, gait, y0, 168, |_| true).unwrap();
-            let g = period_while_generic(&body, gait, y0, 168, |_| true).unwrap();
+            let g = steps_while_generic(&body, gait, 0.0, y0, 168, 168, |_| true).unwrap();
             assert_eq!(bits(&w), bits(&period_map(&body, gait, 0.0, y0, 168)));
             assert_eq!(bits(&w), bits(&g));
             // The state part of the augmented step is the state's step.

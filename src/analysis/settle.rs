@@ -14,8 +14,8 @@
 //! Distances use the nondimensional state (u / (2 Omega b), thetadot / (2 Omega),
 //! psidot / (2 Omega), psi), max norm.
 
-use super::orbit::PeriodicOrbit;
 pub use super::orbit::distance;
+use super::orbit::{PeriodicOrbit, period_while};
 use crate::analysis::floquet::Class;
 use crate::model::body::Body;
 use crate::model::full::{PSI, State};
@@ -100,7 +100,7 @@ pub fn after_capsize(body: &Body, gait: Gait, start: State, steps: usize) -> Opt
     let mut y = start;
     for _ in 0..AFTER_CAPSIZE_PERIODS {
         let prev = y;
-        y = period_while(body, gait, y, steps, |z| {
+        y = period_while(body, gait, &y, steps, |z| {
             z[PSI].abs() < std::f64::consts::PI
         })
         .ok()?;
@@ -109,18 +109,6 @@ pub fn after_capsize(body: &Body, gait: Gait, start: State, steps: usize) -> Opt
         }
     }
     None
-}
-
-/// One period T from `y` (t = 0 at its start), `keep` checked after every step
-/// ([`super::orbit::period_while`]): the stepping of [`settle`] and [`after_capsize`].
-fn period_while(
-    body: &Body,
-    gait: Gait,
-    y: State,
-    steps: usize,
-    keep: impl FnMut(&State) -> bool,
-) -> Result<State, State> {
-    super::orbit::period_while(body, gait, &y, steps, keep)
 }
 
 /// Integrate whole periods from `start` (at t = 0) with `steps` steps per period (the order-8
@@ -146,7 +134,7 @@ pub fn settle(
     for k in 1..=MAX_PERIODS {
         let prev = y;
         let mut peak = y[PSI].abs();
-        let end = period_while(body, gait, y, steps, |z| {
+        let end = period_while(body, gait, &y, steps, |z| {
             let a = z[PSI].abs();
             peak = peak.max(a);
             a <= FRAC_PI_2

@@ -428,6 +428,17 @@ mod tests {
     use crate::model::body::BodyParams;
     use crate::model::sleigh::{coriolis_sc, mass_matrix_sc};
 
+    /// Uniform numbers in [-1, 1) from a xorshift generator seeded with `seed` (deterministic
+    /// test states).
+    fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        }
+    }
+
     /// etadot from the sleigh's M(psi) and C (`mass_matrix_sc`, `coriolis_sc`), M inverted by
     /// the general adjugate: the field as computed before [`Field`] held the constants.
     fn eta_dot_from_sleigh(body: &Body, gait: Gait, forcing: f64, y: &State) -> [f64; 3] {
@@ -456,13 +467,7 @@ mod tests {
     /// `sin_cos` again beyond (psi up to 40 rad, moves up to 1 rad).
     #[test]
     fn the_stage_roll_is_sin_cos_within_an_ulp() {
-        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
-        let mut next = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut next = uniform(0x2545_f491_4f6c_dd1d_u64);
         let mut roll = StageRoll::new();
         let mut worst = 0.0f64;
         for _ in 0..20000 {
@@ -503,13 +508,7 @@ mod tests {
             amplitude: 0.587957013586342,
             omega: 0.7381217946913252,
         };
-        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
-        let mut next = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut next = uniform(0x9e37_79b9_7f4a_7c15_u64);
         for body in &bodies {
             let field = Field::new(body, gait);
             for _ in 0..2000 {
